@@ -10,8 +10,7 @@
 #include "gmls.h"
 #endif
 
-int susp_app_parse_args(susp_ctx *ctx, int argc, char **argv, int allow_restart,
-                        susp_app_args *a) {
+int susp_app_parse_args(susp_ctx *ctx, int argc, char **argv, int allow_restart, susp_app_args *a) {
   memset(a, 0, sizeof *a);
   for (int i = 1; i < argc; i++) {
     const char *arg = argv[i];
@@ -54,7 +53,8 @@ int susp_app_options_create(susp_ctx *ctx, susp_options **opts) {
   const int ncommon = susp_scene_option_tables(&common);
   const susp_opt_table *tables[32];
   int n = 0;
-  for (int i = 0; i < ncommon; i++) tables[n++] = common[i];
+  for (int i = 0; i < ncommon; i++)
+    tables[n++] = common[i];
 #ifdef SUSP_HAVE_FCM
   tables[n++] = fcm_option_table();
 #endif
@@ -82,8 +82,8 @@ static int app_select_backend(susp_ctx *ctx, const susp_options *opts, susp_scen
      * every domain a box or channel so far, so FCM when it is built. */
 #ifdef SUSP_HAVE_FCM
     want = "fcm";
-    snprintf(scene->backend_reason, sizeof scene->backend_reason,
-             "auto: spheres in a %s, so FCM", scene->domain.kind == SUSP_DOMAIN_CHANNEL ? "channel" : "box");
+    snprintf(scene->backend_reason, sizeof scene->backend_reason, "auto: spheres in a %s, so FCM",
+             scene->domain.kind == SUSP_DOMAIN_CHANNEL ? "channel" : "box");
 #else
     want = "self";
     snprintf(scene->backend_reason, sizeof scene->backend_reason,
@@ -110,7 +110,8 @@ int susp_app_load(susp_ctx *ctx, const susp_app_args *a, susp_options **opts, su
   *scene = NULL;
   int rc = susp_app_options_create(ctx, opts);
   if (!rc) rc = susp_options_read_file(*opts, a->case_path);
-  for (int i = 0; !rc && i < a->nsets; i++) rc = susp_options_set_override(*opts, a->sets[i]);
+  for (int i = 0; !rc && i < a->nsets; i++)
+    rc = susp_options_set_override(*opts, a->sets[i]);
   if (!rc && a->out_dir) rc = susp_options_set(*opts, "output.dir", a->out_dir, NULL, 0);
   if (!rc) rc = susp_scene_create(ctx, *opts, scene);
   if (!rc) rc = app_select_backend(ctx, *opts, *scene, ops);

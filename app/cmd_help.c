@@ -9,7 +9,8 @@ int susp_cmd_help(susp_ctx *ctx, int argc, char **argv) {
   if (susp_ctx_rank(ctx) == 0) {
     const char *prefix = argc > 1 ? argv[1] : NULL;
     if (!prefix) {
-      printf("Case files are INI: [section] then key = value; `--set section.key=value` overrides.\n");
+      printf(
+          "Case files are INI: [section] then key = value; `--set section.key=value` overrides.\n");
       printf("Keys (type, default, range, help):\n\n");
     }
     susp_options_print_help(opts, prefix, stdout);

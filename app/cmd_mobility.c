@@ -11,13 +11,15 @@ static json_t *rows_json(const double *a, int n, int k) {
   json_t *arr = json_array();
   for (int i = 0; i < n; i++) {
     json_t *row = json_array();
-    for (int c = 0; c < k; c++) json_array_append_new(row, json_real(a[k * i + c]));
+    for (int c = 0; c < k; c++)
+      json_array_append_new(row, json_real(a[k * i + c]));
     json_array_append_new(arr, row);
   }
   return arr;
 }
 
-static json_t *mobility_json(const susp_ctx *ctx, const susp_scene *s, const susp_step_report *rep) {
+static json_t *mobility_json(const susp_ctx *ctx, const susp_scene *s,
+                             const susp_step_report *rep) {
   json_t *root = json_object();
   json_object_set_new(root, "backend", json_string(s->backend));
   char eff[256];
@@ -39,8 +41,8 @@ static json_t *mobility_json(const susp_ctx *ctx, const susp_scene *s, const sus
   json_t *timers = json_object();
   for (int i = 0; i < susp_timer_count(ctx); i++) {
     const susp_timer_entry e = susp_timer_get(ctx, i);
-    json_object_set_new(timers, e.phase, json_pack("{s:f,s:I}", "seconds", e.seconds, "count",
-                                                   (json_int_t)e.count));
+    json_object_set_new(timers, e.phase,
+                        json_pack("{s:f,s:I}", "seconds", e.seconds, "count", (json_int_t)e.count));
   }
   json_object_set_new(root, "timers", timers);
   return root;

@@ -1,8 +1,9 @@
 /* susp resistance --lambda L (--gap XI | --gaps XI1,XI2,...) [--terms K] [--cutoff XC]: exact
  * two-sphere resistance functions (regularised twin-multipole sums), their lubrication
- * asymptotics and order-one constants, the seed's 11-term far-field series ("far"), the FCM two-body functions (Gaussian closed forms, with stresslets) and the
- * lubrication correction taper(xi) (exact - FCM) of seed eq. 6.2.7, as JSON with keys like
- * X11A, Y12B, Z11M (docs/resistance.md). */
+ * asymptotics and order-one constants, the seed's 11-term far-field series ("far"), the FCM
+ * two-body functions (Gaussian closed forms, with stresslets) and the lubrication correction
+ * taper(xi) (exact - FCM) of seed eq. 6.2.7, as JSON with keys like X11A, Y12B, Z11M
+ * (docs/resistance.md). */
 #include <jansson.h>
 #include <math.h>
 #include <stdio.h>
@@ -22,16 +23,16 @@ typedef struct res_args {
 static int res_parse_gaps(susp_ctx *ctx, const char *list, res_args *a) {
   const char *c = list;
   size_t cap = 1;
-  for (const char *k = list; *k; k++) cap += *k == ',';
+  for (const char *k = list; *k; k++)
+    cap += *k == ',';
   susp_free(&a->gaps);
   SUSP_CALL(ctx, susp_calloc(ctx, cap, sizeof(double), &a->gaps));
   a->ngaps = 0;
   while (*c) {
     char *end = NULL;
     double v = strtod(c, &end);
-    SUSP_CHECK(ctx, end != c && (*end == ',' || *end == '\0') && v > 0.0,
-               SUSP_ERR_INPUT, "--gaps must be a comma-separated list of positive numbers: '%s'",
-               list);
+    SUSP_CHECK(ctx, end != c && (*end == ',' || *end == '\0') && v > 0.0, SUSP_ERR_INPUT,
+               "--gaps must be a comma-separated list of positive numbers: '%s'", list);
     a->gaps[a->ngaps++] = v;
     c = *end ? end + 1 : end;
   }
@@ -65,8 +66,7 @@ static int res_parse(susp_ctx *ctx, int argc, char **argv, res_args *a) {
     i++;
   }
   SUSP_CHECK(ctx, a->lambda > 0.0, SUSP_ERR_INPUT, "--lambda must be given and positive");
-  SUSP_CHECK(ctx, a->ngaps > 0 || a->gap > 0.0, SUSP_ERR_INPUT,
-             "--gap must be given and positive");
+  SUSP_CHECK(ctx, a->ngaps > 0 || a->gap > 0.0, SUSP_ERR_INPUT, "--gap must be given and positive");
   SUSP_CHECK(ctx, a->cutoff > 0.0, SUSP_ERR_INPUT, "--cutoff must be positive");
   return SUSP_OK;
 }
@@ -146,7 +146,8 @@ int susp_cmd_resistance(susp_ctx *ctx, int argc, char **argv) {
   res_args a = {.gaps = NULL};
   if (res_parse(ctx, argc, argv, &a)) {
     susp_free(&a.gaps);
-    susp_error_hint(ctx, "usage: susp resistance --lambda L (--gap XI | --gaps XI1,XI2,...) [--terms K] [--cutoff XC]");
+    susp_error_hint(ctx, "usage: susp resistance --lambda L (--gap XI | --gaps XI1,XI2,...) "
+                         "[--terms K] [--cutoff XC]");
     return susp_app_fail(ctx);
   }
   int rc = res_run(ctx, &a);

@@ -27,10 +27,10 @@ int susp_app_fail(susp_ctx *ctx);
 /* Command-line arguments shared by run/check/mobility. */
 typedef struct susp_app_args {
   const char *case_path;
-  const char *out_dir;    /* --out, or NULL */
-  const char *restart;    /* --restart, or NULL */
+  const char *out_dir; /* --out, or NULL */
+  const char *restart; /* --restart, or NULL */
   int nsets;
-  const char *sets[64];   /* --set key=value */
+  const char *sets[64]; /* --set key=value */
 } susp_app_args;
 
 int susp_app_parse_args(susp_ctx *ctx, int argc, char **argv, int allow_restart,
@@ -41,8 +41,8 @@ int susp_app_options_create(susp_ctx *ctx, susp_options **opts);
 
 /* Options from the case file and overrides, the scene resolved and checked, and the backend
  * chosen and checked against the scene. All problems are input errors (exit 2). */
-int susp_app_load(susp_ctx *ctx, const susp_app_args *args, susp_options **opts,
-                  susp_scene **scene, const susp_backend_ops **ops);
+int susp_app_load(susp_ctx *ctx, const susp_app_args *args, susp_options **opts, susp_scene **scene,
+                  const susp_backend_ops **ops);
 
 /* Names of the built backends, space separated. */
 const char *susp_app_backend_names(void);

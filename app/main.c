@@ -23,7 +23,8 @@ enum { NCOMMANDS = sizeof commands / sizeof commands[0] };
 
 static void print_usage(FILE *f) {
   fprintf(f, "usage:\n");
-  for (int i = 0; i < NCOMMANDS; i++) fprintf(f, "  %s\n", commands[i].usage);
+  for (int i = 0; i < NCOMMANDS; i++)
+    fprintf(f, "  %s\n", commands[i].usage);
   fprintf(f, "--log quiet|warn|info|debug sets how much is logged (debug adds error tracebacks).\n"
              "Exit codes: 0 ok, 1 other failure, 2 bad input, 3 failure while running.\n");
 }

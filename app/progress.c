@@ -19,9 +19,9 @@ static void progress_print(susp_progress *p, long step, double t, int final) {
   const double rate = elapsed > 0 ? (double)done / elapsed : 0.0;
   const double left = rate > 0 ? (double)(p->total_steps - step) / rate : 0.0;
   if (susp_ctx_rank(p->ctx) != 0) return;
-  fprintf(stderr, "%sstep %ld/%ld  t = %.6g  %.3g steps/s  %s %.0f s%s", p->tty ? "\r" : "susp: ",
-          step, p->total_steps, t, rate, final ? "elapsed" : "ETA", final ? elapsed : left,
-          p->tty && !final ? "   " : "\n");
+  fprintf(stderr, "%sstep %ld/%ld  t = %.6g  %.3g steps/s  %s %.0f s%s",
+          p->tty ? "\r" : "susp: ", step, p->total_steps, t, rate, final ? "elapsed" : "ETA",
+          final ? elapsed : left, p->tty && !final ? "   " : "\n");
   fflush(stderr);
   p->last_print = now;
 }
@@ -31,4 +31,6 @@ void susp_progress_update(susp_progress *p, long step, double t) {
   if (susp_wtime() - p->last_print >= p->interval) progress_print(p, step, t, 0);
 }
 
-void susp_progress_end(susp_progress *p, long step, double t) { progress_print(p, step, t, 1); }
+void susp_progress_end(susp_progress *p, long step, double t) {
+  progress_print(p, step, t, 1);
+}

@@ -6,7 +6,7 @@
 
 typedef struct susp_progress {
   const susp_ctx *ctx;
-  int tty;            /* stderr is a terminal */
+  int tty; /* stderr is a terminal */
   long first_step, total_steps;
   double started, last_print, interval; /* seconds */
 } susp_progress;

@@ -16,13 +16,13 @@ struct susp_run_io {
   const susp_backend_ops *ops;
   void *backend;
   susp_output *out;
-  char *case_text;        /* resolved options, owned */
+  char *case_text; /* resolved options, owned */
   uint64_t seed;
   char checkpoint_path[1100];
   char summary_path[1100];
-  double *profile;        /* [nbins][4]: phi, then <u>, <v>, <w> phasic means; owned */
-  double *edges;          /* [nbins + 1] */
-  long first_step;        /* step the run (or restart) began at */
+  double *profile; /* [nbins][4]: phi, then <u>, <v>, <w> phasic means; owned */
+  double *edges;   /* [nbins + 1] */
+  long first_step; /* step the run (or restart) began at */
 };
 
 static void run_io_meta(const susp_run_io *io, susp_output_meta *meta) {
@@ -73,7 +73,9 @@ void susp_run_io_destroy(susp_run_io **io) {
   susp_free(io);
 }
 
-const char *susp_run_io_checkpoint_path(const susp_run_io *io) { return io->checkpoint_path; }
+const char *susp_run_io_checkpoint_path(const susp_run_io *io) {
+  return io->checkpoint_path;
+}
 
 /* Volume fraction (seed eq. 5.1.1) and phasic mean velocity (eqs. 2.1.22-23) across y. */
 static int output_profiles(susp_run_io *io, const susp_integrator *integ, long step, double t) {
@@ -84,8 +86,8 @@ static int output_profiles(susp_run_io *io, const susp_integrator *integ, long s
   double *phi = io->profile, *gchi = io->profile + nb; /* [nb] and [nb][3] */
   SUSP_CALL(io->ctx, susp_diag_volume_fraction(io->ctx, &s->domain, st->n, st->pos,
                                                s->particles->radius, nb, phi));
-  SUSP_CALL(io->ctx, susp_output_profile(io->out, "volume_fraction", "1", step, t, nb, 1,
-                                         io->edges, phi));
+  SUSP_CALL(io->ctx,
+            susp_output_profile(io->out, "volume_fraction", "1", step, t, nb, 1, io->edges, phi));
   if (!rep->vel) return SUSP_OK;
   double *mean = NULL;
   SUSP_CALL(io->ctx, susp_calloc(io->ctx, 3 * (size_t)nb, sizeof(double), &mean));
@@ -105,19 +107,24 @@ int susp_run_io_output(susp_run_io *io, const susp_integrator *integ) {
   susp_timer_start(io->ctx, "output");
   /* the report holds velocities at the start of the last step; positions are after it, so a
    * frame pairs each configuration with the velocities evaluated there only at step 0. */
-  susp_output_frame fr = {st->step, t, st->n, st->pos, st->quat, rep->vel, rep->omega,
-                          rep->force, rep->stresslet};
+  susp_output_frame fr = {st->step, t,          st->n,      st->pos,       st->quat,
+                          rep->vel, rep->omega, rep->force, rep->stresslet};
   int rc = susp_output_frame_write(io->out, &fr);
   const size_t d33[2] = {3, 3};
-  if (!rc) rc = susp_output_scalar(io->out, "contact_pressure", "force/area", st->step, t,
-                                   rep->contact_pressure);
-  if (!rc) rc = susp_output_tensor(io->out, "contact_stress", "force/area", st->step, t, 2, d33,
-                                   rep->contact_stress);
-  if (!rc) rc = susp_output_scalar(io->out, "coordination_number", "1", st->step, t,
-                                   st->n ? 2.0 * rep->contacts / st->n : 0.0);
-  if (!rc) rc = susp_output_scalar(io->out, "min_gap", "abar", st->step, t,
-                                   rep->contacts || rep->min_gap < 1e300 ? rep->min_gap : -1.0);
-  if (!rc && io->scene->domain.kind == SUSP_DOMAIN_CHANNEL) rc = output_profiles(io, integ, st->step, t);
+  if (!rc)
+    rc = susp_output_scalar(io->out, "contact_pressure", "force/area", st->step, t,
+                            rep->contact_pressure);
+  if (!rc)
+    rc = susp_output_tensor(io->out, "contact_stress", "force/area", st->step, t, 2, d33,
+                            rep->contact_stress);
+  if (!rc)
+    rc = susp_output_scalar(io->out, "coordination_number", "1", st->step, t,
+                            st->n ? 2.0 * rep->contacts / st->n : 0.0);
+  if (!rc)
+    rc = susp_output_scalar(io->out, "min_gap", "abar", st->step, t,
+                            rep->contacts || rep->min_gap < 1e300 ? rep->min_gap : -1.0);
+  if (!rc && io->scene->domain.kind == SUSP_DOMAIN_CHANNEL)
+    rc = output_profiles(io, integ, st->step, t);
   if (!rc && io->scene->fields_stride > 0) /* the fields of the solve that gave this frame */
     rc = io->ops->write_fields(io->backend, io->out, st->step, t, io->scene->fields_stride);
   susp_timer_stop(io->ctx, "output");
@@ -175,9 +182,10 @@ static int restart_read(susp_run_io *io, const susp_checkpoint *ck, susp_integra
   int64_t n = 0, step = 0, step0 = 0, nhist = 0;
   double dt = 0.0, time0 = 0.0;
   SUSP_CALL(ctx, susp_checkpoint_get_long(ck, "run/n", &n));
-  SUSP_CHECK(ctx, n == io->scene->particles->n, SUSP_ERR_INPUT,
-             "the checkpoint holds %lld particles, the case %d: restart with the case that wrote it",
-             (long long)n, io->scene->particles->n);
+  SUSP_CHECK(
+      ctx, n == io->scene->particles->n, SUSP_ERR_INPUT,
+      "the checkpoint holds %lld particles, the case %d: restart with the case that wrote it",
+      (long long)n, io->scene->particles->n);
   SUSP_CALL(ctx, susp_checkpoint_get_long(ck, "state/step", &step));
   SUSP_CALL(ctx, susp_checkpoint_get_long(ck, "state/step0", &step0));
   SUSP_CALL(ctx, susp_checkpoint_get_long(ck, "state/nhist", &nhist));
@@ -208,7 +216,8 @@ static int restart_read(susp_run_io *io, const susp_checkpoint *ck, susp_integra
     size_t dims[SUSP_H5_MAX_RANK];
     const double *w = NULL;
     SUSP_CALL(ctx, susp_checkpoint_get_double(ck, "backend/warm_start", &rank, dims, &w));
-    if (dt == io->scene->time.dt) SUSP_CALL(ctx, io->ops->warm_start_set(io->backend, (int)dims[0], w));
+    if (dt == io->scene->time.dt)
+      SUSP_CALL(ctx, io->ops->warm_start_set(io->backend, (int)dims[0], w));
   }
   susp_log_info(ctx, "restarting at step %ld (t = %g)", st.step, susp_integrator_time(integ));
   return SUSP_OK;
@@ -264,7 +273,8 @@ static int summary_fill(susp_run_io *io, const susp_integrator *integ, int exit_
   SUSP_CALL(ctx, susp_summary_set_int(sm, "scene.mpi_ranks", susp_ctx_size(ctx)));
   SUSP_CALL(ctx, susp_summary_set_numbers(sm, "scene.domain_length", 3, s->domain.length));
   for (int i = 0; i < SUSP_NEFFECTS; i++)
-    if (s->effects & (1u << i)) SUSP_CALL(ctx, susp_summary_append_string(sm, "effects", susp_effect_name(i)));
+    if (s->effects & (1u << i))
+      SUSP_CALL(ctx, susp_summary_append_string(sm, "effects", susp_effect_name(i)));
   if (!s->effects) SUSP_CALL(ctx, susp_summary_set_numbers(sm, "effects", 0, NULL));
   SUSP_CALL(ctx, susp_summary_set_int(sm, "run.exit_code", exit_code));
   SUSP_CALL(ctx, susp_summary_set_int(sm, "run.first_step", io->first_step));
@@ -275,8 +285,10 @@ static int summary_fill(susp_run_io *io, const susp_integrator *integ, int exit_
   SUSP_CALL(ctx, susp_summary_set_int(sm, "solver.total_iterations", rep->stats.total_iterations));
   SUSP_CALL(ctx, susp_summary_set_int(sm, "solver.last_iterations", rep->stats.iterations));
   SUSP_CALL(ctx, susp_summary_set_number(sm, "solver.last_residual", rep->stats.residual));
-  SUSP_CALL(ctx, susp_summary_set_number(sm, "diagnostics.contact_pressure", rep->contact_pressure));
-  SUSP_CALL(ctx, susp_summary_set_numbers(sm, "diagnostics.contact_stress", 9, rep->contact_stress));
+  SUSP_CALL(ctx,
+            susp_summary_set_number(sm, "diagnostics.contact_pressure", rep->contact_pressure));
+  SUSP_CALL(ctx,
+            susp_summary_set_numbers(sm, "diagnostics.contact_stress", 9, rep->contact_stress));
   SUSP_CALL(ctx, susp_summary_set_int(sm, "diagnostics.contacts", rep->contacts));
   SUSP_CALL(ctx, susp_summary_set_number(sm, "diagnostics.coordination_number",
                                          st->n ? 2.0 * rep->contacts / st->n : 0.0));
@@ -293,11 +305,13 @@ static void finish_print(const susp_run_io *io, const susp_integrator *integ) {
   const susp_step_report *rep = susp_integrator_report(integ);
   double mean[3] = {0, 0, 0};
   for (int i = 0; i < st->n; i++)
-    for (int k = 0; k < 3; k++) mean[k] += rep->vel ? rep->vel[3 * i + k] / st->n : 0.0;
-  fprintf(stderr, "susp: summary: %d particles, step %ld, t = %g; mean velocity (%.6g, %.6g, %.6g)\n",
+    for (int k = 0; k < 3; k++)
+      mean[k] += rep->vel ? rep->vel[3 * i + k] / st->n : 0.0;
+  fprintf(stderr,
+          "susp: summary: %d particles, step %ld, t = %g; mean velocity (%.6g, %.6g, %.6g)\n",
           st->n, st->step, susp_integrator_time(integ), mean[0], mean[1], mean[2]);
-  fprintf(stderr, "susp: summary: %d contacts (coordination %.3g), contact pressure %.6g%s", rep->contacts,
-          st->n ? 2.0 * rep->contacts / st->n : 0.0, rep->contact_pressure,
+  fprintf(stderr, "susp: summary: %d contacts (coordination %.3g), contact pressure %.6g%s",
+          rep->contacts, st->n ? 2.0 * rep->contacts / st->n : 0.0, rep->contact_pressure,
           rep->min_gap < 1e300 ? "" : "\n");
   if (rep->min_gap < 1e300) fprintf(stderr, ", min gap %.3g abar\n", rep->min_gap);
   fprintf(stderr, "susp: results in %s/ (run.h5, run.xdmf, summary.json, checkpoint.h5)\n",

@@ -79,7 +79,9 @@ static int self_mobility(void *data, const susp_state *st, const susp_loads *loa
   return SUSP_OK;
 }
 
-static void self_destroy(void **data) { susp_free(data); }
+static void self_destroy(void **data) {
+  susp_free(data);
+}
 
 static const susp_backend_ops self_ops = {
     .name = "self",
@@ -95,4 +97,6 @@ static const susp_backend_ops self_ops = {
     .destroy = self_destroy,
 };
 
-const susp_backend_ops *susp_backend_self(void) { return &self_ops; }
+const susp_backend_ops *susp_backend_self(void) {
+  return &self_ops;
+}

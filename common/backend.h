@@ -38,8 +38,8 @@ typedef enum susp_solver_reason {
 
 typedef struct susp_solver_stats {
   susp_solver_reason reason;
-  int iterations;  /* iterations of the last solve */
-  double residual; /* final relative residual */
+  int iterations;        /* iterations of the last solve */
+  double residual;       /* final relative residual */
   long total_iterations; /* accumulated over the run */
   long solves;
 } susp_solver_stats;
@@ -54,8 +54,8 @@ typedef struct susp_motion {
 
 typedef struct susp_backend_ops {
   const char *name;
-  const char *description;     /* one line for `susp version` / `susp check` */
-  unsigned supported_effects;  /* bit set of SUSP_EFFECT_* */
+  const char *description;    /* one line for `susp version` / `susp check` */
+  unsigned supported_effects; /* bit set of SUSP_EFFECT_* */
   /* Input checks beyond the effects (domain kind, particle shapes, options): SUSP_ERR_INPUT. */
   int (*check)(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts);
   int (*setup)(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts, void **data);

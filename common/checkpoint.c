@@ -28,11 +28,16 @@ struct susp_checkpoint {
 
 static size_t ck_elem_size(susp_h5_type t) {
   switch (t) {
-  case SUSP_H5_INT: return sizeof(int);
-  case SUSP_H5_INT64: return sizeof(int64_t);
-  case SUSP_H5_UINT64: return sizeof(uint64_t);
-  case SUSP_H5_STRING: return 1;
-  default: return sizeof(double);
+  case SUSP_H5_INT:
+    return sizeof(int);
+  case SUSP_H5_INT64:
+    return sizeof(int64_t);
+  case SUSP_H5_UINT64:
+    return sizeof(uint64_t);
+  case SUSP_H5_STRING:
+    return 1;
+  default:
+    return sizeof(double);
   }
 }
 
@@ -43,7 +48,8 @@ static const char *ck_type_name(susp_h5_type t) {
 
 static size_t ck_count(int rank, const size_t *dims) {
   size_t n = 1;
-  for (int d = 0; d < rank; d++) n *= dims[d];
+  for (int d = 0; d < rank; d++)
+    n *= dims[d];
   return n;
 }
 
@@ -62,7 +68,8 @@ static void ck_entry_free(ck_entry *e) {
 
 void susp_checkpoint_destroy(susp_checkpoint **ck) {
   if (!ck || !*ck) return;
-  for (int k = 0; k < (*ck)->n; k++) ck_entry_free(&(*ck)->e[k]);
+  for (int k = 0; k < (*ck)->n; k++)
+    ck_entry_free(&(*ck)->e[k]);
   free((*ck)->e);
   free((*ck)->source);
   free(*ck);
@@ -73,7 +80,9 @@ void susp_checkpoint_set_fault(susp_checkpoint *ck, susp_checkpoint_fault fault)
   ck->fault = fault;
 }
 
-int susp_checkpoint_count(const susp_checkpoint *ck) { return ck->n; }
+int susp_checkpoint_count(const susp_checkpoint *ck) {
+  return ck->n;
+}
 
 static int ck_find(const susp_checkpoint *ck, const char *name) {
   for (int k = 0; k < ck->n; k++)
@@ -132,7 +141,8 @@ static int ck_put(susp_checkpoint *ck, const char *name, susp_h5_type type, int 
   e->name = copy;
   e->type = type;
   e->rank = rank;
-  for (int d = 0; d < SUSP_H5_MAX_RANK; d++) e->dims[d] = d < rank ? dims[d] : 0;
+  for (int d = 0; d < SUSP_H5_MAX_RANK; d++)
+    e->dims[d] = d < rank ? dims[d] : 0;
   e->data = data;
   return SUSP_OK;
 }
@@ -160,8 +170,8 @@ int susp_checkpoint_set(susp_checkpoint *ck, const char *name, susp_h5_type type
   return SUSP_OK;
 }
 
-int susp_checkpoint_set_double(susp_checkpoint *ck, const char *name, int rank,
-                               const size_t *dims, const double *data) {
+int susp_checkpoint_set_double(susp_checkpoint *ck, const char *name, int rank, const size_t *dims,
+                               const double *data) {
   return susp_checkpoint_set(ck, name, SUSP_H5_DOUBLE, rank, dims, data);
 }
 
@@ -202,8 +212,8 @@ static int ck_lookup(const susp_checkpoint *ck, const char *name, susp_h5_type t
   return SUSP_OK;
 }
 
-int susp_checkpoint_get(const susp_checkpoint *ck, const char *name, susp_h5_type type,
-                        int *rank, size_t dims[SUSP_H5_MAX_RANK], const void **data) {
+int susp_checkpoint_get(const susp_checkpoint *ck, const char *name, susp_h5_type type, int *rank,
+                        size_t dims[SUSP_H5_MAX_RANK], const void **data) {
   const ck_entry *e = NULL;
   SUSP_CALL(ck->ctx, ck_lookup(ck, name, type, &e));
   if (rank) *rank = e->rank;
@@ -324,7 +334,8 @@ static int ck_write_local(const susp_checkpoint *ck, const char *path) {
   int rc_close = susp_h5_close(&f); /* flushes; always release the handle */
   if (rc == SUSP_OK) rc = rc_close;
   if (rc == SUSP_OK) rc = ck_fsync_path(ctx, tmp, 0);
-  if (rc == SUSP_OK && ck->fault == SUSP_CHECKPOINT_FAULT_TRUNCATED) rc = ck_truncate_half(ctx, tmp);
+  if (rc == SUSP_OK && ck->fault == SUSP_CHECKPOINT_FAULT_TRUNCATED)
+    rc = ck_truncate_half(ctx, tmp);
   if (rc == SUSP_OK && ck->fault != SUSP_CHECKPOINT_FAULT_NONE)
     rc = susp_error_raise(ctx, SUSP_ERR_SYSTEM, __FILE__, __LINE__, __func__,
                           "simulated crash while writing checkpoint '%s' (test fault %d)", path,
@@ -397,7 +408,8 @@ static int ck_read_file(susp_checkpoint *ck, const char *path) {
   long long version = 0;
   rc = susp_h5_attr_get_string(f, "/", "format", &format);
   if (rc == SUSP_OK) rc = susp_h5_attr_get_int(f, "/", "checkpoint_version", &version);
-  if (rc == SUSP_OK && (strcmp(format, "susp-checkpoint") != 0 || version != SUSP_CHECKPOINT_VERSION))
+  if (rc == SUSP_OK &&
+      (strcmp(format, "susp-checkpoint") != 0 || version != SUSP_CHECKPOINT_VERSION))
     rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
                           "'%s' is not a susp checkpoint of version %d (format '%s', version %lld)",
                           path, SUSP_CHECKPOINT_VERSION, format, version);

@@ -34,8 +34,8 @@ void susp_checkpoint_destroy(susp_checkpoint **ck);
  * dims[rank] (rank 0..SUSP_H5_MAX_RANK; rank 0 = one element). */
 int susp_checkpoint_set(susp_checkpoint *ck, const char *name, susp_h5_type type, int rank,
                         const size_t *dims, const void *data);
-int susp_checkpoint_set_double(susp_checkpoint *ck, const char *name, int rank,
-                               const size_t *dims, const double *data);
+int susp_checkpoint_set_double(susp_checkpoint *ck, const char *name, int rank, const size_t *dims,
+                               const double *data);
 int susp_checkpoint_set_int(susp_checkpoint *ck, const char *name, int rank, const size_t *dims,
                             const int *data);
 /* Scalars and strings. */
@@ -50,8 +50,8 @@ int susp_checkpoint_has(const susp_checkpoint *ck, const char *name);
 /* Look up an entry; a missing entry or one of another type is SUSP_ERR_INPUT naming the entry
  * (and the file it was read from). *data points into the container (valid until it is
  * destroyed or the entry replaced); rank/dims may be NULL. */
-int susp_checkpoint_get(const susp_checkpoint *ck, const char *name, susp_h5_type type,
-                        int *rank, size_t dims[SUSP_H5_MAX_RANK], const void **data);
+int susp_checkpoint_get(const susp_checkpoint *ck, const char *name, susp_h5_type type, int *rank,
+                        size_t dims[SUSP_H5_MAX_RANK], const void **data);
 int susp_checkpoint_get_double(const susp_checkpoint *ck, const char *name, int *rank,
                                size_t dims[SUSP_H5_MAX_RANK], const double **data);
 int susp_checkpoint_get_int(const susp_checkpoint *ck, const char *name, int *rank,

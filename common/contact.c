@@ -45,11 +45,13 @@ int susp_contact_exponent(susp_contact_model model) {
 
 double susp_contact_unit_value(const susp_contact_params *par, double abar) {
   switch (par->unit) {
-  case SUSP_CONTACT_UNIT_MU_ABAR: return 6.0 * M_PI * par->unit_scale * abar; /* eq. 2.2.1 */
-  case SUSP_CONTACT_UNIT_MU_GAMMADOT_ABAR2: /* eqs. 4.2.1, 6.2.8 */
-  case SUSP_CONTACT_UNIT_SIGMA0_ABAR2:      /* eq. 3.3.1 */
+  case SUSP_CONTACT_UNIT_MU_ABAR:
+    return 6.0 * M_PI * par->unit_scale * abar; /* eq. 2.2.1 */
+  case SUSP_CONTACT_UNIT_MU_GAMMADOT_ABAR2:     /* eqs. 4.2.1, 6.2.8 */
+  case SUSP_CONTACT_UNIT_SIGMA0_ABAR2:          /* eq. 3.3.1 */
     return 6.0 * M_PI * abar * abar * par->unit_scale;
-  case SUSP_CONTACT_UNIT_CONSTANT: return par->unit_scale;
+  case SUSP_CONTACT_UNIT_CONSTANT:
+    return par->unit_scale;
   }
   return NAN;
 }
@@ -64,13 +66,12 @@ static double profile(const susp_contact_params *par, double f_ref, double r, do
   return susp_contact_unit_value(par, abar) * f_ref * qp;
 }
 
-double susp_contact_pair_magnitude(const susp_contact_params *par, double r, double a_i,
-                                   double a_j, double rho_i, double rho_j) {
+double susp_contact_pair_magnitude(const susp_contact_params *par, double r, double a_i, double a_j,
+                                   double rho_i, double rho_j) {
   return profile(par, par->f_ref, r, a_i + a_j, rho_i + rho_j, 0.5 * (a_i + a_j));
 }
 
-double susp_contact_wall_magnitude(const susp_contact_params *par, double h, double a,
-                                   double rho) {
+double susp_contact_wall_magnitude(const susp_contact_params *par, double h, double a, double rho) {
   return profile(par, par->wall_f_ref, h, a, rho, a);
 }
 
@@ -84,8 +85,8 @@ int susp_contact_create(susp_ctx *ctx, const susp_domain *dom, const susp_contac
              "contact F_ref = %g must be finite and >= 0", par->f_ref);
   SUSP_CHECK(ctx, par->wall_f_ref >= 0.0 && isfinite(par->wall_f_ref), SUSP_ERR_INPUT,
              "wall contact F_ref = %g must be finite and >= 0", par->wall_f_ref);
-  SUSP_CHECK(ctx, isfinite(par->unit_scale), SUSP_ERR_INPUT,
-             "contact unit scale %g must be finite", par->unit_scale);
+  SUSP_CHECK(ctx, isfinite(par->unit_scale), SUSP_ERR_INPUT, "contact unit scale %g must be finite",
+             par->unit_scale);
   susp_contact *k = NULL;
   SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof *k, &k));
   k->ctx = ctx;
@@ -122,7 +123,7 @@ static int check_particles(susp_contact *c, const susp_particles *p) {
     if (c->dom.periodic[k] && p->n > 1)
       SUSP_CHECK(c->ctx, 2.0 * max_rho < 0.5 * c->dom.length[k], SUSP_ERR_INPUT,
                  "contact cut-off 2 rho = %g is not below half the period L_%c = %g", 2 * max_rho,
-                 "xyz"[k], c->dom.length[k]);
+                 "xyz"[k], c -> dom.length[k]);
   return SUSP_OK;
 }
 
@@ -139,8 +140,8 @@ static void note_overlap(local_stats *ls, long long key) {
 }
 
 /* Pair forces on owned particle i from its row; pairs with j > i add their dipole. */
-static void pair_row(const susp_contact *c, const susp_particles *p, const susp_row_list *rl,
-                     int i, double *row, local_stats *ls) {
+static void pair_row(const susp_contact *c, const susp_particles *p, const susp_row_list *rl, int i,
+                     double *row, local_stats *ls) {
   const long n = p->n;
   for (long t = rl->offset[i - rl->lo]; t < rl->offset[i - rl->lo + 1]; t++) {
     const int j = rl->j[t];
@@ -152,16 +153,19 @@ static void pair_row(const susp_contact *c, const susp_particles *p, const susp_
     }
     if (j > i) ls->min_gap = fmin(ls->min_gap, (dist - touch) / (0.5 * touch));
     if (!c->par.pair_contact) continue;
-    const double mag =
-        susp_contact_pair_magnitude(&c->par, dist, p->radius[i], p->radius[j], p->rho[i], p->rho[j]);
+    const double mag = susp_contact_pair_magnitude(&c->par, dist, p->radius[i], p->radius[j],
+                                                   p->rho[i], p->rho[j]);
     if (mag == 0.0) continue;
     const double s = mag / dist; /* F_ij = s r_ij acts on j; i receives -s r_ij */
-    for (int k = 0; k < 3; k++) row[k] -= s * r[k];
+    for (int k = 0; k < 3; k++)
+      row[k] -= s * r[k];
     if (j < i) continue;
     ls->npairs++;
     ls->max_force = fmax(ls->max_force, mag);
-    const double d[6] = {r[0] * r[0], r[0] * r[1], r[0] * r[2], r[1] * r[1], r[1] * r[2], r[2] * r[2]};
-    for (int q = 0; q < 6; q++) row[3 + q] += s * d[q]; /* r_ij (x) F_ij */
+    const double d[6] = {r[0] * r[0], r[0] * r[1], r[0] * r[2],
+                         r[1] * r[1], r[1] * r[2], r[2] * r[2]};
+    for (int q = 0; q < 6; q++)
+      row[3 + q] += s * d[q]; /* r_ij (x) F_ij */
   }
 }
 
@@ -187,7 +191,8 @@ static void wall_row(const susp_contact *c, const susp_particles *p, int i, doub
 /* Agree on the first overlap over all ranks; raise the same message everywhere. */
 static int check_overlap(susp_contact *c, const susp_particles *p, long long key) {
   long long first = key;
-  SUSP_CALL_MPI(c->ctx, MPI_Allreduce(&key, &first, 1, MPI_LONG_LONG, MPI_MIN, susp_ctx_comm(c->ctx)));
+  SUSP_CALL_MPI(c->ctx,
+                MPI_Allreduce(&key, &first, 1, MPI_LONG_LONG, MPI_MIN, susp_ctx_comm(c->ctx)));
   if (first == LLONG_MAX) return SUSP_OK;
   const long long n2 = p->n + 2;
   const int i = (int)(first / n2), j = (int)(first % n2);
@@ -200,13 +205,15 @@ static int check_overlap(susp_contact *c, const susp_particles *p, long long key
     return rc;
   }
   double d[3];
-  for (int k = 0; k < 3; k++) d[k] = p->pos[3 * j + k] - p->pos[3 * i + k];
+  for (int k = 0; k < 3; k++)
+    d[k] = p->pos[3 * j + k] - p->pos[3 * i + k];
   susp_domain_min_image(&c->dom, d);
   const double dist = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-  int rc = susp_error_raise(c->ctx, SUSP_ERR_OVERLAP, __FILE__, __LINE__, __func__,
-                            "particles %d and %d overlap: gap r - a_i - a_j = %.6g (r = %.9g, "
-                            "a_i = %g, a_j = %g)", i, j, dist - p->radius[i] - p->radius[j], dist,
-                            p->radius[i], p->radius[j]);
+  int rc =
+      susp_error_raise(c->ctx, SUSP_ERR_OVERLAP, __FILE__, __LINE__, __func__,
+                       "particles %d and %d overlap: gap r - a_i - a_j = %.6g (r = %.9g, "
+                       "a_i = %g, a_j = %g)",
+                       i, j, dist - p->radius[i] - p->radius[j], dist, p->radius[i], p->radius[j]);
   susp_error_hint(c->ctx, "reduce the time step or increase the contact force F_ref");
   return rc;
 }
@@ -227,10 +234,12 @@ static int finish_stats(susp_contact *c, const susp_particles *p, const local_st
   st->max_force = -mn_all[2];
   double s[6] = {0};
   for (int i = 0; i < p->n; i++)
-    for (int q = 0; q < 6; q++) s[q] += c->row[CONTACT_ROW * i + 3 + q];
+    for (int q = 0; q < 6; q++)
+      s[q] += c->row[CONTACT_ROW * i + 3 + q];
   const double vinv = 1.0 / susp_domain_volume(&c->dom);
   const int map[9] = {0, 1, 2, 1, 3, 4, 2, 4, 5};
-  for (int q = 0; q < 9; q++) st->stress[q] = -vinv * s[map[q]]; /* seed eq. 2.1.20 */
+  for (int q = 0; q < 9; q++)
+    st->stress[q] = -vinv * s[map[q]];                                   /* seed eq. 2.1.20 */
   st->pressure = -(st->stress[0] + st->stress[4] + st->stress[8]) / 3.0; /* seed eq. 2.1.21 */
   return SUSP_OK;
 }
@@ -261,7 +270,8 @@ int susp_contact_compute(susp_contact *c, const susp_particles *p, double *force
   SUSP_CALL(ctx, check_overlap(c, p, ls.overlap_key));
   SUSP_CALL(ctx, susp_partition_allgather(ctx, p->n, CONTACT_ROW, c->row));
   for (int i = 0; i < p->n; i++)
-    for (int k = 0; k < 3; k++) force[3 * i + k] = c->row[CONTACT_ROW * i + k];
+    for (int k = 0; k < 3; k++)
+      force[3 * i + k] = c->row[CONTACT_ROW * i + k];
   if (stats) {
     SUSP_CALL(ctx, finish_stats(c, p, &ls, stats));
     stats->rebuilt = rebuilt;

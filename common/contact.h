@@ -36,22 +36,22 @@ typedef enum susp_contact_model {
 
 /* The force unit U; unit_scale supplies the physical factor named in each comment. */
 typedef enum susp_contact_unit {
-  SUSP_CONTACT_UNIT_MU_ABAR = 0,          /* U = 6 pi mu abar, scale = mu (eq. 2.2.1) */
+  SUSP_CONTACT_UNIT_MU_ABAR = 0,           /* U = 6 pi mu abar, scale = mu (eq. 2.2.1) */
   SUSP_CONTACT_UNIT_MU_GAMMADOT_ABAR2 = 1, /* U = 6 pi abar^2 mu gammadot, scale = mu gammadot
                                               (eqs. 4.2.1, 6.2.8) */
-  SUSP_CONTACT_UNIT_SIGMA0_ABAR2 = 2,     /* U = 6 pi abar^2 sigma0, scale = sigma0 (eq. 3.3.1) */
-  SUSP_CONTACT_UNIT_CONSTANT = 3          /* U = scale */
+  SUSP_CONTACT_UNIT_SIGMA0_ABAR2 = 2,      /* U = 6 pi abar^2 sigma0, scale = sigma0 (eq. 3.3.1) */
+  SUSP_CONTACT_UNIT_CONSTANT = 3           /* U = scale */
 } susp_contact_unit;
 
 typedef struct susp_contact_params {
   susp_contact_model model;
-  double f_ref;          /* F_ref >= 0 */
+  double f_ref; /* F_ref >= 0 */
   susp_contact_unit unit;
-  double unit_scale;     /* mu, mu gammadot, sigma0 or U itself (see the unit) */
-  int pair_contact;      /* 1: particle-particle forces (overlaps are detected either way) */
-  int wall_contact;      /* 1: particle-wall contact (channel only) */
-  double wall_f_ref;     /* F_ref of the particle-wall force (same unit) */
-  double skin;           /* Verlet skin of the neighbour list (units of a) */
+  double unit_scale; /* mu, mu gammadot, sigma0 or U itself (see the unit) */
+  int pair_contact;  /* 1: particle-particle forces (overlaps are detected either way) */
+  int wall_contact;  /* 1: particle-wall contact (channel only) */
+  double wall_f_ref; /* F_ref of the particle-wall force (same unit) */
+  double skin;       /* Verlet skin of the neighbour list (units of a) */
 } susp_contact_params;
 
 /* Defaults: model I, F_ref = 200 (seed §2.2, Couette), U = 6 pi mu abar with mu = 1, wall
@@ -65,24 +65,23 @@ int susp_contact_exponent(susp_contact_model model);
 double susp_contact_unit_value(const susp_contact_params *par, double abar);
 
 /* |F_ij| for centre distance r (0 for r >= rho_i + rho_j). Assumes r >= a_i + a_j. */
-double susp_contact_pair_magnitude(const susp_contact_params *par, double r, double a_i,
-                                   double a_j, double rho_i, double rho_j);
+double susp_contact_pair_magnitude(const susp_contact_params *par, double r, double a_i, double a_j,
+                                   double rho_i, double rho_j);
 
 /* |F| of a wall on a particle whose centre is at distance h from it (0 for h >= rho).
  * Assumes h >= a. */
-double susp_contact_wall_magnitude(const susp_contact_params *par, double h, double a,
-                                   double rho);
+double susp_contact_wall_magnitude(const susp_contact_params *par, double h, double a, double rho);
 
 typedef struct susp_contact_stats {
-  long npairs;           /* pairs with r < R (each once) */
-  long nwall;            /* particle-wall contacts with h < rho_i */
-  double min_gap;        /* min over pairs within the cut-off of (r - a_i - a_j)/abar;
-                            INFINITY if none */
-  double min_wall_gap;   /* min over wall contacts of (h - a_i)/a_i; INFINITY if none */
-  double max_force;      /* largest |F| of one pair or wall contact */
-  double stress[9];      /* sigma^C [3][3], row-major, seed eq. 2.1.20 (sign: see contact.c) */
-  double pressure;       /* Pi = -(1/3) tr sigma^C, > 0 for repulsive contacts */
-  int rebuilt;           /* 1 if the neighbour list was rebuilt for this call */
+  long npairs;         /* pairs with r < R (each once) */
+  long nwall;          /* particle-wall contacts with h < rho_i */
+  double min_gap;      /* min over pairs within the cut-off of (r - a_i - a_j)/abar;
+                          INFINITY if none */
+  double min_wall_gap; /* min over wall contacts of (h - a_i)/a_i; INFINITY if none */
+  double max_force;    /* largest |F| of one pair or wall contact */
+  double stress[9];    /* sigma^C [3][3], row-major, seed eq. 2.1.20 (sign: see contact.c) */
+  double pressure;     /* Pi = -(1/3) tr sigma^C, > 0 for repulsive contacts */
+  int rebuilt;         /* 1 if the neighbour list was rebuilt for this call */
 } susp_contact_stats;
 
 typedef struct susp_contact susp_contact;

@@ -26,11 +26,21 @@ void susp_ctx_destroy(susp_ctx **ctx) {
   *ctx = NULL;
 }
 
-MPI_Comm susp_ctx_comm(const susp_ctx *ctx) { return ctx->comm; }
-int susp_ctx_rank(const susp_ctx *ctx) { return ctx->rank; }
-int susp_ctx_size(const susp_ctx *ctx) { return ctx->size; }
-void susp_ctx_set_log_level(susp_ctx *ctx, susp_log_level level) { ctx->log_level = level; }
-susp_log_level susp_ctx_log_level(const susp_ctx *ctx) { return ctx->log_level; }
+MPI_Comm susp_ctx_comm(const susp_ctx *ctx) {
+  return ctx->comm;
+}
+int susp_ctx_rank(const susp_ctx *ctx) {
+  return ctx->rank;
+}
+int susp_ctx_size(const susp_ctx *ctx) {
+  return ctx->size;
+}
+void susp_ctx_set_log_level(susp_ctx *ctx, susp_log_level level) {
+  ctx->log_level = level;
+}
+susp_log_level susp_ctx_log_level(const susp_ctx *ctx) {
+  return ctx->log_level;
+}
 
 static void log_line(const susp_ctx *ctx, susp_log_level level, const char *tag, const char *fmt,
                      va_list ap) {
@@ -61,7 +71,9 @@ void susp_log_debug(const susp_ctx *ctx, const char *fmt, ...) {
   va_end(ap);
 }
 
-double susp_wtime(void) { return MPI_Wtime(); }
+double susp_wtime(void) {
+  return MPI_Wtime();
+}
 
 static susp_timer *timer_find(susp_ctx *ctx, const char *phase) {
   for (int i = 0; i < ctx->ntimers; i++)
@@ -86,7 +98,9 @@ void susp_timer_stop(susp_ctx *ctx, const char *phase) {
   t->count++;
 }
 
-int susp_timer_count(const susp_ctx *ctx) { return ctx->ntimers; }
+int susp_timer_count(const susp_ctx *ctx) {
+  return ctx->ntimers;
+}
 
 susp_timer_entry susp_timer_get(const susp_ctx *ctx, int i) {
   susp_timer_entry e = {ctx->timers[i].phase, ctx->timers[i].seconds, ctx->timers[i].count};
@@ -104,7 +118,8 @@ void susp_timer_reset(susp_ctx *ctx) {
 void susp_timer_print(const susp_ctx *ctx, FILE *f) {
   int n = ctx->ntimers;
   double local[SUSP_MAX_TIMERS] = {0}, global[SUSP_MAX_TIMERS] = {0};
-  for (int i = 0; i < n; i++) local[i] = ctx->timers[i].seconds;
+  for (int i = 0; i < n; i++)
+    local[i] = ctx->timers[i].seconds;
   /* All ranks register the same phases in the same order (replicated control flow). */
   MPI_Reduce(local, global, n, MPI_DOUBLE, MPI_MAX, 0, ctx->comm);
   if (ctx->rank != 0) return;

@@ -11,7 +11,8 @@ int susp_diag_contacts(susp_ctx *ctx, int n, int npairs, const int *pairs, const
                        double cutoff, int *counts) {
   SUSP_CHECK(ctx, n >= 0 && npairs >= 0, SUSP_ERR_INTERNAL, "bad sizes n = %d, npairs = %d", n,
              npairs);
-  for (int i = 0; i < n; i++) counts[i] = 0;
+  for (int i = 0; i < n; i++)
+    counts[i] = 0;
   for (int p = 0; p < npairs; p++) {
     int i = pairs[2 * p], j = pairs[2 * p + 1];
     SUSP_CHECK(ctx, i >= 0 && i < n && j >= 0 && j < n && i != j, SUSP_ERR_INTERNAL,
@@ -23,15 +24,16 @@ int susp_diag_contacts(susp_ctx *ctx, int n, int npairs, const int *pairs, const
   return SUSP_OK;
 }
 
-int susp_diag_coordination(susp_ctx *ctx, int n, int npairs, const int *pairs,
-                           const double *dist, double cutoff, int *counts, double *mean) {
+int susp_diag_coordination(susp_ctx *ctx, int n, int npairs, const int *pairs, const double *dist,
+                           double cutoff, int *counts, double *mean) {
   *mean = 0.0;
   int *c = counts;
   if (!c && n > 0) SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n, sizeof *c, &c));
   int rc = susp_diag_contacts(ctx, n, npairs, pairs, dist, cutoff, c);
   if (rc == SUSP_OK && n > 0) {
     long total = 0;
-    for (int i = 0; i < n; i++) total += c[i];
+    for (int i = 0; i < n; i++)
+      total += c[i];
     *mean = (double)total / n;
   }
   if (c != counts) susp_free(&c);
@@ -41,7 +43,8 @@ int susp_diag_coordination(susp_ctx *ctx, int n, int npairs, const int *pairs,
 
 int susp_diag_contact_histogram(susp_ctx *ctx, int n, const int *counts, int maxc, int *hist) {
   SUSP_CHECK(ctx, maxc >= 0, SUSP_ERR_INTERNAL, "histogram size %d must not be negative", maxc);
-  for (int k = 0; k <= maxc; k++) hist[k] = 0;
+  for (int k = 0; k <= maxc; k++)
+    hist[k] = 0;
   for (int i = 0; i < n; i++) {
     SUSP_CHECK(ctx, counts[i] >= 0, SUSP_ERR_INTERNAL, "negative contact count %d", counts[i]);
     hist[counts[i] < maxc ? counts[i] : maxc]++;
@@ -98,7 +101,8 @@ int susp_diag_pairs_brute(susp_ctx *ctx, const susp_domain *dom, int n, const do
 /* ---- profiles ----------------------------------------------------------------------------- */
 
 void susp_diag_profile_edges(const susp_domain *dom, int nbins, double *edges) {
-  for (int k = 0; k <= nbins; k++) edges[k] = dom->length[1] * k / nbins;
+  for (int k = 0; k <= nbins; k++)
+    edges[k] = dom->length[1] * k / nbins;
 }
 
 /* Antiderivative of the cross-section area A(s) = pi (a^2 - s^2) on [-a, a], clamped outside:
@@ -110,7 +114,7 @@ static double area_integral(double s, double a) {
 }
 
 typedef struct profile_grid {
-  double ly;    /* L_y */
+  double ly; /* L_y */
   int nbins;
   double scale; /* 1 / (L_x L_z dy) */
 } profile_grid;
@@ -127,7 +131,8 @@ static void sphere_add(const profile_grid *pg, double yc, double a, int ncomp, c
   for (int k = k0; k <= k1; k++) {
     double lo = pg->ly * k / pg->nbins, hi = pg->ly * (k + 1) / pg->nbins;
     double w = (area_integral(hi - yc, a) - area_integral(lo - yc, a)) * pg->scale;
-    for (int c = 0; c < ncomp; c++) out[k * ncomp + c] += w * (g ? g[c] : 1.0);
+    for (int c = 0; c < ncomp; c++)
+      out[k * ncomp + c] += w * (g ? g[c] : 1.0);
   }
 }
 
@@ -155,7 +160,8 @@ static void profile_accumulate(const susp_domain *dom, int n, const double *pos,
       continue;
     }
     y -= floor(y / pg.ly) * pg.ly; /* into [0, L_y): at most one neighbouring image overlaps */
-    for (int m = -1; m <= 1; m++) sphere_add(&pg, y + m * pg.ly, radius[i], ncomp, gi, out);
+    for (int m = -1; m <= 1; m++)
+      sphere_add(&pg, y + m * pg.ly, radius[i], ncomp, gi, out);
   }
 }
 
@@ -204,7 +210,8 @@ void susp_diag_displacement(int n, const double *pos0, const double *pos, double
       mean[d] += u;
       *msd += u * u;
     }
-  for (int d = 0; d < 3; d++) mean[d] /= n;
+  for (int d = 0; d < 3; d++)
+    mean[d] /= n;
   *msd /= n;
 }
 
@@ -212,8 +219,10 @@ double susp_diag_gyration_radius(int n, const double *pos) {
   if (n <= 0) return 0.0;
   double c[3] = {0, 0, 0}, s = 0.0;
   for (int i = 0; i < n; i++)
-    for (int d = 0; d < 3; d++) c[d] += pos[3 * i + d] / n;
+    for (int d = 0; d < 3; d++)
+      c[d] += pos[3 * i + d] / n;
   for (int i = 0; i < n; i++)
-    for (int d = 0; d < 3; d++) s += (pos[3 * i + d] - c[d]) * (pos[3 * i + d] - c[d]);
+    for (int d = 0; d < 3; d++)
+      s += (pos[3 * i + d] - c[d]) * (pos[3 * i + d] - c[d]);
   return sqrt(s / n);
 }

@@ -28,8 +28,8 @@ int susp_diag_contacts(susp_ctx *ctx, int n, int npairs, const int *pairs /* [np
                        int *counts /* [n] */);
 
 /* Mean number of contacts per particle (0 for n == 0); counts ([n], may be NULL) as above. */
-int susp_diag_coordination(susp_ctx *ctx, int n, int npairs, const int *pairs,
-                           const double *dist, double cutoff, int *counts, double *mean);
+int susp_diag_coordination(susp_ctx *ctx, int n, int npairs, const int *pairs, const double *dist,
+                           double cutoff, int *counts, double *mean);
 
 /* Distribution of contact counts: hist[k] = number of particles with k contacts, k < maxc;
  * hist[maxc] = number with maxc or more. hist: [maxc + 1], written. */
@@ -39,8 +39,8 @@ int susp_diag_contact_histogram(susp_ctx *ctx, int n, const int *counts /* [n] *
 /* Brute-force pair list (O(n^2), small sets and tests): all pairs i < j with minimum-image
  * centre distance < cutoff. *pairs [*npairs][2] and *dist [*npairs] are allocated (susp_free). */
 int susp_diag_pairs_brute(susp_ctx *ctx, const susp_domain *dom, int n,
-                          const double *pos /* [n][3] */, double cutoff, int *npairs,
-                          int **pairs, double **dist);
+                          const double *pos /* [n][3] */, double cutoff, int *npairs, int **pairs,
+                          double **dist);
 
 /* ---- profiles across y ------------------------------------------------------------------- */
 

@@ -5,12 +5,15 @@
 
 #include "context.h"
 
-typedef enum susp_domain_kind { SUSP_DOMAIN_PERIODIC = 0, SUSP_DOMAIN_CHANNEL = 1 } susp_domain_kind;
+typedef enum susp_domain_kind {
+  SUSP_DOMAIN_PERIODIC = 0,
+  SUSP_DOMAIN_CHANNEL = 1
+} susp_domain_kind;
 
 typedef struct susp_domain {
   susp_domain_kind kind;
-  double length[3];  /* L_x, H_y (channel height or box side), L_z */
-  int periodic[3];   /* 1 where periodic: all three for a box; x and z for a channel */
+  double length[3]; /* L_x, H_y (channel height or box side), L_z */
+  int periodic[3];  /* 1 where periodic: all three for a box; x and z for a channel */
 } susp_domain;
 
 /* Make a domain; lengths must be positive. */

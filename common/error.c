@@ -15,16 +15,26 @@ int susp_error_exit_code(int code) {
 
 const char *susp_error_name(int code) {
   switch (code) {
-  case SUSP_OK: return "ok";
-  case SUSP_ERR_SYSTEM: return "system";
-  case SUSP_ERR_MEMORY: return "memory";
-  case SUSP_ERR_INTERNAL: return "internal";
-  case SUSP_ERR_INPUT: return "input";
-  case SUSP_ERR_NOT_CONVERGED: return "not-converged";
-  case SUSP_ERR_OVERLAP: return "overlap";
-  case SUSP_ERR_NONFINITE: return "non-finite";
-  case SUSP_ERR_STEP: return "step-too-large";
-  default: return "unknown";
+  case SUSP_OK:
+    return "ok";
+  case SUSP_ERR_SYSTEM:
+    return "system";
+  case SUSP_ERR_MEMORY:
+    return "memory";
+  case SUSP_ERR_INTERNAL:
+    return "internal";
+  case SUSP_ERR_INPUT:
+    return "input";
+  case SUSP_ERR_NOT_CONVERGED:
+    return "not-converged";
+  case SUSP_ERR_OVERLAP:
+    return "overlap";
+  case SUSP_ERR_NONFINITE:
+    return "non-finite";
+  case SUSP_ERR_STEP:
+    return "step-too-large";
+  default:
+    return "unknown";
   }
 }
 
@@ -72,9 +82,15 @@ void susp_error_hint(susp_ctx *ctx, const char *fmt, ...) {
   va_end(ap);
 }
 
-int susp_error_code_get(const susp_ctx *ctx) { return ctx ? ctx->err.code : SUSP_OK; }
-const char *susp_error_message(const susp_ctx *ctx) { return ctx ? ctx->err.message : ""; }
-const char *susp_error_hint_get(const susp_ctx *ctx) { return ctx ? ctx->err.hint : ""; }
+int susp_error_code_get(const susp_ctx *ctx) {
+  return ctx ? ctx->err.code : SUSP_OK;
+}
+const char *susp_error_message(const susp_ctx *ctx) {
+  return ctx ? ctx->err.message : "";
+}
+const char *susp_error_hint_get(const susp_ctx *ctx) {
+  return ctx ? ctx->err.hint : "";
+}
 
 void susp_error_print(const susp_ctx *ctx) {
   if (!ctx || ctx->err.code == SUSP_OK) return;
@@ -83,7 +99,8 @@ void susp_error_print(const susp_ctx *ctx) {
   if (e->hint[0]) fprintf(stderr, "susp: hint: %s\n", e->hint);
   if (ctx->log_level >= SUSP_LOG_DEBUG || e->code == SUSP_ERR_INTERNAL ||
       e->code == SUSP_ERR_SYSTEM) {
-    for (int i = 0; i < e->ntrace; i++) fprintf(stderr, "  at %s\n", e->trace[i]);
+    for (int i = 0; i < e->ntrace; i++)
+      fprintf(stderr, "  at %s\n", e->trace[i]);
   }
 }
 

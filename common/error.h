@@ -14,8 +14,8 @@ typedef struct susp_ctx susp_ctx;
 typedef enum susp_error_code {
   SUSP_OK = 0,
   /* exit code 1: anything else */
-  SUSP_ERR_SYSTEM = 10,  /* I/O, file system, a library call that failed */
-  SUSP_ERR_MEMORY = 11,  /* allocation failed */
+  SUSP_ERR_SYSTEM = 10,   /* I/O, file system, a library call that failed */
+  SUSP_ERR_MEMORY = 11,   /* allocation failed */
   SUSP_ERR_INTERNAL = 12, /* a bug: an invariant that should hold does not */
   /* exit code 2: bad input, found before any work starts */
   SUSP_ERR_INPUT = 20,
@@ -55,27 +55,27 @@ void susp_error_print(const susp_ctx *ctx);
 void susp_error_clear(susp_ctx *ctx);
 
 /* Raise `code` with a message unless `cond` holds. */
-#define SUSP_CHECK(ctx, cond, code, ...)                                                       \
-  do {                                                                                         \
-    if (!(cond))                                                                               \
-      return susp_error_raise((ctx), (code), __FILE__, __LINE__, __func__, __VA_ARGS__);       \
+#define SUSP_CHECK(ctx, cond, code, ...)                                                           \
+  do {                                                                                             \
+    if (!(cond))                                                                                   \
+      return susp_error_raise((ctx), (code), __FILE__, __LINE__, __func__, __VA_ARGS__);           \
   } while (0)
 
 /* Call a fallible function; on failure add a traceback line and return its code. */
-#define SUSP_CALL(ctx, expr)                                                                   \
-  do {                                                                                         \
-    int susp_call_rc_ = (expr);                                                                \
-    if (susp_call_rc_)                                                                         \
-      return susp_error_trace((ctx), susp_call_rc_, __FILE__, __LINE__, __func__, #expr);      \
+#define SUSP_CALL(ctx, expr)                                                                       \
+  do {                                                                                             \
+    int susp_call_rc_ = (expr);                                                                    \
+    if (susp_call_rc_)                                                                             \
+      return susp_error_trace((ctx), susp_call_rc_, __FILE__, __LINE__, __func__, #expr);          \
   } while (0)
 
 /* Call an MPI function; a failure becomes SUSP_ERR_SYSTEM with MPI's message. */
-#define SUSP_CALL_MPI(ctx, expr)                                                               \
-  do {                                                                                         \
-    int susp_mpi_rc_ = (expr);                                                                 \
-    if (susp_mpi_rc_ != 0)                                                                     \
-      return susp_error_raise((ctx), SUSP_ERR_SYSTEM, __FILE__, __LINE__, __func__,            \
-                              "MPI call failed (%d): %s", susp_mpi_rc_, #expr);                \
+#define SUSP_CALL_MPI(ctx, expr)                                                                   \
+  do {                                                                                             \
+    int susp_mpi_rc_ = (expr);                                                                     \
+    if (susp_mpi_rc_ != 0)                                                                         \
+      return susp_error_raise((ctx), SUSP_ERR_SYSTEM, __FILE__, __LINE__, __func__,                \
+                              "MPI call failed (%d): %s", susp_mpi_rc_, #expr);                    \
   } while (0)
 
 /* Allocate n elements of type-size `size` into *ptr (zeroed); SUSP_ERR_MEMORY on failure. */

@@ -44,8 +44,10 @@ static double schedule_norm(const susp_flow *f) {
 
 double susp_flow_schedule(const susp_flow *f, double t) {
   switch (f->schedule) {
-  case SUSP_SCHEDULE_STEADY: return 1.0;
-  case SUSP_SCHEDULE_SINE: return schedule_norm(f) * sin(2.0 * M_PI * t / f->period);
+  case SUSP_SCHEDULE_STEADY:
+    return 1.0;
+  case SUSP_SCHEDULE_SINE:
+    return schedule_norm(f) * sin(2.0 * M_PI * t / f->period);
   case SUSP_SCHEDULE_SQUARE: {
     if (t < 0.0) return 0.0;
     const double half = 0.5 * f->period;
@@ -59,7 +61,8 @@ double susp_flow_schedule(const susp_flow *f, double t) {
 
 double susp_flow_schedule_integral(const susp_flow *f, double t) {
   switch (f->schedule) {
-  case SUSP_SCHEDULE_STEADY: return t;
+  case SUSP_SCHEDULE_STEADY:
+    return t;
   case SUSP_SCHEDULE_SINE:
     return schedule_norm(f) * f->period / (2.0 * M_PI) * (1.0 - cos(2.0 * M_PI * t / f->period));
   case SUSP_SCHEDULE_SQUARE: {
@@ -79,7 +82,8 @@ double susp_flow_schedule_integral(const susp_flow *f, double t) {
 /* ---- velocity fields ---------------------------------------------------------------------- */
 
 static void box_centre(const susp_domain *dom, double c[3]) {
-  for (int k = 0; k < 3; k++) c[k] = 0.5 * dom->length[k];
+  for (int k = 0; k < 3; k++)
+    c[k] = 0.5 * dom->length[k];
 }
 
 void susp_flow_velocity(const susp_flow *f, const susp_domain *dom, double t, const double x[3],
@@ -88,8 +92,11 @@ void susp_flow_velocity(const susp_flow *f, const susp_domain *dom, double t, co
   const double s = susp_flow_schedule(f, t);
   const double H = dom->length[1];
   switch (f->kind) {
-  case SUSP_FLOW_NONE: break;
-  case SUSP_FLOW_COUETTE: u[2] = s * f->shear_rate * (x[1] - 0.5 * H); break;
+  case SUSP_FLOW_NONE:
+    break;
+  case SUSP_FLOW_COUETTE:
+    u[2] = s * f->shear_rate * (x[1] - 0.5 * H);
+    break;
   case SUSP_FLOW_POISEUILLE:
     u[2] = s * f->pressure_gradient / (2.0 * f->viscosity) * x[1] * (H - x[1]);
     break;
@@ -98,7 +105,8 @@ void susp_flow_velocity(const susp_flow *f, const susp_domain *dom, double t, co
     double c[3];
     box_centre(dom, c);
     for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) u[i] += s * f->gradient[3 * i + j] * (x[j] - c[j]);
+      for (int j = 0; j < 3; j++)
+        u[i] += s * f->gradient[3 * i + j] * (x[j] - c[j]);
     break;
   }
   }
@@ -106,17 +114,22 @@ void susp_flow_velocity(const susp_flow *f, const susp_domain *dom, double t, co
 
 void susp_flow_gradient(const susp_flow *f, const susp_domain *dom, double t, const double x[3],
                         double g[9]) {
-  for (int k = 0; k < 9; k++) g[k] = 0.0;
+  for (int k = 0; k < 9; k++)
+    g[k] = 0.0;
   const double s = susp_flow_schedule(f, t);
   const double H = dom->length[1];
   switch (f->kind) {
-  case SUSP_FLOW_NONE: break;
-  case SUSP_FLOW_COUETTE: g[3 * 2 + 1] = s * f->shear_rate; break; /* du_z/dy */
+  case SUSP_FLOW_NONE:
+    break;
+  case SUSP_FLOW_COUETTE:
+    g[3 * 2 + 1] = s * f->shear_rate;
+    break; /* du_z/dy */
   case SUSP_FLOW_POISEUILLE:
     g[3 * 2 + 1] = s * f->pressure_gradient / (2.0 * f->viscosity) * (H - 2.0 * x[1]);
     break;
   case SUSP_FLOW_LINEAR:
-    for (int k = 0; k < 9; k++) g[k] = s * f->gradient[k];
+    for (int k = 0; k < 9; k++)
+      g[k] = s * f->gradient[k];
     break;
   }
 }
@@ -136,12 +149,16 @@ double susp_flow_pressure_gradient(const susp_flow *f, double t) {
 
 double susp_flow_rate_scale(const susp_flow *f, const susp_domain *dom) {
   switch (f->kind) {
-  case SUSP_FLOW_NONE: return 0.0;
-  case SUSP_FLOW_COUETTE: return fabs(f->shear_rate);
-  case SUSP_FLOW_POISEUILLE: return fabs(f->pressure_gradient) * dom->length[1] / (2.0 * f->viscosity);
+  case SUSP_FLOW_NONE:
+    return 0.0;
+  case SUSP_FLOW_COUETTE:
+    return fabs(f->shear_rate);
+  case SUSP_FLOW_POISEUILLE:
+    return fabs(f->pressure_gradient) * dom->length[1] / (2.0 * f->viscosity);
   case SUSP_FLOW_LINEAR: {
     double m = 0.0;
-    for (int k = 0; k < 9; k++) m = fmax(m, fabs(f->gradient[k]));
+    for (int k = 0; k < 9; k++)
+      m = fmax(m, fabs(f->gradient[k]));
     return m;
   }
   }

@@ -31,10 +31,10 @@ typedef struct susp_flow {
   double pressure_gradient; /* Poiseuille: G = -dp/dz (peak of the schedule) */
   double gradient[9];       /* Linear: A [3][3] row-major, u_i = A_ij x_j */
   susp_schedule_kind schedule;
-  double period;            /* T (square, sine) */
-  double smoothing;         /* square: width of the cosine transition at each reversal */
-  int normalise_strain;     /* square/sine: scale the peak so each half period accumulates
-                               exactly the nominal strain (rate * T / 2) */
+  double period;        /* T (square, sine) */
+  double smoothing;     /* square: width of the cosine transition at each reversal */
+  int normalise_strain; /* square/sine: scale the peak so each half period accumulates
+                           exactly the nominal strain (rate * T / 2) */
 } susp_flow;
 
 /* Check a flow against its domain (Couette/Poiseuille need a channel, linear a periodic box,

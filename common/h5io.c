@@ -18,15 +18,15 @@ struct susp_h5 {
 };
 
 /* Run expr with HDF5's error printing off, then restore the previous handler. */
-#define H5_QUIET(expr)                                                                         \
-  do {                                                                                         \
-    H5E_auto2_t quiet_fn_ = NULL;                                                              \
-    void *quiet_data_ = NULL;                                                                  \
-    H5Eget_auto2(H5E_DEFAULT, &quiet_fn_, &quiet_data_);                                       \
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);                                                     \
-    int quiet_rc_ = (expr);                                                                    \
-    H5Eset_auto2(H5E_DEFAULT, quiet_fn_, quiet_data_);                                         \
-    return quiet_rc_;                                                                          \
+#define H5_QUIET(expr)                                                                             \
+  do {                                                                                             \
+    H5E_auto2_t quiet_fn_ = NULL;                                                                  \
+    void *quiet_data_ = NULL;                                                                      \
+    H5Eget_auto2(H5E_DEFAULT, &quiet_fn_, &quiet_data_);                                           \
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);                                                         \
+    int quiet_rc_ = (expr);                                                                        \
+    H5Eset_auto2(H5E_DEFAULT, quiet_fn_, quiet_data_);                                             \
+    return quiet_rc_;                                                                              \
   } while (0)
 
 /* ---- error reporting ---------------------------------------------------------------------- */
@@ -47,8 +47,8 @@ static herr_t h5_reason_cb(unsigned n, const H5E_error2_t *e, void *arg) {
   return 0;
 }
 
-static int h5_fail(const susp_h5 *f, const char *file, int line, const char *func,
-                   const char *what, const char *obj) {
+static int h5_fail(const susp_h5 *f, const char *file, int line, const char *func, const char *what,
+                   const char *obj) {
   h5_reason r = {.text = "no reason given by HDF5", .found = 0};
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, h5_reason_cb, &r);
   H5Eclear2(H5E_DEFAULT);
@@ -61,34 +61,47 @@ static int h5_fail(const susp_h5 *f, const char *file, int line, const char *fun
 
 static hid_t h5_mem_type(susp_h5_type t) {
   switch (t) {
-  case SUSP_H5_INT: return H5T_NATIVE_INT;
-  case SUSP_H5_INT64: return H5T_NATIVE_INT64;
-  case SUSP_H5_UINT64: return H5T_NATIVE_UINT64;
-  default: return H5T_NATIVE_DOUBLE;
+  case SUSP_H5_INT:
+    return H5T_NATIVE_INT;
+  case SUSP_H5_INT64:
+    return H5T_NATIVE_INT64;
+  case SUSP_H5_UINT64:
+    return H5T_NATIVE_UINT64;
+  default:
+    return H5T_NATIVE_DOUBLE;
   }
 }
 
 static hid_t h5_file_type(susp_h5_type t) {
   switch (t) {
-  case SUSP_H5_INT: return H5T_STD_I32LE;
-  case SUSP_H5_INT64: return H5T_STD_I64LE;
-  case SUSP_H5_UINT64: return H5T_STD_U64LE;
-  default: return H5T_IEEE_F64LE;
+  case SUSP_H5_INT:
+    return H5T_STD_I32LE;
+  case SUSP_H5_INT64:
+    return H5T_STD_I64LE;
+  case SUSP_H5_UINT64:
+    return H5T_STD_U64LE;
+  default:
+    return H5T_IEEE_F64LE;
   }
 }
 
 static size_t h5_type_size(susp_h5_type t) {
   switch (t) {
-  case SUSP_H5_INT: return sizeof(int);
-  case SUSP_H5_INT64: return sizeof(int64_t);
-  case SUSP_H5_UINT64: return sizeof(uint64_t);
-  default: return sizeof(double);
+  case SUSP_H5_INT:
+    return sizeof(int);
+  case SUSP_H5_INT64:
+    return sizeof(int64_t);
+  case SUSP_H5_UINT64:
+    return sizeof(uint64_t);
+  default:
+    return sizeof(double);
   }
 }
 
 static size_t h5_count(int rank, const size_t *dims) {
   size_t n = 1;
-  for (int d = 0; d < rank; d++) n *= dims[d];
+  for (int d = 0; d < rank; d++)
+    n *= dims[d];
   return n;
 }
 
@@ -97,8 +110,8 @@ static int h5_check_shape(susp_ctx *ctx, const char *path, int rank, const size_
   SUSP_CHECK(ctx, rank >= 0 && rank <= maxrank, SUSP_ERR_INTERNAL,
              "dataset '%s': rank %d outside [0, %d]", path, rank, maxrank);
   SUSP_CHECK(ctx, rank == 0 || dims, SUSP_ERR_INTERNAL, "dataset '%s': dims missing", path);
-  SUSP_CHECK(ctx, path && path[0] == '/', SUSP_ERR_INTERNAL,
-             "HDF5 path '%s' must be absolute", path ? path : "(null)");
+  SUSP_CHECK(ctx, path && path[0] == '/', SUSP_ERR_INTERNAL, "HDF5 path '%s' must be absolute",
+             path ? path : "(null)");
   return SUSP_OK;
 }
 
@@ -208,7 +221,9 @@ static int h5_close_impl(susp_h5 **pf) {
   return rc;
 }
 
-int susp_h5_close(susp_h5 **f) { H5_QUIET(h5_close_impl(f)); }
+int susp_h5_close(susp_h5 **f) {
+  H5_QUIET(h5_close_impl(f));
+}
 
 static int h5_flush_impl(susp_h5 *f) {
   if (!f->active || !f->writable) return SUSP_OK;
@@ -216,11 +231,19 @@ static int h5_flush_impl(susp_h5 *f) {
   return SUSP_OK;
 }
 
-int susp_h5_flush(susp_h5 *f) { H5_QUIET(h5_flush_impl(f)); }
+int susp_h5_flush(susp_h5 *f) {
+  H5_QUIET(h5_flush_impl(f));
+}
 
-int susp_h5_active(const susp_h5 *f) { return f && f->active; }
-const char *susp_h5_path(const susp_h5 *f) { return f ? f->path : ""; }
-susp_ctx *susp_h5_ctx(const susp_h5 *f) { return f ? f->ctx : NULL; }
+int susp_h5_active(const susp_h5 *f) {
+  return f && f->active;
+}
+const char *susp_h5_path(const susp_h5 *f) {
+  return f ? f->path : "";
+}
+susp_ctx *susp_h5_ctx(const susp_h5 *f) {
+  return f ? f->ctx : NULL;
+}
 
 /* ---- groups and existence ----------------------------------------------------------------- */
 
@@ -277,7 +300,9 @@ static int h5_group_impl(susp_h5 *f, const char *path) {
   return SUSP_OK;
 }
 
-int susp_h5_group(susp_h5 *f, const char *path) { H5_QUIET(h5_group_impl(f, path)); }
+int susp_h5_group(susp_h5 *f, const char *path) {
+  H5_QUIET(h5_group_impl(f, path));
+}
 
 /* ---- numeric datasets --------------------------------------------------------------------- */
 
@@ -333,8 +358,7 @@ int susp_h5_write_double(susp_h5 *f, const char *path, int rank, const size_t *d
   return susp_h5_write(f, path, SUSP_H5_DOUBLE, rank, dims, data);
 }
 
-int susp_h5_write_int(susp_h5 *f, const char *path, int rank, const size_t *dims,
-                      const int *data) {
+int susp_h5_write_int(susp_h5 *f, const char *path, int rank, const size_t *dims, const int *data) {
   return susp_h5_write(f, path, SUSP_H5_INT, rank, dims, data);
 }
 
@@ -359,7 +383,8 @@ static int h5_info_open(susp_h5 *f, const char *path, hid_t dset, susp_h5_type *
   if (rc == SUSP_OK) {
     hsize_t hd[SUSP_H5_MAX_RANK] = {0};
     H5Sget_simple_extent_dims(space, hd, NULL);
-    for (int d = 0; d < SUSP_H5_MAX_RANK; d++) dims[d] = d < r ? (size_t)hd[d] : 0;
+    for (int d = 0; d < SUSP_H5_MAX_RANK; d++)
+      dims[d] = d < r ? (size_t)hd[d] : 0;
     *rank = r;
     *type = h5_classify(dtype);
   }
@@ -384,8 +409,7 @@ int susp_h5_info(susp_h5 *f, const char *path, susp_h5_type *type, int *rank,
   H5_QUIET(h5_info_impl(f, path, type, rank, dims));
 }
 
-static int h5_read_impl(susp_h5 *f, const char *path, susp_h5_type type, size_t count,
-                        void *data) {
+static int h5_read_impl(susp_h5 *f, const char *path, susp_h5_type type, size_t count, void *data) {
   susp_h5_type ftype;
   int rank;
   size_t dims[SUSP_H5_MAX_RANK];
@@ -452,7 +476,8 @@ static int h5_series_check(susp_h5 *f, const char *path, susp_h5_type type, int 
   size_t dims[SUSP_H5_MAX_RANK];
   SUSP_CALL(f->ctx, h5_info_impl(f, path, &ftype, &rank, dims));
   int same = ftype == type && rank == row_rank + 1;
-  for (int d = 0; same && d < row_rank; d++) same = dims[d + 1] == row_dims[d];
+  for (int d = 0; same && d < row_rank; d++)
+    same = dims[d + 1] == row_dims[d];
   SUSP_CHECK(f->ctx, same, SUSP_ERR_INTERNAL,
              "time series '%s' in '%s': the new row's type or shape differs from earlier rows",
              path, f->path);
@@ -466,7 +491,8 @@ static int h5_series_write_row(susp_h5 *f, const char *path, susp_h5_type type, 
   ext[0] = nrows + 1;
   start[0] = nrows;
   cnt[0] = 1;
-  for (int d = 0; d < row_rank; d++) ext[d + 1] = cnt[d + 1] = row_dims[d];
+  for (int d = 0; d < row_rank; d++)
+    ext[d + 1] = cnt[d + 1] = row_dims[d];
   hid_t dset = H5Dopen2(f->fid, path, H5P_DEFAULT);
   if (dset < 0) return H5_FAIL(f, "open time series", path);
   int rc = SUSP_OK;
@@ -494,7 +520,8 @@ static int h5_append_impl(susp_h5 *f, const char *path, susp_h5_type type, int r
              "time series '%s': strings are not supported", path);
   size_t n = h5_count(row_rank, row_dims);
   SUSP_CHECK(f->ctx, n == 0 || row, SUSP_ERR_INTERNAL, "time series '%s': row missing", path);
-  SUSP_CALL(f->ctx, h5_check_data(f, "the new row of time series", path, type, n, row, row_rank, row_dims));
+  SUSP_CALL(f->ctx,
+            h5_check_data(f, "the new row of time series", path, type, n, row, row_rank, row_dims));
   if (!f->active) return SUSP_OK;
   SUSP_CALL(f->ctx, h5_need_writable(f, path));
   int exists = 0;
@@ -578,7 +605,8 @@ static int h5_read_fixed_string(susp_h5 *f, const char *what, hid_t obj, hid_t d
   char *buf = NULL;
   SUSP_CALL(f->ctx, susp_calloc(f->ctx, len + 2, 1, &buf));
   hid_t mtype = h5_string_type(len);
-  herr_t e = is_attr ? H5Aread(obj, mtype, buf) : H5Dread(obj, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+  herr_t e =
+      is_attr ? H5Aread(obj, mtype, buf) : H5Dread(obj, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
   H5Tclose(mtype);
   if (e < 0) {
     susp_free(&buf);
@@ -617,7 +645,8 @@ static int h5_attr_write(susp_h5 *f, const char *obj, const char *name, hid_t ft
   if (e > 0 && H5Adelete_by_name(f->fid, obj, name, H5P_DEFAULT) < 0)
     return H5_FAIL(f, "replace attribute of", obj);
   hid_t space = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate_by_name(f->fid, obj, name, ftype, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t a =
+      H5Acreate_by_name(f->fid, obj, name, ftype, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   int rc = SUSP_OK;
   if (a < 0 || H5Awrite(a, mtype, value) < 0) rc = H5_FAIL(f, "write attribute", name);
   if (a >= 0) H5Aclose(a);
@@ -715,7 +744,8 @@ static herr_t h5_names_cb(hid_t g, const char *name, const H5L_info_t *info, voi
 }
 
 static void h5_names_free(h5_names *l) {
-  for (size_t k = 0; k < l->n; k++) free(l->name[k]);
+  for (size_t k = 0; k < l->n; k++)
+    free(l->name[k]);
   free(l->name);
 }
 

@@ -65,8 +65,7 @@ int susp_h5_write(susp_h5 *f, const char *path, susp_h5_type type, int rank, con
                   const void *data);
 int susp_h5_write_double(susp_h5 *f, const char *path, int rank, const size_t *dims,
                          const double *data);
-int susp_h5_write_int(susp_h5 *f, const char *path, int rank, const size_t *dims,
-                      const int *data);
+int susp_h5_write_int(susp_h5 *f, const char *path, int rank, const size_t *dims, const int *data);
 
 /* Shape and element type of a dataset (rank 0 for scalars). */
 int susp_h5_info(susp_h5 *f, const char *path, susp_h5_type *type, int *rank,

@@ -14,19 +14,19 @@ struct susp_integrator {
   int rotation;
   susp_integrator_state st;
   /* work arrays, all owned */
-  double *force, *torque;   /* [n][3] loads at the evaluation point */
-  double *contact_force;    /* [n][3] contact part of force */
-  double *vel, *omega;      /* [n][3] velocities at the evaluation point */
-  double *qdot;             /* [n][4] dq/dt at the evaluation point */
-  double *stresslet;        /* [n][5] or NULL */
-  double *stage_pos;        /* [n][3] RK stage positions */
-  double *stage_quat;       /* [n][4] */
-  double *k1v, *k2v, *k3v;  /* [n][3] RK stage velocities */
-  double *k1q, *k2q, *k3q;  /* [n][4] */
-  double *new_pos, *new_quat; /* candidate state of a step */
+  double *force, *torque;        /* [n][3] loads at the evaluation point */
+  double *contact_force;         /* [n][3] contact part of force */
+  double *vel, *omega;           /* [n][3] velocities at the evaluation point */
+  double *qdot;                  /* [n][4] dq/dt at the evaluation point */
+  double *stresslet;             /* [n][5] or NULL */
+  double *stage_pos;             /* [n][3] RK stage positions */
+  double *stage_quat;            /* [n][4] */
+  double *k1v, *k2v, *k3v;       /* [n][3] RK stage velocities */
+  double *k1q, *k2q, *k3q;       /* [n][4] */
+  double *new_pos, *new_quat;    /* candidate state of a step */
   double *rep_omega, *rep_force; /* [n][3] copies at the start of the step, for the report */
   double *rep_stresslet;         /* [n][5] or NULL */
-  int k1_valid;             /* k1v/k1q/report hold the velocities at the current state */
+  int k1_valid;                  /* k1v/k1q/report hold the velocities at the current state */
   susp_step_report report;
   susp_solver_stats stats;
 };
@@ -68,7 +68,8 @@ static int integrate_loads(susp_integrator *it, const double *pos, double t) {
   for (int m = 0; m < 3 * n; m++)
     it->force[m] = (external ? p->force_ext[m] : 0.0) + it->contact_force[m];
   if (it->rotation)
-    for (int m = 0; m < 3 * n; m++) it->torque[m] = external ? p->torque_ext[m] : 0.0;
+    for (int m = 0; m < 3 * n; m++)
+      it->torque[m] = external ? p->torque_ext[m] : 0.0;
   susp_timer_stop(it->ctx, "forces");
   return SUSP_OK;
 }
@@ -114,7 +115,8 @@ static int integrate_velocities(susp_integrator *it, const double *pos, const do
              motion.stats.iterations, motion.stats.residual);
   SUSP_CALL(it->ctx, check_finite(it->ctx, it->vel, it->n, 3, "velocity", it->st.step));
   SUSP_CALL(it->ctx, check_finite(it->ctx, it->omega, it->n, 3, "angular velocity", it->st.step));
-  for (int i = 0; i < it->n; i++) quat_rate(&it->omega[3 * i], &quat[4 * i], &it->qdot[4 * i]);
+  for (int i = 0; i < it->n; i++)
+    quat_rate(&it->omega[3 * i], &quat[4 * i], &it->qdot[4 * i]);
   return SUSP_OK;
 }
 
@@ -124,7 +126,8 @@ static void normalise_quats(double *q, int n) {
   for (int i = 0; i < n; i++) {
     double *qi = &q[4 * i];
     const double norm = sqrt(qi[0] * qi[0] + qi[1] * qi[1] + qi[2] * qi[2] + qi[3] * qi[3]);
-    for (int k = 0; k < 4; k++) qi[k] /= norm;
+    for (int k = 0; k < 4; k++)
+      qi[k] /= norm;
   }
 }
 
@@ -148,11 +151,11 @@ static int integrate_accept(susp_integrator *it) {
     double *x = &it->new_pos[3 * i];
     susp_domain_wrap(&s->domain, x);
     if (!susp_domain_contains(&s->domain, x, s->particles->radius[i])) {
-      int rc = susp_error_raise(it->ctx, SUSP_ERR_OVERLAP, __FILE__, __LINE__, __func__,
-                                "particle %d crossed a wall at step %ld (y = %.6g, radius %g, "
-                                "H_y = %g)",
-                                i, it->st.step + 1, x[1], s->particles->radius[i],
-                                s->domain.length[1]);
+      int rc =
+          susp_error_raise(it->ctx, SUSP_ERR_OVERLAP, __FILE__, __LINE__, __func__,
+                           "particle %d crossed a wall at step %ld (y = %.6g, radius %g, "
+                           "H_y = %g)",
+                           i, it->st.step + 1, x[1], s->particles->radius[i], s->domain.length[1]);
       susp_error_hint(it->ctx, "add wall_contact to scene.effects, or reduce time.dt");
       return rc;
     }
@@ -201,8 +204,8 @@ static int integrate_rk3(susp_integrator *it, double t, double dt) {
   const double *y = it->st.pos, *q = it->st.quat;
   combine(it->stage_pos, y, dt, nv, 0.5, it->k1v, 0, NULL, 0, NULL);
   combine(it->stage_quat, q, dt, nq, 0.5, it->k1q, 0, NULL, 0, NULL);
-  SUSP_CALL(it->ctx, integrate_stage(it, it->stage_pos, it->stage_quat, t + 0.5 * dt, it->k2v,
-                                     it->k2q));
+  SUSP_CALL(it->ctx,
+            integrate_stage(it, it->stage_pos, it->stage_quat, t + 0.5 * dt, it->k2v, it->k2q));
   combine(it->stage_pos, y, dt, nv, -1.0, it->k1v, 2.0, it->k2v, 0, NULL);
   combine(it->stage_quat, q, dt, nq, -1.0, it->k1q, 2.0, it->k2q, 0, NULL);
   SUSP_CALL(it->ctx, integrate_stage(it, it->stage_pos, it->stage_quat, t + dt, it->k3v, it->k3q));
@@ -262,10 +265,11 @@ int susp_integrator_create(susp_ctx *ctx, const susp_scene *scene, const susp_ba
   it->rotation = (scene->effects & SUSP_EFFECT_ROTATION) != 0;
   it->st.n = it->n;
   const size_t m = it->n > 0 ? (size_t)it->n : 1;
-  double **v3[] = {&it->st.pos, &it->force, &it->torque, &it->vel, &it->omega, &it->stage_pos,
-                   &it->k1v, &it->k2v, &it->k3v, &it->new_pos, &it->rep_omega, &it->rep_force, &it->contact_force};
-  double **v4[] = {&it->st.quat, &it->qdot, &it->stage_quat, &it->k1q, &it->k2q, &it->k3q,
-                   &it->new_quat};
+  double **v3[] = {&it->st.pos,    &it->force,     &it->torque,       &it->vel, &it->omega,
+                   &it->stage_pos, &it->k1v,       &it->k2v,          &it->k3v, &it->new_pos,
+                   &it->rep_omega, &it->rep_force, &it->contact_force};
+  double **v4[] = {&it->st.quat, &it->qdot, &it->stage_quat, &it->k1q,
+                   &it->k2q,     &it->k3q,  &it->new_quat};
   int rc = SUSP_OK;
   for (size_t k = 0; k < sizeof v3 / sizeof v3[0] && !rc; k++)
     rc = susp_calloc(ctx, 3 * m, sizeof(double), v3[k]);
@@ -291,12 +295,14 @@ int susp_integrator_create(susp_ctx *ctx, const susp_scene *scene, const susp_ba
 void susp_integrator_destroy(susp_integrator **integ) {
   if (!integ || !*integ) return;
   susp_integrator *it = *integ;
-  double **all[] = {&it->st.pos, &it->st.quat, &it->st.hist_vel, &it->st.hist_qdot, &it->force,
-                    &it->torque, &it->vel, &it->omega, &it->qdot, &it->stresslet, &it->stage_pos,
-                    &it->stage_quat, &it->k1v, &it->k2v, &it->k3v, &it->k1q, &it->k2q, &it->k3q,
-                    &it->new_pos, &it->new_quat, &it->rep_omega, &it->rep_force,
-                    &it->rep_stresslet, &it->contact_force};
-  for (size_t k = 0; k < sizeof all / sizeof all[0]; k++) susp_free(all[k]);
+  double **all[] = {&it->st.pos,    &it->st.quat,   &it->st.hist_vel,   &it->st.hist_qdot,
+                    &it->force,     &it->torque,    &it->vel,           &it->omega,
+                    &it->qdot,      &it->stresslet, &it->stage_pos,     &it->stage_quat,
+                    &it->k1v,       &it->k2v,       &it->k3v,           &it->k1q,
+                    &it->k2q,       &it->k3q,       &it->new_pos,       &it->new_quat,
+                    &it->rep_omega, &it->rep_force, &it->rep_stresslet, &it->contact_force};
+  for (size_t k = 0; k < sizeof all / sizeof all[0]; k++)
+    susp_free(all[k]);
   susp_contact_destroy(&it->contact);
   free(it);
   *integ = NULL;
@@ -306,7 +312,9 @@ double susp_integrator_time(const susp_integrator *it) {
   return it->st.time0 + (double)(it->st.step - it->st.step0) * it->scene->time.dt;
 }
 
-const susp_integrator_state *susp_integrator_get_state(const susp_integrator *it) { return &it->st; }
+const susp_integrator_state *susp_integrator_get_state(const susp_integrator *it) {
+  return &it->st;
+}
 
 int susp_integrator_set_state(susp_integrator *it, const susp_integrator_state *st,
                               double dt_saved) {
@@ -334,4 +342,6 @@ int susp_integrator_set_state(susp_integrator *it, const susp_integrator_state *
   return SUSP_OK;
 }
 
-const susp_step_report *susp_integrator_report(const susp_integrator *it) { return &it->report; }
+const susp_step_report *susp_integrator_report(const susp_integrator *it) {
+  return &it->report;
+}

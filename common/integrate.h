@@ -15,27 +15,27 @@
 /* State needed for a bit-exact continuation (checkpointed). */
 typedef struct susp_integrator_state {
   int n;
-  long step;        /* steps taken; time = time0 + (step - step0) * dt */
-  long step0;       /* step at which the current step size began (0, or a restart with a new dt) */
-  double time0;     /* time at step0 */
-  int nhist;        /* valid history levels (0, 1, 2) */
-  double *pos;      /* [n][3] positions, owned */
-  double *quat;     /* [n][4] orientations, owned */
-  double *hist_vel; /* [2][n][3] V at step-1 (level 0) and step-2 (level 1), owned */
-  double *hist_qdot;/* [2][n][4] dq/dt at step-1 and step-2, owned */
+  long step;         /* steps taken; time = time0 + (step - step0) * dt */
+  long step0;        /* step at which the current step size began (0, or a restart with a new dt) */
+  double time0;      /* time at step0 */
+  int nhist;         /* valid history levels (0, 1, 2) */
+  double *pos;       /* [n][3] positions, owned */
+  double *quat;      /* [n][4] orientations, owned */
+  double *hist_vel;  /* [2][n][3] V at step-1 (level 0) and step-2 (level 1), owned */
+  double *hist_qdot; /* [2][n][4] dq/dt at step-1 and step-2, owned */
 } susp_integrator_state;
 
 /* Loads and velocities at the current state (after susp_integrator_evaluate, or of the state a
  * failed step started from). */
 typedef struct susp_step_report {
-  const double *vel;       /* [n][3] */
-  const double *omega;     /* [n][3] */
-  const double *force;     /* [n][3] non-hydrodynamic force used */
-  const double *stresslet; /* [n][5] or NULL */
-  double contact_stress[9];/* seed eq. 2.1.20, [3][3] */
-  double contact_pressure; /* seed eq. 2.1.21, positive for repulsion */
-  int contacts;            /* pairs in contact (within rho_i + rho_j) */
-  double min_gap;          /* smallest normalised pair gap seen */
+  const double *vel;        /* [n][3] */
+  const double *omega;      /* [n][3] */
+  const double *force;      /* [n][3] non-hydrodynamic force used */
+  const double *stresslet;  /* [n][5] or NULL */
+  double contact_stress[9]; /* seed eq. 2.1.20, [3][3] */
+  double contact_pressure;  /* seed eq. 2.1.21, positive for repulsion */
+  int contacts;             /* pairs in contact (within rho_i + rho_j) */
+  double min_gap;           /* smallest normalised pair gap seen */
   susp_solver_stats stats;
 } susp_step_report;
 

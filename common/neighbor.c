@@ -21,18 +21,18 @@ struct susp_neighbor {
   long *cand_off;    /* [cap+1] CSR offsets of the candidate rows (full rows, ascending j) */
   int *cand;         /* [cand_cap] candidate neighbour indices, owned */
   long cand_cap;
-  int *cell_of;      /* [cap] cell of each particle at the build */
-  int *cell_list;    /* [cap] particles sorted by cell (ascending index within a cell) */
-  int *cell_start;   /* [cell_cap+1] start of each cell in cell_list */
+  int *cell_of;    /* [cap] cell of each particle at the build */
+  int *cell_list;  /* [cap] particles sorted by cell (ascending index within a cell) */
+  int *cell_start; /* [cell_cap+1] start of each cell in cell_list */
   int cell_cap;
   int ncell[3];
   /* output buffers: pairs (a) and rows (b) */
-  int *pi, *pj;          /* [pair_cap] */
-  double *pr, *pd;       /* [pair_cap][3], [pair_cap] */
+  int *pi, *pj;    /* [pair_cap] */
+  double *pr, *pd; /* [pair_cap][3], [pair_cap] */
   long pair_cap;
-  long *row_off;         /* [cap+1] */
-  int *rj;               /* [row_cap] */
-  double *rr, *rd;       /* [row_cap][3], [row_cap] */
+  long *row_off;   /* [cap+1] */
+  int *rj;         /* [row_cap] */
+  double *rr, *rd; /* [row_cap][3], [row_cap] */
   long row_cap;
   susp_neighbor_stats stats;
 };
@@ -41,11 +41,11 @@ struct susp_neighbor {
 static int grow(susp_ctx *ctx, void *ptr, long *cap, long need, size_t size) {
   if (need <= *cap) return SUSP_OK;
   long ncap = *cap > 0 ? *cap : 64;
-  while (ncap < need) ncap *= 2;
+  while (ncap < need)
+    ncap *= 2;
   void **p = (void **)ptr;
   void *q = realloc(*p, (size_t)ncap * size);
-  SUSP_CHECK(ctx, q != NULL, SUSP_ERR_MEMORY, "out of memory growing a list to %ld entries",
-             ncap);
+  SUSP_CHECK(ctx, q != NULL, SUSP_ERR_MEMORY, "out of memory growing a list to %ld entries", ncap);
   *p = q;
   *cap = ncap;
   return SUSP_OK;
@@ -57,12 +57,19 @@ static int grow_list(susp_ctx *ctx, long *cap, long need, int **a, int **b, doub
                      double **d) {
   if (need <= *cap) return SUSP_OK;
   long ncap = *cap > 0 ? *cap : 64;
-  while (ncap < need) ncap *= 2;
+  while (ncap < need)
+    ncap *= 2;
   long c;
-  c = *cap; SUSP_CALL(ctx, grow(ctx, a, &c, ncap, sizeof(int)));
-  if (b) { c = *cap; SUSP_CALL(ctx, grow(ctx, b, &c, ncap, sizeof(int))); }
-  c = 3 * *cap; SUSP_CALL(ctx, grow(ctx, r, &c, 3 * ncap, sizeof(double)));
-  c = *cap; SUSP_CALL(ctx, grow(ctx, d, &c, ncap, sizeof(double)));
+  c = *cap;
+  SUSP_CALL(ctx, grow(ctx, a, &c, ncap, sizeof(int)));
+  if (b) {
+    c = *cap;
+    SUSP_CALL(ctx, grow(ctx, b, &c, ncap, sizeof(int)));
+  }
+  c = 3 * *cap;
+  SUSP_CALL(ctx, grow(ctx, r, &c, 3 * ncap, sizeof(double)));
+  c = *cap;
+  SUSP_CALL(ctx, grow(ctx, d, &c, ncap, sizeof(double)));
   *cap = ncap;
   return SUSP_OK;
 }
@@ -82,40 +89,53 @@ int susp_neighbor_create(susp_ctx *ctx, const susp_domain *dom, double skin, sus
 void susp_neighbor_destroy(susp_neighbor **nb) {
   if (!nb || !*nb) return;
   susp_neighbor *b = *nb;
-  void *bufs[] = {b->pos, b->ext, b->pos_build, b->ext_build, b->cand_off, b->cand,
-                  b->cell_of, b->cell_list, b->cell_start, b->pi, b->pj, b->pr, b->pd,
-                  b->row_off, b->rj, b->rr, b->rd};
-  for (size_t k = 0; k < sizeof bufs / sizeof bufs[0]; k++) free(bufs[k]);
+  void *bufs[] = {b->pos,     b->ext,       b->pos_build,  b->ext_build, b->cand_off, b->cand,
+                  b->cell_of, b->cell_list, b->cell_start, b->pi,        b->pj,       b->pr,
+                  b->pd,      b->row_off,   b->rj,         b->rr,        b->rd};
+  for (size_t k = 0; k < sizeof bufs / sizeof bufs[0]; k++)
+    free(bufs[k]);
   free(b);
   *nb = NULL;
 }
 
-void susp_neighbor_invalidate(susp_neighbor *nb) { nb->built = 0; }
+void susp_neighbor_invalidate(susp_neighbor *nb) {
+  nb->built = 0;
+}
 
-susp_neighbor_stats susp_neighbor_stats_get(const susp_neighbor *nb) { return nb->stats; }
+susp_neighbor_stats susp_neighbor_stats_get(const susp_neighbor *nb) {
+  return nb->stats;
+}
 
 /* Per-particle arrays sized for n particles. */
 static int reserve_particles(susp_neighbor *b, int n) {
   if (n <= b->cap && b->cap > 0) return SUSP_OK;
   long cap = b->cap, c;
   const long need = n > 0 ? n : 1;
-  c = cap; SUSP_CALL(b->ctx, grow(b->ctx, &b->pos, &c, 3 * need, sizeof(double)));
-  c = cap; SUSP_CALL(b->ctx, grow(b->ctx, &b->pos_build, &c, 3 * need, sizeof(double)));
-  c = cap; SUSP_CALL(b->ctx, grow(b->ctx, &b->ext, &c, need, sizeof(double)));
-  c = cap; SUSP_CALL(b->ctx, grow(b->ctx, &b->ext_build, &c, need, sizeof(double)));
-  c = cap; SUSP_CALL(b->ctx, grow(b->ctx, &b->cell_of, &c, need, sizeof(int)));
-  c = cap; SUSP_CALL(b->ctx, grow(b->ctx, &b->cell_list, &c, need, sizeof(int)));
-  c = cap; SUSP_CALL(b->ctx, grow(b->ctx, &b->cand_off, &c, need + 1, sizeof(long)));
-  c = cap; SUSP_CALL(b->ctx, grow(b->ctx, &b->row_off, &c, need + 1, sizeof(long)));
+  c = cap;
+  SUSP_CALL(b->ctx, grow(b->ctx, &b->pos, &c, 3 * need, sizeof(double)));
+  c = cap;
+  SUSP_CALL(b->ctx, grow(b->ctx, &b->pos_build, &c, 3 * need, sizeof(double)));
+  c = cap;
+  SUSP_CALL(b->ctx, grow(b->ctx, &b->ext, &c, need, sizeof(double)));
+  c = cap;
+  SUSP_CALL(b->ctx, grow(b->ctx, &b->ext_build, &c, need, sizeof(double)));
+  c = cap;
+  SUSP_CALL(b->ctx, grow(b->ctx, &b->cell_of, &c, need, sizeof(int)));
+  c = cap;
+  SUSP_CALL(b->ctx, grow(b->ctx, &b->cell_list, &c, need, sizeof(int)));
+  c = cap;
+  SUSP_CALL(b->ctx, grow(b->ctx, &b->cand_off, &c, need + 1, sizeof(long)));
+  c = cap;
+  SUSP_CALL(b->ctx, grow(b->ctx, &b->row_off, &c, need + 1, sizeof(long)));
   b->cap = (int)need;
   return SUSP_OK;
 }
 
 /* Minimum-image displacement x_j - x_i and its length (the one expression used everywhere, so
  * that the pair set equals a brute-force search bit for bit). */
-static double pair_vector(const susp_domain *dom, const double *xi, const double *xj,
-                          double d[3]) {
-  for (int k = 0; k < 3; k++) d[k] = xj[k] - xi[k];
+static double pair_vector(const susp_domain *dom, const double *xi, const double *xj, double d[3]) {
+  for (int k = 0; k < 3; k++)
+    d[k] = xj[k] - xi[k];
   susp_domain_min_image(dom, d);
   return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
 }
@@ -166,7 +186,8 @@ static void grid_layout(const susp_neighbor *b, double w, cell_grid *g) {
   for (int k = 0; k < 3; k++) {
     double span = b->dom.periodic[k] ? b->dom.length[k] : 0.0;
     if (!b->dom.periodic[k])
-      for (int i = 0; i < n; i++) span = fmax(span, b->pos[3 * i + k] - g->origin[k]);
+      for (int i = 0; i < n; i++)
+        span = fmax(span, b->pos[3 * i + k] - g->origin[k]);
     g->width[k] = span > 0.0 ? span / g->nc[k] : 1.0;
   }
 }
@@ -193,9 +214,12 @@ static int bin_particles(susp_neighbor *b, const cell_grid *g) {
     b->cell_of[i] = c;
     b->cell_start[c + 1]++;
   }
-  for (int c = 0; c < ncell; c++) b->cell_start[c + 1] += b->cell_start[c];
-  for (int i = 0; i < b->n; i++) b->cell_list[b->cell_start[b->cell_of[i]]++] = i;
-  for (int c = ncell; c > 0; c--) b->cell_start[c] = b->cell_start[c - 1];
+  for (int c = 0; c < ncell; c++)
+    b->cell_start[c + 1] += b->cell_start[c];
+  for (int i = 0; i < b->n; i++)
+    b->cell_list[b->cell_start[b->cell_of[i]]++] = i;
+  for (int c = ncell; c > 0; c--)
+    b->cell_start[c] = b->cell_start[c - 1];
   b->cell_start[0] = 0;
   return SUSP_OK;
 }
@@ -205,13 +229,16 @@ static int stencil_1d(const susp_neighbor *b, const cell_grid *g, int k, int c, 
   const int nc = g->nc[k];
   int m = 0;
   if (b->dom.periodic[k] && nc < 3) { /* every cell once: no duplicate images */
-    for (int q = 0; q < nc; q++) out[m++] = q;
+    for (int q = 0; q < nc; q++)
+      out[m++] = q;
     return m;
   }
   for (int dc = -1; dc <= 1; dc++) {
     int q = c + dc;
-    if (b->dom.periodic[k]) q = (q + nc) % nc;
-    else if (q < 0 || q >= nc) continue;
+    if (b->dom.periodic[k])
+      q = (q + nc) % nc;
+    else if (q < 0 || q >= nc)
+      continue;
     out[m++] = q;
   }
   return m;
@@ -230,7 +257,8 @@ static void sort_row(int *row, long m) {
   for (long s = 1; s < m; s++) {
     const int v = row[s];
     long t = s - 1;
-    for (; t >= 0 && row[t] > v; t--) row[t + 1] = row[t];
+    for (; t >= 0 && row[t] > v; t--)
+      row[t + 1] = row[t];
     row[t + 1] = v;
   }
 }
@@ -239,7 +267,8 @@ static void sort_row(int *row, long m) {
 static int candidate_row(susp_neighbor *b, const cell_grid *g, int i, long *count) {
   const double *xi = b->pos + 3 * i;
   int s[3][3], m[3];
-  for (int k = 0; k < 3; k++) m[k] = stencil_1d(b, g, k, cell_coord(b, g, xi, k), s[k]);
+  for (int k = 0; k < 3; k++)
+    m[k] = stencil_1d(b, g, k, cell_coord(b, g, xi, k), s[k]);
   const long start = *count;
   for (int a = 0; a < m[0]; a++)
     for (int c = 0; c < m[1]; c++)
@@ -250,8 +279,7 @@ static int candidate_row(susp_neighbor *b, const cell_grid *g, int i, long *coun
           if (j == i) continue;
           double d[3];
           const double cut = b->ext[i] + b->ext[j] + b->skin;
-          if (pair_vector(&b->dom, xi, b->pos + 3 * j, d) >= cut * (1.0 + NEIGHBOR_SLACK))
-            continue;
+          if (pair_vector(&b->dom, xi, b->pos + 3 * j, d) >= cut * (1.0 + NEIGHBOR_SLACK)) continue;
           SUSP_CALL(b->ctx, grow(b->ctx, &b->cand, &b->cand_cap, *count + 1, sizeof(int)));
           b->cand[(*count)++] = j;
         }
@@ -262,7 +290,8 @@ static int candidate_row(susp_neighbor *b, const cell_grid *g, int i, long *coun
 
 static int rebuild(susp_neighbor *b) {
   double max_ext = 0.0;
-  for (int i = 0; i < b->n; i++) max_ext = fmax(max_ext, b->ext[i]);
+  for (int i = 0; i < b->n; i++)
+    max_ext = fmax(max_ext, b->ext[i]);
   cell_grid g;
   grid_layout(b, (2.0 * max_ext + b->skin) * (1.0 + 2.0 * NEIGHBOR_SLACK), &g);
   SUSP_CALL(b->ctx, bin_particles(b, &g));
@@ -274,7 +303,8 @@ static int rebuild(susp_neighbor *b) {
   }
   memcpy(b->pos_build, b->pos, 3 * (size_t)b->n * sizeof(double));
   memcpy(b->ext_build, b->ext, (size_t)b->n * sizeof(double));
-  for (int k = 0; k < 3; k++) b->stats.ncell[k] = g.nc[k];
+  for (int k = 0; k < 3; k++)
+    b->stats.ncell[k] = g.nc[k];
   b->stats.candidates = count / 2;
   b->stats.rebuilds++;
   b->built = 1;
@@ -358,7 +388,8 @@ int susp_neighbor_rows(susp_neighbor *nb, int lo, int hi, susp_row_list *out) {
 static int query_row(susp_neighbor *b, const cell_grid *g, int i, long *m) {
   const double *xi = b->pos + 3 * i;
   int s[3][3], cnt[3];
-  for (int k = 0; k < 3; k++) cnt[k] = stencil_1d(b, g, k, cell_coord(b, g, xi, k), s[k]);
+  for (int k = 0; k < 3; k++)
+    cnt[k] = stencil_1d(b, g, k, cell_coord(b, g, xi, k), s[k]);
   const long start = *m;
   for (int a = 0; a < cnt[0]; a++)
     for (int c = 0; c < cnt[1]; c++)

@@ -44,10 +44,10 @@ typedef struct susp_row_list {
 } susp_row_list;
 
 typedef struct susp_neighbor_stats {
-  long updates;     /* calls to susp_neighbor_update */
-  long rebuilds;    /* of which rebuilt the candidate list */
-  long candidates;  /* candidate pairs (each counted once) at the last build */
-  int ncell[3];     /* cells per direction at the last build */
+  long updates;    /* calls to susp_neighbor_update */
+  long rebuilds;   /* of which rebuilt the candidate list */
+  long candidates; /* candidate pairs (each counted once) at the last build */
+  int ncell[3];    /* cells per direction at the last build */
 } susp_neighbor_stats;
 
 /* Create a neighbour structure for domain dom with Verlet skin >= 0 (lengths in units of a). */

@@ -12,16 +12,16 @@ enum { OPT_SRC_DEFAULT = 0, OPT_SRC_FILE = 1, OPT_SRC_OVERRIDE = 2 };
 
 typedef struct opt_entry {
   const susp_opt_def *def;
-  char *text;        /* value as given (normalised), NULL when unset; owned */
-  int source;        /* OPT_SRC_* */
-  char file[256];    /* source file when OPT_SRC_FILE */
-  int line;          /* source line when OPT_SRC_FILE */
+  char *text;     /* value as given (normalised), NULL when unset; owned */
+  int source;     /* OPT_SRC_* */
+  char file[256]; /* source file when OPT_SRC_FILE */
+  int line;       /* source line when OPT_SRC_FILE */
   int bval;
   long ival;
   double rval;
   int choice;
   int nreals;
-  double *reals;     /* [nreals], owned */
+  double *reals; /* [nreals], owned */
 } opt_entry;
 
 struct susp_options {
@@ -30,7 +30,9 @@ struct susp_options {
   opt_entry *entries; /* [n], owned */
 };
 
-susp_ctx *susp_options_ctx(const susp_options *opts) { return opts->ctx; }
+susp_ctx *susp_options_ctx(const susp_options *opts) {
+  return opts->ctx;
+}
 
 static opt_entry *opt_find(const susp_options *opts, const char *key) {
   for (int i = 0; i < opts->n; i++)
@@ -42,7 +44,8 @@ int susp_edit_distance(const char *a, const char *b) {
   size_t la = strlen(a), lb = strlen(b);
   if (la > 63 || lb > 63) return (int)(la > lb ? la : lb);
   int prev[64], cur[64];
-  for (size_t j = 0; j <= lb; j++) prev[j] = (int)j;
+  for (size_t j = 0; j <= lb; j++)
+    prev[j] = (int)j;
   for (size_t i = 1; i <= la; i++) {
     cur[0] = (int)i;
     for (size_t j = 1; j <= lb; j++) {
@@ -89,7 +92,8 @@ static void trim_copy(char *dst, size_t cap, const char *src, size_t len) {
     src++;
     len--;
   }
-  while (len > 0 && isspace((unsigned char)src[len - 1])) len--;
+  while (len > 0 && isspace((unsigned char)src[len - 1]))
+    len--;
   if (len >= cap) len = cap - 1;
   memcpy(dst, src, len);
   dst[len] = '\0';
@@ -100,7 +104,8 @@ static int parse_real(const char *s, double *v) {
   errno = 0;
   *v = strtod(s, &end);
   if (end == s || errno == ERANGE || !isfinite(*v)) return 0;
-  while (isspace((unsigned char)*end)) end++;
+  while (isspace((unsigned char)*end))
+    end++;
   return *end == '\0';
 }
 
@@ -109,10 +114,17 @@ static int opt_parse(opt_entry *e, const char *value, char *why, size_t cap) {
   const susp_opt_def *d = e->def;
   switch (d->type) {
   case SUSP_OPT_BOOL: {
-    static const char *const yes[] = {"true", "yes", "on", "1"}, *const no[] = {"false", "no", "off", "0"};
+    static const char *const yes[] = {"true", "yes", "on", "1"}, *const no[] = {"false", "no",
+                                                                                "off", "0"};
     for (int i = 0; i < 4; i++) {
-      if (strcmp(value, yes[i]) == 0) { e->bval = 1; return 1; }
-      if (strcmp(value, no[i]) == 0) { e->bval = 0; return 1; }
+      if (strcmp(value, yes[i]) == 0) {
+        e->bval = 1;
+        return 1;
+      }
+      if (strcmp(value, no[i]) == 0) {
+        e->bval = 0;
+        return 1;
+      }
     }
     snprintf(why, cap, "expected true or false, got '%s'", value);
     return 0;
@@ -175,7 +187,8 @@ static int opt_parse(opt_entry *e, const char *value, char *why, size_t cap) {
   }
   case SUSP_OPT_REALS: {
     int n = 1;
-    for (const char *s = value; *s; s++) n += (*s == ',');
+    for (const char *s = value; *s; s++)
+      n += (*s == ',');
     if (d->count > 0 && n != d->count) {
       snprintf(why, cap, "expected %d comma-separated numbers, got %d", d->count, n);
       return 0;
@@ -211,21 +224,31 @@ static int opt_parse(opt_entry *e, const char *value, char *why, size_t cap) {
 
 static const char *opt_type_name(susp_opt_type t) {
   switch (t) {
-  case SUSP_OPT_BOOL: return "bool";
-  case SUSP_OPT_INT: return "int";
-  case SUSP_OPT_REAL: return "real";
-  case SUSP_OPT_STRING: return "string";
-  case SUSP_OPT_CHOICE: return "choice";
-  case SUSP_OPT_LIST: return "list";
-  case SUSP_OPT_REALS: return "reals";
+  case SUSP_OPT_BOOL:
+    return "bool";
+  case SUSP_OPT_INT:
+    return "int";
+  case SUSP_OPT_REAL:
+    return "real";
+  case SUSP_OPT_STRING:
+    return "string";
+  case SUSP_OPT_CHOICE:
+    return "choice";
+  case SUSP_OPT_LIST:
+    return "list";
+  case SUSP_OPT_REALS:
+    return "reals";
   }
   return "?";
 }
 
 static void opt_location(const char *file, int line, char *buf, size_t cap) {
-  if (file && line > 0) snprintf(buf, cap, "%s:%d: ", file, line);
-  else if (file) snprintf(buf, cap, "%s: ", file);
-  else buf[0] = '\0';
+  if (file && line > 0)
+    snprintf(buf, cap, "%s:%d: ", file, line);
+  else if (file)
+    snprintf(buf, cap, "%s: ", file);
+  else
+    buf[0] = '\0';
 }
 
 int susp_options_set(susp_options *opts, const char *key, const char *value, const char *file,
@@ -237,8 +260,8 @@ int susp_options_set(susp_options *opts, const char *key, const char *value, con
   if (!e) {
     const char *best = opt_closest(opts, key);
     int rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
-                              "%sunknown key '%s'%s%s%s", where, key, best ? " (did you mean '" : "",
-                              best ? best : "", best ? "'?)" : "");
+                              "%sunknown key '%s'%s%s%s", where, key,
+                              best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
     susp_error_hint(ctx, "'susp help %.*s' lists the valid keys", (int)strcspn(key, "."), key);
     return rc;
   }
@@ -267,7 +290,8 @@ int susp_options_create(susp_ctx *ctx, const susp_opt_table *const *tables, int 
   o->ctx = ctx;
   int n = 0;
   for (int t = 0; t < ntables; t++)
-    for (const susp_opt_def *d = tables[t]->defs; d->key; d++) n++;
+    for (const susp_opt_def *d = tables[t]->defs; d->key; d++)
+      n++;
   if (susp_calloc(ctx, (size_t)n, sizeof *o->entries, &o->entries)) {
     free(o);
     return SUSP_ERR_MEMORY;
@@ -310,8 +334,8 @@ void susp_options_destroy(susp_options **opts) {
 
 typedef struct ini_reader_state {
   FILE *f;
-  int line;      /* number of the line last handed to the parser */
-  int too_long;  /* line number of a line longer than the parser's buffer, or 0 */
+  int line;     /* number of the line last handed to the parser */
+  int too_long; /* line number of a line longer than the parser's buffer, or 0 */
 } ini_reader_state;
 
 /* fgets-like reader that counts lines, so the handler knows where each key came from. The
@@ -342,8 +366,10 @@ static int case_ini_handler(void *user, const char *section, const char *name, c
   ini_handler_state *h = user;
   if (h->rc) return 0;
   char key[256];
-  if (section[0]) snprintf(key, sizeof key, "%s.%s", section, name);
-  else snprintf(key, sizeof key, "%s", name);
+  if (section[0])
+    snprintf(key, sizeof key, "%s.%s", section, name);
+  else
+    snprintf(key, sizeof key, "%s", name);
   opt_entry *e = opt_find(h->opts, key);
   if (e && e->source == OPT_SRC_FILE) {
     h->rc = susp_error_raise(h->opts->ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
@@ -380,8 +406,8 @@ int susp_options_read_file(susp_options *opts, const char *path) {
 
 int susp_options_set_override(susp_options *opts, const char *assignment) {
   const char *eq = strchr(assignment, '=');
-  SUSP_CHECK(opts->ctx, eq && eq != assignment, SUSP_ERR_INPUT,
-             "--set '%s': expected key=value", assignment);
+  SUSP_CHECK(opts->ctx, eq && eq != assignment, SUSP_ERR_INPUT, "--set '%s': expected key=value",
+             assignment);
   char key[256];
   trim_copy(key, sizeof key, assignment, (size_t)(eq - assignment));
   return susp_options_set(opts, key, eq + 1, NULL, 0);
@@ -392,8 +418,8 @@ int susp_options_set_override(susp_options *opts, const char *assignment) {
 static const opt_entry *opt_get(const susp_options *opts, const char *key, susp_opt_type type) {
   const opt_entry *e = opt_find(opts, key);
   if (!e || e->def->type != type) {
-    susp_error_raise(opts->ctx, SUSP_ERR_INTERNAL, __FILE__, __LINE__, __func__,
-                     "option '%s' %s", key, e ? "read with the wrong type" : "does not exist");
+    susp_error_raise(opts->ctx, SUSP_ERR_INTERNAL, __FILE__, __LINE__, __func__, "option '%s' %s",
+                     key, e ? "read with the wrong type" : "does not exist");
     return NULL;
   }
   return e;
@@ -448,9 +474,12 @@ int susp_options_is_set(const susp_options *o, const char *key) {
 
 const char *susp_options_source(const susp_options *o, const char *key, char *buf, int len) {
   const opt_entry *e = opt_find(o, key);
-  if (!e || e->source == OPT_SRC_DEFAULT) snprintf(buf, (size_t)len, "default");
-  else if (e->source == OPT_SRC_OVERRIDE) snprintf(buf, (size_t)len, "--set");
-  else snprintf(buf, (size_t)len, "%s:%d", e->file, e->line);
+  if (!e || e->source == OPT_SRC_DEFAULT)
+    snprintf(buf, (size_t)len, "default");
+  else if (e->source == OPT_SRC_OVERRIDE)
+    snprintf(buf, (size_t)len, "--set");
+  else
+    snprintf(buf, (size_t)len, "%s:%d", e->file, e->line);
   return buf;
 }
 
@@ -512,7 +541,8 @@ void susp_options_print_help(const susp_options *o, const char *prefix, FILE *f)
     if (d->type == SUSP_OPT_INT || d->type == SUSP_OPT_REAL || d->type == SUSP_OPT_REALS)
       fprintf(f, "  range: [%g, %g]", d->min, d->max);
     if (d->type == SUSP_OPT_REALS && d->count > 0) fprintf(f, "  count: %d", d->count);
-    if (d->type == SUSP_OPT_CHOICE || d->type == SUSP_OPT_LIST) fprintf(f, "  one of: %s", d->choices);
+    if (d->type == SUSP_OPT_CHOICE || d->type == SUSP_OPT_LIST)
+      fprintf(f, "  one of: %s", d->choices);
     fprintf(f, "\n    %s\n", d->help);
   }
 }

@@ -21,7 +21,7 @@ typedef enum susp_opt_type {
 } susp_opt_type;
 
 typedef struct susp_opt_def {
-  const char *key;           /* "section.name" */
+  const char *key; /* "section.name" */
   susp_opt_type type;
   const char *default_value; /* as text; NULL: no default (unset unless given) */
   double min, max;           /* bounds (INT, REAL, REALS) */

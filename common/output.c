@@ -22,15 +22,17 @@ struct susp_output {
   FILE *xdmf;     /* rank 0 only */
   long xdmf_tail; /* offset of the closing tags, overwritten by the next frame */
   char h5_path[OUT_PATH_MAX], xdmf_path[OUT_PATH_MAX];
-  int n;          /* particle count; -1 until susp_output_particle_info */
+  int n; /* particle count; -1 until susp_output_particle_info */
   int nframes;
-  FILE *fields_xdmf;     /* rank 0, opened at the first field frame */
+  FILE *fields_xdmf; /* rank 0, opened at the first field frame */
   long fields_tail;
   char fields_xdmf_path[OUT_PATH_MAX];
   int nfield_frames;
 };
 
-static const char *out_str(const char *s) { return s ? s : ""; }
+static const char *out_str(const char *s) {
+  return s ? s : "";
+}
 
 /* Diagnostic and validation names: [A-Za-z0-9_.-]+ (one HDF5 path segment, one JSON key). */
 static int out_name_ok(const char *name) {
@@ -71,8 +73,7 @@ static int xdmf_open(susp_output *out) {
 }
 
 /* One <Attribute> referring to run.h5:<h5path>, of ncomp components per particle. */
-static void xdmf_attr(FILE *x, const char *name, int n, int ncomp, int is_int,
-                      const char *h5path) {
+static void xdmf_attr(FILE *x, const char *name, int n, int ncomp, int is_int, const char *h5path) {
   const char *type = ncomp == 1 ? "Scalar" : (ncomp == 3 ? "Vector" : "Matrix");
   char dims[64];
   if (ncomp == 1)
@@ -136,9 +137,11 @@ static int out_meta(susp_output *out, const susp_output_meta *m) {
   SUSP_CALL(ctx, susp_h5_group(f, "/meta"));
   SUSP_CALL(ctx, susp_h5_attr_set_int(f, "/meta", "schema_version", SUSP_OUTPUT_SCHEMA_VERSION));
   SUSP_CALL(ctx, susp_h5_attr_set_string(f, "/meta", "format", "susp-run"));
-  SUSP_CALL(ctx, susp_h5_attr_set_string(f, "/meta", "code_version", out_str(m ? m->code_version : NULL)));
+  SUSP_CALL(ctx, susp_h5_attr_set_string(f, "/meta", "code_version",
+                                         out_str(m ? m->code_version : NULL)));
   SUSP_CALL(ctx, susp_h5_attr_set_string(f, "/meta", "git_hash", out_str(m ? m->git_hash : NULL)));
-  SUSP_CALL(ctx, susp_h5_attr_set_string(f, "/meta", "build_flags", out_str(m ? m->build_flags : NULL)));
+  SUSP_CALL(ctx,
+            susp_h5_attr_set_string(f, "/meta", "build_flags", out_str(m ? m->build_flags : NULL)));
   SUSP_CALL(ctx, susp_h5_write_string(f, "/meta/case", out_str(m ? m->case_text : NULL)));
   size_t ns = m && m->seeds && m->nseeds > 0 ? (size_t)m->nseeds : 0;
   SUSP_CALL(ctx, susp_h5_write(f, "/meta/seeds", SUSP_H5_UINT64, 1, &ns, ns ? m->seeds : NULL));
@@ -223,7 +226,9 @@ static int out_flush_local(susp_output *out) {
   return SUSP_OK;
 }
 
-int susp_output_flush(susp_output *out) { return susp_h5_agree(out->ctx, out_flush_local(out)); }
+int susp_output_flush(susp_output *out) {
+  return susp_h5_agree(out->ctx, out_flush_local(out));
+}
 
 /* ---- particles ------------------------------------------------------------------------------ */
 
@@ -237,7 +242,8 @@ static int out_info_local(susp_output *out, const susp_particles *p) {
   SUSP_CALL(ctx, susp_h5_write_int(out->h5, "/particles/species", 1, &n, p->species));
   int *conn = NULL; /* [n][1]: Polyvertex connectivity 0..n-1 for the XDMF topology */
   SUSP_CALL(ctx, susp_calloc(ctx, n ? n : 1, sizeof *conn, &conn));
-  for (size_t i = 0; i < n; i++) conn[i] = (int)i;
+  for (size_t i = 0; i < n; i++)
+    conn[i] = (int)i;
   int rc = susp_h5_write_int(out->h5, "/particles/connectivity", 2, dims2, conn);
   susp_free(&conn);
   SUSP_CALL(ctx, rc);
@@ -313,9 +319,12 @@ int susp_output_frame_write(susp_output *out, const susp_output_frame *frame) {
   return susp_h5_agree(out->ctx, out_frame_local(out, frame));
 }
 
-int susp_output_frame_count(const susp_output *out) { return out->nframes; }
+int susp_output_frame_count(const susp_output *out) {
+  return out->nframes;
+}
 
-/* ---- fields ----------------------------------------------------------------------------------- */
+/* ---- fields -----------------------------------------------------------------------------------
+ */
 
 static const char FIELDS_HEAD[] =
     "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
@@ -350,8 +359,10 @@ static int fields_xdmf_frame(susp_output *out, const susp_output_fields *f, cons
   for (int k = 0; k < f->nfields; k++) {
     const susp_output_field *fl = &f->fields[k];
     char dims[64];
-    if (fl->ncomp == 1) snprintf(dims, sizeof dims, "%d %d %d", nz, ny, nx);
-    else snprintf(dims, sizeof dims, "%d %d %d %d", nz, ny, nx, fl->ncomp);
+    if (fl->ncomp == 1)
+      snprintf(dims, sizeof dims, "%d %d %d", nz, ny, nx);
+    else
+      snprintf(dims, sizeof dims, "%d %d %d %d", nz, ny, nx, fl->ncomp);
     fprintf(x,
             "        <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\">\n"
             "          <DataItem Dimensions=\"%s\" NumberType=\"Float\" Precision=\"8\" "
@@ -444,7 +455,8 @@ static int diag_append(susp_output *out, const char *name, const char *kind, con
   snprintf(path, sizeof path, "%s/value", grp);
   /* check the row first: nothing of this call is written if it holds a NaN */
   size_t count = 1;
-  for (int d = 0; d < rank; d++) count *= dims[d];
+  for (int d = 0; d < rank; d++)
+    count *= dims[d];
   snprintf(what, sizeof what, "the new row of '%s' of '%s'", path, out->h5_path);
   SUSP_CALL(ctx, susp_h5_check_finite(ctx, what, count, row, rank, dims));
   int exists = 0;
@@ -469,9 +481,8 @@ int susp_output_scalar(susp_output *out, const char *name, const char *units, lo
                        diag_append(out, name, "scalar", units, step, time, 0, NULL, &value));
 }
 
-static int out_tensor_local(susp_output *out, const char *name, const char *units,
-                            long long step, double time, int rank, const size_t *dims,
-                            const double *data) {
+static int out_tensor_local(susp_output *out, const char *name, const char *units, long long step,
+                            double time, int rank, const size_t *dims, const double *data) {
   SUSP_CHECK(out->ctx, rank >= 1 && rank <= 3 && dims && data, SUSP_ERR_INTERNAL,
              "diagnostic '%s': tensor rank %d outside [1, 3]", out_str(name), rank);
   SUSP_CALL(out->ctx, diag_append(out, name, "tensor", units, step, time, rank, dims, data));
@@ -480,13 +491,12 @@ static int out_tensor_local(susp_output *out, const char *name, const char *unit
 
 int susp_output_tensor(susp_output *out, const char *name, const char *units, long long step,
                        double time, int rank, const size_t *dims, const double *data) {
-  return susp_h5_agree(out->ctx,
-                       out_tensor_local(out, name, units, step, time, rank, dims, data));
+  return susp_h5_agree(out->ctx, out_tensor_local(out, name, units, step, time, rank, dims, data));
 }
 
-static int out_profile_local(susp_output *out, const char *name, const char *units,
-                             long long step, double time, int nbins, int ncomp,
-                             const double *edges, const double *values) {
+static int out_profile_local(susp_output *out, const char *name, const char *units, long long step,
+                             double time, int nbins, int ncomp, const double *edges,
+                             const double *values) {
   susp_ctx *ctx = out->ctx;
   SUSP_CHECK(ctx, nbins > 0 && ncomp > 0 && edges && values, SUSP_ERR_INTERNAL,
              "diagnostic '%s': profile with %d bins, %d components", out_str(name), nbins, ncomp);
@@ -500,8 +510,8 @@ static int out_profile_local(susp_output *out, const char *name, const char *uni
   SUSP_CALL(ctx, susp_h5_check_finite(ctx, what, ne, edges, 1, &ne));
   int exists = 0;
   SUSP_CALL(ctx, susp_h5_exists(out->h5, path, &exists));
-  SUSP_CALL(ctx, diag_append(out, name, "profile", units, step, time, ncomp == 1 ? 1 : 2, dims,
-                             values));
+  SUSP_CALL(ctx,
+            diag_append(out, name, "profile", units, step, time, ncomp == 1 ? 1 : 2, dims, values));
   if (!exists) SUSP_CALL(ctx, susp_h5_write_double(out->h5, path, 1, &ne, edges));
   return SUSP_OK;
 }
@@ -509,11 +519,12 @@ static int out_profile_local(susp_output *out, const char *name, const char *uni
 int susp_output_profile(susp_output *out, const char *name, const char *units, long long step,
                         double time, int nbins, int ncomp, const double *edges,
                         const double *values) {
-  return susp_h5_agree(out->ctx, out_profile_local(out, name, units, step, time, nbins, ncomp,
-                                                   edges, values));
+  return susp_h5_agree(
+      out->ctx, out_profile_local(out, name, units, step, time, nbins, ncomp, edges, values));
 }
 
-/* ---- summary.json ----------------------------------------------------------------------------- */
+/* ---- summary.json -----------------------------------------------------------------------------
+ */
 
 struct susp_summary {
   susp_ctx *ctx;
@@ -563,10 +574,9 @@ void susp_summary_destroy(susp_summary **s) {
 }
 
 /* The object holding the last segment of a dotted key (created on the way) and that segment. */
-static int sum_parent(susp_summary *s, const char *key, json_t **parent, char *leaf,
-                      size_t len) {
-  SUSP_CHECK(s->ctx, key && key[0] && strlen(key) < len, SUSP_ERR_INTERNAL,
-             "bad summary key '%s'", key ? key : "(null)");
+static int sum_parent(susp_summary *s, const char *key, json_t **parent, char *leaf, size_t len) {
+  SUSP_CHECK(s->ctx, key && key[0] && strlen(key) < len, SUSP_ERR_INTERNAL, "bad summary key '%s'",
+             key ? key : "(null)");
   json_t *obj = s->root;
   const char *seg = key;
   for (const char *dot; (dot = strchr(seg, '.')) != NULL; seg = dot + 1) {
@@ -607,8 +617,8 @@ static int sum_set(susp_summary *s, const char *key, json_t *v) {
 static int sum_finite(susp_summary *s, const char *key, int n, const double *v) {
   char what[600];
   snprintf(what, sizeof what, "summary key '%s'", key ? key : "(null)");
-  SUSP_CALL(s->ctx, susp_h5_check_finite(s->ctx, what, (size_t)n, v, n > 1 ? 1 : 0,
-                                         (size_t[]){(size_t)n}));
+  SUSP_CALL(s->ctx,
+            susp_h5_check_finite(s->ctx, what, (size_t)n, v, n > 1 ? 1 : 0, (size_t[]){(size_t)n}));
   return SUSP_OK;
 }
 
@@ -636,7 +646,8 @@ int susp_summary_set_string(susp_summary *s, const char *key, const char *value)
 int susp_summary_set_numbers(susp_summary *s, const char *key, int n, const double *values) {
   SUSP_CALL(s->ctx, sum_finite(s, key, n, values));
   json_t *a = json_array();
-  for (int k = 0; a && k < n; k++) json_array_append_new(a, json_real(values[k]));
+  for (int k = 0; a && k < n; k++)
+    json_array_append_new(a, json_real(values[k]));
   SUSP_CALL(s->ctx, sum_set(s, key, a));
   return SUSP_OK;
 }
@@ -664,9 +675,10 @@ int susp_summary_add_validation(susp_summary *s, const susp_summary_check *c, in
   double err = fabs(c->computed - c->reference);
   int ok = err <= fmax(c->abs_tol, c->rel_tol * fabs(c->reference));
   json_t *o = json_pack("{s:s, s:f, s:f, s:f, s:f, s:f, s:b}", "source", out_str(c->source),
-                        "reference", c->reference, "computed", c->computed, "error", err,
-                        "abs_tol", c->abs_tol, "rel_tol", c->rel_tol, "passed", ok);
-  if (o && c->reference != 0) json_object_set_new(o, "rel_error", json_real(err / fabs(c->reference)));
+                        "reference", c->reference, "computed", c->computed, "error", err, "abs_tol",
+                        c->abs_tol, "rel_tol", c->rel_tol, "passed", ok);
+  if (o && c->reference != 0)
+    json_object_set_new(o, "rel_error", json_real(err / fabs(c->reference)));
   json_t *parent = NULL;
   char leaf[512];
   SUSP_CALL(s->ctx, sum_parent(s, "validation.x", &parent, leaf, sizeof leaf));
@@ -705,7 +717,8 @@ int susp_summary_add_timers(susp_summary *s, const susp_ctx *ctx) {
   json_t *parent = NULL;
   char leaf[64];
   SUSP_CALL(s->ctx, sum_parent(s, "timers.x", &parent, leaf, sizeof leaf));
-  for (int k = 0; k < n; k++) SUSP_CALL(s->ctx, sum_timer(s, ctx, parent, k));
+  for (int k = 0; k < n; k++)
+    SUSP_CALL(s->ctx, sum_timer(s, ctx, parent, k));
   return SUSP_OK;
 }
 

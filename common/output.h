@@ -89,8 +89,8 @@ typedef struct susp_output_field {
 typedef struct susp_output_fields {
   long long step;
   double time;
-  int dims[3];              /* nx, ny, nz */
-  const double *coords[3];  /* x [nx], y [ny], z [nz] (non-uniform allowed, e.g. Chebyshev) */
+  int dims[3];             /* nx, ny, nz */
+  const double *coords[3]; /* x [nx], y [ny], z [nz] (non-uniform allowed, e.g. Chebyshev) */
   int nfields;
   const susp_output_field *fields; /* [nfields] */
 } susp_output_fields;

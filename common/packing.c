@@ -11,11 +11,11 @@
  * side (an overdamped step of the harmonic repulsion E = 1/2 sum delta^2); OMEGA < 1 keeps the
  * Jacobi-style update stable with several contacts per particle. */
 static const double PACK_OMEGA = 0.5;
-static const double PACK_STEP_TOL = 0.01;   /* overlap / abar accepted during growth steps */
-static const int PACK_STEP_ITERS = 10;      /* relaxation steps per growth step (at most) */
-static const double PACK_SKIN = 0.3;        /* neighbour skin (units of a_large) */
+static const double PACK_STEP_TOL = 0.01;     /* overlap / abar accepted during growth steps */
+static const int PACK_STEP_ITERS = 10;        /* relaxation steps per growth step (at most) */
+static const double PACK_SKIN = 0.3;          /* neighbour skin (units of a_large) */
 static const long PACK_SEED_ATTEMPTS = 20000; /* random tries per particle before lowering s */
-static const double PACK_COMPACT_TOL = 2e-3; /* clouds: accept |phi / phi_target - 1| <= tol */
+static const double PACK_COMPACT_TOL = 2e-3;  /* clouds: accept |phi / phi_target - 1| <= tol */
 
 /* ---- random numbers: xoshiro256** (Blackman & Vigna 2018) seeded by splitmix64 ---- */
 typedef struct pack_rng {
@@ -30,10 +30,13 @@ static uint64_t splitmix64(uint64_t *x) {
 }
 
 static void rng_seed(pack_rng *r, uint64_t seed) {
-  for (int k = 0; k < 4; k++) r->s[k] = splitmix64(&seed);
+  for (int k = 0; k < 4; k++)
+    r->s[k] = splitmix64(&seed);
 }
 
-static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+static uint64_t rotl(uint64_t x, int k) {
+  return (x << k) | (x >> (64 - k));
+}
 
 static uint64_t rng_next(pack_rng *r) {
   uint64_t *s = r->s;
@@ -48,7 +51,9 @@ static uint64_t rng_next(pack_rng *r) {
 }
 
 /* Uniform in [0, 1) with 53 random bits. */
-static double rng_uniform(pack_rng *r) { return (double)(rng_next(r) >> 11) * 0x1.0p-53; }
+static double rng_uniform(pack_rng *r) {
+  return (double)(rng_next(r) >> 11) * 0x1.0p-53;
+}
 
 /* ---- the packer ---- */
 typedef struct packer {
@@ -92,10 +97,14 @@ static int is_cloud(const susp_packing_params *par) {
 
 static double region_volume(const susp_domain *dom, const susp_packing_params *par) {
   switch (par->region) {
-  case SUSP_PACKING_PLUG: return dom->length[0] * dom->length[1] * (par->z1 - par->z0);
-  case SUSP_PACKING_CYLINDER: return M_PI * par->radius * par->radius * dom->length[0];
-  case SUSP_PACKING_SPHERE: return 4.0 / 3.0 * M_PI * pow(par->radius, 3);
-  default: return susp_domain_volume(dom);
+  case SUSP_PACKING_PLUG:
+    return dom->length[0] * dom->length[1] * (par->z1 - par->z0);
+  case SUSP_PACKING_CYLINDER:
+    return M_PI * par->radius * par->radius * dom->length[0];
+  case SUSP_PACKING_SPHERE:
+    return 4.0 / 3.0 * M_PI * pow(par->radius, 3);
+  default:
+    return susp_domain_volume(dom);
   }
 }
 
@@ -114,7 +123,8 @@ static int check_params(susp_ctx *ctx, const susp_domain *dom, const susp_packin
              par->lambda);
   SUSP_CHECK(ctx, par->small_fraction >= 0.0 && par->small_fraction <= 1.0, SUSP_ERR_INPUT,
              "small-particle fraction %g must be in [0, 1]", par->small_fraction);
-  SUSP_CHECK(ctx, par->rho_ratio >= 1.0, SUSP_ERR_INPUT, "rho ratio %g must be >= 1", par->rho_ratio);
+  SUSP_CHECK(ctx, par->rho_ratio >= 1.0, SUSP_ERR_INPUT, "rho ratio %g must be >= 1",
+             par->rho_ratio);
   SUSP_CHECK(ctx, par->seed_radius_factor > 0.0 && par->seed_radius_factor <= 1.0, SUSP_ERR_INPUT,
              "seed radius factor %g must be in (0, 1]", par->seed_radius_factor);
   SUSP_CHECK(ctx, par->min_gap > 0.0 && par->min_gap < 0.1, SUSP_ERR_INPUT,
@@ -134,9 +144,11 @@ static int check_params(susp_ctx *ctx, const susp_domain *dom, const susp_packin
                par->radius, d);
     for (int k = par->region == SUSP_PACKING_CYLINDER ? 1 : 0; k < 3; k++) {
       const double c = par->center[k], L = dom->length[k];
-      SUSP_CHECK(ctx, dom->periodic[k] ? 2 * par->radius <= L : (c - par->radius >= 0 && c + par->radius <= L),
+      SUSP_CHECK(ctx,
+                 dom->periodic[k] ? 2 * par->radius <= L
+                                  : (c - par->radius >= 0 && c + par->radius <= L),
                  SUSP_ERR_INPUT, "cloud (centre %c = %g, radius %g) does not fit in L_%c = %g",
-                 "xyz"[k], c, par->radius, "xyz"[k], L);
+                 "xyz"[k], c, par -> radius, "xyz"[k], L);
     }
   }
   return SUSP_OK;
@@ -150,7 +162,8 @@ static void assign_radii(packer *pk, int n_small) {
 
 /* Offset of x from the cloud's axis (cylinder: y, z) or centre (sphere), minimum image. */
 static void cloud_offset(const packer *pk, const double *x, double d[3]) {
-  for (int k = 0; k < 3; k++) d[k] = x[k] - pk->par->center[k];
+  for (int k = 0; k < 3; k++)
+    d[k] = x[k] - pk->par->center[k];
   susp_domain_min_image(pk->dom, d);
   if (pk->par->region == SUSP_PACKING_CYLINDER) d[0] = 0.0;
 }
@@ -195,7 +208,8 @@ static int grid_setup(packer *pk, double w) {
   }
   susp_free(&pk->head);
   SUSP_CALL(pk->ctx, susp_calloc(pk->ctx, (size_t)total, sizeof(int), &pk->head));
-  for (long c = 0; c < total; c++) pk->head[c] = -1;
+  for (long c = 0; c < total; c++)
+    pk->head[c] = -1;
   return SUSP_OK;
 }
 
@@ -211,13 +225,16 @@ static int grid_stencil(const packer *pk, int k, int c, int out[3]) {
   const int nc = pk->ncell[k];
   int m = 0;
   if (pk->dom->periodic[k] && nc < 3) {
-    for (int q = 0; q < nc; q++) out[m++] = q;
+    for (int q = 0; q < nc; q++)
+      out[m++] = q;
     return m;
   }
   for (int dc = -1; dc <= 1; dc++) {
     int q = c + dc;
-    if (pk->dom->periodic[k]) q = (q + nc) % nc;
-    else if (q < 0 || q >= nc) continue;
+    if (pk->dom->periodic[k])
+      q = (q + nc) % nc;
+    else if (q < 0 || q >= nc)
+      continue;
     out[m++] = q;
   }
   return m;
@@ -226,14 +243,16 @@ static int grid_stencil(const packer *pk, int k, int c, int out[3]) {
 /* 1 if a sphere of radius r at x overlaps none of the placed ones (seeding radii s a_j). */
 static int grid_free(const packer *pk, const double *x, double r, double s) {
   int st[3][3], m[3];
-  for (int k = 0; k < 3; k++) m[k] = grid_stencil(pk, k, grid_coord(pk, x, k), st[k]);
+  for (int k = 0; k < 3; k++)
+    m[k] = grid_stencil(pk, k, grid_coord(pk, x, k), st[k]);
   for (int a = 0; a < m[0]; a++)
     for (int b = 0; b < m[1]; b++)
       for (int c = 0; c < m[2]; c++)
         for (int j = pk->head[(st[0][a] * pk->ncell[1] + st[1][b]) * pk->ncell[2] + st[2][c]];
              j >= 0; j = pk->next[j]) {
           double d[3];
-          for (int k = 0; k < 3; k++) d[k] = pk->pos[3 * j + k] - x[k];
+          for (int k = 0; k < 3; k++)
+            d[k] = pk->pos[3 * j + k] - x[k];
           susp_domain_min_image(pk->dom, d);
           const double rr = r + s * pk->a[j];
           if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < rr * rr) return 0;
@@ -280,7 +299,8 @@ static int seed_particles(packer *pk, double *s_used) {
     }
     susp_log_debug(pk->ctx, "packing: seeding at %.3f a stalled; retrying smaller", s);
   }
-  SUSP_CHECK(pk->ctx, 0, SUSP_ERR_NOT_CONVERGED, "packing: random seeding failed even at %.3f a", s);
+  SUSP_CHECK(pk->ctx, 0, SUSP_ERR_NOT_CONVERGED, "packing: random seeding failed even at %.3f a",
+             s);
   return SUSP_OK;
 }
 
@@ -293,7 +313,8 @@ static void confine(packer *pk) {
     double *x = pk->pos + 3 * i;
     const double r = pk->sig[i];
     if (dom->kind == SUSP_DOMAIN_CHANNEL) x[1] = fmin(fmax(x[1], r), dom->length[1] - r);
-    if (pk->par->region == SUSP_PACKING_PLUG) x[2] = fmin(fmax(x[2], pk->par->z0 + r), pk->par->z1 - r);
+    if (pk->par->region == SUSP_PACKING_PLUG)
+      x[2] = fmin(fmax(x[2], pk->par->z0 + r), pk->par->z1 - r);
   }
 }
 
@@ -319,7 +340,8 @@ static int relax_step(packer *pk, double tol, double *worst) {
     }
   }
   if (*worst <= tol) return SUSP_OK;
-  for (int q = 0; q < 3 * pk->n; q++) pk->pos[q] += pk->disp[q];
+  for (int q = 0; q < 3 * pk->n; q++)
+    pk->pos[q] += pk->disp[q];
   pk->iterations++;
   return SUSP_OK;
 }
@@ -339,10 +361,13 @@ static int relax(packer *pk, double tol, long max_steps, int *ok) {
 }
 
 /* Final tolerance: packing radii a (1 + 2 g) with overlap <= 3 g abar give gaps >= g abar. */
-static double final_tol(const packer *pk) { return 3.0 * pk->par->min_gap; }
+static double final_tol(const packer *pk) {
+  return 3.0 * pk->par->min_gap;
+}
 
 static void set_radii(packer *pk, double scale) {
-  for (int i = 0; i < pk->n; i++) pk->sig[i] = scale * pk->a[i] * (1.0 + 2.0 * pk->par->min_gap);
+  for (int i = 0; i < pk->n; i++)
+    pk->sig[i] = scale * pk->a[i] * (1.0 + 2.0 * pk->par->min_gap);
 }
 
 static int inflate(packer *pk, double s) {
@@ -396,7 +421,8 @@ static void cloud_rescale(packer *pk, double phi, double r_eff, double m_d2, dou
   for (int i = 0; i < pk->n; i++) {
     double d[3];
     cloud_offset(pk, pk->pos + 3 * i, d);
-    for (int k = 0; k < 3; k++) pk->pos[3 * i + k] += (c - 1.0) * d[k];
+    for (int k = 0; k < 3; k++)
+      pk->pos[3 * i + k] += (c - 1.0) * d[k];
   }
 }
 
@@ -421,7 +447,8 @@ static int cloud_adjust(packer *pk, susp_packing_stats *st) {
 
 /* ---- results ---- */
 static int final_gaps(packer *pk, susp_packing_stats *st) {
-  for (int i = 0; i < pk->n; i++) pk->sig[i] = 1.5 * pk->a[i];
+  for (int i = 0; i < pk->n; i++)
+    pk->sig[i] = 1.5 * pk->a[i];
   susp_neighbor_invalidate(pk->nb);
   SUSP_CALL(pk->ctx, susp_neighbor_update(pk->nb, pk->n, pk->pos, pk->sig, NULL));
   susp_pair_list pl;
@@ -433,8 +460,9 @@ static int final_gaps(packer *pk, susp_packing_stats *st) {
   }
   st->min_wall_gap = INFINITY;
   for (int i = 0; pk->dom->kind == SUSP_DOMAIN_CHANNEL && i < pk->n; i++)
-    st->min_wall_gap = fmin(st->min_wall_gap,
-                            (susp_domain_wall_distance(pk->dom, pk->pos + 3 * i) - pk->a[i]) / pk->a[i]);
+    st->min_wall_gap =
+        fmin(st->min_wall_gap,
+             (susp_domain_wall_distance(pk->dom, pk->pos + 3 * i) - pk->a[i]) / pk->a[i]);
   return SUSP_OK;
 }
 
@@ -481,7 +509,8 @@ static int pack(packer *pk, int n_small, susp_particles **p, susp_packing_stats 
   SUSP_CALL(pk->ctx, seed_particles(pk, &st->seed_radius_factor));
   SUSP_CALL(pk->ctx, inflate(pk, st->seed_radius_factor));
   double v = 0.0;
-  for (int i = 0; i < pk->n; i++) v += 4.0 / 3.0 * M_PI * pow(pk->a[i], 3);
+  for (int i = 0; i < pk->n; i++)
+    v += 4.0 / 3.0 * M_PI * pow(pk->a[i], 3);
   st->phi = st->phi_inflated = v / region_volume(pk->dom, pk->par);
   if (is_cloud(pk->par)) SUSP_CALL(pk->ctx, cloud_adjust(pk, st));
   SUSP_CALL(pk->ctx, final_gaps(pk, st));
@@ -517,8 +546,9 @@ int susp_packing_generate(susp_ctx *ctx, const susp_domain *dom, const susp_pack
   const int rc = pack(&pk, n_small, p, &st);
   packer_free(&pk);
   if (rc) return susp_error_trace(ctx, rc, __FILE__, __LINE__, __func__, "pack");
-  susp_log_info(ctx, "packing: %d particles, phi %.4f (target %.4f), min gap %.2e abar, %ld steps, %.2f s",
-                st.n, st.phi, st.phi_target, st.min_gap, st.relax_iterations, st.seconds);
+  susp_log_info(
+      ctx, "packing: %d particles, phi %.4f (target %.4f), min gap %.2e abar, %ld steps, %.2f s",
+      st.n, st.phi, st.phi_target, st.min_gap, st.relax_iterations, st.seconds);
   if (stats) *stats = st;
   return SUSP_OK;
 }
@@ -528,8 +558,8 @@ int susp_packing_generate(susp_ctx *ctx, const susp_domain *dom, const susp_pack
 /* Add Y_6m(u) for m = 0..6 to (re, im), up to the Condon-Shortley sign (irrelevant in |q_m|):
  * Y_6m = N_6m Ptilde_6m(cos theta) (x + i y)^m with P_6m = sin^m(theta) Ptilde_6m. */
 static void y6_add(const double u[3], double re[7], double im[7]) {
-  static const double fact[13] = {1, 1, 2, 6, 24, 120, 720, 5040, 40320, 362880, 3628800,
-                                  39916800, 479001600};
+  static const double fact[13] = {1,    1,     2,      6,       24,       120,      720,
+                                  5040, 40320, 362880, 3628800, 39916800, 479001600};
   const double x = u[2];
   double cr = 1.0, ci = 0.0, dfact = 1.0; /* (u_x + i u_y)^m, (2m - 1)!! */
   for (int m = 0; m <= 6; m++) {
@@ -554,7 +584,8 @@ int susp_packing_q6(susp_ctx *ctx, const susp_domain *dom, const susp_particles 
   SUSP_CHECK(ctx, bond_factor > 0.0, SUSP_ERR_INPUT, "Q6 bond factor %g must be > 0", bond_factor);
   double *ext = NULL; /* [n] */
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)p->n + 1, sizeof(double), &ext));
-  for (int i = 0; i < p->n; i++) ext[i] = bond_factor * p->radius[i];
+  for (int i = 0; i < p->n; i++)
+    ext[i] = bond_factor * p->radius[i];
   susp_neighbor *nb = NULL;
   int rc = susp_neighbor_create(ctx, dom, 0.0, &nb);
   if (!rc) rc = susp_neighbor_update(nb, p->n, p->pos, ext, NULL);
@@ -562,7 +593,8 @@ int susp_packing_q6(susp_ctx *ctx, const susp_domain *dom, const susp_particles 
   if (!rc) rc = susp_neighbor_pairs(nb, &pl);
   double re[7] = {0}, im[7] = {0};
   for (long t = 0; !rc && t < pl.npairs; t++) {
-    const double u[3] = {pl.r[3 * t] / pl.dist[t], pl.r[3 * t + 1] / pl.dist[t], pl.r[3 * t + 2] / pl.dist[t]};
+    const double u[3] = {pl.r[3 * t] / pl.dist[t], pl.r[3 * t + 1] / pl.dist[t],
+                         pl.r[3 * t + 2] / pl.dist[t]};
     y6_add(u, re, im);
   }
   const long nbond = rc ? 0 : pl.npairs;
@@ -570,7 +602,8 @@ int susp_packing_q6(susp_ctx *ctx, const susp_domain *dom, const susp_particles 
   susp_free(&ext);
   if (rc) return susp_error_trace(ctx, rc, __FILE__, __LINE__, __func__, "bond search");
   double sum = 0.0; /* |q_0|^2 + 2 sum_{m>0} |q_m|^2, since |q_{-m}| = |q_m| */
-  for (int m = 0; m <= 6; m++) sum += (m ? 2.0 : 1.0) * (re[m] * re[m] + im[m] * im[m]);
+  for (int m = 0; m <= 6; m++)
+    sum += (m ? 2.0 : 1.0) * (re[m] * re[m] + im[m] * im[m]);
   *q6 = nbond ? sqrt(4.0 * M_PI / 13.0 * sum) / (double)nbond : 0.0;
   if (nbonds) *nbonds = nbond;
   return SUSP_OK;

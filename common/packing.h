@@ -72,7 +72,7 @@ typedef struct susp_packing_stats {
   double min_wall_gap;       /* min over particles of (h - a_i)/a_i (channel); INFINITY else */
   long seeding_attempts;
   long relax_iterations;
-  long rebuilds;             /* neighbour-list rebuilds */
+  long rebuilds; /* neighbour-list rebuilds */
   double seconds;
 } susp_packing_stats;
 

@@ -13,9 +13,12 @@ int susp_particles_create(susp_ctx *ctx, int n, susp_particles **out) {
   SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof *p, &p));
   p->n = n;
   size_t m = n > 0 ? (size_t)n : 1;
-  if (susp_calloc(ctx, 3 * m, sizeof(double), &p->pos) || susp_calloc(ctx, 4 * m, sizeof(double), &p->quat) ||
-      susp_calloc(ctx, m, sizeof(double), &p->radius) || susp_calloc(ctx, m, sizeof(double), &p->rho) ||
-      susp_calloc(ctx, m, sizeof(int), &p->species) || susp_calloc(ctx, 3 * m, sizeof(double), &p->force_ext) ||
+  if (susp_calloc(ctx, 3 * m, sizeof(double), &p->pos) ||
+      susp_calloc(ctx, 4 * m, sizeof(double), &p->quat) ||
+      susp_calloc(ctx, m, sizeof(double), &p->radius) ||
+      susp_calloc(ctx, m, sizeof(double), &p->rho) ||
+      susp_calloc(ctx, m, sizeof(int), &p->species) ||
+      susp_calloc(ctx, 3 * m, sizeof(double), &p->force_ext) ||
       susp_calloc(ctx, 3 * m, sizeof(double), &p->torque_ext)) {
     susp_particles_destroy(&p);
     return SUSP_ERR_MEMORY;
@@ -58,19 +61,22 @@ int susp_particles_copy(susp_ctx *ctx, const susp_particles *src, susp_particles
 
 double susp_particles_volume(const susp_particles *p) {
   double v = 0.0;
-  for (int i = 0; i < p->n; i++) v += 4.0 / 3.0 * M_PI * p->radius[i] * p->radius[i] * p->radius[i];
+  for (int i = 0; i < p->n; i++)
+    v += 4.0 / 3.0 * M_PI * p->radius[i] * p->radius[i] * p->radius[i];
   return v;
 }
 
 double susp_particles_max_radius(const susp_particles *p) {
   double m = 0.0;
-  for (int i = 0; i < p->n; i++) m = fmax(m, p->radius[i]);
+  for (int i = 0; i < p->n; i++)
+    m = fmax(m, p->radius[i]);
   return m;
 }
 
 double susp_particles_max_rho(const susp_particles *p) {
   double m = 0.0;
-  for (int i = 0; i < p->n; i++) m = fmax(m, p->rho[i]);
+  for (int i = 0; i < p->n; i++)
+    m = fmax(m, p->rho[i]);
   return m;
 }
 
@@ -85,9 +91,11 @@ enum { CSV_NKNOWN = sizeof csv_names / sizeof csv_names[0] };
 
 static void csv_trim(char *s) {
   char *e = s + strlen(s);
-  while (e > s && (e[-1] == '\n' || e[-1] == '\r' || e[-1] == ' ' || e[-1] == '\t')) *--e = '\0';
+  while (e > s && (e[-1] == '\n' || e[-1] == '\r' || e[-1] == ' ' || e[-1] == '\t'))
+    *--e = '\0';
   char *b = s;
-  while (*b == ' ' || *b == '\t') b++;
+  while (*b == ' ' || *b == '\t')
+    b++;
   if (b != s) memmove(s, b, strlen(b) + 1);
 }
 
@@ -102,12 +110,14 @@ static int csv_split(char *line, char *fields[CSV_MAX_COLS]) {
     *c = '\0';
     s = c + 1;
   }
-  for (int i = 0; i < n; i++) csv_trim(fields[i]);
+  for (int i = 0; i < n; i++)
+    csv_trim(fields[i]);
   return n;
 }
 
 static int csv_is_blank_or_comment(const char *line) {
-  while (*line == ' ' || *line == '\t') line++;
+  while (*line == ' ' || *line == '\t')
+    line++;
   return *line == '\0' || *line == '\n' || *line == '\r' || *line == '#';
 }
 
@@ -115,7 +125,8 @@ static int csv_map_header(susp_ctx *ctx, const char *path, char *header, int col
                           int *ncols) {
   char *fields[CSV_MAX_COLS];
   *ncols = csv_split(header, fields);
-  for (int k = 0; k < CSV_NKNOWN; k++) col_of[k] = -1;
+  for (int k = 0; k < CSV_NKNOWN; k++)
+    col_of[k] = -1;
   for (int c = 0; c < *ncols; c++) {
     int known = -1;
     for (int k = 0; k < CSV_NKNOWN; k++)
@@ -153,13 +164,15 @@ static int csv_parse_row(susp_ctx *ctx, const char *path, int lineno, char *line
 
 static void csv_store(susp_particles *p, int i, const int col_of[CSV_NKNOWN],
                       const double v[CSV_NKNOWN], double rho_ratio) {
-  for (int d = 0; d < 3; d++) p->pos[3 * i + d] = v[d];
+  for (int d = 0; d < 3; d++)
+    p->pos[3 * i + d] = v[d];
   p->radius[i] = v[3];
   p->rho[i] = col_of[4] >= 0 ? v[4] : rho_ratio * v[3];
   p->species[i] = col_of[5] >= 0 ? (int)v[5] : 0;
   if (col_of[6] >= 0) {
     double nq = sqrt(v[6] * v[6] + v[7] * v[7] + v[8] * v[8] + v[9] * v[9]);
-    for (int d = 0; d < 4; d++) p->quat[4 * i + d] = v[6 + d] / nq;
+    for (int d = 0; d < 4; d++)
+      p->quat[4 * i + d] = v[6 + d] / nq;
   }
   for (int d = 0; d < 3; d++) {
     p->force_ext[3 * i + d] = col_of[10 + d] >= 0 ? v[10 + d] : 0.0;
@@ -244,7 +257,8 @@ static int h5_read_particles(susp_ctx *ctx, susp_h5 *f, const char *path, int fr
   int rank = 0;
   size_t dims[SUSP_H5_MAX_RANK];
   SUSP_CALL(ctx, susp_h5_info(f, "/particles/radius", &type, &rank, dims));
-  SUSP_CHECK(ctx, rank == 1 && dims[0] > 0, SUSP_ERR_INPUT, "%s: /particles/radius is not [n]", path);
+  SUSP_CHECK(ctx, rank == 1 && dims[0] > 0, SUSP_ERR_INPUT, "%s: /particles/radius is not [n]",
+             path);
   const int n = (int)dims[0];
   int nframes = 0;
   SUSP_CALL(ctx, h5_count_frames(f, &nframes));

@@ -53,9 +53,9 @@ static const susp_opt_def particles_defs[] = {
     {"particles.frame", SUSP_OPT_INT, "-1", -1e9, 1e9, NULL, 0,
      "hdf5: output frame of the run.h5 to start from (-1: the last)"},
     {"particles.file", SUSP_OPT_STRING, "", 0, 0, NULL, 0,
-     "CSV (header x,y,z,radius[,rho,species,qw..qz,fx..fz,tx..tz]) or run.h5, relative to the case"},
-    {"particles.count", SUSP_OPT_INT, "0", 0, 1e9, NULL, 0,
-     "number of particles of a lattice"},
+     "CSV (header x,y,z,radius[,rho,species,qw..qz,fx..fz,tx..tz]) or run.h5, relative to the "
+     "case"},
+    {"particles.count", SUSP_OPT_INT, "0", 0, 1e9, NULL, 0, "number of particles of a lattice"},
     {"particles.volume_fraction", SUSP_OPT_REAL, "0.1", 0, 0.6, NULL, 0,
      "generate: target volume fraction of the region (clouds: docs/packing.md)"},
     {"particles.radius", SUSP_OPT_REAL, "1", 1e-9, BIG, NULL, 0, "radius a of the large particles"},
@@ -125,9 +125,9 @@ static const susp_opt_table particles_table = {"particles", particles_defs};
 static const susp_opt_table contact_table = {"contact", contact_defs};
 static const susp_opt_table time_table = {"time", time_defs};
 static const susp_opt_table output_table = {"output", output_defs};
-static const susp_opt_table *const common_tables[] = {
-    &scene_table, &domain_table, &flow_table, &particles_table,
-    &contact_table, &time_table, &output_table};
+static const susp_opt_table *const common_tables[] = {&scene_table,     &domain_table,  &flow_table,
+                                                      &particles_table, &contact_table, &time_table,
+                                                      &output_table};
 
 int susp_scene_option_tables(const susp_opt_table *const **tables) {
   *tables = common_tables;
@@ -139,14 +139,17 @@ int susp_scene_option_tables(const susp_opt_table *const **tables) {
 static const char *const effect_names[SUSP_NEFFECTS] = {
     "rotation", "stresslet", "lubrication", "contact", "wall_contact", "external_force"};
 
-const char *susp_effect_name(int i) { return i >= 0 && i < SUSP_NEFFECTS ? effect_names[i] : "?"; }
+const char *susp_effect_name(int i) {
+  return i >= 0 && i < SUSP_NEFFECTS ? effect_names[i] : "?";
+}
 
 void susp_effects_format(unsigned effects, char *buf, int len) {
   int w = 0;
   buf[0] = '\0';
   for (int i = 0; i < SUSP_NEFFECTS; i++)
     if (effects & (1u << i))
-      w += snprintf(buf + w, (size_t)(len > w ? len - w : 0), "%s%s", w ? "," : "", effect_names[i]);
+      w +=
+          snprintf(buf + w, (size_t)(len > w ? len - w : 0), "%s%s", w ? "," : "", effect_names[i]);
   if (w == 0) snprintf(buf, (size_t)len, "none");
 }
 
@@ -155,8 +158,8 @@ void susp_effects_format(unsigned effects, char *buf, int len) {
 static int scene_read_domain(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
   const double *len = NULL;
   susp_options_get_reals(o, "domain.length", &len);
-  susp_domain_kind kind = susp_options_get_choice(o, "domain.kind") == 1 ? SUSP_DOMAIN_CHANNEL
-                                                                          : SUSP_DOMAIN_PERIODIC;
+  susp_domain_kind kind =
+      susp_options_get_choice(o, "domain.kind") == 1 ? SUSP_DOMAIN_CHANNEL : SUSP_DOMAIN_PERIODIC;
   SUSP_CALL(ctx, susp_domain_init(ctx, kind, len, &s->domain));
   return SUSP_OK;
 }
@@ -175,7 +178,8 @@ static int scene_read_flow(susp_ctx *ctx, const susp_options *o, susp_scene *s) 
   f->pressure_gradient = susp_options_get_real(o, "flow.pressure_gradient");
   const double *g = NULL;
   susp_options_get_reals(o, "flow.gradient", &g);
-  for (int k = 0; k < 9; k++) f->gradient[k] = g[k];
+  for (int k = 0; k < 9; k++)
+    f->gradient[k] = g[k];
   f->schedule = (susp_schedule_kind)susp_options_get_choice(o, "flow.schedule");
   f->period = susp_options_get_real(o, "flow.period");
   f->smoothing = susp_options_get_real(o, "flow.smoothing");
@@ -210,7 +214,8 @@ static int scene_read_effects(susp_ctx *ctx, const susp_options *o, susp_scene *
   if (has_torque && !(s->effects & SUSP_EFFECT_ROTATION))
     return susp_options_error(o, "particles.torque",
                               "a torque needs the effect rotation in scene.effects");
-  for (int k = 0; k < 3; k++) s->gravity[k] = F[k];
+  for (int k = 0; k < 3; k++)
+    s->gravity[k] = F[k];
   (void)ctx;
   return SUSP_OK;
 }
@@ -218,8 +223,8 @@ static int scene_read_effects(susp_ctx *ctx, const susp_options *o, susp_scene *
 static int scene_read_contact(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
   susp_contact_params *c = &s->contact;
   *c = susp_contact_params_default();
-  c->model = susp_options_get_int(o, "contact.model") == 2 ? SUSP_CONTACT_MODEL_II
-                                                            : SUSP_CONTACT_MODEL_I;
+  c->model =
+      susp_options_get_int(o, "contact.model") == 2 ? SUSP_CONTACT_MODEL_II : SUSP_CONTACT_MODEL_I;
   c->f_ref = susp_options_get_real(o, "contact.F_ref");
   c->wall_f_ref = susp_options_get_real(o, "contact.wall_F_ref");
   c->pair_contact = (s->effects & SUSP_EFFECT_CONTACT) != 0;
@@ -227,7 +232,9 @@ static int scene_read_contact(susp_ctx *ctx, const susp_options *o, susp_scene *
   const int active = c->pair_contact || c->wall_contact;
   c->unit = (susp_contact_unit)susp_options_get_choice(o, "contact.force_unit");
   switch (c->unit) {
-  case SUSP_CONTACT_UNIT_MU_ABAR: c->unit_scale = s->viscosity; break;
+  case SUSP_CONTACT_UNIT_MU_ABAR:
+    c->unit_scale = s->viscosity;
+    break;
   case SUSP_CONTACT_UNIT_MU_GAMMADOT_ABAR2: {
     const double rate = susp_flow_rate_scale(&s->flow, &s->domain);
     if (active && rate == 0.0)
@@ -239,11 +246,14 @@ static int scene_read_contact(susp_ctx *ctx, const susp_options *o, susp_scene *
   case SUSP_CONTACT_UNIT_SIGMA0_ABAR2:
     /* sigma_0 = h (-dp/dz) with h = H_y / 2 (seed §3.3) */
     if (active && !(s->flow.kind == SUSP_FLOW_POISEUILLE && s->flow.pressure_gradient != 0.0))
-      return susp_options_error(o, "contact.force_unit",
-                                "6pi_abar2_sigma0 needs a Poiseuille flow with a pressure gradient");
+      return susp_options_error(
+          o, "contact.force_unit",
+          "6pi_abar2_sigma0 needs a Poiseuille flow with a pressure gradient");
     c->unit_scale = 0.5 * s->domain.length[1] * fabs(s->flow.pressure_gradient);
     break;
-  case SUSP_CONTACT_UNIT_CONSTANT: c->unit_scale = 1.0; break;
+  case SUSP_CONTACT_UNIT_CONSTANT:
+    c->unit_scale = 1.0;
+    break;
   }
   (void)ctx;
   return SUSP_OK;
@@ -278,7 +288,8 @@ static void scene_resolve_path(const susp_options *o, const char *key, char *out
   const char *slash = strrchr(src, '/');
   if (v[0] != '/' && colon && slash && slash < colon && strcmp(src, "--set") != 0)
     snprintf(out, cap, "%.*s/%s", (int)(slash - src), src, v);
-  else snprintf(out, cap, "%s", v);
+  else
+    snprintf(out, cap, "%s", v);
 }
 
 static int scene_lattice(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
@@ -289,7 +300,8 @@ static int scene_lattice(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
   const double a = susp_options_get_real(o, "particles.radius");
   int m = (int)ceil(cbrt((double)count));
   double h[3];
-  for (int k = 0; k < 3; k++) h[k] = L[k] / m;
+  for (int k = 0; k < 3; k++)
+    h[k] = L[k] / m;
   const double spacing = fmin(h[0], fmin(h[1], h[2]));
   if (spacing < 2.0 * a * susp_options_get_real(o, "particles.rho_ratio"))
     return susp_options_error(o, "particles.count",
@@ -327,8 +339,8 @@ static int scene_read_particles(susp_ctx *ctx, const susp_options *o, susp_scene
       return susp_options_error(o, "particles.source", "hdf5 needs particles.file");
     char path[1024];
     scene_resolve_path(o, "particles.file", path, sizeof path);
-    SUSP_CALL(ctx, susp_particles_read_h5(ctx, path, (int)susp_options_get_int(o, "particles.frame"),
-                                          &s->particles));
+    SUSP_CALL(ctx, susp_particles_read_h5(
+                       ctx, path, (int)susp_options_get_int(o, "particles.frame"), &s->particles));
   } else {
     SUSP_CALL(ctx, susp_scene_generate_particles(ctx, o, s));
   }
@@ -338,12 +350,14 @@ static int scene_read_particles(susp_ctx *ctx, const susp_options *o, susp_scene
     SUSP_CHECK(ctx, p->rho[i] >= p->radius[i], SUSP_ERR_INPUT,
                "particle %d: roughness radius rho = %g is smaller than its radius %g", i, p->rho[i],
                p->radius[i]);
-    for (int k = 0; k < 3; k++) p->force_ext[3 * i + k] += s->gravity[k];
+    for (int k = 0; k < 3; k++)
+      p->force_ext[3 * i + k] += s->gravity[k];
   }
   const double *T = NULL;
   susp_options_get_reals(o, "particles.torque", &T);
   for (int i = 0; i < p->n; i++)
-    for (int k = 0; k < 3; k++) p->torque_ext[3 * i + k] += T[k];
+    for (int k = 0; k < 3; k++)
+      p->torque_ext[3 * i + k] += T[k];
   return SUSP_OK;
 }
 
@@ -379,7 +393,8 @@ int susp_scene_create(susp_ctx *ctx, const susp_options *o, susp_scene **out) {
   int rc = SUSP_OK;
   snprintf(s->name, sizeof s->name, "%s", susp_options_get_string(o, "scene.name"));
   static const char *const backends[] = {"auto", "fcm", "gmls", "self"};
-  snprintf(s->backend, sizeof s->backend, "%s", backends[susp_options_get_choice(o, "scene.backend")]);
+  snprintf(s->backend, sizeof s->backend, "%s",
+           backends[susp_options_get_choice(o, "scene.backend")]);
   s->seed = (unsigned long long)susp_options_get_int(o, "scene.seed");
   snprintf(s->out_dir, sizeof s->out_dir, "%s", susp_options_get_string(o, "output.dir"));
   s->profile_bins = (int)susp_options_get_int(o, "output.profile_bins");
@@ -408,7 +423,8 @@ void susp_scene_print(const susp_scene *s, FILE *f) {
   static const char *const flows[] = {"none", "couette", "poiseuille", "linear"};
   static const char *const schedules[] = {"steady", "square", "sine"};
   fprintf(f, "scene      %s\n", s->name);
-  fprintf(f, "backend    %s%s%s\n", s->backend, s->backend_reason[0] ? " -- " : "", s->backend_reason);
+  fprintf(f, "backend    %s%s%s\n", s->backend, s->backend_reason[0] ? " -- " : "",
+          s->backend_reason);
   fprintf(f, "effects    %s\n", eff);
   fprintf(f, "domain     %s %g x %g x %g\n",
           s->domain.kind == SUSP_DOMAIN_CHANNEL ? "channel (walls at y = 0, H_y)" : "periodic box",
@@ -427,8 +443,7 @@ void susp_scene_print(const susp_scene *s, FILE *f) {
   if (s->effects & (SUSP_EFFECT_CONTACT | SUSP_EFFECT_WALL_CONTACT))
     fprintf(f, "contact    model %s, F_ref %g, unit scale %g\n",
             s->contact.model == SUSP_CONTACT_MODEL_I ? "I (exponent 6)" : "II (exponent 2)",
-            s->contact.f_ref,
-            s->contact.unit_scale);
+            s->contact.f_ref, s->contact.unit_scale);
   fprintf(f, "time       %ld steps of dt = %g (t_end = %g), output every %ld\n", s->time.steps,
           s->time.dt, (double)s->time.steps * s->time.dt, s->time.output_every);
   fprintf(f, "computed   velocities from the %s backend", s->backend);

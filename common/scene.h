@@ -11,12 +11,12 @@
 
 /* Effects vocabulary (DESIGN.md): a scene lists what it needs, a backend what it supports. */
 typedef enum susp_effect {
-  SUSP_EFFECT_ROTATION = 1u << 0,       /* torques and angular velocities */
-  SUSP_EFFECT_STRESSLET = 1u << 1,      /* rigidity constraint (stresslets) */
-  SUSP_EFFECT_LUBRICATION = 1u << 2,    /* pairwise lubrication corrections */
-  SUSP_EFFECT_CONTACT = 1u << 3,        /* particle-particle contact (roughness) forces */
-  SUSP_EFFECT_WALL_CONTACT = 1u << 4,   /* particle-wall contact forces */
-  SUSP_EFFECT_EXTERNAL_FORCE = 1u << 5  /* gravity or given forces / torques */
+  SUSP_EFFECT_ROTATION = 1u << 0,      /* torques and angular velocities */
+  SUSP_EFFECT_STRESSLET = 1u << 1,     /* rigidity constraint (stresslets) */
+  SUSP_EFFECT_LUBRICATION = 1u << 2,   /* pairwise lubrication corrections */
+  SUSP_EFFECT_CONTACT = 1u << 3,       /* particle-particle contact (roughness) forces */
+  SUSP_EFFECT_WALL_CONTACT = 1u << 4,  /* particle-wall contact forces */
+  SUSP_EFFECT_EXTERNAL_FORCE = 1u << 5 /* gravity or given forces / torques */
 } susp_effect;
 enum { SUSP_NEFFECTS = 6 };
 
@@ -25,20 +25,18 @@ const char *susp_effect_name(int i);
 /* Write "rotation,contact" (or "none") for an effect set into buf. */
 void susp_effects_format(unsigned effects, char *buf, int len);
 
-
-
 typedef struct susp_scene_time {
   double dt;
-  long steps;            /* number of steps to take */
-  long output_every;     /* steps between particle outputs (0: only first and last) */
-  long checkpoint_every; /* steps between checkpoints (0: only at the end) */
+  long steps;              /* number of steps to take */
+  long output_every;       /* steps between particle outputs (0: only first and last) */
+  long checkpoint_every;   /* steps between checkpoints (0: only at the end) */
   double progress_seconds; /* seconds between progress lines when not on a terminal */
-  double min_gap;        /* gap floor (normalised) below which the step is declared too large */
+  double min_gap;          /* gap floor (normalised) below which the step is declared too large */
 } susp_scene_time;
 
 typedef struct susp_scene {
   char name[128];
-  char backend[16];      /* resolved backend name ("self", "fcm", "gmls") */
+  char backend[16];         /* resolved backend name ("self", "fcm", "gmls") */
   char backend_reason[160]; /* why `auto` chose it */
   unsigned effects;
   susp_domain domain;
@@ -46,13 +44,13 @@ typedef struct susp_scene {
   susp_contact_params contact; /* contact forces and overlap detection */
   susp_scene_time time;
   double viscosity;
-  double gravity[3];     /* uniform external force on every particle (external_force) */
+  double gravity[3];       /* uniform external force on every particle (external_force) */
   unsigned long long seed; /* random seed (packing, jitter) */
   char out_dir[512];
-  int profile_bins;      /* bins across the channel for profiles */
-  int fields_stride;     /* write grid fields every `stride` points at output frames; 0: none */
+  int profile_bins;          /* bins across the channel for profiles */
+  int fields_stride;         /* write grid fields every `stride` points at output frames; 0: none */
   susp_particles *particles; /* owned */
-  double generated_phi;  /* volume fraction reached by the packing generator (0 if read) */
+  double generated_phi;      /* volume fraction reached by the packing generator (0 if read) */
 } susp_scene;
 
 /* The option tables of the shared layer (scene, domain, flow, particles, contact, time,

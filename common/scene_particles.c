@@ -6,10 +6,14 @@
 
 static susp_packing_region region_of(int choice) {
   switch (choice) {
-  case 1: return SUSP_PACKING_PLUG;
-  case 2: return SUSP_PACKING_CYLINDER;
-  case 3: return SUSP_PACKING_SPHERE;
-  default: return SUSP_PACKING_WHOLE;
+  case 1:
+    return SUSP_PACKING_PLUG;
+  case 2:
+    return SUSP_PACKING_CYLINDER;
+  case 3:
+    return SUSP_PACKING_SPHERE;
+  default:
+    return SUSP_PACKING_WHOLE;
   }
 }
 
@@ -34,8 +38,10 @@ int susp_scene_generate_particles(susp_ctx *ctx, const susp_options *o, susp_sce
   par.cloud_compact = susp_options_get_bool(o, "particles.cloud_compact");
   par.seed = s->seed;
   if (par.phi <= 0.0)
-    return susp_options_error(o, "particles.volume_fraction", "generate needs a volume fraction > 0");
-  if ((par.region == SUSP_PACKING_CYLINDER || par.region == SUSP_PACKING_SPHERE) && par.radius <= 0.0)
+    return susp_options_error(o, "particles.volume_fraction",
+                              "generate needs a volume fraction > 0");
+  if ((par.region == SUSP_PACKING_CYLINDER || par.region == SUSP_PACKING_SPHERE) &&
+      par.radius <= 0.0)
     return susp_options_error(o, "particles.region_radius", "a cloud region needs a radius > 0");
   if (par.region == SUSP_PACKING_PLUG && !(slab[1] > slab[0]))
     return susp_options_error(o, "particles.slab", "a slab needs z0 < z1");

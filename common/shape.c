@@ -30,11 +30,16 @@ static int sphere_sample(const susp_shape *s, int n, double *pts, double *nrm, d
 static double sphere_volume(const susp_shape *s) {
   return 4.0 / 3.0 * M_PI * s->param[0] * s->param[0] * s->param[0];
 }
-static double sphere_area(const susp_shape *s) { return 4.0 * M_PI * s->param[0] * s->param[0]; }
-static double sphere_bounding_radius(const susp_shape *s) { return s->param[0]; }
+static double sphere_area(const susp_shape *s) {
+  return 4.0 * M_PI * s->param[0] * s->param[0];
+}
+static double sphere_bounding_radius(const susp_shape *s) {
+  return s->param[0];
+}
 
-static const susp_shape_ops sphere_ops = {"sphere", sphere_signed_distance, sphere_sample,
-                                          sphere_volume, sphere_area, sphere_bounding_radius};
+static const susp_shape_ops sphere_ops = {"sphere",      sphere_signed_distance,
+                                          sphere_sample, sphere_volume,
+                                          sphere_area,   sphere_bounding_radius};
 
 int susp_shape_sphere(susp_ctx *ctx, double a, susp_shape *shape) {
   SUSP_CHECK(ctx, a > 0.0 && isfinite(a), SUSP_ERR_INPUT, "sphere radius %g must be positive", a);
@@ -54,5 +59,9 @@ int susp_shape_sample_surface(const susp_shape *s, int n, double *points, double
                               double *weights) {
   return s->ops->sample_surface(s, n, points, normals, weights);
 }
-double susp_shape_volume(const susp_shape *s) { return s->ops->volume(s); }
-double susp_shape_area(const susp_shape *s) { return s->ops->area(s); }
+double susp_shape_volume(const susp_shape *s) {
+  return s->ops->volume(s);
+}
+double susp_shape_area(const susp_shape *s) {
+  return s->ops->area(s);
+}

@@ -106,13 +106,12 @@ int fcm_channel_spread(fcm_channel *ch, int n, const double *pos, const double *
 /* Envelope averages of the grid velocity: vel [n][3] = int u Delta_M, omega [n][3] =
  * (1/2) int (curl u) Delta_D, strain [n][5] = int e(u) Delta_D (deviatoric, components as
  * above); any output may be NULL. Reduced over ranks: the same on every rank. Collective. */
-int fcm_channel_interp(fcm_channel *ch, int n, const double *pos, const double *radius,
-                       double *vel, double *omega, double *strain);
+int fcm_channel_interp(fcm_channel *ch, int n, const double *pos, const double *radius, double *vel,
+                       double *omega, double *strain);
 /* Zero the grid, spread, solve with the flow at time t (flow may be NULL), interpolate. */
-int fcm_channel_mobility(fcm_channel *ch, const susp_flow *flow, double t, int n,
-                         const double *pos, const double *radius, const double *force,
-                         const double *torque, const double *stresslet, double *vel,
-                         double *omega, double *strain);
+int fcm_channel_mobility(fcm_channel *ch, const susp_flow *flow, double t, int n, const double *pos,
+                         const double *radius, const double *force, const double *torque,
+                         const double *stresslet, double *vel, double *omega, double *strain);
 
 /* ---- Chebyshev building blocks (exposed for tests) ---------------------------------- */
 /* Solve (D^2 - lam) u = f on [-1, 1], u(1) = g_top, u(-1) = g_bottom, lam >= 0, by the

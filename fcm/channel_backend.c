@@ -30,21 +30,24 @@ static int good_size(int target) {
     if (m % 2) continue;
     int r = m;
     for (int f = 2; f <= 7; f++)
-      while (r % f == 0) r /= f;
+      while (r % f == 0)
+        r /= f;
     if (r == 1) return m;
   }
 }
 
 int fcm_chan_default_points(double H, double h) {
   int N = 4;
-  while (0.5 * H * sin(M_PI / N) > h && N < (1 << 15)) N += 2;
+  while (0.5 * H * sin(M_PI / N) > h && N < (1 << 15))
+    N += 2;
   return N + 1;
 }
 
 static double min_radius(const susp_scene *scene) {
   const susp_particles *pp = scene->particles;
   double a = INFINITY;
-  for (int i = 0; pp && i < pp->n; i++) a = fmin(a, pp->radius[i]);
+  for (int i = 0; pp && i < pp->n; i++)
+    a = fmin(a, pp->radius[i]);
   return isfinite(a) ? a : 1.0;
 }
 
@@ -57,7 +60,7 @@ static int grid_sizes(susp_ctx *ctx, const fcm_params *p, const susp_domain *dom
     const double target = ceil(dom->length[d] / h - 1e-9);
     SUSP_CHECK(ctx, target < 1 << 15, SUSP_ERR_INPUT,
                "grid of %.0f points along %c is too large (L = %g, h = %g)", target, "xyz"[d],
-               dom->length[d], h);
+               dom -> length[d], h);
     n[d] = good_size((int)target);
   }
   n[1] = cheb > 0 ? cheb : fcm_chan_default_points(dom->length[1], h);
@@ -109,8 +112,8 @@ int fcm_chan_backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_op
     fcm_chan_backend_destroy(&b);
     return susp_error_trace(ctx, rc, __FILE__, __LINE__, __func__, "FCM channel setup");
   }
-  susp_log_info(ctx, "fcm channel: grid %d x %d x %d (Fourier x Chebyshev x Fourier)", n[0],
-                n[1], n[2]);
+  susp_log_info(ctx, "fcm channel: grid %d x %d x %d (Fourier x Chebyshev x Fourier)", n[0], n[1],
+                n[2]);
   *out = b;
   return SUSP_OK;
 }
@@ -152,8 +155,8 @@ static void basis_to_sym(const double c[5], double t[5]) {
 
 /* Zero, spread, solve (flow at t, or walls at rest with flow NULL), interpolate; timed. */
 static int chan_pass(fcm_chan_backend *b, const susp_state *st, const susp_flow *flow,
-                     const double *F, const double *T, const double *S, double *vel,
-                     double *omega, double *strain) {
+                     const double *F, const double *T, const double *S, double *vel, double *omega,
+                     double *strain) {
   susp_ctx *ctx = b->ctx;
   fcm_channel_zero(b->ch);
   susp_timer_start(ctx, "fcm.channel.spread");
@@ -172,8 +175,9 @@ static int chan_pass(fcm_chan_backend *b, const susp_state *st, const susp_flow 
   return SUSP_OK;
 }
 
-static double norm3(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
-
+static double norm3(const double *v) {
+  return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
 
 /* Rate scale of the stopping test, as in fcm_stresslet.c: the background strain rate
  * |E_inf| = |s(t)| gamma / sqrt2 (Couette; the wall shear rate for Poiseuille) and the rates
@@ -194,33 +198,36 @@ static double rate_scale(const fcm_chan_backend *b, const susp_state *st, const 
 static int apply_K(fcm_chan_backend *b, const susp_state *st, const double *p, double *q) {
   const int n = st->n;
   double *E = b->cg + 25 * (size_t)b->cap;
-  for (int i = 0; i < n; i++) basis_to_sym(p + 5 * i, b->sg + 5 * i);
+  for (int i = 0; i < n; i++)
+    basis_to_sym(p + 5 * i, b->sg + 5 * i);
   SUSP_CALL(b->ctx, chan_pass(b, st, NULL, NULL, NULL, b->sg, NULL, NULL, E));
   for (int i = 0; i < n; i++) {
     sym_to_basis(E + 5 * i, q + 5 * i);
-    for (int k = 0; k < 5; k++) q[5 * i + k] = -q[5 * i + k];
+    for (int k = 0; k < 5; k++)
+      q[5 * i + k] = -q[5 * i + k];
   }
   return SUSP_OK;
 }
 
-int fcm_chan_backend_apply_K(fcm_chan_backend *b, int n, const double *pos,
-                             const double *radius, const double *p, double *q) {
+int fcm_chan_backend_apply_K(fcm_chan_backend *b, int n, const double *pos, const double *radius,
+                             const double *p, double *q) {
   SUSP_CALL(b->ctx, reserve(b, n));
   const susp_state st = {n, 0.0, pos, NULL, radius};
   return apply_K(b, &st, p, q);
 }
 
 /* Full solve with the flow and the stresslets x (coordinates): motion and residual r. */
-static int full_pass(fcm_chan_backend *b, const susp_state *st, const double *F,
-                     const double *T, const double *x, double *r, double *vel, double *omega) {
+static int full_pass(fcm_chan_backend *b, const susp_state *st, const double *F, const double *T,
+                     const double *x, double *r, double *vel, double *omega) {
   const int n = st->n;
   double *E = b->cg + 25 * (size_t)b->cap;
-  for (int i = 0; i < n; i++) basis_to_sym(x + 5 * i, b->sg + 5 * i);
+  for (int i = 0; i < n; i++)
+    basis_to_sym(x + 5 * i, b->sg + 5 * i);
   SUSP_CALL(b->ctx, chan_pass(b, st, &b->flow, F, T, b->sg, vel, omega, E));
-  for (int i = 0; i < n; i++) sym_to_basis(E + 5 * i, r + 5 * i);
+  for (int i = 0; i < n; i++)
+    sym_to_basis(E + 5 * i, r + 5 * i);
   return SUSP_OK;
 }
-
 
 /* K applied for the shared PCG (stresslet_pcg.c). */
 typedef struct chan_op {
@@ -237,8 +244,8 @@ static int chan_apply(void *user, const double *p, double *q) {
 static int cg_iterate(fcm_chan_backend *b, const susp_state *st, double target, double *x,
                       double *r, susp_solver_stats *ss) {
   chan_op op = {b, st};
-  const fcm_pcg_problem pcg = {st->n, st->radius, b->mu, b->par.stresslet_max_iterations,
-                               target, chan_apply, &op, b->cg + 2 * 5 * (size_t)b->cap};
+  const fcm_pcg_problem pcg = {st->n,  st->radius, b->mu, b->par.stresslet_max_iterations,
+                               target, chan_apply, &op,   b->cg + 2 * 5 * (size_t)b->cap};
   return fcm_pcg_solve(b->ctx, &pcg, x, r, ss);
 }
 
@@ -270,7 +277,8 @@ static int stresslet_solve(fcm_chan_backend *b, const susp_state *st, const doub
     ss->reason = SUSP_SOLVER_CONVERGED;
     ss->residual = 0.0;
   }
-  for (int i = 0; i < n; i++) basis_to_sym(x + 5 * i, b->warm + 5 * i);
+  for (int i = 0; i < n; i++)
+    basis_to_sym(x + 5 * i, b->warm + 5 * i);
   b->nwarm = n;
   if (ss->reason != SUSP_SOLVER_CONVERGED)
     susp_log_warn(b->ctx,
@@ -279,8 +287,8 @@ static int stresslet_solve(fcm_chan_backend *b, const susp_state *st, const doub
   return SUSP_OK;
 }
 
-int fcm_chan_backend_mobility(fcm_chan_backend *b, const susp_state *st,
-                              const susp_loads *loads, susp_motion *out) {
+int fcm_chan_backend_mobility(fcm_chan_backend *b, const susp_state *st, const susp_loads *loads,
+                              susp_motion *out) {
   susp_ctx *ctx = b->ctx;
   const int n = st->n;
   SUSP_CALL(ctx, reserve(b, n > 0 ? n : 1));
@@ -293,8 +301,7 @@ int fcm_chan_backend_mobility(fcm_chan_backend *b, const susp_state *st,
   ss.residual = 0.0;
   if (str) {
     susp_timer_start(ctx, "fcm.channel.stresslet_cg");
-    const int rc = stresslet_solve(b, st, loads->force, T, out->vel, rot ? out->omega : NULL,
-                                   &ss);
+    const int rc = stresslet_solve(b, st, loads->force, T, out->vel, rot ? out->omega : NULL, &ss);
     susp_timer_stop(ctx, "fcm.channel.stresslet_cg");
     SUSP_CALL(ctx, rc);
     ss.total_iterations += ss.iterations;
@@ -304,7 +311,8 @@ int fcm_chan_backend_mobility(fcm_chan_backend *b, const susp_state *st,
                              rot ? out->omega : NULL, NULL));
   }
   for (int i = 0; i < n; i++) {
-    for (int k = 0; k < 3 && out->omega && !rot; k++) out->omega[3 * i + k] = 0.0;
+    for (int k = 0; k < 3 && out->omega && !rot; k++)
+      out->omega[3 * i + k] = 0.0;
     for (int k = 0; k < 5 && out->stresslet; k++)
       out->stresslet[5 * i + k] = str ? b->warm[5 * i + k] : 0.0;
   }
@@ -339,7 +347,8 @@ static void fields_fill(fcm_channel *ch, const int *ix, const int *iy, const int
       for (int k = 0; k < m[2]; k++) {
         const double *p = g + fcm_channel_index(ch, il, iy[j], iz[k]);
         double *o = v + (((size_t)a * m[1] + j) * m[2] + k) * 3;
-        for (int c = 0; c < 3; c++) o[c] = p[c];
+        for (int c = 0; c < 3; c++)
+          o[c] = p[c];
       }
   }
 }
@@ -352,7 +361,8 @@ int fcm_chan_backend_write_fields(fcm_chan_backend *b, susp_output *out, long lo
   int n[3], m[3];
   double h[3];
   fcm_channel_sizes(b->ch, n, h);
-  for (int d = 0; d < 3; d++) m[d] = decimate(n[d], stride, d == 1, NULL);
+  for (int d = 0; d < 3; d++)
+    m[d] = decimate(n[d], stride, d == 1, NULL);
   const size_t npts = (size_t)m[0] * m[1] * m[2];
   int *idx = NULL;
   double *buf = NULL; /* coords x [mx], y [my], z [mz], then values [mx][my][mz][3] */
@@ -368,9 +378,12 @@ int fcm_chan_backend_write_fields(fcm_chan_backend *b, susp_output *out, long lo
   decimate(n[2], stride, 0, iz);
   double *cx = buf, *cy = buf + m[0], *cz = cy + m[1], *v = cz + m[2];
   const double *y = fcm_channel_nodes(b->ch);
-  for (int a = 0; a < m[0]; a++) cx[a] = ix[a] * h[0];
-  for (int j = 0; j < m[1]; j++) cy[j] = y[iy[j]];
-  for (int k = 0; k < m[2]; k++) cz[k] = iz[k] * h[2];
+  for (int a = 0; a < m[0]; a++)
+    cx[a] = ix[a] * h[0];
+  for (int j = 0; j < m[1]; j++)
+    cy[j] = y[iy[j]];
+  for (int k = 0; k < m[2]; k++)
+    cz[k] = iz[k] * h[2];
   fields_fill(b->ch, ix, iy, iz, m, v);
   /* every point lives on one rank; the others add exact zeros */
   rc = MPI_Allreduce(MPI_IN_PLACE, v, (int)(3 * npts), MPI_DOUBLE, MPI_SUM, susp_ctx_comm(ctx));
@@ -401,7 +414,9 @@ int fcm_chan_backend_warm_set(fcm_chan_backend *b, int n, const double *values) 
   return SUSP_OK;
 }
 
-fcm_channel *fcm_chan_backend_channel(fcm_chan_backend *b) { return b->ch; }
+fcm_channel *fcm_chan_backend_channel(fcm_chan_backend *b) {
+  return b->ch;
+}
 
 void fcm_chan_backend_destroy(fcm_chan_backend **bp) {
   if (!bp || !*bp) return;

@@ -29,8 +29,8 @@ typedef struct fcm_chan_backend fcm_chan_backend;
 int fcm_chan_backend_check(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts);
 int fcm_chan_backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts,
                            fcm_chan_backend **b);
-int fcm_chan_backend_mobility(fcm_chan_backend *b, const susp_state *state,
-                              const susp_loads *loads, susp_motion *out);
+int fcm_chan_backend_mobility(fcm_chan_backend *b, const susp_state *state, const susp_loads *loads,
+                              susp_motion *out);
 /* Velocity of the last full solve, every stride-th point in x, y, z (the wall y = H_y always
  * included), into run.h5 /fields (susp_output_fields_write). Collective. */
 int fcm_chan_backend_write_fields(fcm_chan_backend *b, susp_output *out, long long step,
@@ -46,7 +46,7 @@ fcm_channel *fcm_chan_backend_channel(fcm_chan_backend *b);
 int fcm_chan_default_points(double H, double h);
 /* The strain response q = K p of stresslets p [n][5] (basis coordinates of fcm_sym_to_basis)
  * at positions pos, for tests of K's symmetry. Collective. */
-int fcm_chan_backend_apply_K(fcm_chan_backend *b, int n, const double *pos,
-                             const double *radius, const double *p, double *q);
+int fcm_chan_backend_apply_K(fcm_chan_backend *b, int n, const double *pos, const double *radius,
+                             const double *p, double *q);
 
 #endif

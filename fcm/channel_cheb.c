@@ -58,11 +58,9 @@ static void thomas2(int K, const double *sub, const double *dia, const double *s
  * Rows n <= M: a_n - lam (B^2 a)_n - lam c_p delta_{np} = f_n (the tau equations); one
  * boundary row: sum_{n = p mod 2} (B^2 a)_n + c_p = g (the even or odd part of u(+-1)).
  * With a = x + c_p y, T x = f, T y = lam e_0, the boundary row gives c_p. */
-static void helm_parity(int N, int p, double lam, const double *f, double g, double *u,
-                        double *w) {
+static void helm_parity(int N, int p, double lam, const double *f, double g, double *u, double *w) {
   const int M = N - 2, K = (M - p) / 2 + 1;
-  double *sub = w, *dia = w + K, *sup = w + 2 * K, *x = w + 3 * K, *y = w + 4 * K,
-         *cp = w + 5 * K;
+  double *sub = w, *dia = w + K, *sup = w + 2 * K, *x = w + 3 * K, *y = w + 4 * K, *cp = w + 5 * K;
   for (int k = 0; k < K; k++) {
     const int n = 2 * k + p;
     sub[k] = -lam * coef_b2(n, n - 2);
@@ -78,8 +76,10 @@ static void helm_parity(int N, int p, double lam, const double *f, double g, dou
     sy += b2_row(n, p, K, y);
   }
   const double c = (g - sx) / (1.0 + sy);
-  for (int k = 0; k < K; k++) x[k] += c * y[k];
-  for (int n = p; n <= N; n += 2) u[n] = b2_row(n, p, K, x);
+  for (int k = 0; k < K; k++)
+    x[k] += c * y[k];
+  for (int n = p; n <= N; n += 2)
+    u[n] = b2_row(n, p, K, x);
   u[p] += c;
 }
 
@@ -93,7 +93,8 @@ void fcm_cheb_helmholtz(int N, double lam, const double *f, double g_top, double
 void fcm_cheb_derivative(int N, const double *a, double *b) {
   b[N] = 0.0;
   if (N >= 1) b[N - 1] = 2.0 * N * a[N];
-  for (int k = N - 1; k >= 1; k--) b[k - 1] = (k + 1 <= N ? b[k + 1] : 0.0) + 2.0 * k * a[k];
+  for (int k = N - 1; k >= 1; k--)
+    b[k - 1] = (k + 1 <= N ? b[k + 1] : 0.0) + 2.0 * k * a[k];
   b[0] *= 0.5;
 }
 

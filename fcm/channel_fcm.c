@@ -11,12 +11,16 @@
 
 enum { ENV_M = 0, ENV_D = 1, ENV_S = 2 }; /* monopole, dipole value, dipole slope */
 
-static int *ax_idx(fcm_channel *ch, int d) { return ch->ax_idx + (size_t)d * ch->ax_cap; }
+static int *ax_idx(fcm_channel *ch, int d) {
+  return ch->ax_idx + (size_t)d * ch->ax_cap;
+}
 static double *ax_val(fcm_channel *ch, int d, int kind) {
   return ch->ax_val + ((size_t)3 * d + kind) * ch->ax_cap;
 }
 
-void fcm_channel_set_narrow_dipoles(fcm_channel *ch, int on) { ch->narrow_dipoles = on != 0; }
+void fcm_channel_set_narrow_dipoles(fcm_channel *ch, int on) {
+  ch->narrow_dipoles = on != 0;
+}
 
 int fcm_channel_set_envelope_tol(fcm_channel *ch, double tol) {
   SUSP_CHECK(ch->ctx, tol > 0.0 && tol < 1.0, SUSP_ERR_INPUT,
@@ -29,7 +33,8 @@ static int reserve(fcm_channel *ch, int n) {
   susp_ctx *ctx = ch->ctx;
   if (!ch->ax_idx) {
     int cap = ch->n[0];
-    for (int d = 1; d < 3; d++) cap = cap > ch->n[d] ? cap : ch->n[d];
+    for (int d = 1; d < 3; d++)
+      cap = cap > ch->n[d] ? cap : ch->n[d];
     ch->ax_cap = cap;
     SUSP_CALL(ctx, susp_calloc(ctx, 3 * (size_t)cap, sizeof(int), &ch->ax_idx));
     SUSP_CALL(ctx, susp_calloc(ctx, 9 * (size_t)cap, sizeof(double), &ch->ax_val));
@@ -97,7 +102,8 @@ static void axis_restrict_slab(fcm_channel *ch) {
   for (int p = 0; p < ch->ax_m[0]; p++) {
     if (idx[p] < lo || idx[p] >= hi) continue;
     idx[m] = idx[p] - lo;
-    for (int q = 0; q < 3; q++) v[q][m] = v[q][p];
+    for (int q = 0; q < 3; q++)
+      v[q][m] = v[q][p];
     m++;
   }
   ch->ax_m[0] = m;
@@ -136,7 +142,8 @@ static int axis_wall(fcm_channel *ch, double Y, double a, double rc) {
   }
   /* dD = alpha sl + beta gD with sum w dD = 0 and sum w (y - Y) dD = -1 */
   const double alpha = -1.0 / (t1 - t0 * g1), beta = -alpha * t0;
-  for (int p = 0; p < m; p++) sl[p] = alpha * sl[p] + beta * gd[p];
+  for (int p = 0; p < m; p++)
+    sl[p] = alpha * sl[p] + beta * gd[p];
   ch->ax_m[1] = m;
   return m;
 }
@@ -163,8 +170,7 @@ static void spread_particle(fcm_channel *ch, const double F[3], const double G[9
   for (int a = 0; a < ch->ax_m[0]; a++)
     for (int k = 0; k < ch->ax_m[2]; k++) {
       double *row = ch->grid + fcm_channel_index(ch, ix[a], 0, iz[k]);
-      const double am = mx[a] * mz[k], ax_ = sx[a] * dz[k], ay = dx[a] * dz[k],
-                   az = dx[a] * sz[k];
+      const double am = mx[a] * mz[k], ax_ = sx[a] * dz[k], ay = dx[a] * dz[k], az = dx[a] * sz[k];
       for (int b = 0; b < ch->ax_m[1]; b++) {
         double *p = row + 3 * (size_t)iy[b];
         const double wm = am * my[b], d0 = ax_ * dy[b], d1 = ay * sy[b], d2 = az * dy[b];
@@ -187,8 +193,7 @@ static void interp_particle(const fcm_channel *ch, double out[12]) {
   for (int a = 0; a < ch->ax_m[0]; a++)
     for (int k = 0; k < ch->ax_m[2]; k++) {
       const double *row = ch->grid + fcm_channel_index(ch, ix[a], 0, iz[k]);
-      const double am = mx[a] * mz[k], ax_ = sx[a] * dz[k], ay = dx[a] * dz[k],
-                   az = dx[a] * sz[k];
+      const double am = mx[a] * mz[k], ax_ = sx[a] * dz[k], ay = dx[a] * dz[k], az = dx[a] * sz[k];
       for (int b = 0; b < ch->ax_m[1]; b++) {
         const double *p = row + 3 * (size_t)iy[b];
         const double wy = ch->w[iy[b]];
@@ -202,7 +207,8 @@ static void interp_particle(const fcm_channel *ch, double out[12]) {
         }
       }
     }
-  for (int q = 0; q < 12; q++) out[q] += hxz * acc[q];
+  for (int q = 0; q < 12; q++)
+    out[q] += hxz * acc[q];
 }
 
 static int check_particles(fcm_channel *ch, int n, const double *pos, const double *radius) {
@@ -212,8 +218,8 @@ static int check_particles(fcm_channel *ch, int n, const double *pos, const doub
   for (int i = 0; i < n; i++) {
     const double y = pos[3 * i + 1];
     SUSP_CHECK(ctx, radius[i] > 0.0 && y >= 0.0 && y <= ch->dom.length[1], SUSP_ERR_INPUT,
-               "particle %d (y = %g, a = %g) is not inside the channel [0, %g]", i, y,
-               radius[i], ch->dom.length[1]);
+               "particle %d (y = %g, a = %g) is not inside the channel [0, %g]", i, y, radius[i],
+               ch->dom.length[1]);
   }
   SUSP_CALL(ctx, reserve(ch, n));
   return SUSP_OK;
@@ -238,7 +244,8 @@ int fcm_channel_spread(fcm_channel *ch, int n, const double *pos, const double *
 static void moments_to_motion(const double *mo, double *V, double *W, double *E) {
   const double *Gr = mo + 3;
   if (V)
-    for (int c = 0; c < 3; c++) V[c] = mo[c];
+    for (int c = 0; c < 3; c++)
+      V[c] = mo[c];
   if (W) {
     W[0] = 0.5 * (Gr[7] - Gr[5]);
     W[1] = 0.5 * (Gr[2] - Gr[6]);
@@ -254,8 +261,8 @@ static void moments_to_motion(const double *mo, double *V, double *W, double *E)
   }
 }
 
-int fcm_channel_interp(fcm_channel *ch, int n, const double *pos, const double *radius,
-                       double *vel, double *omega, double *strain) {
+int fcm_channel_interp(fcm_channel *ch, int n, const double *pos, const double *radius, double *vel,
+                       double *omega, double *strain) {
   susp_ctx *ctx = ch->ctx;
   SUSP_CALL(ctx, check_particles(ch, n, pos, radius));
   susp_timer_start(ctx, "channel.interp");
@@ -264,8 +271,8 @@ int fcm_channel_interp(fcm_channel *ch, int n, const double *pos, const double *
     if (support_build(ch, pos + 3 * i, radius[i], vel || !ch->narrow_dipoles))
       interp_particle(ch, ch->mom + 12 * i);
   if (n > 0) {
-    const int rc = MPI_Allreduce(MPI_IN_PLACE, ch->mom, 12 * n, MPI_DOUBLE, MPI_SUM,
-                                 susp_ctx_comm(ctx));
+    const int rc =
+        MPI_Allreduce(MPI_IN_PLACE, ch->mom, 12 * n, MPI_DOUBLE, MPI_SUM, susp_ctx_comm(ctx));
     SUSP_CHECK(ctx, rc == MPI_SUCCESS, SUSP_ERR_SYSTEM, "MPI_Allreduce failed (%d)", rc);
   }
   for (int i = 0; i < n; i++)
@@ -275,10 +282,9 @@ int fcm_channel_interp(fcm_channel *ch, int n, const double *pos, const double *
   return SUSP_OK;
 }
 
-int fcm_channel_mobility(fcm_channel *ch, const susp_flow *flow, double t, int n,
-                         const double *pos, const double *radius, const double *force,
-                         const double *torque, const double *stresslet, double *vel,
-                         double *omega, double *strain) {
+int fcm_channel_mobility(fcm_channel *ch, const susp_flow *flow, double t, int n, const double *pos,
+                         const double *radius, const double *force, const double *torque,
+                         const double *stresslet, double *vel, double *omega, double *strain) {
   fcm_channel_zero(ch);
   SUSP_CALL(ch->ctx, fcm_channel_spread(ch, n, pos, radius, force, torque, stresslet));
   SUSP_CALL(ch->ctx, fcm_channel_solve(ch, flow, t));

@@ -29,15 +29,15 @@ struct fcm_channel {
   double *hom;                 /* [nk_local][Nx][2 Ny + 2] per mode: v_e, v_o, Dv_e(1), Dv_o(1)
                                   of the influence matrix, filled by the first solve */
   int hom_ready;
-  int narrow_dipoles;          /* dipole-only passes use the dipole's support (channel.h) */
+  int narrow_dipoles; /* dipole-only passes use the dipole's support (channel.h) */
   /* Particle envelopes (channel_fcm.c). */
-  double env_tol;              /* Gaussians cut where exp(-r^2 / (2 sigma^2)) < env_tol */
-  int ax_cap;                  /* entries per axis in the scratch below */
-  int *ax_idx;                 /* [3][ax_cap] grid indices (x local to the slab) */
-  double *ax_val;              /* [3][3][ax_cap] per axis: monopole, dipole, dipole slope */
-  int ax_m[3];                 /* entries in use per axis */
+  double env_tol; /* Gaussians cut where exp(-r^2 / (2 sigma^2)) < env_tol */
+  int ax_cap;     /* entries per axis in the scratch below */
+  int *ax_idx;    /* [3][ax_cap] grid indices (x local to the slab) */
+  double *ax_val; /* [3][3][ax_cap] per axis: monopole, dipole, dipole slope */
+  int ax_m[3];    /* entries in use per axis */
   int mom_cap;
-  double *mom;                 /* [mom_cap][12] per particle: V (3), <grad u> (9) */
+  double *mom; /* [mom_cap][12] per particle: V (3), <grad u> (9) */
 };
 
 /* Channel envelope scratch release (channel_fcm.c). */

@@ -20,25 +20,23 @@ static int plan_ffts(fcm_channel *ch, unsigned flags) {
   const int Ny = ch->n[1];
   const ptrdiff_t hm = 3 * (ptrdiff_t)Ny;
   const ptrdiff_t nr[2] = {ch->n[0], ch->n[2]}, nc[2] = {ch->n[0], ch->n[2] / 2 + 1};
-  ch->alloc_local = fftw_mpi_local_size_many_transposed(
-      2, nc, hm, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK, comm, &ch->nx_local,
-      &ch->x_start, &ch->nk_local, &ch->k_start);
+  ch->alloc_local = fftw_mpi_local_size_many_transposed(2, nc, hm, FFTW_MPI_DEFAULT_BLOCK,
+                                                        FFTW_MPI_DEFAULT_BLOCK, comm, &ch->nx_local,
+                                                        &ch->x_start, &ch->nk_local, &ch->k_start);
   ch->nzp = 2 * (ch->n[2] / 2 + 1);
   ch->grid = fftw_alloc_real(2 * (size_t)(ch->alloc_local > 0 ? ch->alloc_local : 1));
   ch->col = fftw_alloc_real(6 * (size_t)Ny);
   SUSP_CHECK(ctx, ch->grid && ch->col, SUSP_ERR_MEMORY,
              "cannot allocate the channel grid (%d x %d x %d)", ch->n[0], Ny, ch->n[2]);
   fftw_complex *c = (fftw_complex *)ch->grid;
-  ch->fwd = fftw_mpi_plan_many_dft_r2c(2, nr, hm, FFTW_MPI_DEFAULT_BLOCK,
-                                       FFTW_MPI_DEFAULT_BLOCK, ch->grid, c, comm,
-                                       flags | FFTW_MPI_TRANSPOSED_OUT);
-  ch->bwd = fftw_mpi_plan_many_dft_c2r(2, nr, hm, FFTW_MPI_DEFAULT_BLOCK,
-                                       FFTW_MPI_DEFAULT_BLOCK, c, ch->grid, comm,
-                                       flags | FFTW_MPI_TRANSPOSED_IN);
+  ch->fwd = fftw_mpi_plan_many_dft_r2c(2, nr, hm, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK,
+                                       ch->grid, c, comm, flags | FFTW_MPI_TRANSPOSED_OUT);
+  ch->bwd = fftw_mpi_plan_many_dft_c2r(2, nr, hm, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK, c,
+                                       ch->grid, comm, flags | FFTW_MPI_TRANSPOSED_IN);
   const int len = Ny;
   const fftw_r2r_kind kind = FFTW_REDFT00;
-  ch->dct = fftw_plan_many_r2r(1, &len, 6, ch->col, NULL, 1, Ny, ch->col, NULL, 1, Ny, &kind,
-                               flags);
+  ch->dct =
+      fftw_plan_many_r2r(1, &len, 6, ch->col, NULL, 1, Ny, ch->col, NULL, 1, Ny, &kind, flags);
   SUSP_CHECK(ctx, ch->fwd && ch->bwd && ch->dct, SUSP_ERR_SYSTEM,
              "FFTW could not plan the channel grid %d x %d x %d", ch->n[0], Ny, ch->n[2]);
   return SUSP_OK;
@@ -67,12 +65,13 @@ int fcm_channel_setup(fcm_channel *ch, const susp_domain *dom, double viscosity,
   SUSP_CHECK(ctx, dom->kind == SUSP_DOMAIN_CHANNEL, SUSP_ERR_INPUT,
              "the channel Stokes solver needs a channel domain (walls at y = 0 and H_y)");
   SUSP_CHECK(ctx, n[0] >= 2 && n[2] >= 2 && n[1] >= 5, SUSP_ERR_INPUT,
-             "channel grid %d x %d x %d: need Nx, Nz >= 2 and at least 5 Chebyshev points",
-             n[0], n[1], n[2]);
+             "channel grid %d x %d x %d: need Nx, Nz >= 2 and at least 5 Chebyshev points", n[0],
+             n[1], n[2]);
   SUSP_CHECK(ctx, viscosity > 0.0, SUSP_ERR_INPUT, "viscosity %g must be positive", viscosity);
   ch->dom = *dom;
   ch->mu = viscosity;
-  for (int d = 0; d < 3; d++) ch->n[d] = n[d];
+  for (int d = 0; d < 3; d++)
+    ch->n[d] = n[d];
   ch->N = n[1] - 1;
   ch->h[0] = dom->length[0] / n[0];
   ch->h[1] = 0.0;
@@ -92,14 +91,16 @@ static void cols_gather(fcm_channel *ch, const double *mode, double scale) {
   const int Ny = ch->n[1];
   for (int j = 0; j < Ny; j++)
     for (int c = 0; c < 3; c++)
-      for (int r = 0; r < 2; r++) ch->col[(2 * c + r) * Ny + j] = scale * mode[2 * (3 * j + c) + r];
+      for (int r = 0; r < 2; r++)
+        ch->col[(2 * c + r) * Ny + j] = scale * mode[2 * (3 * j + c) + r];
 }
 
 static void cols_scatter(const fcm_channel *ch, fftw_complex *mode) {
   const int Ny = ch->n[1];
   for (int j = 0; j < Ny; j++)
     for (int c = 0; c < 3; c++)
-      for (int r = 0; r < 2; r++) mode[3 * j + c][r] = ch->col[(2 * c + r) * Ny + j];
+      for (int r = 0; r < 2; r++)
+        mode[3 * j + c][r] = ch->col[(2 * c + r) * Ny + j];
 }
 
 /* Values at the ascending nodes -> Chebyshev coefficients in eta. DCT-I gives
@@ -128,7 +129,8 @@ static void cols_to_values(fcm_channel *ch) {
 /* int_-1^1 of a Chebyshev series: sum over even n of 2 a_n / (1 - n^2). */
 static double cheb_integral(int N, const double *a) {
   double s = 0.0;
-  for (int n = 0; n <= N; n += 2) s += 2.0 * a[n] / (1.0 - (double)n * n);
+  for (int n = 0; n <= N; n += 2)
+    s += 2.0 * a[n] / (1.0 - (double)n * n);
   return s;
 }
 
@@ -145,7 +147,8 @@ static void remove_force_flux(fcm_channel *ch, double s, double *rhs, double *co
   rhs[0] = s;
   fcm_cheb_helmholtz(N, 0.0, rhs, 0.0, 0.0, P, hw);
   const double r = cheb_integral(N, uf) / cheb_integral(N, P);
-  for (int k = 0; k <= N; k++) col[k] -= r * P[k];
+  for (int k = 0; k <= N; k++)
+    col[k] -= r * P[k];
 }
 
 /* Mean mode: mu (2/H)^2 D_eta^2 U_c = -<f_c> - G delta_cz, U_z(+1) = u_top,
@@ -157,7 +160,8 @@ static void mode_mean(fcm_channel *ch, double ub, double ut, double G) {
   for (int c = 0; c < 3; c += 2)
     for (int r = 0; r < 2; r++) {
       double *col = ch->col + (2 * c + r) * Ny;
-      for (int k = 0; k <= N; k++) frc[k] = rhs[k] = s * col[k];
+      for (int k = 0; k <= N; k++)
+        frc[k] = rhs[k] = s * col[k];
       const int moving = c == 2 && r == 0;
       if (moving) rhs[0] += s * G;
       fcm_cheb_helmholtz(N, 0.0, rhs, moving ? ut : 0.0, moving ? ub : 0.0, col, hw);
@@ -207,7 +211,8 @@ static void solve_v(fcm_channel *ch, double lam, const double *rhs, const double
   fcm_cheb_helmholtz(N, lam, phi, 0.0, 0.0, v, hw);
   end_slopes(N, v, &top, &bottom);
   const double alpha = -(top - bottom) / (2.0 * de), beta = -(top + bottom) / (2.0 * dd);
-  for (int k = 0; k <= N; k++) v[k] += alpha * ve[k] + beta * vo[k];
+  for (int k = 0; k <= N; k++)
+    v[k] += alpha * ve[k] + beta * vo[k];
 }
 
 /* Mode k = (kx, kz) != 0. Coefficients in col on entry (force), velocity on exit.
@@ -218,11 +223,12 @@ static void mode_solve(fcm_channel *ch, double kx, double kz, double *hm, int fi
   const double lam = 0.25 * H * H * k2, sy = 2.0 / H;
   const double s4 = pow(0.5 * H, 4) / mu, s2 = 0.25 * H * H / mu;
   double *wk = ch->work;
-  double *dfx = wk, *dfz = wk + 2 * Ny, *rhs = wk + 4 * Ny, *v = wk + 6 * Ny,
-         *om = wk + 8 * Ny, *dv = wk + 10 * Ny, *ve = hm, *vo = hm + Ny, *hw = wk + 24 * Ny;
+  double *dfx = wk, *dfz = wk + 2 * Ny, *rhs = wk + 4 * Ny, *v = wk + 6 * Ny, *om = wk + 8 * Ny,
+         *dv = wk + 10 * Ny, *ve = hm, *vo = hm + Ny, *hw = wk + 24 * Ny;
   const double *F[3][2];
   for (int c = 0; c < 3; c++)
-    for (int r = 0; r < 2; r++) F[c][r] = ch->col + (2 * c + r) * Ny;
+    for (int r = 0; r < 2; r++)
+      F[c][r] = ch->col + (2 * c + r) * Ny;
   for (int r = 0; r < 2; r++) {
     fcm_cheb_derivative(N, F[0][r], dfx + r * Ny);
     fcm_cheb_derivative(N, F[2][r], dfz + r * Ny);
@@ -238,10 +244,12 @@ static void mode_solve(fcm_channel *ch, double kx, double kz, double *hm, int fi
     for (int k = 0; k <= N; k++)
       rv[k] = s4 * (sg * sy * (kx * dfx[o * Ny + k] + kz * dfz[o * Ny + k]) + k2 * F[1][r][k]);
     solve_v(ch, lam, rv, ve, vo, de, dd, v + r * Ny);
-    for (int k = 0; k <= N; k++) rv[k] = -s2 * sg * (kz * F[0][o][k] - kx * F[2][o][k]);
+    for (int k = 0; k <= N; k++)
+      rv[k] = -s2 * sg * (kz * F[0][o][k] - kx * F[2][o][k]);
     fcm_cheb_helmholtz(N, lam, rv, 0.0, 0.0, om + r * Ny, hw);
     fcm_cheb_derivative(N, v + r * Ny, dv + r * Ny);
-    for (int k = 0; k <= N; k++) dv[r * Ny + k] *= sy;
+    for (int k = 0; k <= N; k++)
+      dv[r * Ny + k] *= sy;
   }
   /* u = i (kx Dv - kz omega) / k^2, w = i (kz Dv + kx omega) / k^2 (continuity and
    * omega_y = i kz u - i kx w). */
@@ -286,8 +294,7 @@ static int solve_modes(fcm_channel *ch, double ub, double ut, double G) {
         mode_mean(ch, ub, ut, G);
       else
         mode_solve(ch, wavenumber(ix, nx, ch->dom.length[0]), kz,
-                   ch->hom + ((size_t)jk * nx + (size_t)ix) * (2 * (size_t)Ny + 2),
-                   !ch->hom_ready);
+                   ch->hom + ((size_t)jk * nx + (size_t)ix) * (2 * (size_t)Ny + 2), !ch->hom_ready);
       cols_to_values(ch);
       cols_scatter(ch, mode);
     }
@@ -317,9 +324,13 @@ int fcm_channel_solve(fcm_channel *ch, const susp_flow *flow, double t) {
   return SUSP_OK;
 }
 
-void fcm_channel_set_zero_flux(fcm_channel *ch, int on) { ch->zero_flux = on != 0; }
+void fcm_channel_set_zero_flux(fcm_channel *ch, int on) {
+  ch->zero_flux = on != 0;
+}
 
-double *fcm_channel_grid(fcm_channel *ch) { return ch->grid; }
+double *fcm_channel_grid(fcm_channel *ch) {
+  return ch->grid;
+}
 
 void fcm_channel_slab(const fcm_channel *ch, int *nx_local, int *x_start) {
   *nx_local = (int)ch->nx_local;
@@ -341,8 +352,12 @@ void fcm_channel_zero(fcm_channel *ch) {
   memset(ch->grid, 0, 2 * (size_t)(ch->alloc_local > 0 ? ch->alloc_local : 1) * sizeof(double));
 }
 
-const double *fcm_channel_nodes(const fcm_channel *ch) { return ch->y; }
-const double *fcm_channel_weights(const fcm_channel *ch) { return ch->w; }
+const double *fcm_channel_nodes(const fcm_channel *ch) {
+  return ch->y;
+}
+const double *fcm_channel_weights(const fcm_channel *ch) {
+  return ch->w;
+}
 
 void fcm_channel_destroy(fcm_channel **chp) {
   if (!chp || !*chp) return;

@@ -33,8 +33,8 @@ typedef struct fcm_params {
   double envelope_tol;      /* Gaussians are cut where exp(-r^2 / (2 sigma^2)) < tol */
   double stresslet_tol;     /* CG stops when every particle's strain rate < tol * rate scale */
   int stresslet_max_iterations;
-  int warm_start;           /* start CG from the previous solve's stresslets */
-  int fft_measure;          /* FFTW_MEASURE (1) or FFTW_ESTIMATE (0) planning */
+  int warm_start;  /* start CG from the previous solve's stresslets */
+  int fft_measure; /* FFTW_MEASURE (1) or FFTW_ESTIMATE (0) planning */
 } fcm_params;
 
 /* Defaults of every parameter (the same as the option table's). */
@@ -49,8 +49,8 @@ int fcm_solver_create(susp_ctx *ctx, fcm_solver **s);
 /* Choose the grid (N_d = an FFT-friendly size >= L_d / h) and plan the FFTs. dom must be a
  * triply periodic box; min_radius is the smallest particle radius (sets h from
  * points_per_radius). Collective. SUSP_ERR_INPUT for a channel or bad parameters. */
-int fcm_solver_setup(fcm_solver *s, const fcm_params *p, const susp_domain *dom,
-                     double viscosity, double min_radius);
+int fcm_solver_setup(fcm_solver *s, const fcm_params *p, const susp_domain *dom, double viscosity,
+                     double min_radius);
 
 /* Grid points per direction and spacing after setup. */
 void fcm_solver_grid(const fcm_solver *s, int n[3], double h[3]);
@@ -77,7 +77,7 @@ typedef struct fcm_problem {
   const double *torque;   /* [n][3] or NULL; used only with SUSP_EFFECT_ROTATION */
   const double *grad_inf; /* [3][3] or NULL */
   unsigned effects;
-  const double *u0_inf;   /* [3] or NULL (last: positional initialisers may omit it) */
+  const double *u0_inf; /* [3] or NULL (last: positional initialisers may omit it) */
 } fcm_problem;
 
 /* Solve a mobility problem: out->vel = V + u_inf(Y); out->omega = Omega + (1/2) curl u_inf

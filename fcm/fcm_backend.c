@@ -28,7 +28,9 @@ static const susp_opt_def fcm_defs[] = {
 
 static const susp_opt_table fcm_table = {"fcm", fcm_defs};
 
-const susp_opt_table *fcm_option_table(void) { return &fcm_table; }
+const susp_opt_table *fcm_option_table(void) {
+  return &fcm_table;
+}
 
 void fcm_params_default(fcm_params *p) {
   p->grid_spacing = 0.0;
@@ -59,7 +61,7 @@ typedef struct fcm_backend_data {
   fcm_solver *solver;
   unsigned effects;
   int has_flow;
-  susp_flow flow;     /* the scene's background flow (linear: A and its time schedule) */
+  susp_flow flow; /* the scene's background flow (linear: A and its time schedule) */
   susp_domain domain;
   fcm_chan_backend *chan; /* channels: everything is delegated (channel_backend.c) */
 } fcm_backend_data;
@@ -81,7 +83,8 @@ static int backend_check(susp_ctx *ctx, const susp_scene *scene, const susp_opti
 static double min_radius(const susp_scene *scene) {
   const susp_particles *pp = scene->particles;
   double a = INFINITY;
-  for (int i = 0; pp && i < pp->n; i++) a = fmin(a, pp->radius[i]);
+  for (int i = 0; pp && i < pp->n; i++)
+    a = fmin(a, pp->radius[i]);
   return isfinite(a) ? a : 1.0;
 }
 
@@ -110,7 +113,8 @@ static int backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_opti
   const int chan = scene->domain.kind == SUSP_DOMAIN_CHANNEL;
   int rc = chan ? fcm_chan_backend_setup(ctx, scene, opts, &b->chan) : SUSP_OK;
   if (!rc && !chan) rc = fcm_solver_create(ctx, &b->solver);
-  if (!rc && !chan) rc = fcm_solver_setup(b->solver, &p, &scene->domain, scene->viscosity, min_radius(scene));
+  if (!rc && !chan)
+    rc = fcm_solver_setup(b->solver, &p, &scene->domain, scene->viscosity, min_radius(scene));
   if (rc) {
     backend_destroy(&d);
     return susp_error_trace(ctx, rc, __FILE__, __LINE__, __func__, "fcm_solver_setup");
@@ -132,8 +136,9 @@ static int backend_mobility(void *data, const susp_state *state, const susp_load
     susp_flow_gradient(&b->flow, &b->domain, state->time, origin, grad);
     susp_flow_velocity(&b->flow, &b->domain, state->time, origin, u0);
   }
-  const fcm_problem pb = {state->n,      state->pos,    state->radius,
-                          loads->force,  loads->torque, b->has_flow ? grad : NULL,
+  const fcm_problem pb = {state->n,      state->pos,
+                          state->radius, loads->force,
+                          loads->torque, b->has_flow ? grad : NULL,
                           b->effects,    b->has_flow ? u0 : NULL};
   SUSP_CALL(b->ctx, fcm_solver_mobility(b->solver, &pb, out));
   return SUSP_OK;
@@ -143,8 +148,10 @@ static int backend_mobility(void *data, const susp_state *state, const susp_load
 static int backend_warm_get(void *data, int *n, const double **values) {
   fcm_backend_data *b = data;
   int particles = 0;
-  if (b->chan) SUSP_CALL(b->ctx, fcm_chan_backend_warm_get(b->chan, &particles, values));
-  else SUSP_CALL(b->ctx, fcm_solver_warm_start_get(b->solver, &particles, values));
+  if (b->chan)
+    SUSP_CALL(b->ctx, fcm_chan_backend_warm_get(b->chan, &particles, values));
+  else
+    SUSP_CALL(b->ctx, fcm_solver_warm_start_get(b->solver, &particles, values));
   *n = 5 * particles;
   return SUSP_OK;
 }
@@ -177,4 +184,6 @@ static const susp_backend_ops fcm_ops = {
     backend_warm_set,
     backend_destroy};
 
-const susp_backend_ops *fcm_backend(void) { return &fcm_ops; }
+const susp_backend_ops *fcm_backend(void) {
+  return &fcm_ops;
+}

@@ -6,8 +6,12 @@
 
 #include "fcm_impl.h"
 
-double fcm_sigma_monopole(double a) { return a / sqrt(M_PI); }              /* eq. 2.1.5 */
-double fcm_sigma_dipole(double a) { return a / cbrt(6.0 * sqrt(M_PI)); } /* eq. 2.1.6 */
+double fcm_sigma_monopole(double a) {
+  return a / sqrt(M_PI);
+} /* eq. 2.1.5 */
+double fcm_sigma_dipole(double a) {
+  return a / cbrt(6.0 * sqrt(M_PI));
+} /* eq. 2.1.6 */
 
 /* Truncation radius: exp(-r^2 / (2 sigma^2)) = tol, with sigma_M for supports that carry a
  * monopole and sigma_D (smaller, about half the volume) for dipole-only work. */
@@ -99,8 +103,7 @@ static void axis_restrict_slab(const fcm_solver *s, fcm_axis *ax) {
 /* Pool entries one support of radius a needs (P points per axis). */
 static size_t support_entries(const fcm_solver *s, double a, unsigned what) {
   const double rc = support_radius(s, a, what);
-  return (size_t)points_for(s, rc, 0) + (size_t)points_for(s, rc, 1) +
-         (size_t)points_for(s, rc, 2);
+  return (size_t)points_for(s, rc, 0) + (size_t)points_for(s, rc, 1) + (size_t)points_for(s, rc, 2);
 }
 
 static int supports_reserve(fcm_solver *s, int n, size_t entries) {
@@ -126,8 +129,8 @@ static int supports_reserve(fcm_solver *s, int n, size_t entries) {
 }
 
 /* Point the three axes of one support at the pool from entry *e on, then build them. */
-static void support_build(fcm_solver *s, fcm_axis ax[3], size_t *e, const double pos[3],
-                          double a, unsigned what) {
+static void support_build(fcm_solver *s, fcm_axis ax[3], size_t *e, const double pos[3], double a,
+                          unsigned what) {
   const double rc = support_radius(s, a, what);
   for (int d = 0; d < 3; d++) {
     const size_t P = (size_t)points_for(s, rc, d);
@@ -165,7 +168,8 @@ static int supports_order(fcm_solver *s, int n, const double *pos) {
   cell_key *keys = NULL;
   SUSP_CALL(s->ctx, susp_calloc(s->ctx, (size_t)(n > 0 ? n : 1), sizeof *keys, &keys));
   long nc[3];
-  for (int d = 0; d < 3; d++) nc[d] = (s->n[d] + 7) / 8;
+  for (int d = 0; d < 3; d++)
+    nc[d] = (s->n[d] + 7) / 8;
   for (int i = 0; i < n; i++) {
     long c[3];
     for (int d = 0; d < 3; d++) {
@@ -176,7 +180,8 @@ static int supports_order(fcm_solver *s, int n, const double *pos) {
     keys[i].i = i;
   }
   qsort(keys, (size_t)n, sizeof *keys, cell_key_cmp);
-  for (int i = 0; i < n; i++) s->sup.order[i] = keys[i].i;
+  for (int i = 0; i < n; i++)
+    s->sup.order[i] = keys[i].i;
   susp_free(&keys);
   return SUSP_OK;
 }
@@ -246,7 +251,9 @@ static inline fcm_v2 v2_load(const double *p) {
   memcpy(&v, p, sizeof v);
   return v;
 }
-static inline void v2_store(double *p, fcm_v2 v) { memcpy(p, &v, sizeof v); }
+static inline void v2_store(double *p, fcm_v2 v) {
+  memcpy(p, &v, sizeof v);
+}
 
 static void row_spread1(double *restrict p, int len, const double *restrict e1,
                         const double *restrict c1) {
@@ -257,7 +264,8 @@ static void row_spread1(double *restrict p, int len, const double *restrict e1,
     v2_store(p + j + 2, v2_load(p + j + 2) + a1 * v2_load(e1 + j + 2));
     v2_store(p + j + 4, v2_load(p + j + 4) + a2 * v2_load(e1 + j + 4));
   }
-  for (int q = 0; j + q < len; q++) p[j + q] += c1[q] * e1[j + q];
+  for (int q = 0; j + q < len; q++)
+    p[j + q] += c1[q] * e1[j + q];
 }
 
 static void row_spread2(double *restrict p, int len, const double *restrict e1,
@@ -268,12 +276,11 @@ static void row_spread2(double *restrict p, int len, const double *restrict e1,
   int j = 0;
   for (; j + 6 <= len; j += 6) {
     v2_store(p + j, v2_load(p + j) + (a0 * v2_load(e1 + j) + b0 * v2_load(e2 + j)));
-    v2_store(p + j + 2,
-             v2_load(p + j + 2) + (a1 * v2_load(e1 + j + 2) + b1 * v2_load(e2 + j + 2)));
-    v2_store(p + j + 4,
-             v2_load(p + j + 4) + (a2 * v2_load(e1 + j + 4) + b2 * v2_load(e2 + j + 4)));
+    v2_store(p + j + 2, v2_load(p + j + 2) + (a1 * v2_load(e1 + j + 2) + b1 * v2_load(e2 + j + 2)));
+    v2_store(p + j + 4, v2_load(p + j + 4) + (a2 * v2_load(e1 + j + 4) + b2 * v2_load(e2 + j + 4)));
   }
-  for (int q = 0; j + q < len; q++) p[j + q] += c1[q] * e1[j + q] + c2[q] * e2[j + q];
+  for (int q = 0; j + q < len; q++)
+    p[j + q] += c1[q] * e1[j + q] + c2[q] * e2[j + q];
 }
 
 static void row_spread3(double *restrict p, int len, const double *restrict e1,
@@ -285,13 +292,11 @@ static void row_spread3(double *restrict p, int len, const double *restrict e1,
   const fcm_v2 d0 = v2_load(c3), d1 = v2_load(c3 + 2), d2 = v2_load(c3 + 4);
   int j = 0;
   for (; j + 6 <= len; j += 6) {
-    v2_store(p + j, v2_load(p + j) + (a0 * v2_load(e1 + j) + b0 * v2_load(e2 + j) +
-                                      d0 * v2_load(e3 + j)));
-    v2_store(p + j + 2, v2_load(p + j + 2) + (a1 * v2_load(e1 + j + 2) +
-                                              b1 * v2_load(e2 + j + 2) +
+    v2_store(p + j,
+             v2_load(p + j) + (a0 * v2_load(e1 + j) + b0 * v2_load(e2 + j) + d0 * v2_load(e3 + j)));
+    v2_store(p + j + 2, v2_load(p + j + 2) + (a1 * v2_load(e1 + j + 2) + b1 * v2_load(e2 + j + 2) +
                                               d1 * v2_load(e3 + j + 2)));
-    v2_store(p + j + 4, v2_load(p + j + 4) + (a2 * v2_load(e1 + j + 4) +
-                                              b2 * v2_load(e2 + j + 4) +
+    v2_store(p + j + 4, v2_load(p + j + 4) + (a2 * v2_load(e1 + j + 4) + b2 * v2_load(e2 + j + 4) +
                                               d2 * v2_load(e3 + j + 4)));
   }
   for (int q = 0; j + q < len; q++)
@@ -308,7 +313,8 @@ static void row_dot1(const double *restrict p, int len, const double *restrict e
     a2 += v2_load(e1 + j + 4) * v2_load(p + j + 4);
   }
   v2_store(r1, a0), v2_store(r1 + 2, a1), v2_store(r1 + 4, a2);
-  for (int q = 0; j + q < len; q++) r1[q] += e1[j + q] * p[j + q];
+  for (int q = 0; j + q < len; q++)
+    r1[q] += e1[j + q] * p[j + q];
 }
 
 static void row_dot2(const double *restrict p, int len, const double *restrict e1,
@@ -337,8 +343,10 @@ static void row_spread1(double *restrict p, int len, const double *restrict e1,
                         const double *restrict c1) {
   int j = 0;
   for (; j + 6 <= len; j += 6)
-    for (int q = 0; q < 6; q++) p[j + q] += c1[q] * e1[j + q];
-  for (int q = 0; j + q < len; q++) p[j + q] += c1[q] * e1[j + q];
+    for (int q = 0; q < 6; q++)
+      p[j + q] += c1[q] * e1[j + q];
+  for (int q = 0; j + q < len; q++)
+    p[j + q] += c1[q] * e1[j + q];
 }
 
 static void row_spread2(double *restrict p, int len, const double *restrict e1,
@@ -346,8 +354,10 @@ static void row_spread2(double *restrict p, int len, const double *restrict e1,
                         const double *restrict c2) {
   int j = 0;
   for (; j + 6 <= len; j += 6)
-    for (int q = 0; q < 6; q++) p[j + q] += c1[q] * e1[j + q] + c2[q] * e2[j + q];
-  for (int q = 0; j + q < len; q++) p[j + q] += c1[q] * e1[j + q] + c2[q] * e2[j + q];
+    for (int q = 0; q < 6; q++)
+      p[j + q] += c1[q] * e1[j + q] + c2[q] * e2[j + q];
+  for (int q = 0; j + q < len; q++)
+    p[j + q] += c1[q] * e1[j + q] + c2[q] * e2[j + q];
 }
 
 static void row_spread3(double *restrict p, int len, const double *restrict e1,
@@ -368,9 +378,12 @@ static void row_dot1(const double *restrict p, int len, const double *restrict e
   double a[6] = {0, 0, 0, 0, 0, 0};
   int j = 0;
   for (; j + 6 <= len; j += 6)
-    for (int q = 0; q < 6; q++) a[q] += e1[j + q] * p[j + q];
-  for (int q = 0; j + q < len; q++) a[q] += e1[j + q] * p[j + q];
-  for (int q = 0; q < 6; q++) r1[q] = a[q];
+    for (int q = 0; q < 6; q++)
+      a[q] += e1[j + q] * p[j + q];
+  for (int q = 0; j + q < len; q++)
+    a[q] += e1[j + q] * p[j + q];
+  for (int q = 0; q < 6; q++)
+    r1[q] = a[q];
 }
 
 static void row_dot2(const double *restrict p, int len, const double *restrict e1,
@@ -401,8 +414,8 @@ static void row_dot2(const double *restrict p, int len, const double *restrict e
  *   A_c = F_c am,  B_c = -(g_c0 adx + g_c1 ady),  C_c = -g_c2 ad
  * with am = gm_x gm_y, adx = xgd_x gd_y, ady = gd_x xgd_y, ad = gd_x gd_y. */
 
-static void spread_coefficients(const double *F, const double *g, double am, double adx,
-                                double ady, double ad, double A[6], double B[6], double C[6]) {
+static void spread_coefficients(const double *F, const double *g, double am, double adx, double ady,
+                                double ad, double A[6], double B[6], double C[6]) {
   for (int q = 0; q < 6; q++) {
     const int c = q % 3;
     A[q] = F ? F[c] * am : 0.0;
@@ -412,13 +425,14 @@ static void spread_coefficients(const double *F, const double *g, double am, dou
 }
 
 /* Loops run x, y, z with z (contiguous in memory) innermost. */
-void fcm_spread_particle(fcm_solver *s, const fcm_axis ax3[3], const double F[3],
-                         const double G[9], double sigma_d) {
+void fcm_spread_particle(fcm_solver *s, const fcm_axis ax3[3], const double F[3], const double G[9],
+                         double sigma_d) {
   const fcm_axis *ax = &ax3[0], *ay = &ax3[1], *az = &ax3[2];
   const int ny = s->n[1], nzp = s->nzp, m3 = 3 * s->axis_cap;
   double g[9];
   if (G)
-    for (int c = 0; c < 9; c++) g[c] = G[c] / (sigma_d * sigma_d);
+    for (int c = 0; c < 9; c++)
+      g[c] = G[c] / (sigma_d * sigma_d);
   double *em = s->sup.zbuf, *ed = em + m3, *ex = ed + m3;
   expand_z(az, em, ed, ex);
   for (int a = 0; a < ax->m; a++) {
@@ -448,14 +462,16 @@ void fcm_spread_particle(fcm_solver *s, const fcm_axis ax3[3], const double F[3]
 
 /* Sum of the two lanes of each component (q and q + 3), in a fixed order. */
 static void fold6(const double r[6], double out[3]) {
-  for (int c = 0; c < 3; c++) out[c] = r[c] + r[c + 3];
+  for (int c = 0; c < 3; c++)
+    out[c] = r[c] + r[c + 3];
 }
 
 /* z sums of one row over its runs (1 or 2): rm, rd, rx [3]. */
-static void row_sums(const fcm_axis *az, const double *row, const double *em,
-                     const double *ed, const double *ex, int mono, int dip, double rm[3],
-                     double rd[3], double rx[3]) {
-  for (int c = 0; c < 3; c++) rm[c] = rd[c] = rx[c] = 0.0;
+static void row_sums(const fcm_axis *az, const double *row, const double *em, const double *ed,
+                     const double *ex, int mono, int dip, double rm[3], double rd[3],
+                     double rx[3]) {
+  for (int c = 0; c < 3; c++)
+    rm[c] = rd[c] = rx[c] = 0.0;
   for (int q = 0; q < az->nseg; q++) {
     const int j0 = 3 * az->seg_first[q], len = 3 * az->seg_len[q];
     const double *p = row + 3 * (size_t)az->idx[az->seg_first[q]];
@@ -463,14 +479,17 @@ static void row_sums(const fcm_axis *az, const double *row, const double *em,
     if (mono) {
       row_dot1(p, len, em + j0, r1);
       fold6(r1, t);
-      for (int c = 0; c < 3; c++) rm[c] += t[c];
+      for (int c = 0; c < 3; c++)
+        rm[c] += t[c];
     }
     if (dip) {
       row_dot2(p, len, ed + j0, ex + j0, r1, r2);
       fold6(r1, t);
-      for (int c = 0; c < 3; c++) rd[c] += t[c];
+      for (int c = 0; c < 3; c++)
+        rd[c] += t[c];
       fold6(r2, t);
-      for (int c = 0; c < 3; c++) rx[c] += t[c];
+      for (int c = 0; c < 3; c++)
+        rx[c] += t[c];
     }
   }
 }
@@ -498,6 +517,8 @@ void fcm_interp_particle(fcm_solver *s, const fcm_axis ax3[3], unsigned what, do
       }
     }
   }
-  for (int c = 0; c < 3; c++) out[c] += v[c];
-  for (int c = 0; c < 9; c++) out[3 + c] += mo[c];
+  for (int c = 0; c < 3; c++)
+    out[c] += v[c];
+  for (int c = 0; c < 9; c++)
+    out[3 + c] += mo[c];
 }

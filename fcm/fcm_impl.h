@@ -17,7 +17,7 @@ typedef struct fcm_axis {
   double *gm;  /* [m] monopole factor (2 pi sigma_M^2)^(-1/2) exp(-d^2 / (2 sigma_M^2)) */
   double *gd;  /* [m] dipole factor, same with sigma_D */
   double *xgd; /* [m] d * gd: the first-moment factor (d = grid point - centre) */
-  int nseg;              /* contiguous runs of idx (z axis: at most 2, split at the wrap) */
+  int nseg;    /* contiguous runs of idx (z axis: at most 2, split at the wrap) */
   int seg_first[2], seg_len[2]; /* entry where each run starts, and its length */
 } fcm_axis;
 
@@ -45,23 +45,23 @@ struct fcm_solver {
   susp_domain dom;
   double mu;
   int set_up;
-  int n[3];        /* grid points Nx, Ny, Nz */
-  double h[3];     /* spacing L_d / N_d */
-  int nzp;         /* padded z length of the real array: 2 (Nz/2 + 1) */
+  int n[3];                    /* grid points Nx, Ny, Nz */
+  double h[3];                 /* spacing L_d / N_d */
+  int nzp;                     /* padded z length of the real array: 2 (Nz/2 + 1) */
   ptrdiff_t nx_local, x_start; /* real-space slab: x in [x_start, x_start + nx_local) */
   ptrdiff_t ny_local, y_start; /* transposed Fourier slab: ky in [y_start, ...) */
   ptrdiff_t alloc_local;       /* complex values to allocate (howmany = 3 included) */
-  double *grid;    /* [nx_local][Ny][nzp][3] real force / velocity, in place; FFTW-owned */
+  double *grid; /* [nx_local][Ny][nzp][3] real force / velocity, in place; FFTW-owned */
   fftw_plan fwd, bwd;
   int axis_cap;     /* largest grid dimension: bounds every axis' entry count */
   fcm_supports sup; /* per-solve support cache */
   /* Per-particle buffers, grown on demand. */
   int cap;
-  double *moments;  /* [cap][12]: V (3) and first moments M_cj (9), reduced over ranks */
-  double *cg;       /* [6][cap][5]: s, r, z, p, q and a spare (CG vectors) */
-  double *stresslet_g;  /* [cap][5] stresslets as components, scratch */
-  double *warm;     /* [cap][5] warm-start stresslets (components) */
-  int nwarm;        /* particles in warm (0: none) */
+  double *moments;     /* [cap][12]: V (3) and first moments M_cj (9), reduced over ranks */
+  double *cg;          /* [6][cap][5]: s, r, z, p, q and a spare (CG vectors) */
+  double *stresslet_g; /* [cap][5] stresslets as components, scratch */
+  double *warm;        /* [cap][5] warm-start stresslets (components) */
+  int nwarm;           /* particles in warm (0: none) */
 };
 
 /* ---- envelope kernels (fcm_envelope.c) ---------------------------------------------- */
@@ -78,8 +78,8 @@ size_t fcm_supports_memory(const fcm_supports *sup);
 int fcm_support_points(const fcm_solver *s, double a, int d);
 /* Add F Delta_M + G_ij d_j Delta_D to the grid over the support ax (F or G may be NULL).
  * G [3][3]. */
-void fcm_spread_particle(fcm_solver *s, const fcm_axis ax[3], const double F[3],
-                         const double G[9], double sigma_d);
+void fcm_spread_particle(fcm_solver *s, const fcm_axis ax[3], const double F[3], const double G[9],
+                         double sigma_d);
 /* Integrate, over this rank's slab and without the h^3 weight, u Delta_M (out[0..2], with
  * FCM_MONO) and u_c r_j Delta_D (out[3 + 3c + j], with FCM_DIP) over the support ax. */
 void fcm_interp_particle(fcm_solver *s, const fcm_axis ax[3], unsigned what, double out[12]);
@@ -111,7 +111,7 @@ void fcm_basis_to_sym(const double c[5], double comp[5]);
 /* Solve K s = e0 for the stresslets by PCG (see fcm_stresslet.c); vel, omega hold the
  * motion with the initial stresslets and are updated. */
 int fcm_stresslet_solve(fcm_solver *s, const fcm_problem *pb, const double *force,
-                        const double *torque, const double Einf[5], double *vel,
-                        double *omega, double *stresslet, susp_solver_stats *st);
+                        const double *torque, const double Einf[5], double *vel, double *omega,
+                        double *stresslet, susp_solver_stats *st);
 
 #endif

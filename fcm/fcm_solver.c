@@ -21,7 +21,8 @@ static int fft_good_size(int target) {
     if (m % 2) continue;
     int r = m;
     for (int f = 2; f <= 7; f++)
-      while (r % f == 0) r /= f;
+      while (r % f == 0)
+        r /= f;
     if (r == 1) return m;
   }
 }
@@ -57,7 +58,7 @@ int fcm_solver_setup(fcm_solver *s, const fcm_params *p, const susp_domain *dom,
     const double target = ceil(dom->length[d] / h - 1e-9);
     SUSP_CHECK(ctx, target < 1 << 15, SUSP_ERR_INPUT,
                "grid of %.0f points along %c is too large (L = %g, h = %g)", target, "xyz"[d],
-               dom->length[d], h);
+               dom -> length[d], h);
     s->n[d] = fft_good_size((int)target);
     s->h[d] = dom->length[d] / s->n[d];
   }
@@ -100,7 +101,8 @@ int fcm_solver_reserve(fcm_solver *s, int n) {
 
 /* G = S + (1/2) eps . T (seed eq. 2.1.8 and METHOD.md §1): G_ij = S_ij + (1/2) eps_ijk T_k. */
 void fcm_dipole_tensor(const double *T, const double *S, double G[9]) {
-  for (int c = 0; c < 9; c++) G[c] = 0.0;
+  for (int c = 0; c < 9; c++)
+    G[c] = 0.0;
   if (S) {
     G[0] = S[0];
     G[1] = G[3] = S[1];
@@ -191,7 +193,8 @@ void fcm_moments_to_motion(const fcm_solver *s, int i, double a, double V[3], do
   const double sd = fcm_sigma_dipole(a), c = w / (2.0 * sd * sd);
   const double *M = mo + 3;
   if (V)
-    for (int k = 0; k < 3; k++) V[k] = w * mo[k];
+    for (int k = 0; k < 3; k++)
+      V[k] = w * mo[k];
   if (W) {
     W[0] = c * (M[7] - M[5]);
     W[1] = c * (M[2] - M[6]);

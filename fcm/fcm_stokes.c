@@ -11,19 +11,19 @@ int fcm_stokes_plan(fcm_solver *s) {
   fftw_mpi_init(); /* idempotent */
   const ptrdiff_t nr[3] = {s->n[0], s->n[1], s->n[2]};
   const ptrdiff_t nc[3] = {s->n[0], s->n[1], s->n[2] / 2 + 1};
-  s->alloc_local = fftw_mpi_local_size_many_transposed(
-      3, nc, 3, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK, comm, &s->nx_local, &s->x_start,
-      &s->ny_local, &s->y_start);
+  s->alloc_local = fftw_mpi_local_size_many_transposed(3, nc, 3, FFTW_MPI_DEFAULT_BLOCK,
+                                                       FFTW_MPI_DEFAULT_BLOCK, comm, &s->nx_local,
+                                                       &s->x_start, &s->ny_local, &s->y_start);
   s->nzp = 2 * (s->n[2] / 2 + 1);
   s->grid = fftw_alloc_real(2 * (size_t)(s->alloc_local > 0 ? s->alloc_local : 1));
-  SUSP_CHECK(ctx, s->grid, SUSP_ERR_MEMORY, "cannot allocate the FCM grid (%d x %d x %d)",
-             s->n[0], s->n[1], s->n[2]);
+  SUSP_CHECK(ctx, s->grid, SUSP_ERR_MEMORY, "cannot allocate the FCM grid (%d x %d x %d)", s->n[0],
+             s->n[1], s->n[2]);
   const unsigned flags = s->par.fft_measure ? FFTW_MEASURE : FFTW_ESTIMATE;
   fftw_complex *c = (fftw_complex *)s->grid;
   s->fwd = fftw_mpi_plan_many_dft_r2c(3, nr, 3, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK,
                                       s->grid, c, comm, flags | FFTW_MPI_TRANSPOSED_OUT);
-  s->bwd = fftw_mpi_plan_many_dft_c2r(3, nr, 3, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK,
-                                      c, s->grid, comm, flags | FFTW_MPI_TRANSPOSED_IN);
+  s->bwd = fftw_mpi_plan_many_dft_c2r(3, nr, 3, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK, c,
+                                      s->grid, comm, flags | FFTW_MPI_TRANSPOSED_IN);
   SUSP_CHECK(ctx, s->fwd && s->bwd, SUSP_ERR_SYSTEM, "FFTW could not plan the %d x %d x %d grid",
              s->n[0], s->n[1], s->n[2]);
   return SUSP_OK;
@@ -53,7 +53,8 @@ static void stokes_project(fcm_solver *s) {
         const double k2 = kx * kx + ky * ky + kz * kz;
         fftw_complex *f = row + 3 * iz;
         if (k2 == 0.0) {
-          for (int q = 0; q < 3; q++) f[q][0] = f[q][1] = 0.0;
+          for (int q = 0; q < 3; q++)
+            f[q][0] = f[q][1] = 0.0;
           continue;
         }
         const double inv = 1.0 / k2, w = scale * inv;
@@ -91,7 +92,8 @@ void fcm_stokes_destroy(fcm_solver *s) {
 double fcm_solver_time_bare_fft(fcm_solver *s, int pairs) {
   /* Zeros: the unnormalised round trips would otherwise grow the data by Nx Ny Nz each. */
   const size_t len = 2 * (size_t)(s->alloc_local > 0 ? s->alloc_local : 1);
-  for (size_t i = 0; i < len; i++) s->grid[i] = 0.0;
+  for (size_t i = 0; i < len; i++)
+    s->grid[i] = 0.0;
   MPI_Barrier(susp_ctx_comm(s->ctx));
   const double t0 = susp_wtime();
   for (int i = 0; i < pairs; i++) {

@@ -31,10 +31,13 @@ void fcm_basis_to_sym(const double c[5], double t[5]) {
   t[4] = c[4] / M_SQRT2;
 }
 
-static double norm3(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+static double norm3(const double *v) {
+  return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
 static double norm5(const double *v) {
   double s = 0.0;
-  for (int k = 0; k < 5; k++) s += v[k] * v[k];
+  for (int k = 0; k < 5; k++)
+    s += v[k] * v[k];
   return s;
 }
 
@@ -53,19 +56,20 @@ static double rate_scale(const fcm_solver *s, const fcm_problem *pb, const doubl
   return g;
 }
 
-
 /* One application of K to the direction p (basis coordinates): q = K p = -coords(E(p)).
  * Dipole-only pass: the supports are the (smaller) dipole envelope's. */
 static int apply_K(fcm_solver *s, const fcm_problem *pb, const double *p, double *q) {
   const int n = pb->n;
-  for (int i = 0; i < n; i++) fcm_basis_to_sym(p + 5 * i, s->stresslet_g + 5 * i);
-  SUSP_CALL(s->ctx, fcm_solver_pass(s, n, pb->pos, pb->radius, NULL, NULL, s->stresslet_g,
-                                    FCM_DIP));
+  for (int i = 0; i < n; i++)
+    fcm_basis_to_sym(p + 5 * i, s->stresslet_g + 5 * i);
+  SUSP_CALL(s->ctx,
+            fcm_solver_pass(s, n, pb->pos, pb->radius, NULL, NULL, s->stresslet_g, FCM_DIP));
   for (int i = 0; i < n; i++) {
     double E[5];
     fcm_moments_to_motion(s, i, pb->radius[i], NULL, NULL, E);
     fcm_sym_to_basis(E, q + 5 * i);
-    for (int k = 0; k < 5; k++) q[5 * i + k] = -q[5 * i + k];
+    for (int k = 0; k < 5; k++)
+      q[5 * i + k] = -q[5 * i + k];
   }
   return SUSP_OK;
 }
@@ -77,13 +81,15 @@ static int full_pass(fcm_solver *s, const fcm_problem *pb, const double *force,
                      const double *torque, const double Einf[5], const double *x, double *r,
                      double *vel, double *omega) {
   const int n = pb->n;
-  for (int i = 0; i < n; i++) fcm_basis_to_sym(x + 5 * i, s->stresslet_g + 5 * i);
+  for (int i = 0; i < n; i++)
+    fcm_basis_to_sym(x + 5 * i, s->stresslet_g + 5 * i);
   SUSP_CALL(s->ctx, fcm_solver_pass(s, n, pb->pos, pb->radius, force, torque, s->stresslet_g,
                                     FCM_MONO | FCM_DIP));
   for (int i = 0; i < n; i++) {
     double E[5];
     fcm_moments_to_motion(s, i, pb->radius[i], vel + 3 * i, omega ? omega + 3 * i : NULL, E);
-    for (int k = 0; k < 5; k++) E[k] += Einf[k];
+    for (int k = 0; k < 5; k++)
+      E[k] += Einf[k];
     fcm_sym_to_basis(E, r + 5 * i);
   }
   return SUSP_OK;
@@ -103,8 +109,8 @@ static int stresslet_apply(void *user, const double *p, double *q) {
 static int cg_iterate(fcm_solver *s, const fcm_problem *pb, double target, double *x, double *r,
                       susp_solver_stats *st) {
   stresslet_op op = {s, pb};
-  const fcm_pcg_problem pcg = {pb->n, pb->radius, s->mu, s->par.stresslet_max_iterations, target,
-                               stresslet_apply, &op, s->cg + 2 * 5 * (size_t)pb->n};
+  const fcm_pcg_problem pcg = {pb->n,  pb->radius,      s->mu, s->par.stresslet_max_iterations,
+                               target, stresslet_apply, &op,   s->cg + 2 * 5 * (size_t)pb->n};
   return fcm_pcg_solve(s->ctx, &pcg, x, r, st);
 }
 
@@ -121,7 +127,8 @@ int fcm_stresslet_solve(fcm_solver *s, const fcm_problem *pb, const double *forc
     if (warm)
       fcm_sym_to_basis(s->warm + 5 * i, x + 5 * i);
     else
-      for (int k = 0; k < 5; k++) x[5 * i + k] = 0.0;
+      for (int k = 0; k < 5; k++)
+        x[5 * i + k] = 0.0;
   }
   const double gamma = rate_scale(s, pb, force, torque, Einf);
   int rc = SUSP_OK;
@@ -142,7 +149,8 @@ int fcm_stresslet_solve(fcm_solver *s, const fcm_problem *pb, const double *forc
   }
   susp_timer_stop(ctx, "fcm.stresslet_cg");
   SUSP_CALL(ctx, rc);
-  for (int i = 0; i < n; i++) fcm_basis_to_sym(x + 5 * i, stresslet + 5 * i);
+  for (int i = 0; i < n; i++)
+    fcm_basis_to_sym(x + 5 * i, stresslet + 5 * i);
   memcpy(s->warm, stresslet, sizeof(double) * m);
   s->nwarm = n;
   if (st->reason != SUSP_SOLVER_CONVERGED)

@@ -74,8 +74,8 @@ int susp_res_pair_series(susp_ctx *ctx, const susp_res_pair *pair, double xi, in
 
 /* The plain far-field twin-multipole series truncated after k = kmax (seed App. A.3 uses
  * kmax = 10, "far-field form"): pref * sum_{k <= kmax} f_k (a_ref/(2r))^k, no regularisation. */
-double susp_res_far_series(const susp_res_twin *twin, susp_res_family f, int member,
-                           double lambda, double xi, int kmax);
+double susp_res_far_series(const susp_res_twin *twin, susp_res_family f, int member, double lambda,
+                           double xi, int kmax);
 
 /* Lubrication asymptotics: pref * [h1/xi + h2 log(1/xi) + h3 xi log(1/xi)] + const. */
 int susp_res_pair_asymptotic(susp_ctx *ctx, const susp_res_pair *pair, double xi,
@@ -113,8 +113,7 @@ enum { SUSP_RES_MAT_N = 22 };
  * (U 3, Omega 3, E 5) -> (F 3, T 3, S 5); E is the imposed strain and E, S are coefficients
  * in the orthonormal basis (xy, xz, yz, (xx-yy)/sqrt2, (2zz-xx-yy)/sqrt6) (symmetric traceless,
  * Frobenius norm 1). Symmetric by construction. */
-void susp_res_matrix(const susp_res_values *v, double a1, double a2, const double d[3],
-                     double *r);
+void susp_res_matrix(const susp_res_values *v, double a1, double a2, const double d[3], double *r);
 
 /* The FCM grand resistance r [22][22] of radii 1 and lambda at gap xi, d = e_z, obtained
  * directly by inverting the 22 x 22 FCM pair mobility (same layout as susp_res_matrix). */

@@ -26,8 +26,12 @@ static const res_family_spec res_specs[SUSP_RES_NFAMILY] = {
 static const char *const res_names[SUSP_RES_NFAMILY] = {"XA", "YA", "YB", "XC", "YC", "XG",
                                                         "YG", "YH", "XM", "YM", "ZM"};
 
-const res_family_spec *res_family_spec_get(susp_res_family f) { return &res_specs[f]; }
-const char *susp_res_family_name(susp_res_family f) { return res_names[f]; }
+const res_family_spec *res_family_spec_get(susp_res_family f) {
+  return &res_specs[f];
+}
+const char *susp_res_family_name(susp_res_family f) {
+  return res_names[f];
+}
 
 void susp_res_key(susp_res_family f, int member, char key[8]) {
   static const char *const mem[4] = {"11", "12", "21", "22"};
@@ -76,7 +80,11 @@ void res_bracket_singular(susp_res_family f, int m12, double l, double h[3]) {
   double d = 1.0 + l, d2 = d * d, d3 = d2 * d, d4 = d3 * d;
   h[0] = h[1] = h[2] = 0.0;
   switch (f) {
-  case SUSP_RES_XA: case SUSP_RES_YA: case SUSP_RES_YB: case SUSP_RES_XG: case SUSP_RES_YG:
+  case SUSP_RES_XA:
+  case SUSP_RES_YA:
+  case SUSP_RES_YB:
+  case SUSP_RES_XG:
+  case SUSP_RES_YG:
     res_sing_a(f, l, h); /* member 12 has the same bracket (JO84 eq. 3.18, 5.x) */
     break;
   case SUSP_RES_XC: /* JO84 sec. 7: X11C = ... - l^2/(4(1+l)) xi log; X12C = 2l^2/(1+l)^4 */
@@ -109,8 +117,7 @@ void res_bracket_singular(susp_res_family f, int m12, double l, double h[3]) {
     } else {
       h[0] = 6 * l * l * l / (5 * d3);
       h[1] = -3 * l * l * (4 - 17 * l + 4 * l * l) / (25 * d3);
-      h[2] = -l * (65 - 832 * l + 1041 * l * l - 832 * l * l * l + 65 * l * l * l * l) /
-             (350 * d3);
+      h[2] = -l * (65 - 832 * l + 1041 * l * l - 832 * l * l * l + 65 * l * l * l * l) / (350 * d3);
     }
     break;
   case SUSP_RES_ZM: /* Jeffrey (1992): no 1/xi or log term, only xi log(1/xi); the 12 bracket
@@ -137,7 +144,8 @@ void susp_res_singular(susp_res_family f, int member, double lambda, double h[3]
   double l = (member == SUSP_RES_21 || member == SUSP_RES_22) ? 1.0 / lambda : lambda;
   res_bracket_singular(f, m12, l, h);
   double p = res_member_pref(f, m12, l);
-  for (int i = 0; i < 3; i++) h[i] *= p;
+  for (int i = 0; i < 3; i++)
+    h[i] *= p;
 }
 
 /* Closed-form model bracket in y = 2/s. Even: h1/(1-y^2) - h2 ln(1-y^2) - h3 (1-y^2) ln(1-y^2);

@@ -40,7 +40,9 @@ static void rf_radial_eval(double r, double s2, rf_radial *o) {
   o->p[2] = -g / (4 * r2 * s2 * s) - 3 * g / (4 * r4 * s) + 3 * e / (4 * pi * r5);
 }
 
-static double kd(int i, int j) { return i == j ? 1.0 : 0.0; }
+static double kd(int i, int j) {
+  return i == j ? 1.0 : 0.0;
+}
 
 /* Cartesian derivatives of a radial f from its D^n f (f[n]) at separation x. */
 static double rf_d2(const double *f, const double *x, int i, int j) {
@@ -72,7 +74,9 @@ static double eps3(int i, int j, int k) {
   return (double)((i - j) * (j - k) * (k - i)) / 2.0;
 }
 
-static void rf_basis(int a, double t[3][3]) { res_strain_basis(a, t); }
+static void rf_basis(int a, double t[3][3]) {
+  res_strain_basis(a, t);
+}
 
 /* Dipole tensor G_jk = S_jk + (1/2) eps_jkn T_n of load column c (0..2 T, 3..7 S). */
 static void rf_dipole(int c, double g[3][3]) {
@@ -81,14 +85,15 @@ static void rf_dipole(int c, double g[3][3]) {
     return;
   }
   for (int j = 0; j < 3; j++)
-    for (int k = 0; k < 3; k++) g[j][k] = 0.5 * eps3(j, k, c);
+    for (int k = 0; k < 3; k++)
+      g[j][k] = 0.5 * eps3(j, k, c);
 }
 
 /* Response rows (V 3, Omega 3, -e 5) at the target to a unit load col (0..2 F, 3..5 T, 6..10
  * S) at the source, r = x_target - x_source; sm, sd: variances (source monopole or dipole
  * plus target monopole / dipole as the pairing needs). */
-static void rf_cross(const double *x, double vm_m, double vm_d, double vd_m, double vd_d,
-                     int col, double out[RF_P]) {
+static void rf_cross(const double *x, double vm_m, double vm_d, double vd_m, double vd_d, int col,
+                     double out[RF_P]) {
   rf_radial q;
   double g[3][3] = {{0}}, e[3][3] = {{0}}, v[3] = {0}, w[3] = {0};
   int dip = col >= 3;
@@ -98,9 +103,11 @@ static void rf_cross(const double *x, double vm_m, double vm_d, double vd_m, dou
   rf_radial_eval(r, dip ? vd_m : vm_m, &q);
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) {
-      if (!dip) v[i] += rf_k(&q, x, i, j) * (j == col);
+      if (!dip)
+        v[i] += rf_k(&q, x, i, j) * (j == col);
       else
-        for (int k = 0; k < 3; k++) v[i] += rf_k1(&q, x, i, j, k) * g[j][k];
+        for (int k = 0; k < 3; k++)
+          v[i] += rf_k1(&q, x, i, j, k) * g[j][k];
     }
   /* rotation and strain: dipole readout, gradient tensor L_ml = d_l u_m */
   rf_radial_eval(r, dip ? vd_d : vm_d, &q);
@@ -108,27 +115,36 @@ static void rf_cross(const double *x, double vm_m, double vm_d, double vd_m, dou
   for (int m = 0; m < 3; m++)
     for (int l = 0; l < 3; l++)
       for (int j = 0; j < 3; j++) {
-        if (!dip) L[m][l] += rf_k1(&q, x, m, j, l) * (j == col);
+        if (!dip)
+          L[m][l] += rf_k1(&q, x, m, j, l) * (j == col);
         else
-          for (int k = 0; k < 3; k++) L[m][l] += rf_k2(&q, x, m, j, k, l) * g[j][k];
+          for (int k = 0; k < 3; k++)
+            L[m][l] += rf_k2(&q, x, m, j, k, l) * g[j][k];
       }
   for (int i = 0; i < 3; i++)
     for (int l = 0; l < 3; l++) {
       e[i][l] = 0.5 * (L[i][l] + L[l][i]);
-      for (int m = 0; m < 3; m++) w[i] += 0.5 * eps3(i, l, m) * L[m][l];
+      for (int m = 0; m < 3; m++)
+        w[i] += 0.5 * eps3(i, l, m) * L[m][l];
     }
-  for (int i = 0; i < 3; i++) out[i] = v[i], out[3 + i] = w[i];
+  for (int i = 0; i < 3; i++)
+    out[i] = v[i], out[3 + i] = w[i];
   for (int a = 0; a < 5; a++) {
     double t[3][3], s = 0.0;
     rf_basis(a, t);
     for (int i = 0; i < 3; i++)
-      for (int l = 0; l < 3; l++) s += t[i][l] * e[i][l];
+      for (int l = 0; l < 3; l++)
+        s += t[i][l] * e[i][l];
     out[6 + a] = -s;
   }
 }
 
-static double rf_sm(double a) { return a * a / M_PI; }
-static double rf_sd(double a) { return a * a / pow(6.0 * sqrt(M_PI), 2.0 / 3.0); }
+static double rf_sm(double a) {
+  return a * a / M_PI;
+}
+static double rf_sd(double a) {
+  return a * a / pow(6.0 * sqrt(M_PI), 2.0 / 3.0);
+}
 
 /* Pair mobility m [22][22] of spheres of radii a[0] at the origin and a[1] at (0, 0, r). */
 static void rf_mobility(const double a[2], double r, int stresslets, double *m) {
@@ -162,7 +178,8 @@ static int rf_invert(susp_ctx *ctx, double *m, int n) {
   int piv[RF_N];
   double w[RF_N * 2 * RF_N];
   for (int i = 0; i < n; i++)
-    for (int j = 0; j < 2 * n; j++) w[i * 2 * n + j] = j < n ? m[i * RF_N + j] : (j - n == i);
+    for (int j = 0; j < 2 * n; j++)
+      w[i * 2 * n + j] = j < n ? m[i * RF_N + j] : (j - n == i);
   for (int c = 0; c < n; c++) {
     int best = c;
     for (int i = c + 1; i < n; i++)
@@ -176,16 +193,19 @@ static int rf_invert(susp_ctx *ctx, double *m, int n) {
       w[best * 2 * n + j] = t;
     }
     double d = 1.0 / w[c * 2 * n + c];
-    for (int j = 0; j < 2 * n; j++) w[c * 2 * n + j] *= d;
+    for (int j = 0; j < 2 * n; j++)
+      w[c * 2 * n + j] *= d;
     for (int i = 0; i < n; i++) {
       double f = w[i * 2 * n + c];
       if (i == c || f == 0.0) continue;
-      for (int j = 0; j < 2 * n; j++) w[i * 2 * n + j] -= f * w[c * 2 * n + j];
+      for (int j = 0; j < 2 * n; j++)
+        w[i * 2 * n + j] -= f * w[c * 2 * n + j];
     }
   }
   (void)piv;
   for (int i = 0; i < n; i++)
-    for (int j = 0; j < n; j++) m[i * RF_N + j] = w[i * 2 * n + n + j];
+    for (int j = 0; j < n; j++)
+      m[i * RF_N + j] = w[i * 2 * n + n + j];
   return SUSP_OK;
 }
 
@@ -207,7 +227,8 @@ static double rf_stress_e(const double *r, int p, int q, const double e[3][3], i
     double t[3][3], eb = 0.0;
     rf_basis(b, t);
     for (int k = 0; k < 3; k++)
-      for (int l = 0; l < 3; l++) eb += t[k][l] * e[k][l];
+      for (int l = 0; l < 3; l++)
+        eb += t[k][l] * e[k][l];
     for (int a = 0; a < 5; a++) {
       double u[3][3];
       rf_basis(a, u);
@@ -246,8 +267,10 @@ void susp_res_matrix_readout(const double *r, double lambda, susp_res_values *ou
   static const int mem[2][2] = {{SUSP_RES_11, SUSP_RES_12}, {SUSP_RES_21, SUSP_RES_22}};
   const double a[2] = {1.0, lambda};
   for (int p = 0; p < 2; p++)
-    for (int q = 0; q < 2; q++) rf_readout(r, a, p, q, mem[p][q], out);
-  for (int f = 0; f < SUSP_RES_NFAMILY; f++) out->avail[f] = 1;
+    for (int q = 0; q < 2; q++)
+      rf_readout(r, a, p, q, mem[p][q], out);
+  for (int f = 0; f < SUSP_RES_NFAMILY; f++)
+    out->avail[f] = 1;
 }
 
 int susp_res_fcm_matrix(susp_ctx *ctx, double lambda, double xi, double *r) {
@@ -267,12 +290,14 @@ int susp_res_fcm(susp_ctx *ctx, double lambda, double xi, int stresslets, susp_r
   SUSP_CALL(ctx, rf_invert(ctx, m, RF_N));
   static const int mem[2][2] = {{SUSP_RES_11, SUSP_RES_12}, {SUSP_RES_21, SUSP_RES_22}};
   for (int p = 0; p < 2; p++)
-    for (int q = 0; q < 2; q++) rf_readout(m, a, p, q, mem[p][q], out);
+    for (int q = 0; q < 2; q++)
+      rf_readout(m, a, p, q, mem[p][q], out);
   for (int f = 0; f < SUSP_RES_NFAMILY; f++) {
     int s = f >= SUSP_RES_XG ? stresslets : 1;
     out->avail[f] = s;
     if (!s)
-      for (int k = 0; k < SUSP_RES_NMEMBER; k++) out->v[f][k] = NAN;
+      for (int k = 0; k < SUSP_RES_NMEMBER; k++)
+        out->v[f][k] = NAN;
   }
   return SUSP_OK;
 }

@@ -6,13 +6,13 @@
 
 /* Which recurrence array a family's f_k come from (docs/resistance.md, "Recurrences"). */
 typedef enum res_source {
-  RES_SRC_AXI1,  /* axisymmetric P (JO84 eq. 3.6-3.7), initial P100 = V100 = 1 (X^A) */
-  RES_SRC_AXI2,  /* axisymmetric P, initial P200 = V200 = 1 (Jeffrey 1992, X^M) */
-  RES_SRC_ROT,   /* rotation about the axis, Q only (JO84 sec. 4, X^C) */
-  RES_SRC_TRA,   /* transverse P, V, Q (JO84 sec. 5), initial P100 = V100 = 1 (Y^A) */
-  RES_SRC_TRC,   /* transverse, initial Q100 = 1 (Y^C) */
-  RES_SRC_TRM,   /* transverse, initial P200 = V200 = 1 (Jeffrey 1992, Y^M) */
-  RES_SRC_ZM,    /* azimuthal order m = 2, initial P200 = V200 = 1 (Jeffrey 1992, Z^M) */
+  RES_SRC_AXI1, /* axisymmetric P (JO84 eq. 3.6-3.7), initial P100 = V100 = 1 (X^A) */
+  RES_SRC_AXI2, /* axisymmetric P, initial P200 = V200 = 1 (Jeffrey 1992, X^M) */
+  RES_SRC_ROT,  /* rotation about the axis, Q only (JO84 sec. 4, X^C) */
+  RES_SRC_TRA,  /* transverse P, V, Q (JO84 sec. 5), initial P100 = V100 = 1 (Y^A) */
+  RES_SRC_TRC,  /* transverse, initial Q100 = 1 (Y^C) */
+  RES_SRC_TRM,  /* transverse, initial P200 = V200 = 1 (Jeffrey 1992, Y^M) */
+  RES_SRC_ZM,   /* azimuthal order m = 2, initial P200 = V200 = 1 (Jeffrey 1992, Z^M) */
   RES_SRC_NONE,
   RES_NSRC = RES_SRC_NONE
 } res_source;
@@ -20,8 +20,8 @@ typedef enum res_source {
 /* f_k = scale 2^k sum_q X_{n,(k-q),q} lambda^(q + shift*(k mod 2)), X = P or Q of `src`. */
 typedef struct res_family_spec {
   res_source src;
-  int n;         /* degree read out: 1 (force, torque) or 2 (stresslet) */
-  int use_q;     /* read Q instead of P */
+  int n;     /* degree read out: 1 (force, torque) or 2 (stresslet) */
+  int use_q; /* read Q instead of P */
   double scale;
   int shift;
   int par11;     /* parity of k in member 11 (member 12 has the other) */

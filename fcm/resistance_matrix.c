@@ -29,16 +29,32 @@ void res_strain_basis(int a, double t[3][3]) {
   memset(t, 0, 9 * sizeof(double));
   const double h = M_SQRT1_2;
   switch (a) {
-  case 0: t[0][1] = t[1][0] = h; break;
-  case 1: t[0][2] = t[2][0] = h; break;
-  case 2: t[1][2] = t[2][1] = h; break;
-  case 3: t[0][0] = h; t[1][1] = -h; break;
-  default: t[0][0] = t[1][1] = -1.0 / sqrt(6.0); t[2][2] = 2.0 / sqrt(6.0); break;
+  case 0:
+    t[0][1] = t[1][0] = h;
+    break;
+  case 1:
+    t[0][2] = t[2][0] = h;
+    break;
+  case 2:
+    t[1][2] = t[2][1] = h;
+    break;
+  case 3:
+    t[0][0] = h;
+    t[1][1] = -h;
+    break;
+  default:
+    t[0][0] = t[1][1] = -1.0 / sqrt(6.0);
+    t[2][2] = 2.0 / sqrt(6.0);
+    break;
   }
 }
 
-static double rm_kd(int i, int j) { return i == j ? 1.0 : 0.0; }
-static double rm_eps(int i, int j, int k) { return (double)((i - j) * (j - k) * (k - i)) / 2.0; }
+static double rm_kd(int i, int j) {
+  return i == j ? 1.0 : 0.0;
+}
+static double rm_eps(int i, int j, int k) {
+  return (double)((i - j) * (j - k) * (k - i)) / 2.0;
+}
 
 static double rm_g(double xg, double yg, const double *d, int i, int j, int k) {
   return xg * (d[i] * d[j] - rm_kd(i, j) / 3.0) * d[k] +
@@ -47,7 +63,8 @@ static double rm_g(double xg, double yg, const double *d, int i, int j, int k) {
 
 static double rm_h(double yh, const double *d, int i, int j, int k) {
   double s = 0.0;
-  for (int l = 0; l < 3; l++) s += rm_eps(i, k, l) * d[l] * d[j] + rm_eps(j, k, l) * d[l] * d[i];
+  for (int l = 0; l < 3; l++)
+    s += rm_eps(i, k, l) * d[l] * d[j] + rm_eps(j, k, l) * d[l] * d[i];
   return yh * s;
 }
 
@@ -57,25 +74,26 @@ static double rm_m(double xm, double ym, double zm, const double *d, int i, int 
   double t1 = d[i] * rm_kd(j, l) * d[k] + d[j] * rm_kd(i, l) * d[k] + d[i] * rm_kd(j, k) * d[l] +
               d[j] * rm_kd(i, k) * d[l];
   double d1 = 0.5 * (t1 - 4.0 * dd);
-  double d2 = 0.5 * (rm_kd(i, k) * rm_kd(j, l) + rm_kd(j, k) * rm_kd(i, l) -
-                     rm_kd(i, j) * rm_kd(k, l) + d[i] * d[j] * rm_kd(k, l) +
-                     rm_kd(i, j) * d[k] * d[l] - t1 + dd);
+  double d2 =
+      0.5 * (rm_kd(i, k) * rm_kd(j, l) + rm_kd(j, k) * rm_kd(i, l) - rm_kd(i, j) * rm_kd(k, l) +
+             d[i] * d[j] * rm_kd(k, l) + rm_kd(i, j) * d[k] * d[l] - t1 + dd);
   return xm * d0 + ym * d1 + zm * d2;
 }
 
-void susp_res_matrix(const susp_res_values *v, double a1, double a2, const double d[3],
-                     double *r) {
+void susp_res_matrix(const susp_res_values *v, double a1, double a2, const double d[3], double *r) {
   static const int mem[2][2] = {{SUSP_RES_11, SUSP_RES_12}, {SUSP_RES_21, SUSP_RES_22}};
   const double a[2] = {a1, a2}, pi = M_PI;
   double t[5][3][3];
-  for (int b = 0; b < 5; b++) res_strain_basis(b, t[b]);
+  for (int b = 0; b < 5; b++)
+    res_strain_basis(b, t[b]);
   memset(r, 0, sizeof(double) * RM_N * RM_N);
-#define RM(i, j) r[(size_t)(i) * RM_N + (size_t)(j)]
+#define RM(i, j) r[(size_t)(i)*RM_N + (size_t)(j)]
   for (int p = 0; p < 2; p++)
     for (int q = 0; q < 2; q++) {
       int m = mem[p][q], rp = p * RM_P, cq = q * RM_P, rq = q * RM_P, cp = p * RM_P;
       double sp = a[p] + a[q], s2 = sp * sp, s3 = s2 * sp, dp[3];
-      for (int i = 0; i < 3; i++) dp[i] = p == 0 ? d[i] : -d[i];
+      for (int i = 0; i < 3; i++)
+        dp[i] = p == 0 ? d[i] : -d[i];
       double xa = v->v[SUSP_RES_XA][m], ya = v->v[SUSP_RES_YA][m], yb = v->v[SUSP_RES_YB][m],
              xc = v->v[SUSP_RES_XC][m], yc = v->v[SUSP_RES_YC][m], xg = v->v[SUSP_RES_XG][m],
              yg = v->v[SUSP_RES_YG][m], yh = v->v[SUSP_RES_YH][m], xm = v->v[SUSP_RES_XM][m],
@@ -85,7 +103,8 @@ void susp_res_matrix(const susp_res_values *v, double a1, double a2, const doubl
           double dd = dp[i] * dp[j], o = rm_kd(i, j) - dd, b = 0.0;
           RM(rp + i, cq + j) = 3.0 * pi * sp * (xa * dd + ya * o);
           RM(rp + 3 + i, cq + 3 + j) = pi * s3 * (xc * dd + yc * o);
-          for (int k = 0; k < 3; k++) b += rm_eps(i, j, k) * dp[k];
+          for (int k = 0; k < 3; k++)
+            b += rm_eps(i, j, k) * dp[k];
           RM(rp + 3 + i, cq + j) = pi * s2 * yb * b; /* T_p from U_q */
           RM(cq + j, rp + 3 + i) = pi * s2 * yb * b; /* F_q from Om_p (transpose) */
         }
@@ -116,8 +135,7 @@ void susp_res_matrix(const susp_res_values *v, double a1, double a2, const doubl
 #undef RM
 }
 
-int susp_res_matrix_eig(susp_ctx *ctx, const double *r, const double *ref, double *w,
-                        double *z) {
+int susp_res_matrix_eig(susp_ctx *ctx, const double *r, const double *ref, double *w, double *z) {
   double a[RM_N * RM_N], sc[RM_N];
   const double *dg = ref ? ref : r;
   for (int i = 0; i < RM_N; i++) {

@@ -20,7 +20,9 @@ struct susp_res_pair {
   int ntail[SUSP_RES_NFAMILY][SUSP_RES_NMEMBER], ttop[SUSP_RES_NFAMILY][SUSP_RES_NMEMBER];
 };
 
-static int res_member_is12(int m) { return m == SUSP_RES_12 || m == SUSP_RES_21; }
+static int res_member_is12(int m) {
+  return m == SUSP_RES_12 || m == SUSP_RES_21;
+}
 static double res_member_lambda(int m, double lambda) {
   return (m == SUSP_RES_21 || m == SUSP_RES_22) ? 1.0 / lambda : lambda;
 }
@@ -31,7 +33,8 @@ static long double res_cm(const susp_res_twin *tw, susp_res_family f, int m, dou
   const res_family_spec *sp = res_family_spec_get(f);
   const long double *x = res_twin_poly(tw, f, m);
   long double L = (long double)l, acc = 0.0L;
-  for (int q = m; q >= 0; q--) acc = acc * L + x[q];
+  for (int q = m; q >= 0; q--)
+    acc = acc * L + x[q];
   acc *= powl(1.0L / (1.0L + L), (long double)m) * (long double)sp->scale;
   if (sp->shift && (m % 2)) acc *= L;
   return acc;
@@ -56,8 +59,8 @@ static int res_pair_member(susp_ctx *ctx, const susp_res_twin *tw, susp_res_pair
     p->r[f][mem][m] = (double)r;
     sum += r;
   }
-  p->cst[f][mem] = (double)sum + res_tail(p->r[f][mem], par, p->kmax, 1.0) +
-                   res_model_const(par, p->h[f][mem]);
+  p->cst[f][mem] =
+      (double)sum + res_tail(p->r[f][mem], par, p->kmax, 1.0) + res_model_const(par, p->h[f][mem]);
   int top;
   double pw;
   if (res_tail_fit(p->r[f][mem], par, p->kmax, &top, &pw)) {
@@ -70,8 +73,8 @@ static int res_pair_member(susp_ctx *ctx, const susp_res_twin *tw, susp_res_pair
     p->ttop[f][mem] = top;
   }
   SUSP_CHECK(ctx, isfinite(p->cst[f][mem]), SUSP_ERR_NONFINITE,
-             "resistance series %s member %d not finite at lambda %g", susp_res_family_name(f),
-             mem, p->lambda);
+             "resistance series %s member %d not finite at lambda %g", susp_res_family_name(f), mem,
+             p->lambda);
   return SUSP_OK;
 }
 
@@ -108,7 +111,9 @@ void susp_res_pair_destroy(susp_res_pair **pair) {
   susp_free(pair);
 }
 
-double susp_res_pair_lambda(const susp_res_pair *pair) { return pair->lambda; }
+double susp_res_pair_lambda(const susp_res_pair *pair) {
+  return pair->lambda;
+}
 
 static int res_avail(susp_res_family f) {
   return res_family_spec_get(f)->src != RES_SRC_NONE;
@@ -118,7 +123,8 @@ static int res_avail(susp_res_family f) {
 static double res_resid_sum(const double *r, int par, int n, double y) {
   int top = n - ((n - par) % 2 + 2) % 2;
   long double acc = 0.0L, y2 = (long double)y * (long double)y;
-  for (int m = top; m >= par; m -= 2) acc = acc * y2 + (long double)r[m];
+  for (int m = top; m >= par; m -= 2)
+    acc = acc * y2 + (long double)r[m];
   if (par) acc *= (long double)y;
   return (double)acc;
 }
@@ -134,8 +140,7 @@ static int res_tail_fit(const double *r, int par, int n, int *top_out, double *p
   *top_out = top;
   if (top < 20) return 0;
   double r0 = r[top - 4], r1 = r[top - 2], r2 = r[top];
-  if (r0 == 0.0 || r1 == 0.0 || r2 == 0.0 || (r1 > 0) != (r2 > 0) || (r0 > 0) != (r2 > 0))
-    return 0;
+  if (r0 == 0.0 || r1 == 0.0 || r2 == 0.0 || (r1 > 0) != (r2 > 0) || (r0 > 0) != (r2 > 0)) return 0;
   double pw = log(r1 / r2) / log((double)top / (top - 2));
   double pw0 = log(r0 / r1) / log((double)(top - 2) / (top - 4));
   if (!(pw >= 2.5 && pw <= 4.5) || fabs(pw - pw0) > 0.05 * pw) return 0;
@@ -201,8 +206,8 @@ int susp_res_pair_asymptotic(susp_ctx *ctx, const susp_res_pair *pair, double xi
     out->avail[f] = res_avail((susp_res_family)f);
     for (int m = 0; m < SUSP_RES_NMEMBER; m++) {
       const double *h = pair->h[f][m];
-      out->v[f][m] = out->avail[f] ? pair->pref[f][m] * (h[0] / xi + h[1] * lg + h[2] * xi * lg +
-                                                         pair->cst[f][m])
+      out->v[f][m] = out->avail[f] ? pair->pref[f][m] *
+                                         (h[0] / xi + h[1] * lg + h[2] * xi * lg + pair->cst[f][m])
                                    : NAN;
     }
   }
@@ -231,8 +236,8 @@ double susp_res_pair_residual(const susp_res_pair *pair, susp_res_family f, int 
   return pair->r[f][member][m];
 }
 
-double susp_res_far_series(const susp_res_twin *twin, susp_res_family f, int member,
-                           double lambda, double xi, int kmax) {
+double susp_res_far_series(const susp_res_twin *twin, susp_res_family f, int member, double lambda,
+                           double xi, int kmax) {
   if (!res_avail(f)) return NAN;
   int m12 = res_member_is12(member);
   double l = res_member_lambda(member, lambda);

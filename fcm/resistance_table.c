@@ -57,7 +57,8 @@ int susp_res_table_create(susp_ctx *ctx, const susp_res_twin *twin, double lambd
   t->u0 = log(RT_XI_MIN);
   t->du = (log(RT_XI_MAX) - t->u0) / (nodes - 1);
   for (int f = 0; f < SUSP_RES_NFAMILY; f++)
-    for (int m = 0; m < SUSP_RES_NMEMBER; m++) susp_res_singular((susp_res_family)f, m, lambda, t->h[f][m]);
+    for (int m = 0; m < SUSP_RES_NMEMBER; m++)
+      susp_res_singular((susp_res_family)f, m, lambda, t->h[f][m]);
   size_t sz = (size_t)nodes * SUSP_RES_NFAMILY * SUSP_RES_NMEMBER;
   susp_res_pair *pair = NULL;
   int rc = susp_calloc(ctx, sz, sizeof(double), &t->reg);
@@ -79,8 +80,13 @@ void susp_res_table_destroy(susp_res_table **t) {
   susp_free(t);
 }
 
-double susp_res_table_lambda(const susp_res_table *t) { return t->lambda; }
-double susp_res_table_xi_max(const susp_res_table *t) { (void)t; return RT_XI_MAX; }
+double susp_res_table_lambda(const susp_res_table *t) {
+  return t->lambda;
+}
+double susp_res_table_xi_max(const susp_res_table *t) {
+  (void)t;
+  return RT_XI_MAX;
+}
 
 /* Seed eq. 6.2.7: weight of the exact-minus-FCM difference, 1 below 0.9 xi_c, 0 above xi_c,
  * f = 3t^2 - 2t^3 (C1) in between. */

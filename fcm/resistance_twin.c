@@ -27,9 +27,25 @@ typedef struct res_grid {
 } res_grid;
 
 /* Coefficients of the recurrences, tabulated per (n, s) (divisions out of the inner loop). */
-enum { CF_A1, CF_A2, CF_A3, CF_AV, CF_T1, CF_T2, CF_T3, CF_T4, CF_TV, CF_Q1, CF_Q2, CF_R1, RES_NCF };
+enum {
+  CF_A1,
+  CF_A2,
+  CF_A3,
+  CF_AV,
+  CF_T1,
+  CF_T2,
+  CF_T3,
+  CF_T4,
+  CF_TV,
+  CF_Q1,
+  CF_Q2,
+  CF_R1,
+  RES_NCF
+};
 
-static inline int res_nmax(int p) { return p + 2; }
+static inline int res_nmax(int p) {
+  return p + 2;
+}
 
 static long double res_get(const res_grid *g, const long double *a, int n, int p, int q) {
   if (p < 0 || q < 0 || p + q > g->K || n < 1 || n > res_nmax(p)) return 0.0L;
@@ -83,7 +99,8 @@ static int res_grid_coeffs(susp_ctx *ctx, res_grid *g) {
   size_t w = (size_t)g->K + 3;
   SUSP_CALL(ctx, susp_calloc(ctx, w * w * RES_NCF, sizeof(long double), &g->cf));
   for (int n = 1; n < (int)w; n++)
-    for (int s = 1; s < (int)w; s++) res_coeffs_ns(g, n, s, &g->cf[((size_t)n * w + (size_t)s) * RES_NCF]);
+    for (int s = 1; s < (int)w; s++)
+      res_coeffs_ns(g, n, s, &g->cf[((size_t)n * w + (size_t)s) * RES_NCF]);
   return SUSP_OK;
 }
 
@@ -145,7 +162,8 @@ static void res_axi_entry(res_grid *g, int n, int p, int q) {
 static void res_rot_entry(res_grid *g, int n, int p, int q) {
   long double sq = 0.0L;
   int smax = res_smax(n, p, q);
-  for (int s = 1; s <= smax; s++) sq += res_cf(g, n, s)[CF_R1] * res_get(g, g->Q, s, q - s - 1, p - n);
+  for (int s = 1; s <= smax; s++)
+    sq += res_cf(g, n, s)[CF_R1] * res_get(g, g->Q, s, q - s - 1, p - n);
   *res_at(g, g->Q, n, p, q) = sq;
 }
 
@@ -194,10 +212,11 @@ static void res_zm_entry(res_grid *g, int n, int p, int q) {
     long double k2 = (2 * ln + 1) * ((ln * ls + 4) * x - 12 * (ln + ls)) /
                      (2 * (ln + 1) * ls * (ln + ls) * (2 * ls - 1));
     long double pm = res_get(g, g->P, s, q - s, p - n - 1);
-    sp += b * (k2 * res_get(g, g->P, s, q - s, p - n + 1) - ln * (2 * ln - 1) / (2 * (ln + 1)) * pm -
-               ln * (4 * ln * ln - 1) / (2 * (ln + 1) * (2 * ls + 1)) *
-                   res_get(g, g->V, s, q - s - 2, p - n + 1) -
-               4 * (4 * ln * ln - 1) / (3 * (ln + 1)) * res_get(g, g->Q, s, q - s - 1, p - n + 1));
+    sp +=
+        b * (k2 * res_get(g, g->P, s, q - s, p - n + 1) - ln * (2 * ln - 1) / (2 * (ln + 1)) * pm -
+             ln * (4 * ln * ln - 1) / (2 * (ln + 1) * (2 * ls + 1)) *
+                 res_get(g, g->V, s, q - s - 2, p - n + 1) -
+             4 * (4 * ln * ln - 1) / (3 * (ln + 1)) * res_get(g, g->Q, s, q - s - 1, p - n + 1));
     sv += b * 2 * ln / ((ln + 1) * (2 * ln + 3)) * pm;
     sq -= b * (ls / (ln + 1) * res_get(g, g->Q, s, q - s - 1, p - n) +
                3 / (ln * ls * (ln + 1)) * res_get(g, g->P, s, q - s, p - n));
@@ -278,11 +297,14 @@ int susp_res_twin_create(susp_ctx *ctx, int kmax, susp_res_twin **out) {
 void susp_res_twin_destroy(susp_res_twin **twin) {
   if (!twin || !*twin) return;
   for (int s = 0; s < RES_NSRC; s++)
-    for (int w = 0; w < 4; w++) susp_free(&(*twin)->poly[s][w]);
+    for (int w = 0; w < 4; w++)
+      susp_free(&(*twin)->poly[s][w]);
   susp_free(twin);
 }
 
-int susp_res_twin_kmax(const susp_res_twin *twin) { return twin->kmax; }
+int susp_res_twin_kmax(const susp_res_twin *twin) {
+  return twin->kmax;
+}
 
 const long double *res_twin_poly(const susp_res_twin *twin, susp_res_family f, int k) {
   const res_family_spec *sp = res_family_spec_get(f);
@@ -298,7 +320,8 @@ double susp_res_twin_fk(const susp_res_twin *twin, susp_res_family f, int member
   int par = (member == SUSP_RES_11 || member == SUSP_RES_22) ? sp->par11 : 1 - sp->par11;
   if (!x || k % 2 != par) return x ? 0.0 : NAN;
   long double acc = 0.0L, lam = (long double)lambda;
-  for (int q = k; q >= 0; q--) acc = acc * lam + x[q];
+  for (int q = k; q >= 0; q--)
+    acc = acc * lam + x[q];
   if (sp->shift && k % 2) acc *= lam;
   return (double)(acc * (long double)sp->scale * powl(2.0L, (long double)k));
 }

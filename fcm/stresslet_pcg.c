@@ -5,13 +5,15 @@
 
 static double pcg_dot(const double *a, const double *b, size_t m) {
   double s = 0.0;
-  for (size_t k = 0; k < m; k++) s += a[k] * b[k];
+  for (size_t k = 0; k < m; k++)
+    s += a[k] * b[k];
   return s;
 }
 
 double fcm_pcg_residual_max(const double *r, int n) {
   double m = 0.0;
-  for (int i = 0; i < n; i++) m = fmax(m, pcg_dot(r + 5 * i, r + 5 * i, 5));
+  for (int i = 0; i < n; i++)
+    m = fmax(m, pcg_dot(r + 5 * i, r + 5 * i, 5));
   return sqrt(m);
 }
 
@@ -19,7 +21,8 @@ double fcm_pcg_residual_max(const double *r, int n) {
 static void pcg_precondition(const fcm_pcg_problem *pb, const double *r, double *z) {
   for (int i = 0; i < pb->n; i++) {
     const double a = pb->radius[i], c = 20.0 / 3.0 * M_PI * pb->mu * a * a * a;
-    for (int k = 0; k < 5; k++) z[5 * i + k] = c * r[5 * i + k];
+    for (int k = 0; k < 5; k++)
+      z[5 * i + k] = c * r[5 * i + k];
   }
 }
 
@@ -59,7 +62,8 @@ int fcm_pcg_solve(susp_ctx *ctx, const fcm_pcg_problem *pb, double *x, double *r
     pcg_precondition(pb, r, z);
     const double rz_new = pcg_dot(r, z, m), beta = rz_new / rz;
     rz = rz_new;
-    for (size_t k = 0; k < m; k++) p[k] = z[k] + beta * p[k];
+    for (size_t k = 0; k < m; k++)
+      p[k] = z[k] + beta * p[k];
   }
   return SUSP_OK;
 }

@@ -16,13 +16,13 @@ typedef int (*fcm_pcg_apply_fn)(void *user, const double *p, double *q);
 
 typedef struct fcm_pcg_problem {
   int n;
-  const double *radius;  /* [n] */
+  const double *radius; /* [n] */
   double mu;
   int max_iterations;
-  double target;         /* stop when the largest per-particle residual norm <= target */
+  double target; /* stop when the largest per-particle residual norm <= target */
   fcm_pcg_apply_fn apply;
   void *user;
-  double *work;          /* [3][n][5] scratch (z, p, q) */
+  double *work; /* [3][n][5] scratch (z, p, q) */
 } fcm_pcg_problem;
 
 /* Largest per-particle Frobenius norm of r [n][5]. */

@@ -75,7 +75,8 @@ void gmls_csr_free(gmls_csr **a) {
 void gmls_csr_apply(const gmls_csr *a, const double *x, double *y) {
   for (int r = 0; r < a->nrows; r++) {
     double s = 0.0;
-    for (int q = a->rowptr[r]; q < a->rowptr[r + 1]; q++) s += a->val[q] * x[a->col[q]];
+    for (int q = a->rowptr[r]; q < a->rowptr[r + 1]; q++)
+      s += a->val[q] * x[a->col[q]];
     y[r] = s;
   }
 }
@@ -83,7 +84,8 @@ void gmls_csr_apply(const gmls_csr *a, const double *x, double *y) {
 void gmls_stencils_destroy(gmls_stencils **s) {
   if (!s || !*s) return;
   gmls_stencils *p = *s;
-  for (int q = 0; q < GMLS_OP_COUNT; q++) gmls_csr_free(&p->op[q]);
+  for (int q = 0; q < GMLS_OP_COUNT; q++)
+    gmls_csr_free(&p->op[q]);
   gmls_csr_free(&p->edge_grad);
   susp_free(&p->nbr_ptr);
   susp_free(&p->nbr_idx);
@@ -104,9 +106,15 @@ void gmls_stencils_neighbours(const gmls_stencils *s, const int **nbr_ptr, const
   if (eps) *eps = s->eps;
 }
 
-const gmls_csr *gmls_stencils_edge_grad(const gmls_stencils *s) { return s->edge_grad; }
-gmls_timing gmls_stencils_timing(const gmls_stencils *s) { return s->timing; }
-double gmls_stencils_max_cond(const gmls_stencils *s) { return s->max_cond; }
+const gmls_csr *gmls_stencils_edge_grad(const gmls_stencils *s) {
+  return s->edge_grad;
+}
+gmls_timing gmls_stencils_timing(const gmls_stencils *s) {
+  return s->timing;
+}
+double gmls_stencils_max_cond(const gmls_stencils *s) {
+  return s->max_cond;
+}
 
 void gmls_stencils_functionals(const gmls_stencils *s, int *nf, const long **off,
                                const double **w) {

@@ -12,11 +12,15 @@ static int scalar_dim(int dim, int m) {
 int gmls_basis_size(int dim, gmls_basis basis, int m) {
   switch (basis) {
   case GMLS_BASIS_SCALAR:
-  case GMLS_BASIS_VECTOR: return scalar_dim(dim, m);
+  case GMLS_BASIS_VECTOR:
+    return scalar_dim(dim, m);
   /* dim C(m+dim,dim) - C(m+dim-1,dim): div maps degree m onto degree m-1 (METHOD.md §2) */
-  case GMLS_BASIS_DIVFREE: return dim * scalar_dim(dim, m) - scalar_dim(dim, m - 1);
-  case GMLS_BASIS_STAGGERED: return scalar_dim(dim, m + 1) - 1;
-  case GMLS_BASIS_STAGGERED_VECTOR: return dim * scalar_dim(dim, m);
+  case GMLS_BASIS_DIVFREE:
+    return dim * scalar_dim(dim, m) - scalar_dim(dim, m - 1);
+  case GMLS_BASIS_STAGGERED:
+    return scalar_dim(dim, m + 1) - 1;
+  case GMLS_BASIS_STAGGERED_VECTOR:
+    return dim * scalar_dim(dim, m);
   }
   return 0;
 }
@@ -31,7 +35,7 @@ const char *gmls_basis_name(gmls_basis b) {
 }
 
 const char *gmls_op_name(gmls_op op) {
-  static const char *names[] = {"value",    "gradient", "divergence", "curl",
+  static const char *names[] = {"value",     "gradient", "divergence", "curl",
                                 "laplacian", "curlcurl", "edge_div",   "staggered_laplacian"};
   return (op >= 0 && op < GMLS_OP_COUNT) ? names[op] : "?";
 }
@@ -122,12 +126,15 @@ int gmls_space_build(susp_ctx *ctx, int dim, gmls_basis basis, int m, gmls_space
   builder bd = {sp, 2 * nb};
   for (int k = 0; k <= m + (basis == GMLS_BASIS_STAGGERED); k++) {
     if (basis == GMLS_BASIS_DIVFREE) {
-      if (dim == 3) divfree_degree_3d(&bd, k);
-      else divfree_degree_2d(&bd, k);
+      if (dim == 3)
+        divfree_degree_3d(&bd, k);
+      else
+        divfree_degree_2d(&bd, k);
     } else if (basis == GMLS_BASIS_STAGGERED_VECTOR) {
       /* every component of a degree-m vector field; the rank deficiency is left in */
       if (k <= m)
-        for (int c = 0; c < dim; c++) scalar_degree(&bd, dim, k, c);
+        for (int c = 0; c < dim; c++)
+          scalar_degree(&bd, dim, k, c);
     } else if (!(basis == GMLS_BASIS_STAGGERED && k == 0)) {
       /* staggered: constants are the null space of the edge differences (eq. 7.1.3), so the
        * constant mode is removed on purpose and the local problem has full rank */
@@ -146,7 +153,8 @@ void gmls_space_free(gmls_space *sp) {
 
 static double factorial(int n) {
   double f = 1.0;
-  for (int i = 2; i <= n; i++) f *= i;
+  for (int i = 2; i <= n; i++)
+    f *= i;
   return f;
 }
 
@@ -195,8 +203,8 @@ static void add_dd(gmls_funcs *fn, int k, int l) {
   const int f = fn->nf++;
   fn->order[f] = 2;
   fn->natom[f] = 1;
-  fn->atom[f][0] = (gmls_atom){0, {(k == 0) + (l == 0), (k == 1) + (l == 1), (k == 2) + (l == 2)},
-                               1.0};
+  fn->atom[f][0] =
+      (gmls_atom){0, {(k == 0) + (l == 0), (k == 1) + (l == 1), (k == 2) + (l == 2)}, 1.0};
 }
 
 int gmls_func_dd(int dim, int k, int l) {
@@ -225,19 +233,25 @@ void gmls_funcs_for_basis(int dim, gmls_basis basis, int second, gmls_funcs *fn)
     const int f = fn->nf++;
     fn->order[f] = 1;
     fn->natom[f] = dim;
-    for (int c = 0; c < dim; c++) fn->atom[f][c] = (gmls_atom){c, {c == 0, c == 1, c == 2}, 1.0};
+    for (int c = 0; c < dim; c++)
+      fn->atom[f][c] = (gmls_atom){c, {c == 0, c == 1, c == 2}, 1.0};
     return;
   }
   if (basis != GMLS_BASIS_DIVFREE) {
     add_value(fn, 0);
-    for (int k = 0; k < dim; k++) add_deriv(fn, 0, k);
+    for (int k = 0; k < dim; k++)
+      add_deriv(fn, 0, k);
     add_lap(fn, dim, 0);
     for (int k = 0; second && k < dim; k++)
-      for (int l = k; l < dim; l++) add_dd(fn, k, l);
+      for (int l = k; l < dim; l++)
+        add_dd(fn, k, l);
     return;
   }
-  for (int c = 0; c < dim; c++) add_value(fn, c);
+  for (int c = 0; c < dim; c++)
+    add_value(fn, c);
   for (int l = 0; l < dim; l++)
-    for (int k = 0; k < dim; k++) add_deriv(fn, l, k);
-  for (int c = 0; c < dim; c++) add_lap(fn, dim, c);
+    for (int k = 0; k < dim; k++)
+      add_deriv(fn, l, k);
+  for (int c = 0; c < dim; c++)
+    add_lap(fn, dim, c);
 }

@@ -48,8 +48,7 @@ static int check_box(susp_ctx *ctx, int dim, const double lo[3], const double hi
 int gmls_cloud_jittered(susp_ctx *ctx, int dim, const int np[3], const double lo[3],
                         const double hi[3], double jitter, unsigned long seed, gmls_cloud *c) {
   SUSP_CALL(ctx, check_box(ctx, dim, lo, hi));
-  SUSP_CHECK(ctx, jitter >= 0.0 && jitter < 1.0, SUSP_ERR_INPUT, "jitter %g not in [0, 1)",
-             jitter);
+  SUSP_CHECK(ctx, jitter >= 0.0 && jitter < 1.0, SUSP_ERR_INPUT, "jitter %g not in [0, 1)", jitter);
   long n = 1;
   for (int k = 0; k < dim; k++) {
     SUSP_CHECK(ctx, np[k] >= 1, SUSP_ERR_INPUT, "cloud: %d points in direction %d", np[k], k);
@@ -96,7 +95,8 @@ static int dart_cell(const dart_grid *g, int dim, const double *x, int c[3]) {
   return c[0] + g->nc[0] * (c[1] + g->nc[1] * c[2]);
 }
 
-static int dart_free(const dart_grid *g, int dim, const double *pts, const double *x, double d2min) {
+static int dart_free(const dart_grid *g, int dim, const double *pts, const double *x,
+                     double d2min) {
   int c[3] = {0, 0, 0};
   dart_cell(g, dim, x, c);
   const int zlo = dim == 3 ? c[2] - 1 : 0, zhi = dim == 3 ? c[2] + 1 : 0;
@@ -107,7 +107,8 @@ static int dart_free(const dart_grid *g, int dim, const double *pts, const doubl
           continue;
         for (int j = g->head[cx + g->nc[0] * (cy + g->nc[1] * cz)]; j >= 0; j = g->next[j]) {
           double d2 = 0.0;
-          for (int k = 0; k < dim; k++) d2 += (pts[j * dim + k] - x[k]) * (pts[j * dim + k] - x[k]);
+          for (int k = 0; k < dim; k++)
+            d2 += (pts[j * dim + k] - x[k]) * (pts[j * dim + k] - x[k]);
           if (d2 < d2min) return 0;
         }
       }
@@ -119,7 +120,8 @@ int gmls_cloud_random(susp_ctx *ctx, int dim, int n, const double lo[3], const d
   SUSP_CALL(ctx, check_box(ctx, dim, lo, hi));
   SUSP_CALL(ctx, cloud_alloc(ctx, dim, n, 0, c));
   double vol = 1.0;
-  for (int k = 0; k < dim; k++) vol *= hi[k] - lo[k];
+  for (int k = 0; k < dim; k++)
+    vol *= hi[k] - lo[k];
   const double sep = 0.6 * pow(vol / n, 1.0 / dim);
   dart_grid g = {{1, 1, 1}, {0, 0, 0}, {1, 1, 1}, NULL, NULL};
   long ncell = 1;
@@ -131,16 +133,19 @@ int gmls_cloud_random(susp_ctx *ctx, int dim, int n, const double lo[3], const d
   }
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)ncell, sizeof(int), &g.head));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n, sizeof(int), &g.next));
-  for (long q = 0; q < ncell; q++) g.head[q] = -1;
+  for (long q = 0; q < ncell; q++)
+    g.head[q] = -1;
   uint64_t st = 0xda27ULL + seed;
   int m = 0;
   for (long tries = 0; m < n && tries < 1000L * n; tries++) {
     double x[3] = {0, 0, 0};
-    for (int k = 0; k < dim; k++) x[k] = lo[k] + (hi[k] - lo[k]) * rng_uniform(&st);
+    for (int k = 0; k < dim; k++)
+      x[k] = lo[k] + (hi[k] - lo[k]) * rng_uniform(&st);
     if (!dart_free(&g, dim, c->x, x, sep * sep)) continue;
     int cc[3] = {0, 0, 0};
     const int cell = dart_cell(&g, dim, x, cc);
-    for (int k = 0; k < dim; k++) c->x[m * dim + k] = x[k];
+    for (int k = 0; k < dim; k++)
+      c->x[m * dim + k] = x[k];
     g.next[m] = g.head[cell];
     g.head[cell] = m++;
   }
@@ -152,13 +157,13 @@ int gmls_cloud_random(susp_ctx *ctx, int dim, int n, const double lo[3], const d
 
 /* The surface point set of common/shape.h (Fibonacci set with outward normals and area
  * weights, see shape.c), shifted to the centre. */
-int gmls_cloud_sphere(susp_ctx *ctx, int n, const double centre[3], double radius,
-                      gmls_cloud *c) {
+int gmls_cloud_sphere(susp_ctx *ctx, int n, const double centre[3], double radius, gmls_cloud *c) {
   susp_shape sh;
   SUSP_CALL(ctx, susp_shape_sphere(ctx, radius, &sh));
   SUSP_CALL(ctx, cloud_alloc(ctx, 3, n, 1, c));
   SUSP_CALL(ctx, susp_shape_sample_surface(&sh, n, c->x, c->normal, c->area));
   for (int i = 0; i < n; i++)
-    for (int k = 0; k < 3; k++) c->x[3 * i + k] += centre[k];
+    for (int k = 0; k < 3; k++)
+      c->x[3 * i + k] += centre[k];
   return SUSP_OK;
 }

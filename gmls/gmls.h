@@ -11,7 +11,7 @@
  *   gmls_cloud src;  gmls_cloud_jittered(ctx, 3, n, lo, hi, 0.3, seed, &src);
  *   gmls_params p;   gmls_params_default(3, GMLS_BASIS_SCALAR, 2, &p);
  *   gmls_stencils *s; gmls_stencils_compute(ctx, &p, &src, src.n, src.x, NULL, ops, 2, &s);
- *   const gmls_csr *lap = gmls_stencils_op(s, GMLS_OP_LAPLACIAN);   ...   gmls_stencils_destroy(&s);
+ *   const gmls_csr *lap = gmls_stencils_op(s, GMLS_OP_LAPLACIAN);   ... gmls_stencils_destroy(&s);
  *
  * Layout of the weights (gmls_csr): row r = t * nout + o (target t, output component o),
  * column c = j * ncomp + d (source point j, data component d). Within a row, columns follow
@@ -51,8 +51,7 @@ int gmls_cloud_random(susp_ctx *ctx, int dim, int n, const double lo[3], const d
 /* n points on the sphere |x - centre| = radius (3D): the surface sampling of the sphere shape
  * of common/shape.h (Fibonacci set, outward normals, equal area weights 4 pi radius^2 / n),
  * shifted to centre. Other shapes: susp_shape_sample_surface into a cloud of dim 3. */
-int gmls_cloud_sphere(susp_ctx *ctx, int n, const double centre[3], double radius,
-                      gmls_cloud *c);
+int gmls_cloud_sphere(susp_ctx *ctx, int n, const double centre[3], double radius, gmls_cloud *c);
 /* Free the arrays of a cloud and zero it; accepts a zeroed cloud. */
 void gmls_cloud_free(gmls_cloud *c);
 
@@ -60,14 +59,14 @@ void gmls_cloud_free(gmls_cloud *c);
  * Parameters */
 
 typedef enum gmls_basis {
-  GMLS_BASIS_SCALAR = 0,  /* scalar Taylor monomials of degree <= m (m = 1..6) */
-  GMLS_BASIS_VECTOR = 1,  /* vector data, each component fitted with the scalar basis
-                           * ("vector of scalar clones": one local solve per target) */
-  GMLS_BASIS_DIVFREE = 2, /* divergence-free vector polynomials of degree <= m (m = 1..4);
-                           * 3D dimension 3 C(m+3,3) - C(m+2,3) = 11, 26, 50, 85 */
-  GMLS_BASIS_STAGGERED = 3, /* staggered scheme (seed §7.1.1): edge fluxes f_ij reconstructed
-                             * as p = grad q, q in P_{m+1} without constants, so p is a degree-m
-                             * vector field (eq. 7.1.4, restricted to gradient fields) */
+  GMLS_BASIS_SCALAR = 0,          /* scalar Taylor monomials of degree <= m (m = 1..6) */
+  GMLS_BASIS_VECTOR = 1,          /* vector data, each component fitted with the scalar basis
+                                   * ("vector of scalar clones": one local solve per target) */
+  GMLS_BASIS_DIVFREE = 2,         /* divergence-free vector polynomials of degree <= m (m = 1..4);
+                                   * 3D dimension 3 C(m+3,3) - C(m+2,3) = 11, 26, 50, 85 */
+  GMLS_BASIS_STAGGERED = 3,       /* staggered scheme (seed §7.1.1): edge fluxes f_ij reconstructed
+                                   * as p = grad q, q in P_{m+1} without constants, so p is a degree-m
+                                   * vector field (eq. 7.1.4, restricted to gradient fields) */
   GMLS_BASIS_STAGGERED_VECTOR = 4 /* the general form of eq. 7.1.4: p in (P_m)^dim, the sample
                                    * of edge ij the edge average of p . t_ij; rank deficient
                                    * (fields with x . p = 0 have zero samples), solved by pivoted
@@ -87,18 +86,18 @@ typedef enum gmls_support_kind {
 } gmls_support_kind;
 
 typedef struct gmls_params {
-  int dim;                 /* 2 or 3 */
+  int dim; /* 2 or 3 */
   gmls_basis basis;
-  int degree;              /* m */
+  int degree; /* m */
   gmls_kernel kernel;
-  int kernel_power;        /* p for GMLS_KERNEL_POWER */
+  int kernel_power; /* p for GMLS_KERNEL_POWER */
   gmls_support_kind support;
-  int k;                   /* neighbour count for GMLS_SUPPORT_COUNT */
-  double mult;             /* support multiplier (see gmls_support_kind) */
-  double max_cond;         /* largest accepted estimate of cond_1(R) of the local problem */
+  int k;                     /* neighbour count for GMLS_SUPPORT_COUNT */
+  double mult;               /* support multiplier (see gmls_support_kind) */
+  double max_cond;           /* largest accepted estimate of cond_1(R) of the local problem */
   const susp_domain *domain; /* periodic images; NULL for an open set of points */
-  int nthreads;            /* OpenMP threads (0: the OpenMP default) */
-  int store;               /* GMLS_STORE_* bits: what gmls_stencils_compute keeps */
+  int nthreads;              /* OpenMP threads (0: the OpenMP default) */
+  int store;                 /* GMLS_STORE_* bits: what gmls_stencils_compute keeps */
 } gmls_params;
 
 /* What a stencil computation stores: CSR matrices per operator (default) and/or the compact
@@ -112,8 +111,7 @@ const susp_opt_table *gmls_option_table(void);
  * gmls.staggered_form = vector) in dim dimensions from the options; bad combinations
  * (order too high for the basis, multiplier <= 1 with support by count) are input errors
  * citing the key. domain, nthreads and store keep their defaults. */
-int gmls_params_from_options(const susp_options *opts, int dim, gmls_basis basis,
-                             gmls_params *p);
+int gmls_params_from_options(const susp_options *opts, int dim, gmls_basis basis, gmls_params *p);
 
 /* Dimension of the polynomial space of a basis (number of columns of the local problem). */
 int gmls_basis_size(int dim, gmls_basis basis, int degree);
@@ -131,15 +129,15 @@ int gmls_default_count(int dim, gmls_basis basis, int degree);
  * Operators and stencils */
 
 typedef enum gmls_op {
-  GMLS_OP_VALUE = 0,     /* u(x_i): scalar, or vector (dim outputs) */
-  GMLS_OP_GRAD = 1,      /* scalar: d_k u (dim outputs); vector: d_k u_l at o = l*dim + k */
-  GMLS_OP_DIV = 2,       /* vector bases: div u */
-  GMLS_OP_CURL = 3,      /* vector bases: curl u (3 outputs in 3D, 1 in 2D) */
-  GMLS_OP_LAPLACIAN = 4, /* scalar or each vector component */
-  GMLS_OP_CURLCURL = 5,  /* curl curl u: GMLS_BASIS_DIVFREE (= -lap u on that basis) and
-                          * GMLS_BASIS_VECTOR (grad div u - lap u from second derivatives) */
-  GMLS_OP_EDGE_DIV = 6,  /* GMLS_BASIS_STAGGERED: div of the reconstruction of the edge fluxes
-                          * (eq. 7.1.4); columns are edge ids (see gmls_stencils_edges) */
+  GMLS_OP_VALUE = 0,          /* u(x_i): scalar, or vector (dim outputs) */
+  GMLS_OP_GRAD = 1,           /* scalar: d_k u (dim outputs); vector: d_k u_l at o = l*dim + k */
+  GMLS_OP_DIV = 2,            /* vector bases: div u */
+  GMLS_OP_CURL = 3,           /* vector bases: curl u (3 outputs in 3D, 1 in 2D) */
+  GMLS_OP_LAPLACIAN = 4,      /* scalar or each vector component */
+  GMLS_OP_CURLCURL = 5,       /* curl curl u: GMLS_BASIS_DIVFREE (= -lap u on that basis) and
+                               * GMLS_BASIS_VECTOR (grad div u - lap u from second derivatives) */
+  GMLS_OP_EDGE_DIV = 6,       /* GMLS_BASIS_STAGGERED: div of the reconstruction of the edge fluxes
+                               * (eq. 7.1.4); columns are edge ids (see gmls_stencils_edges) */
   GMLS_OP_STAG_LAPLACIAN = 7, /* GMLS_BASIS_STAGGERED: div_h grad_h p (eqs. 7.1.3-7.1.4) as a
                                * node-to-node stencil */
   GMLS_OP_COUNT = 8
@@ -147,9 +145,9 @@ typedef enum gmls_op {
 
 typedef struct gmls_csr {
   int nrows, ncols;
-  int *rowptr;  /* [nrows+1] */
-  int *col;     /* [rowptr[nrows]] */
-  double *val;  /* [rowptr[nrows]] */
+  int *rowptr; /* [nrows+1] */
+  int *col;    /* [rowptr[nrows]] */
+  double *val; /* [rowptr[nrows]] */
 } gmls_csr;
 
 /* y[nrows] = A x[ncols]. */
@@ -157,12 +155,12 @@ void gmls_csr_apply(const gmls_csr *a, const double *x, double *y);
 
 /* Time split of a stencil computation, seconds summed over threads. */
 typedef struct gmls_timing {
-  double search;    /* neighbour search (wall time) */
-  double assemble;  /* building sqrt(W) P and the kernel weights */
-  double factor;    /* QR and condition estimate */
-  double apply;     /* applying the factors to the target functionals (dtrtrs, dormqr) */
-  double store;     /* writing the weights out (CSR rows and/or functional weights) */
-  double total;     /* wall time of gmls_stencils_compute */
+  double search;   /* neighbour search (wall time) */
+  double assemble; /* building sqrt(W) P and the kernel weights */
+  double factor;   /* QR and condition estimate */
+  double apply;    /* applying the factors to the target functionals (dtrtrs, dormqr) */
+  double store;    /* writing the weights out (CSR rows and/or functional weights) */
+  double total;    /* wall time of gmls_stencils_compute */
 } gmls_timing;
 
 typedef struct gmls_stencils gmls_stencils;
@@ -192,8 +190,7 @@ gmls_timing gmls_stencils_timing(const gmls_stencils *s);
  * and for the vector basis with GMLS_OP_CURLCURL requested also d_k d_l (k <= l, in the order
  * (0,0), (0,1), .. (dim-1,dim-1)) from 2 + dim on; div-free [value_c, d_k u_l at
  * dim + l*dim + k, lap_c at dim + dim^2 + c]; staggered [lap]; staggered vector [div]. */
-void gmls_stencils_functionals(const gmls_stencils *s, int *nf, const long **off,
-                               const double **w);
+void gmls_stencils_functionals(const gmls_stencils *s, int *nf, const long **off, const double **w);
 /* Largest estimated condition number of the local problems (in scaled coordinates). */
 double gmls_stencils_max_cond(const gmls_stencils *s);
 

@@ -16,11 +16,11 @@ typedef struct gmls_term {
 
 /* A polynomial space as a list of basis functions, each a short list of terms. */
 typedef struct gmls_space {
-  int dim;     /* 2 or 3 */
-  int ncomp;   /* components sampled per neighbour (1 for scalar sampling, dim for div-free) */
-  int nb;      /* number of basis functions */
-  int maxpow;  /* largest exponent in any term */
-  int *tptr;   /* [nb+1] terms of basis b: terms[tptr[b] .. tptr[b+1]) */
+  int dim;    /* 2 or 3 */
+  int ncomp;  /* components sampled per neighbour (1 for scalar sampling, dim for div-free) */
+  int nb;     /* number of basis functions */
+  int maxpow; /* largest exponent in any term */
+  int *tptr;  /* [nb+1] terms of basis b: terms[tptr[b] .. tptr[b+1]) */
   gmls_term *terms;
   int nterm;
 } gmls_space;
@@ -90,7 +90,8 @@ static inline double gmls_kernel_w(gmls_kernel k, int p, double r) {
   const double s = 1.0 - r;
   if (k == GMLS_KERNEL_WENDLAND) return s * s * s * s * (1.0 + 4.0 * r);
   double w = 1.0;
-  for (int i = 0; i < p; i++) w *= s;
+  for (int i = 0; i < p; i++)
+    w *= s;
   return w;
 }
 
@@ -99,7 +100,8 @@ static inline double gmls_kernel_w(gmls_kernel k, int p, double r) {
 static inline void gmls_disp(const susp_domain *dom, int dim, const double *xj, const double *y,
                              double d[3]) {
   d[2] = 0.0;
-  for (int k = 0; k < dim; k++) d[k] = xj[k] - y[k];
+  for (int k = 0; k < dim; k++)
+    d[k] = xj[k] - y[k];
   if (dom) susp_domain_min_image(dom, d);
 }
 
@@ -112,14 +114,14 @@ int gmls_search(susp_ctx *ctx, const gmls_params *p, const gmls_cloud *src, int 
 struct gmls_stencils {
   int nt, dim;
   gmls_params p;
-  int *nbr_ptr;   /* [nt+1] */
-  int *nbr_idx;   /* [nbr_ptr[nt]] */
-  double *eps;    /* [nt] */
+  int *nbr_ptr; /* [nt+1] */
+  int *nbr_idx; /* [nbr_ptr[nt]] */
+  double *eps;  /* [nt] */
   gmls_csr *op[GMLS_OP_COUNT];
   gmls_csr *edge_grad;
-  int nf;         /* number of target functionals */
-  long *fw_off;   /* [nt+1] offsets into fw (GMLS_STORE_FUNCTIONALS) */
-  double *fw;     /* [fw_off[nt]] functional weights */
+  int nf;       /* number of target functionals */
+  long *fw_off; /* [nt+1] offsets into fw (GMLS_STORE_FUNCTIONALS) */
+  double *fw;   /* [fw_off[nt]] functional weights */
   gmls_timing timing;
   double max_cond;
 };

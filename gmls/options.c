@@ -7,8 +7,7 @@ static const susp_opt_def gmls_defs[] = {
      "polynomial degree m of the GMLS basis (div-free: 1..4, staggered: 1..5)"},
     {"gmls.kernel", SUSP_OPT_CHOICE, "power", 0, 0, "power|wendland", 0,
      "weight kernel: (1 - r/eps)^p (power) or Wendland C2 (1 - r/eps)^4 (1 + 4 r/eps)"},
-    {"gmls.kernel_power", SUSP_OPT_INT, "2", 0, 16, NULL, 0,
-     "exponent p of the power kernel"},
+    {"gmls.kernel_power", SUSP_OPT_INT, "2", 0, 16, NULL, 0, "exponent p of the power kernel"},
     {"gmls.support", SUSP_OPT_CHOICE, "count", 0, 0, "count|spacing", 0,
      "support radius from the k nearest sources (count) or the local spacing (spacing)"},
     {"gmls.neighbors", SUSP_OPT_INT, "0", 0, 100000, NULL, 0,
@@ -25,23 +24,24 @@ static const susp_opt_def gmls_defs[] = {
 
 static const susp_opt_table gmls_table = {"gmls", gmls_defs};
 
-const susp_opt_table *gmls_option_table(void) { return &gmls_table; }
+const susp_opt_table *gmls_option_table(void) {
+  return &gmls_table;
+}
 
-int gmls_params_from_options(const susp_options *opts, int dim, gmls_basis basis,
-                             gmls_params *p) {
+int gmls_params_from_options(const susp_options *opts, int dim, gmls_basis basis, gmls_params *p) {
   susp_ctx *ctx = susp_options_ctx(opts);
   if (basis == GMLS_BASIS_STAGGERED && susp_options_get_choice(opts, "gmls.staggered_form") == 1)
     basis = GMLS_BASIS_STAGGERED_VECTOR;
   const int m = (int)susp_options_get_int(opts, "gmls.order");
-  const int mmax = basis == GMLS_BASIS_DIVFREE ? 4
+  const int mmax = basis == GMLS_BASIS_DIVFREE                                               ? 4
                    : (basis == GMLS_BASIS_STAGGERED || basis == GMLS_BASIS_STAGGERED_VECTOR) ? 5
-                                                                                            : 6;
+                                                                                             : 6;
   if (m > mmax)
-    return susp_options_error(opts, "gmls.order", "gmls.order = %d: the %s basis has m <= %d",
-                              m, gmls_basis_name(basis), mmax);
+    return susp_options_error(opts, "gmls.order", "gmls.order = %d: the %s basis has m <= %d", m,
+                              gmls_basis_name(basis), mmax);
   SUSP_CALL(ctx, gmls_params_default(dim, basis, m, p));
-  p->kernel = susp_options_get_choice(opts, "gmls.kernel") == 1 ? GMLS_KERNEL_WENDLAND
-                                                                 : GMLS_KERNEL_POWER;
+  p->kernel =
+      susp_options_get_choice(opts, "gmls.kernel") == 1 ? GMLS_KERNEL_WENDLAND : GMLS_KERNEL_POWER;
   p->kernel_power = (int)susp_options_get_int(opts, "gmls.kernel_power");
   p->support = susp_options_get_choice(opts, "gmls.support") == 1 ? GMLS_SUPPORT_SPACING
                                                                   : GMLS_SUPPORT_COUNT;

@@ -32,13 +32,21 @@ static void curl_rows(gmls_opplan *pl, int dim, int coupled, int gbase) {
 /* Scalar sampling, scalar data (func 0 value, 1+k d_k, 1+dim lap). */
 static int plan_scalar(gmls_opplan *pl, int dim, gmls_op op) {
   switch (op) {
-  case GMLS_OP_VALUE: pl->nout = 1; item(&pl->row[0], 0, 0, 1.0); return 0;
+  case GMLS_OP_VALUE:
+    pl->nout = 1;
+    item(&pl->row[0], 0, 0, 1.0);
+    return 0;
   case GMLS_OP_GRAD:
     pl->nout = dim;
-    for (int k = 0; k < dim; k++) item(&pl->row[k], 0, 1 + k, 1.0);
+    for (int k = 0; k < dim; k++)
+      item(&pl->row[k], 0, 1 + k, 1.0);
     return 0;
-  case GMLS_OP_LAPLACIAN: pl->nout = 1; item(&pl->row[0], 0, 1 + dim, 1.0); return 0;
-  default: return -1;
+  case GMLS_OP_LAPLACIAN:
+    pl->nout = 1;
+    item(&pl->row[0], 0, 1 + dim, 1.0);
+    return 0;
+  default:
+    return -1;
   }
 }
 
@@ -47,21 +55,27 @@ static int plan_vector(gmls_opplan *pl, int dim, gmls_op op) {
   switch (op) {
   case GMLS_OP_VALUE:
     pl->nout = dim;
-    for (int o = 0; o < dim; o++) item(&pl->row[o], o, 0, 1.0);
+    for (int o = 0; o < dim; o++)
+      item(&pl->row[o], o, 0, 1.0);
     return 0;
   case GMLS_OP_GRAD:
     pl->nout = dim * dim;
     for (int l = 0; l < dim; l++)
-      for (int k = 0; k < dim; k++) item(&pl->row[l * dim + k], l, 1 + k, 1.0);
+      for (int k = 0; k < dim; k++)
+        item(&pl->row[l * dim + k], l, 1 + k, 1.0);
     return 0;
   case GMLS_OP_DIV:
     pl->nout = 1;
-    for (int k = 0; k < dim; k++) item(&pl->row[0], k, 1 + k, 1.0);
+    for (int k = 0; k < dim; k++)
+      item(&pl->row[0], k, 1 + k, 1.0);
     return 0;
-  case GMLS_OP_CURL: curl_rows(pl, dim, 0, 0); return 0;
+  case GMLS_OP_CURL:
+    curl_rows(pl, dim, 0, 0);
+    return 0;
   case GMLS_OP_LAPLACIAN:
     pl->nout = dim;
-    for (int o = 0; o < dim; o++) item(&pl->row[o], o, 1 + dim, 1.0);
+    for (int o = 0; o < dim; o++)
+      item(&pl->row[o], o, 1 + dim, 1.0);
     return 0;
   case GMLS_OP_CURLCURL:
     /* (curl curl u)_o = d_o div u - lap u_o = sum_{k != o} (d_o d_k u_k - d_k d_k u_o) */
@@ -73,7 +87,8 @@ static int plan_vector(gmls_opplan *pl, int dim, gmls_op op) {
         item(&pl->row[o], o, gmls_func_dd(dim, k, k), -1.0);
       }
     return 0;
-  default: return -1;
+  default:
+    return -1;
   }
 }
 
@@ -83,27 +98,35 @@ static int plan_divfree(gmls_opplan *pl, int dim, gmls_op op) {
   switch (op) {
   case GMLS_OP_VALUE:
     pl->nout = dim;
-    for (int o = 0; o < dim; o++) item(&pl->row[o], -1, o, 1.0);
+    for (int o = 0; o < dim; o++)
+      item(&pl->row[o], -1, o, 1.0);
     return 0;
   case GMLS_OP_GRAD:
     pl->nout = dim * dim;
-    for (int o = 0; o < dim * dim; o++) item(&pl->row[o], -1, g + o, 1.0);
+    for (int o = 0; o < dim * dim; o++)
+      item(&pl->row[o], -1, g + o, 1.0);
     return 0;
   case GMLS_OP_DIV:
     pl->nout = 1;
-    for (int k = 0; k < dim; k++) item(&pl->row[0], -1, g + k * dim + k, 1.0);
+    for (int k = 0; k < dim; k++)
+      item(&pl->row[0], -1, g + k * dim + k, 1.0);
     return 0;
-  case GMLS_OP_CURL: curl_rows(pl, dim, 1, g); return 0;
+  case GMLS_OP_CURL:
+    curl_rows(pl, dim, 1, g);
+    return 0;
   case GMLS_OP_LAPLACIAN:
     pl->nout = dim;
-    for (int o = 0; o < dim; o++) item(&pl->row[o], -1, lap + o, 1.0);
+    for (int o = 0; o < dim; o++)
+      item(&pl->row[o], -1, lap + o, 1.0);
     return 0;
   case GMLS_OP_CURLCURL:
     /* curl curl u = grad div u - lap u = -lap u on divergence-free fields (seed eq. 7.1.5) */
     pl->nout = dim;
-    for (int o = 0; o < dim; o++) item(&pl->row[o], -1, lap + o, -1.0);
+    for (int o = 0; o < dim; o++)
+      item(&pl->row[o], -1, lap + o, -1.0);
     return 0;
-  default: return -1;
+  default:
+    return -1;
   }
 }
 
@@ -133,8 +156,11 @@ int gmls_opplan_make(susp_ctx *ctx, int dim, gmls_basis basis, gmls_op op, gmls_
 
 int gmls_opplan_per_nbr(const gmls_opplan *pl, int o, int dim) {
   switch (pl->kind) {
-  case GMLS_PLAN_SEPARABLE: return pl->row[o].nitem;
-  case GMLS_PLAN_COUPLED: return dim;
-  default: return 1;
+  case GMLS_PLAN_SEPARABLE:
+    return pl->row[o].nitem;
+  case GMLS_PLAN_COUPLED:
+    return dim;
+  default:
+    return 1;
   }
 }

@@ -35,16 +35,16 @@ typedef struct gmls_pair {
 typedef struct search {
   susp_ctx *ctx;
   int dim, ns, nt;
-  const double *sx;     /* [ns][dim] sources, borrowed */
-  const double *tx;     /* [nt][dim] targets, borrowed */
-  susp_domain dom;      /* the caller's domain, or one with no periodic direction */
+  const double *sx; /* [ns][dim] sources, borrowed */
+  const double *tx; /* [nt][dim] targets, borrowed */
+  susp_domain dom;  /* the caller's domain, or one with no periodic direction */
   susp_neighbor *nb;
-  double *pos;          /* [ns+nt][3] joint point set (z = 0 in 2D), owned */
-  double *ext;          /* [ns+nt] extents, owned */
-  double rho;           /* mean source density (per unit volume or area) */
-  int *smap;            /* [ns] joint index -> source index, owned */
-  int nsj;              /* sources in the joint set of the current query */
-  gmls_pair *buf;       /* [cap] one row, owned */
+  double *pos;    /* [ns+nt][3] joint point set (z = 0 in 2D), owned */
+  double *ext;    /* [ns+nt] extents, owned */
+  double rho;     /* mean source density (per unit volume or area) */
+  int *smap;      /* [ns] joint index -> source index, owned */
+  int nsj;        /* sources in the joint set of the current query */
+  gmls_pair *buf; /* [cap] one row, owned */
   long cap;
 } search;
 
@@ -96,7 +96,8 @@ static int fill_positions(search *sr, const int *list, int nlist, double R) {
   int m = 0;
   for (int j = 0; j < sr->ns; j++) {
     if (!source_may_reach(sr, j, lo, hi, R)) continue;
-    for (int k = 0; k < 3; k++) sr->pos[3 * m + k] = k < sr->dim ? sr->sx[j * sr->dim + k] : 0.0;
+    for (int k = 0; k < 3; k++)
+      sr->pos[3 * m + k] = k < sr->dim ? sr->sx[j * sr->dim + k] : 0.0;
     sr->smap[m++] = j;
   }
   for (int q = 0; q < nlist; q++) {
@@ -191,8 +192,8 @@ static int group_targets(const search *sr, int *list, int n, double B, int *gsta
  * joint set (sources in its box padded by R at the mean density rho, plus its targets), and
  * a scan of all sources per group (fill_positions: a few comparisons per source, while
  * a joint point costs its candidate row, some 4k distances and a sort: weight 1/512). */
-static double groups_cost(const search *sr, const int *list, const int *gstart, int ng,
-                          double R, double rho) {
+static double groups_cost(const search *sr, const int *list, const int *gstart, int ng, double R,
+                          double rho) {
   double cost = ng * (double)sr->ns / 512.0;
   for (int g = 0; g < ng; g++) {
     double vol = 1.0;
@@ -213,8 +214,7 @@ static double groups_cost(const search *sr, const int *list, const int *gstart, 
 /* Group list[0..n) for queries at radius R with the bin side (2R .. 32R) of least estimated
  * cost: small bins for a few scattered targets, large ones for targets filling the cloud.
  * Returns the number of groups (gstart as in group_targets), -1 if out of memory. */
-static int group_for_radius(const search *sr, int *list, int n, double R, double rho,
-                            int *gstart) {
+static int group_for_radius(const search *sr, int *list, int n, double R, double rho, int *gstart) {
   double best = INFINITY, bside = 2.0 * R;
   for (double B = 2.0 * R; B <= 32.0 * R * 1.0001; B *= 2.0) {
     const int ng = group_targets(sr, list, n, B, gstart);
@@ -234,11 +234,13 @@ static int group_for_radius(const search *sr, int *list, int n, double R, double
 static int query(search *sr, const int *list, int n, double R, const double *eps,
                  susp_row_list *rw) {
   sr->nsj = fill_positions(sr, list, n, R);
-  for (int j = 0; j < sr->nsj; j++) sr->ext[j] = eps ? 0.0 : 0.5 * R;
+  for (int j = 0; j < sr->nsj; j++)
+    sr->ext[j] = eps ? 0.0 : 0.5 * R;
   /* the radius query gets a relative slack so that the exact test d^2 < eps^2 decides */
-  for (int q = 0; q < n; q++) sr->ext[sr->nsj + q] = eps ? eps[list[q]] * (1.0 + 1e-12) : 0.5 * R;
-  SUSP_CALL(sr->ctx, susp_neighbor_query(sr->nb, sr->nsj + n, sr->pos, sr->ext, sr->nsj,
-                                         sr->nsj + n, rw));
+  for (int q = 0; q < n; q++)
+    sr->ext[sr->nsj + q] = eps ? eps[list[q]] * (1.0 + 1e-12) : 0.5 * R;
+  SUSP_CALL(sr->ctx,
+            susp_neighbor_query(sr->nb, sr->nsj + n, sr->pos, sr->ext, sr->nsj, sr->nsj + n, rw));
   return SUSP_OK;
 }
 
@@ -250,8 +252,8 @@ static int oom(const search *sr) {
 /* One round of the k-nearest search over the groups of open[0..nopen) at radius R: found
  * targets fill nbr/dk2, the others are compacted into open (*nopen) and *grow is the factor
  * for the next round (about 1.1 k sources at the local density, 1.15..2). */
-static int knn_round(search *sr, int k, double R, int *open, int *nopen, int *gstart,
-                     int *nbr, double *dk2, double *grow) {
+static int knn_round(search *sr, int k, double R, int *open, int *nopen, int *gstart, int *nbr,
+                     double *dk2, double *grow) {
   const int ng = group_for_radius(sr, open, *nopen, R, sr->rho, gstart);
   if (ng < 0) return oom(sr);
   int still = 0;
@@ -265,12 +267,13 @@ static int knn_round(search *sr, int k, double R, int *open, int *nopen, int *gs
       const long m = row_sources(sr, &rw, q);
       if (m < 0) return oom(sr);
       if (m < k) {
-        *grow = fmax(*grow, fmin(2.0, fmax(1.15, pow(1.1 * k / (m > 0 ? (double)m : 0.5),
-                                                      1.0 / sr->dim))));
+        *grow = fmax(
+            *grow, fmin(2.0, fmax(1.15, pow(1.1 * k / (m > 0 ? (double)m : 0.5), 1.0 / sr->dim))));
         open[still++] = t; /* still <= q0 + q: never overwrites an unread entry */
         continue;
       }
-      for (int i = 0; i < k; i++) nbr[(size_t)t * k + i] = sr->buf[i].idx;
+      for (int i = 0; i < k; i++)
+        nbr[(size_t)t * k + i] = sr->buf[i].idx;
       dk2[t] = sr->buf[k - 1].d2;
     }
   }
@@ -285,7 +288,8 @@ static int knn(search *sr, int k, int *nbr, double *dk2) {
   SUSP_CALL(sr->ctx, susp_calloc(sr->ctx, (size_t)sr->nt + 1, sizeof(int), &open));
   SUSP_CALL(sr->ctx, susp_calloc(sr->ctx, (size_t)sr->nt + 1, sizeof(int), &gstart));
   int nopen = sr->nt;
-  for (int t = 0; t < sr->nt; t++) open[t] = t;
+  for (int t = 0; t < sr->nt; t++)
+    open[t] = t;
   double R = first_radius(sr, k), grow = 1.0;
   int rc = SUSP_OK;
   while (nopen > 0 && rc == SUSP_OK) {
@@ -302,21 +306,24 @@ static int knn(search *sr, int k, int *nbr, double *dk2) {
  * groups are visited in spatial order: rows go to tmp and are copied in target order. */
 static int within(search *sr, const double *eps, int *ptr, int **idx) {
   double emax = 0.0;
-  for (int t = 0; t < sr->nt; t++) emax = fmax(emax, eps[t]);
+  for (int t = 0; t < sr->nt; t++)
+    emax = fmax(emax, eps[t]);
   SUSP_CALL(sr->ctx, check_period(sr, emax));
   int *list = NULL, *gstart = NULL, *cnt = NULL, *tmp = NULL; /* [nt], [nt+1], [nt], [cap] */
-  long *start = NULL, cap = 0, used = 0;                       /* [nt] */
+  long *start = NULL, cap = 0, used = 0;                      /* [nt] */
   SUSP_CALL(sr->ctx, susp_calloc(sr->ctx, (size_t)sr->nt + 1, sizeof(int), &list));
   SUSP_CALL(sr->ctx, susp_calloc(sr->ctx, (size_t)sr->nt + 1, sizeof(int), &gstart));
   SUSP_CALL(sr->ctx, susp_calloc(sr->ctx, (size_t)sr->nt + 1, sizeof(int), &cnt));
   SUSP_CALL(sr->ctx, susp_calloc(sr->ctx, (size_t)sr->nt + 1, sizeof(long), &start));
-  for (int t = 0; t < sr->nt; t++) list[t] = t;
+  for (int t = 0; t < sr->nt; t++)
+    list[t] = t;
   const int ng = group_for_radius(sr, list, sr->nt, emax, sr->rho, gstart);
   int rc = ng < 0 ? oom(sr) : SUSP_OK;
   for (int g = 0; g < ng && !rc; g++) {
     const int q0 = gstart[g], n = gstart[g + 1] - q0;
     double R = 0.0;
-    for (int q = 0; q < n; q++) R = fmax(R, eps[list[q0 + q]]);
+    for (int q = 0; q < n; q++)
+      R = fmax(R, eps[list[q0 + q]]);
     susp_row_list rw;
     rc = query(sr, list + q0, n, R * (1.0 + 1e-9), eps, &rw);
     for (int q = 0; q < n && !rc; q++) {
@@ -325,7 +332,10 @@ static int within(search *sr, const double *eps, int *ptr, int **idx) {
       if (m < 0 || used + m > cap) {
         const long ncap = 2 * (used + (m > 0 ? m : 0)) + 1024;
         int *p = m < 0 ? NULL : realloc(tmp, (size_t)ncap * sizeof(int));
-        if (!p) { rc = oom(sr); break; }
+        if (!p) {
+          rc = oom(sr);
+          break;
+        }
         tmp = p;
         cap = ncap;
       }
@@ -337,7 +347,8 @@ static int within(search *sr, const double *eps, int *ptr, int **idx) {
   }
   if (!rc) {
     ptr[0] = 0;
-    for (int t = 0; t < sr->nt; t++) ptr[t + 1] = ptr[t] + cnt[t];
+    for (int t = 0; t < sr->nt; t++)
+      ptr[t + 1] = ptr[t] + cnt[t];
     rc = susp_calloc(sr->ctx, (size_t)ptr[sr->nt] + 1, sizeof(int), idx);
   }
   for (int t = 0; t < sr->nt && !rc; t++)
@@ -363,7 +374,8 @@ static int search_setup(susp_ctx *ctx, const gmls_params *p, const gmls_cloud *s
     sr->dom = *p->domain;
   } else { /* an open point set: no periodic direction (lengths unused) */
     sr->dom.kind = SUSP_DOMAIN_PERIODIC;
-    for (int k = 0; k < 3; k++) sr->dom.length[k] = 1.0;
+    for (int k = 0; k < 3; k++)
+      sr->dom.length[k] = 1.0;
   }
   if (p->dim == 2) sr->dom.periodic[2] = 0; /* 2D points lie in z = 0 */
   SUSP_CALL(ctx, susp_neighbor_create(ctx, &sr->dom, 0.0, &sr->nb));
@@ -388,8 +400,10 @@ static int search_count(search *sr, const gmls_params *p, int *ptr, int **idx, d
   SUSP_CALL(sr->ctx, susp_calloc(sr->ctx, (size_t)sr->nt + 1, sizeof(double), &dk2));
   SUSP_CALL(sr->ctx, susp_calloc(sr->ctx, (size_t)sr->nt * p->k + 1, sizeof(int), idx));
   const int rc = knn(sr, p->k, *idx, dk2);
-  for (int t = 0; t <= sr->nt; t++) ptr[t] = t * p->k;
-  for (int t = 0; t < sr->nt && !rc; t++) eps[t] = p->mult * sqrt(dk2[t]);
+  for (int t = 0; t <= sr->nt; t++)
+    ptr[t] = t * p->k;
+  for (int t = 0; t < sr->nt && !rc; t++)
+    eps[t] = p->mult * sqrt(dk2[t]);
   susp_free(&dk2);
   return rc;
 }

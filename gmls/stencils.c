@@ -38,25 +38,33 @@ static double now(void) {
 typedef struct job {
   const gmls_params *p;
   const gmls_cloud *src;
-  const double *tx;      /* [nt][dim] */
+  const double *tx; /* [nt][dim] */
   gmls_space sp;
   gmls_funcs fn;
-  double *lambda;        /* [nf][nb] */
+  double *lambda; /* [nf][nb] */
   int nops;
   gmls_opplan plan[GMLS_OP_COUNT];
   gmls_csr *out[GMLS_OP_COUNT];
-  int staggered;          /* edge samples, the self edge first */
-  int pivoted;            /* general staggered basis: pivoted QR, rank = rank */
-  int oshift;             /* eps scaling of the samples (1: (q_j - q_i)/|x_j - x_i|) */
-  int rank;               /* expected rank of the local problem */
+  int staggered; /* edge samples, the self edge first */
+  int pivoted;   /* general staggered basis: pivoted QR, rank = rank */
+  int oshift;    /* eps scaling of the samples (1: (q_j - q_i)/|x_j - x_i|) */
+  int rank;      /* expected rank of the local problem */
   gmls_stencils *s;
   int maxrow;
-  int *status;           /* [nt] 0 ok, else a TS_ code */
-  double *cond;          /* [nt] estimated condition numbers */
+  int *status;  /* [nt] 0 ok, else a TS_ code */
+  double *cond; /* [nt] estimated condition numbers */
 } job;
 
-enum { TS_OK = 0, TS_FEW = 1, TS_COND = 2, TS_LAPACK = 3, TS_MEMORY = 4, TS_SELF = 5,
-       TS_PERIOD = 6, TS_RANK = 7 };
+enum {
+  TS_OK = 0,
+  TS_FEW = 1,
+  TS_COND = 2,
+  TS_LAPACK = 3,
+  TS_MEMORY = 4,
+  TS_SELF = 5,
+  TS_PERIOD = 6,
+  TS_RANK = 7
+};
 
 /* Relative tolerance on |R_kk| / |R_00| of the pivoted QR: the null directions of the general
  * staggered basis come out at round-off (~1e-15), the identified ones above 1 / max_cond. */
@@ -70,11 +78,11 @@ typedef struct wspace {
   double *b;    /* [maxrow][nf] column-major right-hand sides, then weights */
   double *work; /* [lwork] */
   int lwork;
-  double *pw;   /* [3][maxpow+1] powers of the scaled displacement */
-  double *dtr;  /* [3 nb] dtrcon */
-  lapack_int *iw; /* [nb] */
+  double *pw;       /* [3][maxpow+1] powers of the scaled displacement */
+  double *dtr;      /* [3 nb] dtrcon */
+  lapack_int *iw;   /* [nb] */
   lapack_int *jpvt; /* [nb] column pivots of dgeqp3 */
-  int r;          /* numerical rank of the last factorisation */
+  int r;            /* numerical rank of the last factorisation */
   double t_asm, t_fac, t_app, t_sto;
 } wspace;
 
@@ -102,10 +110,10 @@ static int wspace_alloc(susp_ctx *ctx, const job *jb, wspace *w) {
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)nb, sizeof(lapack_int), &w->jpvt));
   double q1 = 0.0, q2 = 0.0, q3 = 0.0;
   LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, mr, nb, w->a, mr, w->tau, &q1, -1);
-  if (jb->pivoted) LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, mr, nb, w->a, mr, w->jpvt, w->tau, &q3, -1);
+  if (jb->pivoted)
+    LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, mr, nb, w->a, mr, w->jpvt, w->tau, &q3, -1);
   q1 = fmax(q1, q3);
-  LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'N', mr, nf, nb, w->a, mr, w->tau, w->b, mr, &q2,
-                      -1);
+  LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'N', mr, nf, nb, w->a, mr, w->tau, w->b, mr, &q2, -1);
   w->lwork = (int)fmax(fmax(q1, q2), (double)(nb + nf) * 64);
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)w->lwork, sizeof(double), &w->work));
   return SUSP_OK;
@@ -116,8 +124,8 @@ static int wspace_alloc(susp_ctx *ctx, const job *jb, wspace *w) {
 /* One row of the general staggered basis (column stride nrow): the edge average
  * int_0^1 p(s d) . d/|d| ds of p = e_c x^e is d^e d_c / (|d| (|e| + 1)) (eq. 7.1.4; d scaled,
  * pw [3][mp] its powers). */
-static void assemble_edge_vector(const gmls_space *sp, const double *pw, int mp,
-                                 const double d[3], double r, double rs, double *a, int nrow) {
+static void assemble_edge_vector(const gmls_space *sp, const double *pw, int mp, const double d[3],
+                                 double r, double rs, double *a, int nrow) {
   for (int b = 0; b < sp->nb; b++)
     for (int q = sp->tptr[b]; q < sp->tptr[b + 1]; q++) {
       const gmls_term *tm = &sp->terms[q];
@@ -141,7 +149,8 @@ static int assemble(const job *jb, int t, wspace *w) {
   for (int k = first; k < cnt; k++) {
     double d[3];
     gmls_disp(jb->p->domain, dim, jb->src->x + (size_t)s->nbr_idx[k0 + k] * dim, y, d);
-    for (int q = 0; q < 3; q++) d[q] /= eps;
+    for (int q = 0; q < 3; q++)
+      d[q] /= eps;
     const double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     double sw = sqrt(gmls_kernel_w(jb->p->kernel, jb->p->kernel_power, r));
     /* staggered sample (q(x_j) - q(x_i)) / |x_j - x_i| (eq. 7.1.3), q(0) = 0: eps goes into
@@ -149,10 +158,12 @@ static int assemble(const job *jb, int t, wspace *w) {
     const double rs = jb->staggered && !jb->pivoted ? sw / r : sw;
     for (int q = 0; q < 3; q++) {
       w->pw[q * mp] = 1.0;
-      for (int e = 1; e < mp; e++) w->pw[q * mp + e] = w->pw[q * mp + e - 1] * d[q];
+      for (int e = 1; e < mp; e++)
+        w->pw[q * mp + e] = w->pw[q * mp + e - 1] * d[q];
     }
     const int row0 = (k - first) * nc;
-    for (int c = 0; c < nc; c++) w->sw[row0 + c] = sw;
+    for (int c = 0; c < nc; c++)
+      w->sw[row0 + c] = sw;
     if (jb->pivoted) {
       assemble_edge_vector(sp, w->pw, mp, d, r, rs, w->a + row0, nrow);
       continue;
@@ -176,7 +187,8 @@ static int factor_pivoted(const job *jb, int nrow, wspace *w) {
   if (info) return TS_LAPACK;
   const double r00 = fabs(w->a[0]);
   int r = 0;
-  while (r < nb && r < nrow && fabs(w->a[(size_t)r * nrow + r]) > GMLS_RANK_TOL * r00) r++;
+  while (r < nb && r < nrow && fabs(w->a[(size_t)r * nrow + r]) > GMLS_RANK_TOL * r00)
+    r++;
   w->r = r;
   return r == jb->rank ? TS_OK : TS_RANK;
 }
@@ -196,8 +208,8 @@ static int factor(const job *jb, int nrow, wspace *w, double *cond) {
   }
   if (info) return TS_LAPACK;
   double rcond = 0.0;
-  info = LAPACKE_dtrcon_work(LAPACK_COL_MAJOR, '1', 'U', 'N', nb, w->a, nrow, &rcond, w->dtr,
-                             w->iw);
+  info =
+      LAPACKE_dtrcon_work(LAPACK_COL_MAJOR, '1', 'U', 'N', nb, w->a, nrow, &rcond, w->dtr, w->iw);
   if (info) return TS_LAPACK;
   *cond = rcond > 0.0 ? 1.0 / rcond : INFINITY;
   if (!(rcond * jb->p->max_cond >= 1.0)) return TS_COND;
@@ -212,8 +224,8 @@ static int solve_functionals(const job *jb, int t, int nrow, wspace *w) {
   for (int f = 0; f < nf; f++)
     for (int b = 0; b < r; b++)
       w->b[(size_t)f * nrow + b] = jb->lambda[f * nb + (jb->pivoted ? w->jpvt[b] - 1 : b)];
-  lapack_int info = LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'U', 'T', 'N', r, nf, w->a, nrow,
-                                        w->b, nrow);
+  lapack_int info =
+      LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'U', 'T', 'N', r, nf, w->a, nrow, w->b, nrow);
   if (info) return TS_LAPACK;
   /* lwork = nf (< nf * block size) selects LAPACK's unblocked dorm2r: for these small panels
    * forming the block reflector T (dlarft) costs more than it saves */
@@ -224,7 +236,8 @@ static int solve_functionals(const job *jb, int t, int nrow, wspace *w) {
   const double eps = jb->s->eps[t];
   for (int f = 0; f < nf; f++) {
     const double sc = pow(eps, -(jb->fn.order[f] - jb->oshift));
-    for (int i = 0; i < nrow; i++) w->b[(size_t)f * nrow + i] *= w->sw[i] * sc;
+    for (int i = 0; i < nrow; i++)
+      w->b[(size_t)f * nrow + i] *= w->sw[i] * sc;
   }
   return TS_OK;
 }
@@ -315,7 +328,8 @@ static int check_params(susp_ctx *ctx, const gmls_params *p, const gmls_cloud *s
              p->dim);
   SUSP_CHECK(ctx, src && src->dim == p->dim && src->n > 0, SUSP_ERR_INPUT,
              "GMLS sources must be a non-empty cloud of dimension %d", p->dim);
-  SUSP_CHECK(ctx, p->kernel == GMLS_KERNEL_WENDLAND || (p->kernel_power >= 0 && p->kernel_power <= 16),
+  SUSP_CHECK(ctx,
+             p->kernel == GMLS_KERNEL_WENDLAND || (p->kernel_power >= 0 && p->kernel_power <= 16),
              SUSP_ERR_INPUT, "GMLS kernel power %d out of range 0..16", p->kernel_power);
   SUSP_CHECK(ctx, p->support != GMLS_SUPPORT_COUNT || p->k >= 1, SUSP_ERR_INPUT,
              "GMLS neighbour count k = %d must be positive", p->k);
@@ -323,8 +337,7 @@ static int check_params(susp_ctx *ctx, const gmls_params *p, const gmls_cloud *s
              SUSP_ERR_INPUT, "GMLS support multiplier %g must exceed 1", p->mult);
   SUSP_CHECK(ctx, p->store >= 1 && p->store <= 3, SUSP_ERR_INPUT,
              "GMLS store = %d: use GMLS_STORE_CSR and/or GMLS_STORE_FUNCTIONALS", p->store);
-  SUSP_CHECK(ctx, p->max_cond >= 1.0, SUSP_ERR_INPUT, "GMLS max_cond %g must be >= 1",
-             p->max_cond);
+  SUSP_CHECK(ctx, p->max_cond >= 1.0, SUSP_ERR_INPUT, "GMLS max_cond %g must be >= 1", p->max_cond);
   return SUSP_OK;
 }
 
@@ -332,7 +345,8 @@ static int setup_job(susp_ctx *ctx, job *jb, const gmls_op *ops, int nops) {
   const gmls_params *p = jb->p;
   SUSP_CALL(ctx, gmls_space_build(ctx, p->dim, p->basis, p->degree, &jb->sp));
   int second = 0; /* curl curl on the vector basis needs the second derivatives */
-  for (int q = 0; q < nops; q++) second |= p->basis == GMLS_BASIS_VECTOR && ops[q] == GMLS_OP_CURLCURL;
+  for (int q = 0; q < nops; q++)
+    second |= p->basis == GMLS_BASIS_VECTOR && ops[q] == GMLS_OP_CURLCURL;
   gmls_funcs_for_basis(p->dim, p->basis, second, &jb->fn);
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)jb->fn.nf * jb->sp.nb, sizeof(double), &jb->lambda));
   gmls_funcs_matrix(&jb->sp, &jb->fn, jb->lambda);
@@ -363,8 +377,8 @@ static int check_neighbourhoods(susp_ctx *ctx, job *jb) {
     if (nrow < jb->rank) {
       susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
                        "GMLS target %d has %d neighbours: %d samples for a %s basis of %d "
-                       "functions (m = %d)", t, cnt, nrow, gmls_basis_name(s->p.basis),
-                       jb->rank, s->p.degree);
+                       "functions (m = %d)",
+                       t, cnt, nrow, gmls_basis_name(s->p.basis), jb->rank, s->p.degree);
       susp_error_hint(ctx, "use a larger support (neighbour count or support multiplier)");
       return SUSP_ERR_INPUT;
     }
@@ -405,7 +419,7 @@ static int alloc_outputs(susp_ctx *ctx, job *jb) {
         nnz += entries_per_target(pl, o, s->dim, s->nbr_ptr[t + 1] - s->nbr_ptr[t]);
     SUSP_CHECK(ctx, nnz < 2147483647L, SUSP_ERR_INPUT, "GMLS %s: %ld weights overflow int",
                gmls_op_name(pl->op), nnz);
-    const int ncols = pl->kind == GMLS_PLAN_EDGE ? s->nbr_ptr[s->nt]
+    const int ncols = pl->kind == GMLS_PLAN_EDGE      ? s->nbr_ptr[s->nt]
                       : pl->kind == GMLS_PLAN_STAGLAP ? jb->src->n
                                                       : jb->src->n * nd;
     SUSP_CALL(ctx, gmls_csr_alloc(ctx, s->nt * pl->nout, ncols, (int)nnz, &jb->out[q]));
@@ -413,8 +427,8 @@ static int alloc_outputs(susp_ctx *ctx, job *jb) {
     int r = 0;
     for (int t = 0; t < s->nt; t++)
       for (int o = 0; o < pl->nout; o++, r++)
-        a->rowptr[r + 1] = a->rowptr[r] +
-                           entries_per_target(pl, o, s->dim, s->nbr_ptr[t + 1] - s->nbr_ptr[t]);
+        a->rowptr[r + 1] =
+            a->rowptr[r] + entries_per_target(pl, o, s->dim, s->nbr_ptr[t + 1] - s->nbr_ptr[t]);
     s->op[pl->op] = a;
   }
   return SUSP_OK;
@@ -455,9 +469,9 @@ static int report_failure(susp_ctx *ctx, const job *jb) {
     if (st == TS_RANK) {
       susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
                        "GMLS stencil at target %d (x = %g, %g, %g): numerical rank of the %s "
-                       "problem differs from %d (pivoted QR, tolerance %.0e)", t, y[0], y[1],
-                       jb->s->dim == 3 ? y[2] : 0.0, gmls_basis_name(jb->p->basis), jb->rank,
-                       GMLS_RANK_TOL);
+                       "problem differs from %d (pivoted QR, tolerance %.0e)",
+                       t, y[0], y[1], jb->s->dim == 3 ? y[2] : 0.0, gmls_basis_name(jb->p->basis),
+                       jb->rank, GMLS_RANK_TOL);
       susp_error_hint(ctx, "use a larger support (neighbour count or support multiplier) or a "
                            "lower degree");
       return SUSP_ERR_INPUT;
@@ -475,7 +489,8 @@ static int report_failure(susp_ctx *ctx, const job *jb) {
 }
 
 static int run_targets(susp_ctx *ctx, job *jb, wspace *ws, int nth) {
-  for (int i = 0; i < nth; i++) SUSP_CALL(ctx, wspace_alloc(ctx, jb, &ws[i]));
+  for (int i = 0; i < nth; i++)
+    SUSP_CALL(ctx, wspace_alloc(ctx, jb, &ws[i]));
 #pragma omp parallel for schedule(dynamic, 32) num_threads(nth)
   for (int t = 0; t < jb->s->nt; t++) {
 #ifdef _OPENMP
@@ -498,8 +513,7 @@ static int run_targets(susp_ctx *ctx, job *jb, wspace *ws, int nth) {
   return SUSP_OK;
 }
 
-static int compute(susp_ctx *ctx, job *jb, const gmls_op *ops, int nops, wspace **ws,
-                   int nth) {
+static int compute(susp_ctx *ctx, job *jb, const gmls_op *ops, int nops, wspace **ws, int nth) {
   gmls_stencils *s = jb->s;
   SUSP_CALL(ctx, setup_job(ctx, jb, ops, nops));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)s->nt + 1, sizeof(int), &s->nbr_ptr));
@@ -543,7 +557,8 @@ int gmls_stencils_compute(susp_ctx *ctx, const gmls_params *p, const gmls_cloud 
 #endif
   wspace *ws = NULL;
   const int rc = compute(ctx, &jb, ops, nops, &ws, nth);
-  for (int i = 0; ws && i < nth; i++) wspace_free(&ws[i]);
+  for (int i = 0; ws && i < nth; i++)
+    wspace_free(&ws[i]);
   susp_free(&ws);
   gmls_space_free(&jb.sp);
   susp_free(&jb.lambda);

@@ -24,7 +24,8 @@ static int bench_neighbor(susp_ctx *ctx, int n) {
   double *pos = malloc(3 * (size_t)n * sizeof(double)), *ext = malloc((size_t)n * sizeof(double));
   uint64_t seed = 1;
   for (int i = 0; i < n; i++) {
-    for (int k = 0; k < 3; k++) pos[3 * i + k] = L * uniform(&seed);
+    for (int k = 0; k < 3; k++)
+      pos[3 * i + k] = L * uniform(&seed);
     ext[i] = 1.005;
   }
   susp_neighbor *nb = NULL;
@@ -41,7 +42,8 @@ static int bench_neighbor(susp_ctx *ctx, int n) {
   }
   const double t_pairs = (susp_wtime() - t0) / reps;
   printf("neighbor n=%d L=%.1f: build %.4f s, update+pairs (no rebuild) %.4f s, %ld pairs, "
-         "%ld candidates\n", n, L, t_build, t_pairs, pl.npairs, susp_neighbor_stats_get(nb).candidates);
+         "%ld candidates\n",
+         n, L, t_build, t_pairs, pl.npairs, susp_neighbor_stats_get(nb).candidates);
   susp_neighbor_destroy(&nb);
   free(pos);
   free(ext);
@@ -67,11 +69,12 @@ static int bench_packing(susp_ctx *ctx, double phi, int n_target) {
   susp_contact_stats cs;
   SUSP_CALL(ctx, susp_contact_compute(c, p, f, &cs));
   const double t0 = susp_wtime();
-  for (int r = 0; r < 10; r++) SUSP_CALL(ctx, susp_contact_compute(c, p, f, &cs));
+  for (int r = 0; r < 10; r++)
+    SUSP_CALL(ctx, susp_contact_compute(c, p, f, &cs));
   printf("packing phi=%.2f n=%d: %.2f s, phi %.4f, min gap %.2e abar, %ld relax steps, Q6 %.4f "
-         "(%ld bonds); contact compute %.5f s (%ld contacts, Pi %.3g)\n", phi, st.n, st.seconds,
-         st.phi, st.min_gap, st.relax_iterations, q6, nb, (susp_wtime() - t0) / 10, cs.npairs,
-         cs.pressure);
+         "(%ld bonds); contact compute %.5f s (%ld contacts, Pi %.3g)\n",
+         phi, st.n, st.seconds, st.phi, st.min_gap, st.relax_iterations, q6, nb,
+         (susp_wtime() - t0) / 10, cs.npairs, cs.pressure);
   free(f);
   susp_contact_destroy(&c);
   susp_particles_destroy(&p);

@@ -54,7 +54,8 @@ static void place(int n, double L, double *pos) {
   for (int i = 0; i < n; i++) {
     const int ix = i % m, iy = (i / m) % m, iz = i / (m * m);
     const int c[3] = {ix, iy, iz};
-    for (int k = 0; k < 3; k++) pos[3 * i + k] = (c[k] + 0.5) * d + jit * (2 * rnd(&st) - 1);
+    for (int k = 0; k < 3; k++)
+      pos[3 * i + k] = (c[k] + 0.5) * d + jit * (2 * rnd(&st) - 1);
   }
 }
 

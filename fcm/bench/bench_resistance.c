@@ -29,9 +29,11 @@ int main(int argc, char **argv) {
   double t3 = susp_wtime();
   susp_res_values e, f, c;
   int ns = 200;
-  for (int i = 0; i < ns; i++) susp_res_pair_series(ctx, p, 0.01 + 0.001 * i, 0, &e);
+  for (int i = 0; i < ns; i++)
+    susp_res_pair_series(ctx, p, 0.01 + 0.001 * i, 0, &e);
   double t4 = susp_wtime();
-  for (int i = 0; i < ns; i++) susp_res_fcm(ctx, lambda, 0.01 + 0.001 * i, 1, &f);
+  for (int i = 0; i < ns; i++)
+    susp_res_fcm(ctx, lambda, 0.01 + 0.001 * i, 1, &f);
   double t5 = susp_wtime();
   int nl = 200000;
   double sink = 0.0;

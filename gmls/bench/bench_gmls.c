@@ -98,12 +98,14 @@ static int study_one(susp_ctx *ctx, const gmls_cloud *cl, int nt, const double *
   for (int t = 0; t < nt; t++) {
     double f, g[3], l;
     field(tx + 3 * t, &f, g, &l);
-    for (int q = 0; q < 3; q++) eg = fmax(eg, fabs(yg[3 * t + q] - g[q]));
+    for (int q = 0; q < 3; q++)
+      eg = fmax(eg, fabs(yg[3 * t + q] - g[q]));
     el = fmax(el, fabs(yl[t] - l));
   }
   const gmls_timing tm = gmls_stencils_timing(s);
-  printf("%d %-8s %2d %4d %.4f %.3e %.3e %.3e\n", m, kern == GMLS_KERNEL_POWER ? "power" : "wendland",
-         kern == GMLS_KERNEL_POWER ? pw : 0, k, h, (tm.total - tm.search) / nt * 1e6, eg, el);
+  printf("%d %-8s %2d %4d %.4f %.3e %.3e %.3e\n", m,
+         kern == GMLS_KERNEL_POWER ? "power" : "wendland", kern == GMLS_KERNEL_POWER ? pw : 0, k, h,
+         (tm.total - tm.search) / nt * 1e6, eg, el);
   free(u);
   free(yg);
   free(yl);

@@ -26,7 +26,8 @@ static void force_at(const chan_mms *m, const double x[3], int gi, int j, int k,
   double u[3];
   chan_mms_eval(m, x, u, f);
   uint64_t s = (uint64_t)(1000003 * gi + 7919 * j + k);
-  for (int c = 0; c < 3; c++) f[c] += 1e-2 * rnd(&s);
+  for (int c = 0; c < 3; c++)
+    f[c] += 1e-2 * rnd(&s);
 }
 
 static fcm_channel *solve_on(susp_ctx *ctx, const chan_mms *m, const int n[3]) {
@@ -85,8 +86,8 @@ static void test_ranks_agree(void **state) {
   susp_ctx_destroy(&world);
 }
 
-static void backend_solve(susp_ctx *ctx, const susp_scene *sc, const double *F,
-                          const double *T, double *V, double *W, double *S, int *iters) {
+static void backend_solve(susp_ctx *ctx, const susp_scene *sc, const double *F, const double *T,
+                          double *V, double *W, double *S, int *iters) {
   susp_options *opts = cbt_options(ctx);
   fcm_chan_backend *b = NULL;
   assert_int_equal(fcm_chan_backend_setup(ctx, sc, opts, &b), 0);
@@ -129,8 +130,8 @@ static void test_backend_ranks_agree(void **state) {
   backend_solve(self, &sc, F, T, V[1], W[1], S[1], &it[1]);
   const double dv = max_rel_diff(V[0], V[1], 3 * NP), dw = max_rel_diff(W[0], W[1], 3 * NP);
   const double ds = max_rel_diff(S[0], S[1], 5 * NP);
-  print_message("backend, ranks vs serial: V %.2e, Omega %.2e, S %.2e (CG %d / %d it)\n", dv,
-                dw, ds, it[0], it[1]);
+  print_message("backend, ranks vs serial: V %.2e, Omega %.2e, S %.2e (CG %d / %d it)\n", dv, dw,
+                ds, it[0], it[1]);
   assert_int_equal(it[0], it[1]);
   assert_true(dv < 1e-10 && dw < 1e-10 && ds < 1e-10);
   susp_particles_destroy(&sc.particles);

@@ -66,7 +66,8 @@ static void test_split_equals_serial(void **state) {
     susp_contact_params par = susp_contact_params_default();
     par.model = model ? SUSP_CONTACT_MODEL_II : SUSP_CONTACT_MODEL_I;
     const size_t n3 = 3 * (size_t)p->n;
-    double *f = calloc(n3, sizeof(double)), *g = calloc(n3, sizeof(double)), *b = calloc(n3, sizeof(double));
+    double *f = calloc(n3, sizeof(double)), *g = calloc(n3, sizeof(double)),
+           *b = calloc(n3, sizeof(double));
     susp_contact_stats sw, ss;
     compute(world, &dom, &par, p, f, &sw);
     compute(self, &dom, &par, p, g, &ss);
@@ -83,17 +84,21 @@ static void test_split_equals_serial(void **state) {
       for (int j = 0; j < p->n; j++) {
         if (j == i) continue;
         double d[3];
-        for (int k = 0; k < 3; k++) d[k] = p->pos[3 * j + k] - p->pos[3 * i + k];
+        for (int k = 0; k < 3; k++)
+          d[k] = p->pos[3 * j + k] - p->pos[3 * i + k];
         susp_domain_min_image(&dom, d);
         const double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        const double mag = susp_contact_pair_magnitude(&par, r, p->radius[i], p->radius[j], p->rho[i], p->rho[j]);
-        for (int k = 0; k < 3; k++) b[3 * i + k] -= mag * d[k] / r;
+        const double mag =
+            susp_contact_pair_magnitude(&par, r, p->radius[i], p->radius[j], p->rho[i], p->rho[j]);
+        for (int k = 0; k < 3; k++)
+          b[3 * i + k] -= mag * d[k] / r;
       }
       const double y = p->pos[3 * i + 1];
       b[3 * i + 1] += susp_contact_wall_magnitude(&par, y, p->radius[i], p->rho[i]) -
                       susp_contact_wall_magnitude(&par, H - y, p->radius[i], p->rho[i]);
     }
-    for (size_t q = 0; q < n3; q++) assert_close(f[q], b[q], 1e-12 * sw.max_force);
+    for (size_t q = 0; q < n3; q++)
+      assert_close(f[q], b[q], 1e-12 * sw.max_force);
     free(f);
     free(g);
     free(b);
@@ -149,10 +154,12 @@ static void test_partition_gather(void **state) {
     int lo, hi;
     susp_partition_local(ctx, n, &lo, &hi);
     for (int i = lo; i < hi; i++)
-      for (int q = 0; q < k; q++) d[k * i + q] = 10.0 * i + q;
+      for (int q = 0; q < k; q++)
+        d[k * i + q] = 10.0 * i + q;
     assert_int_equal(susp_partition_allgather(ctx, n, k, d), 0);
     for (int i = 0; i < n; i++)
-      for (int q = 0; q < k; q++) assert_close(d[k * i + q], 10.0 * i + q, 0.0);
+      for (int q = 0; q < k; q++)
+        assert_close(d[k * i + q], 10.0 * i + q, 0.0);
     free(d);
   }
   susp_ctx_destroy(&ctx);

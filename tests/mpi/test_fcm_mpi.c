@@ -38,7 +38,8 @@ static void make_config(config *c) {
       c->F[3 * i + k] = 2 * rnd(&st) - 1;
       c->T[3 * i + k] = 2 * rnd(&st) - 1;
     }
-    for (int k = 0; k < 5; k++) c->S[5 * i + k] = 2 * rnd(&st) - 1;
+    for (int k = 0; k < 5; k++)
+      c->S[5 * i + k] = 2 * rnd(&st) - 1;
   }
 }
 
@@ -52,8 +53,8 @@ static void run_mobility(susp_ctx *ctx, const config *c, double *V, double *W, d
                          int *iterations) {
   fcm_solver *s = fcm_test_solver(ctx, c->L, 0.8, 2.0, 1e-10);
   const double A[9] = {0, 0, 0, 0, 0, 0, 0, 1, 0}; /* u_z = y (seed axes: z streamwise) */
-  const fcm_problem pb = {NP, c->pos, c->rad, c->F, c->T, A,
-                          SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET, NULL};
+  const fcm_problem pb = {
+      NP, c->pos, c->rad, c->F, c->T, A, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET, NULL};
   susp_motion out = {V, W, S, {0}};
   assert_int_equal(fcm_solver_mobility(s, &pb, &out), 0);
   assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);

@@ -12,15 +12,18 @@ static void check_basis(susp_ctx *ctx, const gmls_cloud *cl, gmls_basis basis, g
   gmls_params p;
   gmls_params_default(3, basis, 3, &p);
   p.nthreads = 1;
-  const int nt = cl->n, t0 = (int)((long)nt * rank / size), t1 = (int)((long)nt * (rank + 1) / size);
+  const int nt = cl->n, t0 = (int)((long)nt * rank / size),
+            t1 = (int)((long)nt * (rank + 1) / size);
   gmls_stencils *all = NULL, *mine = NULL;
   assert_int_equal(gmls_stencils_compute(ctx, &p, cl, nt, cl->x, &op, 1, &all), 0);
   assert_int_equal(gmls_stencils_compute(ctx, &p, cl, t1 - t0, cl->x + 3 * t0, &op, 1, &mine), 0);
   const gmls_csr *a = gmls_stencils_op(all, op), *b = gmls_stencils_op(mine, op);
-  int nnz = b->rowptr[b->nrows], *counts = malloc(sizeof(int) * size), *displs = malloc(sizeof(int) * size);
+  int nnz = b->rowptr[b->nrows], *counts = malloc(sizeof(int) * size),
+      *displs = malloc(sizeof(int) * size);
   MPI_Allgather(&nnz, 1, MPI_INT, counts, 1, MPI_INT, MPI_COMM_WORLD);
   displs[0] = 0;
-  for (int r = 1; r < size; r++) displs[r] = displs[r - 1] + counts[r - 1];
+  for (int r = 1; r < size; r++)
+    displs[r] = displs[r - 1] + counts[r - 1];
   const int total = displs[size - 1] + counts[size - 1];
   assert_int_equal(total, a->rowptr[a->nrows]);
   double *val = malloc(sizeof(double) * total);

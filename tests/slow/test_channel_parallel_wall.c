@@ -88,12 +88,14 @@ static double far_wall_fit(const double H[NH], const double b[NH]) {
   for (int k = 0; k < NH; k++)
     for (int r = k + 1; r < NH; r++) {
       const double f = A[r][k] / A[k][k];
-      for (int j = k; j <= NH; j++) A[r][j] -= f * A[k][j];
+      for (int j = k; j <= NH; j++)
+        A[r][j] -= f * A[k][j];
     }
   double x[NH];
   for (int k = NH - 1; k >= 0; k--) {
     x[k] = A[k][NH];
-    for (int j = k + 1; j < NH; j++) x[k] -= A[k][j] * x[j];
+    for (int j = k + 1; j < NH; j++)
+      x[k] -= A[k][j] * x[j];
     x[k] /= A[k][k];
   }
   return x[0];
@@ -111,8 +113,8 @@ static void test_parallel_one_wall(void **state) {
     for (int q = 0; q < NPOS; q++) { /* L^-2: x_inf = x6 + (x6 - x4) 16 / (36 - 16) */
       mu[i][q] = m6[q] + 0.8 * (m6[q] - m4[q]);
       ft[i][q] = f6[q] + 0.8 * (f6[q] - f4[q]);
-      print_message("H = %2.0fa, h = %.4fa: L = 4H %.6f, 6H %.6f, L -> inf %.6f; F*_t %.6f\n",
-                    H[i], hs[q], m4[q], m6[q], mu[i][q], ft[i][q]);
+      print_message("H = %2.0fa, h = %.4fa: L = 4H %.6f, 6H %.6f, L -> inf %.6f; F*_t %.6f\n", H[i],
+                    hs[q], m4[q], m6[q], mu[i][q], ft[i][q]);
     }
   }
   for (int q = 0; q < NPOS; q++) {
@@ -124,7 +126,8 @@ static void test_parallel_one_wall(void **state) {
     const double m = far_wall_fit(H, bm), f = far_wall_fit(H, bf);
     const double ref = faxen_parallel_one_wall(1.0 / hs[q]);
     print_message("one wall, h = %.4fa: mu_par/mu_0 %.5f (Faxen %.5f, %+.2f%%), F*_t %.5f "
-                  "(1/Faxen %.5f)\n", hs[q], m, ref, 100.0 * (m / ref - 1.0), f, 1.0 / ref);
+                  "(1/Faxen %.5f)\n",
+                  hs[q], m, ref, 100.0 * (m / ref - 1.0), f, 1.0 / ref);
     if (hs[q] >= 3.0) assert_rel_close(m, ref, 0.01);
   }
 }

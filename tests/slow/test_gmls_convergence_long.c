@@ -19,7 +19,8 @@ static void study(gmls_basis basis, int m, int divfree_data, const gmls_op *ops,
     /* tu_report fits from level 1; refit over the finest 4 levels (r0 = 2) */
     const double rate = tu_fit_rate(&c, err, q, 2);
     printf("  long %-16s %-19s m=%d rms:", gmls_basis_name(basis), gmls_op_name(ops[q]), m);
-    for (int r = 0; r < c.nres; r++) printf(" %.2e", err[r][q]);
+    for (int r = 0; r < c.nres; r++)
+      printf(" %.2e", err[r][q]);
     printf("  rate(h=1/20..1/56) %.2f (max-norm %.2f; expected %.0f)\n", rate,
            tu_fit_rate(&c, emax, q, 2), expect[q]);
     fflush(stdout);

@@ -40,7 +40,8 @@ static void level_errors(susp_ctx *ctx, int n, double e[3][NOPS]) {
   tfield f;
   tfield_default(&f, 0);
   double *u = malloc(sizeof(double) * cl.n);
-  for (int j = 0; j < cl.n; j++) u[j] = tu_d1(tfield_deriv, &f, 0, -1, cl.x + 3 * j, 3);
+  for (int j = 0; j < cl.n; j++)
+    u[j] = tu_d1(tfield_deriv, &f, 0, -1, cl.x + 3 * j, 3);
   const int nt = sur.n;
   const double *tx = sur.x;
   const gmls_op ops[NOPS] = {GMLS_OP_VALUE, GMLS_OP_GRAD, GMLS_OP_LAPLACIAN,
@@ -51,8 +52,8 @@ static void level_errors(susp_ctx *ctx, int n, double e[3][NOPS]) {
       gmls_params p;
       gmls_params_default(3, stag ? GMLS_BASIS_STAGGERED : GMLS_BASIS_SCALAR, m, &p);
       gmls_stencils *s = NULL;
-      const int rc = gmls_stencils_compute(ctx, &p, &cl, nt, tx, stag ? ops + 3 : ops,
-                                           stag ? 1 : 3, &s);
+      const int rc =
+          gmls_stencils_compute(ctx, &p, &cl, nt, tx, stag ? ops + 3 : ops, stag ? 1 : 3, &s);
       if (rc) susp_error_print(ctx);
       assert_int_equal(rc, 0);
       for (int q = stag ? 3 : 0; q < (stag ? 4 : 3); q++) {
@@ -93,7 +94,8 @@ static void test_surface_long(void **state) {
   (void)state;
   susp_ctx *ctx = susp_test_ctx();
   double e[NLEV][3][NOPS];
-  for (int r = 0; r < NLEV; r++) level_errors(ctx, levels[r], e[r]);
+  for (int r = 0; r < NLEV; r++)
+    level_errors(ctx, levels[r], e[r]);
   const gmls_op ops[NOPS] = {GMLS_OP_VALUE, GMLS_OP_GRAD, GMLS_OP_LAPLACIAN,
                              GMLS_OP_STAG_LAPLACIAN};
   for (int m = 2; m <= 4; m++)
@@ -106,7 +108,8 @@ static void test_surface_long(void **state) {
         printf(" %.2e", er[r]);
       }
       printf("  pairwise:");
-      for (int r = 1; r < NLEV; r++) printf(" %.2f", slope(er, r - 1, r + 1));
+      for (int r = 1; r < NLEV; r++)
+        printf(" %.2f", slope(er, r - 1, r + 1));
       const double rate = slope(er, NLEV - 4, NLEV);
       printf("  rate(h=1/56..1/160) %.2f (expected %.0f)\n", rate, expect);
       fflush(stdout);

@@ -30,9 +30,12 @@ static void basis5(int a, double c[5]) {
   const double h = M_SQRT1_2, s6 = 1.0 / sqrt(6.0);
   static const int off[3] = {1, 2, 4}; /* xy, xz, yz */
   memset(c, 0, 5 * sizeof(double));
-  if (a < 3) c[off[a]] = h;
-  else if (a == 3) c[0] = h, c[3] = -h;
-  else c[0] = c[3] = -s6; /* zz = 2/sqrt6 = -(xx + yy) */
+  if (a < 3)
+    c[off[a]] = h;
+  else if (a == 3)
+    c[0] = h, c[3] = -h;
+  else
+    c[0] = c[3] = -s6; /* zz = 2/sqrt6 = -(xx + yy) */
 }
 
 /* t_b : E for E given as (11, 12, 13, 22, 23) components. */
@@ -53,32 +56,37 @@ static void periodic_mobility(susp_ctx *ctx, double lambda, double xi, double L,
   for (int col = 0; col < N; col++) {
     int q = col / 11, k = col % 11;
     double F[6] = {0}, T[6] = {0}, S[10] = {0}, V[6], W[6], E[10];
-    if (k < 3) F[3 * q + k] = 1.0;
-    else if (k < 6) T[3 * q + k - 3] = 1.0;
-    else basis5(k - 6, &S[5 * q]);
+    if (k < 3)
+      F[3 * q + k] = 1.0;
+    else if (k < 6)
+      T[3 * q + k - 3] = 1.0;
+    else
+      basis5(k - 6, &S[5 * q]);
     assert_int_equal(fcm_solver_apply(s, 2, pos, rad, F, T, S, V, W, E), 0);
     for (int p = 0; p < 2; p++) {
       for (int i = 0; i < 3; i++) {
         m[(p * 11 + i) * N + col] = V[3 * p + i];
         m[(p * 11 + 3 + i) * N + col] = W[3 * p + i];
       }
-      for (int b = 0; b < 5; b++) m[(p * 11 + 6 + b) * N + col] = -contract5(b, &E[5 * p]);
+      for (int b = 0; b < 5; b++)
+        m[(p * 11 + 6 + b) * N + col] = -contract5(b, &E[5 * p]);
     }
   }
   fcm_solver_destroy(&s);
   const double c = 2.837297 / (6.0 * M_PI * L);
   for (int p = 0; p < 2; p++)
     for (int q = 0; q < 2; q++)
-      for (int i = 0; i < 3; i++) m[(p * 11 + i) * N + q * 11 + i] += c;
+      for (int i = 0; i < 3; i++)
+        m[(p * 11 + i) * N + q * 11 + i] += c;
 }
 
-static void periodic_values(susp_ctx *ctx, double lambda, double xi, double L,
-                            susp_res_values *v) {
+static void periodic_values(susp_ctx *ctx, double lambda, double xi, double L, susp_res_values *v) {
   double m[N * N];
   lapack_int ipiv[N];
   periodic_mobility(ctx, lambda, xi, L, m);
   for (int i = 0; i < N; i++) /* symmetrise (the solver's map is symmetric to round-off) */
-    for (int j = 0; j < i; j++) m[i * N + j] = m[j * N + i] = 0.5 * (m[i * N + j] + m[j * N + i]);
+    for (int j = 0; j < i; j++)
+      m[i * N + j] = m[j * N + i] = 0.5 * (m[i * N + j] + m[j * N + i]);
   assert_int_equal(LAPACKE_dgetrf(LAPACK_ROW_MAJOR, N, N, m, N, ipiv), 0);
   assert_int_equal(LAPACKE_dgetri(LAPACK_ROW_MAJOR, N, m, N, ipiv), 0);
   susp_res_matrix_readout(m, lambda, v);

@@ -28,8 +28,8 @@ static inline susp_options *cbt_options(susp_ctx *ctx) {
 
 /* Channel L[3], viscosity 1, Couette shear rate gamma (0: no flow), n unit spheres at random
  * with centres at least `wall` from the walls and 2.05 apart (same on every rank). */
-static inline void cbt_scene(susp_ctx *ctx, susp_scene *sc, const double L[3], double gamma,
-                             int n, double wall, uint64_t seed) {
+static inline void cbt_scene(susp_ctx *ctx, susp_scene *sc, const double L[3], double gamma, int n,
+                             double wall, uint64_t seed) {
   memset(sc, 0, sizeof *sc);
   snprintf(sc->backend, sizeof sc->backend, "fcm");
   if (susp_domain_init(ctx, SUSP_DOMAIN_CHANNEL, L, &sc->domain)) fail_msg("domain");

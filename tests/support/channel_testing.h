@@ -29,13 +29,16 @@ typedef struct chan_pe {
 /* d^n/deta^n of P(eta) e^{c eta} */
 static inline double chan_pe_d(const chan_pe *f, int n, double eta) {
   double dp[6], s = 0.0, binom = 1.0;
-  for (int i = 0; i < 6; i++) dp[i] = f->p[i];
+  for (int i = 0; i < 6; i++)
+    dp[i] = f->p[i];
   for (int k = 0; k <= n; k++) {
     double pk = 0.0; /* P^(k)(eta) from dp (already differentiated k times) */
-    for (int i = 5; i >= 0; i--) pk = pk * eta + dp[i];
+    for (int i = 5; i >= 0; i--)
+      pk = pk * eta + dp[i];
     s += binom * pow(f->c, n - k) * pk;
     binom = binom * (n - k) / (k + 1);
-    for (int i = 0; i < 5; i++) dp[i] = (i + 1) * dp[i + 1];
+    for (int i = 0; i < 5; i++)
+      dp[i] = (i + 1) * dp[i + 1];
     dp[5] = 0.0;
   }
   return exp(f->c * eta) * s;
@@ -71,8 +74,10 @@ static inline void chan_mms_eval(const chan_mms *m, const double x[3], double u[
     const double a = m->alpha[i], b = m->beta[i], k2 = a * a + b * b;
     const double th = a * x[0] + b * x[2], sn = sin(th), cs = cos(th);
     double g[4], h[3];
-    for (int n = 0; n < 4; n++) g[n] = chan_dy(m, &chan_g, n, y);
-    for (int n = 0; n < 3; n++) h[n] = chan_dy(m, &chan_h, n, y);
+    for (int n = 0; n < 4; n++)
+      g[n] = chan_dy(m, &chan_g, n, y);
+    for (int n = 0; n < 3; n++)
+      h[n] = chan_dy(m, &chan_h, n, y);
     const double q = chan_dy(m, &chan_q, 0, y), q1 = chan_dy(m, &chan_q, 1, y);
     const double A = -a * g[1] / k2 + b * h[0], A2 = -a * g[3] / k2 + b * h[2];
     const double C = -b * g[1] / k2 - a * h[0], C2 = -b * g[3] / k2 - a * h[2];

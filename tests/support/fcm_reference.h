@@ -5,9 +5,9 @@
  *    series over k != 0 (u = (1/V) sum_k u_hat e^{ik.x}, f_hat = int f e^{-ik.x}):
  *      f_hat = [F g_Mj + (i/2) (k x T) g_Dj + i S k g_Dj] e^{-ik.Y_j},  g = exp(-k^2 sigma^2 / 2)
  *      u_hat = (I - k k / k^2) f_hat / (mu k^2)
- *      V_i = (1/V) sum u_hat g_Mi e^{ik.Y_i},   Omega_i = (1/V) sum (1/2) (i k x u_hat) g_Di e^{..},
- *      E_i = (1/V) sum (i/2) (k u_hat^T + u_hat k^T) g_Di e^{ik.Y_i}.
- *    It is summed here to convergence (terms below exp(-40) dropped).
+ *      V_i = (1/V) sum u_hat g_Mi e^{ik.Y_i},   Omega_i = (1/V) sum (1/2) (i k x u_hat) g_Di
+ * e^{..}, E_i = (1/V) sum (i/2) (k u_hat^T + u_hat k^T) g_Di e^{ik.Y_i}. It is summed here to
+ * convergence (terms below exp(-40) dropped).
  * 2. Unbounded-fluid FCM pair mobility of two equal Gaussians (Maxey & Patel 2001, eq. for
  *    the velocity of a Gaussian force distribution; the envelope average of that field over
  *    the second Gaussian is the same formula with sigma^2 -> 2 sigma^2):
@@ -42,9 +42,11 @@ static inline void fcm_ref_columns(const double L[3], double mu, double ai, doub
   const double smin2 = 0.5 * (sdi * sdi + sdj * sdj);
   const double kcut2 = 40.0 / smin2;
   int mmax[3];
-  for (int d = 0; d < 3; d++) mmax[d] = (int)ceil(sqrt(kcut2) * L[d] / (2.0 * M_PI));
+  for (int d = 0; d < 3; d++)
+    mmax[d] = (int)ceil(sqrt(kcut2) * L[d] / (2.0 * M_PI));
   for (int r = 0; r < 11; r++)
-    for (int c = 0; c < 11; c++) M[r][c] = 0.0;
+    for (int c = 0; c < 11; c++)
+      M[r][c] = 0.0;
   const double vol = L[0] * L[1] * L[2];
   for (int m0 = -mmax[0]; m0 <= mmax[0]; m0++)
     for (int m1 = -mmax[1]; m1 <= mmax[1]; m1++)
@@ -54,7 +56,8 @@ static inline void fcm_ref_columns(const double L[3], double mu, double ai, doub
         if (k2 == 0.0 || k2 > kcut2) continue;
         const double gmi = exp(-0.5 * k2 * smi * smi), gmj = exp(-0.5 * k2 * smj * smj);
         const double gdi = exp(-0.5 * k2 * sdi * sdi), gdj = exp(-0.5 * k2 * sdj * sdj);
-        const double complex ph = cexp(_Complex_I * (k[0] * rij[0] + k[1] * rij[1] + k[2] * rij[2]));
+        const double complex ph =
+            cexp(_Complex_I * (k[0] * rij[0] + k[1] * rij[1] + k[2] * rij[2]));
         for (int col = col0; col < col1; col++) {
           double complex f[3] = {0, 0, 0};
           if (col < 3) {
@@ -70,12 +73,15 @@ static inline void fcm_ref_columns(const double L[3], double mu, double ai, doub
             c5[col - 6] = 1.0;
             fcm_ref_full_sym(c5, S);
             for (int a = 0; a < 3; a++)
-              f[a] = _Complex_I * (S[3 * a] * k[0] + S[3 * a + 1] * k[1] + S[3 * a + 2] * k[2]) * gdj;
+              f[a] =
+                  _Complex_I * (S[3 * a] * k[0] + S[3 * a + 1] * k[1] + S[3 * a + 2] * k[2]) * gdj;
           }
           const double complex kf = (k[0] * f[0] + k[1] * f[1] + k[2] * f[2]) / k2;
           double complex u[3];
-          for (int a = 0; a < 3; a++) u[a] = (f[a] - k[a] * kf) / (mu * k2) * ph / vol;
-          for (int a = 0; a < 3; a++) M[a][col] += creal(u[a]) * gmi;
+          for (int a = 0; a < 3; a++)
+            u[a] = (f[a] - k[a] * kf) / (mu * k2) * ph / vol;
+          for (int a = 0; a < 3; a++)
+            M[a][col] += creal(u[a]) * gmi;
           M[3][col] += creal(0.5 * _Complex_I * (k[1] * u[2] - k[2] * u[1])) * gdi;
           M[4][col] += creal(0.5 * _Complex_I * (k[2] * u[0] - k[0] * u[2])) * gdi;
           M[5][col] += creal(0.5 * _Complex_I * (k[0] * u[1] - k[1] * u[0])) * gdi;
@@ -112,8 +118,9 @@ static inline void fcm_ref_pair_rpy(double a, double mu, const double r[3], doub
   const double rr = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]), q = a * a / (rr * rr);
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++)
-      M[3 * i + j] = ((1.0 + 2.0 * q / 3.0) * (i == j) + (1.0 - 2.0 * q) * r[i] * r[j] / (rr * rr)) /
-                     (8.0 * M_PI * mu * rr);
+      M[3 * i + j] =
+          ((1.0 + 2.0 * q / 3.0) * (i == j) + (1.0 - 2.0 * q) * r[i] * r[j] / (rr * rr)) /
+          (8.0 * M_PI * mu * rr);
 }
 
 #endif

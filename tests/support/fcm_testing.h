@@ -29,7 +29,8 @@ static inline fcm_solver *fcm_test_solver(susp_ctx *ctx, const double L[3], doub
 
 static inline double fcm_test_norm(const double *v, int m) {
   double s = 0.0;
-  for (int k = 0; k < m; k++) s += v[k] * v[k];
+  for (int k = 0; k < m; k++)
+    s += v[k] * v[k];
   return sqrt(s);
 }
 

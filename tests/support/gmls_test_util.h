@@ -21,7 +21,9 @@ typedef struct tpoly {
   double c[TPOLY_MAX];
 } tpoly;
 
-static inline uint64_t *tu_rng_state(uint64_t *s) { return s; }
+static inline uint64_t *tu_rng_state(uint64_t *s) {
+  return s;
+}
 static inline double tu_uniform(uint64_t *s) {
   uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -47,7 +49,8 @@ static inline void tpoly_random(int dim, int m, uint64_t *st, tpoly *p) {
 
 static inline double tu_ipow(double x, int n) {
   double r = 1.0;
-  for (int i = 0; i < n; i++) r *= x;
+  for (int i = 0; i < n; i++)
+    r *= x;
   return r;
 }
 
@@ -62,7 +65,8 @@ static inline double tpoly_deriv(const tpoly *p, const int k[3], const double *x
         t = 0.0;
         break;
       }
-      for (int i = 0; i < k[d]; i++) t *= (e - i);
+      for (int i = 0; i < k[d]; i++)
+        t *= (e - i);
       t *= (d < dim) ? tu_ipow(x[d], e - k[d]) : (e - k[d] == 0 ? 1.0 : 0.0);
     }
     s += t;
@@ -75,14 +79,16 @@ static inline double tu_max_err(const gmls_csr *a, const double *u, const double
   double *y = malloc(sizeof(double) * (size_t)a->nrows);
   gmls_csr_apply(a, u, y);
   double e = 0.0;
-  for (int r = 0; r < a->nrows; r++) e = fmax(e, fabs(y[r] - exact[r]));
+  for (int r = 0; r < a->nrows; r++)
+    e = fmax(e, fabs(y[r] - exact[r]));
   free(y);
   return e;
 }
 
 static inline double tu_max_abs(const double *v, int n) {
   double e = 0.0;
-  for (int i = 0; i < n; i++) e = fmax(e, fabs(v[i]));
+  for (int i = 0; i < n; i++)
+    e = fmax(e, fabs(v[i]));
   return e;
 }
 
@@ -107,22 +113,26 @@ static inline void tu_pick_targets(const gmls_cloud *cl, int nsel, const double 
       }
       if (r2 <= 1.0) break;
     }
-    for (int k = 0; k < dim; k++) y[k] = c[k] + rad * y[k];
+    for (int k = 0; k < dim; k++)
+      y[k] = c[k] + rad * y[k];
     int best = -1;
     double bd = INFINITY;
     for (int j = 0; j < cl->n; j++) {
       int used = 0;
-      for (int q = 0; q < s; q++) used |= idx[q] == j;
+      for (int q = 0; q < s; q++)
+        used |= idx[q] == j;
       if (used) continue;
       double d2 = 0.0;
-      for (int k = 0; k < dim; k++) d2 += (cl->x[j * dim + k] - y[k]) * (cl->x[j * dim + k] - y[k]);
+      for (int k = 0; k < dim; k++)
+        d2 += (cl->x[j * dim + k] - y[k]) * (cl->x[j * dim + k] - y[k]);
       if (d2 < bd) {
         bd = d2;
         best = j;
       }
     }
     idx[s] = best;
-    for (int k = 0; k < dim; k++) tx[s * dim + k] = cl->x[best * dim + k];
+    for (int k = 0; k < dim; k++)
+      tx[s * dim + k] = cl->x[best * dim + k];
   }
 }
 
@@ -130,7 +140,7 @@ static inline void tu_pick_targets(const gmls_cloud *cl, int nsel, const double 
 #include <complex.h>
 
 typedef struct tfield {
-  int divfree;          /* 1: u = curl A (3D) or (d_y psi, -d_x psi) (2D) with A_c = f_c */
+  int divfree; /* 1: u = curl A (3D) or (d_y psi, -d_x psi) (2D) with A_c = f_c */
   double complex z[3][3];
 } tfield;
 
@@ -139,14 +149,16 @@ static inline void tfield_default(tfield *f, int divfree) {
   const double zi[3][3] = {{1.3, 2.0, -1.0}, {-1.1, 0.7, 1.7}, {0.9, -1.6, 1.2}};
   f->divfree = divfree;
   for (int c = 0; c < 3; c++)
-    for (int k = 0; k < 3; k++) f->z[c][k] = zr[c][k] + zi[c][k] * _Complex_I;
+    for (int k = 0; k < 3; k++)
+      f->z[c][k] = zr[c][k] + zi[c][k] * _Complex_I;
 }
 
 static inline double tfield_base(const tfield *f, int c, const int e[3], const double *x, int dim) {
   double complex arg = 0, pre = 1;
   for (int k = 0; k < dim; k++) {
     arg += f->z[c][k] * x[k];
-    for (int q = 0; q < e[k]; q++) pre *= f->z[c][k];
+    for (int q = 0; q < e[k]; q++)
+      pre *= f->z[c][k];
   }
   for (int k = dim; k < 3; k++)
     if (e[k]) return 0.0;
@@ -190,11 +202,14 @@ static inline double tu_lap(tu_deriv_fn D, const void *f, int l, const double *x
 static inline double tu_exact_op(gmls_op op, int o, tu_deriv_fn D, const void *f, int nd,
                                  const double *x, int dim) {
   switch (op) {
-  case GMLS_OP_VALUE: return tu_d1(D, f, o, -1, x, dim);
-  case GMLS_OP_GRAD: return nd == 1 ? tu_d1(D, f, 0, o, x, dim) : tu_d1(D, f, o / dim, o % dim, x, dim);
+  case GMLS_OP_VALUE:
+    return tu_d1(D, f, o, -1, x, dim);
+  case GMLS_OP_GRAD:
+    return nd == 1 ? tu_d1(D, f, 0, o, x, dim) : tu_d1(D, f, o / dim, o % dim, x, dim);
   case GMLS_OP_DIV: {
     double s = 0.0;
-    for (int k = 0; k < dim; k++) s += tu_d1(D, f, k, k, x, dim);
+    for (int k = 0; k < dim; k++)
+      s += tu_d1(D, f, k, k, x, dim);
     return s;
   }
   case GMLS_OP_CURL: {
@@ -202,7 +217,8 @@ static inline double tu_exact_op(gmls_op op, int o, tu_deriv_fn D, const void *f
     return tu_d1(D, f, b, a, x, dim) - tu_d1(D, f, a, b, x, dim);
   }
   case GMLS_OP_LAPLACIAN:
-  case GMLS_OP_STAG_LAPLACIAN: return tu_lap(D, f, o, x, dim);
+  case GMLS_OP_STAG_LAPLACIAN:
+    return tu_lap(D, f, o, x, dim);
   case GMLS_OP_CURLCURL: { /* curl curl u = grad div u - lap u (-lap u for div-free data) */
     double s = -tu_lap(D, f, o, x, dim);
     for (int k = 0; k < dim; k++) {
@@ -213,7 +229,8 @@ static inline double tu_exact_op(gmls_op op, int o, tu_deriv_fn D, const void *f
     }
     return s;
   }
-  default: return NAN;
+  default:
+    return NAN;
   }
 }
 
@@ -221,8 +238,8 @@ static inline double tu_exact_op(gmls_op op, int o, tu_deriv_fn D, const void *f
 enum { TU_MAX_RES = 6 };
 
 typedef struct tu_conv {
-  gmls_params p;         /* dim, basis, degree, support ... (domain may be set) */
-  double jitter;         /* 0: Cartesian */
+  gmls_params p; /* dim, basis, degree, support ... (domain may be set) */
+  double jitter; /* 0: Cartesian */
   int nres;
   int ns[TU_MAX_RES];    /* points per direction in [0, 1]^dim */
   double centre[3], rad; /* targets: cloud points nearest to random points in this ball */
@@ -272,7 +289,8 @@ static inline void tu_convergence(susp_ctx *ctx, const tu_conv *c, double err[][
     assert_int_equal(rc, 0);
     double *u = malloc(sizeof(double) * (size_t)cl.n * nd);
     for (int j = 0; j < cl.n; j++)
-      for (int l = 0; l < nd; l++) u[j * nd + l] = tu_d1(c->D, c->f, l, -1, cl.x + j * dim, dim);
+      for (int l = 0; l < nd; l++)
+        u[j * nd + l] = tu_d1(c->D, c->f, l, -1, cl.x + j * dim, dim);
     for (int q = 0; q < c->nops; q++) {
       const gmls_csr *a = gmls_stencils_op(s, c->ops[q]);
       const int nout = a->nrows / c->ntgt;
@@ -281,7 +299,8 @@ static inline void tu_convergence(susp_ctx *ctx, const tu_conv *c, double err[][
       double e = 0.0, e2 = 0.0;
       for (int t = 0; t < c->ntgt; t++)
         for (int o = 0; o < nout; o++) {
-          const double d = y[t * nout + o] - tu_exact_op(c->ops[q], o, c->D, c->f, nd, tx + t * dim, dim);
+          const double d =
+              y[t * nout + o] - tu_exact_op(c->ops[q], o, c->D, c->f, nd, tx + t * dim, dim);
           e = fmax(e, fabs(d));
           e2 += d * d;
         }
@@ -313,11 +332,12 @@ static inline double tu_fit_rate(const tu_conv *c, double err[][8], int q, int r
 
 /* Print the study (RMS and max errors) and check every RMS rate against its expected order
  * minus slack. */
-static inline void tu_report(const char *name, const tu_conv *c, double err[][8],
-                             double emax[][8], const double *expect, double slack) {
+static inline void tu_report(const char *name, const tu_conv *c, double err[][8], double emax[][8],
+                             const double *expect, double slack) {
   for (int q = 0; q < c->nops; q++) {
     printf("  %-24s %-19s m=%d k=%-3d rms:", name, gmls_op_name(c->ops[q]), c->p.degree, c->p.k);
-    for (int r = 0; r < c->nres; r++) printf(" %.2e", err[r][q]);
+    for (int r = 0; r < c->nres; r++)
+      printf(" %.2e", err[r][q]);
     const int r0 = c->nres >= 4 ? 1 : 0;
     const double rate = tu_fit_rate(c, err, q, r0);
     printf("  rate %.2f (max-norm rate %.2f; expected %.0f)\n", rate,

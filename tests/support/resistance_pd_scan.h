@@ -26,16 +26,16 @@
 
 typedef struct res_pd_report {
   double lambda;
-  int n, n_neg;         /* gaps scanned; gaps below xi_c with a negative correction eigenvalue */
+  int n, n_neg; /* gaps scanned; gaps below xi_c with a negative correction eigenvalue */
   double min_exact, xi_exact, min_fcm, xi_fcm;
   double min_corr, xi_corr; /* most negative correction eigenvalue below xi_c and where */
   double neg_lo, neg_hi;    /* range of gaps (below xi_c) where the correction is indefinite */
   double min_corr_all, xi_corr_all; /* the same over the whole range (no taper) */
-  char vec[160];            /* leading components of the eigenvector of min_corr */
+  char vec[160];                    /* leading components of the eigenvector of min_corr */
 } res_pd_report;
 
 static void res_pd_label(int i, char *buf, size_t n) {
-  static const char *const part[] = {"Ux", "Uy", "Uz", "Wx", "Wy", "Wz",
+  static const char *const part[] = {"Ux",  "Uy",  "Uz",  "Wx",     "Wy",  "Wz",
                                      "Exy", "Exz", "Eyz", "Exx-yy", "E2zz"};
   snprintf(buf, n, "%s%d", part[i % 11], i / 11 + 1);
 }
@@ -46,8 +46,8 @@ static void res_pd_describe(const double *z, int col, char *out, size_t n) {
   for (int k = 0; k < 4; k++) {
     int best = -1;
     for (int i = 0; i < SUSP_RES_MAT_N; i++)
-      if (!used[i] && (best < 0 || fabs(z[i * SUSP_RES_MAT_N + col]) >
-                                       fabs(z[best * SUSP_RES_MAT_N + col])))
+      if (!used[i] &&
+          (best < 0 || fabs(z[i * SUSP_RES_MAT_N + col]) > fabs(z[best * SUSP_RES_MAT_N + col])))
         best = i;
     used[best] = 1;
     if (fabs(z[best * SUSP_RES_MAT_N + col]) < 0.05) break;
@@ -76,7 +76,8 @@ static int res_pd_scan(susp_ctx *ctx, const susp_res_twin *tw, double lambda, in
   for (int q = 0; q < 2; q++) {
     double a = q ? lambda : 1.0;
     for (int k = 0; k < 11; k++)
-      rs[(q * 11 + k) * (N + 1)] = k < 3 ? 6 * M_PI * a : (k < 6 ? 8 : 20.0 / 3.0) * M_PI * a * a * a;
+      rs[(q * 11 + k) * (N + 1)] =
+          k < 3 ? 6 * M_PI * a : (k < 6 ? 8 : 20.0 / 3.0) * M_PI * a * a * a;
   }
   for (int i = 0; i < ngap && !rc; i++) {
     double xi = exp(u0 + i * du), w[N];
@@ -89,7 +90,8 @@ static int res_pd_scan(susp_ctx *ctx, const susp_res_twin *tw, double lambda, in
     if (w[0] < rep->min_exact) rep->min_exact = w[0], rep->xi_exact = xi;
     if ((rc = susp_res_matrix_eig(ctx, rf, NULL, w, NULL))) break;
     if (w[0] < rep->min_fcm) rep->min_fcm = w[0], rep->xi_fcm = xi;
-    for (int k = 0; k < N * N; k++) rc_[k] = re[k] - rf[k];
+    for (int k = 0; k < N * N; k++)
+      rc_[k] = re[k] - rf[k];
     if ((rc = susp_res_matrix_eig(ctx, rc_, rs, w, z))) break;
     if (w[0] < rep->min_corr_all) rep->min_corr_all = w[0], rep->xi_corr_all = xi;
     if (xi < RES_PD_XI_C && w[0] < -1e-10) {
@@ -110,9 +112,9 @@ static void res_pd_print(const res_pd_report *r) {
   printf("lambda %.2f (%d gaps): min eig exact %.3e (xi %.2e), fcm %.3e (xi %.2e); "
          "correction below xi_c: min %.3e at xi %.3e [%s], indefinite at %d gaps in "
          "[%.2e, %.2e]; whole range min %.3e at xi %.3e\n",
-         r->lambda, r->n, r->min_exact, r->xi_exact, r->min_fcm, r->xi_fcm, r->min_corr,
-         r->xi_corr, r->vec, r->n_neg, r->n_neg ? r->neg_lo : 0.0, r->n_neg ? r->neg_hi : 0.0,
-         r->min_corr_all, r->xi_corr_all);
+         r->lambda, r->n, r->min_exact, r->xi_exact, r->min_fcm, r->xi_fcm, r->min_corr, r->xi_corr,
+         r->vec, r->n_neg, r->n_neg ? r->neg_lo : 0.0, r->n_neg ? r->neg_hi : 0.0, r->min_corr_all,
+         r->xi_corr_all);
   fflush(stdout);
 }
 

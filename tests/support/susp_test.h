@@ -15,9 +15,9 @@
 int susp_test_run(int argc, char **argv, const char *group, const struct CMUnitTest *tests,
                   size_t ntests);
 
-#define SUSP_TEST_MAIN(tests)                                                                  \
-  int main(int argc, char **argv) {                                                            \
-    return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));      \
+#define SUSP_TEST_MAIN(tests)                                                                      \
+  int main(int argc, char **argv) {                                                                \
+    return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));           \
   }
 
 /* A fresh directory /tmp/susp_<tag>_XXXXXX (path: at least 64 chars); fails the test if it
@@ -29,21 +29,20 @@ void susp_test_tmpdir_remove(const char *path);
 susp_ctx *susp_test_ctx(void);
 
 /* Assert |a - b| <= tol (absolute), with a message giving both values. */
-#define assert_close(a, b, tol)                                                                \
-  do {                                                                                         \
-    double a_ = (a), b_ = (b), t_ = (tol);                                                     \
-    if (!(fabs(a_ - b_) <= t_))                                                                \
-      fail_msg("%s = %.17g, %s = %.17g, |diff| = %.3g > %.3g", #a, a_, #b, b_, fabs(a_ - b_),  \
-               t_);                                                                            \
+#define assert_close(a, b, tol)                                                                    \
+  do {                                                                                             \
+    double a_ = (a), b_ = (b), t_ = (tol);                                                         \
+    if (!(fabs(a_ - b_) <= t_))                                                                    \
+      fail_msg("%s = %.17g, %s = %.17g, |diff| = %.3g > %.3g", #a, a_, #b, b_, fabs(a_ - b_), t_); \
   } while (0)
 
 /* Assert |a - b| <= rtol * |b|. */
-#define assert_rel_close(a, b, rtol)                                                           \
-  do {                                                                                         \
-    double a_ = (a), b_ = (b), t_ = (rtol);                                                    \
-    if (!(fabs(a_ - b_) <= t_ * fabs(b_)))                                                     \
-      fail_msg("%s = %.17g, %s = %.17g, rel diff = %.3g > %.3g", #a, a_, #b, b_,               \
-               fabs(a_ - b_) / fabs(b_), t_);                                                  \
+#define assert_rel_close(a, b, rtol)                                                               \
+  do {                                                                                             \
+    double a_ = (a), b_ = (b), t_ = (rtol);                                                        \
+    if (!(fabs(a_ - b_) <= t_ * fabs(b_)))                                                         \
+      fail_msg("%s = %.17g, %s = %.17g, rel diff = %.3g > %.3g", #a, a_, #b, b_,                   \
+               fabs(a_ - b_) / fabs(b_), t_);                                                      \
   } while (0)
 
 #endif

@@ -13,7 +13,8 @@
 static double cheb_eval(int N, const double *a, double eta) {
   const double th = acos(fmax(-1.0, fmin(1.0, eta)));
   double s = 0.0;
-  for (int n = 0; n <= N; n++) s += a[n] * cos(n * th);
+  for (int n = 0; n <= N; n++)
+    s += a[n] * cos(n * th);
   return s;
 }
 
@@ -87,7 +88,8 @@ static void test_derivative(void **state) {
   double a[7] = {0, 0, 0, 0, 0, 1, 0}, b[7];
   fcm_cheb_derivative(6, a, b);
   const double ref[7] = {5, 0, 10, 0, 10, 0, 0};
-  for (int k = 0; k < 7; k++) assert_close(b[k], ref[k], 1e-14);
+  for (int k = 0; k < 7; k++)
+    assert_close(b[k], ref[k], 1e-14);
 }
 
 static void test_cc_weights(void **state) {
@@ -97,12 +99,14 @@ static void test_cc_weights(void **state) {
     fcm_cheb_cc_weights(N, w);
     for (int m = 0; m <= N; m += 2) {
       double s = 0.0;
-      for (int j = 0; j <= N; j++) s += w[j] * pow(cos(M_PI * j / N), m);
+      for (int j = 0; j <= N; j++)
+        s += w[j] * pow(cos(M_PI * j / N), m);
       assert_close(s, 2.0 / (m + 1), 1e-14);
     }
     if (N == 64) {
       double s = 0.0;
-      for (int j = 0; j <= N; j++) s += w[j] * exp(cos(M_PI * j / N));
+      for (int j = 0; j <= N; j++)
+        s += w[j] * exp(cos(M_PI * j / N));
       assert_close(s, exp(1.0) - exp(-1.0), 1e-14);
     }
     free(w);

@@ -15,8 +15,12 @@ typedef struct tmpdir {
   char path[64];
 } tmpdir;
 
-static void tmpdir_make(tmpdir *t) { susp_test_tmpdir_make(t->path, sizeof t->path, "ckpt"); }
-static void tmpdir_remove(tmpdir *t) { susp_test_tmpdir_remove(t->path); }
+static void tmpdir_make(tmpdir *t) {
+  susp_test_tmpdir_make(t->path, sizeof t->path, "ckpt");
+}
+static void tmpdir_remove(tmpdir *t) {
+  susp_test_tmpdir_remove(t->path);
+}
 
 enum { NP = 7 };
 
@@ -34,15 +38,18 @@ typedef struct state {
 
 static void state_fill(state *s, int salt) {
   for (int i = 0; i < NP; i++)
-    for (int d = 0; d < 3; d++) s->pos[i][d] = (i + 1) * 0.1 + d / 3.0 + salt * M_PI;
+    for (int d = 0; d < 3; d++)
+      s->pos[i][d] = (i + 1) * 0.1 + d / 3.0 + salt * M_PI;
   s->pos[0][0] = -0.0;
   s->pos[1][1] = 4.9e-324;
   s->pos[2][2] = DBL_MAX;
   s->pos[3][0] = nextafter(1.0, 2.0);
   for (int k = 0; k < 3; k++)
     for (int i = 0; i < NP; i++)
-      for (int d = 0; d < 3; d++) s->hist[k][i][d] = sin(1.0 + k + 3 * i + d + salt);
-  for (int i = 0; i < NP; i++) s->species[i] = (i + salt) % 3;
+      for (int d = 0; d < 3; d++)
+        s->hist[k][i][d] = sin(1.0 + k + 3 * i + d + salt);
+  for (int i = 0; i < NP; i++)
+    s->species[i] = (i + salt) % 3;
   s->rng[0] = 0x9E3779B97F4A7C15ull + (uint64_t)salt;
   s->rng[1] = UINT64_MAX;
   s->rng[2] = 0;
@@ -54,11 +61,13 @@ static void state_fill(state *s, int salt) {
 static susp_checkpoint *state_pack(susp_ctx *ctx, const state *s) {
   susp_checkpoint *ck = NULL;
   assert_int_equal(susp_checkpoint_create(ctx, &ck), 0);
-  assert_int_equal(susp_checkpoint_set_double(ck, "state/pos", 2, (size_t[]){NP, 3}, &s->pos[0][0]), 0);
+  assert_int_equal(susp_checkpoint_set_double(ck, "state/pos", 2, (size_t[]){NP, 3}, &s->pos[0][0]),
+                   0);
   assert_int_equal(
       susp_checkpoint_set_double(ck, "ab3/history", 3, (size_t[]){3, NP, 3}, &s->hist[0][0][0]), 0);
   assert_int_equal(susp_checkpoint_set_int(ck, "state/species", 1, (size_t[]){NP}, s->species), 0);
-  assert_int_equal(susp_checkpoint_set(ck, "rng.state", SUSP_H5_UINT64, 1, (size_t[]){4}, s->rng), 0);
+  assert_int_equal(susp_checkpoint_set(ck, "rng.state", SUSP_H5_UINT64, 1, (size_t[]){4}, s->rng),
+                   0);
   assert_int_equal(susp_checkpoint_set_long(ck, "step", s->step), 0);
   assert_int_equal(susp_checkpoint_set_real(ck, "time", s->time), 0);
   assert_int_equal(susp_checkpoint_set_string(ck, "backend", "fcm"), 0);

@@ -17,7 +17,8 @@ static double test_uniform(uint64_t *s) { /* splitmix64 (Steele, Lea & Flood 201
   return (double)(z >> 11) * 0x1.0p-53;
 }
 
-static susp_domain make_domain(susp_ctx *ctx, susp_domain_kind kind, double lx, double ly, double lz) {
+static susp_domain make_domain(susp_ctx *ctx, susp_domain_kind kind, double lx, double ly,
+                               double lz) {
   susp_domain dom;
   const double len[3] = {lx, ly, lz};
   assert_int_equal(susp_domain_init(ctx, kind, len, &dom), 0);
@@ -76,7 +77,8 @@ static void test_formula_equal_spheres(void **state) {
     par.model = model ? SUSP_CONTACT_MODEL_II : SUSP_CONTACT_MODEL_I;
     const int pw = model ? 2 : 6; /* eq. 2.2.2 : eq. 2.2.1 */
     for (int s = 0; s < 6; s++) {
-      const double expected = num[s] > 0 ? 6 * M_PI * 1.0 * 1.0 * 200 * pow(num[s] / 0.0401, pw) : 0;
+      const double expected =
+          num[s] > 0 ? 6 * M_PI * 1.0 * 1.0 * 200 * pow(num[s] / 0.0401, pw) : 0;
       const double *dir = s == 0 ? ex : e;
       susp_particles *p = two_particles(ctx, r[s], dir, 1, 1, 1.005, 1.005);
       check_pair_force(ctx, &par, p, dir, expected);
@@ -100,7 +102,8 @@ static void test_formula_units(void **state) {
   susp_ctx *ctx = susp_test_ctx();
   const double e[3] = {1.0 / 3.0, -2.0 / 3.0, 2.0 / 3.0};
   const double q = (2.295225 - 2.274064) / 0.045225;
-  const susp_contact_unit units[4] = {SUSP_CONTACT_UNIT_MU_ABAR, SUSP_CONTACT_UNIT_MU_GAMMADOT_ABAR2,
+  const susp_contact_unit units[4] = {SUSP_CONTACT_UNIT_MU_ABAR,
+                                      SUSP_CONTACT_UNIT_MU_GAMMADOT_ABAR2,
                                       SUSP_CONTACT_UNIT_SIGMA0_ABAR2, SUSP_CONTACT_UNIT_CONSTANT};
   const double scale[4] = {2.0, 0.5, 0.3, 7.0};
   const double unit[4] = {6 * M_PI * 2.0 * 0.75, 6 * M_PI * 0.75 * 0.75 * 0.5,
@@ -149,7 +152,8 @@ static void brute_force(const susp_domain *dom, const susp_contact_params *par,
   for (int i = 0; i < p->n; i++)
     for (int j = i + 1; j < p->n; j++) {
       double d[3];
-      for (int k = 0; k < 3; k++) d[k] = p->pos[3 * j + k] - p->pos[3 * i + k];
+      for (int k = 0; k < 3; k++)
+        d[k] = p->pos[3 * j + k] - p->pos[3 * i + k];
       susp_domain_min_image(dom, d);
       const double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       const double R = p->rho[i] + p->rho[j], s = p->radius[i] + p->radius[j];
@@ -159,7 +163,8 @@ static void brute_force(const susp_domain *dom, const susp_contact_params *par,
       for (int k = 0; k < 3; k++) {
         f[3 * j + k] += mag * d[k] / r;
         f[3 * i + k] -= mag * d[k] / r;
-        for (int l = 0; l < 3; l++) sigma[3 * k + l] -= d[k] * mag * d[l] / r / susp_domain_volume(dom);
+        for (int l = 0; l < 3; l++)
+          sigma[3 * k + l] -= d[k] * mag * d[l] / r / susp_domain_volume(dom);
       }
     }
 }
@@ -176,7 +181,8 @@ static void test_lattice_third_law_stress(void **state) {
     par.model = poly ? SUSP_CONTACT_MODEL_II : SUSP_CONTACT_MODEL_I;
     susp_contact *c = NULL;
     assert_int_equal(susp_contact_create(ctx, &dom, &par, &c), 0);
-    double *f = calloc(3 * (size_t)p->n, sizeof(double)), *g = calloc(3 * (size_t)p->n, sizeof(double));
+    double *f = calloc(3 * (size_t)p->n, sizeof(double)),
+           *g = calloc(3 * (size_t)p->n, sizeof(double));
     susp_contact_stats st;
     assert_int_equal(susp_contact_compute(c, p, f, &st), 0);
     double sigma[9];
@@ -190,8 +196,10 @@ static void test_lattice_third_law_stress(void **state) {
       }
     assert_true(st.npairs > p->n / 2); /* many contacts: the test is not empty */
     assert_true(fmax_abs > 0);
-    for (int k = 0; k < 3; k++) assert_close(total[k], 0.0, 1e-12 * st.max_force * p->n);
-    for (int q = 0; q < 9; q++) assert_close(st.stress[q], sigma[q], 1e-11 * fabs(sigma[0]));
+    for (int k = 0; k < 3; k++)
+      assert_close(total[k], 0.0, 1e-12 * st.max_force * p->n);
+    for (int q = 0; q < 9; q++)
+      assert_close(st.stress[q], sigma[q], 1e-11 * fabs(sigma[0]));
     assert_true(st.pressure > 0);
     assert_close(st.pressure, -(sigma[0] + sigma[4] + sigma[8]) / 3, 1e-11 * st.pressure);
     assert_true(st.min_gap > 0.0008 / 1.0 - 1e-12 && st.min_gap < 0.01);
@@ -220,7 +228,8 @@ static void test_pressure_two_particles(void **state) {
   assert_int_equal(susp_contact_compute(c, p, f, &st), 0);
   const double F = 1200 * M_PI * pow((4.0401 - 2.004 * 2.004) / 0.0401, 6);
   assert_close(st.stress[0], -2.004 * F / 8000, 1e-13 * F);
-  for (int q = 1; q < 9; q++) assert_close(st.stress[q], 0.0, 1e-13 * F);
+  for (int q = 1; q < 9; q++)
+    assert_close(st.stress[q], 0.0, 1e-13 * F);
   assert_close(st.pressure, 2.004 * F / (3 * 8000), 1e-13 * F);
   assert_close(st.min_gap, 0.004, 1e-12);
   susp_contact_destroy(&c);
@@ -264,7 +273,8 @@ static void test_wall_contact(void **state) {
   par.wall_contact = 0;
   assert_int_equal(susp_contact_create(ctx, &dom, &par, &c), 0);
   assert_int_equal(susp_contact_compute(c, p, f, &st), 0);
-  for (int q = 0; q < 9; q++) assert_close(f[q], 0.0, 0.0);
+  for (int q = 0; q < 9; q++)
+    assert_close(f[q], 0.0, 0.0);
   susp_contact_destroy(&c);
   susp_particles_destroy(&p);
   susp_ctx_destroy(&ctx);
@@ -311,9 +321,12 @@ static void test_errors(void **state) {
 
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_formula_equal_spheres),    cmocka_unit_test(test_formula_units),
-      cmocka_unit_test(test_lattice_third_law_stress), cmocka_unit_test(test_pressure_two_particles),
-      cmocka_unit_test(test_wall_contact),             cmocka_unit_test(test_errors),
+      cmocka_unit_test(test_formula_equal_spheres),
+      cmocka_unit_test(test_formula_units),
+      cmocka_unit_test(test_lattice_third_law_stress),
+      cmocka_unit_test(test_pressure_two_particles),
+      cmocka_unit_test(test_wall_contact),
+      cmocka_unit_test(test_errors),
   };
   return susp_test_run(argc, argv, __FILE__, tests, sizeof tests / sizeof tests[0]);
 }

@@ -35,16 +35,19 @@ static void test_fcc_coordination_12(void **state) {
           n++;
         }
   susp_domain dom;
-  assert_int_equal(susp_domain_init(ctx, SUSP_DOMAIN_PERIODIC, (double[]){M * b, M * b, M * b}, &dom), 0);
+  assert_int_equal(
+      susp_domain_init(ctx, SUSP_DOMAIN_PERIODIC, (double[]){M * b, M * b, M * b}, &dom), 0);
   int npairs = 0, *pairs = NULL;
   double *dist = NULL;
   double rref = 2.2 * a;
-  assert_int_equal(susp_diag_pairs_brute(ctx, &dom, N, &pos[0][0], 1.1 * b, &npairs, &pairs, &dist), 0);
+  assert_int_equal(susp_diag_pairs_brute(ctx, &dom, N, &pos[0][0], 1.1 * b, &npairs, &pairs, &dist),
+                   0);
   int counts[N];
   double mean = 0;
   assert_int_equal(susp_diag_coordination(ctx, N, npairs, pairs, dist, rref, counts, &mean), 0);
   assert_true(mean == 12.0);
-  for (int i = 0; i < N; i++) assert_int_equal(counts[i], 12);
+  for (int i = 0; i < N; i++)
+    assert_int_equal(counts[i], 12);
   int hist[15];
   assert_int_equal(susp_diag_contact_histogram(ctx, N, counts, 14, hist), 0);
   assert_int_equal(hist[12], N);
@@ -52,7 +55,8 @@ static void test_fcc_coordination_12(void **state) {
   /* the pair list at the cut-off, without distances: also 12, and 12 N / 2 pairs */
   susp_free(&pairs);
   susp_free(&dist);
-  assert_int_equal(susp_diag_pairs_brute(ctx, &dom, N, &pos[0][0], rref, &npairs, &pairs, &dist), 0);
+  assert_int_equal(susp_diag_pairs_brute(ctx, &dom, N, &pos[0][0], rref, &npairs, &pairs, &dist),
+                   0);
   assert_int_equal(npairs, 6 * N);
   assert_int_equal(susp_diag_coordination(ctx, N, npairs, pairs, NULL, 0.0, NULL, &mean), 0);
   assert_true(mean == 12.0);
@@ -93,7 +97,8 @@ static void test_profile_integrates_to_mean(void **state) {
   for (int kind = 0; kind < 2; kind++) {
     susp_domain dom;
     double len[3] = {10.0, 12.0, 8.0};
-    assert_int_equal(susp_domain_init(ctx, kind ? SUSP_DOMAIN_PERIODIC : SUSP_DOMAIN_CHANNEL, len, &dom), 0);
+    assert_int_equal(
+        susp_domain_init(ctx, kind ? SUSP_DOMAIN_PERIODIC : SUSP_DOMAIN_CHANNEL, len, &dom), 0);
     double vol = 0;
     for (int i = 0; i < N; i++) {
       rad[i] = 0.5 + 0.7 * lcg(&seed);
@@ -106,7 +111,8 @@ static void test_profile_integrates_to_mean(void **state) {
     if (kind) pos[0][1] = 0.1; /* certainly crosses y = 0 */
     assert_int_equal(susp_diag_volume_fraction(ctx, &dom, N, &pos[0][0], rad, NB, phi), 0);
     double sum = 0;
-    for (int k = 0; k < NB; k++) sum += phi[k];
+    for (int k = 0; k < NB; k++)
+      sum += phi[k];
     double mean_phi = vol / susp_domain_volume(&dom);
     assert_rel_close(sum / NB, mean_phi, 1e-13);
   }
@@ -163,7 +169,8 @@ static void test_phasic_constant(void **state) {
     g[i][1] = -1.0;
   }
   assert_int_equal(susp_diag_phasic_average(ctx, &dom, N, &pos[0][0], rad, 2, &g[0][0], NB,
-                                            &gchi[0][0], &gmean[0][0], phi), 0);
+                                            &gchi[0][0], &gmean[0][0], phi),
+                   0);
   int nonzero = 0, zero = 0;
   for (int k = 0; k < NB; k++) {
     if (phi[k] > 0) {
@@ -179,7 +186,8 @@ static void test_phasic_constant(void **state) {
   assert_true(nonzero > 0 && zero > 0);
   /* two spheres, one near each wall */
   double p2[2][3] = {{1, 2, 1}, {1, 9, 1}}, r2[2] = {1, 1}, g2[2] = {3.0, 7.0}, m2[NB], c2[NB];
-  assert_int_equal(susp_diag_phasic_average(ctx, &dom, 2, &p2[0][0], r2, 1, g2, NB, c2, m2, NULL), 0);
+  assert_int_equal(susp_diag_phasic_average(ctx, &dom, 2, &p2[0][0], r2, 1, g2, NB, c2, m2, NULL),
+                   0);
   for (int k = 0; k < NB; k++) {
     double yc = (k + 0.5) * 0.5;
     if (yc > 1 && yc < 3) assert_rel_close(m2[k], 3.0, 1e-14);
@@ -200,9 +208,12 @@ static void test_displacement_gyration(void **state) {
 }
 
 static const struct CMUnitTest tests[] = {
-    cmocka_unit_test(test_fcc_coordination_12),     cmocka_unit_test(test_histogram_and_bad_pairs),
-    cmocka_unit_test(test_profile_integrates_to_mean), cmocka_unit_test(test_single_sphere_analytic),
-    cmocka_unit_test(test_phasic_constant),         cmocka_unit_test(test_displacement_gyration),
+    cmocka_unit_test(test_fcc_coordination_12),
+    cmocka_unit_test(test_histogram_and_bad_pairs),
+    cmocka_unit_test(test_profile_integrates_to_mean),
+    cmocka_unit_test(test_single_sphere_analytic),
+    cmocka_unit_test(test_phasic_constant),
+    cmocka_unit_test(test_displacement_gyration),
 };
 
 SUSP_TEST_MAIN(tests)

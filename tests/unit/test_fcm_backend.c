@@ -29,9 +29,10 @@ static void test_option_table(void **state) {
   susp_ctx *ctx = susp_test_ctx();
   const susp_opt_table *t = fcm_option_table();
   assert_string_equal(t->module, "fcm");
-  const char *keys[] = {"fcm.grid_spacing", "fcm.points_per_radius", "fcm.envelope_tol",
-                        "fcm.stresslet_tol", "fcm.stresslet_max_iterations",
-                        "fcm.stresslet_warm_start", "fcm.fft_planner"};
+  const char *keys[] = {
+      "fcm.grid_spacing",  "fcm.points_per_radius",        "fcm.envelope_tol",
+      "fcm.stresslet_tol", "fcm.stresslet_max_iterations", "fcm.stresslet_warm_start",
+      "fcm.fft_planner"};
   for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
     int found = 0;
     for (const susp_opt_def *d = t->defs; d->key; d++)
@@ -103,7 +104,8 @@ static void test_grid_choice(void **state) {
   assert_int_equal(n[0], 30);
   assert_int_equal(n[1], 24);
   assert_int_equal(n[2], 32);
-  for (int d = 0; d < 3; d++) assert_true(h[d] <= 1.0 / 3.0 + 1e-15);
+  for (int d = 0; d < 3; d++)
+    assert_true(h[d] <= 1.0 / 3.0 + 1e-15);
   assert_true(fcm_solver_memory(s) >= 3 * sizeof(double) * 30 * 24 * 32);
   fcm_solver_destroy(&s);
   assert_null(s);
@@ -131,7 +133,8 @@ static void test_backend_mobility_and_effects(void **state) {
   susp_motion out = {V, W, S, {0}};
   assert_int_equal(ops->mobility(data, &st, &ld, &out), 0);
   assert_int_equal(out.stats.reason, SUSP_SOLVER_NOT_RUN);
-  for (int k = 0; k < 10; k++) assert_true(S[k] == 0.0);
+  for (int k = 0; k < 10; k++)
+    assert_true(S[k] == 0.0);
   assert_true(W[0] > 0.0);
   /* Same problem on a solver built by hand. */
   fcm_params p;
@@ -148,10 +151,11 @@ static void test_backend_mobility_and_effects(void **state) {
   /* Monopole only: torques ignored, Omega zero. */
   const fcm_problem mono = {2, pos, rad, F, T, NULL, 0, NULL};
   assert_int_equal(fcm_solver_mobility(s, &mono, &out), 0);
-  for (int k = 0; k < 6; k++) assert_true(W[k] == 0.0);
+  for (int k = 0; k < 6; k++)
+    assert_true(W[k] == 0.0);
   /* With stresslets: CG runs, and a second identical solve starts converged (warm start). */
-  const fcm_problem full = {
-      2, pos, rad, F, T, NULL, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET, NULL};
+  const fcm_problem full = {2,   pos, rad, F, T, NULL, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET,
+                            NULL};
   assert_int_equal(fcm_solver_mobility(s, &full, &out), 0);
   assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
   assert_true(out.stats.iterations >= 1);
@@ -163,7 +167,8 @@ static void test_backend_mobility_and_effects(void **state) {
   const double *w = NULL;
   assert_int_equal(fcm_solver_warm_start_get(s, &nw, &w), 0);
   assert_int_equal(nw, 2);
-  for (int k = 0; k < 10; k++) assert_true(w[k] == S[k]);
+  for (int k = 0; k < 10; k++)
+    assert_true(w[k] == S[k]);
   /* Every phase was timed. */
   const char *phases[] = {"fcm.spread", "fcm.fft", "fcm.solve", "fcm.interpolate",
                           "fcm.stresslet_cg"};
@@ -224,12 +229,14 @@ static void test_backend_flow_schedule(void **state) {
     assert_close(W[1], 0.0, 1e-6);
     assert_close(W[2], 0.0, 1e-6);
     if (q == 0) {
-      for (int k = 0; k < 5; k++) S1[k] = S[k];
+      for (int k = 0; k < 5; k++)
+        S1[k] = S[k];
       s1 = sv;
       /* S_23 = (20/3) pi a^3 E_23 (1 + O(phi)), E_23 = s / 2: within 5% at phi = 0.004 */
       assert_rel_close(S[4], 20.0 / 3.0 * M_PI * 0.5 * sv, 0.05);
     } else {
-      for (int k = 0; k < 5; k++) assert_close(S[k], S1[k] * sv / s1, 1e-6 * fabs(S1[4]));
+      for (int k = 0; k < 5; k++)
+        assert_close(S[k], S1[k] * sv / s1, 1e-6 * fabs(S1[4]));
     }
   }
   ops->destroy(&data);

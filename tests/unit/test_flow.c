@@ -123,7 +123,7 @@ static void test_flow_check(void **state) {
 }
 
 static const struct CMUnitTest tests[] = {
-    cmocka_unit_test(test_square_wave_continuous), cmocka_unit_test(test_square_wave_half_period_strain),
-    cmocka_unit_test(test_sine_schedule), cmocka_unit_test(test_profiles),
-    cmocka_unit_test(test_flow_check)};
+    cmocka_unit_test(test_square_wave_continuous),
+    cmocka_unit_test(test_square_wave_half_period_strain), cmocka_unit_test(test_sine_schedule),
+    cmocka_unit_test(test_profiles), cmocka_unit_test(test_flow_check)};
 SUSP_TEST_MAIN(tests)

@@ -10,7 +10,7 @@ static void test_basis_sizes(void **state) {
   assert_int_equal(gmls_basis_size(3, GMLS_BASIS_DIVFREE, 4), 85);
   assert_int_equal(gmls_basis_size(3, GMLS_BASIS_SCALAR, 4), 35);
   assert_int_equal(gmls_basis_size(2, GMLS_BASIS_SCALAR, 6), 28);
-  assert_int_equal(gmls_basis_size(3, GMLS_BASIS_STAGGERED, 2), 19); /* C(6,3) - 1 */
+  assert_int_equal(gmls_basis_size(3, GMLS_BASIS_STAGGERED, 2), 19);        /* C(6,3) - 1 */
   assert_int_equal(gmls_basis_size(3, GMLS_BASIS_STAGGERED_VECTOR, 2), 30); /* 3 C(5,3) */
 }
 
@@ -26,7 +26,8 @@ static void check_neighbours(const susp_domain *dom) {
   const int nt = 50;
   double tx[150];
   uint64_t st = 5;
-  for (int q = 0; q < 150; q++) tx[q] = tu_uniform(&st) * 1.0; /* anywhere, edges included */
+  for (int q = 0; q < 150; q++)
+    tx[q] = tu_uniform(&st) * 1.0; /* anywhere, edges included */
   const gmls_op ops[] = {GMLS_OP_VALUE};
   gmls_stencils *s = NULL;
   assert_int_equal(gmls_stencils_compute(ctx, &p, &cl, nt, tx, ops, 1, &s), 0);
@@ -37,7 +38,8 @@ static void check_neighbours(const susp_domain *dom) {
   for (int t = 0; t < nt; t++) {
     for (int j = 0; j < cl.n; j++) {
       double d[3];
-      for (int k = 0; k < 3; k++) d[k] = cl.x[3 * j + k] - tx[3 * t + k];
+      for (int k = 0; k < 3; k++)
+        d[k] = cl.x[3 * j + k] - tx[3 * t + k];
       if (dom) susp_domain_min_image(dom, d);
       d2[j] = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     }
@@ -50,7 +52,8 @@ static void check_neighbours(const susp_domain *dom) {
       within += d2[j] <= dk;
     }
     assert_true(closer < p.k && within >= p.k);
-    for (int k = ptr[t] + 1; k < ptr[t + 1]; k++) assert_true(d2[idx[k]] >= d2[idx[k - 1]]);
+    for (int k = ptr[t] + 1; k < ptr[t + 1]; k++)
+      assert_true(d2[idx[k]] >= d2[idx[k - 1]]);
     assert_close(eps[t], p.mult * sqrt(dk), 1e-14);
   }
   free(d2);
@@ -97,7 +100,8 @@ static void test_periodic_stencil(void **state) {
   gmls_stencils *s = NULL;
   assert_int_equal(gmls_stencils_compute(ctx, &p, &cl, 2, tx, ops, 1, &s), 0);
   double *u = malloc(sizeof(double) * cl.n), y[6];
-  for (int j = 0; j < cl.n; j++) u[j] = sin(2 * M_PI * cl.x[3 * j]);
+  for (int j = 0; j < cl.n; j++)
+    u[j] = sin(2 * M_PI * cl.x[3 * j]);
   gmls_csr_apply(gmls_stencils_op(s, GMLS_OP_GRAD), u, y);
   const double e0 = fabs(y[0] - 2 * M_PI * cos(2 * M_PI * tx[0]));
   const double e1 = fabs(y[3] - 2 * M_PI * cos(2 * M_PI * tx[3]));
@@ -118,11 +122,12 @@ static void test_threads_identical(void **state) {
   assert_int_equal(gmls_cloud_random(ctx, 3, 2000, lo, hi, 9, &cl), 0);
   const gmls_basis bases[5] = {GMLS_BASIS_SCALAR, GMLS_BASIS_VECTOR, GMLS_BASIS_DIVFREE,
                                GMLS_BASIS_STAGGERED, GMLS_BASIS_STAGGERED_VECTOR};
-  const gmls_op opl[5][5] = {{GMLS_OP_VALUE, GMLS_OP_GRAD, GMLS_OP_LAPLACIAN},
-                             {GMLS_OP_VALUE, GMLS_OP_DIV, GMLS_OP_CURL, GMLS_OP_LAPLACIAN, GMLS_OP_CURLCURL},
-                             {GMLS_OP_VALUE, GMLS_OP_CURLCURL},
-                             {GMLS_OP_EDGE_DIV, GMLS_OP_STAG_LAPLACIAN},
-                             {GMLS_OP_EDGE_DIV, GMLS_OP_STAG_LAPLACIAN}};
+  const gmls_op opl[5][5] = {
+      {GMLS_OP_VALUE, GMLS_OP_GRAD, GMLS_OP_LAPLACIAN},
+      {GMLS_OP_VALUE, GMLS_OP_DIV, GMLS_OP_CURL, GMLS_OP_LAPLACIAN, GMLS_OP_CURLCURL},
+      {GMLS_OP_VALUE, GMLS_OP_CURLCURL},
+      {GMLS_OP_EDGE_DIV, GMLS_OP_STAG_LAPLACIAN},
+      {GMLS_OP_EDGE_DIV, GMLS_OP_STAG_LAPLACIAN}};
   const int nops[5] = {3, 5, 2, 2, 2};
   for (int b = 0; b < 5; b++) {
     gmls_stencils *s[2] = {NULL, NULL};
@@ -169,7 +174,8 @@ static void test_bad_stencils(void **state) {
   gmls_params_default(3, GMLS_BASIS_SCALAR, 2, &p);
   const gmls_op ops[] = {GMLS_OP_GRAD};
   gmls_stencils *s = NULL;
-  assert_int_equal(gmls_stencils_compute(ctx, &p, &cl, 3, cl.x + 3 * 40, ops, 1, &s), SUSP_ERR_INPUT);
+  assert_int_equal(gmls_stencils_compute(ctx, &p, &cl, 3, cl.x + 3 * 40, ops, 1, &s),
+                   SUSP_ERR_INPUT);
   assert_null(s);
   printf("  planar cloud: %s [hint: %s]\n", susp_error_message(ctx), susp_error_hint_get(ctx));
   assert_non_null(strstr(susp_error_message(ctx), "target 0"));
@@ -228,12 +234,14 @@ static void test_clouds(void **state) {
     for (int j = 0; j < cl.n; j++) {
       if (i == j) continue;
       double d2 = 0;
-      for (int k = 0; k < 3; k++) d2 += pow(cl.x[3 * i + k] - cl.x[3 * j + k], 2);
+      for (int k = 0; k < 3; k++)
+        d2 += pow(cl.x[3 * i + k] - cl.x[3 * j + k], 2);
       dmin = fmin(dmin, d2);
     }
   assert_true(sqrt(dmin) >= sep);
   for (int j = 0; j < cl.n; j++)
-    for (int k = 0; k < 3; k++) assert_true(cl.x[3 * j + k] >= lo[k] && cl.x[3 * j + k] <= hi[k]);
+    for (int k = 0; k < 3; k++)
+      assert_true(cl.x[3 * j + k] >= lo[k] && cl.x[3 * j + k] <= hi[k]);
   gmls_cloud_free(&cl);
   const int np[3] = {8, 8, 8};
   assert_int_equal(gmls_cloud_jittered(ctx, 3, np, lo, hi, 0.5, 2, &cl), 0);
@@ -273,10 +281,14 @@ static void test_options(void **state) {
 
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_basis_sizes),       cmocka_unit_test(test_neighbours_open),
-      cmocka_unit_test(test_neighbours_periodic), cmocka_unit_test(test_periodic_stencil),
-      cmocka_unit_test(test_threads_identical), cmocka_unit_test(test_bad_stencils),
-      cmocka_unit_test(test_support_spacing),   cmocka_unit_test(test_clouds),
+      cmocka_unit_test(test_basis_sizes),
+      cmocka_unit_test(test_neighbours_open),
+      cmocka_unit_test(test_neighbours_periodic),
+      cmocka_unit_test(test_periodic_stencil),
+      cmocka_unit_test(test_threads_identical),
+      cmocka_unit_test(test_bad_stencils),
+      cmocka_unit_test(test_support_spacing),
+      cmocka_unit_test(test_clouds),
       cmocka_unit_test(test_options),
   };
   return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));

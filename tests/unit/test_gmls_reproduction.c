@@ -24,7 +24,8 @@ static void setup_cloud(repro *r, int dim, double jitter) {
   /* targets anywhere, corners included (one-sided neighbourhoods reproduce too) */
   tu_pick_targets(&r->cl, NTGT - 1, c, 0.7, 11, r->tidx, r->tx);
   r->tidx[NTGT - 1] = 0; /* the corner point */
-  for (int k = 0; k < dim; k++) r->tx[(NTGT - 1) * dim + k] = r->cl.x[k];
+  for (int k = 0; k < dim; k++)
+    r->tx[(NTGT - 1) * dim + k] = r->cl.x[k];
 }
 
 static void teardown_cloud(repro *r) {
@@ -52,11 +53,14 @@ static double exact_lap(const tpoly *u, int l, const double *x, int dim) {
 /* exact output o of operator op at target point x for data u (nd components) */
 static double exact_op(gmls_op op, int o, const tpoly *u, int nd, const double *x, int dim) {
   switch (op) {
-  case GMLS_OP_VALUE: return exact_d(u, o, -1, x, dim);
-  case GMLS_OP_GRAD: return nd == 1 ? exact_d(u, 0, o, x, dim) : exact_d(u, o / dim, o % dim, x, dim);
+  case GMLS_OP_VALUE:
+    return exact_d(u, o, -1, x, dim);
+  case GMLS_OP_GRAD:
+    return nd == 1 ? exact_d(u, 0, o, x, dim) : exact_d(u, o / dim, o % dim, x, dim);
   case GMLS_OP_DIV: {
     double s = 0.0;
-    for (int k = 0; k < dim; k++) s += exact_d(u, k, k, x, dim);
+    for (int k = 0; k < dim; k++)
+      s += exact_d(u, k, k, x, dim);
     return s;
   }
   case GMLS_OP_CURL: {
@@ -64,7 +68,8 @@ static double exact_op(gmls_op op, int o, const tpoly *u, int nd, const double *
     return exact_d(u, b, a, x, dim) - exact_d(u, a, b, x, dim);
   }
   case GMLS_OP_LAPLACIAN:
-  case GMLS_OP_STAG_LAPLACIAN: return exact_lap(u, o, x, dim);
+  case GMLS_OP_STAG_LAPLACIAN:
+    return exact_lap(u, o, x, dim);
   case GMLS_OP_CURLCURL: { /* grad div u - lap u */
     double s = -exact_lap(u, o, x, dim);
     for (int k = 0; k < dim; k++) {
@@ -75,7 +80,8 @@ static double exact_op(gmls_op op, int o, const tpoly *u, int nd, const double *
     }
     return s;
   }
-  default: return NAN;
+  default:
+    return NAN;
   }
 }
 
@@ -83,7 +89,8 @@ static double exact_op(gmls_op op, int o, const tpoly *u, int nd, const double *
  * with random potentials of degree m + 1, written out as polynomials. */
 static void divfree_field(int dim, int m, uint64_t *st, tpoly *u) {
   tpoly a[3];
-  for (int c = 0; c < (dim == 3 ? 3 : 1); c++) tpoly_random(dim, m + 1, st, &a[c]);
+  for (int c = 0; c < (dim == 3 ? 3 : 1); c++)
+    tpoly_random(dim, m + 1, st, &a[c]);
   /* derivative of a polynomial as a polynomial: d_k of sum c x^e */
   for (int l = 0; l < dim; l++) {
     u[l].n = 0;
@@ -110,7 +117,8 @@ static void check_basis(repro *r, gmls_basis basis, int m, const gmls_op *ops, i
   const int dim = r->dim, nd = gmls_data_ncomp(dim, basis);
   gmls_params p;
   gmls_params_default(dim, basis, m, &p);
-  if (dim == 2) p.k = (int)(1.8 * gmls_basis_size(dim, basis, m) / (basis == GMLS_BASIS_DIVFREE ? 2 : 1)) + 3;
+  if (dim == 2)
+    p.k = (int)(1.8 * gmls_basis_size(dim, basis, m) / (basis == GMLS_BASIS_DIVFREE ? 2 : 1)) + 3;
   gmls_stencils *s = NULL;
   const int rc = gmls_stencils_compute(r->ctx, &p, &r->cl, NTGT, r->tx, ops, nops, &s);
   if (rc) susp_error_print(r->ctx);
@@ -119,12 +127,15 @@ static void check_basis(repro *r, gmls_basis basis, int m, const gmls_op *ops, i
   tpoly u[3];
   const int stag = basis == GMLS_BASIS_STAGGERED || basis == GMLS_BASIS_STAGGERED_VECTOR;
   const int mdata = stag ? m + 1 : m;
-  if (basis == GMLS_BASIS_DIVFREE) divfree_field(dim, m, &st, u);
+  if (basis == GMLS_BASIS_DIVFREE)
+    divfree_field(dim, m, &st, u);
   else
-    for (int c = 0; c < nd; c++) tpoly_random(dim, mdata, &st, &u[c]);
+    for (int c = 0; c < nd; c++)
+      tpoly_random(dim, mdata, &st, &u[c]);
   double *data = malloc(sizeof(double) * (size_t)r->cl.n * nd);
   for (int j = 0; j < r->cl.n; j++)
-    for (int c = 0; c < nd; c++) data[j * nd + c] = exact_d(u, c, -1, r->cl.x + j * dim, dim);
+    for (int c = 0; c < nd; c++)
+      data[j * nd + c] = exact_d(u, c, -1, r->cl.x + j * dim, dim);
   for (int q = 0; q < nops; q++) {
     const gmls_csr *a = gmls_stencils_op(s, ops[q]);
     assert_non_null(a);
@@ -137,8 +148,8 @@ static void check_basis(repro *r, gmls_basis basis, int m, const gmls_op *ops, i
         const double ex = exact_op(ops[q], o, u, nd, r->tx + t * dim, dim);
         worst = fmax(worst, fabs(y[t * nout + o] - ex) / fmax(1.0, fabs(ex)));
       }
-    printf("  %dD %-9s m=%d %-20s max rel err %.2e (tol %.0e)\n", dim, gmls_basis_name(basis),
-           m, gmls_op_name(ops[q]), worst, tol);
+    printf("  %dD %-9s m=%d %-20s max rel err %.2e (tol %.0e)\n", dim, gmls_basis_name(basis), m,
+           gmls_op_name(ops[q]), worst, tol);
     assert_true(worst <= tol);
     free(y);
   }
@@ -150,16 +161,21 @@ static void run_all(int dim, double jitter) {
   repro r;
   setup_cloud(&r, dim, jitter);
   const gmls_op sops[] = {GMLS_OP_VALUE, GMLS_OP_GRAD, GMLS_OP_LAPLACIAN};
-  const gmls_op vops[] = {GMLS_OP_VALUE, GMLS_OP_GRAD, GMLS_OP_DIV, GMLS_OP_CURL,
-                          GMLS_OP_LAPLACIAN, GMLS_OP_CURLCURL};
-  const gmls_op dops[] = {GMLS_OP_VALUE, GMLS_OP_GRAD, GMLS_OP_DIV, GMLS_OP_CURL,
-                          GMLS_OP_LAPLACIAN, GMLS_OP_CURLCURL};
+  const gmls_op vops[] = {GMLS_OP_VALUE, GMLS_OP_GRAD,      GMLS_OP_DIV,
+                          GMLS_OP_CURL,  GMLS_OP_LAPLACIAN, GMLS_OP_CURLCURL};
+  const gmls_op dops[] = {GMLS_OP_VALUE, GMLS_OP_GRAD,      GMLS_OP_DIV,
+                          GMLS_OP_CURL,  GMLS_OP_LAPLACIAN, GMLS_OP_CURLCURL};
   const gmls_op gops[] = {GMLS_OP_STAG_LAPLACIAN};
-  for (int m = 1; m <= 6; m++) check_basis(&r, GMLS_BASIS_SCALAR, m, sops, 3, 1e-9);
-  for (int m = 1; m <= 4; m++) check_basis(&r, GMLS_BASIS_VECTOR, m, vops, 6, 1e-9);
-  for (int m = 1; m <= 4; m++) check_basis(&r, GMLS_BASIS_DIVFREE, m, dops, 6, 1e-9);
-  for (int m = 1; m <= 4; m++) check_basis(&r, GMLS_BASIS_STAGGERED, m, gops, 1, 9e-8);
-  for (int m = 1; m <= 4; m++) check_basis(&r, GMLS_BASIS_STAGGERED_VECTOR, m, gops, 1, 9e-8);
+  for (int m = 1; m <= 6; m++)
+    check_basis(&r, GMLS_BASIS_SCALAR, m, sops, 3, 1e-9);
+  for (int m = 1; m <= 4; m++)
+    check_basis(&r, GMLS_BASIS_VECTOR, m, vops, 6, 1e-9);
+  for (int m = 1; m <= 4; m++)
+    check_basis(&r, GMLS_BASIS_DIVFREE, m, dops, 6, 1e-9);
+  for (int m = 1; m <= 4; m++)
+    check_basis(&r, GMLS_BASIS_STAGGERED, m, gops, 1, 9e-8);
+  for (int m = 1; m <= 4; m++)
+    check_basis(&r, GMLS_BASIS_STAGGERED_VECTOR, m, gops, 1, 9e-8);
   teardown_cloud(&r);
 }
 
@@ -191,9 +207,11 @@ static void test_edge_div_composition(void **state) {
     uint64_t st = 99;
     tpoly u;
     tpoly_random(3, m + 1, &st, &u);
-    double *pv = malloc(sizeof(double) * (size_t)r.cl.n), *f = malloc(sizeof(double) * (size_t)g->nrows);
+    double *pv = malloc(sizeof(double) * (size_t)r.cl.n),
+           *f = malloc(sizeof(double) * (size_t)g->nrows);
     double y1[NTGT], y2[NTGT];
-    for (int j = 0; j < r.cl.n; j++) pv[j] = exact_d(&u, 0, -1, r.cl.x + 3 * j, 3);
+    for (int j = 0; j < r.cl.n; j++)
+      pv[j] = exact_d(&u, 0, -1, r.cl.x + 3 * j, 3);
     gmls_csr_apply(g, pv, f);
     gmls_csr_apply(d, f, y1);
     gmls_csr_apply(l, pv, y2);
@@ -236,8 +254,8 @@ static void test_staggered_forms_agree(void **state) {
       dmax = fmax(dmax, fabs(a->val[q] - c->val[q]));
     }
     printf("  m=%d edge-div weights, gradient vs vector form: max diff / max weight %.2e "
-           "(max cond %.2e / %.2e)\n", m, dmax / wmax, gmls_stencils_max_cond(s[0]),
-           gmls_stencils_max_cond(s[1]));
+           "(max cond %.2e / %.2e)\n",
+           m, dmax / wmax, gmls_stencils_max_cond(s[0]), gmls_stencils_max_cond(s[1]));
     assert_true(dmax <= 1e-9 * wmax);
     gmls_stencils_destroy(&s[0]);
     gmls_stencils_destroy(&s[1]);

@@ -14,8 +14,12 @@ typedef struct tmpdir {
   char path[64];
 } tmpdir;
 
-static void tmpdir_make(tmpdir *t) { susp_test_tmpdir_make(t->path, sizeof t->path, "h5io"); }
-static void tmpdir_remove(tmpdir *t) { susp_test_tmpdir_remove(t->path); }
+static void tmpdir_make(tmpdir *t) {
+  susp_test_tmpdir_make(t->path, sizeof t->path, "h5io");
+}
+static void tmpdir_remove(tmpdir *t) {
+  susp_test_tmpdir_remove(t->path);
+}
 
 static void file_in(const tmpdir *t, const char *name, char *buf, size_t len) {
   snprintf(buf, len, "%s/%s", t->path, name);
@@ -31,12 +35,14 @@ static void test_roundtrip_shapes(void **state) {
   char path[128];
   file_in(&t, "a.h5", path, sizeof path);
   double d3[2][3][4]; /* [2][3][4] */
-  int i2[3][2];        /* [3][2] */
+  int i2[3][2];       /* [3][2] */
   for (int a = 0; a < 2; a++)
     for (int b = 0; b < 3; b++)
-      for (int c = 0; c < 4; c++) d3[a][b][c] = 1.0 / (1 + a + 7 * b + 13 * c) - 0.1 * M_PI;
+      for (int c = 0; c < 4; c++)
+        d3[a][b][c] = 1.0 / (1 + a + 7 * b + 13 * c) - 0.1 * M_PI;
   for (int a = 0; a < 3; a++)
-    for (int b = 0; b < 2; b++) i2[a][b] = -1000 * a + b;
+    for (int b = 0; b < 2; b++)
+      i2[a][b] = -1000 * a + b;
   int64_t l1[2] = {INT64_MIN, INT64_MAX};
   uint64_t u1[2] = {UINT64_MAX, 0x9E3779B97F4A7C15ull};
   double s0 = 0.1;
@@ -106,7 +112,8 @@ static void test_series_append(void **state) {
   assert_int_equal(susp_h5_open(ctx, path, SUSP_H5_CREATE, &f), 0);
   double row[6]; /* [2][3] */
   for (int r = 0; r < 3; r++) {
-    for (int k = 0; k < 6; k++) row[k] = 10.0 * r + k + 0.25;
+    for (int k = 0; k < 6; k++)
+      row[k] = 10.0 * r + k + 0.25;
     assert_int_equal(susp_h5_append_double(f, "/ts/x", 2, (size_t[]){2, 3}, row), 0);
     double tr = 0.5 * r;
     assert_int_equal(susp_h5_append_double(f, "/ts/t", 0, NULL, &tr), 0);
@@ -132,7 +139,8 @@ static void test_series_append(void **state) {
   double all[18]; /* [3][2][3] */
   assert_int_equal(susp_h5_read_double(f, "/ts/x", 18, all), 0);
   for (int r = 0; r < 3; r++)
-    for (int k = 0; k < 6; k++) assert_true(all[6 * r + k] == 10.0 * r + k + 0.25);
+    for (int k = 0; k < 6; k++)
+      assert_true(all[6 * r + k] == 10.0 * r + k + 0.25);
   double tt[3];
   int64_t ss[3];
   assert_int_equal(susp_h5_read_double(f, "/ts/t", 3, tt), 0);
@@ -316,8 +324,8 @@ static void test_nonfinite_refused(void **state) {
 }
 
 static const struct CMUnitTest tests[] = {
-    cmocka_unit_test(test_roundtrip_shapes),   cmocka_unit_test(test_series_append),
-    cmocka_unit_test(test_strings_attributes), cmocka_unit_test(test_visit),
+    cmocka_unit_test(test_roundtrip_shapes),       cmocka_unit_test(test_series_append),
+    cmocka_unit_test(test_strings_attributes),     cmocka_unit_test(test_visit),
     cmocka_unit_test(test_errors_named_and_quiet), cmocka_unit_test(test_nonfinite_refused),
 };
 

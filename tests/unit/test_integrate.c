@@ -26,16 +26,15 @@ static int rot_mobility(void *data, const susp_state *st, const susp_loads *l, s
     m->vel[3 * i + 0] = -w * (x[1] - d->c[1]);
     m->vel[3 * i + 1] = w * (x[0] - d->c[0]);
     m->vel[3 * i + 2] = 0.0;
-    for (int k = 0; k < 3; k++) m->omega[3 * i + k] = 0.0;
+    for (int k = 0; k < 3; k++)
+      m->omega[3 * i + k] = 0.0;
   }
   m->stats.reason = SUSP_SOLVER_NOT_RUN;
   return 0;
 }
 
-static const susp_backend_ops rot_ops = {.name = "rot",
-                                         .description = "test",
-                                         .setup = rot_setup,
-                                         .mobility = rot_mobility};
+static const susp_backend_ops rot_ops = {
+    .name = "rot", .description = "test", .setup = rot_setup, .mobility = rot_mobility};
 
 /* Error at t_end after integrating with step dt; exact angle = w (t + t^2/4). */
 static double run_error(double dt, double t_end) {
@@ -52,13 +51,15 @@ static double run_error(double dt, double t_end) {
   susp_integrator *it = NULL;
   assert_int_equal(susp_integrator_create(ctx, &scene, &rot_ops, &d, &it), 0);
   const long steps = lround(t_end / dt);
-  for (long s = 0; s < steps; s++) assert_int_equal(susp_integrator_step(it), 0);
+  for (long s = 0; s < steps; s++)
+    assert_int_equal(susp_integrator_step(it), 0);
   const double theta = d.w * (t_end + t_end * t_end / 4.0);
   const double *x = susp_integrator_get_state(it)->pos;
   double err = 0.0;
   for (int i = 0; i < 2; i++) {
     const double rx = x0[i][0] - 50, ry = x0[i][1] - 50;
-    const double ex = 50 + cos(theta) * rx - sin(theta) * ry, ey = 50 + sin(theta) * rx + cos(theta) * ry;
+    const double ex = 50 + cos(theta) * rx - sin(theta) * ry,
+                 ey = 50 + sin(theta) * rx + cos(theta) * ry;
     err = fmax(err, hypot(x[3 * i] - ex, x[3 * i + 1] - ey));
   }
   susp_integrator_destroy(&it);
@@ -72,7 +73,8 @@ static void test_ab3_third_order(void **state) {
   const double t_end = 2.0;
   double e[4];
   const double dts[4] = {0.04, 0.02, 0.01, 0.005};
-  for (int k = 0; k < 4; k++) e[k] = run_error(dts[k], t_end);
+  for (int k = 0; k < 4; k++)
+    e[k] = run_error(dts[k], t_end);
   for (int k = 1; k < 4; k++) {
     const double order = log(e[k - 1] / e[k]) / log(2.0);
     print_message("dt = %-6g error = %.3e observed order %.3f\n", dts[k], e[k], order);

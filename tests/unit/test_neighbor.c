@@ -32,7 +32,8 @@ static config random_config(const susp_domain *dom, int n, double ext_lo, double
   for (int i = 0; i < n; i++) {
     for (int k = 0; k < 3; k++) {
       double u = test_uniform(&seed) * dom->length[k];
-      if (dom->periodic[k] && test_uniform(&seed) < 0.5) u += dom->length[k] * (test_uniform(&seed) < 0.5 ? -1 : 2);
+      if (dom->periodic[k] && test_uniform(&seed) < 0.5)
+        u += dom->length[k] * (test_uniform(&seed) < 0.5 ? -1 : 2);
       c.pos[3 * i + k] = u;
     }
     c.ext[i] = ext_lo + (ext_hi - ext_lo) * test_uniform(&seed);
@@ -47,7 +48,8 @@ static void config_free(config *c) {
 
 /* Brute force: the pairs (i < j) with |min-image x_j - x_i| < ext_i + ext_j, with the vector. */
 static double brute_vector(const susp_domain *dom, const config *c, int i, int j, double d[3]) {
-  for (int k = 0; k < 3; k++) d[k] = c->pos[3 * j + k] - c->pos[3 * i + k];
+  for (int k = 0; k < 3; k++)
+    d[k] = c->pos[3 * j + k] - c->pos[3 * i + k];
   susp_domain_min_image(dom, d);
   return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
 }
@@ -106,7 +108,8 @@ static void check_config(susp_ctx *ctx, const susp_domain *dom, const config *c,
   /* (c) the one-shot query gives the same rows, and the next update rebuilds */
   for (int r = 0; r < 3; r++) {
     susp_row_list rl;
-    assert_int_equal(susp_neighbor_query(nb, c->n, c->pos, c->ext, ranges[r][0], ranges[r][1], &rl), 0);
+    assert_int_equal(susp_neighbor_query(nb, c->n, c->pos, c->ext, ranges[r][0], ranges[r][1], &rl),
+                     0);
     check_rows(dom, c, &rl);
   }
   assert_int_equal(susp_neighbor_update(nb, c->n, c->pos, c->ext, &rebuilt), 0);
@@ -161,8 +164,9 @@ static void test_pairs_small_boxes(void **state) {
   for (int b = 0; b < 4; b++)
     for (int kind = 0; kind < 2; kind++) {
       susp_domain dom;
-      assert_int_equal(susp_domain_init(ctx, kind ? SUSP_DOMAIN_CHANNEL : SUSP_DOMAIN_PERIODIC,
-                                        boxes[b], &dom), 0);
+      assert_int_equal(
+          susp_domain_init(ctx, kind ? SUSP_DOMAIN_CHANNEL : SUSP_DOMAIN_PERIODIC, boxes[b], &dom),
+          0);
       config c = random_config(&dom, 60, 0.4, 1.1, 500u + 7u * b + kind);
       check_config(ctx, &dom, &c, 0.2);
       config_free(&c);
@@ -189,13 +193,15 @@ static void test_skin_logic(void **state) {
   uint64_t seed = 9;
   susp_pair_list pl;
   for (int step = 0; step < 10; step++) { /* each particle moves at most 0.024 a step */
-    for (int q = 0; q < 3 * c.n; q++) c.pos[q] += 0.024 / sqrt(3.0) * (2 * test_uniform(&seed) - 1);
+    for (int q = 0; q < 3 * c.n; q++)
+      c.pos[q] += 0.024 / sqrt(3.0) * (2 * test_uniform(&seed) - 1);
     assert_int_equal(susp_neighbor_update(nb, c.n, c.pos, c.ext, &rebuilt), 0);
     assert_int_equal(rebuilt, 0); /* total move <= 0.24 < skin/2 = 0.25 */
     assert_int_equal(susp_neighbor_pairs(nb, &pl), 0);
     check_pairs(&dom, &c, &pl);
   }
-  for (int i = 0; i < c.n; i++) susp_domain_wrap(&dom, c.pos + 3 * i);
+  for (int i = 0; i < c.n; i++)
+    susp_domain_wrap(&dom, c.pos + 3 * i);
   assert_int_equal(susp_neighbor_update(nb, c.n, c.pos, c.ext, &rebuilt), 0);
   assert_int_equal(rebuilt, 0);
   assert_int_equal(susp_neighbor_stats_get(nb).rebuilds, 1);
@@ -204,7 +210,8 @@ static void test_skin_logic(void **state) {
   assert_int_equal(rebuilt, 1);
   assert_int_equal(susp_neighbor_pairs(nb, &pl), 0);
   check_pairs(&dom, &c, &pl);
-  for (int i = 0; i < c.n; i++) c.ext[i] += 0.2; /* growth within skin/2: kept */
+  for (int i = 0; i < c.n; i++)
+    c.ext[i] += 0.2; /* growth within skin/2: kept */
   assert_int_equal(susp_neighbor_update(nb, c.n, c.pos, c.ext, &rebuilt), 0);
   assert_int_equal(rebuilt, 0);
   assert_int_equal(susp_neighbor_pairs(nb, &pl), 0);
@@ -214,7 +221,8 @@ static void test_skin_logic(void **state) {
   assert_int_equal(rebuilt, 1);
   assert_int_equal(susp_neighbor_pairs(nb, &pl), 0);
   check_pairs(&dom, &c, &pl);
-  for (int i = 0; i < c.n; i++) c.ext[i] -= 0.3; /* shrinking never needs a rebuild */
+  for (int i = 0; i < c.n; i++)
+    c.ext[i] -= 0.3; /* shrinking never needs a rebuild */
   assert_int_equal(susp_neighbor_update(nb, c.n, c.pos, c.ext, &rebuilt), 0);
   assert_int_equal(rebuilt, 0);
   assert_int_equal(susp_neighbor_pairs(nb, &pl), 0);
@@ -282,9 +290,12 @@ static void test_large_count(void **state) {
 
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_pairs_periodic),    cmocka_unit_test(test_pairs_channel),
-      cmocka_unit_test(test_pairs_small_boxes), cmocka_unit_test(test_skin_logic),
-      cmocka_unit_test(test_errors),            cmocka_unit_test(test_large_count),
+      cmocka_unit_test(test_pairs_periodic),
+      cmocka_unit_test(test_pairs_channel),
+      cmocka_unit_test(test_pairs_small_boxes),
+      cmocka_unit_test(test_skin_logic),
+      cmocka_unit_test(test_errors),
+      cmocka_unit_test(test_large_count),
   };
   return susp_test_run(argc, argv, __FILE__, tests, sizeof tests / sizeof tests[0]);
 }

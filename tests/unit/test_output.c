@@ -36,7 +36,9 @@ static void tmpdir_remove(tmpdir *t) {
 
 enum { N = 4, NF = 3, NB = 5 };
 
-static double val(int f, int i, int c, int which) { return which + 0.1 * f + 0.01 * i + 0.001 * c; }
+static double val(int f, int i, int c, int which) {
+  return which + 0.1 * f + 0.01 * i + 0.001 * c;
+}
 
 static susp_output_meta test_meta(void) {
   static const uint64_t seeds[2] = {42, 18446744073709551615ull};
@@ -52,14 +54,18 @@ static double field_u(int f, double x, double y, double z, int c) {
 
 static void write_fields(susp_output *out) {
   double x[GX], y[GY], z[GZ], u[GX][GY][GZ][3], p[GX][GY][GZ];
-  for (int i = 0; i < GX; i++) x[i] = 0.5 * i;
-  for (int j = 0; j < GY; j++) y[j] = j * j; /* non-uniform, like a Chebyshev grid */
-  for (int k = 0; k < GZ; k++) z[k] = 2.0 * k;
+  for (int i = 0; i < GX; i++)
+    x[i] = 0.5 * i;
+  for (int j = 0; j < GY; j++)
+    y[j] = j * j; /* non-uniform, like a Chebyshev grid */
+  for (int k = 0; k < GZ; k++)
+    z[k] = 2.0 * k;
   for (int f = 0; f < 2; f++) {
     for (int i = 0; i < GX; i++)
       for (int j = 0; j < GY; j++)
         for (int k = 0; k < GZ; k++) {
-          for (int c = 0; c < 3; c++) u[i][j][k][c] = field_u(f, x[i], y[j], z[k], c);
+          for (int c = 0; c < 3; c++)
+            u[i][j][k][c] = field_u(f, x[i], y[j], z[k], c);
           p[i][j][k] = x[i] * y[j] * z[k];
         }
     const susp_output_field fl[2] = {{"velocity", 3, &u[0][0][0][0]}, {"pressure", 1, &p[0][0][0]}};
@@ -82,7 +88,8 @@ static void test_fields_layout(void **state) {
   susp_h5 *f = NULL;
   assert_int_equal(susp_h5_open(ctx, path, SUSP_H5_READ, &f), 0);
   double u[GZ][GY][GX][3], y[GY];
-  assert_int_equal(susp_h5_read_double(f, "/fields/frame_000001/velocity", GX * GY * GZ * 3, &u[0][0][0][0]), 0);
+  assert_int_equal(
+      susp_h5_read_double(f, "/fields/frame_000001/velocity", GX * GY * GZ * 3, &u[0][0][0][0]), 0);
   assert_int_equal(susp_h5_read_double(f, "/fields/frame_000001/y", GY, y), 0);
   for (int k = 0; k < GZ; k++)
     for (int j = 0; j < GY; j++)
@@ -121,31 +128,40 @@ static void write_run(susp_ctx *ctx, const char *dir) {
   for (int f = 0; f < NF; f++) {
     for (int w = 0; w < 6; w++)
       for (int i = 0; i < N; i++)
-        for (int c = 0; c < 5; c++) a[w][i][c] = val(f, i, c, w);
+        for (int c = 0; c < 5; c++)
+          a[w][i][c] = val(f, i, c, w);
     double pos[N][3], quat[N][4], v[N][3], om[N][3], fo[N][3], st[N][5];
     for (int i = 0; i < N; i++)
       for (int c = 0; c < 5; c++) {
-        if (c < 3) pos[i][c] = a[0][i][c], v[i][c] = a[2][i][c], om[i][c] = a[3][i][c], fo[i][c] = a[4][i][c];
+        if (c < 3)
+          pos[i][c] = a[0][i][c], v[i][c] = a[2][i][c], om[i][c] = a[3][i][c],
+          fo[i][c] = a[4][i][c];
         if (c < 4) quat[i][c] = a[1][i][c];
         st[i][c] = a[5][i][c];
       }
-    susp_output_frame fr = {10 * f, 0.5 * f, N, &pos[0][0], &quat[0][0], &v[0][0], &om[0][0],
-                            &fo[0][0], f == NF - 1 ? &st[0][0] : NULL};
+    susp_output_frame fr = {10 * f,     0.5 * f,     N,
+                            &pos[0][0], &quat[0][0], &v[0][0],
+                            &om[0][0],  &fo[0][0],   f == NF - 1 ? &st[0][0] : NULL};
     assert_int_equal(susp_output_frame_write(out, &fr), 0);
-    assert_int_equal(susp_output_scalar(out, "mean_velocity", "a gamma", 10 * f, 0.5 * f, 1.5 * f), 0);
+    assert_int_equal(susp_output_scalar(out, "mean_velocity", "a gamma", 10 * f, 0.5 * f, 1.5 * f),
+                     0);
     if (f < 2) {
       double stress[3][3] = {{1, 2, 3}, {4, 5, 6}, {7, 8, 9.0 + f}};
       assert_int_equal(susp_output_tensor(out, "particle_stress", "mu gamma", 10 * f, 0.5 * f, 2,
-                                          (size_t[]){3, 3}, &stress[0][0]), 0);
+                                          (size_t[]){3, 3}, &stress[0][0]),
+                       0);
       double edges[NB + 1], phi[NB], u[NB][3];
-      for (int k = 0; k <= NB; k++) edges[k] = 2.0 * k;
+      for (int k = 0; k <= NB; k++)
+        edges[k] = 2.0 * k;
       for (int k = 0; k < NB; k++) {
         phi[k] = 0.1 * k + f;
-        for (int c = 0; c < 3; c++) u[k][c] = k + c + 10.0 * f;
+        for (int c = 0; c < 3; c++)
+          u[k][c] = k + c + 10.0 * f;
       }
       assert_int_equal(susp_output_profile(out, "phi", "", 10 * f, 0.5 * f, NB, 1, edges, phi), 0);
       assert_int_equal(susp_output_profile(out, "velocity_profile", "a gamma", 10 * f, 0.5 * f, NB,
-                                           3, edges, &u[0][0]), 0);
+                                           3, edges, &u[0][0]),
+                       0);
     }
   }
   write_fields(out);
@@ -197,7 +213,8 @@ static void check_particles(susp_h5 *f) {
   assert_int_equal(exists, 0);
   assert_int_equal(susp_h5_read_double(f, "/particles/frame_000001/velocity", 3 * N, &x[0][0]), 0);
   for (int i = 0; i < N; i++)
-    for (int c = 0; c < 3; c++) assert_true(x[i][c] == val(1, i, c, 2));
+    for (int c = 0; c < 3; c++)
+      assert_true(x[i][c] == val(1, i, c, 2));
   int64_t steps[NF];
   double times[NF];
   assert_int_equal(susp_h5_read(f, "/particles/step", SUSP_H5_INT64, NF, steps), 0);
@@ -215,9 +232,11 @@ static void check_diagnostics(susp_h5 *f) {
   double ms[NF], st[2][3][3], u[2][NB][3];
   assert_int_equal(susp_h5_read_double(f, "/diagnostics/mean_velocity/value", NF, ms), 0);
   assert_true(ms[2] == 3.0);
-  assert_int_equal(susp_h5_read_double(f, "/diagnostics/particle_stress/value", 18, &st[0][0][0]), 0);
+  assert_int_equal(susp_h5_read_double(f, "/diagnostics/particle_stress/value", 18, &st[0][0][0]),
+                   0);
   assert_true(st[1][2][2] == 10.0 && st[0][0][1] == 2.0);
-  assert_int_equal(susp_h5_read_double(f, "/diagnostics/velocity_profile/value", 2 * NB * 3, &u[0][0][0]), 0);
+  assert_int_equal(
+      susp_h5_read_double(f, "/diagnostics/velocity_profile/value", 2 * NB * 3, &u[0][0][0]), 0);
   assert_true(u[1][4][2] == 4 + 2 + 10.0);
   char *s = NULL;
   assert_int_equal(susp_h5_attr_get_string(f, "/diagnostics/particle_stress", "units", &s), 0);
@@ -303,8 +322,10 @@ static void test_xdmf_wellformed(void **state) {
   assert_non_null(strstr(x, "<Xdmf Version=\"3.0\""));
   assert_non_null(strstr(x, "CollectionType=\"Temporal\""));
   int grids = 0, polys = 0, refs = 0;
-  for (const char *c = x; (c = strstr(c, "GridType=\"Uniform\"")); c++) grids++;
-  for (const char *c = x; (c = strstr(c, "TopologyType=\"Polyvertex\"")); c++) polys++;
+  for (const char *c = x; (c = strstr(c, "GridType=\"Uniform\"")); c++)
+    grids++;
+  for (const char *c = x; (c = strstr(c, "TopologyType=\"Polyvertex\"")); c++)
+    polys++;
   assert_int_equal(grids, NF);
   assert_int_equal(polys, NF);
   snprintf(path, sizeof path, "%s/run.h5", t.path);
@@ -315,7 +336,8 @@ static void test_xdmf_wellformed(void **state) {
     size_t len = strcspn(c + 8, "<");
     snprintf(ds, sizeof ds, "%.*s", (int)len, c + 8);
     const char *dim = c;
-    while (dim > x && strncmp(dim, "Dimensions=\"", 12) != 0) dim--;
+    while (dim > x && strncmp(dim, "Dimensions=\"", 12) != 0)
+      dim--;
     susp_h5_type type;
     int rank;
     size_t dims[SUSP_H5_MAX_RANK];
@@ -347,8 +369,10 @@ static void test_summary_json(void **state) {
   assert_int_equal(susp_summary_set_number(s, "solver.fcm.residual", 0.1 / 3.0), 0);
   assert_int_equal(susp_summary_set_string(s, "backend", "fcm"), 0);
   assert_int_equal(susp_summary_set_bool(s, "solver.fcm.converged", 1), 0);
-  assert_int_equal(susp_summary_set_numbers(s, "diagnostics.phi_mean", 2, (double[]){0.3, 0.31}), 0);
-  susp_summary_check chk = {"stokes_drag", "Stokes (1851): F = 6 pi mu a U", 6 * M_PI, 18.9, 0, 1e-2};
+  assert_int_equal(susp_summary_set_numbers(s, "diagnostics.phi_mean", 2, (double[]){0.3, 0.31}),
+                   0);
+  susp_summary_check chk = {"stokes_drag", "Stokes (1851): F = 6 pi mu a U", 6 * M_PI, 18.9, 0,
+                            1e-2};
   int passed = -1;
   assert_int_equal(susp_summary_add_validation(s, &chk, &passed), 0);
   assert_int_equal(passed, 1);
@@ -446,10 +470,8 @@ static void test_nonfinite_rejected(void **state) {
 }
 
 static const struct CMUnitTest tests[] = {
-    cmocka_unit_test(test_fields_layout),
-    cmocka_unit_test(test_run_h5_readback),
-    cmocka_unit_test(test_xdmf_wellformed),
-    cmocka_unit_test(test_summary_json),
+    cmocka_unit_test(test_fields_layout),      cmocka_unit_test(test_run_h5_readback),
+    cmocka_unit_test(test_xdmf_wellformed),    cmocka_unit_test(test_summary_json),
     cmocka_unit_test(test_nonfinite_rejected),
 };
 

@@ -9,17 +9,20 @@
 #include "susp_test.h"
 
 /* the shared fixture (tests/support/resistance_test.h) with 24 terms */
-static const fixture *get(void **state) { return res_fixture_get(state, 24); }
+static const fixture *get(void **state) {
+  return res_fixture_get(state, 24);
+}
 
 /* polynomial sum_i c[i] l^(i + e) */
 static double poly(const double *c, int n, int e, double l) {
   double s = 0.0;
-  for (int i = n - 1; i >= 0; i--) s = s * l + c[i];
+  for (int i = n - 1; i >= 0; i--)
+    s = s * l + c[i];
   return s * pow(l, e);
 }
 
-static void check(const fixture *f, susp_res_family fam, int member, int k, const double *c,
-                  int n, int e, double div) {
+static void check(const fixture *f, susp_res_family fam, int member, int k, const double *c, int n,
+                  int e, double div) {
   const double ls[2] = {0.5, 3.0};
   for (int i = 0; i < 2; i++) {
     double want = poly(c, n, e, ls[i]) / div;
@@ -44,8 +47,8 @@ static void test_xa(void **state) {
 static void test_ya_yb(void **state) {
   const fixture *f = get(state);
   /* seed App. A.3 Y_A C_8, C_9 */
-  check(f, SUSP_RES_YA, SUSP_RES_11, 8, (double[]){71424, 136352, 126369, -3744, 165888, 73728},
-        6, 2, 256);
+  check(f, SUSP_RES_YA, SUSP_RES_11, 8, (double[]){71424, 136352, 126369, -3744, 165888, 73728}, 6,
+        2, 256);
   check(f, SUSP_RES_YA, SUSP_RES_12, 9,
         (double[]){294912, 580608, 967088, 766179, 967088, 580608, 294912}, 7, 2, 512);
   /* seed App. A.3 Y_B C_10, C_9 (the seed's 2/3 outside the bracket excluded) */
@@ -55,8 +58,7 @@ static void test_ya_yb(void **state) {
         (double[]){-55296, -50544, -283041, -488400, -103680, -36864}, 6, 2, 64);
   /* C_11 with METHOD.md sec. 4's correction: last term -589824 lambda^7 (seed: lambda^6) */
   check(f, SUSP_RES_YB, SUSP_RES_11, 11,
-        (double[]){-884736, -1741824, -9831696, -4579497, -8586864, -18941184, -2322432,
-                   -589824},
+        (double[]){-884736, -1741824, -9831696, -4579497, -8586864, -18941184, -2322432, -589824},
         8, 2, 256);
 }
 
@@ -67,8 +69,8 @@ static void test_xc_yc(void **state) {
   check(f, SUSP_RES_XC, SUSP_RES_12, 9, (double[]){512}, 1, 6, 1);
   check(f, SUSP_RES_XC, SUSP_RES_12, 11, (double[]){6144, 0, 6144}, 3, 6, 1);
   /* seed App. A.3 Y_C: C_10, C_11 */
-  check(f, SUSP_RES_YC, SUSP_RES_11, 10, (double[]){13824, 15552, 151179, 15552, 20736, 294912},
-        6, 2, 16);
+  check(f, SUSP_RES_YC, SUSP_RES_11, 10, (double[]){13824, 15552, 151179, 15552, 20736, 294912}, 6,
+        2, 16);
   check(f, SUSP_RES_YC, SUSP_RES_12, 11,
         (double[]){36864, 103680, -175152, 518049, -175152, 103680, 36864}, 7, 4, 32);
 }
@@ -85,8 +87,8 @@ static void test_yg_yh(void **state) {
                    17280},
         8, 2, 1);
   /* seed App. A.3 Y_H: C_10, C_9 */
-  check(f, SUSP_RES_YH, SUSP_RES_11, 10, (double[]){432, 243.0 / 2, -1872, 46015.0 / 2, 2880, -9600},
-        6, 2, 1);
+  check(f, SUSP_RES_YH, SUSP_RES_11, 10,
+        (double[]){432, 243.0 / 2, -1872, 46015.0 / 2, 2880, -9600}, 6, 2, 1);
   check(f, SUSP_RES_YH, SUSP_RES_12, 9, (double[]){144, 81, 5248, 405, 1200}, 5, 4, 1);
 }
 

@@ -29,7 +29,8 @@ static void moments(const susp_shape *s, int n, double *err_n, double *err_xn) {
     area += w[k];
     for (int i = 0; i < 3; i++) {
       in[i] += w[k] * nr[3 * k + i];
-      for (int j = 0; j < 3; j++) xn[3 * i + j] += w[k] * p[3 * k + i] * nr[3 * k + j];
+      for (int j = 0; j < 3; j++)
+        xn[3 * i + j] += w[k] * p[3 * k + i] * nr[3 * k + j];
     }
   }
   assert_rel_close(area, susp_shape_area(s), 1e-12);
@@ -38,7 +39,8 @@ static void moments(const susp_shape *s, int n, double *err_n, double *err_xn) {
   *err_xn = 0;
   for (int i = 0; i < 3; i++) {
     *err_n = fmax(*err_n, fabs(in[i]) / susp_shape_area(s));
-    for (int j = 0; j < 3; j++) *err_xn = fmax(*err_xn, fabs(xn[3 * i + j] - (i == j) * V) / V);
+    for (int j = 0; j < 3; j++)
+      *err_xn = fmax(*err_xn, fabs(xn[3 * i + j] - (i == j) * V) / V);
   }
   free(p), free(nr), free(w);
 }

@@ -82,8 +82,7 @@ static void test_effects_and_warm_start(void **state) {
   susp_ctx *ctx = susp_test_ctx();
   susp_scene sc;
   susp_options *opts = NULL;
-  fcm_chan_backend *b =
-      make(ctx, &sc, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET, 0, &opts);
+  fcm_chan_backend *b = make(ctx, &sc, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET, 0, &opts);
   double F[3 * NP], T[3 * NP], V[3 * NP], W[3 * NP], S[5 * NP];
   random_loads(F, T, NP);
   const susp_state st = {NP, 0.0, sc.particles->pos, NULL, sc.particles->radius};
@@ -100,23 +99,28 @@ static void test_effects_and_warm_start(void **state) {
   assert_int_equal(fcm_chan_backend_mobility(b, &st, &ld, &out2), 0);
   assert_int_equal(out2.stats.iterations, 0);
   assert_int_equal(out2.stats.solves, 2);
-  for (int k = 0; k < 3 * NP; k++) assert_close(V2[k], V[k], 1e-12);
+  for (int k = 0; k < 3 * NP; k++)
+    assert_close(V2[k], V[k], 1e-12);
   const char *phases[] = {"fcm.channel.spread", "fcm.channel.solve", "fcm.channel.interpolate",
                           "fcm.channel.stresslet_cg"};
-  for (int q = 0; q < 4; q++) assert_true(has_timer(ctx, phases[q]));
+  for (int q = 0; q < 4; q++)
+    assert_true(has_timer(ctx, phases[q]));
   fcm_chan_backend_destroy(&b);
   assert_null(b);
   susp_particles_destroy(&sc.particles);
   susp_options_destroy(&opts);
   /* Without rotation and stresslets: Omega = 0, S = 0, no iterative solve. */
   b = make(ctx, &sc, 0u, 0, &opts);
-  for (int k = 0; k < 3 * NP; k++) W[k] = 1.0;
+  for (int k = 0; k < 3 * NP; k++)
+    W[k] = 1.0;
   susp_motion out3 = {V, W, S, {0}};
   const susp_state st3 = {NP, 0.0, sc.particles->pos, NULL, sc.particles->radius};
   assert_int_equal(fcm_chan_backend_mobility(b, &st3, &ld, &out3), 0);
   assert_int_equal(out3.stats.reason, SUSP_SOLVER_NOT_RUN);
-  for (int k = 0; k < 3 * NP; k++) assert_true(W[k] == 0.0);
-  for (int k = 0; k < 5 * NP; k++) assert_true(S[k] == 0.0);
+  for (int k = 0; k < 3 * NP; k++)
+    assert_true(W[k] == 0.0);
+  for (int k = 0; k < 5 * NP; k++)
+    assert_true(S[k] == 0.0);
   fcm_chan_backend_destroy(&b);
   susp_particles_destroy(&sc.particles);
   susp_options_destroy(&opts);
@@ -125,7 +129,8 @@ static void test_effects_and_warm_start(void **state) {
 
 static double dotv(const double *a, const double *c, int m) {
   double s = 0.0;
-  for (int k = 0; k < m; k++) s += a[k] * c[k];
+  for (int k = 0; k < m; k++)
+    s += a[k] * c[k];
   return s;
 }
 
@@ -166,12 +171,15 @@ static void mean_profile(fcm_channel *ch, int c, double *prof) {
   fcm_channel_sizes(ch, n, h);
   fcm_channel_slab(ch, &nxl, &x0);
   const double *g = fcm_channel_grid(ch);
-  for (int j = 0; j < n[1]; j++) prof[j] = 0.0;
+  for (int j = 0; j < n[1]; j++)
+    prof[j] = 0.0;
   for (int i = 0; i < nxl; i++)
     for (int k = 0; k < n[2]; k++)
-      for (int j = 0; j < n[1]; j++) prof[j] += g[fcm_channel_index(ch, i, j, k) + c];
+      for (int j = 0; j < n[1]; j++)
+        prof[j] += g[fcm_channel_index(ch, i, j, k) + c];
   MPI_Allreduce(MPI_IN_PLACE, prof, n[1], MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-  for (int j = 0; j < n[1]; j++) prof[j] /= (double)n[0] * n[2];
+  for (int j = 0; j < n[1]; j++)
+    prof[j] /= (double)n[0] * n[2];
 }
 
 /* Chebyshev coefficients a [Ny] in eta = 2y/H - 1 of the interpolant of v at the ascending
@@ -189,14 +197,18 @@ static void cheb_coeffs(int Ny, const double *v, double *a) {
 }
 
 /* int_-1^1 T_n and int_-1^1 eta T_n. */
-static double int_t(int n) { return n % 2 ? 0.0 : 2.0 / (1.0 - (double)n * n); }
-static double int_eta_t(int n) { return n % 2 ? 0.5 * (int_t(n + 1) + int_t(n - 1)) : 0.0; }
+static double int_t(int n) {
+  return n % 2 ? 0.0 : 2.0 / (1.0 - (double)n * n);
+}
+static double int_eta_t(int n) {
+  return n % 2 ? 0.5 * (int_t(n + 1) + int_t(n - 1)) : 0.0;
+}
 
 typedef struct balance {
-  double tau_top, tau_bot;  /* mu dU/dy at the walls, from the grid velocity */
-  double m0_tau, m1_tau;    /* int <f_z> dy, int y <f_z> dy of P_{N-2} I_N <f_z> (exact) */
-  double m1_cc;             /* Clenshaw-Curtis sum w_j y_j <f_z>_j */
-  double part, fsum;        /* (1/V) sum (S_yz - T_x/2 - F_z Y), (1/A) sum F_z */
+  double tau_top, tau_bot; /* mu dU/dy at the walls, from the grid velocity */
+  double m0_tau, m1_tau;   /* int <f_z> dy, int y <f_z> dy of P_{N-2} I_N <f_z> (exact) */
+  double m1_cc;            /* Clenshaw-Curtis sum w_j y_j <f_z>_j */
+  double part, fsum;       /* (1/V) sum (S_yz - T_x/2 - F_z Y), (1/A) sum F_z */
   int iterations;
 } balance;
 
@@ -221,7 +233,8 @@ static void force_moments(fcm_channel *ch, double H, double *prof, double *a, ba
   const double *y = fcm_channel_nodes(ch), *w = fcm_channel_weights(ch);
   mean_profile(ch, 2, prof);
   bl->m1_cc = 0.0;
-  for (int j = 0; j <= N; j++) bl->m1_cc += w[j] * y[j] * prof[j];
+  for (int j = 0; j <= N; j++)
+    bl->m1_cc += w[j] * y[j] * prof[j];
   cheb_coeffs(n[1], prof, a);
   bl->m0_tau = bl->m1_tau = 0.0;
   for (int k = 0; k <= N - 2; k++) { /* y = (H/2)(1 + eta), dy = (H/2) deta */
@@ -233,8 +246,7 @@ static void force_moments(fcm_channel *ch, double H, double *prof, double *a, ba
 static void balance_run(susp_ctx *ctx, int cheb, balance *bl) {
   susp_scene sc;
   susp_options *opts = NULL;
-  fcm_chan_backend *b =
-      make(ctx, &sc, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET, cheb, &opts);
+  fcm_chan_backend *b = make(ctx, &sc, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET, cheb, &opts);
   double F[3 * NP], T[3 * NP], V[3 * NP], W[3 * NP], S[5 * NP];
   random_loads(F, T, NP);
   const double *pos = sc.particles->pos, *rad = sc.particles->radius;
@@ -337,7 +349,8 @@ static void test_write_fields(void **state) {
   assert_int_equal(susp_h5_read_double(f, "/fields/frame_000000/y", (size_t)m[1], yy), 0);
   susp_h5_close(&f);
   const double *g = fcm_channel_grid(ch), *y = fcm_channel_nodes(ch);
-  for (int j = 0; j < m[1]; j++) assert_true(yy[j] == y[stride * j]);
+  for (int j = 0; j < m[1]; j++)
+    assert_true(yy[j] == y[stride * j]);
   assert_true(yy[m[1] - 1] == L_BOX[1]);
   long checked = 0;
   for (int i = 0; i < m[0]; i++) {
@@ -369,10 +382,8 @@ static void test_write_fields(void **state) {
 
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_grid_rule),
-      cmocka_unit_test(test_effects_and_warm_start),
-      cmocka_unit_test(test_K_symmetry),
-      cmocka_unit_test(test_momentum_balance),
+      cmocka_unit_test(test_grid_rule),    cmocka_unit_test(test_effects_and_warm_start),
+      cmocka_unit_test(test_K_symmetry),   cmocka_unit_test(test_momentum_balance),
       cmocka_unit_test(test_write_fields),
   };
   return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));

@@ -68,7 +68,8 @@ static void grid_moments(fcm_channel *ch, const double Y[3], double F[3], double
   fcm_channel_sizes(ch, n, h);
   fcm_channel_slab(ch, &nxl, &x0);
   const double *g = fcm_channel_grid(ch), *y = fcm_channel_nodes(ch), *w = fcm_channel_weights(ch);
-  for (int q = 0; q < 9; q++) M[q] = q < 3 ? (F[q] = 0.0) : 0.0;
+  for (int q = 0; q < 9; q++)
+    M[q] = q < 3 ? (F[q] = 0.0) : 0.0;
   for (int i = 0; i < nxl; i++)
     for (int k = 0; k < n[2]; k++)
       for (int j = 0; j < n[1]; j++) {
@@ -81,7 +82,8 @@ static void grid_moments(fcm_channel *ch, const double Y[3], double F[3], double
         }
         for (int c = 0; c < 3; c++) {
           F[c] += wt * p[c];
-          for (int d = 0; d < 3; d++) M[3 * c + d] += wt * p[c] * r[d];
+          for (int d = 0; d < 3; d++)
+            M[3 * c + d] += wt * p[c] * r[d];
         }
       }
   MPI_Allreduce(MPI_IN_PLACE, F, 3, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
@@ -103,15 +105,18 @@ static void test_wall_renormalisation(void **state) {
     fcm_channel_zero(ch);
     assert_int_equal(fcm_channel_spread(ch, 1, pos, &a, F, NULL, NULL), 0);
     grid_moments(ch, pos, Fs, M);
-    for (int k = 0; k < 3; k++) assert_close(Fs[k], F[k], 1e-12);
+    for (int k = 0; k < 3; k++)
+      assert_close(Fs[k], F[k], 1e-12);
     fcm_channel_zero(ch);
     assert_int_equal(fcm_channel_spread(ch, 1, pos, &a, NULL, T, S), 0);
     grid_moments(ch, pos, Fs, M);
-    const double G[9] = {S[0], S[1] + 0.5 * T[2], S[2] - 0.5 * T[1],
-                         S[1] - 0.5 * T[2], S[3], S[4] + 0.5 * T[0],
-                         S[2] + 0.5 * T[1], S[4] - 0.5 * T[0], -S[0] - S[3]};
-    for (int k = 0; k < 3; k++) assert_close(Fs[k], 0.0, 1e-12);
-    for (int k = 0; k < 9; k++) assert_close(M[k], -G[k], 1e-10);
+    const double G[9] = {S[0],        S[1] + 0.5 * T[2], S[2] - 0.5 * T[1], S[1] - 0.5 * T[2],
+                         S[3],        S[4] + 0.5 * T[0], S[2] + 0.5 * T[1], S[4] - 0.5 * T[0],
+                         -S[0] - S[3]};
+    for (int k = 0; k < 3; k++)
+      assert_close(Fs[k], 0.0, 1e-12);
+    for (int k = 0; k < 9; k++)
+      assert_close(M[k], -G[k], 1e-10);
   }
   fcm_channel_destroy(&ch);
   susp_ctx_destroy(&ctx);
@@ -124,7 +129,8 @@ static double mobility(const chan_case *c, double y0, int d) {
   const double pos[3] = {1.07, y0, 2.31}, a = 1.0;
   double F[3] = {0, 0, 0}, V[3];
   F[d] = 1.0;
-  assert_int_equal(fcm_channel_mobility(ch, NULL, 0.0, 1, pos, &a, F, NULL, NULL, V, NULL, NULL), 0);
+  assert_int_equal(fcm_channel_mobility(ch, NULL, 0.0, 1, pos, &a, F, NULL, NULL, V, NULL, NULL),
+                   0);
   fcm_channel_destroy(&ch);
   susp_ctx_destroy(&ctx);
   return 6.0 * M_PI * V[d];
@@ -142,7 +148,8 @@ static void test_mobility_midway_parallel(void **state) {
   const double m1 = mobility(&c1, 4.0, 2), m2 = mobility(&c2, 4.0, 2);
   const double ext = m2 + (m2 - m1) / 3.0, ref = faxen_parallel_midway(0.25);
   print_message("midway parallel, H = 8a: L = 32a %.5f, 64a %.5f, L -> inf %.5f; Faxen %.5f "
-                "(%+.2f%%)\n", m1, m2, ext, ref, 100.0 * (ext / ref - 1.0));
+                "(%+.2f%%)\n",
+                m1, m2, ext, ref, 100.0 * (ext / ref - 1.0));
   assert_rel_close(ext, ref, 5e-3);
 }
 
@@ -181,13 +188,15 @@ static double faxen_parallel_one_wall(double s) {
  * one-wall limit, so Faxen is printed for orientation only. */
 static void test_mobility_parallel_near_wall(void **state) {
   (void)state;
-  const chan_case c1 = {{32.0, 16.0, 32.0}, {96, 81, 96}}, c2 = {{64.0, 16.0, 64.0}, {192, 81, 192}};
+  const chan_case c1 = {{32.0, 16.0, 32.0}, {96, 81, 96}},
+                  c2 = {{64.0, 16.0, 64.0}, {192, 81, 192}};
   const double hs[2] = {3.0, 4.0}, slow[2] = {0.802236, 0.838987};
   for (int q = 0; q < 2; q++) {
     const double m1 = mobility(&c1, hs[q], 2), m2 = mobility(&c2, hs[q], 2);
     const double ext = m2 + (m2 - m1) / 3.0, fax = faxen_parallel_one_wall(1.0 / hs[q]);
     print_message("parallel, h = %.0fa, H = 16a: L = 32a %.6f, 64a %.6f, L -> inf %.6f (slow "
-                  "test %.6f); one-wall Faxen %.5f\n", hs[q], m1, m2, ext, slow[q], fax);
+                  "test %.6f); one-wall Faxen %.5f\n",
+                  hs[q], m1, m2, ext, slow[q], fax);
     assert_close(ext, slow[q], 3e-4);
   }
 }
@@ -207,8 +216,10 @@ static void test_mobility_symmetry(void **state) {
   for (int j = 0; j < 6; j++) {
     double F[6] = {0}, V[6];
     F[j] = 1.0;
-    assert_int_equal(fcm_channel_mobility(ch, NULL, 0.0, 2, pos, a, F, NULL, NULL, V, NULL, NULL), 0);
-    for (int i = 0; i < 6; i++) M[i][j] = V[i];
+    assert_int_equal(fcm_channel_mobility(ch, NULL, 0.0, 2, pos, a, F, NULL, NULL, V, NULL, NULL),
+                     0);
+    for (int i = 0; i < 6; i++)
+      M[i][j] = V[i];
   }
   double asym = 0.0, mmax = 0.0;
   for (int i = 0; i < 6; i++)
@@ -238,12 +249,14 @@ static void solve5(double A[5][5], double b[5]) {
     b[p] = t;
     for (int r = k + 1; r < 5; r++) {
       const double f = A[r][k] / A[k][k];
-      for (int j = k; j < 5; j++) A[r][j] -= f * A[k][j];
+      for (int j = k; j < 5; j++)
+        A[r][j] -= f * A[k][j];
       b[r] -= f * b[k];
     }
   }
   for (int k = 4; k >= 0; k--) {
-    for (int j = k + 1; j < 5; j++) b[k] -= A[k][j] * b[j];
+    for (int j = k + 1; j < 5; j++)
+      b[k] -= A[k][j] * b[j];
     b[k] /= A[k][k];
   }
 }
@@ -262,12 +275,15 @@ static void couette_sphere(double H, int ny, double *W, double *Syz, double *asy
   fl.shear_rate = 1.0;
   const double pos[3] = {5.07, 0.5 * H, 7.31}, a = 1.0;
   double E0[5], W0[3], K[5][5], Wk[5][3];
-  assert_int_equal(fcm_channel_mobility(ch, &fl, 0.0, 1, pos, &a, NULL, NULL, NULL, NULL, W0, E0), 0);
+  assert_int_equal(fcm_channel_mobility(ch, &fl, 0.0, 1, pos, &a, NULL, NULL, NULL, NULL, W0, E0),
+                   0);
   for (int k = 0; k < 5; k++) {
     double S[5] = {0, 0, 0, 0, 0}, E[5];
     S[k] = 1.0;
-    assert_int_equal(fcm_channel_mobility(ch, NULL, 0.0, 1, pos, &a, NULL, NULL, S, NULL, Wk[k], E), 0);
-    for (int r = 0; r < 5; r++) K[r][k] = E[r];
+    assert_int_equal(fcm_channel_mobility(ch, NULL, 0.0, 1, pos, &a, NULL, NULL, S, NULL, Wk[k], E),
+                     0);
+    for (int r = 0; r < 5; r++)
+      K[r][k] = E[r];
   }
   /* symmetry in the S:E pairing: with components (11,12,13,22,23) the Frobenius pairing
    * weights are P = diag-form; compare <S_i, K S_j> with <S_j, K S_i> */
@@ -276,7 +292,8 @@ static void couette_sphere(double H, int ny, double *W, double *Syz, double *asy
     for (int j = 0; j < 5; j++) {
       const double *e = NULL;
       double col[5];
-      for (int r = 0; r < 5; r++) col[r] = K[r][j];
+      for (int r = 0; r < 5; r++)
+        col[r] = K[r][j];
       e = col;
       double Si[9] = {0};
       const int map[5][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}};
@@ -284,7 +301,8 @@ static void couette_sphere(double H, int ny, double *W, double *Syz, double *asy
       Si[3 * map[i][0] + map[i][1]] = Si[3 * map[i][1] + map[i][0]] = 1.0;
       if (i == 0 || i == 3) Si[8] = -1.0;
       double sum = 0.0;
-      for (int q = 0; q < 9; q++) sum += Si[q] * Ei[q];
+      for (int q = 0; q < 9; q++)
+        sum += Si[q] * Ei[q];
       pk[i][j] = sum;
     }
   double am = 0.0, km = 0.0;
@@ -295,10 +313,12 @@ static void couette_sphere(double H, int ny, double *W, double *Syz, double *asy
     }
   *asym = am / km;
   double s[5];
-  for (int r = 0; r < 5; r++) s[r] = -E0[r];
+  for (int r = 0; r < 5; r++)
+    s[r] = -E0[r];
   solve5(K, s);
   *W = W0[0];
-  for (int k = 0; k < 5; k++) *W += Wk[k][0] * s[k];
+  for (int k = 0; k < 5; k++)
+    *W += Wk[k][0] * s[k];
   *Syz = s[4];
   fcm_channel_destroy(&ch);
   susp_ctx_destroy(&ctx);
@@ -317,11 +337,11 @@ static void test_couette_centre_plane(void **state) {
   couette_sphere(24.0, 113, &W24, &S24, &a24);
   couette_sphere(40.0, 189, &W40, &S40, &a40);
   print_message("Couette centre plane, H = 24a: Omega_x / gamma = %.6f (%+.3f%%), "
-                "S_yz / S_inf = %.6f (%+.3f%%), M_ES asymmetry %.1e\n", W24,
-                100 * (W24 / 0.5 - 1), S24 / Sref, 100 * (S24 / Sref - 1), a24);
+                "S_yz / S_inf = %.6f (%+.3f%%), M_ES asymmetry %.1e\n",
+                W24, 100 * (W24 / 0.5 - 1), S24 / Sref, 100 * (S24 / Sref - 1), a24);
   print_message("Couette centre plane, H = 40a: Omega_x / gamma = %.6f (%+.3f%%), "
-                "S_yz / S_inf = %.6f (%+.3f%%), M_ES asymmetry %.1e\n", W40,
-                100 * (W40 / 0.5 - 1), S40 / Sref, 100 * (S40 / Sref - 1), a40);
+                "S_yz / S_inf = %.6f (%+.3f%%), M_ES asymmetry %.1e\n",
+                W40, 100 * (W40 / 0.5 - 1), S40 / Sref, 100 * (S40 / Sref - 1), a40);
   assert_true(fabs(S40 / Sref - 1) < fabs(S24 / Sref - 1));
   assert_true(fabs(S24 / Sref - 1) < 0.02);
   assert_true(fabs(W24 / 0.5 - 1) < 0.005);

@@ -39,7 +39,8 @@ static double profile_error(fcm_channel *ch, const susp_flow *fl, const susp_dom
         chan_point(ch, i, j, k, x);
         susp_flow_velocity(fl, dom, t, x, u);
         const double *p = g + fcm_channel_index(ch, i, j, k);
-        for (int c = 0; c < 3; c++) err = fmax(err, fabs(p[c] - u[c]));
+        for (int c = 0; c < 3; c++)
+          err = fmax(err, fabs(p[c] - u[c]));
       }
   return err;
 }
@@ -112,8 +113,10 @@ static void test_oscillating_schedules(void **state) {
       if (nxl > 0) {
         const double *g = fcm_channel_grid(ch);
         double Q = 0.0;
-        for (int j = 0; j < n[1]; j++) Q += w[j] * g[fcm_channel_index(ch, 0, j, 0) + 2];
-        const double Qref = susp_flow_schedule(&po, t) * po.pressure_gradient * H * H * H / (12 * mu);
+        for (int j = 0; j < n[1]; j++)
+          Q += w[j] * g[fcm_channel_index(ch, 0, j, 0) + 2];
+        const double Qref =
+            susp_flow_schedule(&po, t) * po.pressure_gradient * H * H * H / (12 * mu);
         assert_close(Q, Qref, 1e-14);
       }
     }
@@ -136,7 +139,8 @@ static double mms_error(susp_ctx *ctx, int ny, double *umax_out) {
         double x[3], u[3], f[3];
         chan_point(ch, i, j, k, x);
         chan_mms_eval(&m, x, u, f);
-        for (int c = 0; c < 3; c++) g[fcm_channel_index(ch, i, j, k) + c] = f[c];
+        for (int c = 0; c < 3; c++)
+          g[fcm_channel_index(ch, i, j, k) + c] = f[c];
       }
   assert_int_equal(fcm_channel_solve(ch, NULL, 0.0), 0);
   double err = 0.0, umax = 0.0;
@@ -170,7 +174,8 @@ static void test_manufactured_convergence(void **state) {
     e[i] = mms_error(ctx, nys[i], NULL);
     print_message("N_y = %2d: max |u - u_exact| / max |u| = %.3e\n", nys[i], e[i]);
   }
-  for (int i = 1; i < m && e[i - 1] > 1e-12; i++) assert_true(e[i] < 0.1 * e[i - 1]);
+  for (int i = 1; i < m && e[i - 1] > 1e-12; i++)
+    assert_true(e[i] < 0.1 * e[i - 1]);
   assert_true(e[m - 1] < 1e-13);
   susp_ctx_destroy(&ctx);
 }
@@ -207,7 +212,8 @@ static void test_divergence(void **state) {
         double x[3], u[3], f[3];
         chan_point(ch, i, j, k, x);
         chan_mms_eval(&m, x, u, f);
-        for (int c = 0; c < 3; c++) g[fcm_channel_index(ch, i, j, k) + c] = f[c];
+        for (int c = 0; c < 3; c++)
+          g[fcm_channel_index(ch, i, j, k) + c] = f[c];
       }
   assert_int_equal(fcm_channel_solve(ch, NULL, 0.0), 0);
   /* Chebyshev differentiation matrix entries via the barycentric formula on the nodes. */
@@ -259,10 +265,8 @@ static void test_rejects_periodic_box(void **state) {
 
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_couette_poiseuille),
-      cmocka_unit_test(test_oscillating_schedules),
-      cmocka_unit_test(test_manufactured_convergence),
-      cmocka_unit_test(test_divergence),
+      cmocka_unit_test(test_couette_poiseuille),       cmocka_unit_test(test_oscillating_schedules),
+      cmocka_unit_test(test_manufactured_convergence), cmocka_unit_test(test_divergence),
       cmocka_unit_test(test_rejects_periodic_box),
   };
   return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));

@@ -42,15 +42,19 @@ static void solver_pair_block(fcm_solver *s, const double pos[6], int col0, int 
   const double rad[2] = {1.0, 1.0};
   for (int col = col0; col < col1; col++) {
     double F[6] = {0}, T[6] = {0}, S[10] = {0}, V[6], W[6], E[10];
-    if (col < 3) F[3 + col] = 1.0;
-    else if (col < 6) T[3 + col - 3] = 1.0;
-    else S[5 + col - 6] = 1.0;
+    if (col < 3)
+      F[3 + col] = 1.0;
+    else if (col < 6)
+      T[3 + col - 3] = 1.0;
+    else
+      S[5 + col - 6] = 1.0;
     assert_int_equal(fcm_solver_apply(s, 2, pos, rad, F, T, S, V, W, E), 0);
     for (int r = 0; r < 3; r++) {
       M[r][col] = V[r];
       M[3 + r][col] = W[r];
     }
-    for (int r = 0; r < 5; r++) M[6 + r][col] = E[r];
+    for (int r = 0; r < 5; r++)
+      M[6 + r][col] = E[r];
   }
 }
 
@@ -126,9 +130,11 @@ static void test_pair_vs_maxey_patel(void **state) {
                   Lv[t], e[t], e[t] * pow(Lv[t] / sqrt(15.25), 3));
   }
   print_message("solver at L = 12: relative mobility vs Maxey-Patel rel diff %.6e (lattice "
-                "sum %.6e)\n", esolver, e[0]);
+                "sum %.6e)\n",
+                esolver, e[0]);
   assert_close(esolver, e[0], 1e-8);
-  for (int t = 1; t < 3; t++) assert_true(e[t - 1] / e[t] > 7.0 && e[t - 1] / e[t] < 9.0);
+  for (int t = 1; t < 3; t++)
+    assert_true(e[t - 1] / e[t] > 7.0 && e[t - 1] / e[t] < 9.0);
   assert_true(e[2] < 1e-3);
   susp_ctx_destroy(&ctx);
 }
@@ -183,8 +189,8 @@ static void stresslet_part(double L, double rho, int dir, double *d11, double *d
   const double pos[6] = {c[0], c[1], c[2], c[0] + rho, c[1], c[2]};
   double F[6] = {0}, T[6] = {0}, V[6], W[6], S[10], V0[6];
   F[3 + dir] = 1.0;
-  const fcm_problem pb = {
-      2, pos, rad, F, T, NULL, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET, NULL};
+  const fcm_problem pb = {2,   pos, rad, F, T, NULL, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET,
+                          NULL};
   susp_motion out = {V, W, S, {0}};
   assert_int_equal(fcm_solver_mobility(s, &pb, &out), 0);
   assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
@@ -220,10 +226,12 @@ static void test_far_field_batchelor(void **state) {
   const double r0 = rhos[0] * rhos[0], r1 = rhos[1] * rhos[1];
   const double A = (x11[1] * r1 - x11[0] * r0) / (r1 - r0), d = (x11[0] - A) * r0;
   print_message("x11a: rho^-4 coefficient %.4f (Batchelor -15/4), FCM rho^-6 coefficient "
-                "%.2f\n", A, d);
+                "%.2f\n",
+                A, d);
   assert_rel_close(A, -15.0 / 4.0, 0.03);
   /* y11a has no rho^-4 term: what is left is O(rho^-2) after scaling by rho^4 */
-  for (int t = 0; t < 2; t++) assert_true(fabs(y11[t]) < 0.02 * 15.0 / 4.0);
+  for (int t = 0; t < 2; t++)
+    assert_true(fabs(y11[t]) < 0.02 * 15.0 / 4.0);
 }
 
 int main(int argc, char **argv) {

@@ -28,10 +28,11 @@ static void solve_single(susp_ctx *ctx, double L, const double load[3], int torq
   fcm_solver *s = fcm_test_solver(ctx, Ls, 1.0, 4.0, 1e-14);
   const double pos[3] = {0.37 * L, 0.61 * L + 0.013, 0.2 * L - 0.29}, a = 1.0;
   double vel[3], omg[3];
-  assert_int_equal(fcm_solver_apply(s, 1, pos, &a, torque ? NULL : load, torque ? load : NULL,
-                                    NULL, vel, omg, strain),
+  assert_int_equal(fcm_solver_apply(s, 1, pos, &a, torque ? NULL : load, torque ? load : NULL, NULL,
+                                    vel, omg, strain),
                    0);
-  for (int k = 0; k < 3; k++) out[k] = torque ? omg[k] : vel[k];
+  for (int k = 0; k < 3; k++)
+    out[k] = torque ? omg[k] : vel[k];
   fcm_solver_destroy(&s);
 }
 
@@ -45,7 +46,8 @@ static void test_translation_vs_lattice_sum(void **state) {
     solve_single(ctx, L, F, 0, V, E);
     fcm_ref_matrix(Ls, 1.0, 1.0, 1.0, r0, M);
     for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) Vref[i] += M[i][j] * F[j];
+      for (int j = 0; j < 3; j++)
+        Vref[i] += M[i][j] * F[j];
     const double err = fcm_test_rel_diff(V, Vref, 3);
     print_message("a/L = %.2f: 6 pi mu a V_x/F_x = %.12f, lattice sum %.12f, rel err %.2e\n",
                   ratios[t], V[0] * 6 * M_PI, Vref[0] * 6 * M_PI, err);
@@ -85,7 +87,8 @@ static void test_rotation_vs_lattice_sum(void **state) {
     solve_single(ctx, L, T, 1, W, E);
     fcm_ref_matrix(Ls, 1.0, 1.0, 1.0, r0, M);
     for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) Wref[i] += M[3 + i][3 + j] * T[j];
+      for (int j = 0; j < 3; j++)
+        Wref[i] += M[3 + i][3 + j] * T[j];
     const double err = fcm_test_rel_diff(W, Wref, 3);
     const double closed = 1.0 - 4.0 * M_PI / 3.0 * x * x * x;
     print_message("a/L = %.2f: 8 pi mu a^3 Omega_y/T_y = %.12f, lattice %.12f, closed form "
@@ -94,7 +97,8 @@ static void test_rotation_vs_lattice_sum(void **state) {
     assert_true(err < 1e-8);
     assert_close(8.0 * M_PI * M[4][4], closed, 1e-9);
     /* Torqued sphere: Omega parallel to T, same sign (the sign trap of METHOD.md §1). */
-    for (int k = 0; k < 3; k++) assert_true(W[k] * T[k] > 0.0);
+    for (int k = 0; k < 3; k++)
+      assert_true(W[k] * T[k] > 0.0);
     /* ... and no strain: the torque enters G antisymmetrically only. */
     assert_true(fcm_test_norm(E, 5) < 1e-10 * fcm_test_norm(W, 3));
   }

@@ -30,13 +30,15 @@ static void solve5(double A[5][5], double b[5], double x[5]) {
     b[p] = t;
     for (int r = c + 1; r < 5; r++) {
       const double f = A[r][c] / A[c][c];
-      for (int k = c; k < 5; k++) A[r][k] -= f * A[c][k];
+      for (int k = c; k < 5; k++)
+        A[r][k] -= f * A[c][k];
       b[r] -= f * b[c];
     }
   }
   for (int r = 4; r >= 0; r--) {
     double s = b[r];
-    for (int k = r + 1; k < 5; k++) s -= A[r][k] * x[k];
+    for (int k = r + 1; k < 5; k++)
+      s -= A[r][k] * x[k];
     x[r] = s / A[r][r];
   }
 }
@@ -57,15 +59,15 @@ static void lattice_stresslet(double L, const double Einf[5], double S[5]) {
   fcm_ref_columns(Ls, 1.0, 1.0, 1.0, r0, 6, 11, M);
   for (int i = 0; i < 5; i++) {
     b[i] = -Einf[i];
-    for (int j = 0; j < 5; j++) K[i][j] = M[6 + i][6 + j];
+    for (int j = 0; j < 5; j++)
+      K[i][j] = M[6 + i][6 + j];
   }
   solve5(K, b, S);
 }
 
 /* Mobility solve of one sphere in the flow u = A x with the given effects. */
-static void solve_in_flow(susp_ctx *ctx, double L, const double A[9], unsigned effects,
-                          double V[3], double W[3], double S[5],
-                          susp_solver_stats *st) {
+static void solve_in_flow(susp_ctx *ctx, double L, const double A[9], unsigned effects, double V[3],
+                          double W[3], double S[5], susp_solver_stats *st) {
   const double Ls[3] = {L, L, L};
   fcm_solver *s = fcm_test_solver(ctx, Ls, 1.0, 4.0, 1e-14);
   const double pos[3] = {0.31 * L, 0.55 * L, 0.72 * L}, a = 1.0, F[3] = {0, 0, 0};
@@ -89,8 +91,7 @@ static void test_strain_vs_lattice_sum(void **state) {
       const double L = t ? 16.0 : 8.0;
       double V[3], W[3], S[5], Sref[5], E[5];
       susp_solver_stats st;
-      solve_in_flow(ctx, L, flows[f], SUSP_EFFECT_STRESSLET | SUSP_EFFECT_ROTATION, V, W, S,
-                    &st);
+      solve_in_flow(ctx, L, flows[f], SUSP_EFFECT_STRESSLET | SUSP_EFFECT_ROTATION, V, W, S, &st);
       strain_of(flows[f], E);
       lattice_stresslet(L, E, Sref);
       const double err = fcm_test_rel_diff(S, Sref, 5);
@@ -120,13 +121,16 @@ static void test_strain_dilute_limit(void **state) {
     for (int t = 0; t < 3; t++) {
       double S[5], Sd[5];
       lattice_stresslet(Lv[t], E, S);
-      for (int k = 0; k < 5; k++) Sd[k] = 20.0 / 3.0 * M_PI * E[k];
+      for (int k = 0; k < 5; k++)
+        Sd[k] = 20.0 / 3.0 * M_PI * E[k];
       dev[t] = fcm_test_rel_diff(S, Sd, 5);
-      print_message("flow %d, a/L = %.4f: |S - (20/3) pi mu a^3 E| / |.| = %.3e, x (L/a)^3 = %.4f\n",
-                    f, 1.0 / Lv[t], dev[t], dev[t] * pow(Lv[t], 3));
+      print_message(
+          "flow %d, a/L = %.4f: |S - (20/3) pi mu a^3 E| / |.| = %.3e, x (L/a)^3 = %.4f\n", f,
+          1.0 / Lv[t], dev[t], dev[t] * pow(Lv[t], 3));
     }
     /* Third-order convergence: each doubling of L divides the deviation by about 8. */
-    for (int t = 1; t < 3; t++) assert_true(dev[t - 1] / dev[t] > 7.0 && dev[t - 1] / dev[t] < 9.0);
+    for (int t = 1; t < 3; t++)
+      assert_true(dev[t - 1] / dev[t] > 7.0 && dev[t - 1] / dev[t] < 9.0);
     assert_true(dev[2] < 1e-3);
   }
 }
@@ -168,13 +172,14 @@ static void test_torque_with_constraint(void **state) {
   double V[3], W[3], S[5], M[11][11];
   const double r0[3] = {0, 0, 0};
   fcm_ref_matrix(Ls, 1.0, 1.0, 1.0, r0, M);
-  const fcm_problem pb = {
-      1, pos, &a, F, T, NULL, SUSP_EFFECT_STRESSLET | SUSP_EFFECT_ROTATION, NULL};
+  const fcm_problem pb = {1,   pos, &a, F, T, NULL, SUSP_EFFECT_STRESSLET | SUSP_EFFECT_ROTATION,
+                          NULL};
   susp_motion out = {V, W, S, {0}};
   assert_int_equal(fcm_solver_mobility(s, &pb, &out), 0);
   assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
   assert_true(fcm_test_norm(S, 5) < 1e-10);
-  for (int k = 0; k < 3; k++) assert_rel_close(W[k], M[3 + k][3 + k] * T[k], 1e-8);
+  for (int k = 0; k < 3; k++)
+    assert_rel_close(W[k], M[3 + k][3 + k] * T[k], 1e-8);
   fcm_solver_destroy(&s);
   susp_ctx_destroy(&ctx);
 }

@@ -29,7 +29,8 @@ static void random_config(int n, double L, unsigned long long seed, double *pos,
   for (int i = 0; i < n; i++) {
     for (int tries = 0;; tries++) {
       rad[i] = 0.8 + 0.4 * rnd(&st);
-      for (int k = 0; k < 3; k++) pos[3 * i + k] = L * rnd(&st);
+      for (int k = 0; k < 3; k++)
+        pos[3 * i + k] = L * rnd(&st);
       int ok = 1;
       for (int j = 0; j < i && ok; j++) {
         double d2 = 0.0;
@@ -46,18 +47,19 @@ static void random_config(int n, double L, unsigned long long seed, double *pos,
 }
 
 /* y = M x for x = (F [n][3], T [n][3], S [n][5]) packed as [11 n]; y = (V, Omega, -E). */
-static void grand_apply(fcm_solver *s, int n, const double *pos, const double *rad,
-                        const double *x, double *y) {
-  assert_int_equal(fcm_solver_apply(s, n, pos, rad, x, x + 3 * n, x + 6 * n, y, y + 3 * n,
-                                    y + 6 * n),
-                   0);
-  for (int k = 6 * n; k < 11 * n; k++) y[k] = -y[k];
+static void grand_apply(fcm_solver *s, int n, const double *pos, const double *rad, const double *x,
+                        double *y) {
+  assert_int_equal(
+      fcm_solver_apply(s, n, pos, rad, x, x + 3 * n, x + 6 * n, y, y + 3 * n, y + 6 * n), 0);
+  for (int k = 6 * n; k < 11 * n; k++)
+    y[k] = -y[k];
 }
 
 /* x . y with the Frobenius pairing for the stresslet block (S : E over all 9 components). */
 static double pairing(int n, const double *x, const double *y) {
   double s = 0.0;
-  for (int k = 0; k < 6 * n; k++) s += x[k] * y[k];
+  for (int k = 0; k < 6 * n; k++)
+    s += x[k] * y[k];
   for (int i = 0; i < n; i++) {
     const double *a = x + 6 * n + 5 * i, *b = y + 6 * n + 5 * i;
     s += a[0] * b[0] + a[3] * b[3] + (a[0] + a[3]) * (b[0] + b[3]) +
@@ -106,14 +108,17 @@ static void test_matrix_positive_definite(void **state) {
   fcm_solver *s = fcm_test_solver(ctx, Ls, 0.8, 2.0, 1e-10);
   double pos[15], rad[5];
   random_config(n, L, 7, pos, rad);
-  double *M = calloc((size_t)m * m, sizeof *M), *x = calloc(m, sizeof *x), *y = calloc(m, sizeof *y);
+  double *M = calloc((size_t)m * m, sizeof *M), *x = calloc(m, sizeof *x),
+         *y = calloc(m, sizeof *y);
   /* Gram matrix G_ij = pairing(e_i, M e_j): symmetric and positive definite exactly when M
    * is self-adjoint and positive for the pairing. */
   for (int j = 0; j < m; j++) {
-    for (int k = 0; k < m; k++) x[k] = (k == j);
+    for (int k = 0; k < m; k++)
+      x[k] = (k == j);
     grand_apply(s, n, pos, rad, x, y);
     for (int i = 0; i < m; i++) {
-      for (int k = 0; k < m; k++) x[k] = (k == i);
+      for (int k = 0; k < m; k++)
+        x[k] = (k == i);
       M[(size_t)i * m + j] = pairing(n, x, y);
     }
   }
@@ -127,14 +132,16 @@ static void test_matrix_positive_definite(void **state) {
   double minpiv = INFINITY;
   for (int k = 0; k < m; k++) {
     double d = M[(size_t)k * m + k];
-    for (int p = 0; p < k; p++) d -= M[(size_t)k * m + p] * M[(size_t)k * m + p];
+    for (int p = 0; p < k; p++)
+      d -= M[(size_t)k * m + p] * M[(size_t)k * m + p];
     assert_true(d > 0.0);
     minpiv = fmin(minpiv, d);
     d = sqrt(d);
     M[(size_t)k * m + k] = d;
     for (int i = k + 1; i < m; i++) {
       double v = M[(size_t)i * m + k];
-      for (int p = 0; p < k; p++) v -= M[(size_t)i * m + p] * M[(size_t)k * m + p];
+      for (int p = 0; p < k; p++)
+        v -= M[(size_t)i * m + p] * M[(size_t)k * m + p];
       M[(size_t)i * m + k] = v / d;
     }
   }
@@ -165,15 +172,17 @@ static double translation_change(susp_ctx *ctx, double ppr) {
   for (int t = 0; t < 2; t++) {
     if (t)
       for (int i = 0; i < n; i++)
-        for (int k = 0; k < 3; k++) pos[3 * i + k] += (0.31 + 0.16 * k) * h[k];
-    const fcm_problem pb = {
-        n, pos, rad, F, T, A, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET, NULL};
+        for (int k = 0; k < 3; k++)
+          pos[3 * i + k] += (0.31 + 0.16 * k) * h[k];
+    const fcm_problem pb = {n,   pos, rad, F, T, A, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET,
+                            NULL};
     susp_motion out = {V[t], W[t], S[t], {0}};
     assert_int_equal(fcm_solver_warm_start_set(s, 0, NULL), 0);
     assert_int_equal(fcm_solver_mobility(s, &pb, &out), 0);
     assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
     /* u_inf = A x moves with the particles: remove it from the comparison. */
-    for (int i = 0; i < n; i++) V[t][3 * i] -= pos[3 * i + 1];
+    for (int i = 0; i < n; i++)
+      V[t][3 * i] -= pos[3 * i + 1];
   }
   const double dv = fcm_test_rel_diff(V[1], V[0], 3 * n), dw = fcm_test_rel_diff(W[1], W[0], 3 * n);
   const double ds = fcm_test_rel_diff(S[1], S[0], 5 * n);

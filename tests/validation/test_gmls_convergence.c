@@ -1,8 +1,9 @@
 /* GMLS h-convergence of the standard operators (METHOD.md §2): a k-th derivative of a degree-m
  * fit converges at order m + 1 - k (value m + 1, gradient/div/curl m, Laplacian m - 1), on
- * Cartesian and jittered clouds, m = 2, 3, 4 (curl curl on the vector clones: m - 1). Field: Im exp(z . x) (exact derivatives).
- * Rates are least-squares slopes over h = 1/14 .. 1/40 of the RMS error (targets within 0.15 of the centre, so
- * the supports stay inside [0,1]^3); the test asserts rate >= expected - 0.3. */
+ * Cartesian and jittered clouds, m = 2, 3, 4 (curl curl on the vector clones: m - 1). Field: Im
+ * exp(z . x) (exact derivatives). Rates are least-squares slopes over h = 1/14 .. 1/40 of the RMS
+ * error (targets within 0.15 of the centre, so the supports stay inside [0,1]^3); the test asserts
+ * rate >= expected - 0.3. */
 #include "gmls_test_util.h"
 
 static void study(gmls_basis basis, int m, double jitter, const gmls_op *ops, int nops,
@@ -15,7 +16,8 @@ static void study(gmls_basis basis, int m, double jitter, const gmls_op *ops, in
   double err[TU_MAX_RES][8], emax[TU_MAX_RES][8];
   tu_convergence(ctx, &c, err, emax);
   char name[64];
-  snprintf(name, sizeof(name), "3D %s %s", gmls_basis_name(basis), jitter > 0 ? "jittered" : "cartesian");
+  snprintf(name, sizeof(name), "3D %s %s", gmls_basis_name(basis),
+           jitter > 0 ? "jittered" : "cartesian");
   tu_report(name, &c, err, emax, expect, 0.3);
   susp_ctx_destroy(&ctx);
 }
@@ -38,10 +40,22 @@ static void vector_ops(double jitter) {
   }
 }
 
-static void test_scalar_cartesian(void **state) { (void)state; scalar_ops(0.0); }
-static void test_scalar_jittered(void **state) { (void)state; scalar_ops(0.5); }
-static void test_vector_cartesian(void **state) { (void)state; vector_ops(0.0); }
-static void test_vector_jittered(void **state) { (void)state; vector_ops(0.5); }
+static void test_scalar_cartesian(void **state) {
+  (void)state;
+  scalar_ops(0.0);
+}
+static void test_scalar_jittered(void **state) {
+  (void)state;
+  scalar_ops(0.5);
+}
+static void test_vector_cartesian(void **state) {
+  (void)state;
+  vector_ops(0.0);
+}
+static void test_vector_jittered(void **state) {
+  (void)state;
+  vector_ops(0.5);
+}
 
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {

@@ -23,7 +23,8 @@ static void moments(const gmls_cloud *s, const double c[3], double *area, double
   *exn = 0;
   for (int k = 0; k < 3; k++) {
     *en = fmax(*en, fabs(n[k]) / (4 * M_PI * R * R));
-    for (int l = 0; l < 3; l++) *exn = fmax(*exn, fabs(xn[k][l] - (k == l) * V) / V);
+    for (int l = 0; l < 3; l++)
+      *exn = fmax(*exn, fabs(xn[k][l] - (k == l) * V) / V);
   }
 }
 
@@ -63,7 +64,8 @@ static void test_sphere_quadrature(void **state) {
   const double rn = -(5 * sxyn - sx * syn) / (5 * sxx - sx * sx);
   const double rx = -(5 * sxyx - sx * syx) / (5 * sxx - sx * sx);
   printf("  least-squares rates in n: int n %.2f, int x n %.2f (relative area error %.1e: "
-         "round-off)\n", rn, rx, ea[4]);
+         "round-off)\n",
+         rn, rx, ea[4]);
   assert_true(ea[4] < 1e-12);
   assert_true(rn >= 1.0 && rx >= 1.0);
   susp_ctx_destroy(&ctx);

@@ -19,7 +19,8 @@ static void study(gmls_basis basis, int m, double jitter, int divfree_data, cons
   double err[TU_MAX_RES][8], emax[TU_MAX_RES][8];
   tu_convergence(ctx, &c, err, emax);
   char name[64];
-  snprintf(name, sizeof(name), "3D %s %s", gmls_basis_name(basis), jitter > 0 ? "jittered" : "cartesian");
+  snprintf(name, sizeof(name), "3D %s %s", gmls_basis_name(basis),
+           jitter > 0 ? "jittered" : "cartesian");
   tu_report(name, &c, err, emax, expect, 0.3);
   susp_ctx_destroy(&ctx);
 }
@@ -50,16 +51,31 @@ static void curlcurl_clones(double jitter) {
   }
 }
 
-static void test_divfree_cartesian(void **state) { (void)state; divfree(0.0); }
-static void test_divfree_jittered(void **state) { (void)state; divfree(0.5); }
-static void test_staggered_cartesian(void **state) { (void)state; staggered(GMLS_BASIS_STAGGERED, 0.0); }
-static void test_staggered_jittered(void **state) { (void)state; staggered(GMLS_BASIS_STAGGERED, 0.5); }
+static void test_divfree_cartesian(void **state) {
+  (void)state;
+  divfree(0.0);
+}
+static void test_divfree_jittered(void **state) {
+  (void)state;
+  divfree(0.5);
+}
+static void test_staggered_cartesian(void **state) {
+  (void)state;
+  staggered(GMLS_BASIS_STAGGERED, 0.0);
+}
+static void test_staggered_jittered(void **state) {
+  (void)state;
+  staggered(GMLS_BASIS_STAGGERED, 0.5);
+}
 /* The general vector form of eq. 7.1.4 (pivoted QR): the same order m */
 static void test_staggered_vector_jittered(void **state) {
   (void)state;
   staggered(GMLS_BASIS_STAGGERED_VECTOR, 0.5);
 }
-static void test_curlcurl_clones_jittered(void **state) { (void)state; curlcurl_clones(0.5); }
+static void test_curlcurl_clones_jittered(void **state) {
+  (void)state;
+  curlcurl_clones(0.5);
+}
 
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {

@@ -57,19 +57,22 @@ static double sphere_err(susp_ctx *ctx, int n, int m, gmls_op op, double *hout) 
   }
   const int nt = 40;
   gmls_params p;
-  gmls_params_default(3, op == GMLS_OP_STAG_LAPLACIAN ? GMLS_BASIS_STAGGERED : GMLS_BASIS_SCALAR, m, &p);
+  gmls_params_default(3, op == GMLS_OP_STAG_LAPLACIAN ? GMLS_BASIS_STAGGERED : GMLS_BASIS_SCALAR, m,
+                      &p);
   const gmls_op ops[] = {op};
   gmls_stencils *s = NULL;
   const int stride = sur.n / nt;
   double *tx = malloc(sizeof(double) * 3 * nt);
-  for (int t = 0; t < nt; t++) memcpy(tx + 3 * t, sur.x + 3 * (t * stride), sizeof(double) * 3);
+  for (int t = 0; t < nt; t++)
+    memcpy(tx + 3 * t, sur.x + 3 * (t * stride), sizeof(double) * 3);
   const int rc = gmls_stencils_compute(ctx, &p, &cl, nt, tx, ops, 1, &s);
   if (rc) susp_error_print(ctx);
   assert_int_equal(rc, 0);
   tfield f;
   tfield_default(&f, 0);
   double *u = malloc(sizeof(double) * cl.n);
-  for (int j = 0; j < cl.n; j++) u[j] = tu_d1(tfield_deriv, &f, 0, -1, cl.x + 3 * j, 3);
+  for (int j = 0; j < cl.n; j++)
+    u[j] = tu_d1(tfield_deriv, &f, 0, -1, cl.x + 3 * j, 3);
   const gmls_csr *a = gmls_stencils_op(s, op);
   const int nout = a->nrows / nt;
   double *y = malloc(sizeof(double) * a->nrows), e2 = 0.0;

@@ -36,7 +36,8 @@ static double slab_deviation(const susp_domain *dom, const susp_particles *p, in
     mean += phis[s] / nslab;
   }
   if (phi_mean <= 0.0) phi_mean = mean;
-  for (int s = 0; s < nslab && s < 16; s++) worst = fmax(worst, fabs(phis[s] / phi_mean - 1.0));
+  for (int s = 0; s < nslab && s < 16; s++)
+    worst = fmax(worst, fabs(phis[s] / phi_mean - 1.0));
   return worst;
 }
 
@@ -46,7 +47,8 @@ static double brute_min_gap(const susp_domain *dom, const susp_particles *p) {
   for (int i = 0; i < p->n; i++)
     for (int j = i + 1; j < p->n; j++) {
       double d[3];
-      for (int k = 0; k < 3; k++) d[k] = p->pos[3 * j + k] - p->pos[3 * i + k];
+      for (int k = 0; k < 3; k++)
+        d[k] = p->pos[3 * j + k] - p->pos[3 * i + k];
       susp_domain_min_image(dom, d);
       const double s = p->radius[i] + p->radius[j];
       g = fmin(g, (sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - s) / (0.5 * s));
@@ -110,7 +112,9 @@ static const double Q6_RANDOM_BOUND = 0.1;
  * spheres; a generated (non-equilibrium) packing is allowed S(0) <= 0.1, and the largest of
  * the slabs tested must stay within 4 standard deviations. A seeding bias or wall layering
  * shows as a systematic deviation well above this. */
-static double uniform_tol(double n_region) { return 4.0 * sqrt(0.1 / n_region); }
+static double uniform_tol(double n_region) {
+  return 4.0 * sqrt(0.1 / n_region);
+}
 
 typedef struct box_case {
   double phi, L;
@@ -133,10 +137,12 @@ static void run_box(const box_case *bc) {
   long nb;
   assert_int_equal(susp_packing_q6(ctx, &dom, p, 1.2, &q6, &nb), 0);
   double dev = 0.0;
-  for (int k = 0; k < 3; k++) dev = fmax(dev, slab_deviation(&dom, p, k, 0, bc->L, 5, phi));
+  for (int k = 0; k < 3; k++)
+    dev = fmax(dev, slab_deviation(&dom, p, k, 0, bc->L, 5, phi));
   printf("# box phi %.3f: n %d phi %.5f min_gap %.3e s %.3f iters %ld rebuilds %ld time %.2f s "
-         "Q6 %.4f (%ld bonds) slab dev %.4f\n", bc->phi, st.n, st.phi, st.min_gap,
-         st.seed_radius_factor, st.relax_iterations, st.rebuilds, st.seconds, q6, nb, dev);
+         "Q6 %.4f (%ld bonds) slab dev %.4f\n",
+         bc->phi, st.n, st.phi, st.min_gap, st.seed_radius_factor, st.relax_iterations, st.rebuilds,
+         st.seconds, q6, nb, dev);
   assert_close(st.phi, phi, 1e-12);
   assert_true(fabs(phi - bc->phi) <= 0.01 * bc->phi);
   const double g = brute_min_gap(&dom, p);
@@ -183,10 +189,11 @@ static void test_channel_phi040(void **state) {
     assert_true(susp_domain_wall_distance(&dom, p->pos + 3 * i) - p->radius[i] >= 1e-3);
   const double n_slab = 0.4 * 20 * 10 * 20 / 5 / (4.0 / 3.0 * M_PI);
   const double dev = slab_deviation(&dom, p, 1, 3, 13, 5, 0.0); /* core mean: the wall layers */
-  printf("# channel: n %d phi %.4f min gap %.3e wall gap %.3e core y-slab dev %.4f %.2f s\n",
-         st.n, phi, st.min_gap, st.min_wall_gap, dev, st.seconds);
+  printf("# channel: n %d phi %.4f min gap %.3e wall gap %.3e core y-slab dev %.4f %.2f s\n", st.n,
+         phi, st.min_gap, st.min_wall_gap, dev, st.seconds);
   assert_true(dev < uniform_tol(n_slab));
-  assert_true(slab_deviation(&dom, p, 2, 0, 20, 5, phi) < uniform_tol(0.4 * 20 * 16 * 4 / (4.0 / 3.0 * M_PI)));
+  assert_true(slab_deviation(&dom, p, 2, 0, 20, 5, phi) <
+              uniform_tol(0.4 * 20 * 16 * 4 / (4.0 / 3.0 * M_PI)));
   susp_particles_destroy(&p);
   susp_ctx_destroy(&ctx);
 }
@@ -226,14 +233,16 @@ static void test_cylinder_cloud_phi040(void **state) {
     if (f < 1) count[(int)(3 * f)]++;
   }
   printf("# cylinder cloud: n %d phi %.4f (after inflation %.4f) R_eff %.3f min gap %.3e "
-         "core annuli %d %d %d, %.2f s\n", st.n, st.phi, st.phi_inflated, st.cloud_radius,
-         st.min_gap, count[0], count[1], count[2], st.seconds);
+         "core annuli %d %d %d, %.2f s\n",
+         st.n, st.phi, st.phi_inflated, st.cloud_radius, st.min_gap, count[0], count[1], count[2],
+         st.seconds);
   assert_close(st.phi, phi, 1e-12);
   assert_close(st.cloud_radius, r_eff, 1e-12);
   assert_true(fabs(phi - 0.4) <= 0.004);
   assert_true(brute_min_gap(&dom, p) >= par.min_gap * (1 - 1e-9));
   const double mean = (count[0] + count[1] + count[2]) / 3.0;
-  for (int b = 0; b < 3; b++) assert_true(fabs(count[b] / mean - 1) < uniform_tol(mean));
+  for (int b = 0; b < 3; b++)
+    assert_true(fabs(count[b] / mean - 1) < uniform_tol(mean));
   susp_particles_destroy(&p);
   susp_ctx_destroy(&ctx);
 }
@@ -299,8 +308,8 @@ static void test_sphere_cloud(void **state) {
   susp_particles *p = NULL;
   susp_packing_stats st;
   assert_int_equal(susp_packing_generate(ctx, &dom, &par, &p, &st), 0);
-  printf("# sphere cloud: n %d phi %.4f (after inflation %.4f) R_eff %.3f, %.2f s\n", st.n,
-         st.phi, st.phi_inflated, st.cloud_radius, st.seconds);
+  printf("# sphere cloud: n %d phi %.4f (after inflation %.4f) R_eff %.3f, %.2f s\n", st.n, st.phi,
+         st.phi_inflated, st.cloud_radius, st.seconds);
   assert_true(fabs(st.phi - 0.45) <= 0.0045);
   assert_true(brute_min_gap(&dom, p) >= par.min_gap * (1 - 1e-9));
   susp_particles_destroy(&p);

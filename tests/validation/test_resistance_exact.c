@@ -12,7 +12,9 @@
 #include "susp_test.h"
 
 /* the shared fixture (tests/support/resistance_test.h) with 200 terms */
-static const fixture *get(void **state) { return res_fixture_get(state, 200); }
+static const fixture *get(void **state) {
+  return res_fixture_get(state, 200);
+}
 
 /* Stimson & Jeffery (1926) eq. for the drag on each of two equal spheres, cosh a = 1 + xi/2. */
 static double stimson_jeffery(double xi) {
@@ -50,7 +52,7 @@ static void jeffery_rotation(double l, double xi, double *x11, double *x12) {
     s11 += w * exp(-(2.0 * n + 1.0) * a) / den;
     s12 += w * exp(-(2.0 * n + 1.0) * (a + b)) / den;
   }
-  *x11 = 4.0 * c * c * c * s11;                         /* T1 / (8 pi a1^3 W1) */
+  *x11 = 4.0 * c * c * c * s11;                       /* T1 / (8 pi a1^3 W1) */
   *x12 = -32.0 * c * c * c * s12 / pow(1.0 + l, 3.0); /* T1 / (pi (a1+a2)^3 W2) */
 }
 
@@ -84,8 +86,9 @@ static void test_xc_exact(void **state) {
       jeffery_rotation(ls[il], gaps[i], &e11, &e12);
       jeffery_rotation(1.0 / ls[il], gaps[i], &e22, &e21);
       print_message("lambda %g xi %g: X11C %.3e X22C %.3e X12C %.3e X21C %.3e\n", ls[il], gaps[i],
-                    v.v[SUSP_RES_XC][SUSP_RES_11] / e11 - 1, v.v[SUSP_RES_XC][SUSP_RES_22] / e22 - 1,
-                    v.v[SUSP_RES_XC][SUSP_RES_12] - e12, v.v[SUSP_RES_XC][SUSP_RES_21] - e21);
+                    v.v[SUSP_RES_XC][SUSP_RES_11] / e11 - 1,
+                    v.v[SUSP_RES_XC][SUSP_RES_22] / e22 - 1, v.v[SUSP_RES_XC][SUSP_RES_12] - e12,
+                    v.v[SUSP_RES_XC][SUSP_RES_21] - e21);
       assert_rel_close(v.v[SUSP_RES_XC][SUSP_RES_11], e11, 1e-5);
       assert_rel_close(v.v[SUSP_RES_XC][SUSP_RES_22], e22, 1e-5);
       /* X12C -> 0 like xi log xi relative to O(0.1): compare absolutely to 1e-5 */
@@ -119,8 +122,8 @@ static void test_overlap(void **state) {
           if (!(fabs(s.v[fam][m] - a.v[fam][m]) <= tol)) {
             char key[8];
             susp_res_key((susp_res_family)fam, m, key);
-            fail_msg("lambda %g xi %g %s: series %.8g asymptotic %.8g (tol %.2g)", ls[il], xi,
-                     key, s.v[fam][m], a.v[fam][m], tol);
+            fail_msg("lambda %g xi %g %s: series %.8g asymptotic %.8g (tol %.2g)", ls[il], xi, key,
+                     s.v[fam][m], a.v[fam][m], tol);
           }
         }
       }
@@ -195,7 +198,8 @@ static void test_zm_lamb(void **state) {
     susp_res_values v;
     assert_int_equal(susp_res_pair_series(f->ctx, p, ref[i][0] - 2.0, 0, &v), 0);
     print_message("s %.1f: Z11M %.9f (ref %.9f) Z12M %.9f (ref %.9f)\n", ref[i][0],
-                  v.v[SUSP_RES_ZM][SUSP_RES_11], ref[i][1], v.v[SUSP_RES_ZM][SUSP_RES_12], ref[i][2]);
+                  v.v[SUSP_RES_ZM][SUSP_RES_11], ref[i][1], v.v[SUSP_RES_ZM][SUSP_RES_12],
+                  ref[i][2]);
     assert_close(v.v[SUSP_RES_ZM][SUSP_RES_11], ref[i][1], 1e-5);
     assert_close(v.v[SUSP_RES_ZM][SUSP_RES_12], ref[i][2], 1e-5);
     assert_close(v.v[SUSP_RES_YM][SUSP_RES_11], ref[i][3], 1e-7);
@@ -220,17 +224,17 @@ static void test_seed_tables(void **state) {
     int fam;
     double conv, tol, v[4];
   } rows[] = {
-      {1.0, SUSP_RES_XA, 1.0, 2e-4, {0.99538, -0.3502, 0.99538, -0.3502}},     /* A.7 */
+      {1.0, SUSP_RES_XA, 1.0, 2e-4, {0.99538, -0.3502, 0.99538, -0.3502}}, /* A.7 */
       {0.5, SUSP_RES_XA, 1.0, 2e-4, {1.0881, -0.29574, 0.80828, -0.29574}},
-      {1.0, SUSP_RES_YA, 1.0, 2e-4, {0.99832, -0.27366, 0.99832, -0.27366}},   /* A.8 */
+      {1.0, SUSP_RES_YA, 1.0, 2e-4, {0.99832, -0.27366, 0.99832, -0.27366}}, /* A.8 */
       {0.5, SUSP_RES_YA, 1.0, 2e-4, {1.0193, -0.22456, 0.90088, -0.22456}},
       {1.0, SUSP_RES_YB, 1.5, 2e-4, {0.15931, -0.0011131, 0.15931, -0.0011131}}, /* A.9 */
       {0.5, SUSP_RES_YB, 1.5, 2e-4, {0.080032, 0.0545, 0.26774, -0.045709}},
-      {1.0, SUSP_RES_XC, 1.0, 2e-4, {1.0518, -0.15026, 1.0518, -0.15026}},     /* A.10 */
+      {1.0, SUSP_RES_XC, 1.0, 2e-4, {1.0518, -0.15026, 1.0518, -0.15026}}, /* A.10 */
       {0.5, SUSP_RES_XC, 1.0, 2e-4, {1.0208, -0.10553, 1.094, -0.10553}},
       {1.0, SUSP_RES_YC, 1.0, 5e-4, {0.70281, -0.027455, 0.70281, -0.027455}}, /* A.11 */
       {0.5, SUSP_RES_YC, 1.0, 4e-3, {0.84668, -0.034579, 0.48757, -0.035169}},
-      {1.0, SUSP_RES_XG, 1.5, 2e-4, {-0.31287, 0.13026, -0.31287, 0.13026}},  /* A.12 */
+      {1.0, SUSP_RES_XG, 1.5, 2e-4, {-0.31287, 0.13026, -0.31287, 0.13026}}, /* A.12 */
       {0.5, SUSP_RES_XG, 1.5, 2e-4, {-0.051763, -0.091151, -0.52012, 0.15255}},
       {1.0, SUSP_RES_YG, 1.5, 2e-4, {-0.094061, 0.068296, -0.094061, 0.068296}}, /* A.13 */
       {0.5, SUSP_RES_YG, 1.5, 2e-4, {-0.048069, 0.045319, -0.21958, 0.08281}},

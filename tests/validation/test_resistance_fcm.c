@@ -9,7 +9,9 @@
 #include "susp_test.h"
 
 /* the shared fixture (tests/support/resistance_test.h) with 150 terms */
-static const fixture *get(void **state) { return res_fixture_get(state, 150); }
+static const fixture *get(void **state) {
+  return res_fixture_get(state, 150);
+}
 
 static void test_fcm_values(void **state) {
   const fixture *f = get(state);
@@ -84,7 +86,6 @@ static void test_table(void **state) {
   susp_res_pair_destroy(&p);
   susp_res_table_destroy(&t);
 }
-
 
 /* The seed's 11-term far-field series (App. A.3) at lambda = 1, xi = 0.2: METHOD.md sec. 1c
  * quotes X11A = 2.14 there (against the exact 2.64); far apart it matches the exact sum. */
@@ -169,12 +170,14 @@ static double seed_worst(susp_ctx *ctx, const seed_fit_row *rows, int n, double 
  * two gap variables coincide); with our gap 2h/(a1+a2) it is off by more than 10%. */
 static void test_seed_gap_convention(void **state) {
   const fixture *f = get(state);
-  int n1 = (int)(sizeof seed_a1 / sizeof seed_a1[0]), n6 = (int)(sizeof seed_a6 / sizeof seed_a6[0]);
+  int n1 = (int)(sizeof seed_a1 / sizeof seed_a1[0]),
+      n6 = (int)(sizeof seed_a6 / sizeof seed_a6[0]);
   double w1 = seed_worst(f->ctx, seed_a1, n1, 1.0, 1.0);
   double w6 = seed_worst(f->ctx, seed_a6, n6, 0.5, 1.0);
   double w6s = seed_worst(f->ctx, seed_a6, n6, 0.5, 2.0 / 1.5);
   print_message("seed fits vs closed form (A, C rows, xi_s 0..0.8): A.1 %.2e; A.6 with our gap "
-                "%.3f, with h/a_large %.2e\n", w1, w6, w6s);
+                "%.3f, with h/a_large %.2e\n",
+                w1, w6, w6s);
   assert_true(w1 < 7e-3);  /* docs/resistance.md: Table A.1 within 0.7% */
   assert_true(w6s < 7e-3); /* as good as A.1 */
   assert_true(w6 > 0.1);
@@ -232,10 +235,10 @@ static void test_seed_yh(void **state) {
     double t = dxa / dxa0; /* the fit-residual shape */
     /* what the coefficients' rounding allows for d - d0 t (both rows and the template) */
     double ex = seed_round_bound(xa11, xs) + fabs(t) * seed_round_bound(xa11, 0.0);
-    double e11 = seed_round_bound(y11, xs) + fabs(t) * seed_round_bound(y11, 0.0) +
-                 fabs(d0[0] / dxa0) * ex;
-    double e22 = seed_round_bound(y22, xs) + fabs(t) * seed_round_bound(y22, 0.0) +
-                 fabs(d0[3] / dxa0) * ex;
+    double e11 =
+        seed_round_bound(y11, xs) + fabs(t) * seed_round_bound(y11, 0.0) + fabs(d0[0] / dxa0) * ex;
+    double e22 =
+        seed_round_bound(y22, xs) + fabs(t) * seed_round_bound(y22, 0.0) + fabs(d0[3] / dxa0) * ex;
     if (i > 0) {
       left11 = fmax(left11, fabs(d11 - d0[0] * t) / e11);
       left22 = fmax(left22, fabs(d22 - d0[3] * t) / e22);
@@ -243,11 +246,13 @@ static void test_seed_yh(void **state) {
     }
     rel11 = fmax(rel11, fabs(d11) / fabs(yh[SUSP_RES_11]));
     const double *rows[4] = {y11, y12, y22, y21};
-    for (int k = 0; k < 4; k++) rb = fmax(rb, seed_round_bound(rows[k], xs));
+    for (int k = 0; k < 4; k++)
+      rb = fmax(rb, seed_round_bound(rows[k], xs));
   }
   print_message("seed A.6 Y^H: 12/21 swapped %.2e, unswapped %.3f; 11 rel %.3f; leftover after "
                 "the fit-residual shape / rounding bound: 11 %.2f, 22 %.1f (C_3 = -0.0500: %.2f); "
-                "rounding <= %.1e\n", wsw, wun, rel11, left11, left22, left22c, rb);
+                "rounding <= %.1e\n",
+                wsw, wun, rel11, left11, left22, left22c, rb);
   assert_true(wsw < 7e-3);    /* swapped: as good as the A and C rows (test_seed_gap_convention) */
   assert_true(wun > 4e-2);    /* unswapped: 4.5% at contact */
   assert_true(rb < 2e-5);     /* rounding (1.5e-5) is far below the 4.2e-4 of Y11H at contact */

@@ -16,7 +16,9 @@
 enum { N = SUSP_RES_MAT_N };
 
 /* the shared fixture (tests/support/resistance_test.h) with 200 terms */
-static const fixture *get(void **state) { return res_fixture_get(state, 200); }
+static const fixture *get(void **state) {
+  return res_fixture_get(state, 200);
+}
 
 /* Rebuild the FCM matrix from the scalars read out of it: every entry (including those the
  * tensor forms say are zero) to 1e-10 of sqrt(R_ii R_jj). */
@@ -59,10 +61,12 @@ static void test_assembly_rotation(void **state) {
   susp_res_matrix(&v, 1.0, 0.5, dz, r0);
   susp_res_matrix(&v, 1.0, 0.5, dr, r1);
   double one[N * N] = {0};
-  for (int i = 0; i < N; i++) one[i * N + i] = 1.0;
+  for (int i = 0; i < N; i++)
+    one[i * N + i] = 1.0;
   assert_int_equal(susp_res_matrix_eig(f->ctx, r0, one, w0, NULL), 0);
   assert_int_equal(susp_res_matrix_eig(f->ctx, r1, one, w1, NULL), 0);
-  for (int i = 0; i < N; i++) assert_close(w1[i], w0[i], 1e-11 * w0[N - 1]);
+  for (int i = 0; i < N; i++)
+    assert_close(w1[i], w0[i], 1e-11 * w0[N - 1]);
   susp_res_pair_destroy(&p);
 }
 
