@@ -56,11 +56,15 @@ static int run_loop(susp_ctx *ctx, run_objects *r) {
     SUSP_CALL(ctx, susp_integrator_step(r->integ));
     if (st->step < T->steps && T->checkpoint_every > 0 && st->step % T->checkpoint_every == 0)
       SUSP_CALL(ctx, susp_run_io_checkpoint(r->io, r->integ));
+    prog.accepted = st->accepted;
+    prog.rejected = st->rejected;
     susp_progress_update(&prog, st->step, susp_integrator_time(r->integ));
   }
   SUSP_CALL(ctx, susp_run_io_checkpoint(r->io, r->integ));
   SUSP_CALL(ctx, susp_integrator_evaluate(r->integ));
   SUSP_CALL(ctx, susp_run_io_output(r->io, r->integ));
+  prog.accepted = st->accepted;
+  prog.rejected = st->rejected;
   susp_progress_end(&prog, st->step, susp_integrator_time(r->integ));
   return SUSP_OK;
 }
@@ -98,11 +102,17 @@ int susp_cmd_run(susp_ctx *ctx, int argc, char **argv) {
   int rc = run_loop(ctx, &r);
   int exit_code = 0;
   if (rc) {
-    /* The integrator holds the last good state: save it and say how to continue. */
+    /* The integrator holds the last accepted state: verify it (the state a run starts from was
+     * never accepted by a step), save it and say how to continue. */
     exit_code = susp_app_fail(ctx);
     if (exit_code == 3) {
       susp_error_clear(ctx);
-      if (susp_run_io_checkpoint(r.io, r.integ) == SUSP_OK && susp_ctx_rank(ctx) == 0)
+      if (susp_integrator_verify(r.integ, st) != SUSP_OK) {
+        if (susp_ctx_rank(ctx) == 0)
+          fprintf(stderr, "susp: the state at step %ld is not clean: no checkpoint written\n",
+                  st->step);
+        susp_app_fail(ctx);
+      } else if (susp_run_io_checkpoint(r.io, r.integ) == SUSP_OK && susp_ctx_rank(ctx) == 0)
         fprintf(stderr,
                 "susp: the last good state (step %ld) is saved in %s\n"
                 "susp: after changing the case as suggested, continue with:\n"

@@ -11,6 +11,7 @@ void susp_progress_begin(susp_progress *p, const susp_ctx *ctx, long first_step,
   p->total_steps = total_steps;
   p->started = p->last_print = susp_wtime();
   p->interval = p->tty ? 0.5 : interval;
+  p->accepted = p->rejected = 0;
 }
 
 static void progress_print(susp_progress *p, long step, double t, int final) {
@@ -19,9 +20,10 @@ static void progress_print(susp_progress *p, long step, double t, int final) {
   const double rate = elapsed > 0 ? (double)done / elapsed : 0.0;
   const double left = rate > 0 ? (double)(p->total_steps - step) / rate : 0.0;
   if (susp_ctx_rank(p->ctx) != 0) return;
-  fprintf(stderr, "%sstep %ld/%ld  t = %.6g  %.3g steps/s  %s %.0f s%s",
+  fprintf(stderr,
+          "%sstep %ld/%ld  t = %.6g  %.3g steps/s  %s %.0f s  (%ld accepted, %ld rejected)%s",
           p->tty ? "\r" : "susp: ", step, p->total_steps, t, rate, final ? "elapsed" : "ETA",
-          final ? elapsed : left, p->tty && !final ? "   " : "\n");
+          final ? elapsed : left, p->accepted, p->rejected, p->tty && !final ? "   " : "\n");
   fflush(stderr);
   p->last_print = now;
 }

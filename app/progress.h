@@ -9,6 +9,7 @@ typedef struct susp_progress {
   int tty; /* stderr is a terminal */
   long first_step, total_steps;
   double started, last_print, interval; /* seconds */
+  long accepted, rejected;              /* sub-steps of the step controller (caller sets) */
 } susp_progress;
 
 void susp_progress_begin(susp_progress *p, const susp_ctx *ctx, long first_step, long total_steps,

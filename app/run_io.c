@@ -1,4 +1,5 @@
 /* Outputs of `susp run` (see run_io.h and docs/output.md). */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -133,7 +134,10 @@ int susp_run_io_output(susp_run_io *io, const susp_integrator *integ) {
 }
 
 /* Checkpoint layout (see docs/output.md): state/{step,step0,time0,nhist,pos,quat,hist_vel,
- * hist_qdot}, run/{dt,n,case,git}, backend/warm_start (if the backend has one). */
+ * hist_qdot}, the step controller state/{substep,level,since_change,accepted,rejected},
+ * run/{dt,n,case,git}, the case fingerprint case/{domain_kind,domain_length,radius} (what a
+ * restart must match), backend/warm_start (if the backend has one: the one the evaluation of
+ * the saved state started from, susp_integrator_warm_start). */
 static int checkpoint_fill(susp_run_io *io, const susp_integrator *integ, susp_checkpoint *ck) {
   susp_ctx *ctx = io->ctx;
   const susp_integrator_state *st = susp_integrator_get_state(integ);
@@ -147,6 +151,17 @@ static int checkpoint_fill(susp_run_io *io, const susp_integrator *integ, susp_c
   SUSP_CALL(ctx, susp_checkpoint_set_double(ck, "state/quat", 2, d4, st->quat));
   SUSP_CALL(ctx, susp_checkpoint_set_double(ck, "state/hist_vel", 3, h3, st->hist_vel));
   SUSP_CALL(ctx, susp_checkpoint_set_double(ck, "state/hist_qdot", 3, h4, st->hist_qdot));
+  SUSP_CALL(ctx, susp_checkpoint_set_long(ck, "state/substep", st->substep));
+  SUSP_CALL(ctx, susp_checkpoint_set_long(ck, "state/level", st->level));
+  SUSP_CALL(ctx, susp_checkpoint_set_long(ck, "state/since_change", st->since_change));
+  SUSP_CALL(ctx, susp_checkpoint_set_long(ck, "state/accepted", st->accepted));
+  SUSP_CALL(ctx, susp_checkpoint_set_long(ck, "state/rejected", st->rejected));
+  const susp_domain *dom = &io->scene->domain;
+  const size_t d1[1] = {3}, dn[1] = {n};
+  SUSP_CALL(ctx, susp_checkpoint_set_long(ck, "case/domain_kind", (int64_t)dom->kind));
+  SUSP_CALL(ctx, susp_checkpoint_set_double(ck, "case/domain_length", 1, d1, dom->length));
+  SUSP_CALL(ctx,
+            susp_checkpoint_set_double(ck, "case/radius", 1, dn, io->scene->particles->radius));
   SUSP_CALL(ctx, susp_checkpoint_set_real(ck, "run/dt", io->scene->time.dt));
   SUSP_CALL(ctx, susp_checkpoint_set_long(ck, "run/n", st->n));
   SUSP_CALL(ctx, susp_checkpoint_set_string(ck, "run/git", SUSP_GIT_HASH));
@@ -158,7 +173,8 @@ static int checkpoint_fill(susp_run_io *io, const susp_integrator *integ, susp_c
   if (io->ops->warm_start_get) {
     int nw = 0;
     const double *w = NULL;
-    SUSP_CALL(ctx, io->ops->warm_start_get(io->backend, &nw, &w));
+    susp_integrator_warm_start(integ, &nw, &w);
+    if (nw == 0) SUSP_CALL(ctx, io->ops->warm_start_get(io->backend, &nw, &w));
     const size_t dw[1] = {(size_t)nw};
     if (nw > 0) SUSP_CALL(ctx, susp_checkpoint_set_double(ck, "backend/warm_start", 1, dw, w));
   }
@@ -177,20 +193,103 @@ int susp_run_io_checkpoint(susp_run_io *io, const susp_integrator *integ) {
   return SUSP_OK;
 }
 
-static int restart_read(susp_run_io *io, const susp_checkpoint *ck, susp_integrator *integ) {
+/* The checkpoint must come from this case's geometry: domain kind and size, particle count and
+ * radii (a restart may change dt, forces, steps..., not the particles or the box). */
+static int restart_fingerprint(susp_run_io *io, const susp_checkpoint *ck, const char *path) {
   susp_ctx *ctx = io->ctx;
-  int64_t n = 0, step = 0, step0 = 0, nhist = 0;
+  const susp_scene *s = io->scene;
+  const char *hint = "restart with the case (domain, particles) that wrote the checkpoint";
+  int64_t kind = -1;
+  int rank = 0;
+  size_t dims[SUSP_H5_MAX_RANK];
+  const double *len = NULL, *radius = NULL;
+  int rc = susp_checkpoint_get_long(ck, "case/domain_kind", &kind);
+  if (!rc) rc = susp_checkpoint_get_double(ck, "case/domain_length", &rank, dims, &len);
+  if (!rc && (rank != 1 || dims[0] != 3))
+    rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                          "checkpoint entry case/domain_length is not 3 numbers");
+  if (!rc) rc = susp_checkpoint_get_double(ck, "case/radius", &rank, dims, &radius);
+  if (rc) {
+    susp_error_hint(ctx, "the checkpoint has no case fingerprint (case/*): it was not written by "
+                         "this version of susp run");
+    return rc;
+  }
+  if (kind != (int64_t)s->domain.kind) {
+    rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                          "'%s' was written for a %s domain, the case is a %s", path,
+                          kind == SUSP_DOMAIN_CHANNEL ? "channel" : "periodic",
+                          s->domain.kind == SUSP_DOMAIN_CHANNEL ? "channel" : "periodic box");
+    susp_error_hint(ctx, "%s", hint);
+    return rc;
+  }
+  for (int k = 0; k < 3; k++)
+    if (len[k] != s->domain.length[k]) {
+      rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                            "'%s' was written for domain.length = %g, %g, %g, the case has "
+                            "%g, %g, %g",
+                            path, len[0], len[1], len[2], s->domain.length[0], s->domain.length[1],
+                            s->domain.length[2]);
+      susp_error_hint(ctx, "%s", hint);
+      return rc;
+    }
+  SUSP_CHECK(ctx, rank == 1 && dims[0] == (size_t)s->particles->n, SUSP_ERR_INPUT,
+             "'%s': case/radius holds %zu radii, the case %d particles", path,
+             rank == 1 ? dims[0] : 0, s->particles->n);
+  for (int i = 0; i < s->particles->n; i++)
+    if (radius[i] != s->particles->radius[i]) {
+      rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                            "'%s': particle %d has radius %.17g in the checkpoint, %.17g in the "
+                            "case",
+                            path, i, radius[i], s->particles->radius[i]);
+      susp_error_hint(ctx, "%s", hint);
+      return rc;
+    }
+  return SUSP_OK;
+}
+
+/* An optional int64 entry (checkpoints without the step controller's entries: 0). */
+static int get_long_or(const susp_checkpoint *ck, const char *name, int64_t dflt, int64_t *v) {
+  *v = dflt;
+  return susp_checkpoint_has(ck, name) ? susp_checkpoint_get_long(ck, name, v) : SUSP_OK;
+}
+
+static int restart_read(susp_run_io *io, const susp_checkpoint *ck, const char *path,
+                        susp_integrator *integ) {
+  susp_ctx *ctx = io->ctx;
+  int64_t n = 0, step = 0, step0 = 0, nhist = 0, substep = 0, level = 0, since = 0, acc = 0,
+          rej = 0;
   double dt = 0.0, time0 = 0.0;
   SUSP_CALL(ctx, susp_checkpoint_get_long(ck, "run/n", &n));
   SUSP_CHECK(
       ctx, n == io->scene->particles->n, SUSP_ERR_INPUT,
       "the checkpoint holds %lld particles, the case %d: restart with the case that wrote it",
       (long long)n, io->scene->particles->n);
+  SUSP_CALL(ctx, restart_fingerprint(io, ck, path));
   SUSP_CALL(ctx, susp_checkpoint_get_long(ck, "state/step", &step));
   SUSP_CALL(ctx, susp_checkpoint_get_long(ck, "state/step0", &step0));
   SUSP_CALL(ctx, susp_checkpoint_get_long(ck, "state/nhist", &nhist));
   SUSP_CALL(ctx, susp_checkpoint_get_real(ck, "state/time0", &time0));
   SUSP_CALL(ctx, susp_checkpoint_get_real(ck, "run/dt", &dt));
+  SUSP_CALL(ctx, get_long_or(ck, "state/substep", 0, &substep));
+  SUSP_CALL(ctx, get_long_or(ck, "state/level", 0, &level));
+  SUSP_CALL(ctx, get_long_or(ck, "state/since_change", 0, &since));
+  SUSP_CALL(ctx, get_long_or(ck, "state/accepted", 0, &acc));
+  SUSP_CALL(ctx, get_long_or(ck, "state/rejected", 0, &rej));
+  SUSP_CHECK(ctx, isfinite(dt) && dt > 0.0 && isfinite(time0), SUSP_ERR_INPUT,
+             "'%s' holds run/dt = %g and state/time0 = %g: not a valid state", path, dt, time0);
+  SUSP_CHECK(ctx, level >= 0 && level <= SUSP_INTEGRATOR_TICK_BITS && nhist >= 0 && nhist <= 2,
+             SUSP_ERR_INPUT, "'%s' holds state/level = %lld, state/nhist = %lld: not a valid state",
+             path, (long long)level, (long long)nhist);
+  const long steps = io->scene->time.steps;
+  if (step > steps || (step == steps && substep == 0)) {
+    int rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                              "'%s' is at step %lld, the case ends at time.steps = %ld: nothing "
+                              "to do",
+                              path, (long long)step, steps);
+    susp_error_hint(ctx, "raise time.steps (e.g. --set time.steps=%lld) to continue the run",
+                    (long long)step + steps);
+    return rc;
+  }
   const susp_integrator_state *cur = susp_integrator_get_state(integ);
   susp_integrator_state st = *cur; /* borrow the integrator's arrays' shapes, fill copies */
   const size_t m = (size_t)n;
@@ -204,10 +303,30 @@ static int restart_read(susp_run_io *io, const susp_checkpoint *ck, susp_integra
   st.step0 = (long)step0;
   st.time0 = time0;
   st.nhist = (int)nhist;
+  st.substep = substep;
+  st.level = (int)level;
+  st.since_change = (long)since;
+  st.accepted = (long)acc;
+  st.rejected = (long)rej;
   int rc = susp_checkpoint_copy_double(ck, "state/pos", 3 * m, st.pos);
   if (!rc) rc = susp_checkpoint_copy_double(ck, "state/quat", 4 * m, st.quat);
   if (!rc) rc = susp_checkpoint_copy_double(ck, "state/hist_vel", 6 * m, st.hist_vel);
   if (!rc) rc = susp_checkpoint_copy_double(ck, "state/hist_qdot", 8 * m, st.hist_qdot);
+  for (size_t k = 0; !rc && k < 14 * m; k++) /* history (positions: verify below) */
+    if (!isfinite(st.hist_vel[k]))
+      rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                            "'%s': the velocity history holds a non-finite value", path);
+  if (!rc) { /* the state must be a valid configuration: finite, inside, no overlap */
+    rc = susp_integrator_verify(integ, &st);
+    if (rc) {
+      char why[900];
+      snprintf(why, sizeof why, "%s", susp_error_message(ctx));
+      rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                            "'%s' is not a valid state of the case: %s", path, why);
+      susp_error_hint(ctx, "a checkpoint written by susp run is verified clean: this one is "
+                           "damaged or edited");
+    }
+  }
   if (!rc) rc = susp_integrator_set_state(integ, &st, dt);
   susp_free(&buf);
   SUSP_CALL(ctx, rc);
@@ -216,6 +335,9 @@ static int restart_read(susp_run_io *io, const susp_checkpoint *ck, susp_integra
     size_t dims[SUSP_H5_MAX_RANK];
     const double *w = NULL;
     SUSP_CALL(ctx, susp_checkpoint_get_double(ck, "backend/warm_start", &rank, dims, &w));
+    for (size_t k = 0; k < dims[0]; k++)
+      SUSP_CHECK(ctx, isfinite(w[k]), SUSP_ERR_INPUT,
+                 "'%s': backend/warm_start holds a non-finite value", path);
     if (dt == io->scene->time.dt)
       SUSP_CALL(ctx, io->ops->warm_start_set(io->backend, (int)dims[0], w));
   }
@@ -234,7 +356,7 @@ int susp_run_io_restart(susp_run_io *io, const char *path, susp_integrator *inte
     susp_error_hint(io->ctx, "--restart needs a checkpoint.h5 written by susp run");
     return rc;
   }
-  rc = restart_read(io, ck, integ);
+  rc = restart_read(io, ck, path, integ);
   susp_checkpoint_destroy(&ck);
   io->first_step = susp_integrator_get_state(integ)->step;
   if (rc) return susp_error_trace(io->ctx, rc, __FILE__, __LINE__, __func__, path);
@@ -281,6 +403,9 @@ static int summary_fill(susp_run_io *io, const susp_integrator *integ, int exit_
   SUSP_CALL(ctx, susp_summary_set_int(sm, "run.last_step", st->step));
   SUSP_CALL(ctx, susp_summary_set_number(sm, "run.time", susp_integrator_time(integ)));
   SUSP_CALL(ctx, susp_summary_set_number(sm, "run.dt", s->time.dt));
+  SUSP_CALL(ctx, susp_summary_set_number(sm, "run.dt_last", susp_integrator_dt(integ)));
+  SUSP_CALL(ctx, susp_summary_set_int(sm, "run.steps_accepted", st->accepted));
+  SUSP_CALL(ctx, susp_summary_set_int(sm, "run.steps_rejected", st->rejected));
   SUSP_CALL(ctx, susp_summary_set_int(sm, "solver.solves", rep->stats.solves));
   SUSP_CALL(ctx, susp_summary_set_int(sm, "solver.total_iterations", rep->stats.total_iterations));
   SUSP_CALL(ctx, susp_summary_set_int(sm, "solver.last_iterations", rep->stats.iterations));

@@ -188,6 +188,14 @@ static void wall_row(const susp_contact *c, const susp_particles *p, int i, doub
   }
 }
 
+/* What helps against an overlap (issue 10 item 3: a larger F_ref makes the contact stiffer, and
+ * a stiff contact needs a smaller step, so raising it fails sooner). */
+static const char OVERLAP_HINT[] =
+    "the step is too large for the loads and the contact stiffness: reduce time.dt (susp run "
+    "halves it itself down to time.dt 2^-time.max_halvings); a softer contact (smaller "
+    "contact.F_ref or wall_F_ref, or contact.model = 2) or a wider contact range "
+    "(particles.rho_ratio) allows larger steps; a larger F_ref is stiffer and needs smaller ones";
+
 /* Agree on the first overlap over all ranks; raise the same message everywhere. */
 static int check_overlap(susp_contact *c, const susp_particles *p, long long key) {
   long long first = key;
@@ -201,7 +209,7 @@ static int check_overlap(susp_contact *c, const susp_particles *p, long long key
     int rc = susp_error_raise(c->ctx, SUSP_ERR_OVERLAP, __FILE__, __LINE__, __func__,
                               "particle %d crosses the wall y = %g: gap h - a = %.6g (a = %g)", i,
                               j == p->n ? 0.0 : c->dom.length[1], h - p->radius[i], p->radius[i]);
-    susp_error_hint(c->ctx, "reduce the time step or increase the contact force F_ref");
+    susp_error_hint(c->ctx, "%s", OVERLAP_HINT);
     return rc;
   }
   double d[3];
@@ -214,7 +222,7 @@ static int check_overlap(susp_contact *c, const susp_particles *p, long long key
                        "particles %d and %d overlap: gap r - a_i - a_j = %.6g (r = %.9g, "
                        "a_i = %g, a_j = %g)",
                        i, j, dist - p->radius[i] - p->radius[j], dist, p->radius[i], p->radius[j]);
-  susp_error_hint(c->ctx, "reduce the time step or increase the contact force F_ref");
+  susp_error_hint(c->ctx, "%s", OVERLAP_HINT);
   return rc;
 }
 

@@ -107,6 +107,13 @@ static const susp_opt_def time_defs[] = {
      "seconds between progress log lines when stderr is not a terminal"},
     {"time.min_gap", SUSP_OPT_REAL, "0", 0, 1, NULL, 0,
      "gap floor (normalised by the pair's mean radius): below it the step is too large"},
+    {"time.max_gap_fraction", SUSP_OPT_REAL, "0.1", 0, 1, NULL, 0,
+     "a step is rejected if a pair (or a particle and a wall) moves relative to each other by "
+     "more than this fraction of their gap (at least the contact shell); 0: no cap"},
+    {"time.max_halvings", SUSP_OPT_INT, "12", 0, 40, NULL, 0,
+     "a rejected step is retried with dt halved, down to dt 2^-max_halvings (then exit 3)"},
+    {"time.grow_after", SUSP_OPT_INT, "20", 1, 1e9, NULL, 0,
+     "accepted steps at a reduced dt before it doubles back towards time.dt"},
     {NULL, 0, NULL, 0, 0, NULL, 0, NULL}};
 
 static const susp_opt_def output_defs[] = {
@@ -267,6 +274,9 @@ static int scene_read_time(susp_ctx *ctx, const susp_options *o, susp_scene *s) 
   t->checkpoint_every = susp_options_get_int(o, "time.checkpoint_every");
   t->progress_seconds = susp_options_get_real(o, "time.progress_seconds");
   t->min_gap = susp_options_get_real(o, "time.min_gap");
+  t->max_gap_fraction = susp_options_get_real(o, "time.max_gap_fraction");
+  t->max_halvings = (int)susp_options_get_int(o, "time.max_halvings");
+  t->grow_after = susp_options_get_int(o, "time.grow_after");
   if (s->flow.kind == SUSP_FLOW_LINEAR && t->steps > 0)
     return susp_options_error(o, "time.steps",
                               "a linear background flow in a periodic box is for instantaneous "

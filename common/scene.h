@@ -32,6 +32,11 @@ typedef struct susp_scene_time {
   long checkpoint_every;   /* steps between checkpoints (0: only at the end) */
   double progress_seconds; /* seconds between progress lines when not on a terminal */
   double min_gap;          /* gap floor (normalised) below which the step is declared too large */
+  /* step acceptance (integrate.h, docs/time_stepping.md); all 0 in a zeroed scene: no cap, no
+   * retry (the first rejection is the error) */
+  double max_gap_fraction; /* cap f on relative motion per step, as a fraction of the gap */
+  int max_halvings;        /* dt floor = dt 2^-max_halvings */
+  long grow_after;         /* accepted sub-steps before dt doubles back */
 } susp_scene_time;
 
 typedef struct susp_scene {
