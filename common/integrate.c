@@ -8,6 +8,11 @@
 #include "neighbor.h"
 #include "partition.h"
 
+/* Verlet skin of the displacement cap's pair list (units of a): the cap's search extents
+ * a_i + D / f change every step; the list is rebuilt when they or the particles move by more
+ * than half of it (neighbor.h). */
+static const double CAP_SKIN = 0.5;
+
 enum { LOG_REJECTIONS = 20 }; /* rejections logged one by one; later ones every 1000th */
 
 struct susp_integrator {
@@ -16,7 +21,7 @@ struct susp_integrator {
   const susp_backend_ops *ops;
   void *backend;
   susp_contact *contact; /* contact forces and overlap detection, owned */
-  susp_neighbor *cap_nb; /* one-shot pair queries for the displacement cap, owned */
+  susp_neighbor *cap_nb; /* pair list of the displacement cap, owned */
   int n;
   int rotation;
   susp_integrator_state st;
@@ -288,7 +293,8 @@ static int cap_ratio(susp_integrator *it, double f, double *worst_out, int *who_
       int lo, hi;
       susp_partition_local(it->ctx, n, &lo, &hi);
       susp_row_list rl;
-      SUSP_CALL(it->ctx, susp_neighbor_query(it->cap_nb, n, x0, it->cap_ext, lo, hi, &rl));
+      SUSP_CALL(it->ctx, susp_neighbor_update(it->cap_nb, n, x0, it->cap_ext, NULL));
+      SUSP_CALL(it->ctx, susp_neighbor_rows(it->cap_nb, lo, hi, &rl));
       for (int i = lo; i < hi; i++)
         for (long t = rl.offset[i - lo]; t < rl.offset[i - lo + 1]; t++) {
           const int j = rl.j[t];
@@ -499,7 +505,7 @@ int susp_integrator_create(susp_ctx *ctx, const susp_scene *scene, const susp_ba
   if (!rc && (scene->effects & SUSP_EFFECT_STRESSLET))
     rc = susp_calloc(ctx, 5 * m, sizeof(double), &it->rep_stresslet);
   if (!rc) rc = susp_contact_create(ctx, &scene->domain, &scene->contact, &it->contact);
-  if (!rc) rc = susp_neighbor_create(ctx, &scene->domain, 0.0, &it->cap_nb);
+  if (!rc) rc = susp_neighbor_create(ctx, &scene->domain, CAP_SKIN, &it->cap_nb);
   if (!rc) rc = susp_calloc(ctx, m, sizeof(double), &it->cap_ext);
   if (rc) {
     susp_integrator_destroy(&it);
