@@ -209,7 +209,11 @@ static int check_overlap(susp_contact *c, const susp_particles *p, long long key
     int rc = susp_error_raise(c->ctx, SUSP_ERR_OVERLAP, __FILE__, __LINE__, __func__,
                               "particle %d crosses the wall y = %g: gap h - a = %.6g (a = %g)", i,
                               j == p->n ? 0.0 : c->dom.length[1], h - p->radius[i], p->radius[i]);
-    susp_error_hint(c->ctx, "%s", OVERLAP_HINT);
+    if (c->par.wall_contact)
+      susp_error_hint(c->ctx, "%s", OVERLAP_HINT);
+    else
+      susp_error_hint(c->ctx, "nothing keeps particles off the walls: add wall_contact to "
+                              "scene.effects");
     return rc;
   }
   double d[3];
@@ -222,7 +226,10 @@ static int check_overlap(susp_contact *c, const susp_particles *p, long long key
                        "particles %d and %d overlap: gap r - a_i - a_j = %.6g (r = %.9g, "
                        "a_i = %g, a_j = %g)",
                        i, j, dist - p->radius[i] - p->radius[j], dist, p->radius[i], p->radius[j]);
-  susp_error_hint(c->ctx, "%s", OVERLAP_HINT);
+  if (c->par.pair_contact)
+    susp_error_hint(c->ctx, "%s", OVERLAP_HINT);
+  else
+    susp_error_hint(c->ctx, "nothing keeps particles apart: add contact to scene.effects");
   return rc;
 }
 

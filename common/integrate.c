@@ -433,19 +433,20 @@ int susp_integrator_step(susp_integrator *it) {
     rc = integrate_substep(it);
     if (!rc || !retryable(rc)) continue;
     it->st.rejected++;
-    char why[700];
+    char why[700], why_hint[400];
     snprintf(why, sizeof why, "%s", susp_error_message(it->ctx));
+    snprintf(why_hint, sizeof why_hint, "%s", susp_error_hint_get(it->ctx));
     const double dt = susp_integrator_dt(it), t = susp_integrator_time(it);
     if (it->st.level >= floor_level) {
       rc = susp_error_raise(it->ctx, SUSP_ERR_STEP, __FILE__, __LINE__, __func__,
                             "a step was rejected at the smallest allowed dt = %g (time.dt 2^-%d, "
                             "time.max_halvings) at t = %.9g, step %ld: %s",
                             dt, floor_level, t, it->st.step, why);
+      /* the hint of the cause (contact.c: what helps against an overlap) comes first */
       susp_error_hint(it->ctx,
-                      "the motion is too stiff for the time step: lower time.dt or raise "
-                      "time.max_halvings; a softer contact (smaller contact.F_ref, or "
-                      "contact.model = 2) allows larger steps (a larger F_ref is stiffer and "
-                      "needs smaller ones)");
+                      "%s%sthe step is too large even at the floor dt: lower time.dt or "
+                      "raise time.max_halvings",
+                      why_hint, why_hint[0] ? "; " : "");
       break;
     }
     if (it->st.rejected <= LOG_REJECTIONS || it->st.rejected % 1000 == 0)

@@ -1,0 +1,33 @@
+# Step acceptance and the shipped cases (issue 10; docs/time_stepping.md). The C tests in this
+# folder (test_*.c) are added by tests/CMakeLists.txt; these run `susp`.
+set(S ${CMAKE_CURRENT_SOURCE_DIR})
+set(SUSP_EXE $<TARGET_FILE:susp>)
+function(susp_stability_test name)
+  add_test(NAME stability.${name} COMMAND bash ${ARGN})
+  set_tests_properties(stability.${name} PROPERTIES LABELS "stability" ENVIRONMENT "${SUSP_TEST_ENV}")
+endfunction()
+susp_stability_test(pass_through ${S}/pass_through.sh ${SUSP_EXE})
+susp_stability_test(wall_start ${S}/wall_start.sh ${SUSP_EXE})
+susp_stability_test(dt_floor_clean_checkpoint ${S}/overlap_floor.sh ${SUSP_EXE})
+susp_stability_test(overlap_hint ${S}/hint.sh ${SUSP_EXE})
+susp_stability_test(restart_after_rejection ${S}/restart_rejection.sh ${SUSP_EXE} ${S}/cases/approach.ini 4 2)
+susp_stability_test(restart_after_rejection_fcm ${S}/restart_rejection.sh ${SUSP_EXE}
+                    ${S}/cases/fcm_approach.ini 6 5)
+
+# Every shipped case: to the end with its own settings (slow; each under 20 minutes), and a
+# shortened form in the default suite. Steps of the short forms: a few hundred for the self
+# backend, fewer for FCM (seconds per step).
+set(CASES ${CMAKE_SOURCE_DIR}/cases)
+set(short_couette_channel_contacts 300)
+set(short_cloud_cylinder_oscillating 300)
+set(short_plug_poiseuille_oscillating 200)
+set(short_default 20)
+set(short_fcm_channel_couette_sphere 3)
+foreach(c couette_channel_contacts cloud_cylinder_oscillating plug_poiseuille_oscillating default
+          fcm_channel_couette_sphere)
+  susp_stability_test(case_${c}_short ${S}/run_case.sh ${SUSP_EXE} ${CASES}/${c}.ini --set
+                      time.steps=${short_${c}})
+  add_test(NAME slow.case_${c} COMMAND bash ${S}/run_case.sh ${SUSP_EXE} ${CASES}/${c}.ini)
+  set_tests_properties(slow.case_${c} PROPERTIES LABELS "slow;stability" TIMEOUT 1200
+                       ENVIRONMENT "${SUSP_TEST_ENV}")
+endforeach()
