@@ -14,7 +14,7 @@ f = h5py.File(f"{run}/checkpoint.h5", "r")
 pos = np.asarray(f["state/pos"])
 radius = np.asarray(f["case/radius"])
 length = np.asarray(f["case/domain_length"])
-channel = int(np.asarray(f["case/domain_kind"])) != 0
+channel = int(np.asarray(f["case/domain_kind"])) == 1  # SUSP_DOMAIN_CHANNEL (common/domain.h)
 assert np.all(np.isfinite(pos)), "checkpoint holds non-finite positions"
 if channel:
     y = pos[:, 1]
