@@ -13,6 +13,12 @@ susp_stability_test(overlap_hint ${S}/hint.sh ${SUSP_EXE})
 susp_stability_test(restart_after_rejection ${S}/restart_rejection.sh ${SUSP_EXE} ${S}/cases/approach.ini 4 2)
 susp_stability_test(restart_after_rejection_fcm ${S}/restart_rejection.sh ${SUSP_EXE}
                     ${S}/cases/fcm_approach.ini 6 5)
+# The controller decides alike on every rank (rejections, halvings, the cap's pair search).
+add_test(NAME stability.mpi_ranks_agree_rejection
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cli/mpi_ranks.sh ${SUSP_EXE} ${MPIEXEC_EXECUTABLE}
+                 ${S}/cases/approach.ini 4)
+set_tests_properties(stability.mpi_ranks_agree_rejection PROPERTIES LABELS "mpi;stability"
+                     PROCESSORS 2 ENVIRONMENT "${SUSP_TEST_ENV}")
 
 # Every shipped case: to the end with its own settings (slow; each under 20 minutes), and a
 # shortened form in the default suite. Steps of the short forms: a few hundred for the self
