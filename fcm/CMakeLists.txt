@@ -1,8 +1,10 @@
 # FCM backend. Sources are globbed; the library exists once it has sources.
-file(GLOB SUSP_FCM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+file(GLOB SUSP_FCM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
+     ${CMAKE_CURRENT_SOURCE_DIR}/lubrication/*.c)
 if(SUSP_FCM_SOURCES)
   add_library(susp_fcm STATIC ${SUSP_FCM_SOURCES})
-  target_include_directories(susp_fcm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(susp_fcm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                             ${CMAKE_CURRENT_SOURCE_DIR}/lubrication)
   target_compile_options(susp_fcm PRIVATE ${SUSP_WARNINGS})
   target_link_libraries(susp_fcm PUBLIC susp_common PkgConfig::FFTW3 ${FFTW3_MPI_LIB})
   target_include_directories(susp_fcm SYSTEM PUBLIC ${FFTW3_MPI_INCLUDE})

@@ -1,0 +1,165 @@
+/* The FCM channel's own sphere-wall resistance and the sphere-wall lubrication correction.
+ *
+ * One sphere in the channel: the 11 x 11 mobility (F, T, S) -> (V, Omega, E) from 11 channel
+ * solves (unit loads; S and E in the channel's components 11, 12, 13, 22, 23, S_33 = -S_11 -
+ * S_22), the rigidity constraint E = 0 eliminated by the Schur complement
+ *   M = M_VF - M_VS M_ES^-1 M_EF   (the stresslet the solver's CG converges to),
+ * and R_FCM = M^-1 (6 x 6, LAPACK dgesv). Tabulated at gaps uniform in delta on [0, delta_c]
+ * from the bottom wall (the FCM response is smooth in the height: no singular part), read by
+ * 4-point Lagrange interpolation. The correction for a sphere at height y is, per wall,
+ *   taper(delta) [R_exact(delta, n) - R_FCM(delta)],
+ * seed eq. 6.2.7 taper; for the top wall (n = -e_y) the table is reflected, y -> H - y:
+ * velocities and forces pick up P = diag(1, -1, 1), angular velocities and torques -P
+ * (pseudovectors), so R_top = Q R_bottom Q, Q = diag(1, -1, 1, -1, 1, -1). */
+#include <lapacke.h>
+#include <math.h>
+#include <string.h>
+
+#include "error.h"
+#include "resistance.h"
+#include "wall.h"
+
+struct susp_wall_fcm {
+  double a, delta_c, H;
+  int n;
+  double *r; /* [n][36] FCM resistance at delta_j = delta_c j / (n - 1), bottom wall; owned */
+};
+
+int susp_wall_fcm_measure(susp_ctx *ctx, fcm_channel *ch, double a, const double pos[3],
+                          double *r) {
+  SUSP_CHECK(ctx, ch && pos && r, SUSP_ERR_INTERNAL, "NULL argument");
+  double m[11][11]; /* m[out][in]: out = (V 3, Omega 3, E 5), in = (F 3, T 3, S 5) */
+  for (int j = 0; j < 11; j++) {
+    double F[3] = {0, 0, 0}, T[3] = {0, 0, 0}, S[5] = {0, 0, 0, 0, 0}, V[3], W[3], E[5];
+    if (j < 3)
+      F[j] = 1.0;
+    else if (j < 6)
+      T[j - 3] = 1.0;
+    else
+      S[j - 6] = 1.0;
+    SUSP_CALL(ctx, fcm_channel_mobility(ch, NULL, 0.0, 1, pos, &a, F, T, S, V, W, E));
+    for (int i = 0; i < 3; i++) {
+      m[i][j] = V[i];
+      m[i + 3][j] = W[i];
+    }
+    for (int i = 0; i < 5; i++)
+      m[i + 6][j] = E[i];
+  }
+  /* X = M_ES^-1 M_EF (5 x 6), column-major for dgesv */
+  double es[25], x[30];
+  lapack_int piv[6];
+  for (int i = 0; i < 5; i++)
+    for (int k = 0; k < 5; k++)
+      es[k * 5 + i] = m[6 + i][6 + k];
+  for (int i = 0; i < 5; i++)
+    for (int k = 0; k < 6; k++)
+      x[k * 5 + i] = m[6 + i][k];
+  lapack_int info = LAPACKE_dgesv(LAPACK_COL_MAJOR, 5, 6, es, 5, piv, x, 5);
+  SUSP_CHECK(ctx, info == 0, SUSP_ERR_INTERNAL, "FCM strain-stresslet block singular (%d)",
+             (int)info);
+  double mob[36], id[36];
+  for (int i = 0; i < 6; i++)
+    for (int k = 0; k < 6; k++) {
+      double s = m[i][k];
+      for (int q = 0; q < 5; q++)
+        s -= m[i][6 + q] * x[k * 5 + q];
+      mob[k * 6 + i] = s; /* column-major */
+      id[k * 6 + i] = (i == k);
+    }
+  info = LAPACKE_dgesv(LAPACK_COL_MAJOR, 6, 6, mob, 6, piv, id, 6);
+  SUSP_CHECK(ctx, info == 0, SUSP_ERR_INTERNAL, "FCM sphere mobility singular (%d)", (int)info);
+  for (int i = 0; i < 6; i++)
+    for (int k = 0; k < 6; k++)
+      r[6 * i + k] = id[k * 6 + i];
+  return SUSP_OK;
+}
+
+int susp_wall_fcm_create(susp_ctx *ctx, fcm_channel *ch, double a, double delta_c, int nodes,
+                         const double xz[2], susp_wall_fcm **out) {
+  SUSP_CHECK(ctx, ch && xz && out, SUSP_ERR_INTERNAL, "NULL argument");
+  SUSP_CHECK(ctx, nodes >= 4 && nodes <= 10000, SUSP_ERR_INPUT, "sphere-wall FCM table nodes %d",
+             nodes);
+  int n[3];
+  double h[3];
+  fcm_channel_sizes(ch, n, h);
+  const double H = fcm_channel_nodes(ch)[n[1] - 1];
+  SUSP_CHECK(ctx, a > 0.0 && delta_c > 0.0 && 2.0 * a * (1.0 + delta_c) < H, SUSP_ERR_INPUT,
+             "sphere-wall table: radius %g, cut-off %g do not fit the channel height %g", a,
+             delta_c, H);
+  susp_wall_fcm *t = NULL;
+  SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof *t, &t));
+  *out = t;
+  t->a = a;
+  t->delta_c = delta_c;
+  t->H = H;
+  t->n = nodes;
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)nodes * 36, sizeof(double), &t->r));
+  for (int j = 0; j < nodes; j++) {
+    const double pos[3] = {xz[0], a * (1.0 + delta_c * j / (nodes - 1)), xz[1]};
+    SUSP_CALL(ctx, susp_wall_fcm_measure(ctx, ch, a, pos, t->r + (size_t)36 * j));
+  }
+  return SUSP_OK;
+}
+
+void susp_wall_fcm_destroy(susp_wall_fcm **t) {
+  if (!t || !*t) return;
+  susp_free(&(*t)->r);
+  susp_free(t);
+  *t = NULL;
+}
+
+int susp_wall_fcm_lookup(susp_ctx *ctx, const susp_wall_fcm *t, double delta, double *r) {
+  SUSP_CHECK(ctx, t && r, SUSP_ERR_INTERNAL, "NULL argument");
+  SUSP_CHECK(ctx, delta >= 0.0 && delta <= t->delta_c * (1.0 + 1e-12), SUSP_ERR_INPUT,
+             "sphere-wall FCM table: gap %g outside [0, %g]", delta, t->delta_c);
+  const double x = delta / t->delta_c * (t->n - 1);
+  int i0 = (int)floor(x) - 1;
+  if (i0 < 0) i0 = 0;
+  if (i0 > t->n - 4) i0 = t->n - 4;
+  double w[4];
+  for (int j = 0; j < 4; j++) {
+    w[j] = 1.0;
+    for (int m = 0; m < 4; m++)
+      if (m != j) w[j] *= (x - (i0 + m)) / (double)(j - m);
+  }
+  for (int q = 0; q < 36; q++) {
+    double v = 0.0;
+    for (int j = 0; j < 4; j++)
+      v += w[j] * t->r[(size_t)36 * (i0 + j) + q];
+    r[q] = v;
+  }
+  return SUSP_OK;
+}
+
+/* Add taper (R_exact - R_FCM) of one wall (top: reflected) to r. */
+static int wall_add(susp_ctx *ctx, const susp_wall_table *ex, const susp_wall_fcm *t,
+                    double delta, int top, double *r) {
+  const double w = susp_res_taper(delta, t->delta_c);
+  if (w <= 0.0) return SUSP_OK;
+  susp_wall_values v;
+  SUSP_CALL(ctx, susp_wall_table_lookup(ctx, ex, delta, &v));
+  const double nrm[3] = {0.0, top ? -1.0 : 1.0, 0.0};
+  double re[36], rf[36];
+  susp_wall_matrix(&v, t->a, nrm, re);
+  SUSP_CALL(ctx, susp_wall_fcm_lookup(ctx, t, delta, rf));
+  static const double q[6] = {1, -1, 1, -1, 1, -1};
+  for (int i = 0; i < 6; i++)
+    for (int k = 0; k < 6; k++) {
+      const double f = top ? q[i] * q[k] * rf[6 * i + k] : rf[6 * i + k];
+      r[6 * i + k] += w * (re[6 * i + k] - f);
+    }
+  return SUSP_OK;
+}
+
+int susp_wall_correction(susp_ctx *ctx, const susp_wall_table *ex, const susp_wall_fcm *fcm,
+                         double y, double *r) {
+  SUSP_CHECK(ctx, ex && fcm && r, SUSP_ERR_INTERNAL, "NULL argument");
+  const double db = (y - fcm->a) / fcm->a, dt = (fcm->H - y - fcm->a) / fcm->a;
+  SUSP_CHECK(ctx, db > 0.0 && dt > 0.0, SUSP_ERR_OVERLAP,
+             "sphere of radius %g at height %g touches or crosses a wall of the channel [0, %g]",
+             fcm->a, y, fcm->H);
+  memset(r, 0, 36 * sizeof *r);
+  SUSP_CALL(ctx, wall_add(ctx, ex, fcm, db, 0, r));
+  SUSP_CALL(ctx, wall_add(ctx, ex, fcm, dt, 1, r));
+  return SUSP_OK;
+}
