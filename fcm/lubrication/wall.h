@@ -40,9 +40,9 @@ const char *susp_wall_func_name(susp_wall_func k);
 
 /* Diagnostics of one exact evaluation. */
 typedef struct susp_wall_exact_info {
-  int nterms;  /* series terms / unknowns A_1..A_N of the parallel problems */
-  double f_tr; /* force coefficient of the rotating sphere, F_x^r* (3/4): equals f_rt by the
-                  reciprocal theorem (GCB 1967 sec. 3.2); an independent check of both solves */
+  int nterms;    /* series terms / unknowns A_1..A_N of the parallel problems */
+  double f_tr;   /* force coefficient of the rotating sphere, F_x^r* (3/4): equals f_rt by the
+                    reciprocal theorem (GCB 1967 sec. 3.2); an independent check of both solves */
   double a1_rot; /* A_1 of the rotation problem (Dean & O'Neill 1963 eq. 27) */
 } susp_wall_exact_info;
 
@@ -115,8 +115,7 @@ void susp_wall_fcm_destroy(susp_wall_fcm **t);
 
 /* FCM resistance of one sphere with the rigidity constraint, measured directly: r [6][6] at
  * centre pos [3] (11 channel solves; collective). Used to build the table and by tests. */
-int susp_wall_fcm_measure(susp_ctx *ctx, fcm_channel *ch, double a, const double pos[3],
-                          double *r);
+int susp_wall_fcm_measure(susp_ctx *ctx, fcm_channel *ch, double a, const double pos[3], double *r);
 
 /* Interpolated FCM resistance r [6][6] at gap 0 <= delta <= delta_c from the bottom wall
  * (4-point Lagrange in delta). */

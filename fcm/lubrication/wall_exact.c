@@ -75,9 +75,9 @@ static int wall_parallel(susp_ctx *ctx, wall_work *w, long double al, int rot, d
     w->k[n] = (n + 0.5L) * coshl(x) / sinhl(x) - ct;
     /* (cosh a - mu)^(1/2) = sum lambda_n P_n(mu): from (cosh a - mu)^(-1/2) = sqrt2 sum
      * e^{-(n+1/2) a} P_n times (cosh a - mu), with mu P_n = ((n+1) P_{n+1} + n P_{n-1})/(2n+1) */
-    w->lam[n] = -(expl(-(n - 0.5L) * al) / (2.0L * n - 1.0L) -
-                  expl(-(n + 1.5L) * al) / (2.0L * n + 3.0L)) /
-                sq2;
+    w->lam[n] =
+        -(expl(-(n - 0.5L) * al) / (2.0L * n - 1.0L) - expl(-(n + 1.5L) * al) / (2.0L * n + 3.0L)) /
+        sq2;
   }
   for (int n = 1; n <= N; n++) {
     const long double ca = (2.0L * n - 1.0L) * w->k[n - 1] - (2.0L * n - 3.0L) * w->k[n];
@@ -99,8 +99,8 @@ static int wall_parallel(susp_ctx *ctx, wall_work *w, long double al, int rot, d
     w->b[i] = (double)rhs;
   }
   lapack_int info = LAPACKE_dgtsv(LAPACK_COL_MAJOR, N, 1, w->dl, w->d, w->du, w->b, N);
-  SUSP_CHECK(ctx, info == 0, SUSP_ERR_INTERNAL, "dgtsv failed (info %d) at alpha = %g",
-             (int)info, (double)al);
+  SUSP_CHECK(ctx, info == 0, SUSP_ERR_INTERNAL, "dgtsv failed (info %d) at alpha = %g", (int)info,
+             (double)al);
   w->A[0] = 0.0L;
   for (int n = 1; n <= N; n++)
     w->A[n] = w->b[n - 1];
@@ -109,8 +109,8 @@ static int wall_parallel(susp_ctx *ctx, wall_work *w, long double al, int rot, d
   for (int n = 0; n <= N; n++) {
     const long double *A = w->A, am = n >= 1 ? A[n - 1] : 0.0L, x0 = (n + 0.5L) * al;
     const long double nn = n * (n + 1.0L);
-    const long double B = n >= 1 ? (n - 1.0L) * am - (2.0L * n + 1.0L) * A[n] + (n + 2.0L) * A[n + 1]
-                                 : 0.0L;
+    const long double B =
+        n >= 1 ? (n - 1.0L) * am - (2.0L * n + 1.0L) * A[n] + (n + 2.0L) * A[n + 1] : 0.0L;
     const long double D = -0.5L * (n - 1.0L) * n * am + 0.5L * (n + 1.0L) * (n + 2.0L) * A[n + 1];
     long double C = n >= 1 ? -2.0L * w->k[n] *
                                  ((n - 1.0L) * am / (2.0L * n - 1.0L) - A[n] +
@@ -122,7 +122,7 @@ static int wall_parallel(susp_ctx *ctx, wall_work *w, long double al, int rot, d
       E += 2.0L * sq2 * expl(-x0) / sinhl(x0); /* O'Neill eq. 19 */
     } else {
       E += (sq2 * (2.0L * n + 1.0L) * expl(-x0) - w->lam[n] / sa) / sinhl(x0); /* D&O eq. 22 */
-      if (n >= 1) C += 4.0L * w->lam[n] / (sa * sinhl(x0));                       /* eq. 19 */
+      if (n >= 1) C += 4.0L * w->lam[n] / (sa * sinhl(x0));                    /* eq. 19 */
     }
     sF += E + nn * C;
     const long double e = expl(-(2.0L * n + 1.0L) * al);
@@ -130,10 +130,10 @@ static int wall_parallel(susp_ctx *ctx, wall_work *w, long double al, int rot, d
           (2.0L - e) * (nn * B * ct - (2.0L * n + 1.0L - ct) * D);
   }
   if (!rot) {
-    *force = (double)(sq2 / 6.0L * sa * sF);                 /* O'Neill eq. 26: F* */
-    *torque = (double)(sa * sa / (12.0L * sq2) * sG);        /* eq. 27: G* */
+    *force = (double)(sq2 / 6.0L * sa * sF);          /* O'Neill eq. 26: F* */
+    *torque = (double)(sa * sa / (12.0L * sq2) * sG); /* eq. 27: G* */
   } else {
-    *force = (double)(-sq2 / 6.0L * sa * sa * sF);           /* D&O eq. 29: F */
+    *force = (double)(-sq2 / 6.0L * sa * sa * sF);                        /* D&O eq. 29: F */
     *torque = (double)((1.0L - sa * sa * sa / (4.0L * sq2) * sG) / 3.0L); /* eq. 30: G */
   }
   *a1 = (double)w->A[1];
@@ -205,7 +205,8 @@ void susp_wall_asymptotic(double delta, susp_wall_values *out) {
 void susp_wall_far(double delta, susp_wall_values *out) {
   const double s = 1.0 / (1.0 + delta), s3 = s * s * s, s4 = s3 * s;
   out->f[SUSP_WALL_FN] = 1.0 / (1.0 - 9.0 / 8.0 * s + 0.5 * s3);
-  out->f[SUSP_WALL_FTT] = 1.0 / (1.0 - 9.0 / 16.0 * s + 0.125 * s3 - 45.0 / 256.0 * s4 - s4 * s / 16.0);
+  out->f[SUSP_WALL_FTT] =
+      1.0 / (1.0 - 9.0 / 16.0 * s + 0.125 * s3 - 45.0 / 256.0 * s4 - s4 * s / 16.0);
   out->f[SUSP_WALL_FRT] = 3.0 / 32.0 * s4;
   out->f[SUSP_WALL_FRR] = 1.0 + 5.0 / 16.0 * s3;
   out->f[SUSP_WALL_FNR] = 1.0 + 0.125 * s3;

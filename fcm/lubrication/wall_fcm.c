@@ -132,8 +132,8 @@ int susp_wall_fcm_lookup(susp_ctx *ctx, const susp_wall_fcm *t, double delta, do
 }
 
 /* Add taper (R_exact - R_FCM) of one wall (top: reflected) to r. */
-static int wall_add(susp_ctx *ctx, const susp_wall_table *ex, const susp_wall_fcm *t,
-                    double delta, int top, double *r) {
+static int wall_add(susp_ctx *ctx, const susp_wall_table *ex, const susp_wall_fcm *t, double delta,
+                    int top, double *r) {
   const double w = susp_res_taper(delta, t->delta_c);
   if (w <= 0.0) return SUSP_OK;
   susp_wall_values v;

@@ -73,8 +73,7 @@ static void test_gcb_tables(void **state) {
     susp_wall_exact_info info;
     exact(ctx, cosh(al[i]) - 1.0, &v, &info);
     assert_close(cosh(al[i]), ha[i], 5e-5);
-    const double e[4] = {fabs(v.f[SUSP_WALL_FTT] - ft[i]),
-                         rdiff(v.f[SUSP_WALL_FRT], tt[i], 0.0),
+    const double e[4] = {fabs(v.f[SUSP_WALL_FTT] - ft[i]), rdiff(v.f[SUSP_WALL_FRT], tt[i], 0.0),
                          rdiff(4.0 / 3.0 * v.f[SUSP_WALL_FRT], fr[i], 0.0),
                          fabs(v.f[SUSP_WALL_FRR] - tr[i])};
     print_message("GCB alpha %.2f: f_tt %.6f (%.4f) f_rt %.6e (%.4e) 4/3 f_rt %.6e (%.4e) "
@@ -133,8 +132,7 @@ static void test_reciprocity(void **state) {
   susp_wall_values v;
   susp_wall_exact_info info;
   exact(ctx, cosh(1.0) - 1.0, &v, &info);
-  print_message("rotation A_1 at alpha = 1: %.6f (Dean & O'Neill 1963: -0.71814)\n",
-                info.a1_rot);
+  print_message("rotation A_1 at alpha = 1: %.6f (Dean & O'Neill 1963: -0.71814)\n", info.a1_rot);
   assert_close(2.0 * info.a1_rot, -0.71814, 1e-5);
   susp_ctx_destroy(&ctx);
 }
@@ -217,9 +215,8 @@ static void test_far_field(void **state) {
     susp_wall_far(ds[i], &fv);
     for (int k = 0; k < SUSP_WALL_NFUNC; k++) {
       const double e = v.f[k] - fv.f[k];
-      print_message("h/a %.0f %-4s exact %.9f far %.9f diff %+.2e (/ s^%d %+.3f)\n",
-                    1.0 + ds[i], susp_wall_func_name(k), v.f[k], fv.f[k], e, p[k],
-                    e / pow(s, p[k]));
+      print_message("h/a %.0f %-4s exact %.9f far %.9f diff %+.2e (/ s^%d %+.3f)\n", 1.0 + ds[i],
+                    susp_wall_func_name(k), v.f[k], fv.f[k], e, p[k], e / pow(s, p[k]));
       assert_true(fabs(e) <= 2.0 * pow(s, p[k]));
     }
   }
@@ -312,10 +309,10 @@ static void test_resistance_pd(void **state) {
 
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_brenner_table),     cmocka_unit_test(test_gcb_tables),
-      cmocka_unit_test(test_oneill_table),      cmocka_unit_test(test_reciprocity),
+      cmocka_unit_test(test_brenner_table),      cmocka_unit_test(test_gcb_tables),
+      cmocka_unit_test(test_oneill_table),       cmocka_unit_test(test_reciprocity),
       cmocka_unit_test(test_series_convergence), cmocka_unit_test(test_near_wall_forms),
-      cmocka_unit_test(test_far_field),         cmocka_unit_test(test_table_interpolation),
+      cmocka_unit_test(test_far_field),          cmocka_unit_test(test_table_interpolation),
       cmocka_unit_test(test_resistance_pd),
   };
   return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
