@@ -4,10 +4,10 @@
  * O'Neill 1963 as corrected by Goldman, Cox & Brenner 1967; Jeffery 1915: the series of
  * fcm/lubrication/wall_exact.c, checked against their tables in test_lubric_sphere_wall.c).
  *
- * Set-up: channel 12a x 8a x 12a (x, y, z), a = 1, grid h = a/3 (36 x 41 x 36 points),
+ * Set-up: channel 9a x 6a x 9a (x, y, z), a = 1, grid h = a/3 (27 x 33 x 27 points),
  * fixed-pressure-gradient mode (the backend's), envelope tolerance 1e-12 (default). FCM table:
  * 9 nodes on delta = 0 .. 0.8 (the seed's cut-off) at (x, z) = (3.1, 5.3). The test sphere
- * sits elsewhere, (x, z) = (7.37, 2.46), at gaps 1e-1, 1e-2, 1e-3 from the bottom wall and
+ * sits elsewhere, (x, z) = (6.37, 2.46), at gaps 1e-1, 1e-2, 1e-3 from the bottom wall and
  * 1e-2 from the top wall. The correction removes the FCM channel's own sphere-wall response
  * (far wall and periodic images included) at the sphere's gap and replaces it by the exact
  * single-wall one, so the expected difference is the FCM table's interpolation error in delta
@@ -30,15 +30,15 @@ typedef struct fixture {
 } fixture;
 
 static const double A = 1.0, DELTA_C = 0.8;
-static const double XZ_TABLE[2] = {3.1, 5.3}, XZ_TEST[2] = {7.37, 2.46};
+static const double XZ_TABLE[2] = {3.1, 5.3}, XZ_TEST[2] = {6.37, 2.46};
 
 /* The fixture, built by the first test that needs it (11 x 9 channel solves). */
 static fixture *get(void **state) {
   fixture *f = *state;
   if (f->fcm) return f;
   f->ctx = susp_test_ctx();
-  const double L[3] = {12.0, 8.0, 12.0};
-  const int n[3] = {36, 41, 36};
+  const double L[3] = {9.0, 6.0, 9.0};
+  const int n[3] = {27, 33, 27};
   susp_domain dom;
   assert_int_equal(susp_domain_init(f->ctx, SUSP_DOMAIN_CHANNEL, L, &dom), 0);
   assert_int_equal(fcm_channel_create(f->ctx, &f->ch), 0);
@@ -129,8 +129,8 @@ static void check_gap(fixture *f, double delta, int top, double tol) {
 /* Tolerances. Resistance: 1e-3 of each entry relative to its diagonal, the FCM table's
  * interpolation bound above (the exact part is interpolated to 1e-8, test_lubric_sphere_wall)
  * plus the FCM's lateral-position dependence on the h = a/3 grid (the envelope samples
- * differ between (3.1, 5.3) and (7.37, 2.46); at delta = 0.1, a table node, that alone is
- * measured 8e-8). Mobility: 1e-4 relative to its diagonal: the corrected resistance is the
+ * differ between (3.1, 5.3) and (6.37, 2.46); at delta = 0.1, a table node, that alone is
+ * measured 9e-8). Mobility: 1e-4 relative to its diagonal: the corrected resistance is the
  * exact one plus that FCM error, and at delta <= 0.1 the exact resistance is > 2x the FCM one
  * in every direction, which scales the FCM table error (<= 3.2e-4) down. */
 static void test_bottom_wall(void **state) {
