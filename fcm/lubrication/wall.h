@@ -67,10 +67,12 @@ int susp_wall_exact(susp_ctx *ctx, double delta, int nterms, susp_wall_values *o
 #define SUSP_WALL_C_RR 0.370892
 void susp_wall_asymptotic(double delta, susp_wall_values *out);
 
-/* Method-of-reflections far field in s = a/h: f_n = 1/(1 - 9/8 s + 1/2 s^3) (Lorentz 1907,
- * Faxen; error O(s^4)), f_tt = 1/(1 - 9/16 s + 1/8 s^3 - 45/256 s^4 - 1/16 s^5) (Faxen 1923,
- * error O(s^6)), f_rt = (3/32) s^4 (error O(s^5)), f_rr = 1 + (5/16) s^3 (GCB eq. 3.8,
- * error O(s^5)), f_nr = 1 + (1/8) s^3 (Jeffery's sum, error O(s^6)). */
+/* Method-of-reflections far field in s = a/h: f_n = 1/(1 - 9/8 s + 1/2 s^3) (9/8: Lorentz
+ * 1907; the s^3 term of the reflection series, as quoted in Happel & Brenner 1965 sec. 7-4;
+ * remainder O(s^4)), f_tt = 1/(1 - 9/16 s + 1/8 s^3 - 45/256 s^4 - 1/16 s^5) (Faxen 1923,
+ * remainder O(s^6)), f_rt = (3/32) s^4 (the leading reflection term; confirmed by the series,
+ * remainder -0.036 s^5), f_rr = 1 + (5/16) s^3 (GCB eq. 3.8, after Maude; remainder O(s^5)),
+ * f_nr = 1 + (1/8) s^3 (the n = 2 term of Jeffery's sum; remainder O(s^6)). */
 void susp_wall_far(double delta, susp_wall_values *out);
 
 /* The singular part of each function, subtracted before tabulating: 1/delta + (1/5) ln(1/delta),
