@@ -106,18 +106,20 @@ int susp_wall_table_lookup(susp_ctx *ctx, const susp_wall_table *t, double delta
 
 typedef struct susp_wall_fcm susp_wall_fcm;
 
-/* Tabulate the FCM resistance r [6][6] of one sphere of radius a (rigidity constraint imposed:
- * E = 0 through the 5 stresslet unknowns) at heights a (1 + delta_j) above the bottom wall of
+/* Tabulate the FCM resistance r [6][6] of one sphere of radius a (stresslets = 1: rigidity
+ * constraint imposed, E = 0 through the 5 stresslet unknowns, as the backend with the
+ * stresslet effect; 0: force and torque only) at heights a (1 + delta_j) above the bottom wall of
  * the channel ch (set up as the case: grid, envelope tolerance, zero-flux mode), delta_j uniform
  * on [0, delta_c] (nodes >= 4), lateral position (x, z) = xz. Each node is 11 channel solves.
  * Collective over ch's communicator. */
 int susp_wall_fcm_create(susp_ctx *ctx, fcm_channel *ch, double a, double delta_c, int nodes,
-                         const double xz[2], susp_wall_fcm **out);
+                         const double xz[2], int stresslets, susp_wall_fcm **out);
 void susp_wall_fcm_destroy(susp_wall_fcm **t);
 
-/* FCM resistance of one sphere with the rigidity constraint, measured directly: r [6][6] at
- * centre pos [3] (11 channel solves; collective). Used to build the table and by tests. */
-int susp_wall_fcm_measure(susp_ctx *ctx, fcm_channel *ch, double a, const double pos[3], double *r);
+/* FCM resistance of one sphere, measured directly: r [6][6] at centre pos [3] (11 channel
+ * solves with stresslets, 6 without; collective). Used to build the table and by tests. */
+int susp_wall_fcm_measure(susp_ctx *ctx, fcm_channel *ch, double a, const double pos[3],
+                          int stresslets, double *r);
 
 /* Interpolated FCM resistance r [6][6] at gap 0 <= delta <= delta_c from the bottom wall
  * (4-point Lagrange in delta). */

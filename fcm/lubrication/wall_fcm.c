@@ -1,6 +1,7 @@
 /* The FCM channel's own sphere-wall resistance and the sphere-wall lubrication correction.
  *
- * One sphere in the channel: the 11 x 11 mobility (F, T, S) -> (V, Omega, E) from 11 channel
+ * One sphere in the channel (with stresslets; without: the 6 x 6 (F, T) -> (V, Omega) block
+ * only): the 11 x 11 mobility (F, T, S) -> (V, Omega, E) from 11 channel
  * solves (unit loads; S and E in the channel's components 11, 12, 13, 22, 23, S_33 = -S_11 -
  * S_22), the rigidity constraint E = 0 eliminated by the Schur complement
  *   M = M_VF - M_VS M_ES^-1 M_EF   (the stresslet the solver's CG converges to),
@@ -26,10 +27,11 @@ struct susp_wall_fcm {
 };
 
 int susp_wall_fcm_measure(susp_ctx *ctx, fcm_channel *ch, double a, const double pos[3],
-                          double *r) {
+                          int stresslets, double *r) {
   SUSP_CHECK(ctx, ch && pos && r, SUSP_ERR_INTERNAL, "NULL argument");
-  double m[11][11]; /* m[out][in]: out = (V 3, Omega 3, E 5), in = (F 3, T 3, S 5) */
-  for (int j = 0; j < 11; j++) {
+  double m[11][11] = {{0}}; /* m[out][in]: out = (V 3, Omega 3, E 5), in = (F 3, T 3, S 5) */
+  const int ncol = stresslets ? 11 : 6;
+  for (int j = 0; j < ncol; j++) {
     double F[3] = {0, 0, 0}, T[3] = {0, 0, 0}, S[5] = {0, 0, 0, 0, 0}, V[3], W[3], E[5];
     if (j < 3)
       F[j] = 1.0;
@@ -45,16 +47,16 @@ int susp_wall_fcm_measure(susp_ctx *ctx, fcm_channel *ch, double a, const double
     for (int i = 0; i < 5; i++)
       m[i + 6][j] = E[i];
   }
-  /* X = M_ES^-1 M_EF (5 x 6), column-major for dgesv */
-  double es[25], x[30];
-  lapack_int piv[6];
-  for (int i = 0; i < 5; i++)
+  /* X = M_ES^-1 M_EF (5 x 6), column-major for dgesv (X = 0 without stresslets) */
+  double es[25] = {0}, x[30] = {0};
+  lapack_int piv[6], info = 0;
+  for (int i = 0; i < 5 && stresslets; i++)
     for (int k = 0; k < 5; k++)
       es[k * 5 + i] = m[6 + i][6 + k];
-  for (int i = 0; i < 5; i++)
+  for (int i = 0; i < 5 && stresslets; i++)
     for (int k = 0; k < 6; k++)
       x[k * 5 + i] = m[6 + i][k];
-  lapack_int info = LAPACKE_dgesv(LAPACK_COL_MAJOR, 5, 6, es, 5, piv, x, 5);
+  if (stresslets) info = LAPACKE_dgesv(LAPACK_COL_MAJOR, 5, 6, es, 5, piv, x, 5);
   SUSP_CHECK(ctx, info == 0, SUSP_ERR_INTERNAL, "FCM strain-stresslet block singular (%d)",
              (int)info);
   double mob[36], id[36];
@@ -75,7 +77,7 @@ int susp_wall_fcm_measure(susp_ctx *ctx, fcm_channel *ch, double a, const double
 }
 
 int susp_wall_fcm_create(susp_ctx *ctx, fcm_channel *ch, double a, double delta_c, int nodes,
-                         const double xz[2], susp_wall_fcm **out) {
+                         const double xz[2], int stresslets, susp_wall_fcm **out) {
   SUSP_CHECK(ctx, ch && xz && out, SUSP_ERR_INTERNAL, "NULL argument");
   SUSP_CHECK(ctx, nodes >= 4 && nodes <= 10000, SUSP_ERR_INPUT, "sphere-wall FCM table nodes %d",
              nodes);
@@ -96,7 +98,7 @@ int susp_wall_fcm_create(susp_ctx *ctx, fcm_channel *ch, double a, double delta_
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)nodes * 36, sizeof(double), &t->r));
   for (int j = 0; j < nodes; j++) {
     const double pos[3] = {xz[0], a * (1.0 + delta_c * j / (nodes - 1)), xz[1]};
-    SUSP_CALL(ctx, susp_wall_fcm_measure(ctx, ch, a, pos, t->r + (size_t)36 * j));
+    SUSP_CALL(ctx, susp_wall_fcm_measure(ctx, ch, a, pos, stresslets, t->r + (size_t)36 * j));
   }
   return SUSP_OK;
 }

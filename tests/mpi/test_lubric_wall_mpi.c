@@ -19,10 +19,10 @@ static void build(susp_ctx *ctx, const susp_wall_table *ex, double *corr, double
   assert_int_equal(fcm_channel_create(ctx, &ch), 0);
   assert_int_equal(fcm_channel_setup(ch, &dom, 1.0, n, 0), 0);
   susp_wall_fcm *t = NULL;
-  assert_int_equal(susp_wall_fcm_create(ctx, ch, 1.0, 0.8, 4, xz, &t), 0);
+  assert_int_equal(susp_wall_fcm_create(ctx, ch, 1.0, 0.8, 4, xz, 1, &t), 0);
   assert_int_equal(susp_wall_correction(ctx, ex, t, 1.01, corr), 0);
   assert_int_equal(susp_wall_correction(ctx, ex, t, 6.0 - 1.3, corr + 36), 0);
-  assert_int_equal(susp_wall_fcm_measure(ctx, ch, 1.0, pos, meas), 0);
+  assert_int_equal(susp_wall_fcm_measure(ctx, ch, 1.0, pos, 1, meas), 0);
   susp_wall_fcm_destroy(&t);
   fcm_channel_destroy(&ch);
 }

@@ -44,7 +44,7 @@ static fixture *get(void **state) {
   assert_int_equal(fcm_channel_create(f->ctx, &f->ch), 0);
   assert_int_equal(fcm_channel_setup(f->ch, &dom, 1.0, n, 0), 0);
   assert_int_equal(susp_wall_table_create(f->ctx, 0, &f->ex), 0);
-  assert_int_equal(susp_wall_fcm_create(f->ctx, f->ch, A, DELTA_C, 9, XZ_TABLE, &f->fcm), 0);
+  assert_int_equal(susp_wall_fcm_create(f->ctx, f->ch, A, DELTA_C, 9, XZ_TABLE, 1, &f->fcm), 0);
   return f;
 }
 
@@ -85,7 +85,7 @@ static void test_fcm_table_interpolation(void **state) {
   for (int q = 0; q < 2; q++) {
     const double pos[3] = {XZ_TABLE[0], A * (1.0 + ds[q]), XZ_TABLE[1]};
     double rd[36], rl[36], md[36], ml[36];
-    assert_int_equal(susp_wall_fcm_measure(f->ctx, f->ch, A, pos, rd), 0);
+    assert_int_equal(susp_wall_fcm_measure(f->ctx, f->ch, A, pos, 1, rd), 0);
     assert_int_equal(susp_wall_fcm_lookup(f->ctx, f->fcm, ds[q], rl), 0);
     inv6(rd, md);
     inv6(rl, ml);
@@ -97,7 +97,8 @@ static void test_fcm_table_interpolation(void **state) {
   }
 }
 
-static void check_gap(fixture *f, double delta, int top, double tol) {
+static void check_gap(fixture *f, const susp_wall_fcm *tab, int stresslets, double delta, int top,
+                      double tol) {
   int n[3];
   double h[3];
   fcm_channel_sizes(f->ch, n, h);
@@ -105,8 +106,8 @@ static void check_gap(fixture *f, double delta, int top, double tol) {
   const double y = top ? H - A * (1.0 + delta) : A * (1.0 + delta);
   const double pos[3] = {XZ_TEST[0], y, XZ_TEST[1]}, nrm[3] = {0.0, top ? -1.0 : 1.0, 0.0};
   double rf[36], rc[36], re[36], mf[36], mc[36], me[36];
-  assert_int_equal(susp_wall_fcm_measure(f->ctx, f->ch, A, pos, rf), 0);
-  assert_int_equal(susp_wall_correction(f->ctx, f->ex, f->fcm, y, rc), 0);
+  assert_int_equal(susp_wall_fcm_measure(f->ctx, f->ch, A, pos, stresslets, rf), 0);
+  assert_int_equal(susp_wall_correction(f->ctx, f->ex, tab, y, rc), 0);
   susp_wall_values v;
   assert_int_equal(susp_wall_table_lookup(f->ctx, f->ex, delta, &v), 0);
   susp_wall_matrix(&v, A, nrm, re);
@@ -117,11 +118,12 @@ static void check_gap(fixture *f, double delta, int top, double tol) {
   inv6(re, me);
   const double ec = merr(mc, me), eu = merr(mf, me), er = merr(rc, re);
   /* normal and parallel mobilities, 6 pi mu a V / F */
-  print_message("%s wall, delta %.0e: normal mobility FCM %.6f corrected %.6f exact %.6f; "
+  print_message("%s wall%s, delta %.0e: normal mobility FCM %.6f corrected %.6f exact %.6f; "
                 "parallel (z) FCM %.6f corrected %.6f exact %.6f; max error FCM %.2e, "
                 "corrected %.2e (resistance %.2e)\n",
-                top ? "top" : "bottom", delta, 6 * M_PI * mf[7], 6 * M_PI * mc[7], 6 * M_PI * me[7],
-                6 * M_PI * mf[14], 6 * M_PI * mc[14], 6 * M_PI * me[14], eu, ec, er);
+                top ? "top" : "bottom", stresslets ? "" : " (no stresslets)", delta,
+                6 * M_PI * mf[7], 6 * M_PI * mc[7], 6 * M_PI * me[7], 6 * M_PI * mf[14],
+                6 * M_PI * mc[14], 6 * M_PI * me[14], eu, ec, er);
   assert_true(ec < tol);
   assert_true(er < 1e-3);
 }
@@ -135,15 +137,25 @@ static void check_gap(fixture *f, double delta, int top, double tol) {
  * in every direction, which scales the FCM table error (<= 3.2e-4) down. */
 static void test_bottom_wall(void **state) {
   fixture *f = get(state);
-  check_gap(f, 1e-1, 0, 1e-4);
-  check_gap(f, 1e-2, 0, 1e-4);
-  check_gap(f, 1e-3, 0, 1e-4);
+  check_gap(f, f->fcm, 1, 1e-1, 0, 1e-4);
+  check_gap(f, f->fcm, 1, 1e-2, 0, 1e-4);
+  check_gap(f, f->fcm, 1, 1e-3, 0, 1e-4);
 }
 
 /* Top wall: the table reflected (y -> H - y) and the exact part with n = -e_y. */
 static void test_top_wall(void **state) {
   fixture *f = get(state);
-  check_gap(f, 1e-2, 1, 1e-4);
+  check_gap(f, f->fcm, 1, 1e-2, 1, 1e-4);
+}
+
+/* A backend without the stresslet effect: table and sphere without the rigidity constraint
+ * (6 solves per node), same tolerance. */
+static void test_no_stresslets(void **state) {
+  fixture *f = get(state);
+  susp_wall_fcm *t = NULL;
+  assert_int_equal(susp_wall_fcm_create(f->ctx, f->ch, A, DELTA_C, 9, XZ_TABLE, 0, &t), 0);
+  check_gap(f, t, 0, 1e-2, 0, 1e-4);
+  susp_wall_fcm_destroy(&t);
 }
 
 /* Beyond the cut-off the correction vanishes; in the taper it is between 0 and the full one. */
@@ -168,6 +180,7 @@ int main(int argc, char **argv) {
       cmocka_unit_test_prestate(test_fcm_table_interpolation, &fx),
       cmocka_unit_test_prestate(test_bottom_wall, &fx),
       cmocka_unit_test_prestate(test_top_wall, &fx),
+      cmocka_unit_test_prestate(test_no_stresslets, &fx),
       cmocka_unit_test_prestate(test_taper, &fx),
       cmocka_unit_test_prestate(test_cleanup, &fx),
   };
