@@ -65,14 +65,12 @@ add_subdirectory(fcm)
 if(SUSP_WITH_GMLS)
   add_subdirectory(gmls)
 endif()
-# Everything a program or test may link: the shared layer and whichever backends exist.
+# The backend registry (common/backend_registry.c, linked after the backends) and the list's
+# CMake side: cmake/backends.cmake.
+include(cmake/backends.cmake)
+# Everything a program or test may link: the shared layer, the registry and the built backends.
 add_library(susp_all INTERFACE)
-target_link_libraries(susp_all INTERFACE susp_common)
-foreach(lib susp_fcm susp_gmls)
-  if(TARGET ${lib})
-    target_link_libraries(susp_all INTERFACE ${lib})
-  endif()
-endforeach()
+target_link_libraries(susp_all INTERFACE susp_registry)
 add_subdirectory(app)
 
 enable_testing()

@@ -3,12 +3,6 @@
 #include <string.h>
 
 #include "commands.h"
-#ifdef SUSP_HAVE_FCM
-#include "fcm.h"
-#endif
-#ifdef SUSP_HAVE_GMLS
-#include "gmls.h"
-#endif
 
 int susp_app_parse_args(susp_ctx *ctx, int argc, char **argv, int allow_restart, susp_app_args *a) {
   memset(a, 0, sizeof *a);
@@ -32,6 +26,8 @@ int susp_app_parse_args(susp_ctx *ctx, int argc, char **argv, int allow_restart,
       SUSP_CHECK(ctx, level >= 0, SUSP_ERR_INPUT, "--log %s: expected quiet, warn, info or debug",
                  want);
       susp_ctx_set_log_level(ctx, (susp_log_level)level);
+    } else if (strcmp(arg, "--strict") == 0) {
+      a->strict = 1;
     } else if (strcmp(arg, "--restart") == 0 && allow_restart) {
       SUSP_CHECK(ctx, has_value, SUSP_ERR_INPUT, "--restart needs a checkpoint file");
       a->restart = argv[++i];
@@ -49,75 +45,52 @@ int susp_app_parse_args(susp_ctx *ctx, int argc, char **argv, int allow_restart,
 }
 
 int susp_app_options_create(susp_ctx *ctx, susp_options **opts) {
-  const susp_opt_table *const *common = NULL;
-  const int ncommon = susp_scene_option_tables(&common);
   const susp_opt_table *tables[32];
-  int n = 0;
-  for (int i = 0; i < ncommon; i++)
-    tables[n++] = common[i];
-#ifdef SUSP_HAVE_FCM
-  tables[n++] = fcm_option_table();
-#endif
-#ifdef SUSP_HAVE_GMLS
-  tables[n++] = gmls_option_table();
-#endif
+  const int n = susp_backend_all_option_tables(tables, 32);
   SUSP_CALL(ctx, susp_options_create(ctx, tables, n, opts));
   return SUSP_OK;
 }
 
-const char *susp_app_backend_names(void) {
-#ifdef SUSP_HAVE_FCM
-  return "self fcm";
-#else
-  return "self";
-#endif
-}
-
-/* Pick the backend for scene->backend ("auto" resolved here, with the reason logged). */
-static int app_select_backend(susp_ctx *ctx, const susp_options *opts, susp_scene *scene,
-                              const susp_backend_ops **ops) {
-  const char *want = scene->backend;
-  if (strcmp(want, "auto") == 0) {
-    /* GMLS for non-spherical particles or complex domains; every particle is a sphere and
-     * every domain a box or channel so far, so FCM when it is built. */
-#ifdef SUSP_HAVE_FCM
-    want = "fcm";
-    snprintf(scene->backend_reason, sizeof scene->backend_reason, "auto: spheres in a %s, so FCM",
-             scene->domain.kind == SUSP_DOMAIN_CHANNEL ? "channel" : "box");
-#else
-    want = "self";
-    snprintf(scene->backend_reason, sizeof scene->backend_reason,
-             "auto: FCM is not built, so the free-draining self backend");
-#endif
-    susp_log_info(ctx, "%s", scene->backend_reason);
-  }
-  *ops = NULL;
-  if (strcmp(want, "self") == 0) *ops = susp_backend_self();
-#ifdef SUSP_HAVE_FCM
-  if (strcmp(want, "fcm") == 0) *ops = fcm_backend();
-#endif
-  if (!*ops)
-    return susp_options_error(opts, "scene.backend", "backend '%s' is not built (built: %s)", want,
-                              susp_app_backend_names());
-  snprintf(scene->backend, sizeof scene->backend, "%s", (*ops)->name);
-  SUSP_CALL(ctx, susp_backend_check(ctx, *ops, scene, opts));
-  return SUSP_OK;
+/* Keys given for a module the case does not use: the shared layer and the registry are always
+ * active, a backend's own table only when that backend runs (e.g. gmls.* on an FCM case). */
+static int app_check_unused(const susp_app_args *a, const susp_options *opts,
+                            const susp_backend_entry *row) {
+  const susp_opt_table *const *common = NULL;
+  const int ncommon = susp_scene_option_tables(&common);
+  const char *active[40];
+  int n = 0;
+  for (int i = 0; i < ncommon && n < 38; i++)
+    active[n++] = common[i]->module;
+  active[n++] = susp_backend_option_table()->module;
+  const susp_opt_table *own = row->options ? row->options() : NULL;
+  if (own) active[n++] = own->module;
+  char why[64];
+  snprintf(why, sizeof why, "backend %s", row->name);
+  return susp_options_check_unused(opts, active, n, why, a->strict);
 }
 
 int susp_app_load(susp_ctx *ctx, const susp_app_args *a, susp_options **opts, susp_scene **scene,
                   const susp_backend_ops **ops) {
   *opts = NULL;
   *scene = NULL;
+  *ops = NULL;
+  const susp_backend_entry *row = NULL;
   int rc = susp_app_options_create(ctx, opts);
   if (!rc) rc = susp_options_read_file(*opts, a->case_path);
   for (int i = 0; !rc && i < a->nsets; i++)
     rc = susp_options_set_override(*opts, a->sets[i]);
   if (!rc && a->out_dir) rc = susp_options_set(*opts, "output.dir", a->out_dir, NULL, 0);
   if (!rc) rc = susp_scene_create(ctx, *opts, scene);
-  if (!rc) rc = app_select_backend(ctx, *opts, *scene, ops);
+  if (!rc) rc = susp_backend_select(ctx, *opts, *scene, &row);
+  if (!rc) rc = app_check_unused(a, *opts, row);
+  if (!rc) {
+    *ops = row->ops();
+    rc = susp_backend_check(ctx, *ops, *scene, *opts);
+  }
   if (rc) {
     susp_scene_destroy(scene);
     susp_options_destroy(opts);
+    *ops = NULL;
     return susp_error_trace(ctx, rc, __FILE__, __LINE__, __func__, a->case_path);
   }
   return SUSP_OK;

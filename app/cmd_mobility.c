@@ -32,9 +32,7 @@ static json_t *mobility_json(const susp_ctx *ctx, const susp_scene *s,
   if (rep->stresslet)
     json_object_set_new(root, "stresslet", rows_json(rep->stresslet, s->particles->n, 5));
   json_t *solver = json_object();
-  static const char *const reasons[] = {"converged", "max_iterations", "breakdown", "diverged",
-                                        "not_run"};
-  json_object_set_new(solver, "reason", json_string(reasons[rep->stats.reason]));
+  json_object_set_new(solver, "reason", json_string(susp_solver_reason_name(rep->stats.reason)));
   json_object_set_new(solver, "iterations", json_integer(rep->stats.iterations));
   json_object_set_new(solver, "residual", json_real(rep->stats.residual));
   json_object_set_new(root, "solver", solver);
@@ -54,11 +52,11 @@ int susp_cmd_mobility(susp_ctx *ctx, int argc, char **argv) {
   susp_options *opts = NULL;
   susp_scene *scene = NULL;
   const susp_backend_ops *ops = NULL;
-  void *backend = NULL;
+  susp_backend *backend = NULL;
   susp_integrator *integ = NULL;
   int rc = susp_app_load(ctx, &args, &opts, &scene, &ops);
-  if (!rc) rc = ops->setup(ctx, scene, opts, &backend);
-  if (!rc) rc = susp_integrator_create(ctx, scene, ops, backend, &integ);
+  if (!rc) rc = susp_backend_setup(ctx, ops, scene, opts, &backend);
+  if (!rc) rc = susp_integrator_create(ctx, scene, backend, &integ);
   if (!rc) rc = susp_integrator_evaluate(integ);
   int code = rc ? susp_app_fail(ctx) : 0;
   if (!rc && susp_ctx_rank(ctx) == 0) {
@@ -68,7 +66,7 @@ int susp_cmd_mobility(susp_ctx *ctx, int argc, char **argv) {
     json_decref(root);
   }
   susp_integrator_destroy(&integ);
-  if (backend) ops->destroy(&backend);
+  susp_backend_destroy(&backend);
   susp_scene_destroy(&scene);
   susp_options_destroy(&opts);
   return code;

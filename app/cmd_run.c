@@ -26,8 +26,8 @@ static int make_dir(susp_ctx *ctx, const char *path) {
 typedef struct run_objects {
   susp_options *opts;
   susp_scene *scene;
-  const susp_backend_ops *ops;
-  void *backend;
+  const susp_backend_ops *ops; /* the registry row's, chosen by susp_app_load */
+  susp_backend *backend;       /* set up through the front end (backend.h) */
   susp_integrator *integ;
   susp_run_io *io;
 } run_objects;
@@ -35,7 +35,7 @@ typedef struct run_objects {
 static void run_cleanup(run_objects *r) {
   susp_run_io_destroy(&r->io);
   susp_integrator_destroy(&r->integ);
-  if (r->ops && r->backend) r->ops->destroy(&r->backend);
+  susp_backend_destroy(&r->backend);
   susp_scene_destroy(&r->scene);
   susp_options_destroy(&r->opts);
 }
@@ -76,9 +76,9 @@ static int run_setup(susp_ctx *ctx, const susp_app_args *args, run_objects *r) {
   }
   SUSP_CALL(ctx, make_dir(ctx, r->scene->out_dir));
   susp_timer_start(ctx, "setup");
-  SUSP_CALL(ctx, r->ops->setup(ctx, r->scene, r->opts, &r->backend));
-  SUSP_CALL(ctx, susp_integrator_create(ctx, r->scene, r->ops, r->backend, &r->integ));
-  SUSP_CALL(ctx, susp_run_io_create(ctx, r->opts, r->scene, r->ops, r->backend, &r->io));
+  SUSP_CALL(ctx, susp_backend_setup(ctx, r->ops, r->scene, r->opts, &r->backend));
+  SUSP_CALL(ctx, susp_integrator_create(ctx, r->scene, r->backend, &r->integ));
+  SUSP_CALL(ctx, susp_run_io_create(ctx, r->opts, r->scene, r->backend, &r->io));
   if (args->restart) SUSP_CALL(ctx, susp_run_io_restart(r->io, args->restart, r->integ));
   susp_timer_stop(ctx, "setup");
   return SUSP_OK;

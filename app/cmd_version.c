@@ -10,13 +10,8 @@ int susp_cmd_version(susp_ctx *ctx, int argc, char **argv) {
   printf("susp %s\n", SUSP_VERSION_STRING);
   printf("git: %s\n", SUSP_GIT_HASH);
   printf("build: %s\n", SUSP_BUILD_FLAGS);
-  printf("backends: self");
-#ifdef SUSP_HAVE_FCM
-  printf(" fcm");
-#endif
-#ifdef SUSP_HAVE_GMLS
-  printf(" gmls");
-#endif
-  printf("\n");
+  char names[256];
+  susp_backend_built_names(names, sizeof names); /* the registry's built rows, each name once */
+  printf("backends: %s\n", names);
   return 0;
 }

@@ -29,6 +29,7 @@ typedef struct susp_app_args {
   const char *case_path;
   const char *out_dir; /* --out, or NULL */
   const char *restart; /* --restart, or NULL */
+  int strict;          /* --strict: a key no active module reads is an input error */
   int nsets;
   const char *sets[64]; /* --set key=value */
 } susp_app_args;
@@ -39,12 +40,11 @@ int susp_app_parse_args(susp_ctx *ctx, int argc, char **argv, int allow_restart,
 /* Create the option store with every module's table (shared layer and built backends). */
 int susp_app_options_create(susp_ctx *ctx, susp_options **opts);
 
-/* Options from the case file and overrides, the scene resolved and checked, and the backend
- * chosen and checked against the scene. All problems are input errors (exit 2). */
+/* Options from the case file and overrides, the scene resolved and checked, the backend chosen
+ * from the registry (by name and domain) and checked against the scene, and keys of modules
+ * the case does not use reported (warnings; errors with --strict). All problems are input
+ * errors (exit 2). */
 int susp_app_load(susp_ctx *ctx, const susp_app_args *args, susp_options **opts, susp_scene **scene,
                   const susp_backend_ops **ops);
-
-/* Names of the built backends, space separated. */
-const char *susp_app_backend_names(void);
 
 #endif

@@ -13,8 +13,7 @@ struct susp_run_io {
   susp_ctx *ctx;
   const susp_options *opts;
   const susp_scene *scene;
-  const susp_backend_ops *ops;
-  void *backend;
+  susp_backend *backend; /* borrowed; called through the front end */
   susp_output *out;
   char *case_text; /* resolved options, owned */
   uint64_t seed;
@@ -35,13 +34,12 @@ static void run_io_meta(const susp_run_io *io, susp_output_meta *meta) {
 }
 
 int susp_run_io_create(susp_ctx *ctx, const susp_options *opts, const susp_scene *scene,
-                       const susp_backend_ops *ops, void *backend, susp_run_io **out) {
+                       susp_backend *backend, susp_run_io **out) {
   susp_run_io *io = NULL;
   SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof *io, &io));
   io->ctx = ctx;
   io->opts = opts;
   io->scene = scene;
-  io->ops = ops;
   io->backend = backend;
   io->seed = scene->seed;
   snprintf(io->checkpoint_path, sizeof io->checkpoint_path, "%s/checkpoint.h5", scene->out_dir);
@@ -126,7 +124,7 @@ int susp_run_io_output(susp_run_io *io, const susp_integrator *integ) {
   if (!rc && io->scene->domain.kind == SUSP_DOMAIN_CHANNEL)
     rc = output_profiles(io, integ, st->step, t);
   if (!rc && io->scene->fields_stride > 0) /* the fields of the solve that gave this frame */
-    rc = io->ops->write_fields(io->backend, io->out, st->step, t, io->scene->fields_stride);
+    rc = susp_backend_write_fields(io->backend, io->out, st->step, t, io->scene->fields_stride);
   susp_timer_stop(io->ctx, "output");
   if (rc) return susp_error_trace(io->ctx, rc, __FILE__, __LINE__, __func__, "writing run.h5");
   return SUSP_OK;
@@ -155,13 +153,11 @@ static int checkpoint_fill(susp_run_io *io, const susp_integrator *integ, susp_c
   int rc = susp_checkpoint_set_string(ck, "run/case", text);
   free(text);
   SUSP_CALL(ctx, rc);
-  if (io->ops->warm_start_get) {
-    int nw = 0;
-    const double *w = NULL;
-    SUSP_CALL(ctx, io->ops->warm_start_get(io->backend, &nw, &w));
-    const size_t dw[1] = {(size_t)nw};
-    if (nw > 0) SUSP_CALL(ctx, susp_checkpoint_set_double(ck, "backend/warm_start", 1, dw, w));
-  }
+  int nw = 0;
+  const double *w = NULL;
+  SUSP_CALL(ctx, susp_backend_warm_start_get(io->backend, &nw, &w));
+  const size_t dw[1] = {(size_t)nw};
+  if (nw > 0) SUSP_CALL(ctx, susp_checkpoint_set_double(ck, "backend/warm_start", 1, dw, w));
   return SUSP_OK;
 }
 
@@ -211,13 +207,13 @@ static int restart_read(susp_run_io *io, const susp_checkpoint *ck, susp_integra
   if (!rc) rc = susp_integrator_set_state(integ, &st, dt);
   susp_free(&buf);
   SUSP_CALL(ctx, rc);
-  if (io->ops->warm_start_set && susp_checkpoint_has(ck, "backend/warm_start")) {
+  if (susp_checkpoint_has(ck, "backend/warm_start")) {
     int rank = 0;
     size_t dims[SUSP_H5_MAX_RANK];
     const double *w = NULL;
     SUSP_CALL(ctx, susp_checkpoint_get_double(ck, "backend/warm_start", &rank, dims, &w));
     if (dt == io->scene->time.dt)
-      SUSP_CALL(ctx, io->ops->warm_start_set(io->backend, (int)dims[0], w));
+      SUSP_CALL(ctx, susp_backend_warm_start_set(io->backend, (int)dims[0], w));
   }
   susp_log_info(ctx, "restarting at step %ld (t = %g)", st.step, susp_integrator_time(integ));
   return SUSP_OK;

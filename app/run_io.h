@@ -9,7 +9,7 @@
 typedef struct susp_run_io susp_run_io;
 
 int susp_run_io_create(susp_ctx *ctx, const susp_options *opts, const susp_scene *scene,
-                       const susp_backend_ops *ops, void *backend, susp_run_io **io);
+                       susp_backend *backend, susp_run_io **io);
 void susp_run_io_destroy(susp_run_io **io);
 
 /* Write a particle snapshot and diagnostics for the integrator's last report. */

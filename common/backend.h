@@ -28,12 +28,18 @@ typedef struct susp_loads {
   const double *torque; /* [n][3] total non-hydrodynamic torque, or NULL when rotation is off */
 } susp_loads;
 
+/* Solver outcomes: X(enum suffix, value, name, meaning). The one list (enum and names). */
+#define SUSP_SOLVER_REASON_LIST(X)                                                                 \
+  X(CONVERGED, 0, "converged", "the iterative solve reached its tolerance")                        \
+  X(MAX_ITERATIONS, 1, "max_iterations", "maximum iterations")                                     \
+  X(BREAKDOWN, 2, "breakdown", "breakdown")                                                        \
+  X(DIVERGED, 3, "diverged", "diverged")                                                           \
+  X(NOT_RUN, 4, "not_run", "no iterative solve was needed")
+
 typedef enum susp_solver_reason {
-  SUSP_SOLVER_CONVERGED = 0,
-  SUSP_SOLVER_MAX_ITERATIONS = 1,
-  SUSP_SOLVER_BREAKDOWN = 2,
-  SUSP_SOLVER_DIVERGED = 3,
-  SUSP_SOLVER_NOT_RUN = 4 /* no iterative solve was needed */
+#define SUSP_SOLVER_REASON_ENUM_(id, value, name, meaning) SUSP_SOLVER_##id = value,
+  SUSP_SOLVER_REASON_LIST(SUSP_SOLVER_REASON_ENUM_)
+#undef SUSP_SOLVER_REASON_ENUM_
 } susp_solver_reason;
 
 typedef struct susp_solver_stats {
@@ -74,9 +80,94 @@ typedef struct susp_backend_ops {
  * V = F / (6 pi mu a) + u_inf(Y), Omega = T / (8 pi mu a^3) + (1/2) curl u_inf(Y). */
 const susp_backend_ops *susp_backend_self(void);
 
-/* Check the scene's effects against a backend (SUSP_ERR_INPUT naming what is unsupported),
- * then the backend's own check. */
+/* ---- the registry -------------------------------------------------------------------------
+ * One row per (backend, domain kind) it serves. THE list is SUSP_BACKEND_LIST in
+ * common/backend_registry.c, the only place that names backends. That file is compiled into
+ * its own small library, susp_registry, linked after the backend libraries (susp_common is
+ * linked before them and never refers to a backend), so the row for a built backend resolves
+ * its getter and a row for a backend not compiled in holds NULL and a hint. The functions in
+ * this section live in that library (link susp_registry, or susp_registry_test which adds the
+ * test-only toy backend). */
+
+/* Bit of a domain kind in susp_backend_entry.domains. */
+#define SUSP_DOMAIN_BIT(kind) (1u << (kind))
+
+typedef struct susp_backend_entry {
+  const char *name;    /* user-facing scene.backend value: "self", "fcm", "gmls", "toy" */
+  const char *variant; /* which of a backend's rows: "any", "periodic", "channel" */
+  unsigned domains;    /* bit set of SUSP_DOMAIN_BIT(kind) this row serves */
+  const susp_backend_ops *(*ops)(void);   /* NULL when the backend is not compiled in */
+  const susp_opt_table *(*options)(void); /* the backend's option table, or NULL */
+  const char *enable_hint;                /* not compiled in: how to enable it */
+  int test_only;                          /* 1: exists only in the test build (toy) */
+} susp_backend_entry;
+
+/* All rows, built or not (*rows borrowed; returns the count). */
+int susp_backend_registry(const susp_backend_entry **rows);
+
+/* "auto|self|fcm|gmls|..." for the scene.backend option (static text from the list). */
+const char *susp_backend_choices(void);
+
+/* Option table of the registry itself (scene.backend, whose choices come from the list). */
+const susp_opt_table *susp_backend_option_table(void);
+
+/* Write the distinct names of the built rows ("self fcm"), space separated, into buf. */
+void susp_backend_built_names(char *buf, int len);
+
+/* Option tables of every module that is built: the shared layer's, the registry's, and each
+ * built backend's (once). tables must hold cap entries; returns the count. */
+int susp_backend_all_option_tables(const susp_opt_table **tables, int cap);
+
+/* Resolve scene->backend ("auto" or a name) and the scene's domain kind to a registry row:
+ * `auto` picks among the built rows and writes the reason into scene->backend_reason; a row
+ * that is not compiled in or a domain the backend does not serve is SUSP_ERR_INPUT citing
+ * scene.backend and the enable hint. */
+int susp_backend_select(susp_ctx *ctx, const susp_options *opts, susp_scene *scene,
+                        const susp_backend_entry **row);
+
+/* ---- the front end ------------------------------------------------------------------------
+ * What app/ and the integrator call; nothing else calls an ops table. Each call checks its
+ * arguments, times its phase as "backend.<phase>" (backend.setup, backend.mobility,
+ * backend.write_fields, backend.warm_start) and, for mobility, turns a solver outcome that is
+ * not converged into SUSP_ERR_NOT_CONVERGED with the reason (exit 3 after the last good state
+ * is saved). */
+
+/* A set-up backend: the registry row's name, its ops and the data it owns. */
+typedef struct susp_backend {
+  susp_ctx *ctx;
+  const char *name; /* user-facing name (the row's, or ops->name) */
+  const susp_backend_ops *ops;
+  void *data; /* owned by the backend; freed by susp_backend_destroy */
+} susp_backend;
+
+/* Check the scene's effects against a backend (SUSP_ERR_INPUT naming what is unsupported and
+ * what is), that it can write fields if asked, then the backend's own check. */
 int susp_backend_check(susp_ctx *ctx, const susp_backend_ops *ops, const susp_scene *scene,
                        const susp_options *opts);
+
+/* Check then set up a backend for the scene into a new handle *b (free: susp_backend_destroy). */
+int susp_backend_setup(susp_ctx *ctx, const susp_backend_ops *ops, const susp_scene *scene,
+                       const susp_options *opts, susp_backend **b);
+
+/* Velocities for a state and loads. out->vel/omega must be sized state->n; a solver that did
+ * not converge is SUSP_ERR_NOT_CONVERGED naming the backend, the reason and the time. */
+int susp_backend_mobility(susp_backend *b, const susp_state *state, const susp_loads *loads,
+                          susp_motion *out);
+
+/* Fields of the last mobility solve (SUSP_ERR_INTERNAL if the backend has none: the check
+ * refuses output.fields for such backends). */
+int susp_backend_write_fields(susp_backend *b, susp_output *out, long long step, double time,
+                              int stride);
+
+/* Warm-start state saved in checkpoints: *n = 0 when the backend keeps none. */
+int susp_backend_warm_start_get(susp_backend *b, int *n, const double **values);
+/* Restore it; a backend that keeps no warm start ignores the values (logged). */
+int susp_backend_warm_start_set(susp_backend *b, int n, const double *values);
+
+/* Free the backend's data and the handle (NULL-safe). */
+void susp_backend_destroy(susp_backend **b);
+
+/* Name of a solver reason ("converged", "max_iterations", ...). */
+const char *susp_solver_reason_name(susp_solver_reason r);
 
 #endif

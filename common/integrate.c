@@ -7,8 +7,7 @@
 struct susp_integrator {
   susp_ctx *ctx;
   const susp_scene *scene;
-  const susp_backend_ops *ops;
-  void *backend;
+  susp_backend *backend; /* set up, borrowed; called through the front end (backend.h) */
   susp_contact *contact; /* contact forces and overlap detection, owned */
   int n;
   int rotation;
@@ -99,20 +98,9 @@ static int integrate_velocities(susp_integrator *it, const double *pos, const do
   susp_state state = {it->n, t, pos, quat, it->scene->particles->radius};
   susp_loads loads = {it->force, it->rotation ? it->torque : NULL};
   susp_motion motion = {it->vel, it->omega, it->stresslet, it->stats};
-  susp_timer_start(it->ctx, "mobility");
-  int rc = it->ops->mobility(it->backend, &state, &loads, &motion);
-  susp_timer_stop(it->ctx, "mobility");
-  if (rc) return susp_error_trace(it->ctx, rc, __FILE__, __LINE__, __func__, "backend mobility");
+  int rc = susp_backend_mobility(it->backend, &state, &loads, &motion);
   it->stats = motion.stats;
-  const susp_solver_reason r = motion.stats.reason;
-  SUSP_CHECK(it->ctx, r == SUSP_SOLVER_CONVERGED || r == SUSP_SOLVER_NOT_RUN,
-             SUSP_ERR_NOT_CONVERGED,
-             "the %s solver did not converge at step %ld (%s after %d iterations, residual %.3g)",
-             it->ops->name, it->st.step,
-             r == SUSP_SOLVER_MAX_ITERATIONS ? "maximum iterations"
-             : r == SUSP_SOLVER_BREAKDOWN    ? "breakdown"
-                                             : "diverged",
-             motion.stats.iterations, motion.stats.residual);
+  if (rc) return susp_error_trace(it->ctx, rc, __FILE__, __LINE__, __func__, "backend mobility");
   SUSP_CALL(it->ctx, check_finite(it->ctx, it->vel, it->n, 3, "velocity", it->st.step));
   SUSP_CALL(it->ctx, check_finite(it->ctx, it->omega, it->n, 3, "angular velocity", it->st.step));
   for (int i = 0; i < it->n; i++)
@@ -253,14 +241,13 @@ int susp_integrator_evaluate(susp_integrator *it) {
 
 /* ---- lifecycle ---------------------------------------------------------------------------- */
 
-int susp_integrator_create(susp_ctx *ctx, const susp_scene *scene, const susp_backend_ops *ops,
-                           void *backend_data, susp_integrator **out) {
+int susp_integrator_create(susp_ctx *ctx, const susp_scene *scene, susp_backend *backend,
+                           susp_integrator **out) {
   susp_integrator *it = NULL;
   SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof *it, &it));
   it->ctx = ctx;
   it->scene = scene;
-  it->ops = ops;
-  it->backend = backend_data;
+  it->backend = backend;
   it->n = scene->particles->n;
   it->rotation = (scene->effects & SUSP_EFFECT_ROTATION) != 0;
   it->st.n = it->n;

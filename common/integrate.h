@@ -41,9 +41,10 @@ typedef struct susp_step_report {
 
 typedef struct susp_integrator susp_integrator;
 
-/* Create an integrator for the scene's particles with a set-up backend (borrowed). */
-int susp_integrator_create(susp_ctx *ctx, const susp_scene *scene, const susp_backend_ops *ops,
-                           void *backend_data, susp_integrator **integ);
+/* Create an integrator for the scene's particles with a set-up backend (borrowed; called
+ * through the front end of backend.h). */
+int susp_integrator_create(susp_ctx *ctx, const susp_scene *scene, susp_backend *backend,
+                           susp_integrator **integ);
 void susp_integrator_destroy(susp_integrator **integ);
 
 /* Take one step (evaluating the velocities at the current state first, unless

@@ -12,10 +12,11 @@ enum { OPT_SRC_DEFAULT = 0, OPT_SRC_FILE = 1, OPT_SRC_OVERRIDE = 2 };
 
 typedef struct opt_entry {
   const susp_opt_def *def;
-  char *text;     /* value as given (normalised), NULL when unset; owned */
-  int source;     /* OPT_SRC_* */
-  char file[256]; /* source file when OPT_SRC_FILE */
-  int line;       /* source line when OPT_SRC_FILE */
+  const char *module; /* the table's module ("time", "fcm", ...) */
+  char *text;         /* value as given (normalised), NULL when unset; owned */
+  int source;         /* OPT_SRC_* */
+  char file[256];     /* source file when OPT_SRC_FILE */
+  int line;           /* source line when OPT_SRC_FILE */
   int bval;
   long ival;
   double rval;
@@ -305,6 +306,7 @@ int susp_options_create(susp_ctx *ctx, const susp_opt_table *const *tables, int 
       }
       opt_entry *e = &o->entries[o->n++];
       e->def = d;
+      e->module = tables[t]->module;
       if (d->default_value) {
         char why[512];
         if (!opt_parse(e, d->default_value, why, sizeof why)) {
@@ -445,6 +447,13 @@ int susp_options_get_choice(const susp_options *o, const char *key) {
   const opt_entry *e = opt_get(o, key, SUSP_OPT_CHOICE);
   return e ? e->choice : 0;
 }
+const char *susp_options_get_choice_word(const susp_options *o, const char *key) {
+  const opt_entry *e = opt_get(o, key, SUSP_OPT_CHOICE);
+  return e && e->text ? e->text : "";
+}
+int susp_options_choice_is(const susp_options *o, const char *key, const char *word) {
+  return strcmp(susp_options_get_choice_word(o, key), word) == 0;
+}
 int susp_options_get_reals(const susp_options *o, const char *key, const double **values) {
   const opt_entry *e = opt_get(o, key, SUSP_OPT_REALS);
   *values = e ? e->reals : NULL;
@@ -494,6 +503,37 @@ int susp_options_error(const susp_options *o, const char *key, const char *fmt, 
                           src, key, msg);
 }
 
+const char *susp_options_module(const susp_options *o, const char *key) {
+  const opt_entry *e = opt_find(o, key);
+  return e ? e->module : NULL;
+}
+
+int susp_options_check_unused(const susp_options *o, const char *const *active, int nactive,
+                              const char *why, int strict) {
+  int unused = 0;
+  const char *first = NULL;
+  for (int i = 0; i < o->n; i++) {
+    const opt_entry *e = &o->entries[i];
+    if (e->source == OPT_SRC_DEFAULT) continue;
+    int used = 0;
+    for (int m = 0; m < nactive && !used; m++)
+      used = strcmp(e->module, active[m]) == 0;
+    if (used) continue;
+    char src[300];
+    susp_options_source(o, e->def->key, src, sizeof src);
+    susp_log_warn(o->ctx, "%s: key '%s' belongs to module '%s', which this case does not use (%s)",
+                  src, e->def->key, e->module, why);
+    if (!first) first = e->def->key;
+    unused++;
+  }
+  if (unused && strict)
+    return susp_options_error(o, first,
+                              "%d key(s) given that no active module reads (--strict); the first "
+                              "belongs to module '%s' (%s)",
+                              unused, susp_options_module(o, first), why);
+  return SUSP_OK;
+}
+
 /* ---- printing -------------------------------------------------------------------------- */
 
 char *susp_options_resolved_text(const susp_options *o) {
@@ -541,8 +581,17 @@ void susp_options_print_help(const susp_options *o, const char *prefix, FILE *f)
     if (d->type == SUSP_OPT_INT || d->type == SUSP_OPT_REAL || d->type == SUSP_OPT_REALS)
       fprintf(f, "  range: [%g, %g]", d->min, d->max);
     if (d->type == SUSP_OPT_REALS && d->count > 0) fprintf(f, "  count: %d", d->count);
-    if (d->type == SUSP_OPT_CHOICE || d->type == SUSP_OPT_LIST)
-      fprintf(f, "  one of: %s", d->choices);
+    if (d->type == SUSP_OPT_CHOICE || d->type == SUSP_OPT_LIST) {
+      /* each word once (a backend with two registry rows appears twice in the choices) */
+      fprintf(f, "  one of: ");
+      int idx = 0;
+      for (const char *c = d->choices; *c; idx++) {
+        const size_t len = strcspn(c, "|");
+        if (choice_index(d->choices, c, len) == idx)
+          fprintf(f, "%s%.*s", idx ? "|" : "", (int)len, c);
+        c += len + (c[len] == '|');
+      }
+    }
     fprintf(f, "\n    %s\n", d->help);
   }
 }

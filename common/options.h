@@ -57,8 +57,11 @@ int susp_options_get_bool(const susp_options *opts, const char *key);
 long susp_options_get_int(const susp_options *opts, const char *key);
 double susp_options_get_real(const susp_options *opts, const char *key);
 const char *susp_options_get_string(const susp_options *opts, const char *key);
-/* Index of the chosen word in the definition's choices. */
+/* Index of the chosen word in the definition's choices. Prefer the named forms below. */
 int susp_options_get_choice(const susp_options *opts, const char *key);
+/* The chosen word itself, and whether it is `word` (named choices, no magic indices). */
+const char *susp_options_get_choice_word(const susp_options *opts, const char *key);
+int susp_options_choice_is(const susp_options *opts, const char *key, const char *word);
 /* REALS: number of values and a pointer to them. */
 int susp_options_get_reals(const susp_options *opts, const char *key, const double **values);
 /* LIST: 1 if `word` is in the list. */
@@ -79,6 +82,15 @@ char *susp_options_resolved_text(const susp_options *opts);
 
 /* Print help for every key whose name starts with prefix (NULL or "" = all). */
 void susp_options_print_help(const susp_options *opts, const char *prefix, FILE *f);
+
+/* Module (table) that defines key, or NULL. */
+const char *susp_options_module(const susp_options *opts, const char *key);
+
+/* Warn (log level warn) about every key given in the case file or by --set whose module is
+ * not among the nactive `active` modules, naming the key, where it was given and its module;
+ * `why` says what is active ("backend fcm"). With strict, such a key is SUSP_ERR_INPUT. */
+int susp_options_check_unused(const susp_options *opts, const char *const *active, int nactive,
+                              const char *why, int strict);
 
 /* The context the store was created from. */
 susp_ctx *susp_options_ctx(const susp_options *opts);

@@ -9,13 +9,16 @@
 /* ---- option tables of the shared layer ---------------------------------------------------- */
 
 #define BIG 1e12
+/* "rotation|stresslet|..." and "rotation (torques ...); stresslet (...)" from the effect list */
+#define SUSP_EFFECT_CHOICE_(id, bit, name, help) "|" name
+#define SUSP_EFFECT_CHOICES (SUSP_EFFECT_LIST(SUSP_EFFECT_CHOICE_) + 1)
+#define SUSP_EFFECT_HELP_(id, bit, name, help) name " (" help "); "
+#define SUSP_EFFECT_HELP SUSP_EFFECT_LIST(SUSP_EFFECT_HELP_) "or none"
 static const susp_opt_def scene_defs[] = {
     {"scene.name", SUSP_OPT_STRING, "unnamed", 0, 0, NULL, 0, "name of the scene (for outputs)"},
-    {"scene.backend", SUSP_OPT_CHOICE, "auto", 0, 0, "auto|fcm|gmls|self", 0,
-     "solver backend; auto picks GMLS for non-spheres/complex domains, FCM otherwise"},
-    {"scene.effects", SUSP_OPT_LIST, "none", 0, 0,
-     "rotation|stresslet|lubrication|contact|wall_contact|external_force", 0,
-     "comma-separated effects to simulate (nothing else is computed)"},
+    /* scene.backend is the registry's (common/backend_registry.c): its choices are the list */
+    {"scene.effects", SUSP_OPT_LIST, "none", 0, 0, SUSP_EFFECT_CHOICES, 0,
+     "comma-separated effects to simulate (nothing else is computed): " SUSP_EFFECT_HELP},
     {"scene.seed", SUSP_OPT_INT, "1", 0, 9.2e18, NULL, 0, "random seed (packing generator)"},
     {NULL, 0, NULL, 0, 0, NULL, 0, NULL}};
 
@@ -136,11 +139,19 @@ int susp_scene_option_tables(const susp_opt_table *const **tables) {
 
 /* ---- effects ----------------------------------------------------------------------------- */
 
-static const char *const effect_names[SUSP_NEFFECTS] = {
-    "rotation", "stresslet", "lubrication", "contact", "wall_contact", "external_force"};
+#define SUSP_EFFECT_NAME_(id, bit, name, help) [bit] = name,
+static const char *const effect_names[SUSP_NEFFECTS] = {SUSP_EFFECT_LIST(SUSP_EFFECT_NAME_)};
+#undef SUSP_EFFECT_NAME_
+#define SUSP_EFFECT_HELP_TEXT_(id, bit, name, help) [bit] = help,
+static const char *const effect_helps[SUSP_NEFFECTS] = {SUSP_EFFECT_LIST(SUSP_EFFECT_HELP_TEXT_)};
+#undef SUSP_EFFECT_HELP_TEXT_
 
 const char *susp_effect_name(int i) {
   return i >= 0 && i < SUSP_NEFFECTS ? effect_names[i] : "?";
+}
+
+const char *susp_effect_help(int i) {
+  return i >= 0 && i < SUSP_NEFFECTS ? effect_helps[i] : "?";
 }
 
 void susp_effects_format(unsigned effects, char *buf, int len) {
@@ -158,8 +169,9 @@ void susp_effects_format(unsigned effects, char *buf, int len) {
 static int scene_read_domain(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
   const double *len = NULL;
   susp_options_get_reals(o, "domain.length", &len);
-  susp_domain_kind kind =
-      susp_options_get_choice(o, "domain.kind") == 1 ? SUSP_DOMAIN_CHANNEL : SUSP_DOMAIN_PERIODIC;
+  susp_domain_kind kind = susp_options_choice_is(o, "domain.kind", "channel")
+                              ? SUSP_DOMAIN_CHANNEL
+                              : SUSP_DOMAIN_PERIODIC;
   SUSP_CALL(ctx, susp_domain_init(ctx, kind, len, &s->domain));
   return SUSP_OK;
 }
@@ -324,17 +336,19 @@ static int scene_lattice(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
 int susp_scene_generate_particles(susp_ctx *ctx, const susp_options *o, susp_scene *s);
 
 static int scene_read_particles(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
-  const int source = susp_options_get_choice(o, "particles.source");
+  const int csv = susp_options_choice_is(o, "particles.source", "csv");
+  const int lattice = susp_options_choice_is(o, "particles.source", "lattice");
+  const int hdf5 = susp_options_choice_is(o, "particles.source", "hdf5");
   const double rho_ratio = susp_options_get_real(o, "particles.rho_ratio");
-  if (source == 1) { /* csv */
+  if (csv) {
     if (!susp_options_is_set(o, "particles.file"))
       return susp_options_error(o, "particles.source", "csv needs particles.file");
     char path[1024];
     scene_resolve_path(o, "particles.file", path, sizeof path);
     SUSP_CALL(ctx, susp_particles_read_csv(ctx, path, rho_ratio, &s->particles));
-  } else if (source == 2) {
+  } else if (lattice) {
     SUSP_CALL(ctx, scene_lattice(ctx, o, s));
-  } else if (source == 3) { /* hdf5: a frame of an earlier run, its own rho kept */
+  } else if (hdf5) { /* a frame of an earlier run, its own rho kept */
     if (!susp_options_is_set(o, "particles.file"))
       return susp_options_error(o, "particles.source", "hdf5 needs particles.file");
     char path[1024];
@@ -346,7 +360,7 @@ static int scene_read_particles(susp_ctx *ctx, const susp_options *o, susp_scene
   }
   susp_particles *p = s->particles;
   for (int i = 0; i < p->n; i++) {
-    if (source == 0 || source == 2) p->rho[i] = rho_ratio * p->radius[i];
+    if (!csv && !hdf5) p->rho[i] = rho_ratio * p->radius[i]; /* generated or lattice */
     SUSP_CHECK(ctx, p->rho[i] >= p->radius[i], SUSP_ERR_INPUT,
                "particle %d: roughness radius rho = %g is smaller than its radius %g", i, p->rho[i],
                p->radius[i]);
@@ -392,9 +406,7 @@ int susp_scene_create(susp_ctx *ctx, const susp_options *o, susp_scene **out) {
   SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof *s, &s));
   int rc = SUSP_OK;
   snprintf(s->name, sizeof s->name, "%s", susp_options_get_string(o, "scene.name"));
-  static const char *const backends[] = {"auto", "fcm", "gmls", "self"};
-  snprintf(s->backend, sizeof s->backend, "%s",
-           backends[susp_options_get_choice(o, "scene.backend")]);
+  /* s->backend is resolved from scene.backend by susp_backend_select (the registry) */
   s->seed = (unsigned long long)susp_options_get_int(o, "scene.seed");
   snprintf(s->out_dir, sizeof s->out_dir, "%s", susp_options_get_string(o, "output.dir"));
   s->profile_bins = (int)susp_options_get_int(o, "output.profile_bins");

@@ -9,19 +9,31 @@
 #include "options.h"
 #include "particles.h"
 
-/* Effects vocabulary (DESIGN.md): a scene lists what it needs, a backend what it supports. */
-typedef enum susp_effect {
-  SUSP_EFFECT_ROTATION = 1u << 0,      /* torques and angular velocities */
-  SUSP_EFFECT_STRESSLET = 1u << 1,     /* rigidity constraint (stresslets) */
-  SUSP_EFFECT_LUBRICATION = 1u << 2,   /* pairwise lubrication corrections */
-  SUSP_EFFECT_CONTACT = 1u << 3,       /* particle-particle contact (roughness) forces */
-  SUSP_EFFECT_WALL_CONTACT = 1u << 4,  /* particle-wall contact forces */
-  SUSP_EFFECT_EXTERNAL_FORCE = 1u << 5 /* gravity or given forces / torques */
-} susp_effect;
-enum { SUSP_NEFFECTS = 6 };
+/* Effects vocabulary (DESIGN.md): a scene lists what it needs, a backend what it supports.
+ * THE list: X(enum suffix, bit, name in scene.effects, help). The enum, the names, the
+ * choices of scene.effects and its help text are all generated from it. */
+#define SUSP_EFFECT_LIST(X)                                                                        \
+  X(ROTATION, 0, "rotation", "torques and angular velocities")                                     \
+  X(STRESSLET, 1, "stresslet", "rigidity constraint (stresslets)")                                 \
+  X(LUBRICATION, 2, "lubrication", "pairwise lubrication corrections")                             \
+  X(CONTACT, 3, "contact", "particle-particle contact (roughness) forces")                         \
+  X(WALL_CONTACT, 4, "wall_contact", "particle-wall contact forces")                               \
+  X(EXTERNAL_FORCE, 5, "external_force", "gravity or given forces / torques")
 
-/* Name of effect bit i (0..SUSP_NEFFECTS-1). */
+typedef enum susp_effect {
+#define SUSP_EFFECT_ENUM_(id, bit, name, help) SUSP_EFFECT_##id = 1u << (bit),
+  SUSP_EFFECT_LIST(SUSP_EFFECT_ENUM_)
+#undef SUSP_EFFECT_ENUM_
+} susp_effect;
+enum {
+#define SUSP_EFFECT_COUNT_(id, bit, name, help) +1
+  SUSP_NEFFECTS = 0 SUSP_EFFECT_LIST(SUSP_EFFECT_COUNT_)
+#undef SUSP_EFFECT_COUNT_
+};
+
+/* Name of effect bit i (0..SUSP_NEFFECTS-1), and its one-line help. */
 const char *susp_effect_name(int i);
+const char *susp_effect_help(int i);
 /* Write "rotation,contact" (or "none") for an effect set into buf. */
 void susp_effects_format(unsigned effects, char *buf, int len);
 
@@ -36,7 +48,7 @@ typedef struct susp_scene_time {
 
 typedef struct susp_scene {
   char name[128];
-  char backend[16];         /* resolved backend name ("self", "fcm", "gmls") */
+  char backend[16];         /* backend name, resolved by susp_backend_select ("self", "fcm") */
   char backend_reason[160]; /* why `auto` chose it */
   unsigned effects;
   susp_domain domain;

@@ -49,7 +49,8 @@ static double run_error(double dt, double t_end) {
   scene.time.dt = dt;
   rot_data d = {1.0, {50, 50, 50}};
   susp_integrator *it = NULL;
-  assert_int_equal(susp_integrator_create(ctx, &scene, &rot_ops, &d, &it), 0);
+  susp_backend backend = {ctx, "rot", &rot_ops, &d}; /* a hand-made handle: no setup */
+  assert_int_equal(susp_integrator_create(ctx, &scene, &backend, &it), 0);
   const long steps = lround(t_end / dt);
   for (long s = 0; s < steps; s++)
     assert_int_equal(susp_integrator_step(it), 0);

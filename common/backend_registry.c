@@ -1,0 +1,197 @@
+/* The backend registry: THE list of backends (SUSP_BACKEND_LIST below) and what reads it.
+ *
+ * Why this file is separate from backend.c: susp_common is a static library linked before the
+ * backend libraries, and common/ never includes a backend header. This file is therefore NOT
+ * part of susp_common; it is compiled into its own small library, susp_registry (and, with the
+ * test-only toy backend, susp_registry_test), which links the backend libraries and is linked
+ * after them. The getters named by the list are declared here from the list itself (no
+ * backend header), and a row whose `built` macro is not defined to 1 by the backend's library
+ * (SUSP_HAVE_FCM from susp_fcm, SUSP_HAVE_GMLS_STOKES from the GMLS Stokes backend, ...) gets
+ * a NULL getter at compile time, so nothing refers to code that is not there.
+ *
+ * Everything that enumerates backends reads this list: scene.backend's choices (`susp help
+ * scene.backend`), `auto`, `susp version`, the option tables that exist, the conformance
+ * suite (tests/conformance), and CMake (cmake/backends.cmake parses the rows to register one
+ * conformance test per row and to print the list at configure time).
+ *
+ * To add a backend: one X(...) row here, and its library linked into susp_registry
+ * (cmake/backends.cmake). docs/architecture.md has the recipe.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "backend.h"
+#include "scene.h"
+
+/* X(name, variant, domain bits, ops getter, built, options getter, options built, test only,
+ *   hint when not built). `built` is a macro that the backend's library defines to 1 (or the
+ *   literal 1); the two FCM rows are chosen by the scene's domain kind. */
+#define SUSP_BACKEND_LIST(X)                                                                       \
+  X("self", "any", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC) | SUSP_DOMAIN_BIT(SUSP_DOMAIN_CHANNEL),   \
+    susp_backend_self, 1, registry_no_options, 1, 0, "")                                           \
+  /* FCM: fcm_backend() serves both domains today; the fcm/ split exports                          \
+   * fcm_backend_periodic() and fcm_backend_channel(), swapped in here at merge. */                \
+  X("fcm", "periodic", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC), fcm_backend, SUSP_HAVE_FCM,          \
+    fcm_option_table, SUSP_HAVE_FCM, 0,                                                            \
+    "rebuild with FFTW3 (and its MPI library) installed (scripts/setup-deps.sh)")                  \
+  X("fcm", "channel", SUSP_DOMAIN_BIT(SUSP_DOMAIN_CHANNEL), fcm_backend, SUSP_HAVE_FCM,            \
+    fcm_option_table, SUSP_HAVE_FCM, 0,                                                            \
+    "rebuild with FFTW3 (and its MPI library) installed (scripts/setup-deps.sh)")                  \
+  X("gmls", "any", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC) | SUSP_DOMAIN_BIT(SUSP_DOMAIN_CHANNEL),   \
+    gmls_backend, SUSP_HAVE_GMLS_STOKES, gmls_option_table, SUSP_HAVE_GMLS, 0,                     \
+    "rebuild with -DSUSP_WITH_GMLS=ON and Trilinos installed (scripts/setup-deps.sh); the GMLS "   \
+    "Stokes solver itself is not part of this version yet")                                        \
+  X("toy", "any", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC), susp_test_toy_backend,                    \
+    SUSP_TEST_TOY_BACKEND, registry_no_options, 1, 1,                                              \
+    "test-only: built into susp_registry_test when CMake has -DSUSP_TEST_TOY_BACKEND=ON")
+
+/* SUSP_ENABLED(M): 1 if the macro M is defined to 1, else 0, usable inside the list's
+ * expansion where #ifdef is not (the placeholder trick: only a macro defined as 1 pastes into
+ * SUSP_ENABLED_TAKE_1_, which inserts the extra argument that moves 1 into second place). */
+#define SUSP_ENABLED_TAKE_1 0,
+#define SUSP_ENABLED(M) SUSP_ENABLED_A_(M)
+#define SUSP_ENABLED_A_(value) SUSP_ENABLED_B_(SUSP_ENABLED_TAKE_##value)
+#define SUSP_ENABLED_B_(arg) SUSP_ENABLED_C_(arg 1, 0, 0)
+#define SUSP_ENABLED_C_(ignored, value, ...) value
+
+/* The rows without an option table point here (defined before the declarations below, so
+ * their redeclaration keeps its internal linkage). */
+static const susp_opt_table *registry_no_options(void) {
+  return NULL;
+}
+
+/* Declarations of every getter the list names (a name that is not built is never referred
+ * to: its row folds to NULL at compile time). */
+#define SUSP_REGISTRY_DECLARE_(name, variant, domains, ops, built, options, options_built,         \
+                               test_only, hint)                                                    \
+  const susp_backend_ops *ops(void);                                                               \
+  const susp_opt_table *options(void);
+SUSP_BACKEND_LIST(SUSP_REGISTRY_DECLARE_)
+#undef SUSP_REGISTRY_DECLARE_
+
+#define SUSP_REGISTRY_ROW_(name, variant, domains, ops, built, options, options_built, test_only,  \
+                           hint)                                                                   \
+  {name,                                                                                           \
+   variant,                                                                                        \
+   domains,                                                                                        \
+   SUSP_ENABLED(built) ? ops : NULL,                                                               \
+   SUSP_ENABLED(options_built) ? options : NULL,                                                   \
+   hint,                                                                                           \
+   test_only},
+static const susp_backend_entry registry_rows[] = {SUSP_BACKEND_LIST(SUSP_REGISTRY_ROW_)};
+#undef SUSP_REGISTRY_ROW_
+enum { REGISTRY_NROWS = sizeof registry_rows / sizeof registry_rows[0] };
+
+/* "auto|self|fcm|fcm|gmls|toy": a name with two rows appears twice, which the option parser
+ * accepts (the first match) and `susp help` prints once. */
+#define SUSP_REGISTRY_CHOICE_(name, variant, domains, ops, built, options, options_built,          \
+                              test_only, hint)                                                     \
+  "|" name
+static const char registry_choices[] = "auto" SUSP_BACKEND_LIST(SUSP_REGISTRY_CHOICE_);
+#undef SUSP_REGISTRY_CHOICE_
+
+static const susp_opt_def registry_defs[] = {
+    {"scene.backend", SUSP_OPT_CHOICE, "auto", 0, 0, registry_choices, 0,
+     "solver backend (`susp version` lists the built ones); auto picks FCM for spheres in a box "
+     "or channel when it is built, else the free-draining self backend"},
+    {NULL, SUSP_OPT_BOOL, NULL, 0, 0, NULL, 0, NULL}};
+static const susp_opt_table registry_table = {"scene", registry_defs};
+
+int susp_backend_registry(const susp_backend_entry **rows) {
+  *rows = registry_rows;
+  return REGISTRY_NROWS;
+}
+
+const char *susp_backend_choices(void) {
+  return registry_choices;
+}
+
+const susp_opt_table *susp_backend_option_table(void) {
+  return &registry_table;
+}
+
+/* 1 if an earlier row than r has the same name and satisfies `built` likewise. */
+static int registry_seen(int r, int built_only) {
+  for (int q = 0; q < r; q++)
+    if (strcmp(registry_rows[q].name, registry_rows[r].name) == 0 &&
+        (!built_only || registry_rows[q].ops))
+      return 1;
+  return 0;
+}
+
+void susp_backend_built_names(char *buf, int len) {
+  int w = 0;
+  buf[0] = '\0';
+  for (int r = 0; r < REGISTRY_NROWS; r++)
+    if (registry_rows[r].ops && !registry_seen(r, 1) && w < len)
+      w += snprintf(buf + w, (size_t)(len - w), "%s%s", w ? " " : "", registry_rows[r].name);
+}
+
+int susp_backend_all_option_tables(const susp_opt_table **tables, int cap) {
+  const susp_opt_table *const *common = NULL;
+  const int ncommon = susp_scene_option_tables(&common);
+  int n = 0;
+  for (int i = 0; i < ncommon && n < cap; i++)
+    tables[n++] = common[i];
+  if (n < cap) tables[n++] = &registry_table;
+  for (int r = 0; r < REGISTRY_NROWS; r++) {
+    const susp_opt_table *t = registry_rows[r].options ? registry_rows[r].options() : NULL;
+    int dup = t == NULL;
+    for (int i = 0; i < n && !dup; i++)
+      dup = tables[i] == t;
+    if (!dup && n < cap) tables[n++] = t;
+  }
+  return n;
+}
+
+/* The row of `name` serving `kind`; *named = 1 if any row has that name. */
+static const susp_backend_entry *registry_find(const char *name, susp_domain_kind kind,
+                                               int *named) {
+  *named = 0;
+  for (int r = 0; r < REGISTRY_NROWS; r++) {
+    if (strcmp(registry_rows[r].name, name) != 0) continue;
+    *named = 1;
+    if (registry_rows[r].domains & SUSP_DOMAIN_BIT(kind)) return &registry_rows[r];
+  }
+  return NULL;
+}
+
+int susp_backend_select(susp_ctx *ctx, const susp_options *opts, susp_scene *scene,
+                        const susp_backend_entry **out) {
+  *out = NULL;
+  const char *want = susp_options_get_choice_word(opts, "scene.backend");
+  const susp_domain_kind kind = scene->domain.kind;
+  const char *where = kind == SUSP_DOMAIN_CHANNEL ? "channel" : "box";
+  int named = 0;
+  if (strcmp(want, "auto") == 0) {
+    /* GMLS for non-spherical particles or complex domains; every particle is a sphere and
+     * every domain a box or channel so far, so FCM when it is built, else self. */
+    const susp_backend_entry *fcm = registry_find("fcm", kind, &named);
+    const int use_fcm = fcm && fcm->ops;
+    want = use_fcm ? "fcm" : "self";
+    snprintf(scene->backend_reason, sizeof scene->backend_reason,
+             use_fcm
+                 ? "auto: spheres in a %s, so FCM"
+                 : "auto: FCM is not built, so the free-draining self backend (spheres in a %s)",
+             where);
+    susp_log_info(ctx, "%s", scene->backend_reason);
+  }
+  const susp_backend_entry *row = registry_find(want, kind, &named);
+  char built[128];
+  susp_backend_built_names(built, sizeof built);
+  if (!named)
+    return susp_options_error(opts, "scene.backend", "there is no backend '%s' (built: %s)", want,
+                              built);
+  if (!row)
+    return susp_options_error(opts, "scene.backend", "the %s backend does not serve a %s", want,
+                              kind == SUSP_DOMAIN_CHANNEL ? "channel" : "periodic box");
+  if (!row->ops) {
+    const int rc = susp_options_error(
+        opts, "scene.backend", "the %s backend is not built in this susp (built: %s)", want, built);
+    susp_error_hint(ctx, "%s", row->enable_hint);
+    return rc;
+  }
+  snprintf(scene->backend, sizeof scene->backend, "%s", row->name);
+  *out = row;
+  return SUSP_OK;
+}
