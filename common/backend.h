@@ -92,6 +92,22 @@ const susp_backend_ops *susp_backend_self(void);
 /* Bit of a domain kind in susp_backend_entry.domains. */
 #define SUSP_DOMAIN_BIT(kind) (1u << (kind))
 
+/* A backend's documented single-sphere mobility and accuracy, which the conformance suite
+ * (tests/conformance) checks every registered, built row against. One sphere of radius 1 in a
+ * fluid of viscosity 1, in a domain of `length` (kind from the row), centre at `centre`; a
+ * force along `force_axis` and a torque about `torque_axis`. */
+typedef struct susp_backend_doc {
+  double length[3];            /* domain of the single-sphere check */
+  double length_small[3];      /* domain of the small-N checks (matrix, linearity, ranks) */
+  double centre[3];            /* where the sphere sits */
+  int force_axis, torque_axis; /* 0, 1, 2 */
+  double drag;                 /* documented 6 pi mu a V / F along force_axis */
+  double rotation;             /* documented 8 pi mu a^3 Omega / T about torque_axis */
+  double tol_single;           /* relative accuracy of drag and rotation */
+  double tol_symmetry;         /* max |M - M^T| / max |M| of the small-N mobility matrix */
+  const char *source;          /* where drag, rotation and the tolerances are documented */
+} susp_backend_doc;
+
 typedef struct susp_backend_entry {
   const char *name;    /* user-facing scene.backend value: "self", "fcm", "gmls", "toy" */
   const char *variant; /* which of a backend's rows: "any", "periodic", "channel" */
@@ -100,6 +116,7 @@ typedef struct susp_backend_entry {
   const susp_opt_table *(*options)(void); /* the backend's option table, or NULL */
   const char *enable_hint;                /* not compiled in: how to enable it */
   int test_only;                          /* 1: exists only in the test build (toy) */
+  const susp_backend_doc *doc;            /* documented accuracy (NULL: not documented yet) */
 } susp_backend_entry;
 
 /* All rows, built or not (*rows borrowed; returns the count). */

@@ -23,31 +23,106 @@
 #include "backend.h"
 #include "scene.h"
 
-/* X(name, variant, domain bits, ops getter, built, options getter, options built, test only,
- *   hint when not built). `built` is a macro that the backend's library defines to 1 (or the
- *   literal 1); the two FCM rows are chosen by the scene's domain kind. */
+/* ---- documented single-sphere values (checked by tests/conformance for every row) ----------- */
+
+/* self: no hydrodynamic interaction, so exactly Stokes drag 6 pi mu a and rotation 8 pi mu a^3
+ * whatever the domain (backend.c). */
+static const susp_backend_doc doc_self = {
+    {20, 20, 20},
+    {16, 16, 16},
+    {7.3, 11.1, 4.2},
+    0,
+    2,
+    1.0,
+    1.0,
+    1e-14,
+    1e-14,
+    "common/backend.c: V = F / (6 pi mu a), Omega = T / (8 pi mu a^3) exactly"};
+
+/* FCM, periodic box a/L = 0.1: the Gaussian lattice sum in closed form,
+ * 6 pi mu a V / F = 1 - 2.837297 (a/L) + 4 (a/L)^3 (Hasimoto 1959 to O(a/L), the Gaussian's own
+ * (a/L)^3 term) and 8 pi mu a^3 Omega / T = 1 - (4 pi / 3) (a/L)^3, derived and validated in
+ * tests/validation/test_fcm_periodic_self.c; at the default a/h = 3 the solver is within 3e-7
+ * of exact FCM (docs/accuracy_cost_fcm_periodic.md) and the constant carries 7 digits, so
+ * 1e-5. The mobility is J^T L^-1 J with interpolation the adjoint of spreading: symmetric to
+ * round-off (tests/validation/test_fcm_symmetry.c), 1e-10 allowed for FFT round-off. */
+static const susp_backend_doc doc_fcm_periodic = {
+    {10, 10, 10},
+    {10, 10, 10},
+    {3.7, 6.23, 1.71},
+    0,
+    2,
+    1.0 - 2.837297 * 0.1 + 4.0 * 0.001,
+    1.0 - 4.0 * 3.14159265358979323846 / 3.0 * 0.001,
+    1e-5,
+    1e-10,
+    "tests/validation/test_fcm_periodic_self.c (lattice sum, Hasimoto 1959); "
+    "docs/accuracy_cost_fcm_periodic.md"};
+
+/* FCM, channel H = 16a, sphere 3a from the wall y = 0: normal drag 0.64080 measured against
+ * Brenner's (1961) exact 0.63727 (+0.55%) in docs/fcm_channel.md (L = 64a; L = 32a here: the
+ * normal far field decays exponentially, 3e-5 apart). Rotation about x (parallel to the
+ * wall): Goldman, Cox & Brenner (1967) far-field series 1 - (5/16)(a/h)^3 = 0.98843 at
+ * h = 3a, whose next term is O((a/h)^6) ~ 1e-3 and the far wall 13a away adds 1e-4, so both
+ * are asserted to 1% against the rigid-sphere references. Symmetry of the 3-sphere grand
+ * mobility (H = 8a, L = 16a): the Chebyshev discretisation is self-adjoint only up to
+ * quadrature; measured 4e-11 in the force-velocity block (5e-12 at N_y = 41 in
+ * tests/validation/test_channel_sphere.c) and 5e-8 with the torque blocks (the dipole
+ * envelope's quadrature), so the tolerance is the documented accuracy of the default
+ * discretisation, about 1e-7 in V and S (docs/accuracy_cost_fcm_channel.md). */
+static const susp_backend_doc doc_fcm_channel = {
+    {32, 16, 32},
+    {16, 8, 16},
+    {5.3, 3.0, 7.1},
+    1,
+    0,
+    0.63727,
+    1.0 - 5.0 / 16.0 / 27.0,
+    1e-2,
+    1e-7,
+    "docs/fcm_channel.md (Brenner 1961 normal drag at h = 3a); Goldman, Cox & Brenner 1967 "
+    "(rotation near a wall); tests/validation/test_channel_sphere.c"};
+
+/* toy: free-space Rotne-Prager-Yamakawa (tests/conformance/toy_backend.c), whose self terms
+ * are exactly the Stokes drag and rotation. */
+static const susp_backend_doc doc_toy = {
+    {20, 20, 20},
+    {16, 16, 16},
+    {7.3, 11.1, 4.2},
+    2,
+    1,
+    1.0,
+    1.0,
+    1e-14,
+    1e-14,
+    "tests/conformance/toy_backend.c: RPY self mobility 1 / (6 pi mu a), 1 / (8 pi mu a^3)"};
+
+/* ---- THE list ---------------------------------------------------------------------------------
+ * X(name, variant, domain bits, ops getter, built, options getter, options built, test only,
+ *   documented values, hint when not built). `built` is a macro that the backend's library
+ *   defines to 1 (or the literal 1); the two FCM rows are chosen by the scene's domain kind. */
 #define SUSP_BACKEND_LIST(X)                                                                       \
   X("self", "any", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC) | SUSP_DOMAIN_BIT(SUSP_DOMAIN_CHANNEL),   \
-    susp_backend_self, 1, registry_no_options, 1, 0, "")                                           \
+    susp_backend_self, 1, registry_no_options, 1, 0, &doc_self, "")                                \
   /* FCM: fcm_backend() serves both domains today; the fcm/ split exports                          \
    * fcm_backend_periodic() and fcm_backend_channel(), swapped in here at merge. */                \
   X("fcm", "periodic", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC), fcm_backend, SUSP_HAVE_FCM,          \
-    fcm_option_table, SUSP_HAVE_FCM, 0,                                                            \
+    fcm_option_table, SUSP_HAVE_FCM, 0, &doc_fcm_periodic,                                         \
     "rebuild with FFTW3 (and its MPI library) installed (scripts/setup-deps.sh)")                  \
   X("fcm", "channel", SUSP_DOMAIN_BIT(SUSP_DOMAIN_CHANNEL), fcm_backend, SUSP_HAVE_FCM,            \
-    fcm_option_table, SUSP_HAVE_FCM, 0,                                                            \
+    fcm_option_table, SUSP_HAVE_FCM, 0, &doc_fcm_channel,                                          \
     "rebuild with FFTW3 (and its MPI library) installed (scripts/setup-deps.sh)")                  \
   X("gmls", "any", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC) | SUSP_DOMAIN_BIT(SUSP_DOMAIN_CHANNEL),   \
-    gmls_backend, SUSP_HAVE_GMLS_STOKES, gmls_option_table, SUSP_HAVE_GMLS, 0,                     \
+    gmls_backend, SUSP_HAVE_GMLS_STOKES, gmls_option_table, SUSP_HAVE_GMLS, 0, NULL,               \
     "rebuild with -DSUSP_WITH_GMLS=ON and Trilinos installed (scripts/setup-deps.sh); the GMLS "   \
     "Stokes solver itself is not part of this version yet")                                        \
   X("toy", "any", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC), susp_test_toy_backend,                    \
-    SUSP_TEST_TOY_BACKEND, registry_no_options, 1, 1,                                              \
+    SUSP_TEST_TOY_BACKEND, registry_no_options, 1, 1, &doc_toy,                                    \
     "test-only: built into susp_registry_test when CMake has -DSUSP_TEST_TOY_BACKEND=ON")
 
 /* SUSP_ENABLED(M): 1 if the macro M is defined to 1, else 0, usable inside the list's
  * expansion where #ifdef is not (the placeholder trick: only a macro defined as 1 pastes into
- * SUSP_ENABLED_TAKE_1_, which inserts the extra argument that moves 1 into second place). */
+ * SUSP_ENABLED_TAKE_1, which inserts the extra argument that moves 1 into second place). */
 #define SUSP_ENABLED_TAKE_1 0,
 #define SUSP_ENABLED(M) SUSP_ENABLED_A_(M)
 #define SUSP_ENABLED_A_(value) SUSP_ENABLED_B_(SUSP_ENABLED_TAKE_##value)
@@ -63,21 +138,22 @@ static const susp_opt_table *registry_no_options(void) {
 /* Declarations of every getter the list names (a name that is not built is never referred
  * to: its row folds to NULL at compile time). */
 #define SUSP_REGISTRY_DECLARE_(name, variant, domains, ops, built, options, options_built,         \
-                               test_only, hint)                                                    \
+                               test_only, doc, hint)                                               \
   const susp_backend_ops *ops(void);                                                               \
   const susp_opt_table *options(void);
 SUSP_BACKEND_LIST(SUSP_REGISTRY_DECLARE_)
 #undef SUSP_REGISTRY_DECLARE_
 
 #define SUSP_REGISTRY_ROW_(name, variant, domains, ops, built, options, options_built, test_only,  \
-                           hint)                                                                   \
+                           doc, hint)                                                              \
   {name,                                                                                           \
    variant,                                                                                        \
    domains,                                                                                        \
    SUSP_ENABLED(built) ? ops : NULL,                                                               \
    SUSP_ENABLED(options_built) ? options : NULL,                                                   \
    hint,                                                                                           \
-   test_only},
+   test_only,                                                                                      \
+   doc},
 static const susp_backend_entry registry_rows[] = {SUSP_BACKEND_LIST(SUSP_REGISTRY_ROW_)};
 #undef SUSP_REGISTRY_ROW_
 enum { REGISTRY_NROWS = sizeof registry_rows / sizeof registry_rows[0] };
@@ -85,7 +161,7 @@ enum { REGISTRY_NROWS = sizeof registry_rows / sizeof registry_rows[0] };
 /* "auto|self|fcm|fcm|gmls|toy": a name with two rows appears twice, which the option parser
  * accepts (the first match) and `susp help` prints once. */
 #define SUSP_REGISTRY_CHOICE_(name, variant, domains, ops, built, options, options_built,          \
-                              test_only, hint)                                                     \
+                              test_only, doc, hint)                                                \
   "|" name
 static const char registry_choices[] = "auto" SUSP_BACKEND_LIST(SUSP_REGISTRY_CHOICE_);
 #undef SUSP_REGISTRY_CHOICE_

@@ -7,35 +7,36 @@
 #include <string.h>
 
 int susp_error_exit_code(int code) {
-  if (code == SUSP_OK) return 0;
-  if (code == SUSP_ERR_INPUT) return 2;
-  if (code >= 30 && code < 40) return 3;
-  return 1;
+  switch (code) {
+#define SUSP_ERROR_EXIT_(id, value, name, exit_code, meaning)                                      \
+  case SUSP_##id:                                                                                  \
+    return exit_code;
+    SUSP_ERROR_LIST(SUSP_ERROR_EXIT_)
+#undef SUSP_ERROR_EXIT_
+  }
+  return code >= 30 && code < 40 ? 3 : 1; /* a code outside the list: by its decade */
 }
 
 const char *susp_error_name(int code) {
   switch (code) {
-  case SUSP_OK:
-    return "ok";
-  case SUSP_ERR_SYSTEM:
-    return "system";
-  case SUSP_ERR_MEMORY:
-    return "memory";
-  case SUSP_ERR_INTERNAL:
-    return "internal";
-  case SUSP_ERR_INPUT:
-    return "input";
-  case SUSP_ERR_NOT_CONVERGED:
-    return "not-converged";
-  case SUSP_ERR_OVERLAP:
-    return "overlap";
-  case SUSP_ERR_NONFINITE:
-    return "non-finite";
-  case SUSP_ERR_STEP:
-    return "step-too-large";
-  default:
-    return "unknown";
+#define SUSP_ERROR_NAME_(id, value, name, exit_code, meaning)                                      \
+  case SUSP_##id:                                                                                  \
+    return name;
+    SUSP_ERROR_LIST(SUSP_ERROR_NAME_)
+#undef SUSP_ERROR_NAME_
   }
+  return "unknown";
+}
+
+const char *susp_error_meaning(int code) {
+  switch (code) {
+#define SUSP_ERROR_MEANING_(id, value, name, exit_code, meaning)                                   \
+  case SUSP_##id:                                                                                  \
+    return meaning;
+    SUSP_ERROR_LIST(SUSP_ERROR_MEANING_)
+#undef SUSP_ERROR_MEANING_
+  }
+  return "unknown error";
 }
 
 static void error_push_trace(susp_ctx *ctx, const char *file, int line, const char *func,

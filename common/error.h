@@ -11,26 +11,33 @@
 
 typedef struct susp_ctx susp_ctx;
 
+/* THE list of error codes: X(enum suffix, value, short name, exit code, meaning). The enum,
+ * susp_error_name, susp_error_exit_code and docs/conventions.md's table follow it. Exit codes:
+ * 1 anything else, 2 bad input found before any work starts, 3 failure while running (after
+ * saving the last good state). */
+#define SUSP_ERROR_LIST(X)                                                                         \
+  X(OK, 0, "ok", 0, "success")                                                                     \
+  X(ERR_SYSTEM, 10, "system", 1, "I/O, file system, a library call that failed")                   \
+  X(ERR_MEMORY, 11, "memory", 1, "allocation failed")                                              \
+  X(ERR_INTERNAL, 12, "internal", 1, "a bug: an invariant that should hold does not")              \
+  X(ERR_INPUT, 20, "input", 2, "bad input, found before any work starts")                          \
+  X(ERR_NOT_CONVERGED, 30, "not-converged", 3, "an iterative solver did not converge")             \
+  X(ERR_OVERLAP, 31, "overlap", 3, "particles overlap / a particle crossed a wall")                \
+  X(ERR_NONFINITE, 32, "non-finite", 3, "a NaN or Inf appeared")                                   \
+  X(ERR_STEP, 33, "step-too-large", 3, "the time step is too large for the contact stiffness")
+
 typedef enum susp_error_code {
-  SUSP_OK = 0,
-  /* exit code 1: anything else */
-  SUSP_ERR_SYSTEM = 10,   /* I/O, file system, a library call that failed */
-  SUSP_ERR_MEMORY = 11,   /* allocation failed */
-  SUSP_ERR_INTERNAL = 12, /* a bug: an invariant that should hold does not */
-  /* exit code 2: bad input, found before any work starts */
-  SUSP_ERR_INPUT = 20,
-  /* exit code 3: failure while running (after saving the last good state) */
-  SUSP_ERR_NOT_CONVERGED = 30,
-  SUSP_ERR_OVERLAP = 31,   /* particles overlap / a particle crossed a wall */
-  SUSP_ERR_NONFINITE = 32, /* a NaN or Inf appeared */
-  SUSP_ERR_STEP = 33       /* the time step is too large for the contact stiffness */
+#define SUSP_ERROR_ENUM_(id, value, name, exit_code, meaning) SUSP_##id = value,
+  SUSP_ERROR_LIST(SUSP_ERROR_ENUM_)
+#undef SUSP_ERROR_ENUM_
 } susp_error_code;
 
 /* Exit code of the program for an error code: 0, 1, 2 or 3 (see docs/conventions.md). */
 int susp_error_exit_code(int code);
 
-/* Short name of an error code ("input", "overlap", ...). */
+/* Short name of an error code ("input", "overlap", ...), and its meaning. */
 const char *susp_error_name(int code);
+const char *susp_error_meaning(int code);
 
 /* Record an error (message formatted printf-style) in ctx and return code. Use SUSP_CHECK. */
 int susp_error_raise(susp_ctx *ctx, int code, const char *file, int line, const char *func,
