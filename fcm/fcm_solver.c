@@ -30,7 +30,7 @@ static int fft_good_size(int target) {
 static int check_params(susp_ctx *ctx, const fcm_params *p, const susp_domain *dom, double mu,
                         double amin) {
   SUSP_CHECK(ctx, dom->kind == SUSP_DOMAIN_PERIODIC, SUSP_ERR_INPUT,
-             "the FCM solver handles triply periodic boxes only (channel support is issue 4)");
+             "the FCM solver handles triply periodic boxes only (channels: fcm/channel.h)");
   SUSP_CHECK(ctx, mu > 0.0 && isfinite(mu), SUSP_ERR_INPUT, "viscosity %g must be positive", mu);
   SUSP_CHECK(ctx, amin > 0.0 && isfinite(amin), SUSP_ERR_INPUT,
              "smallest radius %g must be positive", amin);
