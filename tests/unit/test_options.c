@@ -107,7 +107,53 @@ static void test_edit_distance(void **state) {
   assert_int_equal(susp_edit_distance("time.dt", "time.dt"), 0);
 }
 
+/* Named choices, the module of a key, and keys of inactive modules: warned about, an input
+ * error naming the key and its module with strict. */
+static const susp_opt_def other_defs[] = {
+    {"gmls.order", SUSP_OPT_INT, "2", 1, 6, NULL, 0, "order"},
+    {"gmls.kernel", SUSP_OPT_CHOICE, "power", 0, 0, "power|wendland|power", 0, "kernel"},
+    {NULL, 0, NULL, 0, 0, NULL, 0, NULL}};
+static const susp_opt_table other = {"gmls", other_defs};
+
+static void test_modules_and_unused(void **state) {
+  (void)state;
+  susp_ctx *ctx = susp_test_ctx();
+  susp_ctx_set_log_level(ctx, SUSP_LOG_QUIET);
+  const susp_opt_table *t[] = {&table, &other};
+  susp_options *o = NULL;
+  assert_int_equal(susp_options_create(ctx, t, 2, &o), 0);
+  assert_string_equal(susp_options_module(o, "time.dt"), "test");
+  assert_string_equal(susp_options_module(o, "gmls.order"), "gmls");
+  assert_null(susp_options_module(o, "no.such"));
+  assert_string_equal(susp_options_get_choice_word(o, "scene.backend"), "auto");
+  assert_int_equal(susp_options_set_override(o, "scene.backend=self"), 0);
+  assert_true(susp_options_choice_is(o, "scene.backend", "self"));
+  assert_false(susp_options_choice_is(o, "scene.backend", "fcm"));
+  const char *active[] = {"test"};
+  /* nothing of gmls given: clean, even with strict */
+  assert_int_equal(susp_options_check_unused(o, active, 1, "backend self", 1), 0);
+  assert_int_equal(susp_options_set_override(o, "gmls.order=3"), 0);
+  assert_int_equal(susp_options_check_unused(o, active, 1, "backend self", 0), 0);
+  assert_int_equal(susp_options_check_unused(o, active, 1, "backend self", 1), SUSP_ERR_INPUT);
+  const char *msg = susp_error_message(ctx);
+  assert_non_null(strstr(msg, "gmls.order"));
+  assert_non_null(strstr(msg, "module 'gmls'"));
+  assert_non_null(strstr(msg, "--set"));
+  susp_error_clear(ctx);
+  const char *both[] = {"test", "gmls"};
+  assert_int_equal(susp_options_check_unused(o, both, 2, "backend gmls", 1), 0);
+  /* a duplicated choice word is printed once by the help */
+  char buf[4096] = "";
+  FILE *f = fmemopen(buf, sizeof buf, "w");
+  susp_options_print_help(o, "gmls.kernel", f);
+  fclose(f);
+  assert_non_null(strstr(buf, "one of: power|wendland\n"));
+  susp_options_destroy(&o);
+  susp_ctx_destroy(&ctx);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(test_defaults_and_file), cmocka_unit_test(test_bad_inputs),
-    cmocka_unit_test(test_override), cmocka_unit_test(test_edit_distance)};
+    cmocka_unit_test(test_override), cmocka_unit_test(test_edit_distance),
+    cmocka_unit_test(test_modules_and_unused)};
 SUSP_TEST_MAIN(tests)
