@@ -176,9 +176,32 @@ static int scene_read_domain(susp_ctx *ctx, const susp_options *o, susp_scene *s
   return SUSP_OK;
 }
 
+/* Choices by name, not by their index in the choices text. */
+static susp_flow_kind scene_flow_kind(const susp_options *o) {
+  if (susp_options_choice_is(o, "flow.kind", "couette")) return SUSP_FLOW_COUETTE;
+  if (susp_options_choice_is(o, "flow.kind", "poiseuille")) return SUSP_FLOW_POISEUILLE;
+  if (susp_options_choice_is(o, "flow.kind", "linear")) return SUSP_FLOW_LINEAR;
+  return SUSP_FLOW_NONE;
+}
+
+static susp_schedule_kind scene_schedule(const susp_options *o) {
+  if (susp_options_choice_is(o, "flow.schedule", "square")) return SUSP_SCHEDULE_SQUARE;
+  if (susp_options_choice_is(o, "flow.schedule", "sine")) return SUSP_SCHEDULE_SINE;
+  return SUSP_SCHEDULE_STEADY;
+}
+
+static susp_contact_unit scene_force_unit(const susp_options *o) {
+  const char *key = "contact.force_unit";
+  if (susp_options_choice_is(o, key, "6pi_abar2_mu_gammadot"))
+    return SUSP_CONTACT_UNIT_MU_GAMMADOT_ABAR2;
+  if (susp_options_choice_is(o, key, "6pi_abar2_sigma0")) return SUSP_CONTACT_UNIT_SIGMA0_ABAR2;
+  if (susp_options_choice_is(o, key, "one")) return SUSP_CONTACT_UNIT_CONSTANT;
+  return SUSP_CONTACT_UNIT_MU_ABAR;
+}
+
 static int scene_read_flow(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
   susp_flow *f = &s->flow;
-  f->kind = (susp_flow_kind)susp_options_get_choice(o, "flow.kind");
+  f->kind = scene_flow_kind(o);
   f->viscosity = susp_options_get_real(o, "flow.viscosity");
   f->shear_rate = susp_options_get_real(o, "flow.shear_rate");
   if (susp_options_is_set(o, "flow.wall_speed")) {
@@ -192,7 +215,7 @@ static int scene_read_flow(susp_ctx *ctx, const susp_options *o, susp_scene *s) 
   susp_options_get_reals(o, "flow.gradient", &g);
   for (int k = 0; k < 9; k++)
     f->gradient[k] = g[k];
-  f->schedule = (susp_schedule_kind)susp_options_get_choice(o, "flow.schedule");
+  f->schedule = scene_schedule(o);
   f->period = susp_options_get_real(o, "flow.period");
   f->smoothing = susp_options_get_real(o, "flow.smoothing");
   f->normalise_strain = susp_options_get_bool(o, "flow.normalise_strain");
@@ -242,7 +265,7 @@ static int scene_read_contact(susp_ctx *ctx, const susp_options *o, susp_scene *
   c->pair_contact = (s->effects & SUSP_EFFECT_CONTACT) != 0;
   c->wall_contact = (s->effects & SUSP_EFFECT_WALL_CONTACT) != 0;
   const int active = c->pair_contact || c->wall_contact;
-  c->unit = (susp_contact_unit)susp_options_get_choice(o, "contact.force_unit");
+  c->unit = scene_force_unit(o);
   switch (c->unit) {
   case SUSP_CONTACT_UNIT_MU_ABAR:
     c->unit_scale = s->viscosity;

@@ -4,22 +4,17 @@
 #include "packing.h"
 #include "scene.h"
 
-static susp_packing_region region_of(int choice) {
-  switch (choice) {
-  case 1:
-    return SUSP_PACKING_PLUG;
-  case 2:
-    return SUSP_PACKING_CYLINDER;
-  case 3:
-    return SUSP_PACKING_SPHERE;
-  default:
-    return SUSP_PACKING_WHOLE;
-  }
+/* particles.region by name (domain|slab|cylinder|sphere). */
+static susp_packing_region region_of(const susp_options *o) {
+  if (susp_options_choice_is(o, "particles.region", "slab")) return SUSP_PACKING_PLUG;
+  if (susp_options_choice_is(o, "particles.region", "cylinder")) return SUSP_PACKING_CYLINDER;
+  if (susp_options_choice_is(o, "particles.region", "sphere")) return SUSP_PACKING_SPHERE;
+  return SUSP_PACKING_WHOLE;
 }
 
 int susp_scene_generate_particles(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
   susp_packing_params par = susp_packing_params_default();
-  par.region = region_of(susp_options_get_choice(o, "particles.region"));
+  par.region = region_of(o);
   const double *c = NULL, *slab = NULL;
   susp_options_get_reals(o, "particles.region_center", &c);
   susp_options_get_reals(o, "particles.slab", &slab);
