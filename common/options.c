@@ -503,6 +503,31 @@ int susp_options_error(const susp_options *o, const char *key, const char *fmt, 
                           src, key, msg);
 }
 
+int susp_options_fill(const susp_options *o, const susp_opt_target *targets, int n, void *dst) {
+  char *base = dst;
+  for (int i = 0; i < n; i++) {
+    const opt_entry *e = opt_find(o, targets[i].key);
+    SUSP_CHECK(o->ctx, e, SUSP_ERR_INTERNAL, "option target '%s' does not exist", targets[i].key);
+    void *field = base + targets[i].offset;
+    switch (e->def->type) {
+    case SUSP_OPT_BOOL:
+      memcpy(field, &e->bval, sizeof e->bval);
+      break;
+    case SUSP_OPT_INT:
+      memcpy(field, &e->ival, sizeof e->ival);
+      break;
+    case SUSP_OPT_REAL:
+      memcpy(field, &e->rval, sizeof e->rval);
+      break;
+    default:
+      return susp_error_raise(o->ctx, SUSP_ERR_INTERNAL, __FILE__, __LINE__, __func__,
+                              "option '%s' (%s) has no struct target form", targets[i].key,
+                              opt_type_name(e->def->type));
+    }
+  }
+  return SUSP_OK;
+}
+
 const char *susp_options_module(const susp_options *o, const char *key) {
   const opt_entry *e = opt_find(o, key);
   return e ? e->module : NULL;

@@ -83,6 +83,19 @@ char *susp_options_resolved_text(const susp_options *opts);
 /* Print help for every key whose name starts with prefix (NULL or "" = all). */
 void susp_options_print_help(const susp_options *opts, const char *prefix, FILE *f);
 
+/* Where a key's value goes: a field at `offset` (offsetof) of a parameter struct, of the C type
+ * of the key's definition: BOOL int, INT long, REAL double. A module that lists its keys with
+ * their targets (one X-macro row each, see time.* in common/scene.c) keeps each default in its
+ * option table only and fills its struct with susp_options_fill. */
+typedef struct susp_opt_target {
+  const char *key;
+  size_t offset;
+} susp_opt_target;
+
+/* Copy the values of the n target keys into the struct at dst (SUSP_ERR_INTERNAL for a key
+ * that does not exist or whose type has no target form). */
+int susp_options_fill(const susp_options *opts, const susp_opt_target *targets, int n, void *dst);
+
 /* Module (table) that defines key, or NULL. */
 const char *susp_options_module(const susp_options *opts, const char *key);
 

@@ -3,6 +3,7 @@
 #include "neighbor.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -11,7 +12,8 @@
 #define BIG 1e12
 /* "rotation|stresslet|..." and "rotation (torques ...); stresslet (...)" from the effect list */
 #define SUSP_EFFECT_CHOICE_(id, bit, name, help) "|" name
-#define SUSP_EFFECT_CHOICES (SUSP_EFFECT_LIST(SUSP_EFFECT_CHOICE_) + 1)
+#define SUSP_EFFECT_CHOICES                                                                        \
+  (&(SUSP_EFFECT_LIST(SUSP_EFFECT_CHOICE_))[1]) /* without the first '|' */
 #define SUSP_EFFECT_HELP_(id, bit, name, help) name " (" help "); "
 #define SUSP_EFFECT_HELP SUSP_EFFECT_LIST(SUSP_EFFECT_HELP_) "or none"
 static const susp_opt_def scene_defs[] = {
@@ -99,18 +101,38 @@ static const susp_opt_def contact_defs[] = {
      "particle-wall contact strength (same unit, cut-off rho_i from the wall)"},
     {NULL, 0, NULL, 0, 0, NULL, 0, NULL}};
 
+/* time.*: each key with its target field of susp_scene_time (the default lives here only).
+ * X(key, type, default, min, max, help, field) */
+#define SUSP_TIME_OPTIONS(X)                                                                       \
+  X("time.dt", SUSP_OPT_REAL, "0.005", 1e-15, BIG, "time step", dt)                                \
+  X("time.steps", SUSP_OPT_INT, "100", 0, 1e15, "number of time steps", steps)                     \
+  X("time.output_every", SUSP_OPT_INT, "10", 0, 1e15,                                              \
+    "steps between particle outputs (0: first and last only)", output_every)                       \
+  X("time.checkpoint_every", SUSP_OPT_INT, "0", 0, 1e15,                                           \
+    "steps between checkpoints (0: only at the end and on failure)", checkpoint_every)             \
+  X("time.progress_seconds", SUSP_OPT_REAL, "10", 0, BIG,                                          \
+    "seconds between progress log lines when stderr is not a terminal", progress_seconds)          \
+  X("time.min_gap", SUSP_OPT_REAL, "0", 0, 1,                                                      \
+    "gap floor (normalised by the pair's mean radius): below it the step is too large", min_gap)
+
+#define SUSP_TIME_DEF_(key, type, def, min, max, help, field)                                      \
+  {key, type, def, min, max, NULL, 0, help},
 static const susp_opt_def time_defs[] = {
-    {"time.dt", SUSP_OPT_REAL, "0.005", 1e-15, BIG, NULL, 0, "time step"},
-    {"time.steps", SUSP_OPT_INT, "100", 0, 1e15, NULL, 0, "number of time steps"},
-    {"time.output_every", SUSP_OPT_INT, "10", 0, 1e15, NULL, 0,
-     "steps between particle outputs (0: first and last only)"},
-    {"time.checkpoint_every", SUSP_OPT_INT, "0", 0, 1e15, NULL, 0,
-     "steps between checkpoints (0: only at the end and on failure)"},
-    {"time.progress_seconds", SUSP_OPT_REAL, "10", 0, BIG, NULL, 0,
-     "seconds between progress log lines when stderr is not a terminal"},
-    {"time.min_gap", SUSP_OPT_REAL, "0", 0, 1, NULL, 0,
-     "gap floor (normalised by the pair's mean radius): below it the step is too large"},
-    {NULL, 0, NULL, 0, 0, NULL, 0, NULL}};
+    SUSP_TIME_OPTIONS(SUSP_TIME_DEF_){NULL, 0, NULL, 0, 0, NULL, 0, NULL}};
+#undef SUSP_TIME_DEF_
+#define SUSP_TIME_TARGET_(key, type, def, min, max, help, field)                                   \
+  {key, offsetof(susp_scene_time, field)},
+static const susp_opt_target time_targets[] = {SUSP_TIME_OPTIONS(SUSP_TIME_TARGET_)};
+#undef SUSP_TIME_TARGET_
+/* each target field has the C type of its key's option type (susp_options_fill copies bytes) */
+#define SUSP_TIME_TYPE_CHECK_(key, type, def, min, max, help, field)                               \
+  _Static_assert(_Generic(((susp_scene_time *)0)->field, double                                    \
+                          : (type) == SUSP_OPT_REAL, long                                          \
+                          : (type) == SUSP_OPT_INT, int                                            \
+                          : (type) == SUSP_OPT_BOOL, default : 0),                                 \
+                 "the field of " key " does not have its option's type");
+SUSP_TIME_OPTIONS(SUSP_TIME_TYPE_CHECK_)
+#undef SUSP_TIME_TYPE_CHECK_
 
 static const susp_opt_def output_defs[] = {
     {"output.dir", SUSP_OPT_STRING, "out", 0, 0, NULL, 0,
@@ -296,12 +318,8 @@ static int scene_read_contact(susp_ctx *ctx, const susp_options *o, susp_scene *
 
 static int scene_read_time(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
   susp_scene_time *t = &s->time;
-  t->dt = susp_options_get_real(o, "time.dt");
-  t->steps = susp_options_get_int(o, "time.steps");
-  t->output_every = susp_options_get_int(o, "time.output_every");
-  t->checkpoint_every = susp_options_get_int(o, "time.checkpoint_every");
-  t->progress_seconds = susp_options_get_real(o, "time.progress_seconds");
-  t->min_gap = susp_options_get_real(o, "time.min_gap");
+  SUSP_CALL(ctx, susp_options_fill(o, time_targets,
+                                   (int)(sizeof time_targets / sizeof time_targets[0]), t));
   if (s->flow.kind == SUSP_FLOW_LINEAR && t->steps > 0)
     return susp_options_error(o, "time.steps",
                               "a linear background flow in a periodic box is for instantaneous "
@@ -310,7 +328,6 @@ static int scene_read_time(susp_ctx *ctx, const susp_options *o, susp_scene *s) 
   if (s->flow.schedule != SUSP_SCHEDULE_STEADY && s->flow.period < 4.0 * t->dt)
     return susp_options_error(o, "flow.period", "period %g is shorter than 4 time steps (dt = %g)",
                               s->flow.period, t->dt);
-  (void)ctx;
   return SUSP_OK;
 }
 
