@@ -1,5 +1,6 @@
 /* Options and case files (common/options.h): typed values, bounds, file/line in errors,
  * suggestions for unknown keys. */
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -152,8 +153,40 @@ static void test_modules_and_unused(void **state) {
   susp_ctx_destroy(&ctx);
 }
 
+/* susp_options_fill: each target key's value lands in its field, typed by its definition. */
+typedef struct filled {
+  double dt;
+  long steps;
+  int on;
+} filled;
+
+static void test_fill_targets(void **state) {
+  (void)state;
+  susp_ctx *ctx = susp_test_ctx();
+  susp_ctx_set_log_level(ctx, SUSP_LOG_QUIET);
+  susp_options *o = make(ctx);
+  const susp_opt_target targets[] = {{"time.dt", offsetof(filled, dt)},
+                                     {"time.steps", offsetof(filled, steps)},
+                                     {"flow.on", offsetof(filled, on)}};
+  filled f = {0, 0, 0};
+  assert_int_equal(susp_options_fill(o, targets, 3, &f), 0);
+  assert_close(f.dt, 0.01, 0); /* the table's defaults */
+  assert_int_equal(f.steps, 10);
+  assert_int_equal(f.on, 0);
+  assert_int_equal(susp_options_set_override(o, "time.steps=77"), 0);
+  assert_int_equal(susp_options_set_override(o, "flow.on=yes"), 0);
+  assert_int_equal(susp_options_fill(o, targets, 3, &f), 0);
+  assert_int_equal(f.steps, 77);
+  assert_int_equal(f.on, 1);
+  const susp_opt_target bad[] = {{"time.nope", 0}};
+  assert_int_equal(susp_options_fill(o, bad, 1, &f), SUSP_ERR_INTERNAL);
+  susp_error_clear(ctx);
+  susp_options_destroy(&o);
+  susp_ctx_destroy(&ctx);
+}
+
 static const struct CMUnitTest tests[] = {
-    cmocka_unit_test(test_defaults_and_file), cmocka_unit_test(test_bad_inputs),
-    cmocka_unit_test(test_override), cmocka_unit_test(test_edit_distance),
-    cmocka_unit_test(test_modules_and_unused)};
+    cmocka_unit_test(test_defaults_and_file),  cmocka_unit_test(test_bad_inputs),
+    cmocka_unit_test(test_override),           cmocka_unit_test(test_edit_distance),
+    cmocka_unit_test(test_modules_and_unused), cmocka_unit_test(test_fill_targets)};
 SUSP_TEST_MAIN(tests)
