@@ -65,9 +65,10 @@ typedef struct susp_step_report {
 
 typedef struct susp_integrator susp_integrator;
 
-/* Create an integrator for the scene's particles with a set-up backend (borrowed). */
-int susp_integrator_create(susp_ctx *ctx, const susp_scene *scene, const susp_backend_ops *ops,
-                           void *backend_data, susp_integrator **integ);
+/* Create an integrator for the scene's particles with a set-up backend (borrowed; called
+ * through the front end of backend.h). */
+int susp_integrator_create(susp_ctx *ctx, const susp_scene *scene, susp_backend *backend,
+                           susp_integrator **integ);
 void susp_integrator_destroy(susp_integrator **integ);
 
 /* Advance one whole case step of time.dt (one or more accepted sub-steps; the velocities at the

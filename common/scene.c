@@ -3,19 +3,24 @@
 #include "neighbor.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
 /* ---- option tables of the shared layer ---------------------------------------------------- */
 
 #define BIG 1e12
+/* "rotation|stresslet|..." and "rotation (torques ...); stresslet (...)" from the effect list */
+#define SUSP_EFFECT_CHOICE_(id, bit, name, help) "|" name
+#define SUSP_EFFECT_CHOICES                                                                        \
+  (&(SUSP_EFFECT_LIST(SUSP_EFFECT_CHOICE_))[1]) /* without the first '|' */
+#define SUSP_EFFECT_HELP_(id, bit, name, help) name " (" help "); "
+#define SUSP_EFFECT_HELP SUSP_EFFECT_LIST(SUSP_EFFECT_HELP_) "or none"
 static const susp_opt_def scene_defs[] = {
     {"scene.name", SUSP_OPT_STRING, "unnamed", 0, 0, NULL, 0, "name of the scene (for outputs)"},
-    {"scene.backend", SUSP_OPT_CHOICE, "auto", 0, 0, "auto|fcm|gmls|self", 0,
-     "solver backend; auto picks GMLS for non-spheres/complex domains, FCM otherwise"},
-    {"scene.effects", SUSP_OPT_LIST, "none", 0, 0,
-     "rotation|stresslet|lubrication|contact|wall_contact|external_force", 0,
-     "comma-separated effects to simulate (nothing else is computed)"},
+    /* scene.backend is the registry's (common/backend_registry.c): its choices are the list */
+    {"scene.effects", SUSP_OPT_LIST, "none", 0, 0, SUSP_EFFECT_CHOICES, 0,
+     "comma-separated effects to simulate (nothing else is computed): " SUSP_EFFECT_HELP},
     {"scene.seed", SUSP_OPT_INT, "1", 0, 9.2e18, NULL, 0, "random seed (packing generator)"},
     {NULL, 0, NULL, 0, 0, NULL, 0, NULL}};
 
@@ -96,25 +101,47 @@ static const susp_opt_def contact_defs[] = {
      "particle-wall contact strength (same unit, cut-off rho_i from the wall)"},
     {NULL, 0, NULL, 0, 0, NULL, 0, NULL}};
 
+/* time.*: each key with its target field of susp_scene_time (the default lives here only).
+ * X(key, type, default, min, max, help, field) */
+#define SUSP_TIME_OPTIONS(X)                                                                       \
+  X("time.dt", SUSP_OPT_REAL, "0.005", 1e-15, BIG, "time step", dt)                                \
+  X("time.steps", SUSP_OPT_INT, "100", 0, 1e15, "number of time steps", steps)                     \
+  X("time.output_every", SUSP_OPT_INT, "10", 0, 1e15,                                              \
+    "steps between particle outputs (0: first and last only)", output_every)                       \
+  X("time.checkpoint_every", SUSP_OPT_INT, "0", 0, 1e15,                                           \
+    "steps between checkpoints (0: only at the end and on failure)", checkpoint_every)             \
+  X("time.progress_seconds", SUSP_OPT_REAL, "10", 0, BIG,                                          \
+    "seconds between progress log lines when stderr is not a terminal", progress_seconds)          \
+  X("time.min_gap", SUSP_OPT_REAL, "0", 0, 1,                                                      \
+    "gap floor (normalised by the pair's mean radius): below it the step is too large", min_gap)   \
+  X("time.max_gap_fraction", SUSP_OPT_REAL, "0.1", 0, 1,                                           \
+    "a step is rejected if a pair (or a particle and a wall) moves relative to each other by "     \
+    "more than this fraction of their gap (at least the contact shell); 0: no cap",                \
+    max_gap_fraction)                                                                              \
+  X("time.max_halvings", SUSP_OPT_INT, "12", 0, 40,                                                \
+    "a rejected step is retried with dt halved, down to dt 2^-max_halvings (then exit 3)",         \
+    max_halvings)                                                                                  \
+  X("time.grow_after", SUSP_OPT_INT, "20", 1, 1e9,                                                 \
+    "accepted steps at a reduced dt before it doubles back towards time.dt", grow_after)
+
+#define SUSP_TIME_DEF_(key, type, def, min, max, help, field)                                      \
+  {key, type, def, min, max, NULL, 0, help},
 static const susp_opt_def time_defs[] = {
-    {"time.dt", SUSP_OPT_REAL, "0.005", 1e-15, BIG, NULL, 0, "time step"},
-    {"time.steps", SUSP_OPT_INT, "100", 0, 1e15, NULL, 0, "number of time steps"},
-    {"time.output_every", SUSP_OPT_INT, "10", 0, 1e15, NULL, 0,
-     "steps between particle outputs (0: first and last only)"},
-    {"time.checkpoint_every", SUSP_OPT_INT, "0", 0, 1e15, NULL, 0,
-     "steps between checkpoints (0: only at the end and on failure)"},
-    {"time.progress_seconds", SUSP_OPT_REAL, "10", 0, BIG, NULL, 0,
-     "seconds between progress log lines when stderr is not a terminal"},
-    {"time.min_gap", SUSP_OPT_REAL, "0", 0, 1, NULL, 0,
-     "gap floor (normalised by the pair's mean radius): below it the step is too large"},
-    {"time.max_gap_fraction", SUSP_OPT_REAL, "0.1", 0, 1, NULL, 0,
-     "a step is rejected if a pair (or a particle and a wall) moves relative to each other by "
-     "more than this fraction of their gap (at least the contact shell); 0: no cap"},
-    {"time.max_halvings", SUSP_OPT_INT, "12", 0, 40, NULL, 0,
-     "a rejected step is retried with dt halved, down to dt 2^-max_halvings (then exit 3)"},
-    {"time.grow_after", SUSP_OPT_INT, "20", 1, 1e9, NULL, 0,
-     "accepted steps at a reduced dt before it doubles back towards time.dt"},
-    {NULL, 0, NULL, 0, 0, NULL, 0, NULL}};
+    SUSP_TIME_OPTIONS(SUSP_TIME_DEF_){NULL, 0, NULL, 0, 0, NULL, 0, NULL}};
+#undef SUSP_TIME_DEF_
+#define SUSP_TIME_TARGET_(key, type, def, min, max, help, field)                                   \
+  {key, offsetof(susp_scene_time, field)},
+static const susp_opt_target time_targets[] = {SUSP_TIME_OPTIONS(SUSP_TIME_TARGET_)};
+#undef SUSP_TIME_TARGET_
+/* each target field has the C type of its key's option type (susp_options_fill copies bytes) */
+#define SUSP_TIME_TYPE_CHECK_(key, type, def, min, max, help, field)                               \
+  _Static_assert(_Generic(((susp_scene_time *)0)->field, double                                    \
+                          : (type) == SUSP_OPT_REAL, long                                          \
+                          : (type) == SUSP_OPT_INT, int                                            \
+                          : (type) == SUSP_OPT_BOOL, default : 0),                                 \
+                 "the field of " key " does not have its option's type");
+SUSP_TIME_OPTIONS(SUSP_TIME_TYPE_CHECK_)
+#undef SUSP_TIME_TYPE_CHECK_
 
 static const susp_opt_def output_defs[] = {
     {"output.dir", SUSP_OPT_STRING, "out", 0, 0, NULL, 0,
@@ -143,11 +170,19 @@ int susp_scene_option_tables(const susp_opt_table *const **tables) {
 
 /* ---- effects ----------------------------------------------------------------------------- */
 
-static const char *const effect_names[SUSP_NEFFECTS] = {
-    "rotation", "stresslet", "lubrication", "contact", "wall_contact", "external_force"};
+#define SUSP_EFFECT_NAME_(id, bit, name, help) [bit] = name,
+static const char *const effect_names[SUSP_NEFFECTS] = {SUSP_EFFECT_LIST(SUSP_EFFECT_NAME_)};
+#undef SUSP_EFFECT_NAME_
+#define SUSP_EFFECT_HELP_TEXT_(id, bit, name, help) [bit] = help,
+static const char *const effect_helps[SUSP_NEFFECTS] = {SUSP_EFFECT_LIST(SUSP_EFFECT_HELP_TEXT_)};
+#undef SUSP_EFFECT_HELP_TEXT_
 
 const char *susp_effect_name(int i) {
   return i >= 0 && i < SUSP_NEFFECTS ? effect_names[i] : "?";
+}
+
+const char *susp_effect_help(int i) {
+  return i >= 0 && i < SUSP_NEFFECTS ? effect_helps[i] : "?";
 }
 
 void susp_effects_format(unsigned effects, char *buf, int len) {
@@ -165,15 +200,39 @@ void susp_effects_format(unsigned effects, char *buf, int len) {
 static int scene_read_domain(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
   const double *len = NULL;
   susp_options_get_reals(o, "domain.length", &len);
-  susp_domain_kind kind =
-      susp_options_get_choice(o, "domain.kind") == 1 ? SUSP_DOMAIN_CHANNEL : SUSP_DOMAIN_PERIODIC;
+  susp_domain_kind kind = susp_options_choice_is(o, "domain.kind", "channel")
+                              ? SUSP_DOMAIN_CHANNEL
+                              : SUSP_DOMAIN_PERIODIC;
   SUSP_CALL(ctx, susp_domain_init(ctx, kind, len, &s->domain));
   return SUSP_OK;
 }
 
+/* Choices by name, not by their index in the choices text. */
+static susp_flow_kind scene_flow_kind(const susp_options *o) {
+  if (susp_options_choice_is(o, "flow.kind", "couette")) return SUSP_FLOW_COUETTE;
+  if (susp_options_choice_is(o, "flow.kind", "poiseuille")) return SUSP_FLOW_POISEUILLE;
+  if (susp_options_choice_is(o, "flow.kind", "linear")) return SUSP_FLOW_LINEAR;
+  return SUSP_FLOW_NONE;
+}
+
+static susp_schedule_kind scene_schedule(const susp_options *o) {
+  if (susp_options_choice_is(o, "flow.schedule", "square")) return SUSP_SCHEDULE_SQUARE;
+  if (susp_options_choice_is(o, "flow.schedule", "sine")) return SUSP_SCHEDULE_SINE;
+  return SUSP_SCHEDULE_STEADY;
+}
+
+static susp_contact_unit scene_force_unit(const susp_options *o) {
+  const char *key = "contact.force_unit";
+  if (susp_options_choice_is(o, key, "6pi_abar2_mu_gammadot"))
+    return SUSP_CONTACT_UNIT_MU_GAMMADOT_ABAR2;
+  if (susp_options_choice_is(o, key, "6pi_abar2_sigma0")) return SUSP_CONTACT_UNIT_SIGMA0_ABAR2;
+  if (susp_options_choice_is(o, key, "one")) return SUSP_CONTACT_UNIT_CONSTANT;
+  return SUSP_CONTACT_UNIT_MU_ABAR;
+}
+
 static int scene_read_flow(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
   susp_flow *f = &s->flow;
-  f->kind = (susp_flow_kind)susp_options_get_choice(o, "flow.kind");
+  f->kind = scene_flow_kind(o);
   f->viscosity = susp_options_get_real(o, "flow.viscosity");
   f->shear_rate = susp_options_get_real(o, "flow.shear_rate");
   if (susp_options_is_set(o, "flow.wall_speed")) {
@@ -187,7 +246,7 @@ static int scene_read_flow(susp_ctx *ctx, const susp_options *o, susp_scene *s) 
   susp_options_get_reals(o, "flow.gradient", &g);
   for (int k = 0; k < 9; k++)
     f->gradient[k] = g[k];
-  f->schedule = (susp_schedule_kind)susp_options_get_choice(o, "flow.schedule");
+  f->schedule = scene_schedule(o);
   f->period = susp_options_get_real(o, "flow.period");
   f->smoothing = susp_options_get_real(o, "flow.smoothing");
   f->normalise_strain = susp_options_get_bool(o, "flow.normalise_strain");
@@ -237,7 +296,7 @@ static int scene_read_contact(susp_ctx *ctx, const susp_options *o, susp_scene *
   c->pair_contact = (s->effects & SUSP_EFFECT_CONTACT) != 0;
   c->wall_contact = (s->effects & SUSP_EFFECT_WALL_CONTACT) != 0;
   const int active = c->pair_contact || c->wall_contact;
-  c->unit = (susp_contact_unit)susp_options_get_choice(o, "contact.force_unit");
+  c->unit = scene_force_unit(o);
   switch (c->unit) {
   case SUSP_CONTACT_UNIT_MU_ABAR:
     c->unit_scale = s->viscosity;
@@ -268,15 +327,8 @@ static int scene_read_contact(susp_ctx *ctx, const susp_options *o, susp_scene *
 
 static int scene_read_time(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
   susp_scene_time *t = &s->time;
-  t->dt = susp_options_get_real(o, "time.dt");
-  t->steps = susp_options_get_int(o, "time.steps");
-  t->output_every = susp_options_get_int(o, "time.output_every");
-  t->checkpoint_every = susp_options_get_int(o, "time.checkpoint_every");
-  t->progress_seconds = susp_options_get_real(o, "time.progress_seconds");
-  t->min_gap = susp_options_get_real(o, "time.min_gap");
-  t->max_gap_fraction = susp_options_get_real(o, "time.max_gap_fraction");
-  t->max_halvings = (int)susp_options_get_int(o, "time.max_halvings");
-  t->grow_after = susp_options_get_int(o, "time.grow_after");
+  SUSP_CALL(ctx, susp_options_fill(o, time_targets,
+                                   (int)(sizeof time_targets / sizeof time_targets[0]), t));
   if (s->flow.kind == SUSP_FLOW_LINEAR && t->steps > 0)
     return susp_options_error(o, "time.steps",
                               "a linear background flow in a periodic box is for instantaneous "
@@ -285,7 +337,6 @@ static int scene_read_time(susp_ctx *ctx, const susp_options *o, susp_scene *s) 
   if (s->flow.schedule != SUSP_SCHEDULE_STEADY && s->flow.period < 4.0 * t->dt)
     return susp_options_error(o, "flow.period", "period %g is shorter than 4 time steps (dt = %g)",
                               s->flow.period, t->dt);
-  (void)ctx;
   return SUSP_OK;
 }
 
@@ -334,17 +385,19 @@ static int scene_lattice(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
 int susp_scene_generate_particles(susp_ctx *ctx, const susp_options *o, susp_scene *s);
 
 static int scene_read_particles(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
-  const int source = susp_options_get_choice(o, "particles.source");
+  const int csv = susp_options_choice_is(o, "particles.source", "csv");
+  const int lattice = susp_options_choice_is(o, "particles.source", "lattice");
+  const int hdf5 = susp_options_choice_is(o, "particles.source", "hdf5");
   const double rho_ratio = susp_options_get_real(o, "particles.rho_ratio");
-  if (source == 1) { /* csv */
+  if (csv) {
     if (!susp_options_is_set(o, "particles.file"))
       return susp_options_error(o, "particles.source", "csv needs particles.file");
     char path[1024];
     scene_resolve_path(o, "particles.file", path, sizeof path);
     SUSP_CALL(ctx, susp_particles_read_csv(ctx, path, rho_ratio, &s->particles));
-  } else if (source == 2) {
+  } else if (lattice) {
     SUSP_CALL(ctx, scene_lattice(ctx, o, s));
-  } else if (source == 3) { /* hdf5: a frame of an earlier run, its own rho kept */
+  } else if (hdf5) { /* a frame of an earlier run, its own rho kept */
     if (!susp_options_is_set(o, "particles.file"))
       return susp_options_error(o, "particles.source", "hdf5 needs particles.file");
     char path[1024];
@@ -356,7 +409,7 @@ static int scene_read_particles(susp_ctx *ctx, const susp_options *o, susp_scene
   }
   susp_particles *p = s->particles;
   for (int i = 0; i < p->n; i++) {
-    if (source == 0 || source == 2) p->rho[i] = rho_ratio * p->radius[i];
+    if (!csv && !hdf5) p->rho[i] = rho_ratio * p->radius[i]; /* generated or lattice */
     SUSP_CHECK(ctx, p->rho[i] >= p->radius[i], SUSP_ERR_INPUT,
                "particle %d: roughness radius rho = %g is smaller than its radius %g", i, p->rho[i],
                p->radius[i]);
@@ -402,9 +455,7 @@ int susp_scene_create(susp_ctx *ctx, const susp_options *o, susp_scene **out) {
   SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof *s, &s));
   int rc = SUSP_OK;
   snprintf(s->name, sizeof s->name, "%s", susp_options_get_string(o, "scene.name"));
-  static const char *const backends[] = {"auto", "fcm", "gmls", "self"};
-  snprintf(s->backend, sizeof s->backend, "%s",
-           backends[susp_options_get_choice(o, "scene.backend")]);
+  /* s->backend is resolved from scene.backend by susp_backend_select (the registry) */
   s->seed = (unsigned long long)susp_options_get_int(o, "scene.seed");
   snprintf(s->out_dir, sizeof s->out_dir, "%s", susp_options_get_string(o, "output.dir"));
   s->profile_bins = (int)susp_options_get_int(o, "output.profile_bins");

@@ -47,3 +47,4 @@ endforeach()
 
 add_subdirectory(cli)
 add_subdirectory(stability)
+add_subdirectory(conformance)

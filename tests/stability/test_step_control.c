@@ -67,7 +67,8 @@ static outcome run(double dt, long steps, long from, long to, int max_halvings, 
   scene.time.grow_after = grow_after;
   fail_data d = {1.0, {50, 50, 50}, 0, from, to};
   susp_integrator *it = NULL;
-  assert_int_equal(susp_integrator_create(ctx, &scene, &fail_ops, &d, &it), 0);
+  susp_backend backend = {ctx, "fail", &fail_ops, &d}; /* a hand-made handle: no setup */
+  assert_int_equal(susp_integrator_create(ctx, &scene, &backend, &it), 0);
   outcome o = {0};
   for (long s = 0; s < steps && !o.rc; s++)
     o.rc = susp_integrator_step(it);
