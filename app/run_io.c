@@ -127,6 +127,7 @@ int susp_run_io_output(susp_run_io *io, const susp_integrator *integ) {
     rc = output_profiles(io, integ, st->step, t);
   if (!rc && io->scene->fields_stride > 0) /* the fields of the solve that gave this frame */
     rc = io->ops->write_fields(io->backend, io->out, st->step, t, io->scene->fields_stride);
+  if (!rc) rc = susp_output_flush(io->out); /* this output step's diagnostics survive a kill */
   susp_timer_stop(io->ctx, "output");
   if (rc) return susp_error_trace(io->ctx, rc, __FILE__, __LINE__, __func__, "writing run.h5");
   return SUSP_OK;

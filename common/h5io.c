@@ -3,6 +3,7 @@
  * SUSP_ERR_SYSTEM message with HDF5's innermost reason. */
 #include "h5io.h"
 
+#include <errno.h>
 #include <hdf5.h>
 #include <math.h>
 #include <stdio.h>
@@ -189,12 +190,24 @@ static int h5_open_impl(susp_ctx *ctx, const char *path, susp_h5_mode mode, susp
   f->writable = mode != SUSP_H5_READ;
   f->active = mode == SUSP_H5_READ || susp_ctx_rank(ctx) == 0;
   if (f->active) {
-    if (mode == SUSP_H5_CREATE)
-      f->fid = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t fapl = H5P_DEFAULT;
+    if (mode == SUSP_H5_MEMORY) { /* core driver, 1 MiB increments, no backing store */
+      fapl = H5Pcreate(H5P_FILE_ACCESS);
+      if (fapl >= 0 && H5Pset_fapl_core(fapl, (size_t)1 << 20, 0) < 0) {
+        H5Pclose(fapl);
+        fapl = -1;
+      }
+    }
+    if (fapl < 0)
+      f->fid = -1;
+    else if (mode == SUSP_H5_CREATE || mode == SUSP_H5_MEMORY)
+      f->fid = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
     else
       f->fid = H5Fopen(path, mode == SUSP_H5_READ ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
+    if (fapl >= 0 && fapl != H5P_DEFAULT) H5Pclose(fapl);
     if (f->fid < 0) {
-      int rc = H5_FAIL(f, mode == SUSP_H5_CREATE ? "create file" : "open file", path);
+      int rc = H5_FAIL(
+          f, mode == SUSP_H5_READ || mode == SUSP_H5_APPEND ? "open file" : "create file", path);
       free(f->path);
       free(f);
       return rc;
@@ -233,6 +246,78 @@ static int h5_flush_impl(susp_h5 *f) {
 
 int susp_h5_flush(susp_h5 *f) {
   H5_QUIET(h5_flush_impl(f));
+}
+
+/* ---- whole-file copies and external links ---------------------------------------------- */
+
+static hid_t h5_lcpl(void);
+
+typedef struct h5_copy_arg {
+  hid_t dst;
+  herr_t status;
+} h5_copy_arg;
+
+static herr_t h5_copy_cb(hid_t src, const char *name, const H5L_info_t *info, void *arg) {
+  h5_copy_arg *a = arg;
+  if (info->type == H5L_TYPE_HARD)
+    a->status = H5Ocopy(src, name, a->dst, name, H5P_DEFAULT, H5P_DEFAULT);
+  else { /* soft or external links at the root: recreate the link itself */
+    H5L_info_t li;
+    char buf[2048];
+    a->status = H5Lget_info(src, name, &li, H5P_DEFAULT) < 0 || li.u.val_size > sizeof buf ||
+                        H5Lget_val(src, name, buf, sizeof buf, H5P_DEFAULT) < 0
+                    ? -1
+                    : 0;
+    const char *file = NULL, *obj = NULL;
+    unsigned flags = 0;
+    if (a->status >= 0 && li.type == H5L_TYPE_SOFT)
+      a->status = H5Lcreate_soft(buf, a->dst, name, H5P_DEFAULT, H5P_DEFAULT);
+    else if (a->status >= 0 && H5Lunpack_elink_val(buf, li.u.val_size, &flags, &file, &obj) >= 0)
+      a->status = H5Lcreate_external(file, obj, a->dst, name, H5P_DEFAULT, H5P_DEFAULT);
+    else
+      a->status = -1;
+  }
+  return a->status < 0 ? -1 : 0;
+}
+
+static int h5_save_copy_impl(susp_h5 *f, const char *path) {
+  if (!f->active) return SUSP_OK;
+  SUSP_CHECK(f->ctx, path && path[0], SUSP_ERR_INTERNAL, "empty copy path for '%s'", f->path);
+  const size_t len = strlen(path) + 8;
+  char *tmp = NULL;
+  SUSP_CALL(f->ctx, susp_calloc(f->ctx, len, 1, &tmp));
+  snprintf(tmp, len, "%s.tmp", path);
+  int rc = SUSP_OK;
+  hid_t dst = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (dst < 0) rc = H5_FAIL(f, "create file", tmp);
+  h5_copy_arg arg = {dst, 0};
+  if (!rc && H5Literate(f->fid, H5_INDEX_NAME, H5_ITER_INC, NULL, h5_copy_cb, &arg) < 0)
+    rc = H5_FAIL(f, "copy the objects into", tmp);
+  if (dst >= 0 && H5Fclose(dst) < 0 && !rc) rc = H5_FAIL(f, "close file", tmp);
+  if (!rc && rename(tmp, path) != 0)
+    rc = susp_error_raise(f->ctx, SUSP_ERR_SYSTEM, __FILE__, __LINE__, __func__,
+                          "cannot rename '%s' to '%s': %s", tmp, path, strerror(errno));
+  susp_free(&tmp);
+  return rc;
+}
+
+int susp_h5_save_copy(susp_h5 *f, const char *path) {
+  H5_QUIET(h5_save_copy_impl(f, path));
+}
+
+static int h5_link_external_impl(susp_h5 *f, const char *path, const char *file, const char *obj) {
+  if (!f->active) return SUSP_OK;
+  SUSP_CALL(f->ctx, h5_need_writable(f, path));
+  SUSP_CALL(f->ctx, h5_check_shape(f->ctx, path, 0, NULL, 0));
+  hid_t lcpl = h5_lcpl();
+  herr_t e = H5Lcreate_external(file, obj, f->fid, path, lcpl, H5P_DEFAULT);
+  H5Pclose(lcpl);
+  if (e < 0) return H5_FAIL(f, "create the external link", path);
+  return SUSP_OK;
+}
+
+int susp_h5_link_external(susp_h5 *f, const char *path, const char *file, const char *obj) {
+  H5_QUIET(h5_link_external_impl(f, path, file, obj));
 }
 
 int susp_h5_active(const susp_h5 *f) {

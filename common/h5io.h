@@ -26,7 +26,9 @@ enum { SUSP_H5_MAX_RANK = 4 };
 typedef enum susp_h5_mode {
   SUSP_H5_CREATE = 0, /* create or truncate; rank 0 writes, other ranks inactive */
   SUSP_H5_APPEND = 1, /* open an existing file read-write; rank 0 only */
-  SUSP_H5_READ = 2    /* open read-only on every rank */
+  SUSP_H5_READ = 2,   /* open read-only on every rank */
+  SUSP_H5_MEMORY = 3  /* a new file held in memory only (core driver, nothing on disk; rank 0),
+                         made durable with susp_h5_save_copy */
 } susp_h5_mode;
 
 /* Element types of numeric datasets (file types: little-endian IEEE f64, i32, i64, u64). */
@@ -47,6 +49,16 @@ int susp_h5_open(susp_ctx *ctx, const char *path, susp_h5_mode mode, susp_h5 **f
 int susp_h5_close(susp_h5 **f);
 /* Flush everything to the operating system (H5Fflush, global scope). */
 int susp_h5_flush(susp_h5 *f);
+
+/* Write a complete copy of f (every object below the root, links as they are) to path,
+ * atomically: path.tmp is written and closed, then renamed over path, so path is at every
+ * moment either its previous complete version or the new one (a kill cannot tear it). Only on
+ * the active rank; a no-op elsewhere. Root attributes are not copied. */
+int susp_h5_save_copy(susp_h5 *f, const char *path);
+
+/* Create an external link at path (missing parents created) to object obj of file `file`
+ * (a name relative to the directory of f's file, or absolute). */
+int susp_h5_link_external(susp_h5 *f, const char *path, const char *file, const char *obj);
 
 /* 1 if this rank does the file's I/O (rank 0 for CREATE/APPEND, every rank for READ). */
 int susp_h5_active(const susp_h5 *f);

@@ -16,11 +16,18 @@
 
 enum { OUT_PATH_MAX = 4096 };
 
+/* run.h5 is never written in place (docs/output.md, "Surviving a kill"): the run's metadata,
+ * diagnostics and frame index live in an in-memory HDF5 file (h5) that is saved over run.h5
+ * atomically (susp_h5_save_copy) after every frame and at every flush; each particle or field
+ * frame is its own small file frames/frame_%06d.h5 (fields/frame_%06d.h5), written and closed
+ * before it is renamed into place and linked (external link) from run.h5. */
 struct susp_output {
   susp_ctx *ctx;
-  susp_h5 *h5;
-  FILE *xdmf;     /* rank 0 only */
-  long xdmf_tail; /* offset of the closing tags, overwritten by the next frame */
+  susp_h5 *h5; /* in memory (SUSP_H5_MEMORY); run.h5 on disk is its last saved copy */
+  int dirty;   /* h5 changed since the last save */
+  char dir[OUT_PATH_MAX - 128]; /* leaves room for "/frames/frame_%06d.h5.tmp" */
+  FILE *xdmf;                   /* rank 0 only */
+  long xdmf_tail;               /* offset of the closing tags, overwritten by the next frame */
   char h5_path[OUT_PATH_MAX], xdmf_path[OUT_PATH_MAX];
   int n; /* particle count; -1 until susp_output_particle_info */
   int nframes;
@@ -72,8 +79,9 @@ static int xdmf_open(susp_output *out) {
   return SUSP_OK;
 }
 
-/* One <Attribute> referring to run.h5:<h5path>, of ncomp components per particle. */
-static void xdmf_attr(FILE *x, const char *name, int n, int ncomp, int is_int, const char *h5path) {
+/* One <Attribute> referring to <file>:<h5path>, of ncomp components per particle. */
+static void xdmf_attr(FILE *x, const char *name, int n, int ncomp, int is_int, const char *file,
+                      const char *h5path) {
   const char *type = ncomp == 1 ? "Scalar" : (ncomp == 3 ? "Vector" : "Matrix");
   char dims[64];
   if (ncomp == 1)
@@ -83,9 +91,9 @@ static void xdmf_attr(FILE *x, const char *name, int n, int ncomp, int is_int, c
   fprintf(x,
           "        <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\">\n"
           "          <DataItem Dimensions=\"%s\" NumberType=\"%s\" Precision=\"%d\" "
-          "Format=\"HDF\">run.h5:%s</DataItem>\n"
+          "Format=\"HDF\">%s:%s</DataItem>\n"
           "        </Attribute>\n",
-          name, type, dims, is_int ? "Int" : "Float", is_int ? 4 : 8, h5path);
+          name, type, dims, is_int ? "Int" : "Float", is_int ? 4 : 8, file, h5path);
 }
 
 static void xdmf_frame_attrs(FILE *x, const susp_output_frame *fr, const char *grp) {
@@ -97,13 +105,15 @@ static void xdmf_frame_attrs(FILE *x, const susp_output_frame *fr, const char *g
   for (int k = 0; k < 5; k++) {
     if (!arrays[k]) continue;
     snprintf(path, sizeof path, "%s/%s", grp, names[k]);
-    xdmf_attr(x, names[k], fr->n, ncomp[k], 0, path);
+    xdmf_attr(x, names[k], fr->n, ncomp[k], 0, "run.h5", path);
   }
-  xdmf_attr(x, "radius", fr->n, 1, 0, "/particles/radius");
-  xdmf_attr(x, "rho", fr->n, 1, 0, "/particles/rho");
-  xdmf_attr(x, "species", fr->n, 1, 1, "/particles/species");
+  xdmf_attr(x, "radius", fr->n, 1, 0, "run.h5", "/particles/radius");
+  xdmf_attr(x, "rho", fr->n, 1, 0, "run.h5", "/particles/rho");
+  xdmf_attr(x, "species", fr->n, 1, 1, "run.h5", "/particles/species");
 }
 
+/* The frame's Grid, named as in run.h5; its data are read through run.h5's link to the frame's
+ * own file, so run.xdmf names only run.h5 (HDF5 finds frames/ beside it). */
 static int xdmf_frame(susp_output *out, const susp_output_frame *fr, const char *grp) {
   FILE *x = out->xdmf;
   SUSP_CHECK(out->ctx, fseek(x, out->xdmf_tail, SEEK_SET) == 0, SUSP_ERR_SYSTEM,
@@ -161,16 +171,59 @@ static int out_mkdir(susp_ctx *ctx, const char *dir) {
              strerror(errno));
 }
 
+/* Save the in-memory file over run.h5 (atomically: run.h5 is always a complete file). */
+static int out_save(susp_output *out) {
+  SUSP_CALL(out->ctx, susp_h5_save_copy(out->h5, out->h5_path));
+  out->dirty = 0;
+  return SUSP_OK;
+}
+
+/* Open the frame file <dir>/<sub>/frame_<k>.h5 as <that>.tmp for writing; rel receives
+ * "<sub>/frame_<k>.h5" (relative to dir, as run.h5 and the XDMF files name it), full the final
+ * path. The caller writes it and calls piece_commit, which closes it in every case. */
+static int piece_open(susp_output *out, const char *sub, int k, susp_h5 **h, char rel[64],
+                      char full[OUT_PATH_MAX]) {
+  susp_ctx *ctx = out->ctx;
+  char subdir[OUT_PATH_MAX], tmp[OUT_PATH_MAX + 8];
+  snprintf(rel, 64, "%s/frame_%06d.h5", sub, k);
+  snprintf(subdir, sizeof subdir, "%s/%s", out->dir, sub);
+  snprintf(full, OUT_PATH_MAX, "%s/%s", out->dir, rel);
+  snprintf(tmp, sizeof tmp, "%s.tmp", full);
+  if (susp_ctx_rank(ctx) == 0) SUSP_CALL(ctx, out_mkdir(ctx, subdir));
+  SUSP_CALL(ctx, susp_h5_open(ctx, tmp, SUSP_H5_CREATE, h));
+  return SUSP_OK;
+}
+
+/* Close the frame file (rc: the result of writing it), rename it into place and link it from
+ * the in-memory run file at `link` (external link to its root group). */
+static int piece_commit(susp_output *out, susp_h5 **h, int rc, const char rel[64],
+                        const char full[OUT_PATH_MAX], const char *link) {
+  susp_ctx *ctx = out->ctx;
+  const int rc_close = susp_h5_close(h);
+  SUSP_CALL(ctx, rc);
+  SUSP_CALL(ctx, rc_close);
+  char tmp[OUT_PATH_MAX + 8];
+  snprintf(tmp, sizeof tmp, "%s.tmp", full);
+  if (susp_ctx_rank(ctx) == 0)
+    SUSP_CHECK(ctx, rename(tmp, full) == 0, SUSP_ERR_SYSTEM, "cannot rename '%s' to '%s': %s", tmp,
+               full, strerror(errno));
+  SUSP_CALL(ctx, susp_h5_link_external(out->h5, link, rel, "/"));
+  out->dirty = 1;
+  return SUSP_OK;
+}
+
 static int out_create_local(susp_output *out, const char *dir, const susp_output_meta *meta) {
   susp_ctx *ctx = out->ctx;
-  SUSP_CHECK(ctx, dir && dir[0] && strlen(dir) < OUT_PATH_MAX - 16, SUSP_ERR_INTERNAL,
+  SUSP_CHECK(ctx, dir && dir[0] && strlen(dir) < sizeof out->dir, SUSP_ERR_INTERNAL,
              "bad output directory name");
+  snprintf(out->dir, sizeof out->dir, "%s", dir);
   snprintf(out->h5_path, sizeof out->h5_path, "%s/run.h5", dir);
   snprintf(out->xdmf_path, sizeof out->xdmf_path, "%s/run.xdmf", dir);
   snprintf(out->fields_xdmf_path, sizeof out->fields_xdmf_path, "%s/fields.xdmf", dir);
   if (susp_ctx_rank(ctx) == 0) SUSP_CALL(ctx, out_mkdir(ctx, dir));
-  SUSP_CALL(ctx, susp_h5_open(ctx, out->h5_path, SUSP_H5_CREATE, &out->h5));
+  SUSP_CALL(ctx, susp_h5_open(ctx, out->h5_path, SUSP_H5_MEMORY, &out->h5));
   SUSP_CALL(ctx, out_meta(out, meta));
+  SUSP_CALL(ctx, out_save(out));
   if (susp_ctx_rank(ctx) == 0) SUSP_CALL(ctx, xdmf_open(out));
   return SUSP_OK;
 }
@@ -211,6 +264,7 @@ int susp_output_close(susp_output **pout) {
     rc = susp_error_raise(ctx, SUSP_ERR_SYSTEM, __FILE__, __LINE__, __func__,
                           "cannot close '%s': %s", out->fields_xdmf_path, strerror(errno));
   out->fields_xdmf = NULL;
+  if (out->dirty && rc == SUSP_OK) rc = out_save(out);
   int rc_h5 = susp_h5_close(&out->h5);
   if (rc == SUSP_OK) rc = rc_h5;
   free(out);
@@ -219,7 +273,7 @@ int susp_output_close(susp_output **pout) {
 }
 
 static int out_flush_local(susp_output *out) {
-  SUSP_CALL(out->ctx, susp_h5_flush(out->h5));
+  if (out->dirty) SUSP_CALL(out->ctx, out_save(out));
   if (out->xdmf)
     SUSP_CHECK(out->ctx, fflush(out->xdmf) == 0, SUSP_ERR_SYSTEM, "cannot write '%s': %s",
                out->xdmf_path, strerror(errno));
@@ -249,6 +303,7 @@ static int out_info_local(susp_output *out, const susp_particles *p) {
   SUSP_CALL(ctx, rc);
   SUSP_CALL(ctx, susp_h5_attr_set_int(out->h5, "/particles", "n", p->n));
   out->n = p->n;
+  out->dirty = 1;
   return SUSP_OK;
 }
 
@@ -292,24 +347,36 @@ static int frame_check(susp_output *out, const susp_output_frame *fr, const char
   return SUSP_OK;
 }
 
+/* The frame's own file: one dataset per array at its root, attributes step and time. */
+static int frame_piece_write(susp_h5 *pf, const susp_output_frame *fr, const frame_array a[6]) {
+  susp_ctx *ctx = susp_h5_ctx(pf);
+  char path[64];
+  for (int k = 0; k < 6; k++) {
+    if (!a[k].data) continue;
+    size_t dims[2] = {(size_t)fr->n, a[k].ncomp};
+    snprintf(path, sizeof path, "/%s", a[k].name);
+    SUSP_CALL(ctx, susp_h5_write_double(pf, path, 2, dims, a[k].data));
+  }
+  SUSP_CALL(ctx, susp_h5_attr_set_int(pf, "/", "step", fr->step));
+  SUSP_CALL(ctx, susp_h5_attr_set_double(pf, "/", "time", fr->time));
+  return SUSP_OK;
+}
+
 static int out_frame_local(susp_output *out, const susp_output_frame *fr) {
   susp_ctx *ctx = out->ctx;
-  char grp[64], path[128];
+  char grp[64], rel[64], full[OUT_PATH_MAX];
   snprintf(grp, sizeof grp, "/particles/frame_%06d", out->nframes);
   frame_array a[6];
   frame_arrays(fr, a);
   SUSP_CALL(ctx, frame_check(out, fr, grp, a));
-  for (int k = 0; k < 6; k++) {
-    if (!a[k].data) continue;
-    size_t dims[2] = {(size_t)fr->n, a[k].ncomp};
-    snprintf(path, sizeof path, "%s/%s", grp, a[k].name);
-    SUSP_CALL(ctx, susp_h5_write_double(out->h5, path, 2, dims, a[k].data));
-  }
-  SUSP_CALL(ctx, susp_h5_attr_set_int(out->h5, grp, "step", fr->step));
-  SUSP_CALL(ctx, susp_h5_attr_set_double(out->h5, grp, "time", fr->time));
+  susp_h5 *pf = NULL;
+  SUSP_CALL(ctx, piece_open(out, "frames", out->nframes, &pf, rel, full));
+  SUSP_CALL(ctx, piece_commit(out, &pf, frame_piece_write(pf, fr, a), rel, full, grp));
   int64_t step = fr->step;
   SUSP_CALL(ctx, susp_h5_append(out->h5, "/particles/step", SUSP_H5_INT64, 0, NULL, &step));
   SUSP_CALL(ctx, susp_h5_append_double(out->h5, "/particles/time", 0, NULL, &fr->time));
+  /* run.h5 holds the frame before run.xdmf names it */
+  SUSP_CALL(ctx, out_save(out));
   if (out->xdmf) SUSP_CALL(ctx, xdmf_frame(out, fr, grp));
   out->nframes++;
   return SUSP_OK;
@@ -404,16 +471,15 @@ static int fields_check(susp_output *out, const susp_output_fields *f) {
   return SUSP_OK;
 }
 
-static int out_fields_local(susp_output *out, const susp_output_fields *f) {
-  susp_ctx *ctx = out->ctx;
-  SUSP_CALL(ctx, fields_check(out, f));
-  char grp[64], path[160];
-  snprintf(grp, sizeof grp, "/fields/frame_%06d", out->nfield_frames);
+/* The field frame's own file: x, y, z and one dataset per field at its root. */
+static int fields_piece_write(susp_h5 *pf, const susp_output_fields *f) {
+  susp_ctx *ctx = susp_h5_ctx(pf);
+  char path[160];
   static const char *const axis[3] = {"x", "y", "z"};
   for (int d = 0; d < 3; d++) {
-    snprintf(path, sizeof path, "%s/%s", grp, axis[d]);
+    snprintf(path, sizeof path, "/%s", axis[d]);
     const size_t n = (size_t)f->dims[d];
-    SUSP_CALL(ctx, susp_h5_write_double(out->h5, path, 1, &n, f->coords[d]));
+    SUSP_CALL(ctx, susp_h5_write_double(pf, path, 1, &n, f->coords[d]));
   }
   const size_t npts = (size_t)f->dims[0] * (size_t)f->dims[1] * (size_t)f->dims[2];
   for (int k = 0; k < f->nfields; k++) {
@@ -423,13 +489,25 @@ static int out_fields_local(susp_output *out, const susp_output_fields *f) {
     fields_transpose(f->dims, fl->ncomp, fl->values, t);
     const size_t dims[4] = {(size_t)f->dims[2], (size_t)f->dims[1], (size_t)f->dims[0],
                             (size_t)fl->ncomp};
-    snprintf(path, sizeof path, "%s/%s", grp, fl->name);
-    int rc = susp_h5_write_double(out->h5, path, fl->ncomp == 1 ? 3 : 4, dims, t);
+    snprintf(path, sizeof path, "/%s", fl->name);
+    int rc = susp_h5_write_double(pf, path, fl->ncomp == 1 ? 3 : 4, dims, t);
     susp_free(&t);
     SUSP_CALL(ctx, rc);
   }
-  SUSP_CALL(ctx, susp_h5_attr_set_int(out->h5, grp, "step", f->step));
-  SUSP_CALL(ctx, susp_h5_attr_set_double(out->h5, grp, "time", f->time));
+  SUSP_CALL(ctx, susp_h5_attr_set_int(pf, "/", "step", f->step));
+  SUSP_CALL(ctx, susp_h5_attr_set_double(pf, "/", "time", f->time));
+  return SUSP_OK;
+}
+
+static int out_fields_local(susp_output *out, const susp_output_fields *f) {
+  susp_ctx *ctx = out->ctx;
+  SUSP_CALL(ctx, fields_check(out, f));
+  char grp[64], rel[64], full[OUT_PATH_MAX];
+  snprintf(grp, sizeof grp, "/fields/frame_%06d", out->nfield_frames);
+  susp_h5 *pf = NULL;
+  SUSP_CALL(ctx, piece_open(out, "fields", out->nfield_frames, &pf, rel, full));
+  SUSP_CALL(ctx, piece_commit(out, &pf, fields_piece_write(pf, f), rel, full, grp));
+  SUSP_CALL(ctx, out_save(out)); /* run.h5 links the frame before fields.xdmf names it */
   if (susp_ctx_rank(ctx) == 0) SUSP_CALL(ctx, fields_xdmf_frame(out, f, grp));
   out->nfield_frames++;
   return SUSP_OK;
@@ -472,6 +550,7 @@ static int diag_append(susp_output *out, const char *name, const char *kind, con
   SUSP_CALL(ctx, susp_h5_append(out->h5, path, SUSP_H5_INT64, 0, NULL, &st));
   snprintf(path, sizeof path, "%s/time", grp);
   SUSP_CALL(ctx, susp_h5_append_double(out->h5, path, 0, NULL, &time));
+  out->dirty = 1;
   return SUSP_OK;
 }
 
