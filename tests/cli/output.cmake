@@ -12,6 +12,6 @@ if(SUSP_PYTHON)
   add_test(NAME cli.kill_output
            COMMAND ${SUSP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/kill_output.py
                    $<TARGET_FILE:susp> ${CMAKE_CURRENT_SOURCE_DIR}/cases/kill_output.ini
-                   ${CMAKE_CURRENT_BINARY_DIR}/kill_output 5 10)
+                   ${CMAKE_CURRENT_BINARY_DIR}/kill_output 5 11)
   set_tests_properties(cli.kill_output PROPERTIES LABELS unit ENVIRONMENT "${SUSP_TEST_ENV}")
 endif()

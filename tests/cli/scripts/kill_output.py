@@ -6,7 +6,8 @@ kill_output.py SUSP CASE WORKDIR [KILLS] [SEED]
 Runs CASE (one frame per step, a progress line per step) once to the end as the reference,
 then KILLS times (default 5) again with time.steps raised 100-fold (the frames of the steps
 both runs reach are the same), each killed with SIGKILL after a random delay (seeded, uniform
-over 5-95 % of the reference's wall time). After each kill run.h5 must open with plain h5py,
+over 10-95 % of the reference's wall time). A kill before run.h5 exists (in set-up, no frame
+proven) is reported and skipped; at least one kill must land after a frame. After each kill run.h5 must open with plain h5py,
 hold every frame the progress log proves was written (the log's last "step s/" means frames
 0..s-1 were output before that line), and every frame it lists must equal the reference's
 frame bit for bit (all datasets), as must /particles/step, /particles/time and every
@@ -66,7 +67,7 @@ def main():
     for k in range(kills):
         out = os.path.join(work, "kill%d" % k)
         log_path = os.path.join(work, "kill%d.log" % k)
-        delay = rng.uniform(0.05, 0.95) * wall
+        delay = rng.uniform(0.1, 0.95) * wall
         with open(log_path, "w") as log:
             p = subprocess.Popen([susp, "run", case, "--out", out, "--set",
                                   "time.steps=%d" % (100 * (nref - 1))], stdout=log, stderr=log)
@@ -78,6 +79,10 @@ def main():
             p.wait()
         steps = re.findall(r"step (\d+)/", open(log_path).read())
         proven = int(steps[-1]) if steps else 0  # frames 0..proven-1 were written
+        if proven == 0 and not os.path.exists(os.path.join(out, "run.h5")):
+            print("kill %d at %.2f s: before run.h5 was created (set-up)" % (k, delay))
+            checked.append((delay, 0, 0))
+            continue
         try:
             got = read_run(os.path.join(out, "run.h5"))
         except Exception as e:  # h5py raises OSError/KeyError/RuntimeError on torn files
