@@ -19,8 +19,9 @@ static const susp_opt_def fcm_defs[] = {
      "most CG iterations of the rigidity constraint per mobility solve"},
     {"fcm.stresslet_warm_start", SUSP_OPT_BOOL, "true", 0, 0, NULL, 0,
      "start the stresslet CG from the previous solve's stresslets"},
-    {"fcm.fft_planner", SUSP_OPT_CHOICE, "measure", 0, 0, "estimate|measure", 0,
-     "FFTW planning effort (measure: slower setup, faster transforms)"},
+    {"fcm.fft_planner", SUSP_OPT_CHOICE, "estimate", 0, 0, "estimate|measure", 0,
+     "FFTW planning (estimate: the same plans, so bit-identical results, in every run; "
+     "measure: plans picked by timing, results may differ by round-off between runs)"},
     {"fcm.chebyshev_points", SUSP_OPT_INT, "0", 0, 32767, NULL, 0,
      "channel: Chebyshev points across; 0: N + 1, N the smallest even with "
      "(H_y/2) sin(pi/N) <= grid spacing"},
@@ -39,7 +40,7 @@ void fcm_params_default(fcm_params *p) {
   p->stresslet_tol = 1e-6;
   p->stresslet_max_iterations = 200;
   p->warm_start = 1;
-  p->fft_measure = 1;
+  p->fft_measure = 0; /* FFTW_ESTIMATE: deterministic plans (docs/validation.md) */
 }
 
 int fcm_params_from_options(susp_ctx *ctx, const susp_options *opts, fcm_params *p) {
