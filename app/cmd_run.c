@@ -50,17 +50,27 @@ static int run_loop(susp_ctx *ctx, run_objects *r) {
   susp_progress prog;
   susp_progress_begin(&prog, ctx, first, T->steps, T->progress_seconds);
   while (st->step < T->steps) {
-    SUSP_CALL(ctx, susp_integrator_evaluate(r->integ));
-    if (st->step == first || (T->output_every > 0 && st->step % T->output_every == 0))
-      SUSP_CALL(ctx, susp_run_io_output(r->io, r->integ));
-    SUSP_CALL(ctx, susp_integrator_step(r->integ));
-    if (st->step < T->steps && T->checkpoint_every > 0 && st->step % T->checkpoint_every == 0)
-      SUSP_CALL(ctx, susp_run_io_checkpoint(r->io, r->integ));
+    /* timer "step": the whole iteration (velocities, output, the step, checkpoint), so every
+     * phase timed inside (mobility, output, ...) is part of it; the integrator's own "step"
+     * timer nests inside and is not counted twice (common/context.h) */
+    susp_timer_start(ctx, "step");
+    int rc = susp_integrator_evaluate(r->integ);
+    if (!rc && (st->step == first || (T->output_every > 0 && st->step % T->output_every == 0)))
+      rc = susp_run_io_output(r->io, r->integ);
+    if (!rc) rc = susp_integrator_step(r->integ);
+    if (!rc && st->step < T->steps && T->checkpoint_every > 0 &&
+        st->step % T->checkpoint_every == 0)
+      rc = susp_run_io_checkpoint(r->io, r->integ);
+    susp_timer_stop(ctx, "step");
+    SUSP_CALL(ctx, rc);
     susp_progress_update(&prog, st->step, susp_integrator_time(r->integ));
   }
   SUSP_CALL(ctx, susp_run_io_checkpoint(r->io, r->integ));
-  SUSP_CALL(ctx, susp_integrator_evaluate(r->integ));
-  SUSP_CALL(ctx, susp_run_io_output(r->io, r->integ));
+  susp_timer_start(ctx, "step"); /* the closing evaluation and frame count as one more */
+  int rc = susp_integrator_evaluate(r->integ);
+  if (!rc) rc = susp_run_io_output(r->io, r->integ);
+  susp_timer_stop(ctx, "step");
+  SUSP_CALL(ctx, rc);
   susp_progress_end(&prog, st->step, susp_integrator_time(r->integ));
   return SUSP_OK;
 }

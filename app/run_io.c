@@ -293,8 +293,16 @@ static int summary_fill(susp_run_io *io, const susp_integrator *integ, int exit_
   SUSP_CALL(ctx, susp_summary_set_int(sm, "diagnostics.contacts", rep->contacts));
   SUSP_CALL(ctx, susp_summary_set_number(sm, "diagnostics.coordination_number",
                                          st->n ? 2.0 * rep->contacts / st->n : 0.0));
-  if (rep->min_gap < 1e300)
-    SUSP_CALL(ctx, susp_summary_set_number(sm, "diagnostics.min_gap", rep->min_gap));
+  /* over all pairs of the final state, not only those the contact search saw: null (JSON)
+   * only when there is no pair at all (fewer than two particles) */
+  double gap = 0.0;
+  int has_gap = 0;
+  SUSP_CALL(ctx, susp_diag_min_gap(ctx, &s->domain, st->n, st->pos, s->particles->radius, &gap,
+                                   &has_gap));
+  if (has_gap)
+    SUSP_CALL(ctx, susp_summary_set_number(sm, "diagnostics.min_gap", gap));
+  else
+    SUSP_CALL(ctx, susp_summary_set_null(sm, "diagnostics.min_gap"));
   SUSP_CALL(ctx, susp_summary_add_timers(sm, ctx));
   return SUSP_OK;
 }

@@ -82,17 +82,21 @@ static susp_timer *timer_find(susp_ctx *ctx, const char *phase) {
   susp_timer *t = &ctx->timers[ctx->ntimers++];
   snprintf(t->phase, sizeof t->phase, "%s", phase);
   t->started = -1.0;
+  t->depth = 0;
   return t;
 }
 
+/* A phase started again while running (e.g. "step" around the time loop's body and inside the
+ * integrator's step) nests: only the outermost start/stop pair is timed and counted. */
 void susp_timer_start(susp_ctx *ctx, const char *phase) {
   susp_timer *t = timer_find(ctx, phase);
-  if (t) t->started = MPI_Wtime();
+  if (t && t->depth++ == 0) t->started = MPI_Wtime();
 }
 
 void susp_timer_stop(susp_ctx *ctx, const char *phase) {
   susp_timer *t = timer_find(ctx, phase);
-  if (!t || t->started < 0) return;
+  if (!t || t->depth == 0) return;
+  if (--t->depth > 0 || t->started < 0) return;
   t->seconds += MPI_Wtime() - t->started;
   t->started = -1.0;
   t->count++;
@@ -112,6 +116,7 @@ void susp_timer_reset(susp_ctx *ctx) {
     ctx->timers[i].seconds = 0.0;
     ctx->timers[i].count = 0;
     ctx->timers[i].started = -1.0;
+    ctx->timers[i].depth = 0;
   }
 }
 

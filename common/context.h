@@ -39,8 +39,8 @@ void susp_log_debug(const susp_ctx *ctx, const char *fmt, ...)
 /* ---- timers: one per named phase ("spread", "contact", ...), accumulated and counted ---- */
 enum { SUSP_MAX_TIMERS = 64 };
 
-/* Start / stop the timer of a phase (created on first use). Nested phases are allowed;
- * a phase must not be started twice without a stop. */
+/* Start / stop the timer of a phase (created on first use). Nested phases are allowed; a
+ * phase started again before its stop nests (only the outermost pair is timed and counted). */
 void susp_timer_start(susp_ctx *ctx, const char *phase);
 void susp_timer_stop(susp_ctx *ctx, const char *phase);
 

@@ -19,6 +19,7 @@ typedef struct susp_timer {
   double seconds;
   double started; /* < 0 when not running */
   long count;
+  int depth; /* starts not yet stopped: a phase nested in itself is timed once, outermost */
 } susp_timer;
 
 struct susp_ctx {

@@ -1,9 +1,12 @@
 /* Diagnostics (see diagnostics.h): contacts and exact-bin profiles across y. */
 #include "diagnostics.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "neighbor.h"
 
 /* ---- contacts ----------------------------------------------------------------------------- */
 
@@ -79,6 +82,53 @@ static int pairs_brute_fill(susp_ctx *ctx, const susp_domain *dom, int n, const 
       (*dist)[*np] = r;
       (*np)++;
     }
+  return SUSP_OK;
+}
+
+/* Pairs with normalised gap < g are exactly those with r < (a_i + a_j)(1 + g/2), i.e. the
+ * neighbour pairs for extents ext_i = a_i (1 + g/2). */
+static int min_gap_search(susp_neighbor *nb, int n, const double *pos, const double *radius,
+                          double g, double *ext, double *gap, int *found) {
+  for (int i = 0; i < n; i++)
+    ext[i] = radius[i] * (1.0 + 0.5 * g);
+  susp_neighbor_invalidate(nb);
+  int rc = susp_neighbor_update(nb, n, pos, ext, NULL);
+  susp_pair_list pl;
+  if (!rc) rc = susp_neighbor_pairs(nb, &pl);
+  if (rc) return rc;
+  for (long t = 0; t < pl.npairs; t++) {
+    const double s = radius[pl.i[t]] + radius[pl.j[t]];
+    const double gt = (pl.dist[t] - s) / (0.5 * s);
+    if (!*found || gt < *gap) *gap = gt;
+    *found = 1;
+  }
+  return SUSP_OK;
+}
+
+int susp_diag_min_gap(susp_ctx *ctx, const susp_domain *dom, int n, const double *pos,
+                      const double *radius, double *gap, int *found) {
+  *gap = 0.0;
+  *found = 0;
+  if (n < 2) return SUSP_OK;
+  double amin = DBL_MAX, diag = 0.0;
+  for (int i = 0; i < n; i++)
+    amin = fmin(amin, radius[i]);
+  for (int d = 0; d < 3; d++)
+    diag += dom->length[d] * dom->length[d];
+  SUSP_CHECK(ctx, amin > 0.0, SUSP_ERR_INTERNAL, "radius %g", amin);
+  susp_neighbor *nb = NULL;
+  double *ext = NULL;
+  SUSP_CALL(ctx, susp_neighbor_create(ctx, dom, 0.0, &nb));
+  int rc = susp_calloc(ctx, (size_t)n, sizeof *ext, &ext);
+  /* every pair is listed once (1 + g/2) 2 a_min exceeds the domain's diagonal */
+  const double g_all = 2.0 * (sqrt(diag) / (2.0 * amin) - 1.0) + 1.0;
+  for (double g = 1.0; !rc && !*found; g *= 4.0) {
+    rc = min_gap_search(nb, n, pos, radius, fmin(g, g_all), ext, gap, found);
+    if (g >= g_all) break;
+  }
+  susp_free(&ext);
+  susp_neighbor_destroy(&nb);
+  SUSP_CALL(ctx, rc);
   return SUSP_OK;
 }
 

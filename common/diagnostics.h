@@ -42,6 +42,14 @@ int susp_diag_pairs_brute(susp_ctx *ctx, const susp_domain *dom, int n,
                           const double *pos /* [n][3] */, double cutoff, int *npairs, int **pairs,
                           double **dist);
 
+/* Smallest normalised gap over ALL pairs i < j (minimum image in the periodic directions):
+ *   *gap = min (r_ij - a_i - a_j) / abar_ij,  abar_ij = (a_i + a_j) / 2
+ * (the normalisation of the contact model, contact.h; negative for an overlap). Exact, as brute
+ * force: a cell-list search lists the pairs with gap < g, g = 1, 4, 16, ... until one is found.
+ * *found = 0 (and *gap = 0) when there is no pair (n < 2). pos: [n][3], radius: [n]. */
+int susp_diag_min_gap(susp_ctx *ctx, const susp_domain *dom, int n, const double *pos,
+                      const double *radius, double *gap, int *found);
+
 /* ---- profiles across y ------------------------------------------------------------------- */
 
 /* Volume fraction profile, seed eq. 5.1.1: phi_k = (1 / (L_x L_z dy)) sum_i

@@ -722,6 +722,11 @@ int susp_summary_set_string(susp_summary *s, const char *key, const char *value)
   return SUSP_OK;
 }
 
+int susp_summary_set_null(susp_summary *s, const char *key) {
+  SUSP_CALL(s->ctx, sum_set(s, key, json_null()));
+  return SUSP_OK;
+}
+
 int susp_summary_set_numbers(susp_summary *s, const char *key, int n, const double *values) {
   SUSP_CALL(s->ctx, sum_finite(s, key, n, values));
   json_t *a = json_array();

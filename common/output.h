@@ -111,6 +111,8 @@ int susp_summary_set_number(susp_summary *s, const char *key, double value);
 int susp_summary_set_int(susp_summary *s, const char *key, long long value);
 int susp_summary_set_bool(susp_summary *s, const char *key, int value);
 int susp_summary_set_string(susp_summary *s, const char *key, const char *value);
+/* JSON null: the key is present and its value does not exist (the meaning is the key's). */
+int susp_summary_set_null(susp_summary *s, const char *key);
 int susp_summary_set_numbers(susp_summary *s, const char *key, int n, const double *values);
 /* Append a string to the array at key (created if missing), e.g. "effects". */
 int susp_summary_append_string(susp_summary *s, const char *key, const char *value);

@@ -309,6 +309,7 @@ int fcm_chan_backend_mobility(fcm_chan_backend *b, const susp_state *st, const s
   } else {
     SUSP_CALL(ctx, chan_pass(b, st, &b->flow, loads->force, T, NULL, out->vel,
                              rot ? out->omega : NULL, NULL));
+    ss.solves++; /* one direct Stokes solve (no iterations) */
   }
   for (int i = 0; i < n; i++) {
     for (int k = 0; k < 3 && out->omega && !rot; k++)

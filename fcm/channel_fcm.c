@@ -229,14 +229,14 @@ int fcm_channel_spread(fcm_channel *ch, int n, const double *pos, const double *
                        const double *force, const double *torque, const double *stresslet) {
   SUSP_CALL(ch->ctx, check_particles(ch, n, pos, radius));
   const double zero[3] = {0, 0, 0};
-  susp_timer_start(ch->ctx, "channel.spread");
+  susp_timer_start(ch->ctx, "fcm.channel.spread");
   for (int i = 0; i < n; i++) {
     if (!support_build(ch, pos + 3 * i, radius[i], force || !ch->narrow_dipoles)) continue;
     double G[9];
     fcm_dipole_tensor(torque ? torque + 3 * i : NULL, stresslet ? stresslet + 5 * i : NULL, G);
     spread_particle(ch, force ? force + 3 * i : zero, G);
   }
-  susp_timer_stop(ch->ctx, "channel.spread");
+  susp_timer_stop(ch->ctx, "fcm.channel.spread");
   return SUSP_OK;
 }
 
@@ -265,7 +265,7 @@ int fcm_channel_interp(fcm_channel *ch, int n, const double *pos, const double *
                        double *omega, double *strain) {
   susp_ctx *ctx = ch->ctx;
   SUSP_CALL(ctx, check_particles(ch, n, pos, radius));
-  susp_timer_start(ctx, "channel.interp");
+  susp_timer_start(ctx, "fcm.channel.interpolate");
   memset(ch->mom, 0, 12 * (size_t)n * sizeof(double));
   for (int i = 0; i < n; i++)
     if (support_build(ch, pos + 3 * i, radius[i], vel || !ch->narrow_dipoles))
@@ -278,7 +278,7 @@ int fcm_channel_interp(fcm_channel *ch, int n, const double *pos, const double *
   for (int i = 0; i < n; i++)
     moments_to_motion(ch->mom + 12 * i, vel ? vel + 3 * i : NULL, omega ? omega + 3 * i : NULL,
                       strain ? strain + 5 * i : NULL);
-  susp_timer_stop(ctx, "channel.interp");
+  susp_timer_stop(ctx, "fcm.channel.interpolate");
   return SUSP_OK;
 }
 

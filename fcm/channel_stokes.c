@@ -311,16 +311,16 @@ int fcm_channel_solve(fcm_channel *ch, const susp_flow *flow, double t) {
     susp_flow_wall_speeds(flow, &ch->dom, t, &ub, &ut);
     G = susp_flow_pressure_gradient(flow, t);
   }
-  susp_timer_start(ctx, "channel.fft");
+  susp_timer_start(ctx, "fcm.channel.fft");
   fftw_mpi_execute_dft_r2c(ch->fwd, ch->grid, (fftw_complex *)ch->grid);
-  susp_timer_stop(ctx, "channel.fft");
-  susp_timer_start(ctx, "channel.modes");
+  susp_timer_stop(ctx, "fcm.channel.fft");
+  susp_timer_start(ctx, "fcm.channel.modes");
   const int rc = solve_modes(ch, ub, ut, G);
-  susp_timer_stop(ctx, "channel.modes");
+  susp_timer_stop(ctx, "fcm.channel.modes");
   SUSP_CALL(ctx, rc);
-  susp_timer_start(ctx, "channel.fft");
+  susp_timer_start(ctx, "fcm.channel.fft");
   fftw_mpi_execute_dft_c2r(ch->bwd, (fftw_complex *)ch->grid, ch->grid);
-  susp_timer_stop(ctx, "channel.fft");
+  susp_timer_stop(ctx, "fcm.channel.fft");
   return SUSP_OK;
 }
 

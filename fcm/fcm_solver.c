@@ -269,6 +269,7 @@ int fcm_solver_mobility(fcm_solver *s, const fcm_problem *pb, susp_motion *out) 
   } else {
     SUSP_CALL(ctx, apply_prepared(s, n, pb->pos, pb->radius, pb->force, torque, NULL, out->vel,
                                   rot ? out->omega : NULL, NULL));
+    st.solves++; /* one direct Stokes solve (no iterations) */
   }
   for (int i = 0; i < n; i++) {
     const double *Y = pb->pos + 3 * i, *A = pb->grad_inf;

@@ -198,6 +198,44 @@ static void test_phasic_constant(void **state) {
 
 /* Displacement by (1, 2, 3) of every particle: mean (1, 2, 3), mean square 14; the radius of
  * gyration of (+-1, 0, 0) is 1 (exact). */
+/* susp_diag_min_gap over all pairs equals brute force (every pair, minimum image) for sparse
+ * random spheres whose nearest pair is far outside any contact range (issue 10 item 11: the
+ * summary's min_gap must exist without a near pair), in a box and in a channel; n < 2: none. */
+static void test_min_gap_all_pairs(void **state) {
+  (void)state;
+  susp_ctx *ctx = susp_test_ctx();
+  enum { N = 40 };
+  double pos[N][3], rad[N];
+  unsigned long long seed = 7;
+  for (int kind = 0; kind < 2; kind++) {
+    susp_domain dom;
+    assert_int_equal(susp_domain_init(ctx, kind ? SUSP_DOMAIN_CHANNEL : SUSP_DOMAIN_PERIODIC,
+                                      (double[]){60, 50, 70}, &dom),
+                     0);
+    for (int i = 0; i < N; i++) {
+      rad[i] = 0.5 + lcg(&seed);
+      for (int d = 0; d < 3; d++)
+        pos[i][d] = rad[i] + (dom.length[d] - 2 * rad[i]) * lcg(&seed);
+    }
+    double brute = INFINITY;
+    for (int i = 0; i < N; i++)
+      for (int j = i + 1; j < N; j++) {
+        double r[3] = {pos[j][0] - pos[i][0], pos[j][1] - pos[i][1], pos[j][2] - pos[i][2]};
+        susp_domain_min_image(&dom, r);
+        const double s = rad[i] + rad[j];
+        brute = fmin(brute, (sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]) - s) / (0.5 * s));
+      }
+    double gap = 0.0;
+    int found = 0;
+    assert_int_equal(susp_diag_min_gap(ctx, &dom, N, &pos[0][0], rad, &gap, &found), 0);
+    assert_int_equal(found, 1);
+    assert_true(brute > 1.0); /* far outside the contact range: the old summary had no key */
+    assert_true(gap == brute);
+    assert_int_equal(susp_diag_min_gap(ctx, &dom, 1, &pos[0][0], rad, &gap, &found), 0);
+    assert_int_equal(found, 0);
+  }
+}
+
 static void test_displacement_gyration(void **state) {
   (void)state;
   double p0[2][3] = {{-1, 0, 0}, {1, 0, 0}}, p1[2][3] = {{0, 2, 3}, {2, 2, 3}}, mean[3], msd;
@@ -214,6 +252,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(test_single_sphere_analytic),
     cmocka_unit_test(test_phasic_constant),
     cmocka_unit_test(test_displacement_gyration),
+    cmocka_unit_test(test_min_gap_all_pairs),
 };
 
 SUSP_TEST_MAIN(tests)
