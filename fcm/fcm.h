@@ -22,6 +22,8 @@
 #ifndef SUSP_FCM_H
 #define SUSP_FCM_H
 
+#include <stdio.h>
+
 #include "backend.h"
 #include "domain.h"
 #include "options.h"
@@ -108,5 +110,44 @@ double fcm_sigma_dipole(double a);
 /* The FCM backend (name "fcm") and its option table (keys fcm.*). */
 const susp_backend_ops *fcm_backend(void);
 const susp_opt_table *fcm_option_table(void);
+
+/* ---- resolution guard (fcm_resolution.c; models and their sources: docs/validation.md) -------
+ * For a case's settings: the grid the solvers will use, the memory and cost they need, and the
+ * predicted relative error of the particle velocities from error models fitted to the measured
+ * accuracy tables (compiled in). Error terms are [2]: translational V, angular Omega (in a
+ * channel the stresslet column of the channel table stands for Omega). */
+#define FCM_MIN_POINTS_PER_RADIUS 1.5 /* below: meaningless velocities, an input error */
+
+typedef struct fcm_resolution {
+  int channel;      /* 0: periodic box, 1: channel (n[1] = Chebyshev points) */
+  long n[3];        /* grid points N_x, N_y, N_z */
+  int cheb_default; /* channel: N_y of the default rule */
+  int particles;    /* n */
+  double points;    /* N_x N_y N_z */
+  double a_over_h;  /* smallest radius / largest uniform grid spacing (after rounding) */
+  double a_over_hy; /* channel: smallest radius / Chebyshev spacing at the centre */
+  double err_grid[2], err_cheb[2], err_env[2], err_str[2]; /* model terms */
+  double err[2];                                           /* their sums (capped at 1) */
+  double predicted;     /* err[0], or max(err) with rotation: compared with
+                           fcm.max_predicted_error */
+  double memory;        /* bytes, all ranks together (estimate) */
+  double available;     /* bytes available on this node (MemAvailable; 0 unknown) */
+  double cg_iterations; /* stresslet CG iterations per mobility solve (model) */
+  double solves_per_step;
+  double seconds_per_step; /* on one core of the reference machine */
+} fcm_resolution;
+
+/* The estimate for parameters p and fcm.chebyshev_points = cheb (0: default rule). Not
+ * collective; SUSP_ERR_INPUT for a non-positive spacing. */
+int fcm_resolution_estimate(susp_ctx *ctx, const fcm_params *p, const susp_scene *scene, int cheb,
+                            fcm_resolution *r);
+/* The guard, before any work (collective): SUSP_ERR_INPUT naming the option's file:line for
+ * fewer than FCM_MIN_POINTS_PER_RADIUS points per radius (also across a channel), more than
+ * 4 N_default + 1 Chebyshev points, or more memory than a node has; a warning (warn != 0) when
+ * the predicted error is above fcm.max_predicted_error. r receives the estimate. */
+int fcm_resolution_check(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts, int warn,
+                         fcm_resolution *r);
+/* Four lines for `susp check`: grid, memory, predicted error, cost per step. */
+void fcm_resolution_print(const fcm_resolution *r, FILE *f);
 
 #endif

@@ -22,6 +22,8 @@ static const susp_opt_def fcm_defs[] = {
     {"fcm.fft_planner", SUSP_OPT_CHOICE, "estimate", 0, 0, "estimate|measure", 0,
      "FFTW planning (estimate: the same plans, so bit-identical results, in every run; "
      "measure: plans picked by timing, results may differ by round-off between runs)"},
+    {"fcm.max_predicted_error", SUSP_OPT_REAL, "1e-2", 0.0, 1.0, NULL, 0,
+     "warn when the predicted relative error of the particle velocities (susp check) is above"},
     {"fcm.chebyshev_points", SUSP_OPT_INT, "0", 0, 32767, NULL, 0,
      "channel: Chebyshev points across; 0: N + 1, N the smallest even with "
      "(H_y/2) sin(pi/N) <= grid spacing"},
@@ -67,7 +69,7 @@ typedef struct fcm_backend_data {
   fcm_chan_backend *chan; /* channels: everything is delegated (channel_backend.c) */
 } fcm_backend_data;
 
-static int backend_check(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts) {
+static int backend_check_impl(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts) {
   if (scene->domain.kind == SUSP_DOMAIN_CHANNEL) return fcm_chan_backend_check(ctx, scene, opts);
   if (scene->fields_stride > 0)
     return susp_options_error(opts, "output.fields",
@@ -78,6 +80,15 @@ static int backend_check(susp_ctx *ctx, const susp_scene *scene, const susp_opti
              scene->viscosity);
   fcm_params p;
   SUSP_CALL(ctx, fcm_params_from_options(ctx, opts, &p));
+  return SUSP_OK;
+}
+
+/* The backend's check (before any work): the input checks, then the resolution guard
+ * (fcm_resolution.c), which warns once here. */
+static int backend_check(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts) {
+  SUSP_CALL(ctx, backend_check_impl(ctx, scene, opts));
+  fcm_resolution r;
+  SUSP_CALL(ctx, fcm_resolution_check(ctx, scene, opts, 1, &r));
   return SUSP_OK;
 }
 
@@ -100,7 +111,7 @@ static void backend_destroy(void **data) {
 
 static int backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts,
                          void **data) {
-  SUSP_CALL(ctx, backend_check(ctx, scene, opts));
+  SUSP_CALL(ctx, backend_check_impl(ctx, scene, opts));
   fcm_params p;
   SUSP_CALL(ctx, fcm_params_from_options(ctx, opts, &p));
   fcm_backend_data *b = NULL;

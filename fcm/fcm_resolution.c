@@ -1,0 +1,265 @@
+/* FCM resolution guard (fcm.h, "resolution"): grid, memory, cost and predicted error of the
+ * particle velocities for a case's settings, from error models fitted to measured tables
+ * (compiled in: an installed binary has no docs/). Sources of every table below:
+ *   [P]  docs/accuracy_cost_fcm_periodic.md (N = 512, phi = 0.2, rotation + stresslet, errors
+ *        against a/h = 6; relative 2-norms);
+ *   [S]  docs/validation.md, "Resolution guard": one sphere in a periodic box of side 10a, worst of
+ *        4 positions, against a/h = 6 (re-measured for this guard: the thin end of [P]);
+ *   [C]  docs/accuracy_cost_fcm_channel.md (41 spheres in a 12a Couette channel; max error
+ *        relative to the largest value).
+ * Each model is piecewise linear in log10(error) over the measured points (in a/h, or in
+ * log10(tol)), extended past the last points along the end segments and capped at 1 (100 %).
+ * The terms add: error = grid + Chebyshev + envelope + stresslet CG. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "channel_backend.h"
+#include "fcm.h"
+
+typedef struct res_point {
+  double x, err;
+} res_point;
+
+/* ---- measured tables -------------------------------------------------------------------- */
+
+/* Periodic, V against a/h after the grid is rounded up: [S] below 1.6, [P] (grid-limited
+ * entries, tightest tolerances) from 1.63; a/h = 3 is the floor [P] resolves (stresslet_tol
+ * 1e-6), kept beyond (an upper bound). */
+static const res_point P_GRID_V[] = {{0.6, 3.5},     {0.8, 0.62},   {1.0, 0.11},   {1.4, 2.3e-3},
+                                     {1.63, 3.9e-4}, {2.0, 5.1e-6}, {2.5, 1.7e-7}, {3.0, 4.2e-9}};
+/* Periodic, Omega against a/h [P] (the dipole envelope is narrower: larger errors). */
+static const res_point P_GRID_W[] = {{1.63, 2.7e-2}, {2.0, 4.0e-4}, {2.5, 1.2e-5}, {3.0, 4.1e-8}};
+/* Periodic, envelope_tol (x = log10 tol) at a/h = 3 [P]: V and Omega. */
+static const res_point P_ENV_V[] = {{-6, 2.3e-8}, {-4, 2.7e-6}};
+static const res_point P_ENV_W[] = {{-6, 1.9e-7}, {-4, 1.7e-5}};
+/* stresslet_tol (x = log10 tol) at a/h = 3, envelope_tol 1e-8 [P]: V and Omega. */
+static const res_point STR_V[] = {{-6, 4.3e-9}, {-4, 6.9e-7}, {-2, 4.0e-5}};
+static const res_point STR_W[] = {{-6, 4.1e-8}, {-4, 6.3e-6}, {-2, 3.1e-4}};
+/* Channel, a/h in x, z with N_y by the default rule [C]: V, and S (the angular proxy). */
+static const res_point C_GRID_V[] = {
+    {2, 1.01e-3}, {2.5, 7.3e-6}, {3, 7.26e-8}, {4, 1.26e-9}, {5, 4.41e-12}};
+static const res_point C_GRID_S[] = {
+    {2, 2.01e-3}, {2.5, 2.16e-5}, {3, 1.81e-7}, {4, 2.93e-9}, {5, 1.40e-11}};
+/* Channel, Chebyshev points [C] at H = 12a, a/h = 6, in the variable a / h_y with
+ * h_y = pi H / (2 N) the node spacing at the centre (N = N_y - 1 = 24, 32, ..., 80). */
+static const res_point C_CHEB_V[] = {{1.273, 8.19e-2}, {1.698, 7.42e-3}, {2.122, 1.61e-4},
+                                     {2.546, 4.42e-6}, {3.395, 2.29e-8}, {4.244, 3.42e-10}};
+static const res_point C_CHEB_S[] = {{1.273, 9.91e-2}, {1.698, 1.02e-2}, {2.122, 5.08e-4},
+                                     {2.546, 1.08e-5}, {3.395, 3.61e-8}, {4.244, 1.14e-9}};
+/* Channel, envelope_tol (x = log10 tol) at a/h = 3 [C]: V and S. */
+static const res_point C_ENV_V[] = {
+    {-12, 4.62e-12}, {-10, 4.82e-10}, {-8, 2.77e-8}, {-6, 4.32e-6}, {-4, 2.62e-4}};
+static const res_point C_ENV_S[] = {
+    {-12, 1.31e-11}, {-10, 1.02e-9}, {-8, 8.84e-8}, {-6, 7.49e-6}, {-4, 6.32e-4}};
+
+#define NPTS(t) ((int)(sizeof(t) / sizeof((t)[0])))
+
+/* log10(err) linear between the points, along the end segments outside; clamp_hi: constant
+ * past the last point instead (a floor the table does not resolve). Capped at 1. */
+static double res_model(const res_point *t, int n, double x, int clamp_hi) {
+  if (n == 1) return fmin(1.0, t[0].err);
+  if (clamp_hi && x >= t[n - 1].x) return t[n - 1].err;
+  int k = 0;
+  while (k < n - 2 && x > t[k + 1].x)
+    k++;
+  const double f = (x - t[k].x) / (t[k + 1].x - t[k].x);
+  const double le = log10(t[k].err) + f * (log10(t[k + 1].err) - log10(t[k].err));
+  return fmin(1.0, pow(10.0, le));
+}
+
+/* ---- grid (the solvers' rules) ----------------------------------------------------------- */
+
+/* Smallest even m >= target whose prime factors are 2, 3, 5, 7: the rule of fcm_solver.c and
+ * channel_backend.c (test_fcm_resolution checks that the grids agree with the solvers'). */
+static long res_good_size(long target) {
+  for (long m = target < 4 ? 4 : target;; m++) {
+    if (m % 2) continue;
+    long r = m;
+    for (long f = 2; f <= 7; f++)
+      while (r % f == 0)
+        r /= f;
+    if (r == 1) return m;
+  }
+}
+
+static double res_min_radius(const susp_scene *scene) {
+  const susp_particles *pp = scene->particles;
+  double a = INFINITY;
+  for (int i = 0; pp && i < pp->n; i++)
+    a = fmin(a, pp->radius[i]);
+  return isfinite(a) ? a : 1.0;
+}
+
+/* ---- memory available ---------------------------------------------------------------------- */
+
+/* MemAvailable from /proc/meminfo, else free physical pages (sysconf); 0 if neither is known. */
+static double res_mem_available(void) {
+  FILE *f = fopen("/proc/meminfo", "r");
+  char line[256];
+  double kb = 0.0;
+  while (f && fgets(line, sizeof line, f))
+    if (sscanf(line, "MemAvailable: %lf kB", &kb) == 1) break;
+  if (f) fclose(f);
+  if (kb > 0.0) return kb * 1024.0;
+  const long pages = sysconf(_SC_AVPHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+  return pages > 0 && size > 0 ? (double)pages * (double)size : 0.0;
+}
+
+/* ---- the estimate ---------------------------------------------------------------------------- */
+
+int fcm_resolution_estimate(susp_ctx *ctx, const fcm_params *p, const susp_scene *scene, int cheb,
+                            fcm_resolution *r) {
+  memset(r, 0, sizeof *r);
+  const susp_domain *dom = &scene->domain;
+  const double a = res_min_radius(scene);
+  const double h = p->grid_spacing > 0.0 ? p->grid_spacing : a / p->points_per_radius;
+  SUSP_CHECK(ctx, h > 0.0 && isfinite(h), SUSP_ERR_INPUT, "FCM grid spacing %g", h);
+  r->channel = dom->kind == SUSP_DOMAIN_CHANNEL;
+  r->particles = scene->particles ? scene->particles->n : 0;
+  double hmax = 0.0;
+  for (int d = 0; d < 3; d++) {
+    if (r->channel && d == 1) continue;
+    const double target = ceil(dom->length[d] / h - 1e-9);
+    /* beyond 2^31 points per axis nothing is meaningful; the memory guard refuses far earlier */
+    r->n[d] = target < 2e9 ? res_good_size((long)target) : (long)target;
+    hmax = fmax(hmax, dom->length[d] / (double)r->n[d]);
+  }
+  r->a_over_h = a / hmax;
+  const int rot = (scene->effects & SUSP_EFFECT_ROTATION) != 0;
+  const int str = (scene->effects & SUSP_EFFECT_STRESSLET) != 0;
+  const double ltol = log10(p->envelope_tol), lstr = log10(p->stresslet_tol);
+  if (r->channel) {
+    const double H = dom->length[1];
+    r->cheb_default = fcm_chan_default_points(H, h);
+    r->n[1] = cheb > 0 ? cheb : r->cheb_default;
+    r->a_over_hy = a * 2.0 * (double)(r->n[1] - 1) / (M_PI * H);
+    r->err_grid[0] = res_model(C_GRID_V, NPTS(C_GRID_V), r->a_over_h, 0);
+    r->err_grid[1] = res_model(C_GRID_S, NPTS(C_GRID_S), r->a_over_h, 0);
+    r->err_cheb[0] = res_model(C_CHEB_V, NPTS(C_CHEB_V), r->a_over_hy, 0);
+    r->err_cheb[1] = res_model(C_CHEB_S, NPTS(C_CHEB_S), r->a_over_hy, 0);
+    r->err_env[0] = res_model(C_ENV_V, NPTS(C_ENV_V), ltol, 0);
+    r->err_env[1] = res_model(C_ENV_S, NPTS(C_ENV_S), ltol, 0);
+  } else {
+    r->err_grid[0] = res_model(P_GRID_V, NPTS(P_GRID_V), r->a_over_h, 1);
+    r->err_grid[1] = res_model(P_GRID_W, NPTS(P_GRID_W), r->a_over_h, 1);
+    r->err_env[0] = res_model(P_ENV_V, NPTS(P_ENV_V), ltol, 0);
+    r->err_env[1] = res_model(P_ENV_W, NPTS(P_ENV_W), ltol, 0);
+  }
+  if (str) {
+    r->err_str[0] = res_model(STR_V, NPTS(STR_V), lstr, 0);
+    r->err_str[1] = res_model(STR_W, NPTS(STR_W), lstr, 0);
+  }
+  for (int c = 0; c < 2; c++)
+    r->err[c] = fmin(1.0, r->err_grid[c] + r->err_cheb[c] + r->err_env[c] + r->err_str[c]);
+  r->predicted = rot ? fmax(r->err[0], r->err[1]) : r->err[0];
+  /* memory [P] "Memory" and a measurement of the channel (docs/validation.md): bytes per grid
+   * point (all ranks together), per particle and rank, and a fixed part per rank */
+  int ranks = susp_ctx_size(ctx);
+  r->points = (double)r->n[0] * (double)r->n[1] * (double)r->n[2];
+  r->memory = (r->channel ? 32.0 : 24.5) * r->points +
+              ranks * (4.3e3 * (double)r->particles + 30.0 * 1048576.0);
+  /* cost: Stokes solves per mobility (stresslets: residual + CG iterations + motion, the CG
+   * count fitted to [P]: 4, 7, 11 at tol 1e-2, 1e-4, 1e-6), one mobility per AB3 step; seconds
+   * per Stokes solve on one core of the reference machine ([P] quiet-machine table: 6.3e-8 s
+   * per grid point; [C] quiet table: 1.0e-7), plus 1.1e-9 s per support point of a particle */
+  r->cg_iterations = str ? 0.5 + 1.75 * fmax(0.0, -lstr) : 0.0;
+  r->solves_per_step = str ? 2.0 + r->cg_iterations : 1.0;
+  const double support = 2.0 * sqrt(2.0 * log(1.0 / p->envelope_tol)) * (a / sqrt(M_PI)) / h + 1.0;
+  const double per_solve = (r->channel ? 1.0e-7 : 6.3e-8) * r->points +
+                           1.1e-9 * (double)r->particles * support * support * support;
+  r->seconds_per_step = r->solves_per_step * per_solve;
+  return SUSP_OK;
+}
+
+/* ---- the guard --------------------------------------------------------------------------- */
+
+/* The option that set the grid spacing (for the error's file:line). */
+static const char *res_spacing_key(const fcm_params *p) {
+  return p->grid_spacing > 0.0 ? "fcm.grid_spacing" : "fcm.points_per_radius";
+}
+
+/* Collective: every rank compares its node's need with its node's MemAvailable. */
+static int res_memory_check(susp_ctx *ctx, const susp_options *opts, const fcm_params *p,
+                            fcm_resolution *r) {
+  MPI_Comm node = MPI_COMM_NULL;
+  int local = 1, ranks = susp_ctx_size(ctx);
+  if (MPI_Comm_split_type(susp_ctx_comm(ctx), MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node) ==
+      MPI_SUCCESS) {
+    MPI_Comm_size(node, &local);
+    MPI_Comm_free(&node);
+  }
+  r->available = res_mem_available();
+  const double need = r->memory * (double)local / (double)ranks;
+  double over = r->available > 0.0 && need > r->available ? need / r->available : 0.0, most = 0.0;
+  SUSP_CALL_MPI(ctx, MPI_Allreduce(&over, &most, 1, MPI_DOUBLE, MPI_MAX, susp_ctx_comm(ctx)));
+  if (most > 0.0) {
+    const char *key =
+        r->channel && r->n[1] > r->cheb_default ? "fcm.chebyshev_points" : res_spacing_key(p);
+    return susp_options_error(opts, key,
+                              "the FCM grid %ld x %ld x %ld needs about %.3g GiB, %.3g times the "
+                              "memory available on a node (%.3g GiB, MemAvailable)",
+                              r->n[0], r->n[1], r->n[2], r->memory / 1073741824.0, most,
+                              r->available / 1073741824.0);
+  }
+  return SUSP_OK;
+}
+
+int fcm_resolution_check(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts, int warn,
+                         fcm_resolution *r) {
+  fcm_params p;
+  SUSP_CALL(ctx, fcm_params_from_options(ctx, opts, &p));
+  const long cheb = susp_options_get_int(opts, "fcm.chebyshev_points");
+  SUSP_CALL(ctx, fcm_resolution_estimate(ctx, &p, scene, (int)cheb, r));
+  if (r->a_over_h < FCM_MIN_POINTS_PER_RADIUS)
+    return susp_options_error(opts, res_spacing_key(&p),
+                              "the FCM grid has %.3g points per radius (smallest radius / grid "
+                              "spacing) after rounding to %ld x %ld x %ld: below %.2g the "
+                              "velocities are meaningless (predicted error %.3g)",
+                              r->a_over_h, r->n[0], r->n[1], r->n[2], FCM_MIN_POINTS_PER_RADIUS,
+                              r->predicted);
+  if (r->channel && r->n[1] > 4 * r->cheb_default + 1)
+    return susp_options_error(opts, "fcm.chebyshev_points",
+                              "%ld Chebyshev points: more than 4 times the %d the default rule "
+                              "gives for this grid (the error converges spectrally: nothing is "
+                              "gained, while set-up and memory grow); give at most %d, or 0",
+                              r->n[1], r->cheb_default, 4 * r->cheb_default + 1);
+  if (r->channel && r->a_over_hy < FCM_MIN_POINTS_PER_RADIUS)
+    return susp_options_error(opts, "fcm.chebyshev_points",
+                              "%ld Chebyshev points give %.3g points per radius at the channel "
+                              "centre: below %.2g the velocities are meaningless (the default "
+                              "rule gives %d)",
+                              r->n[1], r->a_over_hy, FCM_MIN_POINTS_PER_RADIUS, r->cheb_default);
+  SUSP_CALL(ctx, res_memory_check(ctx, opts, &p, r));
+  const double limit = susp_options_get_real(opts, "fcm.max_predicted_error");
+  if (warn && r->predicted > limit)
+    susp_log_warn(ctx,
+                  "FCM predicted relative error of the particle velocities %.3g is "
+                  "above fcm.max_predicted_error = %g (%.3g points per radius%s); refine "
+                  "fcm.points_per_radius (or the tolerances) for trustworthy velocities",
+                  r->predicted, limit, r->a_over_h, r->channel ? " in x, z" : "");
+  return SUSP_OK;
+}
+
+void fcm_resolution_print(const fcm_resolution *r, FILE *f) {
+  if (r->channel)
+    fprintf(f,
+            "fcm grid   %ld x %ld x %ld (N_x x Chebyshev points N_y x N_z; default rule N_y = "
+            "%d), %.3g points per radius in x, z, %.3g at the channel centre\n",
+            r->n[0], r->n[1], r->n[2], r->cheb_default, r->a_over_h, r->a_over_hy);
+  else
+    fprintf(f, "fcm grid   %ld x %ld x %ld = %.4g points, %.3g points per radius\n", r->n[0],
+            r->n[1], r->n[2], r->points, r->a_over_h);
+  fprintf(f, "fcm memory about %.3g MiB (all ranks; available on this node: %.3g MiB)\n",
+          r->memory / 1048576.0, r->available / 1048576.0);
+  fprintf(f,
+          "fcm error  predicted relative error of the particle velocities %.2g (V %.2g, "
+          "Omega %.2g; terms V: grid %.2g, Chebyshev %.2g, envelope %.2g, stresslet CG %.2g)\n",
+          r->predicted, r->err[0], r->err[1], r->err_grid[0], r->err_cheb[0], r->err_env[0],
+          r->err_str[0]);
+  fprintf(f,
+          "fcm cost   about %.3g s per step on one core of the reference machine (%.3g Stokes "
+          "solves per step; docs/validation.md)\n",
+          r->seconds_per_step, r->solves_per_step);
+}
