@@ -252,51 +252,33 @@ int susp_h5_flush(susp_h5 *f) {
 
 static hid_t h5_lcpl(void);
 
-typedef struct h5_copy_arg {
-  hid_t dst;
-  herr_t status;
-} h5_copy_arg;
-
-static herr_t h5_copy_cb(hid_t src, const char *name, const H5L_info_t *info, void *arg) {
-  h5_copy_arg *a = arg;
-  if (info->type == H5L_TYPE_HARD)
-    a->status = H5Ocopy(src, name, a->dst, name, H5P_DEFAULT, H5P_DEFAULT);
-  else { /* soft or external links at the root: recreate the link itself */
-    H5L_info_t li;
-    char buf[2048];
-    a->status = H5Lget_info(src, name, &li, H5P_DEFAULT) < 0 || li.u.val_size > sizeof buf ||
-                        H5Lget_val(src, name, buf, sizeof buf, H5P_DEFAULT) < 0
-                    ? -1
-                    : 0;
-    const char *file = NULL, *obj = NULL;
-    unsigned flags = 0;
-    if (a->status >= 0 && li.type == H5L_TYPE_SOFT)
-      a->status = H5Lcreate_soft(buf, a->dst, name, H5P_DEFAULT, H5P_DEFAULT);
-    else if (a->status >= 0 && H5Lunpack_elink_val(buf, li.u.val_size, &flags, &file, &obj) >= 0)
-      a->status = H5Lcreate_external(file, obj, a->dst, name, H5P_DEFAULT, H5P_DEFAULT);
-    else
-      a->status = -1;
-  }
-  return a->status < 0 ? -1 : 0;
-}
-
+/* The file's image (after a flush: every cached object written into it) written to
+ * path.tmp in one go, then renamed over path. For the in-memory files of SUSP_H5_MEMORY this is
+ * a copy of memory: far cheaper than copying object by object. */
 static int h5_save_copy_impl(susp_h5 *f, const char *path) {
   if (!f->active) return SUSP_OK;
   SUSP_CHECK(f->ctx, path && path[0], SUSP_ERR_INTERNAL, "empty copy path for '%s'", f->path);
+  if (H5Fflush(f->fid, H5F_SCOPE_GLOBAL) < 0) return H5_FAIL(f, "flush file", f->path);
+  const ssize_t size = H5Fget_file_image(f->fid, NULL, 0);
+  if (size <= 0) return H5_FAIL(f, "get the image of", f->path);
   const size_t len = strlen(path) + 8;
-  char *tmp = NULL;
+  char *tmp = NULL, *img = NULL;
   SUSP_CALL(f->ctx, susp_calloc(f->ctx, len, 1, &tmp));
+  int rc = susp_calloc(f->ctx, (size_t)size, 1, &img);
+  if (!rc && H5Fget_file_image(f->fid, img, (size_t)size) != size)
+    rc = H5_FAIL(f, "get the image of", f->path);
   snprintf(tmp, len, "%s.tmp", path);
-  int rc = SUSP_OK;
-  hid_t dst = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (dst < 0) rc = H5_FAIL(f, "create file", tmp);
-  h5_copy_arg arg = {dst, 0};
-  if (!rc && H5Literate(f->fid, H5_INDEX_NAME, H5_ITER_INC, NULL, h5_copy_cb, &arg) < 0)
-    rc = H5_FAIL(f, "copy the objects into", tmp);
-  if (dst >= 0 && H5Fclose(dst) < 0 && !rc) rc = H5_FAIL(f, "close file", tmp);
+  FILE *out = rc ? NULL : fopen(tmp, "wb");
+  if (!rc && (!out || fwrite(img, 1, (size_t)size, out) != (size_t)size))
+    rc = susp_error_raise(f->ctx, SUSP_ERR_SYSTEM, __FILE__, __LINE__, __func__,
+                          "cannot write '%s': %s", tmp, strerror(errno));
+  if (out && fclose(out) != 0 && !rc)
+    rc = susp_error_raise(f->ctx, SUSP_ERR_SYSTEM, __FILE__, __LINE__, __func__,
+                          "cannot write '%s': %s", tmp, strerror(errno));
   if (!rc && rename(tmp, path) != 0)
     rc = susp_error_raise(f->ctx, SUSP_ERR_SYSTEM, __FILE__, __LINE__, __func__,
                           "cannot rename '%s' to '%s': %s", tmp, path, strerror(errno));
+  susp_free(&img);
   susp_free(&tmp);
   return rc;
 }

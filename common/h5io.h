@@ -50,10 +50,10 @@ int susp_h5_close(susp_h5 **f);
 /* Flush everything to the operating system (H5Fflush, global scope). */
 int susp_h5_flush(susp_h5 *f);
 
-/* Write a complete copy of f (every object below the root, links as they are) to path,
+/* Write a complete copy of f (its file image after a flush) to path,
  * atomically: path.tmp is written and closed, then renamed over path, so path is at every
  * moment either its previous complete version or the new one (a kill cannot tear it). Only on
- * the active rank; a no-op elsewhere. Root attributes are not copied. */
+ * the active rank; a no-op elsewhere. */
 int susp_h5_save_copy(susp_h5 *f, const char *path);
 
 /* Create an external link at path (missing parents created) to object obj of file `file`

@@ -162,7 +162,9 @@ static void test_backend_mobility_and_effects(void **state) {
   assert_true(fcm_test_norm(S, 10) > 0.0);
   assert_int_equal(fcm_solver_mobility(s, &full, &out), 0);
   assert_int_equal(out.stats.iterations, 0);
-  assert_int_equal(out.stats.solves, 2);
+  /* every mobility solve is counted, direct ones too (issue 10 item 11): the backend's, the
+   * monopole-only one and the two with stresslets */
+  assert_int_equal(out.stats.solves, 4);
   int nw = 0;
   const double *w = NULL;
   assert_int_equal(fcm_solver_warm_start_get(s, &nw, &w), 0);
