@@ -96,6 +96,7 @@ static int run(susp_ctx *ctx, const bench_args *b) {
   p.envelope_tol = b->env_tol;
   p.stresslet_tol = b->str_tol;
   p.warm_start = b->warm;
+  p.fft_measure = 1; /* timed as in docs/accuracy_cost_fcm_periodic.md (the default is estimate) */
   susp_domain dom;
   SUSP_CALL(ctx, susp_domain_init(ctx, SUSP_DOMAIN_PERIODIC, Ls, &dom));
   fcm_solver *s = NULL;
