@@ -3,7 +3,16 @@
  * asymptotics and order-one constants, the seed's 11-term far-field series ("far"), the FCM
  * two-body functions (Gaussian closed forms, with stresslets) and the lubrication correction
  * taper(xi) (exact - FCM) of seed eq. 6.2.7, as JSON with keys like X11A, Y12B, Z11M
- * (docs/resistance.md). */
+ * (docs/resistance.md).
+ *
+ * lambda = a2/a1 is accepted in [0.25, 4] only: the functions are validated for lambda in
+ * [0.25, 1] (docs/resistance.md: Jeffery X^C at 0.25..1, positive definiteness at 0.25..1,
+ * seed tables at 0.5 and 1), and lambda > 1 is the same pair with the spheres exchanged,
+ * f_22(lambda) = f_11(1/lambda), f_21(lambda) = f_12(1/lambda) (docs/resistance.md
+ * "Conventions"; tests/validation/test_resistance_exact.c test_symmetry to 1e-12,
+ * tests/cli/resistance_symmetry.sh through this command), so [1, 4] is [0.25, 1] relabelled.
+ * Outside it the sums still return numbers, but unvalidated and, below 0.25, unphysical
+ * (Y22C < 0 at lambda = 0.1). */
 #include <jansson.h>
 #include <math.h>
 #include <stdio.h>
@@ -13,6 +22,20 @@
 #include "commands.h"
 #include "error.h"
 #include "resistance.h"
+
+/* The validated size ratios (see the top of this file). */
+#define RES_LAMBDA_MIN 0.25
+#define RES_LAMBDA_MAX 4.0
+/* Twin-multipole terms: the bounds susp_res_twin_create accepts. */
+enum { RES_TERMS_MIN = 12, RES_TERMS_MAX = 600 };
+
+static const char res_usage[] =
+    "usage: susp resistance --lambda L (--gap XI | --gaps XI1,XI2,...) [--terms K] [--cutoff XC]\n"
+    "  --lambda L   size ratio a2/a1 in [0.25, 4] (lambda > 1: spheres 1 and 2 exchanged)\n"
+    "  --gap XI     gap xi = (r - a1 - a2)/((a1 + a2)/2) > 0; --gaps: a comma-separated list\n"
+    "  --terms K    twin-multipole terms, an integer in [12, 600] (default 200)\n"
+    "  --cutoff XC  gap where the lubrication correction is tapered off (default 0.8)\n"
+    "Prints JSON: exact, asymptotic, far, fcm and correction values (docs/resistance.md).\n";
 
 typedef struct res_args {
   double lambda, gap, cutoff;
@@ -31,13 +54,21 @@ static int res_parse_gaps(susp_ctx *ctx, const char *list, res_args *a) {
   while (*c) {
     char *end = NULL;
     double v = strtod(c, &end);
-    SUSP_CHECK(ctx, end != c && (*end == ',' || *end == '\0') && v > 0.0, SUSP_ERR_INPUT,
-               "--gaps must be a comma-separated list of positive numbers: '%s'", list);
+    SUSP_CHECK(ctx, end != c && (*end == ',' || *end == '\0') && v > 0.0 && isfinite(v),
+               SUSP_ERR_INPUT, "--gaps must be a comma-separated list of positive numbers: '%s'",
+               list);
     a->gaps[a->ngaps++] = v;
     c = *end ? end + 1 : end;
   }
   SUSP_CHECK(ctx, a->ngaps > 0, SUSP_ERR_INPUT, "--gaps is empty");
   return SUSP_OK;
+}
+
+/* 1 if argv asks for help (then nothing else is parsed). */
+static int res_wants_help(int argc, char **argv) {
+  for (int i = 1; i < argc; i++)
+    if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) return 1;
+  return 0;
 }
 
 static int res_parse(susp_ctx *ctx, int argc, char **argv, res_args *a) {
@@ -51,21 +82,28 @@ static int res_parse(susp_ctx *ctx, int argc, char **argv, res_args *a) {
     }
     char *end = NULL;
     double v = strtod(argv[i + 1], &end);
-    SUSP_CHECK(ctx, end && *end == '\0', SUSP_ERR_INPUT, "bad number '%s' for %s", argv[i + 1],
-               argv[i]);
+    SUSP_CHECK(ctx, end != argv[i + 1] && *end == '\0' && isfinite(v), SUSP_ERR_INPUT,
+               "bad number '%s' for %s (a finite number is needed)", argv[i + 1], argv[i]);
     if (!strcmp(argv[i], "--lambda"))
       a->lambda = v;
     else if (!strcmp(argv[i], "--gap"))
       a->gap = v;
     else if (!strcmp(argv[i], "--cutoff"))
       a->cutoff = v;
-    else if (!strcmp(argv[i], "--terms"))
+    else if (!strcmp(argv[i], "--terms")) {
+      SUSP_CHECK(ctx, v == floor(v) && v >= RES_TERMS_MIN && v <= RES_TERMS_MAX, SUSP_ERR_INPUT,
+                 "--terms %s: expected a whole number in [%d, %d]", argv[i + 1], RES_TERMS_MIN,
+                 RES_TERMS_MAX);
       a->terms = (int)v;
-    else
+    } else
       SUSP_CHECK(ctx, 0, SUSP_ERR_INPUT, "unknown option %s", argv[i]);
     i++;
   }
-  SUSP_CHECK(ctx, a->lambda > 0.0, SUSP_ERR_INPUT, "--lambda must be given and positive");
+  SUSP_CHECK(ctx, !isnan(a->lambda), SUSP_ERR_INPUT, "--lambda must be given");
+  SUSP_CHECK(ctx, a->lambda >= RES_LAMBDA_MIN && a->lambda <= RES_LAMBDA_MAX, SUSP_ERR_INPUT,
+             "--lambda %g is outside the validated range [%g, %g] (lambda > 1 is the pair with "
+             "spheres 1 and 2 exchanged: f_22(lambda) = f_11(1/lambda))",
+             a->lambda, RES_LAMBDA_MIN, RES_LAMBDA_MAX);
   SUSP_CHECK(ctx, a->ngaps > 0 || a->gap > 0.0, SUSP_ERR_INPUT, "--gap must be given and positive");
   SUSP_CHECK(ctx, a->cutoff > 0.0, SUSP_ERR_INPUT, "--cutoff must be positive");
   return SUSP_OK;
@@ -143,11 +181,15 @@ static int res_run(susp_ctx *ctx, const res_args *a) {
 }
 
 int susp_cmd_resistance(susp_ctx *ctx, int argc, char **argv) {
+  if (res_wants_help(argc, argv)) {
+    if (susp_ctx_rank(ctx) == 0) fputs(res_usage, stdout);
+    return 0;
+  }
   res_args a = {.gaps = NULL};
   if (res_parse(ctx, argc, argv, &a)) {
     susp_free(&a.gaps);
     susp_error_hint(ctx, "usage: susp resistance --lambda L (--gap XI | --gaps XI1,XI2,...) "
-                         "[--terms K] [--cutoff XC]");
+                         "[--terms K] [--cutoff XC]; 'susp resistance --help' explains them");
     return susp_app_fail(ctx);
   }
   int rc = res_run(ctx, &a);

@@ -12,11 +12,13 @@ static const susp_command commands[] = {
      susp_cmd_mobility},
     {"check", "susp check CASE [--set key=value ...]   validate and show what would be computed",
      susp_cmd_check},
-    {"help", "susp help [KEY-PREFIX]       every option: type, default, bounds, help",
+    {"help",
+     "susp help [KEY-PREFIX]       the options (type, default, bounds, help) under a prefix",
      susp_cmd_help},
-    {"version", "susp version                 version, git hash, build flags, backends",
+    {"version", "susp version | --version     version, git hash, build flags, backends",
      susp_cmd_version},
-    {"resistance", "susp resistance --lambda L --gap XI   two-sphere resistance functions (JSON)",
+    {"resistance",
+     "susp resistance --lambda L --gap XI   two-sphere resistance functions (JSON; --help)",
      susp_cmd_resistance},
 };
 enum { NCOMMANDS = sizeof commands / sizeof commands[0] };
@@ -49,8 +51,10 @@ int main(int argc, char **argv) {
     exit_code = argc < 2 ? 2 : 0;
   } else {
     const susp_command *cmd = NULL;
+    /* --version is the usual spelling of the version command */
+    const char *name = strcmp(argv[1], "--version") == 0 ? "version" : argv[1];
     for (int i = 0; i < NCOMMANDS; i++)
-      if (strcmp(argv[1], commands[i].name) == 0) cmd = &commands[i];
+      if (strcmp(name, commands[i].name) == 0) cmd = &commands[i];
     if (cmd) {
       exit_code = cmd->run(ctx, argc - 1, argv + 1);
     } else {

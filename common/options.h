@@ -14,7 +14,7 @@ typedef enum susp_opt_type {
   SUSP_OPT_BOOL,   /* true/false, yes/no, on/off, 1/0 */
   SUSP_OPT_INT,    /* integer within [min, max] */
   SUSP_OPT_REAL,   /* finite real within [min, max] */
-  SUSP_OPT_STRING, /* any text (file names) */
+  SUSP_OPT_STRING, /* text (file names), valid UTF-8; max > 0: at most max characters */
   SUSP_OPT_CHOICE, /* one word out of `choices` ("a|b|c") */
   SUSP_OPT_LIST,   /* comma-separated words out of `choices`; may be empty ("none") */
   SUSP_OPT_REALS   /* comma-separated reals within [min, max]; `count` of them (0: any) */
@@ -69,6 +69,9 @@ int susp_options_is_set(const susp_options *opts, const char *key);
 /* "file:line" or "--set" or "default" for the value's source. */
 const char *susp_options_source(const susp_options *opts, const char *key, char *buf, int len);
 
+/* The case file the key's value came from, or NULL (default or --set). */
+const char *susp_options_source_file(const susp_options *opts, const char *key);
+
 /* Raise an input error about key's value, citing where it was set (file:line). */
 int susp_options_error(const susp_options *opts, const char *key, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
@@ -79,6 +82,12 @@ char *susp_options_resolved_text(const susp_options *opts);
 
 /* Print help for every key whose name starts with prefix (NULL or "" = all). */
 void susp_options_print_help(const susp_options *opts, const char *prefix, FILE *f);
+
+/* Number of keys whose name starts with prefix (NULL or "" = all). */
+int susp_options_count_prefix(const susp_options *opts, const char *prefix);
+/* Up to 5 keys or section names close to `word` (edit distance; "stpes" -> "time.steps"),
+ * written ", "-separated into buf; returns how many. */
+int susp_options_suggest(const susp_options *opts, const char *word, char *buf, int len);
 
 /* The context the store was created from. */
 susp_ctx *susp_options_ctx(const susp_options *opts);

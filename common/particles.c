@@ -3,9 +3,11 @@
 #include "h5io.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 int susp_particles_create(susp_ctx *ctx, int n, susp_particles **out) {
   SUSP_CHECK(ctx, n >= 0, SUSP_ERR_INPUT, "particle count %d must not be negative", n);
@@ -82,12 +84,12 @@ double susp_particles_max_rho(const susp_particles *p) {
 
 /* ---- CSV reader ------------------------------------------------------------------------ */
 
-enum { CSV_MAX_COLS = 32, CSV_MAX_LINE = 4096 };
+enum { CSV_MAX_COLS = 32 };
 
 /* Column names we understand, in the order of the destination slots below. */
 static const char *const csv_names[] = {"x",  "y",  "z",  "radius", "rho", "species", "qw", "qx",
                                         "qy", "qz", "fx", "fy",     "fz",  "tx",      "ty", "tz"};
-enum { CSV_NKNOWN = sizeof csv_names / sizeof csv_names[0] };
+enum { CSV_NKNOWN = sizeof csv_names / sizeof csv_names[0], CSV_SPECIES = 5 };
 
 static void csv_trim(char *s) {
   char *e = s + strlen(s);
@@ -99,11 +101,13 @@ static void csv_trim(char *s) {
   if (b != s) memmove(s, b, strlen(b) + 1);
 }
 
-/* Split line at commas in place; returns the number of fields. */
+/* Split line at commas in place into at most CSV_MAX_COLS fields; returns the number of fields,
+ * or CSV_MAX_COLS + 1 if there are more (never a last field holding the rest). */
 static int csv_split(char *line, char *fields[CSV_MAX_COLS]) {
   int n = 0;
   char *s = line;
-  while (n < CSV_MAX_COLS) {
+  while (1) {
+    if (n == CSV_MAX_COLS) return CSV_MAX_COLS + 1;
     fields[n++] = s;
     char *c = strchr(s, ',');
     if (!c) break;
@@ -121,10 +125,12 @@ static int csv_is_blank_or_comment(const char *line) {
   return *line == '\0' || *line == '\n' || *line == '\r' || *line == '#';
 }
 
-static int csv_map_header(susp_ctx *ctx, const char *path, char *header, int col_of[CSV_NKNOWN],
-                          int *ncols) {
+static int csv_map_header(susp_ctx *ctx, const char *path, int lineno, char *header,
+                          int col_of[CSV_NKNOWN], int *ncols) {
   char *fields[CSV_MAX_COLS];
   *ncols = csv_split(header, fields);
+  SUSP_CHECK(ctx, *ncols <= CSV_MAX_COLS, SUSP_ERR_INPUT,
+             "%s:%d: more than %d columns in the header", path, lineno, CSV_MAX_COLS);
   for (int k = 0; k < CSV_NKNOWN; k++)
     col_of[k] = -1;
   for (int c = 0; c < *ncols; c++) {
@@ -132,14 +138,21 @@ static int csv_map_header(susp_ctx *ctx, const char *path, char *header, int col
     for (int k = 0; k < CSV_NKNOWN; k++)
       if (strcmp(fields[c], csv_names[k]) == 0) known = k;
     SUSP_CHECK(ctx, known >= 0, SUSP_ERR_INPUT,
-               "%s:1: unknown particle column '%s' (known: x,y,z,radius,rho,species,qw,qx,qy,qz,"
-               "fx,fy,fz,tx,ty,tz)",
-               path, fields[c]);
+               "%s:%d: unknown particle column '%.64s' (known: x,y,z,radius,rho,species,qw,qx,qy,"
+               "qz,fx,fy,fz,tx,ty,tz)",
+               path, lineno, fields[c]);
+    SUSP_CHECK(ctx, col_of[known] < 0, SUSP_ERR_INPUT,
+               "%s:%d: particle column '%s' given twice (columns %d and %d)", path, lineno,
+               csv_names[known], col_of[known] + 1, c + 1);
     col_of[known] = c;
   }
   for (int k = 0; k < 4; k++)
-    SUSP_CHECK(ctx, col_of[k] >= 0, SUSP_ERR_INPUT, "%s:1: required particle column '%s' missing",
-               path, csv_names[k]);
+    SUSP_CHECK(ctx, col_of[k] >= 0, SUSP_ERR_INPUT, "%s:%d: required particle column '%s' missing",
+               path, lineno, csv_names[k]);
+  const int nq = (col_of[6] >= 0) + (col_of[7] >= 0) + (col_of[8] >= 0) + (col_of[9] >= 0);
+  SUSP_CHECK(ctx, nq == 0 || nq == 4, SUSP_ERR_INPUT,
+             "%s:%d: an orientation needs all four columns qw,qx,qy,qz (%d given)", path, lineno,
+             nq);
   return SUSP_OK;
 }
 
@@ -147,8 +160,9 @@ static int csv_parse_row(susp_ctx *ctx, const char *path, int lineno, char *line
                          const int col_of[CSV_NKNOWN], int ncols, double values[CSV_NKNOWN]) {
   char *fields[CSV_MAX_COLS];
   int n = csv_split(line, fields);
-  SUSP_CHECK(ctx, n == ncols, SUSP_ERR_INPUT, "%s:%d: expected %d columns, found %d", path, lineno,
-             ncols, n);
+  SUSP_CHECK(ctx, n == ncols, SUSP_ERR_INPUT, "%s:%d: expected %d columns, found %s%d", path,
+             lineno, ncols, n > CSV_MAX_COLS ? "more than " : "",
+             n > CSV_MAX_COLS ? CSV_MAX_COLS : n);
   for (int k = 0; k < CSV_NKNOWN; k++) {
     if (col_of[k] < 0) continue;
     const char *f = fields[col_of[k]];
@@ -156,9 +170,27 @@ static int csv_parse_row(susp_ctx *ctx, const char *path, int lineno, char *line
     errno = 0;
     double v = strtod(f, &end);
     SUSP_CHECK(ctx, end != f && *end == '\0' && errno == 0 && isfinite(v), SUSP_ERR_INPUT,
-               "%s:%d: column '%s': '%s' is not a finite number", path, lineno, csv_names[k], f);
+               "%s:%d: column '%s': '%.64s' is not a finite number", path, lineno, csv_names[k], f);
     values[k] = v;
   }
+  /* species is a label: a whole number in [0, INT_MAX], never rounded or wrapped */
+  const double sp = values[CSV_SPECIES];
+  SUSP_CHECK(ctx,
+             col_of[CSV_SPECIES] < 0 || (sp == floor(sp) && sp >= 0.0 && sp <= (double)INT_MAX),
+             SUSP_ERR_INPUT, "%s:%d: column 'species': '%.64s' is not a whole number in [0, %d]",
+             path, lineno, col_of[CSV_SPECIES] >= 0 ? fields[col_of[CSV_SPECIES]] : "", INT_MAX);
+  if (col_of[6] >= 0) {
+    double m = 0.0;
+    for (int d = 0; d < 4; d++)
+      m = fmax(m, fabs(values[6 + d]));
+    SUSP_CHECK(ctx, m > 0.0, SUSP_ERR_INPUT, "%s:%d: zero quaternion", path, lineno);
+    /* |q|^2 of components near 1e200 (or 1e-200) would overflow (underflow): scale those */
+    if (m > 1e100 || m < 1e-100)
+      for (int d = 0; d < 4; d++)
+        values[6 + d] /= m;
+  }
+  SUSP_CHECK(ctx, values[3] > 0.0, SUSP_ERR_INPUT, "%s:%d: radius %g must be positive", path,
+             lineno, values[3]);
   return SUSP_OK;
 }
 
@@ -168,7 +200,7 @@ static void csv_store(susp_particles *p, int i, const int col_of[CSV_NKNOWN],
     p->pos[3 * i + d] = v[d];
   p->radius[i] = v[3];
   p->rho[i] = col_of[4] >= 0 ? v[4] : rho_ratio * v[3];
-  p->species[i] = col_of[5] >= 0 ? (int)v[5] : 0;
+  p->species[i] = col_of[CSV_SPECIES] >= 0 ? (int)v[CSV_SPECIES] : 0; /* checked integral */
   if (col_of[6] >= 0) {
     double nq = sqrt(v[6] * v[6] + v[7] * v[7] + v[8] * v[8] + v[9] * v[9]);
     for (int d = 0; d < 4; d++)
@@ -180,60 +212,112 @@ static void csv_store(susp_particles *p, int i, const int col_of[CSV_NKNOWN],
   }
 }
 
-static int csv_count_rows(FILE *f) {
-  char line[CSV_MAX_LINE];
-  int rows = 0;
-  while (fgets(line, sizeof line, f))
-    if (!csv_is_blank_or_comment(line)) rows++;
-  return rows - 1; /* header */
+/* Read one line of any length into *buf (getline); NUL bytes are an error, since the rest of
+ * the line would be ignored. Returns 1 for a line, 0 at the end, negative on an error. */
+static int csv_getline(susp_ctx *ctx, FILE *f, const char *path, int lineno, char **buf,
+                       size_t *cap) {
+  errno = 0;
+  const ssize_t len = getline(buf, cap, f);
+  if (len < 0) {
+    SUSP_CHECK(ctx, !ferror(f), SUSP_ERR_INPUT, "%s:%d: read error: %s", path, lineno,
+               strerror(errno ? errno : EIO));
+    return 0;
+  }
+  SUSP_CHECK(ctx, strlen(*buf) == (size_t)len, SUSP_ERR_INPUT,
+             "%s:%d: NUL byte in the line (a particle file is text)", path, lineno);
+  /* a UTF-8 byte order mark at the start of the file is not part of the header */
+  if (lineno == 1 && len >= 3 && memcmp(*buf, "\xef\xbb\xbf", 3) == 0)
+    memmove(*buf, *buf + 3, (size_t)len - 2);
+  return 1;
 }
 
-int susp_particles_read_csv(susp_ctx *ctx, const char *path, double rho_ratio,
-                            susp_particles **out) {
-  FILE *f = fopen(path, "r");
-  SUSP_CHECK(ctx, f, SUSP_ERR_INPUT, "cannot open particle file '%s': %s", path, strerror(errno));
-  int rows = csv_count_rows(f);
-  rewind(f);
-  int rc = SUSP_OK;
+int susp_particles_read_csv_stream(susp_ctx *ctx, FILE *f, const char *path, double rho_ratio,
+                                   susp_particles **out, int **line_of) {
+  *out = NULL;
+  if (line_of) *line_of = NULL;
+  char *line = NULL;
+  size_t cap = 0;
+  int rc = SUSP_OK, rows = 0, lineno = 0, r;
+  /* first pass: count the rows (every non-blank, non-comment line after the header) */
+  while ((r = csv_getline(ctx, f, path, lineno + 1, &line, &cap)) > 0) {
+    lineno++;
+    if (!csv_is_blank_or_comment(line)) {
+      if (rows == INT_MAX) {
+        r = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                             "%s:%d: more than %d particles", path, lineno, INT_MAX - 1);
+        break;
+      }
+      rows++;
+    }
+  }
+  rows--; /* header */
   susp_particles *p = NULL;
+  int *lines = NULL;
+  if (r < 0) {
+    rc = r;
+    goto done;
+  }
   if (rows <= 0) {
     rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
                           "%s: no particles (a header line and at least one row are needed)", path);
     goto done;
   }
+  if (fseek(f, 0, SEEK_SET) != 0) {
+    rc = susp_error_raise(ctx, SUSP_ERR_SYSTEM, __FILE__, __LINE__, __func__,
+                          "%s: cannot rewind: %s", path, strerror(errno));
+    goto done;
+  }
   if ((rc = susp_particles_create(ctx, rows, &p))) goto done;
-  char line[CSV_MAX_LINE];
-  int col_of[CSV_NKNOWN], ncols = 0, lineno = 0, have_header = 0, i = 0;
-  while (fgets(line, sizeof line, f)) {
+  if ((rc = susp_calloc(ctx, (size_t)rows, sizeof *lines, &lines))) goto done;
+  int col_of[CSV_NKNOWN], ncols = 0, have_header = 0, i = 0;
+  lineno = 0;
+  while (i < rows && (r = csv_getline(ctx, f, path, lineno + 1, &line, &cap)) > 0) {
     lineno++;
     if (csv_is_blank_or_comment(line)) continue;
     if (!have_header) {
-      if ((rc = csv_map_header(ctx, path, line, col_of, &ncols))) goto done;
+      if ((rc = csv_map_header(ctx, path, lineno, line, col_of, &ncols))) goto done;
       have_header = 1;
       continue;
     }
     double v[CSV_NKNOWN] = {0};
     if ((rc = csv_parse_row(ctx, path, lineno, line, col_of, ncols, v))) goto done;
-    if (col_of[6] >= 0 && v[6] * v[6] + v[7] * v[7] + v[8] * v[8] + v[9] * v[9] == 0.0) {
-      rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
-                            "%s:%d: zero quaternion", path, lineno);
-      goto done;
-    }
-    if (!(v[3] > 0.0)) {
-      rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
-                            "%s:%d: radius %g must be positive", path, lineno, v[3]);
-      goto done;
-    }
+    lines[i] = lineno;
     csv_store(p, i++, col_of, v, rho_ratio);
   }
+  if (r < 0)
+    rc = r;
+  else if (i < rows) /* the file changed between the two passes */
+    rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                          "%s: %d particle rows on the second reading, %d on the first", path, i,
+                          rows);
 done:
-  fclose(f);
+  free(line);
   if (rc) {
     susp_particles_destroy(&p);
+    susp_free(&lines);
     return rc;
   }
   *out = p;
+  if (line_of)
+    *line_of = lines;
+  else
+    susp_free(&lines);
   return SUSP_OK;
+}
+
+int susp_particles_read_csv(susp_ctx *ctx, const char *path, double rho_ratio, susp_particles **out,
+                            int **line_of) {
+  FILE *f = fopen(path, "r");
+  SUSP_CHECK(ctx, f, SUSP_ERR_INPUT, "cannot open particle file '%s': %s", path, strerror(errno));
+  struct stat st;
+  if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
+    fclose(f);
+    return susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                            "particle file '%s' is not a regular file", path);
+  }
+  int rc = susp_particles_read_csv_stream(ctx, f, path, rho_ratio, out, line_of);
+  fclose(f);
+  return rc;
 }
 
 /* ---- run.h5 reader ---------------------------------------------------------------------- */

@@ -23,10 +23,15 @@ void susp_particles_destroy(susp_particles **p);
 int susp_particles_copy(susp_ctx *ctx, const susp_particles *src, susp_particles **dst);
 
 /* Read particles from a CSV file with a header line naming columns. Required: x,y,z,radius.
- * Optional: rho (default radius * default_rho_ratio), species, qw,qx,qy,qz, fx,fy,fz, tx,ty,tz.
- * Errors (SUSP_ERR_INPUT) name the file, line and column. */
+ * Optional: rho (default radius * default_rho_ratio), species (a whole number >= 0),
+ * qw,qx,qy,qz (all four), fx,fy,fz, tx,ty,tz. Lines may be of any length; blank lines and
+ * lines starting with '#' are skipped. Errors (SUSP_ERR_INPUT) name the file, line and column.
+ * line_of (may be NULL): [n] file line of each particle, owned by the caller (susp_free). */
 int susp_particles_read_csv(susp_ctx *ctx, const char *path, double default_rho_ratio,
-                            susp_particles **p);
+                            susp_particles **p, int **line_of);
+/* The same from an open, seekable stream (read twice); `name` is used in messages. */
+int susp_particles_read_csv_stream(susp_ctx *ctx, FILE *f, const char *name,
+                                   double default_rho_ratio, susp_particles **p, int **line_of);
 
 /* Read particles from a run.h5 written by `susp run` (docs/output.md): radius, rho, species
  * from /particles and positions/orientations of output frame `frame` (-1: the last). */

@@ -3,14 +3,17 @@
 #include "neighbor.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
 /* ---- option tables of the shared layer ---------------------------------------------------- */
 
 #define BIG 1e12
+enum { SCENE_PATH_MAX = 1023 }; /* particles.file, also once joined to the case's folder */
 static const susp_opt_def scene_defs[] = {
-    {"scene.name", SUSP_OPT_STRING, "unnamed", 0, 0, NULL, 0, "name of the scene (for outputs)"},
+    {"scene.name", SUSP_OPT_STRING, "unnamed", 0, SUSP_SCENE_NAME_MAX, NULL, 0,
+     "name of the scene (for outputs)"},
     {"scene.backend", SUSP_OPT_CHOICE, "auto", 0, 0, "auto|fcm|gmls|self", 0,
      "solver backend; auto picks GMLS for non-spheres/complex domains, FCM otherwise"},
     {"scene.effects", SUSP_OPT_LIST, "none", 0, 0,
@@ -52,7 +55,7 @@ static const susp_opt_def particles_defs[] = {
      "generate a random packing, read a CSV file, place a simple cubic lattice, or read a run.h5"},
     {"particles.frame", SUSP_OPT_INT, "-1", -1e9, 1e9, NULL, 0,
      "hdf5: output frame of the run.h5 to start from (-1: the last)"},
-    {"particles.file", SUSP_OPT_STRING, "", 0, 0, NULL, 0,
+    {"particles.file", SUSP_OPT_STRING, "", 0, SCENE_PATH_MAX, NULL, 0,
      "CSV (header x,y,z,radius[,rho,species,qw..qz,fx..fz,tx..tz]) or run.h5, relative to the "
      "case"},
     {"particles.count", SUSP_OPT_INT, "0", 0, 1e9, NULL, 0, "number of particles of a lattice"},
@@ -110,7 +113,7 @@ static const susp_opt_def time_defs[] = {
     {NULL, 0, NULL, 0, 0, NULL, 0, NULL}};
 
 static const susp_opt_def output_defs[] = {
-    {"output.dir", SUSP_OPT_STRING, "out", 0, 0, NULL, 0,
+    {"output.dir", SUSP_OPT_STRING, "out", 0, SUSP_SCENE_OUT_DIR_MAX, NULL, 0,
      "output directory (run.h5, run.xdmf, summary.json, checkpoint.h5)"},
     {"output.fields", SUSP_OPT_INT, "0", 0, 1024, NULL, 0,
      "write the fluid velocity at output frames, every N-th grid point (0: no fields)"},
@@ -155,6 +158,58 @@ void susp_effects_format(unsigned effects, char *buf, int len) {
 
 /* ---- resolving the scene ------------------------------------------------------------------ */
 
+int susp_scene_error(const susp_options *o, const char *key, const char *cause, const char *fmt,
+                     ...) __attribute__((format(printf, 4, 5)));
+/* (Also used by scene_particles.c, which declares it: an internal of the scene module.)
+ * An input error about `key` that `cause` made necessary (lattice -> particles.count): it cites
+ * the line of `key` when the case sets it, else the line of `cause`, so the message never points
+ * at "default" while the case has a line to change. */
+int susp_scene_error(const susp_options *o, const char *key, const char *cause, const char *fmt,
+                     ...) {
+  char msg[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  if (susp_options_is_set(o, key) || !susp_options_is_set(o, cause))
+    return susp_options_error(o, key, "%s", msg);
+  return susp_options_error(o, cause, "%s (%s is not set)", msg, key);
+}
+
+/* The conditions susp_flow_check enforces, with the key to change and its line (the flow module
+ * knows no keys); susp_flow_check stays the guard of the flow module itself. */
+static int scene_check_flow_keys(const susp_options *o, const susp_flow *f,
+                                 const susp_domain *dom) {
+  const int channel = dom->kind == SUSP_DOMAIN_CHANNEL;
+  char src[300];
+  if ((f->kind == SUSP_FLOW_COUETTE || f->kind == SUSP_FLOW_POISEUILLE) && !channel)
+    return susp_options_error(o, "flow.kind",
+                              "%s needs a channel (domain.kind = channel; it is periodic, from %s)",
+                              f->kind == SUSP_FLOW_COUETTE ? "couette" : "poiseuille",
+                              susp_options_source(o, "domain.kind", src, sizeof src));
+  if (f->kind == SUSP_FLOW_LINEAR && channel)
+    return susp_options_error(o, "flow.kind",
+                              "linear is for periodic boxes; in a channel use couette or "
+                              "poiseuille (domain.kind = channel from %s)",
+                              susp_options_source(o, "domain.kind", src, sizeof src));
+  if (f->kind == SUSP_FLOW_LINEAR) {
+    const double tr = f->gradient[0] + f->gradient[4] + f->gradient[8];
+    if (!(fabs(tr) <= 1e-12 * (1.0 + susp_flow_rate_scale(f, dom))))
+      return susp_scene_error(o, "flow.gradient", "flow.kind",
+                              "flow.gradient must be traceless (incompressible): trace = %g", tr);
+  }
+  if (f->schedule != SUSP_SCHEDULE_STEADY) {
+    if (!(f->period > 0.0))
+      return susp_scene_error(o, "flow.period", "flow.schedule",
+                              "an oscillating schedule needs flow.period > 0");
+    if (!(f->smoothing >= 0.0 && f->smoothing <= 0.5 * f->period))
+      return susp_scene_error(o, "flow.smoothing", "flow.period",
+                              "flow.smoothing = %g must lie in [0, period/2 = %g]", f->smoothing,
+                              0.5 * f->period);
+  }
+  return SUSP_OK;
+}
+
 static int scene_read_domain(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
   const double *len = NULL;
   susp_options_get_reals(o, "domain.length", &len);
@@ -185,6 +240,7 @@ static int scene_read_flow(susp_ctx *ctx, const susp_options *o, susp_scene *s) 
   f->smoothing = susp_options_get_real(o, "flow.smoothing");
   f->normalise_strain = susp_options_get_bool(o, "flow.normalise_strain");
   s->viscosity = f->viscosity;
+  SUSP_CALL(ctx, scene_check_flow_keys(o, f, &s->domain));
   int rc = susp_flow_check(ctx, f, &s->domain);
   if (rc) { /* say which keys to change, with their source */
     char src_flow[300], src_domain[300];
@@ -268,34 +324,46 @@ static int scene_read_time(susp_ctx *ctx, const susp_options *o, susp_scene *s) 
   t->progress_seconds = susp_options_get_real(o, "time.progress_seconds");
   t->min_gap = susp_options_get_real(o, "time.min_gap");
   if (s->flow.kind == SUSP_FLOW_LINEAR && t->steps > 0)
-    return susp_options_error(o, "time.steps",
-                              "a linear background flow in a periodic box is for instantaneous "
-                              "mobility problems only (no Lees-Edwards advection): set time.steps "
-                              "= 0 or use a channel with couette flow");
-  if (s->flow.schedule != SUSP_SCHEDULE_STEADY && s->flow.period < 4.0 * t->dt)
-    return susp_options_error(o, "flow.period", "period %g is shorter than 4 time steps (dt = %g)",
-                              s->flow.period, t->dt);
+    return susp_scene_error(o, "time.steps", "flow.kind",
+                            "a linear background flow in a periodic box is for instantaneous "
+                            "mobility problems only (no Lees-Edwards advection): set time.steps "
+                            "= 0 or use a channel with couette flow");
+  if (s->flow.schedule != SUSP_SCHEDULE_STEADY && s->flow.period < 4.0 * t->dt) {
+    char src[300];
+    return susp_scene_error(o, "flow.period", "flow.schedule",
+                            "period %g is shorter than 4 time steps (dt = %g, from %s)",
+                            s->flow.period, t->dt,
+                            susp_options_source(o, "time.dt", src, sizeof src));
+  }
   (void)ctx;
   return SUSP_OK;
 }
 
-/* Resolve a path relative to the directory of the case file the key came from. */
-static void scene_resolve_path(const susp_options *o, const char *key, char *out, size_t cap) {
+/* Resolve a path relative to the folder of the case file the key came from (a --set value is
+ * relative to the working directory). The joined path must fit out[SCENE_PATH_MAX + 1]. */
+static int scene_resolve_path(const susp_options *o, const char *key, char *out) {
   const char *v = susp_options_get_string(o, key);
-  char src[512];
-  susp_options_source(o, key, src, sizeof src);
-  const char *colon = strrchr(src, ':');
-  const char *slash = strrchr(src, '/');
-  if (v[0] != '/' && colon && slash && slash < colon && strcmp(src, "--set") != 0)
-    snprintf(out, cap, "%.*s/%s", (int)(slash - src), src, v);
+  const char *file = susp_options_source_file(o, key);
+  const char *slash = file ? strrchr(file, '/') : NULL;
+  int len;
+  if (v[0] != '/' && slash)
+    len = snprintf(out, SCENE_PATH_MAX + 1, "%.*s/%s", (int)(slash - file), file, v);
   else
-    snprintf(out, cap, "%s", v);
+    len = snprintf(out, SCENE_PATH_MAX + 1, "%s", v);
+  if (len > SCENE_PATH_MAX)
+    return susp_options_error(o, key,
+                              "the path joined to the case file's folder is %d characters long, "
+                              "over the limit of %d",
+                              len, SCENE_PATH_MAX);
+  return SUSP_OK;
 }
 
 static int scene_lattice(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
   /* simple cubic lattice filling the domain with `count` particles, spacing from the box */
   long count = susp_options_get_int(o, "particles.count");
-  if (count <= 0) return susp_options_error(o, "particles.count", "lattice needs count > 0");
+  if (count <= 0)
+    return susp_scene_error(o, "particles.count", "particles.source",
+                            "a lattice needs particles.count > 0");
   const double *L = s->domain.length;
   const double a = susp_options_get_real(o, "particles.radius");
   int m = (int)ceil(cbrt((double)count));
@@ -326,30 +394,35 @@ int susp_scene_generate_particles(susp_ctx *ctx, const susp_options *o, susp_sce
 static int scene_read_particles(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
   const int source = susp_options_get_choice(o, "particles.source");
   const double rho_ratio = susp_options_get_real(o, "particles.rho_ratio");
-  if (source == 1) { /* csv */
+  s->particle_source = source;
+  if (source == 1 || source == 3) {
     if (!susp_options_is_set(o, "particles.file"))
-      return susp_options_error(o, "particles.source", "csv needs particles.file");
-    char path[1024];
-    scene_resolve_path(o, "particles.file", path, sizeof path);
-    SUSP_CALL(ctx, susp_particles_read_csv(ctx, path, rho_ratio, &s->particles));
+      return susp_options_error(o, "particles.source", "%s needs particles.file",
+                                source == 1 ? "csv" : "hdf5");
+    char path[SCENE_PATH_MAX + 1];
+    SUSP_CALL(ctx, scene_resolve_path(o, "particles.file", path));
+    s->particle_file = strdup(path);
+    SUSP_CHECK(ctx, s->particle_file, SUSP_ERR_MEMORY, "out of memory");
+  }
+  if (source == 1) { /* csv */
+    SUSP_CALL(ctx, susp_particles_read_csv(ctx, s->particle_file, rho_ratio, &s->particles,
+                                           &s->particle_line));
   } else if (source == 2) {
     SUSP_CALL(ctx, scene_lattice(ctx, o, s));
   } else if (source == 3) { /* hdf5: a frame of an earlier run, its own rho kept */
-    if (!susp_options_is_set(o, "particles.file"))
-      return susp_options_error(o, "particles.source", "hdf5 needs particles.file");
-    char path[1024];
-    scene_resolve_path(o, "particles.file", path, sizeof path);
-    SUSP_CALL(ctx, susp_particles_read_h5(
-                       ctx, path, (int)susp_options_get_int(o, "particles.frame"), &s->particles));
+    SUSP_CALL(ctx, susp_particles_read_h5(ctx, s->particle_file,
+                                          (int)susp_options_get_int(o, "particles.frame"),
+                                          &s->particles));
   } else {
     SUSP_CALL(ctx, susp_scene_generate_particles(ctx, o, s));
   }
   susp_particles *p = s->particles;
   for (int i = 0; i < p->n; i++) {
     if (source == 0 || source == 2) p->rho[i] = rho_ratio * p->radius[i];
+    char where[SCENE_PATH_MAX + 64];
     SUSP_CHECK(ctx, p->rho[i] >= p->radius[i], SUSP_ERR_INPUT,
-               "particle %d: roughness radius rho = %g is smaller than its radius %g", i, p->rho[i],
-               p->radius[i]);
+               "%s has a roughness radius rho = %g smaller than its radius %g",
+               susp_scene_particle_where(s, i, where, sizeof where), p->rho[i], p->radius[i]);
     for (int k = 0; k < 3; k++)
       p->force_ext[3 * i + k] += s->gravity[k];
   }
@@ -361,27 +434,67 @@ static int scene_read_particles(susp_ctx *ctx, const susp_options *o, susp_scene
   return SUSP_OK;
 }
 
+const char *susp_scene_particle_where(const susp_scene *s, int i, char *buf, int len) {
+  const int n = s->particles ? s->particles->n : 0;
+  if (s->particle_line && s->particle_file && i >= 0 && i < n)
+    snprintf(buf, (size_t)len, "%s:%d: particle", s->particle_file, s->particle_line[i]);
+  else if (s->particle_file)
+    snprintf(buf, (size_t)len, "%s: particle %d", s->particle_file, i + 1);
+  else
+    snprintf(buf, (size_t)len, "%s particle %d", s->particle_source == 2 ? "lattice" : "generated",
+             i + 1);
+  return buf;
+}
+
+/* The second particle of a pair message: "the particle on line 7" (same CSV) or "particle 8". */
+static const char *scene_particle_other(const susp_scene *s, int j, char *buf, size_t len) {
+  if (s->particle_line && s->particle_file && j >= 0 && j < s->particles->n)
+    snprintf(buf, len, "the particle on line %d", s->particle_line[j]);
+  else
+    snprintf(buf, len, "particle %d", j + 1);
+  return buf;
+}
+
 int susp_scene_check_particles(susp_ctx *ctx, const susp_scene *s) {
   const susp_particles *p = s->particles;
+  const susp_domain *dom = &s->domain;
+  char where[SCENE_PATH_MAX + 64], where2[SCENE_PATH_MAX + 64];
   for (int i = 0; i < p->n; i++) {
     const double *x = &p->pos[3 * i];
-    SUSP_CHECK(ctx, susp_domain_contains(&s->domain, x, p->radius[i]), SUSP_ERR_INPUT,
-               "particle %d at (%g, %g, %g) with radius %g is outside the domain (walls at y = 0 "
-               "and y = %g)",
-               i, x[0], x[1], x[2], p->radius[i], s->domain.length[1]);
+    SUSP_CHECK(ctx, susp_domain_contains(dom, x, p->radius[i]), SUSP_ERR_INPUT,
+               "%s at (%g, %g, %g) with radius %g is outside the domain (walls at y = 0 and y = "
+               "%g)",
+               susp_scene_particle_where(s, i, where, sizeof where), x[0], x[1], x[2], p->radius[i],
+               dom->length[1]);
+    /* A sphere wider than a periodic side overlaps its own image (centre distance L < 2a). */
+    for (int k = 0; k < 3; k++)
+      SUSP_CHECK(ctx, !dom->periodic[k] || 2.0 * p->radius[i] <= dom->length[k], SUSP_ERR_INPUT,
+                 "%s with radius %g is wider than the periodic domain side L_%c = %g: it overlaps "
+                 "its own periodic image (the diameter must be <= L_%c)",
+                 susp_scene_particle_where(s, i, where, sizeof where), p->radius[i], "xyz"[k],
+                 dom -> length[k], "xyz"[k]);
   }
+  /* Spheres that do not overlap fill at most pi/sqrt(18) = 0.74 of the space (Kepler, proved by
+   * Hales 2005): a volume fraction above 1 is impossible input whatever else is wrong. */
+  const double phi = susp_particles_volume(p) / susp_domain_volume(dom);
+  SUSP_CHECK(ctx, phi <= 1.0, SUSP_ERR_INPUT,
+             "the particles' volume fraction is %g > 1: they cannot fit in the domain (%g x %g x "
+             "%g)",
+             phi, dom->length[0], dom->length[1], dom->length[2]);
   /* No overlaps: r_ij >= a_i + a_j, found with the cell-list search (extents a_i). */
   susp_neighbor *nb = NULL;
-  SUSP_CALL(ctx, susp_neighbor_create(ctx, &s->domain, 0.0, &nb));
+  SUSP_CALL(ctx, susp_neighbor_create(ctx, dom, 0.0, &nb));
   susp_pair_list pl = {0};
   int rc = susp_neighbor_update(nb, p->n, p->pos, p->radius, NULL);
   if (!rc) rc = susp_neighbor_pairs(nb, &pl);
   if (!rc && pl.npairs > 0) {
     const int i = pl.i[0], j = pl.j[0];
     rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
-                          "particles %d and %d overlap: centre distance %.6g < a_i + a_j = %.6g "
-                          "(%ld overlapping pairs in all)",
-                          i, j, pl.dist[0], p->radius[i] + p->radius[j], pl.npairs);
+                          "%s overlaps %s: centre distance %.6g < a_i + a_j = %.6g (%ld "
+                          "overlapping pairs in all)",
+                          susp_scene_particle_where(s, i < j ? i : j, where, sizeof where),
+                          scene_particle_other(s, i < j ? j : i, where2, sizeof where2), pl.dist[0],
+                          p->radius[i] + p->radius[j], pl.npairs);
   }
   susp_neighbor_destroy(&nb);
   return rc;
@@ -391,6 +504,7 @@ int susp_scene_create(susp_ctx *ctx, const susp_options *o, susp_scene **out) {
   susp_scene *s = NULL;
   SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof *s, &s));
   int rc = SUSP_OK;
+  /* the option table bounds both lengths (SUSP_SCENE_NAME_MAX, SUSP_SCENE_OUT_DIR_MAX) */
   snprintf(s->name, sizeof s->name, "%s", susp_options_get_string(o, "scene.name"));
   static const char *const backends[] = {"auto", "fcm", "gmls", "self"};
   snprintf(s->backend, sizeof s->backend, "%s",
@@ -413,6 +527,8 @@ int susp_scene_create(susp_ctx *ctx, const susp_options *o, susp_scene **out) {
 void susp_scene_destroy(susp_scene **s) {
   if (!s || !*s) return;
   susp_particles_destroy(&(*s)->particles);
+  free((*s)->particle_file);
+  susp_free(&(*s)->particle_line);
   free(*s);
   *s = NULL;
 }

@@ -34,8 +34,12 @@ typedef struct susp_scene_time {
   double min_gap;          /* gap floor (normalised) below which the step is declared too large */
 } susp_scene_time;
 
+/* Longest scene.name and output.dir (the buffers below; output.dir leaves room for the
+ * "/restart-<step>" folder of a continuation and the file names inside it). */
+enum { SUSP_SCENE_NAME_MAX = 127, SUSP_SCENE_OUT_DIR_MAX = 480 };
+
 typedef struct susp_scene {
-  char name[128];
+  char name[SUSP_SCENE_NAME_MAX + 1];
   char backend[16];         /* resolved backend name ("self", "fcm", "gmls") */
   char backend_reason[160]; /* why `auto` chose it */
   unsigned effects;
@@ -51,6 +55,9 @@ typedef struct susp_scene {
   int fields_stride;         /* write grid fields every `stride` points at output frames; 0: none */
   susp_particles *particles; /* owned */
   double generated_phi;      /* volume fraction reached by the packing generator (0 if read) */
+  char *particle_file;       /* CSV or run.h5 the particles were read from, or NULL; owned */
+  int *particle_line;        /* [n] line of each particle in the CSV, or NULL; owned */
+  int particle_source;       /* 0 generate, 1 csv, 2 lattice, 3 hdf5 (particles.source) */
 } susp_scene;
 
 /* The option tables of the shared layer (scene, domain, flow, particles, contact, time,
@@ -61,7 +68,13 @@ int susp_scene_option_tables(const susp_opt_table *const **tables);
 int susp_scene_create(susp_ctx *ctx, const susp_options *opts, susp_scene **scene);
 void susp_scene_destroy(susp_scene **scene);
 
-/* Check particles against the domain: inside, no overlaps (SUSP_ERR_INPUT naming them). */
+/* Where particle i came from, for messages: "parts.csv:12" (its CSV line), "run.h5 particle 3",
+ * "lattice particle 4" or "generated particle 4" (1-based). Returns buf. */
+const char *susp_scene_particle_where(const susp_scene *scene, int i, char *buf, int len);
+
+/* Check particles against the domain: inside, not larger than a periodic box side (a sphere
+ * would overlap its own images), volume fraction <= 1, no overlaps (SUSP_ERR_INPUT naming them
+ * by susp_scene_particle_where). */
 int susp_scene_check_particles(susp_ctx *ctx, const susp_scene *scene);
 
 /* Print the resolved scene and what would be computed (rank 0). */

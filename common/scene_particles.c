@@ -17,6 +17,10 @@ static susp_packing_region region_of(int choice) {
   }
 }
 
+/* Defined in scene.c: an input error about `key` citing the line of `cause` when key is unset. */
+int susp_scene_error(const susp_options *o, const char *key, const char *cause, const char *fmt,
+                     ...) __attribute__((format(printf, 4, 5)));
+
 int susp_scene_generate_particles(susp_ctx *ctx, const susp_options *o, susp_scene *s) {
   susp_packing_params par = susp_packing_params_default();
   par.region = region_of(susp_options_get_choice(o, "particles.region"));
@@ -38,13 +42,15 @@ int susp_scene_generate_particles(susp_ctx *ctx, const susp_options *o, susp_sce
   par.cloud_compact = susp_options_get_bool(o, "particles.cloud_compact");
   par.seed = s->seed;
   if (par.phi <= 0.0)
-    return susp_options_error(o, "particles.volume_fraction",
-                              "generate needs a volume fraction > 0");
+    return susp_scene_error(o, "particles.volume_fraction", "particles.source",
+                            "generate needs a volume fraction > 0");
   if ((par.region == SUSP_PACKING_CYLINDER || par.region == SUSP_PACKING_SPHERE) &&
       par.radius <= 0.0)
-    return susp_options_error(o, "particles.region_radius", "a cloud region needs a radius > 0");
+    return susp_scene_error(o, "particles.region_radius", "particles.region",
+                            "a cloud region needs particles.region_radius > 0");
   if (par.region == SUSP_PACKING_PLUG && !(slab[1] > slab[0]))
-    return susp_options_error(o, "particles.slab", "a slab needs z0 < z1");
+    return susp_scene_error(o, "particles.slab", "particles.region",
+                            "a slab region needs particles.slab = z0, z1 with z0 < z1");
   susp_packing_stats st;
   susp_timer_start(ctx, "packing");
   int rc = susp_packing_generate(ctx, &s->domain, &par, &s->particles, &st);
