@@ -6,6 +6,7 @@ option(SUSP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" 
 option(SUSP_WERROR "Treat warnings as errors (CI sets this)" OFF)
 option(SUSP_OPENMP "Use OpenMP for thread-parallel loops" ON)
 option(SUSP_WITH_GMLS "Build the GMLS backend" ON)
+option(SUSP_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang; scripts/fuzz.sh)" OFF)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -22,6 +23,14 @@ endif()
 if(SUSP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SUSP_FUZZ) # coverage for libFuzzer in every library, ASan + UBSan (UB aborts)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SUSP_FUZZ needs clang (configure with CC=clang)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -284,7 +284,7 @@ static int candidate_row(susp_neighbor *b, const cell_grid *g, int i, long *coun
           b->cand[(*count)++] = j;
         }
       }
-  sort_row(b->cand + start, *count - start);
+  if (*count > start) sort_row(b->cand + start, *count - start); /* cand may still be NULL */
   return SUSP_OK;
 }
 

@@ -537,9 +537,6 @@ static int case_ini_handler(void *user, const char *section, const char *name, c
  * as an empty case and run the default scene) whose name is valid text (it is recorded as the
  * source of every key). */
 static int case_file_open(susp_ctx *ctx, const char *path, FILE **out) {
-  char why[512];
-  SUSP_CHECK(ctx, opt_text_ok(path, why, sizeof why), SUSP_ERR_INPUT,
-             "case file name: %s (it is recorded in run.h5 and summary.json)", why);
   FILE *f = fopen(path, "r");
   SUSP_CHECK(ctx, f, SUSP_ERR_INPUT, "cannot open case file '%s': %s", path, strerror(errno));
   struct stat st;
@@ -560,12 +557,21 @@ static int case_file_open(susp_ctx *ctx, const char *path, FILE **out) {
 
 int susp_options_read_file(susp_options *opts, const char *path) {
   susp_ctx *ctx = opts->ctx;
+  char why[512];
+  SUSP_CHECK(ctx, opt_text_ok(path, why, sizeof why), SUSP_ERR_INPUT,
+             "case file name: %s (it is recorded in run.h5 and summary.json)", why);
   FILE *f = NULL;
   SUSP_CALL(ctx, case_file_open(ctx, path, &f));
+  const int rc = susp_options_read_stream(opts, f, path);
+  fclose(f);
+  return rc;
+}
+
+int susp_options_read_stream(susp_options *opts, FILE *f, const char *path) {
+  susp_ctx *ctx = opts->ctx;
   ini_reader_state rs = {f, 0, 0, INI_MAX_LINE - 2, 0};
   ini_handler_state hs = {opts, &rs, path, SUSP_OK, 0, 0};
   int r = ini_parse_stream(ini_counting_reader, &rs, case_ini_handler, &hs);
-  fclose(f);
   SUSP_CHECK(ctx, r >= 0, SUSP_ERR_MEMORY, "%s: the INI parser could not allocate its buffer",
              path);
   /* Report the first problem in the file: a NUL byte or an over-long line (the parser saw a

@@ -43,8 +43,12 @@ int susp_options_create(susp_ctx *ctx, const susp_opt_table *const *tables, int 
                         susp_options **opts);
 void susp_options_destroy(susp_options **opts);
 
-/* Read a case file (INI). Every key is checked; errors name file, line and key. */
+/* Read a case file (INI). Every key is checked; errors name file, line and key. The file must be
+ * a regular, non-empty file with a valid UTF-8 name and at least one key = value line. */
 int susp_options_read_file(susp_options *opts, const char *path);
+/* The same from an open stream (no file checks); `name` stands for the file in messages and as
+ * the source of the values (the folder of relative paths such as particles.file). */
+int susp_options_read_stream(susp_options *opts, FILE *f, const char *name);
 /* Apply "key=value" (from --set). */
 int susp_options_set_override(susp_options *opts, const char *assignment);
 /* Set key to value, giving the source for error messages (file may be NULL, line 0). */

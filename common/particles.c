@@ -212,23 +212,24 @@ static void csv_store(susp_particles *p, int i, const int col_of[CSV_NKNOWN],
   }
 }
 
-/* Read one line of any length into *buf (getline); NUL bytes are an error, since the rest of
- * the line would be ignored. Returns 1 for a line, 0 at the end, negative on an error. */
+/* Read one line of any length into *buf (getline); *got = 1 for a line, 0 at the end. NUL
+ * bytes are an error, since the rest of the line would be ignored. */
 static int csv_getline(susp_ctx *ctx, FILE *f, const char *path, int lineno, char **buf,
-                       size_t *cap) {
+                       size_t *cap, int *got) {
   errno = 0;
   const ssize_t len = getline(buf, cap, f);
+  *got = len >= 0;
   if (len < 0) {
     SUSP_CHECK(ctx, !ferror(f), SUSP_ERR_INPUT, "%s:%d: read error: %s", path, lineno,
                strerror(errno ? errno : EIO));
-    return 0;
+    return SUSP_OK;
   }
   SUSP_CHECK(ctx, strlen(*buf) == (size_t)len, SUSP_ERR_INPUT,
              "%s:%d: NUL byte in the line (a particle file is text)", path, lineno);
   /* a UTF-8 byte order mark at the start of the file is not part of the header */
   if (lineno == 1 && len >= 3 && memcmp(*buf, "\xef\xbb\xbf", 3) == 0)
     memmove(*buf, *buf + 3, (size_t)len - 2);
-  return 1;
+  return SUSP_OK;
 }
 
 int susp_particles_read_csv_stream(susp_ctx *ctx, FILE *f, const char *path, double rho_ratio,
@@ -237,14 +238,14 @@ int susp_particles_read_csv_stream(susp_ctx *ctx, FILE *f, const char *path, dou
   if (line_of) *line_of = NULL;
   char *line = NULL;
   size_t cap = 0;
-  int rc = SUSP_OK, rows = 0, lineno = 0, r;
+  int rc = SUSP_OK, rows = 0, lineno = 0, got = 0;
   /* first pass: count the rows (every non-blank, non-comment line after the header) */
-  while ((r = csv_getline(ctx, f, path, lineno + 1, &line, &cap)) > 0) {
+  while (!(rc = csv_getline(ctx, f, path, lineno + 1, &line, &cap, &got)) && got) {
     lineno++;
     if (!csv_is_blank_or_comment(line)) {
       if (rows == INT_MAX) {
-        r = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
-                             "%s:%d: more than %d particles", path, lineno, INT_MAX - 1);
+        rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                              "%s:%d: more than %d particles", path, lineno, INT_MAX - 1);
         break;
       }
       rows++;
@@ -253,10 +254,7 @@ int susp_particles_read_csv_stream(susp_ctx *ctx, FILE *f, const char *path, dou
   rows--; /* header */
   susp_particles *p = NULL;
   int *lines = NULL;
-  if (r < 0) {
-    rc = r;
-    goto done;
-  }
+  if (rc) goto done;
   if (rows <= 0) {
     rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
                           "%s: no particles (a header line and at least one row are needed)", path);
@@ -271,7 +269,7 @@ int susp_particles_read_csv_stream(susp_ctx *ctx, FILE *f, const char *path, dou
   if ((rc = susp_calloc(ctx, (size_t)rows, sizeof *lines, &lines))) goto done;
   int col_of[CSV_NKNOWN], ncols = 0, have_header = 0, i = 0;
   lineno = 0;
-  while (i < rows && (r = csv_getline(ctx, f, path, lineno + 1, &line, &cap)) > 0) {
+  while (i < rows && !(rc = csv_getline(ctx, f, path, lineno + 1, &line, &cap, &got)) && got) {
     lineno++;
     if (csv_is_blank_or_comment(line)) continue;
     if (!have_header) {
@@ -284,9 +282,7 @@ int susp_particles_read_csv_stream(susp_ctx *ctx, FILE *f, const char *path, dou
     lines[i] = lineno;
     csv_store(p, i++, col_of, v, rho_ratio);
   }
-  if (r < 0)
-    rc = r;
-  else if (i < rows) /* the file changed between the two passes */
+  if (!rc && i < rows) /* the file changed between the two passes */
     rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
                           "%s: %d particle rows on the second reading, %d on the first", path, i,
                           rows);

@@ -46,3 +46,4 @@ foreach(src ${mpi_srcs})
 endforeach()
 
 add_subdirectory(cli)
+add_subdirectory(fuzz)
