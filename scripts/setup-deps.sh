@@ -12,6 +12,8 @@ packages=(
   libinih-dev libjansson-dev libcmocka-dev
   python3-numpy python3-h5py python3-matplotlib python3-meshio
 )
+# libFuzzer (scripts/fuzz.sh), only when the CI fuzzes (scripts/run-tests.sh, SUSP_CI_FUZZ=1)
+if [ "${SUSP_CI_FUZZ:-0}" = 1 ]; then packages+=(clang-14 libclang-rt-14-dev); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -49,6 +49,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   FUZZ_ASSERT(rc == SUSP_OK || rc == SUSP_ERR_INPUT);
   if (rc) FUZZ_ASSERT(susp_error_message(ctx)[0] != '\0');
   if (!rc) {
+    /* a NUL byte would cut its line short for the parser: such a file is never accepted */
+    FUZZ_ASSERT(memchr(data, 0, size) == NULL);
     char *text = susp_options_resolved_text(o);
     FUZZ_ASSERT(text != NULL);
     json_t *j = json_string(text); /* what summary.json and run.h5 would hold */

@@ -24,6 +24,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     return 0;
   }
   FUZZ_ASSERT(p && p->n > 0 && line);
+  FUZZ_ASSERT(memchr(data, 0, size) == NULL); /* a NUL byte would cut its line short */
   for (int i = 0; i < p->n; i++) {
     FUZZ_ASSERT(p->radius[i] > 0.0 && isfinite(p->radius[i]));
     FUZZ_ASSERT(isfinite(p->rho[i]));
