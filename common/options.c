@@ -356,6 +356,17 @@ static void opt_location(const char *file, int line, char *buf, size_t cap) {
     snprintf(buf, cap, "command line: ");
 }
 
+/* Length of the section of `key` if some key has that section, else 0 ("susp help" then lists
+ * every key, rather than a topic that would itself be an error). */
+static int opt_help_topic_len(const susp_options *opts, const char *key) {
+  const size_t len = strcspn(key, ".");
+  for (int i = 0; i < opts->n; i++) {
+    const char *k = opts->entries[i].def->key;
+    if (strncmp(k, key, len) == 0 && k[len] == '.') return (int)len;
+  }
+  return 0;
+}
+
 /* Key and value as text, before they are looked up or parsed: lengths within the limits, valid
  * UTF-8 without control characters (they are recorded in run.h5 and summary.json). */
 static int opt_check_input_text(const susp_options *opts, const char *key, const char *value,
@@ -386,7 +397,8 @@ int susp_options_set(susp_options *opts, const char *key, const char *value, con
     int rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
                               "%sunknown key '%s'%s%s%s", where, key,
                               best ? " (did you mean '" : "", best ? best : "", best ? "'?)" : "");
-    susp_error_hint(ctx, "'susp help %.*s' lists the valid keys", (int)strcspn(key, "."), key);
+    const int topic = opt_help_topic_len(opts, key);
+    susp_error_hint(ctx, "'susp help%s%.*s' lists the valid keys", topic ? " " : "", topic, key);
     return rc;
   }
   char val[OPT_VALUE_MAX + 1]; /* opt_check_input_text bounds the length */
