@@ -158,12 +158,12 @@ void susp_effects_format(unsigned effects, char *buf, int len) {
 
 /* ---- resolving the scene ------------------------------------------------------------------ */
 
+/* An input error about `key` that `cause` made necessary (lattice -> particles.count): it cites
+ * the line of `key` when the case sets it, else the line of `cause`, so the message never points
+ * at "default" while the case has a line to change. Also used by scene_particles.c, which
+ * declares it (an internal of the scene module, as susp_scene_generate_particles is). */
 int susp_scene_error(const susp_options *o, const char *key, const char *cause, const char *fmt,
                      ...) __attribute__((format(printf, 4, 5)));
-/* (Also used by scene_particles.c, which declares it: an internal of the scene module.)
- * An input error about `key` that `cause` made necessary (lattice -> particles.count): it cites
- * the line of `key` when the case sets it, else the line of `cause`, so the message never points
- * at "default" while the case has a line to change. */
 int susp_scene_error(const susp_options *o, const char *key, const char *cause, const char *fmt,
                      ...) {
   char msg[1024];
