@@ -14,7 +14,7 @@ typedef enum susp_opt_type {
   SUSP_OPT_BOOL,   /* true/false, yes/no, on/off, 1/0 */
   SUSP_OPT_INT,    /* integer within [min, max] */
   SUSP_OPT_REAL,   /* finite real within [min, max] */
-  SUSP_OPT_STRING, /* any text (file names) */
+  SUSP_OPT_STRING, /* text (file names), valid UTF-8; max > 0: at most max characters */
   SUSP_OPT_CHOICE, /* one word out of `choices` ("a|b|c") */
   SUSP_OPT_LIST,   /* comma-separated words out of `choices`; may be empty ("none") */
   SUSP_OPT_REALS   /* comma-separated reals within [min, max]; `count` of them (0: any) */
@@ -43,8 +43,12 @@ int susp_options_create(susp_ctx *ctx, const susp_opt_table *const *tables, int 
                         susp_options **opts);
 void susp_options_destroy(susp_options **opts);
 
-/* Read a case file (INI). Every key is checked; errors name file, line and key. */
+/* Read a case file (INI). Every key is checked; errors name file, line and key. The file must be
+ * a regular, non-empty file with a valid UTF-8 name and at least one key = value line. */
 int susp_options_read_file(susp_options *opts, const char *path);
+/* The same from an open stream (no file checks); `name` stands for the file in messages and as
+ * the source of the values (the folder of relative paths such as particles.file). */
+int susp_options_read_stream(susp_options *opts, FILE *f, const char *name);
 /* Apply "key=value" (from --set). */
 int susp_options_set_override(susp_options *opts, const char *assignment);
 /* Set key to value, giving the source for error messages (file may be NULL, line 0). */
@@ -71,6 +75,9 @@ int susp_options_list_has(const susp_options *opts, const char *key, const char 
 int susp_options_is_set(const susp_options *opts, const char *key);
 /* "file:line" or "--set" or "default" for the value's source. */
 const char *susp_options_source(const susp_options *opts, const char *key, char *buf, int len);
+
+/* The case file the key's value came from, or NULL (default or --set). */
+const char *susp_options_source_file(const susp_options *opts, const char *key);
 
 /* Raise an input error about key's value, citing where it was set (file:line). */
 int susp_options_error(const susp_options *opts, const char *key, const char *fmt, ...)
@@ -104,6 +111,11 @@ const char *susp_options_module(const susp_options *opts, const char *key);
  * `why` says what is active ("backend fcm"). With strict, such a key is SUSP_ERR_INPUT. */
 int susp_options_check_unused(const susp_options *opts, const char *const *active, int nactive,
                               const char *why, int strict);
+/* Number of keys whose name starts with prefix (NULL or "" = all). */
+int susp_options_count_prefix(const susp_options *opts, const char *prefix);
+/* Up to 5 keys or section names close to `word` (edit distance; "stpes" -> "time.steps"),
+ * written ", "-separated into buf; returns how many. */
+int susp_options_suggest(const susp_options *opts, const char *word, char *buf, int len);
 
 /* The context the store was created from. */
 susp_ctx *susp_options_ctx(const susp_options *opts);

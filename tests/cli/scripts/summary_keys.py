@@ -28,12 +28,13 @@ elif expect == "null" and d["min_gap"] is not None:
 elif expect == "number" and not isinstance(d["min_gap"], float):
     errors.append("diagnostics.min_gap = %r, expected a number" % d["min_gap"])
 t = s["timers"]
-solves, mob = s["solver"]["solves"], t["mobility"]["count"]
+MOB = "backend.mobility"  # the front end times every backend call (common/backend.h)
+solves, mob = s["solver"]["solves"], t[MOB]["count"]
 if solves <= 0 or solves != mob:
     errors.append("solver.solves = %d, mobility solves timed: %d" % (solves, mob))
-if t["step"]["seconds"] < t["mobility"]["seconds"]:
+if t["step"]["seconds"] < t[MOB]["seconds"]:
     errors.append("timers.step %.4g s < timers.mobility %.4g s"
-                  % (t["step"]["seconds"], t["mobility"]["seconds"]))
+                  % (t["step"]["seconds"], t[MOB]["seconds"]))
 for name in t:
     for twin in ("fcm." + name, "fcm.channel." + name[len("channel."):]):
         if twin != name and twin in t and (name.startswith("channel.") or "fcm." + name == twin):
@@ -43,4 +44,4 @@ if errors:
     print(json.dumps(s, indent=1))
     sys.exit(1)
 print("summary_keys: OK: min_gap %r, %d solves, step %.3g s >= mobility %.3g s"
-      % (d["min_gap"], solves, t["step"]["seconds"], t["mobility"]["seconds"]))
+      % (d["min_gap"], solves, t["step"]["seconds"], t[MOB]["seconds"]))
