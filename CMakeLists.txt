@@ -6,6 +6,7 @@ option(SUSP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" 
 option(SUSP_WERROR "Treat warnings as errors (CI sets this)" OFF)
 option(SUSP_OPENMP "Use OpenMP for thread-parallel loops" ON)
 option(SUSP_WITH_GMLS "Build the GMLS backend" ON)
+option(SUSP_WITH_TRILINOS "GMLS Stokes solver through Trilinos (Tpetra, Belos, Ifpack2, MueLu, Teko)" ON)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -46,6 +47,37 @@ if(SUSP_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS C)
 endif()
 find_program(SUSP_PYTHON /usr/bin/python3)
+
+# Trilinos (the GMLS Stokes solver): C++ only for the bridge gmls/trilinos_bridge.cpp. C++17
+# without GNU extensions (Debian's KokkosConfig complains otherwise); found as a CONFIG package
+# and optional: without it FCM and the GMLS operator core still build.
+set(SUSP_GMLS_STOKES OFF)
+set(SUSP_NO_TRILINOS_HINT "the GMLS Stokes solver needs Trilinos 13.2: run scripts/setup-deps.sh \
+(apt-get install libtrilinos-{tpetra,belos,ifpack2,muelu,teko,...}-dev libscotch-dev \
+libptscotch-dev, see docs/gmls_solvers.md) and reconfigure with -DSUSP_WITH_TRILINOS=ON")
+if(SUSP_WITH_GMLS AND SUSP_WITH_TRILINOS)
+  enable_language(CXX)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  find_package(Trilinos CONFIG COMPONENTS Tpetra Belos OPTIONAL_COMPONENTS Ifpack2 MueLu Teko)
+  set(_missing)
+  foreach(pkg Ifpack2 MueLu Teko)
+    if(NOT Trilinos_${pkg}_FOUND)
+      list(APPEND _missing ${pkg})
+    endif()
+  endforeach()
+  if(Trilinos_FOUND AND NOT _missing)
+    set(SUSP_GMLS_STOKES ON)
+    message(STATUS "Trilinos ${Trilinos_VERSION} found: GMLS Stokes solver on")
+  elseif(Trilinos_FOUND)
+    message(WARNING "Trilinos ${Trilinos_VERSION} lacks ${_missing}: building FCM and the GMLS operator core only; ${SUSP_NO_TRILINOS_HINT}")
+  else()
+    message(WARNING "Trilinos not found: building FCM and the GMLS operator core only; ${SUSP_NO_TRILINOS_HINT}")
+  endif()
+elseif(SUSP_WITH_GMLS)
+  message(STATUS "SUSP_WITH_TRILINOS=OFF: GMLS Stokes solver off; ${SUSP_NO_TRILINOS_HINT}")
+endif()
 
 # ---- version information baked into the binary -----------------------------
 execute_process(COMMAND git rev-parse --short=12 HEAD

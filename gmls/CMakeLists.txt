@@ -8,6 +8,29 @@ if(SUSP_GMLS_SOURCES)
   target_compile_definitions(susp_gmls PUBLIC SUSP_HAVE_GMLS=1)
 endif()
 
+# The Trilinos bridge: the one C++ translation unit (C API in trilinos_bridge.h). Trilinos'
+# imported targets carry no include directories, so they are added here, as SYSTEM includes
+# (their headers' warnings are not ours and would break -Werror).
+if(TARGET susp_gmls AND SUSP_GMLS_STOKES)
+  add_library(susp_trilinos_bridge STATIC ${CMAKE_CURRENT_SOURCE_DIR}/trilinos_bridge.cpp)
+  target_compile_features(susp_trilinos_bridge PRIVATE cxx_std_17)
+  target_include_directories(susp_trilinos_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(susp_trilinos_bridge SYSTEM PRIVATE ${Trilinos_INCLUDE_DIRS}
+                             ${Trilinos_TPL_INCLUDE_DIRS})
+  # -Wshadow and -Wpedantic are kept; -Wstrict-prototypes / -Wvla are C-only flags.
+  target_compile_options(susp_trilinos_bridge PRIVATE -Wall -Wextra -Wpedantic -Wshadow
+                         $<$<BOOL:${SUSP_WERROR}>:-Werror>)
+  # OpenMPI's deprecated C++ bindings are not wanted (MPI is used through its C API).
+  target_compile_definitions(susp_trilinos_bridge PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  target_link_libraries(susp_trilinos_bridge PUBLIC susp_common PRIVATE ${Trilinos_LIBRARIES}
+                        ${Trilinos_TPL_LIBRARIES})
+  target_link_libraries(susp_gmls PUBLIC susp_trilinos_bridge)
+  target_compile_definitions(susp_gmls PUBLIC SUSP_HAVE_TRILINOS=1)
+  target_compile_definitions(susp_trilinos_bridge PUBLIC SUSP_HAVE_TRILINOS=1)
+elseif(TARGET susp_gmls)
+  message(STATUS "GMLS: operator core only (no Stokes solver): ${SUSP_NO_TRILINOS_HINT}")
+endif()
+
 # Benchmark program (scripts/bench_gmls runs it); not part of the library.
 if(TARGET susp_gmls)
   add_executable(bench_gmls ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_gmls.c)

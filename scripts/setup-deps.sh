@@ -11,6 +11,21 @@ packages=(
   liblapacke-dev libopenblas-dev
   libinih-dev libjansson-dev libcmocka-dev
   python3-numpy python3-h5py python3-matplotlib python3-meshio
+  # Trilinos 13.2 for the GMLS Stokes solver (gmls/trilinos_bridge.cpp). The -dev packages do
+  # not depend on each other: the whole set is listed (DEPENDENCIES.md). Tpetra + Belos:
+  libtrilinos-tpetra-dev libtrilinos-belos-dev libtrilinos-teuchos-dev libtrilinos-kokkos-dev
+  libtrilinos-kokkos-kernels-dev libtrilinos-epetra-dev libtrilinos-epetraext-dev
+  libtrilinos-triutils-dev libtrilinos-rtop-dev libtrilinos-thyra-dev libtrilinos-xpetra-dev
+  libtrilinos-aztecoo-dev
+  # Ifpack2, MueLu, Teko and what their CMake configs include (without the last ten,
+  # find_package(Trilinos) fails: MueLuConfig/TekoConfig include Stratimikos, ML, Intrepid2...):
+  libtrilinos-ifpack2-dev libtrilinos-muelu-dev libtrilinos-teko-dev libtrilinos-amesos2-dev
+  libtrilinos-shylu-dev libtrilinos-trilinosss-dev libtrilinos-zoltan-dev libtrilinos-zoltan2-dev
+  libtrilinos-amesos-dev libtrilinos-anasazi-dev libtrilinos-galeri-dev libtrilinos-ifpack-dev
+  libtrilinos-intrepid2-dev libtrilinos-isorropia-dev libtrilinos-ml-dev libtrilinos-sacado-dev
+  libtrilinos-shards-dev libtrilinos-stratimikos-dev
+  # ... and for linking them (not pulled in even by trilinos-all-dev):
+  libscotch-dev libptscotch-dev
 )
 
 missing=()

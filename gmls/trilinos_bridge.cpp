@@ -1,0 +1,782 @@
+// Trilinos bridge (see trilinos_bridge.h): the one C++ translation unit of susp.
+//
+// Everything Trilinos throws is caught in the extern "C" functions below and becomes a susp
+// error code with the exception's message; no exception crosses into C.
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <BelosBlockGmresSolMgr.hpp>
+#include <BelosLinearProblem.hpp>
+#include <BelosPseudoBlockCGSolMgr.hpp>
+#include <BelosPseudoBlockGmresSolMgr.hpp>
+#include <BelosTpetraAdapter.hpp>
+#include <Ifpack2_Factory.hpp>
+#include <MueLu_CreateTpetraPreconditioner.hpp>
+#include <Teko_BlockInvDiagonalStrategy.hpp>
+#include <Teko_BlockedTpetraOperator.hpp>
+#include <Teko_GaussSeidelPreconditionerFactory.hpp>
+#include <Teko_InverseFactory.hpp>
+#include <Teko_JacobiPreconditionerFactory.hpp>
+#include <Teko_SIMPLEPreconditionerFactory.hpp>
+#include <Teko_TpetraBlockPreconditioner.hpp>
+#include <Teko_TpetraHelpers.hpp>
+#include <Teko_Utilities.hpp>
+#include <Teuchos_DefaultMpiComm.hpp>
+#include <Teuchos_ParameterList.hpp>
+#include <Thyra_TpetraLinearOp.hpp>
+#include <Thyra_TpetraVectorSpace.hpp>
+#include <Tpetra_Core.hpp>
+#include <Tpetra_CrsMatrix.hpp>
+#include <Tpetra_MultiVector.hpp>
+
+extern "C" {
+#include "trilinos_bridge.h"
+}
+
+namespace {
+
+// The types Debian's Trilinos 13.2 instantiated (DEPENDENCIES.md): anything else would
+// instantiate the templates here.
+using SC = double;
+using LO = int;
+using GO = long long;
+using NO = Tpetra::Map<LO, GO>::node_type;
+using map_type = Tpetra::Map<LO, GO, NO>;
+using crs_type = Tpetra::CrsMatrix<SC, LO, GO, NO>;
+using mv_type = Tpetra::MultiVector<SC, LO, GO, NO>;
+using op_type = Tpetra::Operator<SC, LO, GO, NO>;
+using row_type = Tpetra::RowMatrix<SC, LO, GO, NO>;
+using problem_type = Belos::LinearProblem<SC, mv_type, op_type>;
+using belos_solver = Belos::SolverManager<SC, mv_type, op_type>;
+using Teuchos::RCP;
+using Teuchos::rcp;
+
+static_assert(std::is_same<GO, Teko::GO>::value, "Teko's global ordinal must be long long");
+static_assert(std::is_same<NO, Teko::NT>::value, "Teko's node must be Tpetra's default");
+
+} // namespace
+
+struct susp_tri_env {
+  susp_ctx *ctx;
+  RCP<const Teuchos::Comm<int>> comm;
+  int owns_tpetra; // 1: this environment called Tpetra::initialize
+  int live;        // matrices and solvers created from it and not yet destroyed
+};
+
+struct susp_tri_matrix {
+  susp_tri_env *env;
+  RCP<const map_type> map;
+  RCP<crs_type> A;
+  long long row_begin;
+  int nrows;
+};
+
+struct susp_tri_solver {
+  susp_tri_matrix *A;
+  susp_tri_solver_params p;
+  std::vector<GO> block_gids[2]; // Teko: this rank's global rows of each block
+  RCP<op_type> prec;             // NULL: none
+  double setup_seconds;
+  std::vector<int> hist_iter; // history of the last solve
+  std::vector<double> hist;
+};
+
+namespace {
+
+// Raise a susp error from a caught exception (the message is Trilinos' own, first 400 chars:
+// Teuchos messages are long and carry file/line of the throw).
+int raise_exception(susp_ctx *ctx, int code, const char *func, const char *what) {
+  std::string msg(what ? what : "unknown exception");
+  if (msg.size() > 400) msg = msg.substr(0, 400) + " ...";
+  return susp_error_raise(ctx, code, __FILE__, __LINE__, func, "Trilinos: %s", msg.c_str());
+}
+
+// Run f; turn any exception into a susp error code in ctx.
+template <class F> int guarded(susp_ctx *ctx, const char *func, F &&f) {
+  try {
+    return f();
+  } catch (const std::bad_alloc &e) {
+    return raise_exception(ctx, SUSP_ERR_MEMORY, func, e.what());
+  } catch (const std::exception &e) {
+    return raise_exception(ctx, SUSP_ERR_SYSTEM, func, e.what());
+  } catch (...) {
+    return raise_exception(ctx, SUSP_ERR_SYSTEM, func, "non-standard exception");
+  }
+}
+
+// Check the CSR rows of this rank and that the ranks tile [0, nglobal) in order. Collective:
+// every rank learns whether any rank's rows were bad (so all return the same code).
+int csr_check(susp_tri_env *env, const susp_tri_csr *c) {
+  susp_ctx *ctx = env->ctx;
+  MPI_Comm comm = susp_ctx_comm(ctx);
+  char why[300] = "";
+  if (!c || c->nrows < 0 || c->nglobal < 0 || c->row_begin < 0 ||
+      c->row_begin + c->nrows > c->nglobal)
+    snprintf(why, sizeof why, "rows [%lld, %lld) do not lie in [0, %lld)", c ? c->row_begin : -1,
+             c ? c->row_begin + c->nrows : -1, c ? c->nglobal : -1);
+  else if (c->nrows > 0 && (!c->rowptr || !c->col || !c->val))
+    snprintf(why, sizeof why, "NULL rowptr, col or val with %d rows", c->nrows);
+  else if (c->nrows > 0 && c->rowptr[0] != 0)
+    snprintf(why, sizeof why, "rowptr[0] = %lld, not 0", c->rowptr[0]);
+  for (int i = 0; !why[0] && i < c->nrows; i++) {
+    if (c->rowptr[i + 1] < c->rowptr[i]) {
+      snprintf(why, sizeof why, "rowptr decreases at local row %d (global %lld)", i,
+               c->row_begin + i);
+      break;
+    }
+    for (long long k = c->rowptr[i]; k < c->rowptr[i + 1]; k++) {
+      if (c->col[k] < 0 || c->col[k] >= c->nglobal) {
+        snprintf(why, sizeof why, "row %lld: column index %lld out of range [0, %lld)",
+                 c->row_begin + i, c->col[k], c->nglobal);
+        break;
+      }
+      if (!std::isfinite(c->val[k])) {
+        snprintf(why, sizeof why, "row %lld, column %lld: value %g is not finite", c->row_begin + i,
+                 c->col[k], c->val[k]);
+        break;
+      }
+    }
+  }
+  // Tiling: the exclusive prefix sum of nrows must be row_begin; the total must be nglobal.
+  long long mine[2] = {why[0] ? 1 : 0, c ? (long long)c->nrows : 0}, scan = 0, total[2] = {0, 0};
+  SUSP_CALL_MPI(ctx, MPI_Exscan(&mine[1], &scan, 1, MPI_LONG_LONG, MPI_SUM, comm));
+  if (susp_ctx_rank(ctx) == 0) scan = 0;
+  if (!why[0] && scan != c->row_begin)
+    snprintf(why, sizeof why, "row_begin = %lld but the ranks before own %lld rows", c->row_begin,
+             scan);
+  mine[0] = why[0] ? 1 : 0;
+  SUSP_CALL_MPI(ctx, MPI_Allreduce(mine, total, 2, MPI_LONG_LONG, MPI_SUM, comm));
+  if (!why[0] && total[1] != c->nglobal)
+    snprintf(why, sizeof why, "the ranks own %lld rows in all, nglobal = %lld", total[1],
+             c->nglobal);
+  long long bad_local = why[0] ? 1 : 0, bad_any = 0;
+  SUSP_CALL_MPI(ctx, MPI_Allreduce(&bad_local, &bad_any, 1, MPI_LONG_LONG, MPI_MAX, comm));
+  if (why[0])
+    return susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                            "CSR rows on rank %d: %s", susp_ctx_rank(ctx), why);
+  SUSP_CHECK(ctx, !bad_any, SUSP_ERR_INPUT, "CSR rows are invalid on another rank");
+  return SUSP_OK;
+}
+
+void fill_values(crs_type &A, const susp_tri_csr *c) {
+  for (int i = 0; i < c->nrows; i++) {
+    const long long k0 = c->rowptr[i], n = c->rowptr[i + 1] - k0;
+    if (n == 0) continue;
+    Teuchos::ArrayView<const GO> cols(c->col + k0, (Teuchos::Ordinal)n);
+    Teuchos::ArrayView<const SC> vals(c->val + k0, (Teuchos::Ordinal)n);
+    A.insertGlobalValues(c->row_begin + i, cols, vals);
+  }
+}
+
+// ---- preconditioners ----------------------------------------------------------------------
+
+Teuchos::ParameterList ifpack2_params(const susp_tri_solver_params &p, susp_tri_precond kind) {
+  Teuchos::ParameterList pl;
+  switch (kind) {
+  case SUSP_TRI_PREC_JACOBI:
+  case SUSP_TRI_PREC_SGS:
+    pl.set("relaxation: type", kind == SUSP_TRI_PREC_JACOBI ? "Jacobi" : "Symmetric Gauss-Seidel");
+    pl.set("relaxation: sweeps", p.relax_sweeps);
+    pl.set("relaxation: damping factor", p.relax_damping);
+    break;
+  case SUSP_TRI_PREC_CHEBYSHEV:
+    pl.set("chebyshev: degree", p.chebyshev_degree);
+    break;
+  case SUSP_TRI_PREC_ILUT:
+    pl.set("fact: ilut level-of-fill", p.ilut_fill);
+    pl.set("fact: drop tolerance", p.ilut_drop);
+    break;
+  case SUSP_TRI_PREC_RILUK:
+    pl.set("fact: iluk level-of-fill", p.riluk_level);
+    break;
+  default:
+    break;
+  }
+  return pl;
+}
+
+const char *ifpack2_name(susp_tri_precond kind) {
+  switch (kind) {
+  case SUSP_TRI_PREC_JACOBI:
+  case SUSP_TRI_PREC_SGS:
+    return "RELAXATION";
+  case SUSP_TRI_PREC_CHEBYSHEV:
+    return "CHEBYSHEV";
+  case SUSP_TRI_PREC_ILUT:
+    return "ILUT";
+  case SUSP_TRI_PREC_RILUK:
+    return "RILUK";
+  default:
+    return "";
+  }
+}
+
+RCP<op_type> build_ifpack2(const RCP<const crs_type> &A, const susp_tri_solver_params &p,
+                           susp_tri_precond kind) {
+  RCP<Ifpack2::Preconditioner<SC, LO, GO, NO>> M =
+      Ifpack2::Factory::create<row_type>(ifpack2_name(kind), A);
+  Teuchos::ParameterList pl = ifpack2_params(p, kind);
+  M->setParameters(pl);
+  M->initialize();
+  M->compute();
+  return M;
+}
+
+// MueLu smoothed aggregation. Amesos2's KLU2 (MueLu's default coarse solve) is wrong on more
+// than one rank on Debian's 13.2 (DEPENDENCIES.md): there the coarse level gets symmetric
+// Gauss-Seidel sweeps instead. Repartitioning is off (no Zoltan2 rebalancing needed at our
+// sizes, and it would make 1 and 2 ranks take different paths).
+RCP<op_type> build_muelu(const RCP<crs_type> &A, const susp_tri_solver_params &p, int nranks) {
+  Teuchos::ParameterList pl;
+  pl.set("verbosity", "none");
+  pl.set("multigrid algorithm", "sa");
+  pl.set("coarse: max size", p.muelu_coarse_max);
+  pl.set("repartition: enable", false);
+  Teuchos::ParameterList sm;
+  if (p.muelu_smoother == SUSP_TRI_SMOOTH_CHEBYSHEV) {
+    pl.set("smoother: type", "CHEBYSHEV");
+    sm.set("chebyshev: degree", p.chebyshev_degree);
+  } else {
+    pl.set("smoother: type", "RELAXATION");
+    sm.set("relaxation: type",
+           p.muelu_smoother == SUSP_TRI_SMOOTH_JACOBI ? "Jacobi" : "Symmetric Gauss-Seidel");
+    sm.set("relaxation: sweeps", p.relax_sweeps);
+    sm.set("relaxation: damping factor",
+           p.muelu_smoother == SUSP_TRI_SMOOTH_JACOBI ? 2.0 / 3.0 : p.relax_damping);
+  }
+  pl.set("smoother: params", sm);
+  if (nranks > 1) {
+    pl.set("coarse: type", "RELAXATION");
+    Teuchos::ParameterList cp;
+    cp.set("relaxation: type", "Symmetric Gauss-Seidel");
+    cp.set("relaxation: sweeps", 4);
+    pl.set("coarse: params", cp);
+  }
+  RCP<op_type> Aop = A;
+  RCP<MueLu::TpetraOperator<SC, LO, GO, NO>> M = MueLu::CreateTpetraPreconditioner(Aop, pl);
+  return M;
+}
+
+// A Teko inverse factory for one diagonal block: Ifpack2 ILUT / RILUK or MueLu SA on the
+// block's Tpetra CrsMatrix (s M with a scalar s and no transpose, as Teko hands it over).
+class BlockInverseFactory : public Teko::InverseFactory {
+public:
+  BlockInverseFactory(const susp_tri_solver_params &p, susp_tri_block_inverse kind, int nranks)
+      : p_(p), kind_(kind), nranks_(nranks) {}
+
+  Teko::InverseLinearOp buildInverse(const Teko::LinearOp &op) const override {
+    SC scalar = 1.0;
+    bool transp = false;
+    RCP<const crs_type> M = Teko::TpetraHelpers::getTpetraCrsMatrix(op, &scalar, &transp);
+    TEUCHOS_TEST_FOR_EXCEPTION(transp, std::runtime_error,
+                               "susp Teko block inverse: transposed block");
+    TEUCHOS_TEST_FOR_EXCEPTION(scalar == 0.0, std::runtime_error,
+                               "susp Teko block inverse: zero-scaled block");
+    RCP<op_type> inv;
+    if (kind_ == SUSP_TRI_BLOCK_MUELU)
+      inv = build_muelu(Teuchos::rcp_const_cast<crs_type>(M), p_, nranks_);
+    else
+      inv = build_ifpack2(M, p_,
+                          kind_ == SUSP_TRI_BLOCK_RILUK ? SUSP_TRI_PREC_RILUK : SUSP_TRI_PREC_ILUT);
+    RCP<Thyra::LinearOpBase<SC>> thy = Thyra::tpetraLinearOp<SC, LO, GO, NO>(
+        Thyra::tpetraVectorSpace<SC, LO, GO, NO>(inv->getRangeMap()),
+        Thyra::tpetraVectorSpace<SC, LO, GO, NO>(inv->getDomainMap()), inv);
+    // (s M)^-1 = M^-1 / s
+    if (scalar != 1.0)
+      return Teuchos::rcp_const_cast<Thyra::LinearOpBase<SC>>(
+          Thyra::scale<SC>(1.0 / scalar, thy).getConst());
+    return thy;
+  }
+  void rebuildInverse(const Teko::LinearOp &source, Teko::InverseLinearOp &dest) const override {
+    dest = buildInverse(source);
+  }
+  RCP<const Teuchos::ParameterList> getParameterList() const override {
+    return Teuchos::null;
+  }
+  std::string toString() const override {
+    return kind_ == SUSP_TRI_BLOCK_MUELU   ? "susp MueLu SA block inverse"
+           : kind_ == SUSP_TRI_BLOCK_RILUK ? "susp Ifpack2 RILUK block inverse"
+                                           : "susp Ifpack2 ILUT block inverse";
+  }
+
+private:
+  susp_tri_solver_params p_;
+  susp_tri_block_inverse kind_;
+  int nranks_;
+};
+
+RCP<op_type> build_teko(susp_tri_solver *s) {
+  const int nranks = s->A->env->comm->getSize();
+  std::vector<std::vector<GO>> vars = {s->block_gids[0], s->block_gids[1]};
+  RCP<Teko::TpetraHelpers::BlockedTpetraOperator> blocked =
+      rcp(new Teko::TpetraHelpers::BlockedTpetraOperator(vars, s->A->A));
+  RCP<Teko::InverseFactory> inv_u =
+      rcp(new BlockInverseFactory(s->p, s->p.teko_velocity_inverse, nranks));
+  RCP<Teko::InverseFactory> inv_p =
+      rcp(new BlockInverseFactory(s->p, s->p.teko_pressure_inverse, nranks));
+  RCP<Teko::PreconditionerFactory> factory;
+  if (s->p.teko_type == SUSP_TRI_TEKO_SIMPLE) {
+    factory = rcp(new Teko::NS::SIMPLEPreconditionerFactory(inv_u, inv_p, s->p.teko_simple_alpha));
+  } else {
+    std::vector<RCP<Teko::InverseFactory>> invs = {inv_u, inv_p};
+    RCP<const Teko::BlockInvDiagonalStrategy> diag = rcp(new Teko::InvFactoryDiagStrategy(invs));
+    if (s->p.teko_type == SUSP_TRI_TEKO_JACOBI)
+      factory = rcp(new Teko::JacobiPreconditionerFactory(diag));
+    else
+      factory = rcp(new Teko::GaussSeidelPreconditionerFactory(Teko::GS_UseLowerTriangle, diag));
+  }
+  RCP<Teko::TpetraHelpers::TpetraBlockPreconditioner> M =
+      rcp(new Teko::TpetraHelpers::TpetraBlockPreconditioner(factory));
+  M->buildPreconditioner(blocked);
+  return M;
+}
+
+int build_precond(susp_tri_solver *s) {
+  const susp_tri_precond kind = s->p.precond;
+  const double t0 = MPI_Wtime();
+  switch (kind) {
+  case SUSP_TRI_PREC_NONE:
+    s->prec = Teuchos::null;
+    break;
+  case SUSP_TRI_PREC_JACOBI:
+  case SUSP_TRI_PREC_SGS:
+  case SUSP_TRI_PREC_CHEBYSHEV:
+  case SUSP_TRI_PREC_ILUT:
+  case SUSP_TRI_PREC_RILUK:
+    s->prec = build_ifpack2(s->A->A, s->p, kind);
+    break;
+  case SUSP_TRI_PREC_MUELU:
+    s->prec = build_muelu(s->A->A, s->p, s->A->env->comm->getSize());
+    break;
+  case SUSP_TRI_PREC_TEKO:
+    s->prec = build_teko(s);
+    break;
+  }
+  s->setup_seconds = MPI_Wtime() - t0;
+  return SUSP_OK;
+}
+
+// Belos' "Brief" status output, one line per check: "Iter  12, [ 1] :    1.234567e-05" (one
+// "[k] :" per right-hand side, continuation lines without "Iter"). Parsed into the history:
+// iteration number and the largest residual over the right-hand sides.
+void parse_history(const std::string &text, std::vector<int> &iters, std::vector<double> &res) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    size_t bracket = line.find("] :");
+    if (bracket == std::string::npos) continue;
+    size_t it = line.find("Iter ");
+    const char *num = line.c_str() + bracket + 3;
+    char *end = nullptr;
+    double v = std::strtod(num, &end);
+    if (end == num) continue; // "---": the test was not evaluated
+    if (it != std::string::npos) {
+      int k = std::atoi(line.c_str() + it + 5);
+      if (!iters.empty() && iters.back() == k) {
+        res.back() = v; // the final check is printed twice
+      } else {
+        iters.push_back(k);
+        res.push_back(v);
+      }
+    } else if (!res.empty()) {
+      res.back() = std::max(res.back(), v);
+    }
+  }
+}
+
+// Share the history parsed on the rank that has it (Belos prints on MPI_COMM_WORLD rank 0
+// only) with every rank of the run's communicator.
+int share_history(susp_tri_solver *s) {
+  susp_ctx *ctx = s->A->env->ctx;
+  MPI_Comm comm = susp_ctx_comm(ctx);
+  struct {
+    int n, rank;
+  } mine = {(int)s->hist.size(), susp_ctx_rank(ctx)}, best = {0, 0};
+  SUSP_CALL_MPI(ctx, MPI_Allreduce(&mine, &best, 1, MPI_2INT, MPI_MAXLOC, comm));
+  s->hist.resize((size_t)best.n);
+  s->hist_iter.resize((size_t)best.n);
+  if (best.n > 0) {
+    SUSP_CALL_MPI(ctx, MPI_Bcast(s->hist.data(), best.n, MPI_DOUBLE, best.rank, comm));
+    SUSP_CALL_MPI(ctx, MPI_Bcast(s->hist_iter.data(), best.n, MPI_INT, best.rank, comm));
+  }
+  return SUSP_OK;
+}
+
+// Copy [nvec][nrows] C data into a Tpetra MultiVector and back (column k = vector k).
+void mv_from_c(mv_type &X, const double *x, int nrows) {
+  auto h = X.getLocalViewHost(Tpetra::Access::OverwriteAll);
+  for (size_t k = 0; k < X.getNumVectors(); k++)
+    for (int i = 0; i < nrows; i++)
+      h(i, k) = x[k * (size_t)nrows + i];
+}
+void mv_to_c(const mv_type &X, double *x, int nrows) {
+  auto h = X.getLocalViewHost(Tpetra::Access::ReadOnly);
+  for (size_t k = 0; k < X.getNumVectors(); k++)
+    for (int i = 0; i < nrows; i++)
+      x[k * (size_t)nrows + i] = h(i, k);
+}
+
+} // namespace
+
+// ---- C API --------------------------------------------------------------------------------
+
+extern "C" {
+
+void susp_tri_solver_params_default(susp_tri_solver_params *p) {
+  std::memset(p, 0, sizeof *p);
+  p->krylov = SUSP_TRI_GMRES;
+  p->precond = SUSP_TRI_PREC_NONE;
+  p->tol = 1e-8;
+  p->max_iterations = 1000;
+  p->restart = 50;
+  p->ilut_fill = 2.0;
+  p->ilut_drop = 0.0;
+  p->riluk_level = 0;
+  p->chebyshev_degree = 3;
+  p->relax_sweeps = 1;
+  p->relax_damping = 1.0;
+  p->muelu_smoother = SUSP_TRI_SMOOTH_SGS;
+  p->muelu_coarse_max = 500;
+  p->teko_type = SUSP_TRI_TEKO_GAUSS_SEIDEL;
+  p->teko_velocity_inverse = SUSP_TRI_BLOCK_ILUT;
+  p->teko_pressure_inverse = SUSP_TRI_BLOCK_ILUT;
+  p->teko_simple_alpha = 0.9;
+  p->keep_history = 1;
+}
+
+const char *susp_tri_krylov_name(susp_tri_krylov k) {
+  switch (k) {
+  case SUSP_TRI_GMRES:
+    return "gmres";
+  case SUSP_TRI_BLOCK_GMRES:
+    return "block_gmres";
+  case SUSP_TRI_CG:
+    return "cg";
+  }
+  return "?";
+}
+
+const char *susp_tri_precond_name(susp_tri_precond p) {
+  static const char *const names[] = {"none", "jacobi", "sgs",   "chebyshev",
+                                      "ilut", "riluk",  "muelu", "teko"};
+  return (int)p >= 0 && (int)p < 8 ? names[p] : "?";
+}
+
+int susp_tri_precond_is_symmetric(susp_tri_precond p) {
+  return p == SUSP_TRI_PREC_NONE || p == SUSP_TRI_PREC_JACOBI || p == SUSP_TRI_PREC_SGS ||
+         p == SUSP_TRI_PREC_CHEBYSHEV || p == SUSP_TRI_PREC_MUELU;
+}
+
+int susp_tri_env_create(susp_ctx *ctx, susp_tri_env **env) {
+  *env = nullptr;
+  int mpi_on = 0;
+  MPI_Initialized(&mpi_on);
+  SUSP_CHECK(ctx, mpi_on, SUSP_ERR_INTERNAL, "susp_tri_env_create called before MPI_Init");
+  return guarded(ctx, __func__, [&]() -> int {
+    std::unique_ptr<susp_tri_env> e(new susp_tri_env());
+    e->ctx = ctx;
+    // The context's own (duplicated) communicator; Teuchos does not free it.
+    e->comm = rcp(new Teuchos::MpiComm<int>(Teuchos::opaqueWrapper(susp_ctx_comm(ctx))));
+    if (!Tpetra::isInitialized()) {
+      int argc = 0;
+      char **argv = nullptr;
+      Tpetra::initialize(&argc, &argv, e->comm);
+      e->owns_tpetra = 1;
+    }
+    *env = e.release();
+    return SUSP_OK;
+  });
+}
+
+void susp_tri_env_destroy(susp_tri_env **env) {
+  if (!env || !*env) return;
+  susp_tri_env *e = *env;
+  if (e->live > 0) {
+    // A programming error: finalising Kokkos under live views would crash later.
+    susp_log_warn(e->ctx,
+                  "trilinos: environment destroyed with %d live objects; Tpetra is "
+                  "left initialised",
+                  e->live);
+  } else if (e->owns_tpetra) {
+    try {
+      Tpetra::finalize();
+    } catch (const std::exception &ex) {
+      susp_log_warn(e->ctx, "trilinos: Tpetra::finalize threw: %s", ex.what());
+    }
+  }
+  e->comm = Teuchos::null;
+  delete e;
+  *env = nullptr;
+}
+
+int susp_tri_matrix_create(susp_tri_env *env, const susp_tri_csr *csr, susp_tri_matrix **A) {
+  *A = nullptr;
+  susp_ctx *ctx = env->ctx;
+  SUSP_CALL(ctx, csr_check(env, csr));
+  return guarded(ctx, __func__, [&]() -> int {
+    std::unique_ptr<susp_tri_matrix> m(new susp_tri_matrix());
+    m->env = env;
+    m->row_begin = csr->row_begin;
+    m->nrows = csr->nrows;
+    // Contiguous map with this rank's count: rows row_begin.. (checked to tile in rank order).
+    m->map = rcp(
+        new map_type((Tpetra::global_size_t)csr->nglobal, (size_t)csr->nrows, (GO)0, env->comm));
+    SUSP_CHECK(ctx, csr->nrows == 0 || m->map->getMinGlobalIndex() == csr->row_begin,
+               SUSP_ERR_INTERNAL, "Tpetra map starts at %lld, rows at %lld",
+               (long long)m->map->getMinGlobalIndex(), csr->row_begin);
+    std::vector<size_t> count((size_t)csr->nrows);
+    for (int i = 0; i < csr->nrows; i++)
+      count[i] = (size_t)(csr->rowptr[i + 1] - csr->rowptr[i]);
+    m->A = rcp(new crs_type(m->map, Teuchos::ArrayView<const size_t>(count.data(), count.size())));
+    fill_values(*m->A, csr);
+    m->A->fillComplete(m->map, m->map);
+    env->live++;
+    *A = m.release();
+    return SUSP_OK;
+  });
+}
+
+int susp_tri_matrix_update(susp_tri_matrix *A, const susp_tri_csr *csr) {
+  susp_ctx *ctx = A->env->ctx;
+  SUSP_CALL(ctx, csr_check(A->env, csr));
+  SUSP_CHECK(ctx, csr->row_begin == A->row_begin && csr->nrows == A->nrows, SUSP_ERR_INPUT,
+             "matrix update: rows [%lld, +%d) differ from the matrix's [%lld, +%d)", csr->row_begin,
+             csr->nrows, A->row_begin, A->nrows);
+  return guarded(ctx, __func__, [&]() -> int {
+    A->A->resumeFill();
+    A->A->setAllToScalar(0.0);
+    int bad_row = -1;
+    for (int i = 0; i < csr->nrows && bad_row < 0; i++) {
+      const long long k0 = csr->rowptr[i], n = csr->rowptr[i + 1] - k0;
+      if (n == 0) continue;
+      Teuchos::ArrayView<const GO> cols(csr->col + k0, (Teuchos::Ordinal)n);
+      Teuchos::ArrayView<const SC> vals(csr->val + k0, (Teuchos::Ordinal)n);
+      // sumInto: duplicates add up as in create; the count is of entries found.
+      if (A->A->sumIntoGlobalValues(csr->row_begin + i, cols, vals) != (LO)n) bad_row = i;
+    }
+    A->A->fillComplete(A->map, A->map);
+    int bad_any = 0, mine = bad_row >= 0;
+    SUSP_CALL_MPI(ctx, MPI_Allreduce(&mine, &bad_any, 1, MPI_INT, MPI_MAX, susp_ctx_comm(ctx)));
+    SUSP_CHECK(ctx, bad_row < 0, SUSP_ERR_INPUT,
+               "matrix update: row %lld has entries outside the matrix's pattern",
+               csr->row_begin + bad_row);
+    SUSP_CHECK(ctx, !bad_any, SUSP_ERR_INPUT,
+               "matrix update: entries outside the pattern on another rank");
+    return SUSP_OK;
+  });
+}
+
+int susp_tri_matrix_apply(susp_tri_matrix *A, int nvec, const double *x, double *y) {
+  susp_ctx *ctx = A->env->ctx;
+  SUSP_CHECK(ctx, nvec >= 1, SUSP_ERR_INPUT, "matrix apply: nvec = %d", nvec);
+  return guarded(ctx, __func__, [&]() -> int {
+    mv_type X(A->map, (size_t)nvec), Y(A->map, (size_t)nvec);
+    mv_from_c(X, x, A->nrows);
+    A->A->apply(X, Y);
+    mv_to_c(Y, y, A->nrows);
+    return SUSP_OK;
+  });
+}
+
+long long susp_tri_matrix_nnz(const susp_tri_matrix *A) {
+  return (long long)A->A->getGlobalNumEntries();
+}
+
+void susp_tri_matrix_destroy(susp_tri_matrix **A) {
+  if (!A || !*A) return;
+  (*A)->env->live--;
+  delete *A; // releases the Tpetra objects (RCPs)
+  *A = nullptr;
+}
+
+int susp_tri_solver_create(susp_tri_matrix *A, const susp_tri_solver_params *p, const int *block,
+                           susp_tri_solver **solver) {
+  *solver = nullptr;
+  susp_ctx *ctx = A->env->ctx;
+  SUSP_CHECK(ctx, p->tol > 0 && p->tol < 1, SUSP_ERR_INPUT, "solver tol = %g not in (0, 1)",
+             p->tol);
+  SUSP_CHECK(ctx, p->max_iterations >= 1 && p->restart >= 1, SUSP_ERR_INPUT,
+             "solver max_iterations = %d, restart = %d must be >= 1", p->max_iterations,
+             p->restart);
+  SUSP_CHECK(ctx, p->krylov != SUSP_TRI_CG || susp_tri_precond_is_symmetric(p->precond),
+             SUSP_ERR_INPUT,
+             "CG needs a symmetric preconditioner (none, jacobi, sgs, chebyshev, muelu), not %s",
+             susp_tri_precond_name(p->precond));
+  SUSP_CHECK(ctx, p->precond != SUSP_TRI_PREC_TEKO || block, SUSP_ERR_INPUT,
+             "the Teko block preconditioner needs the block partition of the unknowns");
+  if (p->precond == SUSP_TRI_PREC_TEKO) {
+    long long bad = -1, counts[2] = {0, 0}, total[2] = {0, 0};
+    for (int i = 0; i < A->nrows && bad < 0; i++)
+      if (block[i] != 0 && block[i] != 1)
+        bad = i;
+      else
+        counts[block[i]]++;
+    SUSP_CHECK(ctx, bad < 0, SUSP_ERR_INPUT, "block partition: row %lld has block %d (0 or 1)",
+               A->row_begin + bad, block[bad]);
+    SUSP_CALL_MPI(ctx, MPI_Allreduce(counts, total, 2, MPI_LONG_LONG, MPI_SUM, susp_ctx_comm(ctx)));
+    SUSP_CHECK(ctx, total[0] > 0 && total[1] > 0, SUSP_ERR_INPUT,
+               "block partition: %lld velocity and %lld pressure rows (both must be > 0)", total[0],
+               total[1]);
+  }
+  return guarded(ctx, __func__, [&]() -> int {
+    std::unique_ptr<susp_tri_solver> s(new susp_tri_solver());
+    s->A = A;
+    s->p = *p;
+    if (p->precond == SUSP_TRI_PREC_TEKO)
+      for (int i = 0; i < A->nrows; i++)
+        s->block_gids[block[i]].push_back(A->row_begin + i);
+    SUSP_CALL(ctx, build_precond(s.get()));
+    A->env->live++;
+    *solver = s.release();
+    return SUSP_OK;
+  });
+}
+
+int susp_tri_solver_rebuild(susp_tri_solver *solver) {
+  susp_ctx *ctx = solver->A->env->ctx;
+  return guarded(ctx, __func__, [&]() -> int { return build_precond(solver); });
+}
+
+int susp_tri_solver_solve(susp_tri_solver *s, int nrhs, const double *b, double *x,
+                          susp_tri_result *res) {
+  susp_ctx *ctx = s->A->env->ctx;
+  std::memset(res, 0, sizeof *res);
+  res->reason = SUSP_SOLVER_NOT_RUN;
+  SUSP_CHECK(ctx, nrhs >= 1, SUSP_ERR_INPUT, "solve: nrhs = %d", nrhs);
+  s->hist.clear();
+  s->hist_iter.clear();
+  int rc = guarded(ctx, __func__, [&]() -> int {
+    const int n = s->A->nrows;
+    const susp_tri_solver_params &p = s->p;
+    RCP<mv_type> X = rcp(new mv_type(s->A->map, (size_t)nrhs));
+    RCP<mv_type> B = rcp(new mv_type(s->A->map, (size_t)nrhs));
+    mv_from_c(*X, x, n);
+    mv_from_c(*B, b, n);
+    RCP<problem_type> problem = rcp(new problem_type(s->A->A, X, B));
+    if (s->prec != Teuchos::null) {
+      // GMRES: right preconditioning, so Belos' residual is the true one. CG applies the
+      // (symmetric) preconditioner the same way from either side; Belos takes it as left.
+      if (p.krylov == SUSP_TRI_CG)
+        problem->setLeftPrec(s->prec);
+      else
+        problem->setRightPrec(s->prec);
+    }
+    TEUCHOS_TEST_FOR_EXCEPTION(!problem->setProblem(), std::runtime_error,
+                               "Belos::LinearProblem::setProblem failed");
+    RCP<std::ostringstream> out = rcp(new std::ostringstream());
+    RCP<Teuchos::ParameterList> pl = rcp(new Teuchos::ParameterList());
+    pl->set("Convergence Tolerance", p.tol);
+    pl->set("Maximum Iterations", p.max_iterations);
+    pl->set("Implicit Residual Scaling", "Norm of Initial Residual");
+    if (p.krylov != SUSP_TRI_CG) {
+      pl->set("Num Blocks", p.restart);
+      pl->set("Maximum Restarts", p.max_iterations / p.restart + 1);
+      pl->set("Explicit Residual Scaling", "Norm of Initial Residual");
+    }
+    if (p.krylov == SUSP_TRI_BLOCK_GMRES) pl->set("Block Size", nrhs);
+    if (p.keep_history) {
+      pl->set("Verbosity", Belos::Errors + Belos::Warnings + Belos::StatusTestDetails);
+      pl->set("Output Style", (int)Belos::Brief);
+      pl->set("Output Frequency", 1);
+      pl->set("Output Stream", Teuchos::rcp_static_cast<std::ostream>(out));
+    } else {
+      pl->set("Verbosity", (int)Belos::Errors);
+      pl->set("Output Stream", Teuchos::rcp_static_cast<std::ostream>(out));
+    }
+    RCP<belos_solver> solver;
+    switch (p.krylov) {
+    case SUSP_TRI_GMRES:
+      solver = rcp(new Belos::PseudoBlockGmresSolMgr<SC, mv_type, op_type>(problem, pl));
+      break;
+    case SUSP_TRI_BLOCK_GMRES:
+      solver = rcp(new Belos::BlockGmresSolMgr<SC, mv_type, op_type>(problem, pl));
+      break;
+    case SUSP_TRI_CG:
+      solver = rcp(new Belos::PseudoBlockCGSolMgr<SC, mv_type, op_type>(problem, pl));
+      break;
+    }
+    const double t0 = MPI_Wtime();
+    Belos::ReturnType ret = Belos::Unconverged;
+    std::string failure;
+    try {
+      ret = solver->solve();
+    } catch (const Belos::BelosError &e) {
+      // A Krylov breakdown (orthogonalisation failure, indefinite matrix in CG): an outcome,
+      // not an error of the caller. The iterate of the last good step is kept.
+      failure = e.what();
+    }
+    res->solve_seconds = MPI_Wtime() - t0;
+    res->iterations = solver->getNumIters();
+    try {
+      res->achieved_tol = solver->achievedTol();
+    } catch (const std::exception &) {
+      res->achieved_tol = -1.0;
+    }
+    // True residual ||b - A x|| / ||b|| per right-hand side, the largest reported.
+    mv_type R(s->A->map, (size_t)nrhs);
+    s->A->A->apply(*X, R);
+    R.update(1.0, *B, -1.0);
+    std::vector<SC> rn((size_t)nrhs), bn((size_t)nrhs);
+    R.norm2(Teuchos::ArrayView<SC>(rn.data(), nrhs));
+    B->norm2(Teuchos::ArrayView<SC>(bn.data(), nrhs));
+    double worst = 0.0;
+    bool finite = true;
+    for (int k = 0; k < nrhs; k++) {
+      const double r = bn[k] > 0 ? rn[k] / bn[k] : rn[k];
+      finite = finite && std::isfinite(r);
+      worst = std::max(worst, r);
+    }
+    res->residual = finite ? worst : NAN;
+    mv_to_c(*X, x, n);
+    if (!failure.empty()) {
+      res->reason = SUSP_SOLVER_BREAKDOWN;
+      snprintf(res->message, sizeof res->message, "%s", failure.substr(0, 250).c_str());
+    } else if (!finite) {
+      res->reason = SUSP_SOLVER_DIVERGED;
+      snprintf(res->message, sizeof res->message, "the residual is not finite");
+    } else if (ret == Belos::Converged) {
+      res->reason = SUSP_SOLVER_CONVERGED;
+    } else if (solver->isLOADetected()) {
+      res->reason = SUSP_SOLVER_BREAKDOWN;
+      snprintf(res->message, sizeof res->message,
+               "loss of accuracy: the implicit residual met the tolerance, the true one did not");
+    } else if (res->iterations >= p.max_iterations) {
+      res->reason = SUSP_SOLVER_MAX_ITERATIONS;
+      snprintf(res->message, sizeof res->message, "%d iterations, relative residual %.3g",
+               res->iterations, res->achieved_tol);
+    } else {
+      res->reason = SUSP_SOLVER_BREAKDOWN;
+      snprintf(res->message, sizeof res->message,
+               "Belos stopped unconverged after %d of %d iterations", res->iterations,
+               p.max_iterations);
+    }
+    if (p.keep_history) parse_history(out->str(), s->hist_iter, s->hist);
+    return SUSP_OK;
+  });
+  if (rc) return rc;
+  if (s->p.keep_history) SUSP_CALL(ctx, share_history(s));
+  res->setup_seconds = s->setup_seconds;
+  res->nhistory = (int)s->hist.size();
+  res->history = s->hist.data();
+  res->history_iter = s->hist_iter.data();
+  return SUSP_OK;
+}
+
+void susp_tri_solver_destroy(susp_tri_solver **solver) {
+  if (!solver || !*solver) return;
+  (*solver)->A->env->live--;
+  delete *solver;
+  *solver = nullptr;
+}
+
+} // extern "C"

@@ -1,0 +1,176 @@
+/* Trilinos bridge: our CSR rows -> Tpetra CrsMatrix / MultiVector, solved with Belos and
+ * preconditioned with Ifpack2, MueLu or Teko. The only C++ in susp is trilinos_bridge.cpp; this
+ * header is plain C (opaque handles, extern "C" functions). Built when SUSP_HAVE_TRILINOS is
+ * defined (CMake: Trilinos found and SUSP_WITH_TRILINOS=ON); the parameter struct and its
+ * names are usable without Trilinos (gmls/options.c fills them).
+ *
+ * Types are the ones Debian's Trilinos 13.2 instantiated: double scalars, int local and
+ * long long global ordinals, the Kokkos Serial node (parallelism = MPI ranks).
+ *
+ * Lifecycle (the order matters: Tpetra lives inside MPI):
+ *   MPI_Init -> susp_ctx_create -> susp_tri_env_create (Tpetra::initialize on the context's
+ *   communicator) -> susp_tri_matrix_create (create, fill, fillComplete) ->
+ *   susp_tri_solver_create (preconditioner built once) -> susp_tri_solver_solve (many right-hand
+ *   sides, the preconditioner reused) -> susp_tri_solver_destroy -> susp_tri_matrix_destroy ->
+ *   susp_tri_env_destroy (Tpetra::finalize) -> susp_ctx_destroy -> MPI_Finalize.
+ * A handle keeps the environment alive by count: destroying the environment while a matrix or
+ * solver is alive is a programming error (reported, and Tpetra is then left initialised rather
+ * than finalised under live objects).
+ *
+ * Errors: every C++ exception is caught at this boundary and becomes a susp error code with the
+ * exception's message (SUSP_ERR_INPUT: bad CSR rows or block partition, found before any work;
+ * SUSP_ERR_SYSTEM: Trilinos failed; SUSP_ERR_MEMORY: std::bad_alloc). A solve that does not
+ * converge is not an error: its outcome comes back in susp_tri_result (the caller decides).
+ */
+#ifndef SUSP_TRILINOS_BRIDGE_H
+#define SUSP_TRILINOS_BRIDGE_H
+
+#include "backend.h"
+#include "context.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Rows [row_begin, row_begin + nrows) of a square nglobal x nglobal matrix, owned by this rank.
+ * The ranks' row ranges must tile [0, nglobal) in rank order (rank 0 first, contiguous).
+ * Columns are global indices in [0, nglobal); duplicates within a row are summed. */
+typedef struct susp_tri_csr {
+  long long nglobal;       /* global number of rows (= columns) */
+  long long row_begin;     /* first global row owned by this rank */
+  int nrows;               /* number of rows owned by this rank (may be 0) */
+  const long long *rowptr; /* [nrows + 1] offsets into col/val, rowptr[0] = 0, non-decreasing */
+  const long long *col;    /* [rowptr[nrows]] global column indices */
+  const double *val;       /* [rowptr[nrows]] values, finite */
+} susp_tri_csr;
+
+typedef enum susp_tri_krylov {
+  SUSP_TRI_GMRES = 0,       /* Belos pseudo-block GMRES (one Krylov space per right-hand side) */
+  SUSP_TRI_BLOCK_GMRES = 1, /* Belos block GMRES (one block Krylov space for all of them) */
+  SUSP_TRI_CG = 2           /* Belos pseudo-block CG: SPD matrix and symmetric preconditioner */
+} susp_tri_krylov;
+
+typedef enum susp_tri_precond {
+  SUSP_TRI_PREC_NONE = 0,
+  SUSP_TRI_PREC_JACOBI = 1,    /* Ifpack2 relaxation, (damped) Jacobi sweeps */
+  SUSP_TRI_PREC_SGS = 2,       /* Ifpack2 relaxation, symmetric Gauss-Seidel (per rank) */
+  SUSP_TRI_PREC_CHEBYSHEV = 3, /* Ifpack2 Chebyshev polynomial (symmetric) */
+  SUSP_TRI_PREC_ILUT = 4,      /* Ifpack2 ILUT (per rank, nonsymmetric: GMRES only) */
+  SUSP_TRI_PREC_RILUK = 5,     /* Ifpack2 RILU(k) (per rank, nonsymmetric: GMRES only) */
+  SUSP_TRI_PREC_MUELU = 6,     /* MueLu smoothed aggregation AMG */
+  SUSP_TRI_PREC_TEKO = 7       /* Teko 2x2 block preconditioner (needs the block partition) */
+} susp_tri_precond;
+
+typedef enum susp_tri_teko_type {
+  SUSP_TRI_TEKO_GAUSS_SEIDEL = 0, /* block lower-triangular [A 0; B S]^-1, S = the (1,1) block */
+  SUSP_TRI_TEKO_JACOBI = 1,       /* block diagonal diag(A, S)^-1 */
+  SUSP_TRI_TEKO_SIMPLE = 2        /* SIMPLE: S = C - B diag(A)^-1 B^T formed explicitly */
+} susp_tri_teko_type;
+
+typedef enum susp_tri_muelu_smoother {
+  SUSP_TRI_SMOOTH_SGS = 0,
+  SUSP_TRI_SMOOTH_CHEBYSHEV = 1,
+  SUSP_TRI_SMOOTH_JACOBI = 2
+} susp_tri_muelu_smoother;
+
+/* What is applied to each diagonal block inside the Teko preconditioner. */
+typedef enum susp_tri_block_inverse {
+  SUSP_TRI_BLOCK_ILUT = 0,  /* Ifpack2 ILUT with ilut_fill / ilut_drop */
+  SUSP_TRI_BLOCK_RILUK = 1, /* Ifpack2 RILU(riluk_level) */
+  SUSP_TRI_BLOCK_MUELU = 2  /* MueLu SA with muelu_smoother */
+} susp_tri_block_inverse;
+
+typedef struct susp_tri_solver_params {
+  susp_tri_krylov krylov;
+  susp_tri_precond precond;
+  double tol;         /* relative residual ||b - A x|| / ||b - A x0|| to reach */
+  int max_iterations; /* over all restarts */
+  int restart;        /* GMRES restart length (Krylov vectors per cycle) */
+  double ilut_fill;   /* ILUT level of fill (>= 1: nnz per row relative to A's) */
+  double ilut_drop;   /* ILUT drop tolerance (absolute) */
+  int riluk_level;    /* RILU(k) level of fill k */
+  int chebyshev_degree;
+  int relax_sweeps;     /* Jacobi / SGS sweeps per application */
+  double relax_damping; /* Jacobi / SGS damping factor omega */
+  susp_tri_muelu_smoother muelu_smoother;
+  int muelu_coarse_max; /* MueLu coarse-level size at which coarsening stops */
+  susp_tri_teko_type teko_type;
+  susp_tri_block_inverse teko_velocity_inverse; /* block 0 */
+  susp_tri_block_inverse teko_pressure_inverse; /* block 1 (or its Schur complement) */
+  double teko_simple_alpha;                     /* SIMPLE pressure-update damping in (0, 1] */
+  int keep_history;                             /* 1: record the residual history of each solve */
+} susp_tri_solver_params;
+
+/* Defaults: GMRES(50), no preconditioner, tol 1e-8, 1000 iterations, ILUT fill 2 / drop 0,
+ * RILU(0), Chebyshev degree 3, 1 sweep undamped, MueLu SGS smoother and coarse size 500, Teko
+ * block Gauss-Seidel with ILUT per block, SIMPLE alpha 0.9, history kept. */
+void susp_tri_solver_params_default(susp_tri_solver_params *p);
+
+/* Names for logs and option parsing ("gmres", "block_gmres", "cg"; "none", "jacobi", "sgs",
+ * "chebyshev", "ilut", "riluk", "muelu", "teko"). */
+const char *susp_tri_krylov_name(susp_tri_krylov k);
+const char *susp_tri_precond_name(susp_tri_precond p);
+/* 1 if this preconditioner is symmetric for an SPD matrix (may go with CG): none, Jacobi, SGS
+ * (on one rank, and hybrid per-rank SGS on several), Chebyshev, MueLu. */
+int susp_tri_precond_is_symmetric(susp_tri_precond p);
+
+/* Outcome of one solve. The history arrays are owned by the solver and stay valid until its
+ * next solve or its destruction. */
+typedef struct susp_tri_result {
+  susp_solver_reason reason; /* converged, max iterations, breakdown (or loss of accuracy) */
+  int iterations;            /* Krylov iterations */
+  double residual;           /* true relative residual max_k ||b_k - A x_k|| / ||b_k||, computed
+                                after the solve (not Belos' recurrence) */
+  double achieved_tol;       /* Belos' own final (implicit) relative residual */
+  double setup_seconds;      /* preconditioner set-up of this solver (build once) */
+  double solve_seconds;      /* this solve */
+  int nhistory;              /* entries in history (0 when keep_history = 0) */
+  const int *history_iter;   /* [nhistory] iteration number of each entry */
+  const double *history;     /* [nhistory] relative residual (max over right-hand sides) */
+  char message[256];         /* why it stopped early ("" when converged) */
+} susp_tri_result;
+
+typedef struct susp_tri_env susp_tri_env;
+typedef struct susp_tri_matrix susp_tri_matrix;
+typedef struct susp_tri_solver susp_tri_solver;
+
+/* Initialise Tpetra (and Kokkos) on ctx's communicator; MPI must be initialised. If Tpetra is
+ * already initialised (another environment, or the program did it) this environment does not
+ * finalise it. ctx must outlive the environment (errors are recorded in it). */
+int susp_tri_env_create(susp_ctx *ctx, susp_tri_env **env);
+/* Finalise Tpetra if this environment initialised it. Accepts NULL; sets *env to NULL. */
+void susp_tri_env_destroy(susp_tri_env **env);
+
+/* Create the Tpetra matrix from this rank's rows, fill it and call fillComplete (collective).
+ * Every index is checked first: a bad one is SUSP_ERR_INPUT naming the row and column. */
+int susp_tri_matrix_create(susp_tri_env *env, const susp_tri_csr *csr, susp_tri_matrix **A);
+/* Replace the values of a matrix with the same pattern (same rows, same columns per row in any
+ * order; entries not in the pattern are an input error). Existing solvers keep their old
+ * preconditioner until susp_tri_solver_rebuild. Collective. */
+int susp_tri_matrix_update(susp_tri_matrix *A, const susp_tri_csr *csr);
+/* y = A x on this rank's rows: x, y [nvec][nrows] (each vector contiguous). Collective. */
+int susp_tri_matrix_apply(susp_tri_matrix *A, int nvec, const double *x, double *y);
+/* Global number of stored entries. */
+long long susp_tri_matrix_nnz(const susp_tri_matrix *A);
+void susp_tri_matrix_destroy(susp_tri_matrix **A);
+
+/* Build a Belos solver and its preconditioner for A (collective; the preconditioner is built
+ * here, once). block: [nrows] 0 (velocity) or 1 (pressure) for this rank's rows, needed only for
+ * SUSP_TRI_PREC_TEKO (else may be NULL); copied. CG with a nonsymmetric preconditioner (ILUT,
+ * RILUK, Teko) is an input error. The solver holds A (A must outlive it). */
+int susp_tri_solver_create(susp_tri_matrix *A, const susp_tri_solver_params *p, const int *block,
+                           susp_tri_solver **solver);
+/* Rebuild the preconditioner from A's current values (after susp_tri_matrix_update). */
+int susp_tri_solver_rebuild(susp_tri_solver *solver);
+/* Solve A x_k = b_k for nrhs right-hand sides (collective). b, x: [nrhs][nrows] on this rank's
+ * rows; x holds the initial guess on entry and the solution on return. Returns SUSP_OK whenever
+ * the solver ran (check res->reason); an error code only when it could not run. */
+int susp_tri_solver_solve(susp_tri_solver *solver, int nrhs, const double *b, double *x,
+                          susp_tri_result *res);
+void susp_tri_solver_destroy(susp_tri_solver **solver);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
