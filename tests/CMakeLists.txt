@@ -46,3 +46,6 @@ foreach(src ${mpi_srcs})
 endforeach()
 
 add_subdirectory(cli)
+if(TARGET susp_trilinos_bridge)
+  add_subdirectory(trilinos)
+endif()
