@@ -1,6 +1,7 @@
 /* GMLS options: the table the app registers (keys gmls.*) and the translation into
  * gmls_params. */
 #include "gmls.h"
+#include "trilinos_bridge.h"
 
 static const susp_opt_def gmls_defs[] = {
     {"gmls.order", SUSP_OPT_INT, "2", 1, 6, NULL, 0,
@@ -20,6 +21,47 @@ static const susp_opt_def gmls_defs[] = {
     {"gmls.staggered_form", SUSP_OPT_CHOICE, "gradient", 0, 0, "gradient|vector", 0,
      "edge-flux reconstruction of the staggered Laplacian: p = grad q (full rank) or a full "
      "degree-m vector field (pivoted QR); same divergence weights, gradient is cheaper"},
+    /* The Krylov solver of the GMLS Stokes system (gmls/trilinos_bridge.h, docs/gmls_solvers.md).
+     * Defaults follow the reference GMLS Stokes code (DEPENDENCIES.md): GMRES with a Teko block
+     * Gauss-Seidel preconditioner, ILUT per block. */
+    {"gmls.solver.krylov", SUSP_OPT_CHOICE, "gmres", 0, 0, "gmres|block_gmres|cg", 0,
+     "Belos Krylov solver: gmres, block_gmres (all right-hand sides in one block space) or cg "
+     "(SPD systems with a symmetric preconditioner only)"},
+    {"gmls.solver.preconditioner", SUSP_OPT_CHOICE, "teko", 0, 0,
+     "none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko", 0,
+     "Ifpack2 relaxation (jacobi, sgs), chebyshev, ilut, riluk; MueLu smoothed aggregation; "
+     "teko: 2x2 velocity-pressure block preconditioner"},
+    {"gmls.solver.tol", SUSP_OPT_REAL, "1e-8", 1e-15, 0.5, NULL, 0,
+     "relative residual ||b - A x|| / ||b - A x0|| at which the Krylov solve stops"},
+    {"gmls.solver.max_iterations", SUSP_OPT_INT, "1000", 1, 1000000, NULL, 0,
+     "Krylov iterations at most (over all restarts); reaching it is reported, not hidden"},
+    {"gmls.solver.restart", SUSP_OPT_INT, "100", 1, 10000, NULL, 0,
+     "GMRES restart length (Krylov vectors kept per cycle)"},
+    {"gmls.solver.ilut_fill", SUSP_OPT_REAL, "2", 1.0, 100.0, NULL, 0,
+     "ILUT level of fill: entries kept per row relative to the matrix's (>= 1)"},
+    {"gmls.solver.ilut_drop", SUSP_OPT_REAL, "0", 0.0, 1.0, NULL, 0,
+     "ILUT drop tolerance (entries below it are dropped)"},
+    {"gmls.solver.riluk_level", SUSP_OPT_INT, "0", 0, 20, NULL, 0, "RILU(k) level of fill k"},
+    {"gmls.solver.chebyshev_degree", SUSP_OPT_INT, "3", 1, 50, NULL, 0,
+     "degree of the Chebyshev polynomial (preconditioner and MueLu smoother)"},
+    {"gmls.solver.relax_sweeps", SUSP_OPT_INT, "1", 1, 100, NULL, 0,
+     "Jacobi / Gauss-Seidel sweeps per application (preconditioner and MueLu smoother)"},
+    {"gmls.solver.relax_damping", SUSP_OPT_REAL, "1", 0.01, 2.0, NULL, 0,
+     "damping factor omega of the Jacobi / Gauss-Seidel sweeps"},
+    {"gmls.solver.muelu_smoother", SUSP_OPT_CHOICE, "sgs", 0, 0, "sgs|chebyshev|jacobi", 0,
+     "MueLu level smoother (the coarse level is a direct solve on one rank, symmetric "
+     "Gauss-Seidel sweeps on several)"},
+    {"gmls.solver.muelu_coarse_max", SUSP_OPT_INT, "500", 1, 1000000, NULL, 0,
+     "MueLu stops coarsening below this many unknowns"},
+    {"gmls.solver.teko", SUSP_OPT_CHOICE, "gauss_seidel", 0, 0, "gauss_seidel|jacobi|simple", 0,
+     "Teko block preconditioner: block Gauss-Seidel (lower triangular), block Jacobi, or "
+     "SIMPLE (explicit Schur complement C - B diag(A)^-1 B^T)"},
+    {"gmls.solver.teko_velocity", SUSP_OPT_CHOICE, "ilut", 0, 0, "ilut|riluk|muelu", 0,
+     "inverse applied to the velocity block inside Teko"},
+    {"gmls.solver.teko_pressure", SUSP_OPT_CHOICE, "ilut", 0, 0, "ilut|riluk|muelu", 0,
+     "inverse applied to the pressure block (or its Schur complement) inside Teko"},
+    {"gmls.solver.simple_alpha", SUSP_OPT_REAL, "0.9", 1e-3, 1.0, NULL, 0,
+     "SIMPLE pressure-update damping alpha"},
     {NULL, SUSP_OPT_BOOL, NULL, 0, 0, NULL, 0, NULL}};
 
 static const susp_opt_table gmls_table = {"gmls", gmls_defs};
@@ -55,3 +97,43 @@ int gmls_params_from_options(const susp_options *opts, int dim, gmls_basis basis
   p->max_cond = susp_options_get_real(opts, "gmls.max_condition");
   return SUSP_OK;
 }
+
+#ifdef SUSP_HAVE_TRILINOS
+int gmls_solver_params_from_options(const susp_options *opts, susp_tri_solver_params *p) {
+  static const susp_tri_krylov krylov[] = {SUSP_TRI_GMRES, SUSP_TRI_BLOCK_GMRES, SUSP_TRI_CG};
+  static const susp_tri_precond prec[] = {
+      SUSP_TRI_PREC_NONE, SUSP_TRI_PREC_JACOBI, SUSP_TRI_PREC_SGS,   SUSP_TRI_PREC_CHEBYSHEV,
+      SUSP_TRI_PREC_ILUT, SUSP_TRI_PREC_RILUK,  SUSP_TRI_PREC_MUELU, SUSP_TRI_PREC_TEKO};
+  static const susp_tri_muelu_smoother smoother[] = {SUSP_TRI_SMOOTH_SGS, SUSP_TRI_SMOOTH_CHEBYSHEV,
+                                                     SUSP_TRI_SMOOTH_JACOBI};
+  static const susp_tri_teko_type teko[] = {SUSP_TRI_TEKO_GAUSS_SEIDEL, SUSP_TRI_TEKO_JACOBI,
+                                            SUSP_TRI_TEKO_SIMPLE};
+  static const susp_tri_block_inverse inv[] = {SUSP_TRI_BLOCK_ILUT, SUSP_TRI_BLOCK_RILUK,
+                                               SUSP_TRI_BLOCK_MUELU};
+  susp_tri_solver_params_default(p);
+  p->krylov = krylov[susp_options_get_choice(opts, "gmls.solver.krylov")];
+  p->precond = prec[susp_options_get_choice(opts, "gmls.solver.preconditioner")];
+  p->tol = susp_options_get_real(opts, "gmls.solver.tol");
+  p->max_iterations = (int)susp_options_get_int(opts, "gmls.solver.max_iterations");
+  p->restart = (int)susp_options_get_int(opts, "gmls.solver.restart");
+  p->ilut_fill = susp_options_get_real(opts, "gmls.solver.ilut_fill");
+  p->ilut_drop = susp_options_get_real(opts, "gmls.solver.ilut_drop");
+  p->riluk_level = (int)susp_options_get_int(opts, "gmls.solver.riluk_level");
+  p->chebyshev_degree = (int)susp_options_get_int(opts, "gmls.solver.chebyshev_degree");
+  p->relax_sweeps = (int)susp_options_get_int(opts, "gmls.solver.relax_sweeps");
+  p->relax_damping = susp_options_get_real(opts, "gmls.solver.relax_damping");
+  p->muelu_smoother = smoother[susp_options_get_choice(opts, "gmls.solver.muelu_smoother")];
+  p->muelu_coarse_max = (int)susp_options_get_int(opts, "gmls.solver.muelu_coarse_max");
+  p->teko_type = teko[susp_options_get_choice(opts, "gmls.solver.teko")];
+  p->teko_velocity_inverse = inv[susp_options_get_choice(opts, "gmls.solver.teko_velocity")];
+  p->teko_pressure_inverse = inv[susp_options_get_choice(opts, "gmls.solver.teko_pressure")];
+  p->teko_simple_alpha = susp_options_get_real(opts, "gmls.solver.simple_alpha");
+  if (p->krylov == SUSP_TRI_CG && !susp_tri_precond_is_symmetric(p->precond))
+    return susp_options_error(opts, "gmls.solver.preconditioner",
+                              "gmls.solver.preconditioner = %s is not symmetric: CG needs none, "
+                              "jacobi, sgs, chebyshev or muelu (or use gmls.solver.krylov = "
+                              "gmres)",
+                              susp_tri_precond_name(p->precond));
+  return SUSP_OK;
+}
+#endif

@@ -169,6 +169,10 @@ int susp_tri_solver_solve(susp_tri_solver *solver, int nrhs, const double *b, do
                           susp_tri_result *res);
 void susp_tri_solver_destroy(susp_tri_solver **solver);
 
+/* The gmls.solver.* options (gmls/options.c, registered with gmls_option_table) into p.
+ * CG with a nonsymmetric preconditioner is an input error citing the case-file line. */
+int gmls_solver_params_from_options(const susp_options *opts, susp_tri_solver_params *p);
+
 #ifdef __cplusplus
 }
 #endif

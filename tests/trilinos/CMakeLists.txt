@@ -12,3 +12,8 @@ foreach(src ${tri_srcs})
                          ENVIRONMENT "${SUSP_TEST_ENV}")
   endforeach()
 endforeach()
+
+# Timing program for docs/gmls_solvers.md (not a test).
+add_executable(bench_trilinos_poisson ${CMAKE_CURRENT_SOURCE_DIR}/bench_trilinos_poisson.c)
+target_compile_options(bench_trilinos_poisson PRIVATE ${SUSP_WARNINGS})
+target_link_libraries(bench_trilinos_poisson PRIVATE susp_all)

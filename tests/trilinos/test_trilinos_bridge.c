@@ -22,6 +22,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gmls.h"
+#include "options.h"
 #include "susp_test.h"
 #include "trilinos_bridge.h"
 
@@ -116,6 +118,8 @@ typedef struct outcome {
   double bound;        /* ||b - A x||_2 / lambda_min */
   double bnorm;
   int world_root_in_comm; /* 1 if MPI_COMM_WORLD rank 0 is in the solve's communicator */
+  int hist_last_iter;     /* last history entry (the solver's arrays die with it) */
+  double hist_last;
   susp_tri_result res;
   double *x; /* [n] gathered solution, owned */
 } outcome;
@@ -171,6 +175,12 @@ static outcome solve_case(susp_ctx *ctx, susp_tri_env *env, const gcsr *a,
   MPI_Comm_rank(MPI_COMM_WORLD, &wrank);
   MPI_Allreduce((int[]){wrank == 0}, &root_here, 1, MPI_INT, MPI_MAX, comm);
   o.world_root_in_comm = root_here;
+  if (o.res.nhistory > 0) {
+    o.hist_last_iter = o.res.history_iter[o.res.nhistory - 1];
+    o.hist_last = o.res.history[o.res.nhistory - 1];
+  }
+  o.res.history = NULL; /* owned by the solver, destroyed here */
+  o.res.history_iter = NULL;
   susp_tri_solver_destroy(&s);
   susp_tri_matrix_destroy(&A);
   free(ax);
@@ -246,8 +256,8 @@ static void run_matrix(fixture *fx, const gcsr *a, int symmetric, const char *na
                o.res.solve_seconds);
       check_outcome(what, &o, p.tol);
       /* the history ends at the final iteration with Belos' final relative residual */
-      assert_int_equal(o.res.history_iter[o.res.nhistory - 1], o.res.iterations);
-      assert_true(o.res.history[o.res.nhistory - 1] <= p.tol);
+      assert_int_equal(o.hist_last_iter, o.res.iterations);
+      assert_true(o.hist_last <= p.tol);
       check_against_one_rank(fx, a, &p, NULL, &o, what);
       free(o.x);
     }
@@ -292,7 +302,7 @@ static void test_outcomes(void **state) {
   assert_true(strlen(o.res.message) > 0);
   /* every iteration is in the history, the last one being the fifth */
   assert_true(o.res.nhistory >= 5);
-  assert_int_equal(o.res.history_iter[o.res.nhistory - 1], 5);
+  assert_int_equal(o.hist_last_iter, 5);
   free(o.x);
 
   /* singular: the pure-Neumann graph Laplacian (rows sum to zero) with an inconsistent
@@ -616,6 +626,41 @@ static void test_saddle_teko(void **state) {
   gcsr_free(&k);
 }
 
+/* The gmls.solver.* options reach the bridge's parameters; CG + ILUT is refused with the key. */
+static void test_solver_options(void **state) {
+  fixture *fx = *state;
+  const susp_opt_table *tables[] = {gmls_option_table()};
+  susp_options *opts = NULL;
+  assert_int_equal(susp_options_create(fx->ctx, tables, 1, &opts), 0);
+  susp_tri_solver_params p;
+  assert_int_equal(gmls_solver_params_from_options(opts, &p), 0);
+  assert_int_equal(p.krylov, SUSP_TRI_GMRES); /* the table's defaults */
+  assert_int_equal(p.precond, SUSP_TRI_PREC_TEKO);
+  assert_int_equal(p.teko_type, SUSP_TRI_TEKO_GAUSS_SEIDEL);
+  assert_close(p.tol, 1e-8, 0);
+  assert_int_equal(susp_options_set_override(opts, "gmls.solver.krylov=cg"), 0);
+  assert_int_equal(susp_options_set_override(opts, "gmls.solver.preconditioner=muelu"), 0);
+  assert_int_equal(susp_options_set_override(opts, "gmls.solver.muelu_smoother=chebyshev"), 0);
+  assert_int_equal(susp_options_set_override(opts, "gmls.solver.teko_pressure=muelu"), 0);
+  assert_int_equal(susp_options_set_override(opts, "gmls.solver.ilut_fill=3.5"), 0);
+  assert_int_equal(susp_options_set_override(opts, "gmls.solver.restart=40"), 0);
+  assert_int_equal(gmls_solver_params_from_options(opts, &p), 0);
+  assert_int_equal(p.krylov, SUSP_TRI_CG);
+  assert_int_equal(p.precond, SUSP_TRI_PREC_MUELU);
+  assert_int_equal(p.muelu_smoother, SUSP_TRI_SMOOTH_CHEBYSHEV);
+  assert_int_equal(p.teko_pressure_inverse, SUSP_TRI_BLOCK_MUELU);
+  assert_close(p.ilut_fill, 3.5, 0);
+  assert_int_equal(p.restart, 40);
+  /* bounds come from the table: an ILUT fill below 1 never reaches Ifpack2 */
+  assert_int_equal(susp_options_set_override(opts, "gmls.solver.ilut_fill=0.5"), SUSP_ERR_INPUT);
+  susp_error_clear(fx->ctx);
+  assert_int_equal(susp_options_set_override(opts, "gmls.solver.preconditioner=ilut"), 0);
+  assert_int_equal(gmls_solver_params_from_options(opts, &p), SUSP_ERR_INPUT);
+  assert_non_null(strstr(susp_error_message(fx->ctx), "gmls.solver.preconditioner"));
+  susp_error_clear(fx->ctx);
+  susp_options_destroy(&opts);
+}
+
 static int group_setup(void **state) {
   fixture *fx = calloc(1, sizeof *fx);
   fx->ctx = susp_test_ctx();
@@ -638,7 +683,8 @@ static int group_teardown(void **state) {
 }
 
 int main(int argc, char **argv) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(test_bad_input),
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_solver_options),
+                                     cmocka_unit_test(test_bad_input),
                                      cmocka_unit_test(test_outcomes),
                                      cmocka_unit_test(test_many_rhs),
                                      cmocka_unit_test(test_poisson_all_combinations),
