@@ -28,7 +28,7 @@ if(TARGET susp_gmls AND SUSP_GMLS_STOKES)
   target_compile_definitions(susp_gmls PUBLIC SUSP_HAVE_TRILINOS=1)
   target_compile_definitions(susp_trilinos_bridge PUBLIC SUSP_HAVE_TRILINOS=1)
 elseif(TARGET susp_gmls)
-  message(STATUS "GMLS: operator core only (no Stokes solver): ${SUSP_NO_TRILINOS_HINT}")
+  message(STATUS "GMLS: operator core only (no Stokes solver, see above)")
 endif()
 
 # Benchmark program (scripts/bench_gmls runs it); not part of the library.
