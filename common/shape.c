@@ -1,6 +1,23 @@
 #include "shape.h"
 
 #include <math.h>
+#include <string.h>
+
+static void shape_zero(susp_ctx *ctx, const susp_shape_ops *ops, susp_shape *shape) {
+  memset(shape, 0, sizeof(*shape));
+  shape->ops = ops;
+  shape->ctx = ctx;
+}
+
+/* Fibonacci (golden spiral) unit vector k of n: z_k = 1 - (2k + 1)/n, azimuth k * golden. */
+static void fibonacci_unit(int k, int n, double u[3]) {
+  const double golden = M_PI * (3.0 - sqrt(5.0));
+  const double z = 1.0 - (2.0 * k + 1.0) / n, r = sqrt(fmax(0.0, 1.0 - z * z));
+  const double phi = golden * k;
+  u[0] = r * cos(phi);
+  u[1] = r * sin(phi);
+  u[2] = z;
+}
 
 /* ---- sphere ------------------------------------------------------------------------------ */
 
@@ -13,11 +30,10 @@ static double sphere_signed_distance(const susp_shape *s, const double x[3]) {
  * smooth integrands converge at about O(n^-1) for odd moments and faster for even ones. */
 static int sphere_sample(const susp_shape *s, int n, double *pts, double *nrm, double *w) {
   SUSP_CHECK(s->ctx, n >= 1, SUSP_ERR_INPUT, "surface sampling needs at least one point");
-  const double a = s->param[0], golden = M_PI * (3.0 - sqrt(5.0));
+  const double a = s->param[0];
   for (int k = 0; k < n; k++) {
-    const double z = 1.0 - (2.0 * k + 1.0) / n, r = sqrt(fmax(0.0, 1.0 - z * z));
-    const double phi = golden * k;
-    const double u[3] = {r * cos(phi), r * sin(phi), z};
+    double u[3];
+    fibonacci_unit(k, n, u);
     for (int d = 0; d < 3; d++) {
       nrm[3 * k + d] = u[d];
       pts[3 * k + d] = a * u[d];
@@ -43,10 +59,217 @@ static const susp_shape_ops sphere_ops = {"sphere",      sphere_signed_distance,
 
 int susp_shape_sphere(susp_ctx *ctx, double a, susp_shape *shape) {
   SUSP_CHECK(ctx, a > 0.0 && isfinite(a), SUSP_ERR_INPUT, "sphere radius %g must be positive", a);
-  shape->ops = &sphere_ops;
-  shape->ctx = ctx;
+  shape_zero(ctx, &sphere_ops, shape);
   shape->param[0] = a;
-  shape->param[1] = shape->param[2] = shape->param[3] = 0.0;
+  return SUSP_OK;
+}
+
+/* ---- ellipsoid --------------------------------------------------------------------------- */
+
+/* Closest point of the ellipsoid to y outside (Eberly, "Distance from a point to an
+ * ellipse, an ellipsoid, or a hyperellipsoid"): with y_i >= 0 the closest point is
+ * a_i^2 y_i / (t + a_i^2) where F(t) = sum (a_i y_i / (t + a_i^2))^2 - 1 = 0, t > 0; F is
+ * decreasing, so bisection on [0, |y| max a_i] converges to round-off. */
+static double ellipsoid_signed_distance(const susp_shape *s, const double x[3]) {
+  const double *a = s->param;
+  double y[3], k0 = 0.0;
+  for (int i = 0; i < 3; i++) {
+    y[i] = fabs(x[i]);
+    k0 += (y[i] / a[i]) * (y[i] / a[i]);
+  }
+  k0 = sqrt(k0);
+  const double amin = fmin(a[0], fmin(a[1], a[2]));
+  const double amax = fmax(a[0], fmax(a[1], a[2]));
+  if (k0 <= 1.0) return (k0 - 1.0) * amin; /* inside: the documented estimate */
+  double lo = 0.0, hi = amax * sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+  for (int it = 0; it < 200 && hi - lo > 1e-16 * (1.0 + hi); it++) {
+    const double t = 0.5 * (lo + hi);
+    double f = -1.0;
+    for (int i = 0; i < 3; i++) {
+      const double q = a[i] * y[i] / (t + a[i] * a[i]);
+      f += q * q;
+    }
+    if (f > 0.0)
+      lo = t;
+    else
+      hi = t;
+  }
+  const double t = 0.5 * (lo + hi);
+  double d2 = 0.0;
+  for (int i = 0; i < 3; i++) {
+    const double c = a[i] * a[i] * y[i] / (t + a[i] * a[i]);
+    d2 += (y[i] - c) * (y[i] - c);
+  }
+  return sqrt(d2);
+}
+
+static int ellipsoid_sample(const susp_shape *s, int n, double *pts, double *nrm, double *w) {
+  SUSP_CHECK(s->ctx, n >= 1, SUSP_ERR_INPUT, "surface sampling needs at least one point");
+  const double *a = s->param, abc = a[0] * a[1] * a[2];
+  for (int k = 0; k < n; k++) {
+    double u[3], g[3];
+    fibonacci_unit(k, n, u);
+    for (int d = 0; d < 3; d++)
+      g[d] = u[d] / a[d]; /* D^-1 u: the normal direction of D u */
+    const double gn = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    for (int d = 0; d < 3; d++) {
+      pts[3 * k + d] = a[d] * u[d];
+      nrm[3 * k + d] = g[d] / gn;
+    }
+    w[k] = 4.0 * M_PI / n * abc * gn; /* dA = det(D) |D^-1 u| dA_sphere */
+  }
+  return SUSP_OK;
+}
+
+static double ellipsoid_volume(const susp_shape *s) {
+  return 4.0 / 3.0 * M_PI * s->param[0] * s->param[1] * s->param[2];
+}
+
+/* Area = abc int |D^-1 u| dA over the unit sphere, Gauss-Legendre in z (48 nodes, Newton on
+ * P_48) times the trapezoid rule in the azimuth (96 nodes): the integrand is smooth and
+ * periodic, so both converge exponentially (round-off for aspect ratios up to ~10). */
+static double ellipsoid_area(const susp_shape *s) {
+  enum { NG = 48, NP = 96 };
+  const double *a = s->param;
+  double sum = 0.0;
+  for (int i = 0; i < NG; i++) {
+    double z = cos(M_PI * (i + 0.75) / (NG + 0.5)), dp = 1.0;
+    for (int it = 0; it < 100; it++) {
+      double p0 = 1.0, p1 = z;
+      for (int k = 2; k <= NG; k++) {
+        const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = NG * (z * p1 - p0) / (z * z - 1.0);
+      const double dz = p1 / dp;
+      z -= dz;
+      if (fabs(dz) < 1e-16) break;
+    }
+    const double wz = 2.0 / ((1.0 - z * z) * dp * dp), r = sqrt(fmax(0.0, 1.0 - z * z));
+    for (int j = 0; j < NP; j++) {
+      const double phi = 2.0 * M_PI * j / NP;
+      const double g0 = r * cos(phi) / a[0], g1 = r * sin(phi) / a[1], g2 = z / a[2];
+      sum += wz * (2.0 * M_PI / NP) * sqrt(g0 * g0 + g1 * g1 + g2 * g2);
+    }
+  }
+  return a[0] * a[1] * a[2] * sum;
+}
+
+static double ellipsoid_bounding_radius(const susp_shape *s) {
+  return fmax(s->param[0], fmax(s->param[1], s->param[2]));
+}
+
+static const susp_shape_ops ellipsoid_ops = {"ellipsoid",      ellipsoid_signed_distance,
+                                             ellipsoid_sample, ellipsoid_volume,
+                                             ellipsoid_area,   ellipsoid_bounding_radius};
+
+int susp_shape_ellipsoid(susp_ctx *ctx, double a, double b, double c, susp_shape *shape) {
+  SUSP_CHECK(ctx, a > 0.0 && b > 0.0 && c > 0.0 && isfinite(a) && isfinite(b) && isfinite(c),
+             SUSP_ERR_INPUT, "ellipsoid semi-axes (%g, %g, %g) must be positive", a, b, c);
+  shape_zero(ctx, &ellipsoid_ops, shape);
+  shape->param[0] = a;
+  shape->param[1] = b;
+  shape->param[2] = c;
+  return SUSP_OK;
+}
+
+/* ---- user point set ---------------------------------------------------------------------- */
+
+static double points_signed_distance(const susp_shape *s, const double x[3]) {
+  double best = INFINITY, side = 1.0;
+  for (int q = 0; q < s->npts; q++) {
+    const double *p = s->pts + 3 * q, *nq = s->nrm + 3 * q;
+    const double d[3] = {x[0] - p[0], x[1] - p[1], x[2] - p[2]};
+    const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if (r2 < best) {
+      best = r2;
+      side = d[0] * nq[0] + d[1] * nq[1] + d[2] * nq[2] < 0.0 ? -1.0 : 1.0;
+    }
+  }
+  return side * sqrt(best);
+}
+
+static int points_sample(const susp_shape *s, int n, double *pts, double *nrm, double *w) {
+  SUSP_CHECK(s->ctx, n == s->npts, SUSP_ERR_INPUT,
+             "a point-set body has exactly %d surface points (%d asked for)", s->npts, n);
+  memcpy(pts, s->pts, sizeof(double) * 3 * (size_t)n);
+  memcpy(nrm, s->nrm, sizeof(double) * 3 * (size_t)n);
+  memcpy(w, s->wts, sizeof(double) * (size_t)n);
+  return SUSP_OK;
+}
+
+static double points_volume(const susp_shape *s) {
+  double v = 0.0; /* divergence theorem: V = (1/3) int x . n dA */
+  for (int q = 0; q < s->npts; q++)
+    v += s->wts[q] *
+         (s->pts[3 * q] * s->nrm[3 * q] + s->pts[3 * q + 1] * s->nrm[3 * q + 1] +
+          s->pts[3 * q + 2] * s->nrm[3 * q + 2]) /
+         3.0;
+  return v;
+}
+static double points_area(const susp_shape *s) {
+  double a = 0.0;
+  for (int q = 0; q < s->npts; q++)
+    a += s->wts[q];
+  return a;
+}
+static double param3_bounding_radius(const susp_shape *s) {
+  return s->param[3];
+}
+
+static const susp_shape_ops points_ops = {"point_set",   points_signed_distance,
+                                          points_sample, points_volume,
+                                          points_area,   param3_bounding_radius};
+
+int susp_shape_point_set(susp_ctx *ctx, int n, const double *points, const double *normals,
+                         const double *weights, susp_shape *shape) {
+  SUSP_CHECK(ctx, n >= 4 && points && normals && weights, SUSP_ERR_INPUT,
+             "a point-set body needs at least 4 points with normals and weights (%d)", n);
+  shape_zero(ctx, &points_ops, shape);
+  shape->npts = n;
+  shape->pts = points;
+  shape->nrm = normals;
+  shape->wts = weights;
+  for (int q = 0; q < n; q++) {
+    const double *p = points + 3 * q;
+    shape->param[3] = fmax(shape->param[3], sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]));
+  }
+  return SUSP_OK;
+}
+
+/* ---- user signed distance function ------------------------------------------------------- */
+
+static double sdf_signed_distance(const susp_shape *s, const double x[3]) {
+  return s->sdf(x, s->user);
+}
+static int sdf_sample(const susp_shape *s, int n, double *pts, double *nrm, double *w) {
+  (void)n;
+  (void)pts;
+  (void)nrm;
+  (void)w;
+  SUSP_CHECK(s->ctx, 0, SUSP_ERR_INPUT,
+             "a signed-distance body has no surface sampling: give its surface as a point set "
+             "(susp_shape_point_set)");
+  return SUSP_OK;
+}
+static double sdf_unknown(const susp_shape *s) {
+  (void)s;
+  return NAN;
+}
+
+static const susp_shape_ops sdf_ops = {"sdf",       sdf_signed_distance, sdf_sample,
+                                       sdf_unknown, sdf_unknown,         param3_bounding_radius};
+
+int susp_shape_sdf(susp_ctx *ctx, susp_sdf_fn fn, void *user, double bounding_radius,
+                   susp_shape *shape) {
+  SUSP_CHECK(ctx, fn && bounding_radius > 0.0, SUSP_ERR_INPUT,
+             "a signed-distance body needs a function and a positive bounding radius (%g)",
+             bounding_radius);
+  shape_zero(ctx, &sdf_ops, shape);
+  shape->sdf = fn;
+  shape->user = user;
+  shape->param[3] = bounding_radius;
   return SUSP_OK;
 }
 
@@ -64,4 +287,7 @@ double susp_shape_volume(const susp_shape *s) {
 }
 double susp_shape_area(const susp_shape *s) {
   return s->ops->area(s);
+}
+double susp_shape_bounding_radius(const susp_shape *s) {
+  return s->ops->bounding_radius(s);
 }

@@ -1,6 +1,7 @@
 /* Shapes of rigid particles: an interface (signed distance, surface sampling with normals and
- * area weights, volume) that spheres implement now and ellipsoids and other bodies will for
- * GMLS. Coordinates are in the body frame (centre at the origin); callers rotate and shift. */
+ * area weights, volume) implemented by spheres, ellipsoids, a user surface point set (normals
+ * and weights given) and a user signed distance function. Coordinates are in the body frame
+ * (centre at the origin); callers rotate and shift. */
 #ifndef SUSP_SHAPE_H
 #define SUSP_SHAPE_H
 
@@ -21,19 +22,47 @@ typedef struct susp_shape_ops {
   double (*bounding_radius)(const susp_shape *s);
 } susp_shape_ops;
 
+/* A user signed distance function (< 0 inside), body frame. */
+typedef double (*susp_sdf_fn)(const double x[3], void *user);
+
 struct susp_shape {
   const susp_shape_ops *ops;
   susp_ctx *ctx;
-  double param[4]; /* sphere: radius */
+  double param[4]; /* sphere: radius; ellipsoid: semi-axes a, b, c; point set / sdf: bounding
+                    * radius in param[3] */
+  /* point set (borrowed, caller keeps them alive): npts points [npts][3], outward unit
+   * normals [npts][3], area weights [npts] */
+  int npts;
+  const double *pts, *nrm, *wts;
+  susp_sdf_fn sdf; /* user signed distance function */
+  void *user;      /* its data (borrowed) */
 };
 
 /* A sphere of radius a. */
 int susp_shape_sphere(susp_ctx *ctx, double a, susp_shape *shape);
+/* An ellipsoid (x/a)^2 + (y/b)^2 + (z/c)^2 = 1. Signed distance exact outside (closest point
+ * by bisection on the Lagrange multiplier, Eberly's method), inside the estimate
+ * (|x/a| - 1) min(a, b, c) (correct sign, exact on the axes of a sphere). Surface: the sphere's
+ * Fibonacci points mapped by diag(a, b, c), each weight the exact area element of the map,
+ * (4 pi / n) abc |diag(1/a, 1/b, 1/c) u|. */
+int susp_shape_ellipsoid(susp_ctx *ctx, double a, double b, double c, susp_shape *shape);
+/* A body given by its surface point set (arrays borrowed): sample_surface returns exactly these
+ * n points (any other n is an input error); signed distance: |x - q| to the nearest point q,
+ * negative when (x - q) . n_q < 0 (accurate to the point spacing near the surface); volume by
+ * the divergence theorem (1/3) sum w (q . n). */
+int susp_shape_point_set(susp_ctx *ctx, int n, const double *points, const double *normals,
+                         const double *weights, susp_shape *shape);
+/* A body given by a signed distance function with the given bounding radius. It has no surface
+ * sampling of its own (sample_surface is an input error naming it: pair it with a point set);
+ * volume and area are not known (NAN). It serves to carve domains and to remove fluid points. */
+int susp_shape_sdf(susp_ctx *ctx, susp_sdf_fn fn, void *user, double bounding_radius,
+                   susp_shape *shape);
 
 double susp_shape_signed_distance(const susp_shape *s, const double x[3]);
 int susp_shape_sample_surface(const susp_shape *s, int n, double *points, double *normals,
                               double *weights);
 double susp_shape_volume(const susp_shape *s);
 double susp_shape_area(const susp_shape *s);
+double susp_shape_bounding_radius(const susp_shape *s);
 
 #endif

@@ -6,6 +6,12 @@ if(SUSP_GMLS_SOURCES)
   target_compile_options(susp_gmls PRIVATE ${SUSP_WARNINGS})
   target_link_libraries(susp_gmls PUBLIC susp_common)
   target_compile_definitions(susp_gmls PUBLIC SUSP_HAVE_GMLS=1)
+  # SuiteSparse UMFPACK: the serial direct reference solver of the Stokes system
+  # (Debian libsuitesparse-dev, scripts/setup-deps.sh).
+  find_path(SUSP_UMFPACK_INCLUDE suitesparse/umfpack.h REQUIRED)
+  find_library(SUSP_UMFPACK_LIB umfpack REQUIRED)
+  target_include_directories(susp_gmls PRIVATE ${SUSP_UMFPACK_INCLUDE})
+  target_link_libraries(susp_gmls PUBLIC ${SUSP_UMFPACK_LIB})
 endif()
 
 # Benchmark program (scripts/bench_gmls runs it); not part of the library.

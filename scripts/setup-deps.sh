@@ -9,6 +9,7 @@ packages=(
   libfftw3-dev libfftw3-mpi-dev
   libhdf5-openmpi-dev
   liblapacke-dev libopenblas-dev
+  libsuitesparse-dev
   libinih-dev libjansson-dev libcmocka-dev
   python3-numpy python3-h5py python3-matplotlib python3-meshio
 )

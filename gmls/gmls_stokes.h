@@ -1,0 +1,212 @@
+/* Staggered GMLS Stokes flow with rigid bodies (seed §7.1.2, eqs. 7.1.5-7.1.7; METHOD.md §2).
+ *
+ * Point clouds: a box with no-slip walls on chosen faces (periodic in a direction with no wall
+ * on either face), a jittered lattice of fluid points, wall points with outward normals and
+ * midpoint-rule weights, each body's surface from common/shape.h, fluid points inside a body or
+ * closer than gap * h to a surface removed, optional refinement near bodies.
+ *
+ * Discretisation (unknowns u (3) and p at every point, V and Omega per body, one multiplier):
+ *  fluid point i:   mu curlcurl_h u + grad_h p = f                (eq. 7.1.5; curl curl on the
+ *                   div-free basis of degree m, grad p by scalar GMLS of degree m)
+ *                   lap_h p + lambda = div f                       (eq. 7.1.6; staggered
+ *                   Laplacian div_h grad_h of eqs. 7.1.3-7.1.4)
+ *  wall point:      u = w(x) (background flow), and the Neumann condition
+ *                   n . grad_h p + mu n . curlcurl_h u = n . f     (eq. 7.1.6)
+ *  body surface:    u = V + Omega x (x - X)                        (eq. 7.1.7) and Neumann
+ *  free body:       sum_q w_q t_q + F = 0, sum_q w_q (x_q - X) x t_q + T = 0, with the
+ *                   traction t = -p n + mu (grad u + grad u^T) n (pressure included; grad u on
+ *                   the div-free basis); held body: V, Omega given.
+ *  sum_i p_i = 0:   fixes the pressure constant (the exact null vector of the pressure rows);
+ *                   its multiplier lambda absorbs the discrete Neumann incompatibility.
+ * Global numbering: u of point i at 4 i + c, p at 4 i + 3, body b at 4 n + 6 b (V, Omega),
+ * lambda last. Rows are numbered like the unknowns.
+ *
+ * Usage: gmls_stokes_cloud_build(ctx, &box, bodies, nb, &copts, &cl);
+ *        gmls_stokes_create(ctx, &st); gmls_stokes_setup(st, &cl, bodies, nb, &opts);
+ *        gmls_stokes_solve(st, loads); gmls_stokes_body(st, b, &res); gmls_stokes_field(...);
+ *        gmls_stokes_destroy(&st); gmls_stokes_cloud_free(&cl);
+ */
+#ifndef SUSP_GMLS_STOKES_H
+#define SUSP_GMLS_STOKES_H
+
+#include "backend.h"
+#include "gmls.h"
+#include "shape.h"
+
+/* ---------------------------------------------------------------------------------------
+ * Geometry */
+
+/* Faces of the box, in the order of gmls_box.wall. */
+enum { GMLS_FACE_XLO = 0, GMLS_FACE_XHI, GMLS_FACE_YLO, GMLS_FACE_YHI, GMLS_FACE_ZLO,
+       GMLS_FACE_ZHI };
+
+typedef struct gmls_box {
+  double lo[3], hi[3];
+  int wall[6]; /* 1: no-slip wall on face 2k (lo) / 2k+1 (hi); a direction without walls is
+                * periodic; a wall on one face only is an input error */
+} gmls_box;
+
+typedef struct gmls_body {
+  const susp_shape *shape; /* body frame (borrowed) */
+  double centre[3];        /* X */
+  double rot[9];           /* body-to-world rotation, row-major; all zero means identity */
+  int held;                /* 0: free (force and torque given), 1: held (velocity given) */
+  int nsurf;               /* surface points; 0: about area / h_s^2 with h_s the surface spacing */
+} gmls_body;
+
+typedef struct gmls_cloud_opts {
+  double h;            /* target spacing away from bodies */
+  double jitter;       /* lattice jitter as a fraction of the spacing, in [0, 0.9) */
+  unsigned long seed;  /* jitter seed */
+  double gap;          /* remove fluid points closer than gap * (local spacing) to a surface */
+  double refine_h;     /* spacing at the body surfaces (0 or >= h: no refinement) */
+  double refine_width; /* spacing grows linearly from refine_h at a surface to h at this
+                        * distance from it */
+} gmls_cloud_opts;
+
+/* h = 0.1, jitter 0.3, seed 1, gap 0.5, no refinement. */
+void gmls_cloud_opts_default(gmls_cloud_opts *o);
+
+typedef enum gmls_point_kind { GMLS_PT_FLUID = 0, GMLS_PT_WALL = 1, GMLS_PT_BODY = 2 } gmls_point_kind;
+
+typedef struct gmls_stokes_cloud {
+  gmls_cloud pts; /* all points: fluid [0, nfluid), walls [nfluid, nfluid + nwall), then
+                   * body b's surface at [body_ptr[b], body_ptr[b+1]); normal and area are
+                   * zero for fluid points */
+  int nfluid, nwall, nbodies;
+  int *body_ptr;   /* [nbodies + 1] */
+  int nremoved;    /* lattice points removed inside or too close to a body */
+  int nrefined;    /* fluid points added by the refinement */
+  susp_domain dom; /* periodic directions (kind PERIODIC with periodic[k] = 0 along walls) */
+  int periodic;    /* 1 if any direction is periodic (dom applies) */
+  gmls_box box;
+} gmls_stokes_cloud;
+
+/* Build the cloud. Errors (SUSP_ERR_INPUT): a wall on one face only, a body crossing a wall,
+ * too few points. Deterministic for a given seed. */
+int gmls_stokes_cloud_build(susp_ctx *ctx, const gmls_box *box, const gmls_body *bodies, int nb,
+                            const gmls_cloud_opts *o, gmls_stokes_cloud *cl);
+void gmls_stokes_cloud_free(gmls_stokes_cloud *cl);
+gmls_point_kind gmls_stokes_point_kind(const gmls_stokes_cloud *cl, int i);
+
+/* ---------------------------------------------------------------------------------------
+ * Linear systems: the assembly hands its local rows to a solver behind this interface. */
+
+/* Rows [row0, row0 + nlocal) of an nglobal x nglobal system, CSR with global columns (sorted,
+ * no duplicates within a row), and the right-hand side of those rows. field[r] tags each local
+ * row/unknown (GMLS_FIELD_*) for block preconditioners (same numbering for rows and unknowns). */
+enum { GMLS_FIELD_VELOCITY = 0, GMLS_FIELD_PRESSURE = 1, GMLS_FIELD_BODY = 2,
+       GMLS_FIELD_MULTIPLIER = 3 };
+
+typedef struct gmls_linsys {
+  long long nglobal, row0;
+  int nlocal;
+  long long nnz_local;
+  long long *rowptr; /* [nlocal + 1] */
+  long long *col;    /* [rowptr[nlocal]] global column indices */
+  double *val;       /* [rowptr[nlocal]] */
+  double *rhs;       /* [nlocal] */
+  int *field;        /* [nlocal] GMLS_FIELD_* */
+} gmls_linsys;
+
+typedef struct gmls_solve_stats {
+  int iterations;       /* 0 for a direct solve */
+  double residual;      /* ||b - A x|| / ||b|| of the returned solution (computed here) */
+  susp_solver_reason reason;
+  double t_setup;       /* factorisation / preconditioner set-up, s */
+  double t_solve;       /* solve, s */
+} gmls_solve_stats;
+
+/* A linear solver: solve the distributed system, writing the local part of x [nlocal]
+ * (collective over the context's communicator). */
+typedef int (*gmls_linsolve_fn)(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *user,
+                                gmls_solve_stats *stats);
+
+typedef enum gmls_solver_kind {
+  GMLS_SOLVER_DIRECT = 0,   /* UMFPACK on rank 0 (rows gathered, solution broadcast) */
+  GMLS_SOLVER_ITERATIVE = 1 /* the solver set by gmls_stokes_set_solver (Trilinos bridge) */
+} gmls_solver_kind;
+
+/* The serial direct reference solver (SuiteSparse UMFPACK), as a gmls_linsolve_fn. */
+int gmls_linsolve_umfpack(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *user,
+                          gmls_solve_stats *stats);
+
+/* ---------------------------------------------------------------------------------------
+ * The Stokes object */
+
+/* Background flow on the walls (and a body force density in the fluid). */
+typedef void (*gmls_vec_fn)(const double x[3], double out[3], void *user);
+/* Body force density f(x) and its divergence. */
+typedef void (*gmls_force_fn)(const double x[3], double f[3], double *divf, void *user);
+
+typedef struct gmls_stokes_opts {
+  double mu;            /* viscosity */
+  int degree;           /* m of all three reconstructions (div-free 1..4) */
+  double support_scale; /* neighbour counts = scale x the defaults of gmls_params_default */
+  gmls_kernel kernel;
+  int kernel_power;
+  double u0[3];         /* wall velocity u = u0 + G x, G = grad_u [3][3] row-major */
+  double grad_u[9];
+  gmls_vec_fn wall_fn;  /* if set, the wall velocity instead of u0 + G x */
+  gmls_force_fn force_fn; /* optional body force density in the fluid */
+  void *user;           /* for wall_fn, force_fn */
+  gmls_solver_kind solver;
+  int nthreads;         /* stencil threads (0: OpenMP default) */
+} gmls_stokes_opts;
+
+/* mu = 1, m = 2, support_scale 1.25 (with 1.0 the coupled m = 3 manufactured test jumped 20x
+ * at one cloud, see docs/gmls_stokes.md), power kernel p = 2, no flow, direct solver. */
+void gmls_stokes_opts_default(gmls_stokes_opts *o);
+
+typedef struct gmls_stokes gmls_stokes;
+
+/* Per body input of a solve: free bodies F (force), T (torque) of the non-hydrodynamic
+ * loads; held bodies V, Omega. */
+typedef struct gmls_body_input {
+  double f[3], t[3]; /* free: force, torque */
+  double v[3], w[3]; /* held: velocity, angular velocity */
+} gmls_body_input;
+
+/* Per body output: V, Omega and the hydrodynamic force and torque (about X) by quadrature of
+ * the traction; for free bodies F = -(applied force) to the solver tolerance. */
+typedef struct gmls_body_result {
+  double v[3], w[3], f[3], t[3];
+} gmls_body_result;
+
+typedef struct gmls_stokes_timing {
+  double stencils, assemble, solver_setup, solve, total;
+} gmls_stokes_timing;
+
+typedef struct gmls_stokes_info {
+  int npoints, nfluid, nwall, nsurface;
+  long long unknowns, nonzeros;
+  int neighbours[3]; /* div-free, scalar gradient, staggered Laplacian */
+  double max_cond;   /* largest local condition estimate */
+  gmls_stokes_timing time;
+  gmls_solve_stats stats;
+} gmls_stokes_info;
+
+int gmls_stokes_create(susp_ctx *ctx, gmls_stokes **st);
+/* Replace the solver of GMLS_SOLVER_ITERATIVE (the Trilinos bridge plugs in here). */
+void gmls_stokes_set_solver(gmls_stokes *st, gmls_linsolve_fn fn, void *user);
+/* Stencils and matrix for the cloud (borrowed until destroy) and bodies (copied). */
+int gmls_stokes_setup(gmls_stokes *st, const gmls_stokes_cloud *cl, const gmls_body *bodies,
+                      int nb, const gmls_stokes_opts *o);
+/* Solve with in[nb] (free: loads, held: velocities). */
+int gmls_stokes_solve(gmls_stokes *st, const gmls_body_input *in);
+int gmls_stokes_body(const gmls_stokes *st, int b, gmls_body_result *r);
+/* The fluid velocity [npoints][3] and pressure [npoints] of the last solve (owned by st). */
+void gmls_stokes_field(const gmls_stokes *st, const double **u, const double **p);
+/* The assembled local rows (for the bridge and for tests). */
+const gmls_linsys *gmls_stokes_system(const gmls_stokes *st);
+void gmls_stokes_get_info(const gmls_stokes *st, gmls_stokes_info *info);
+void gmls_stokes_destroy(gmls_stokes **st);
+
+/* The GMLS Stokes option table (keys gmls.spacing, gmls.jitter, gmls.gap, gmls.walls,
+ * gmls.refine_spacing, gmls.refine_width, gmls.support_scale, gmls.solver). */
+const susp_opt_table *gmls_stokes_option_table(void);
+
+/* The mobility problem of free spheres in a walled box (scene.backend = gmls). */
+const susp_backend_ops *gmls_stokes_backend(void);
+
+#endif

@@ -1,0 +1,570 @@
+/* Staggered GMLS Stokes system with rigid bodies: stencils, assembly of the local rows, solve,
+ * body forces and torques. The equations and the numbering are in gmls_stokes.h. */
+#include "gmls_stokes.h"
+#include "stokes_impl.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct gmls_stokes {
+  susp_ctx *ctx;
+  gmls_stokes_opts o;
+  const gmls_stokes_cloud *cl; /* borrowed */
+  gmls_body *bodies;           /* [nb] copies */
+  int nb;
+  int i0, i1; /* points whose rows this rank owns */
+  int last;   /* 1 on the last rank: it owns the body rows and the multiplier */
+  gmls_stencils *sv;  /* div-free curl curl at points [i0, i1) */
+  gmls_stencils *sp;  /* scalar gradient at points [i0, i1) */
+  gmls_stencils *sl;  /* staggered Laplacian at fluid points in [i0, i1) */
+  gmls_stencils *sg;  /* div-free gradient at every body point (last rank) */
+  gmls_linsys sys;
+  double *x;          /* [nglobal] solution of the last solve (every rank) */
+  double *u, *p;      /* [n][3], [n] */
+  gmls_body_result *res; /* [nb] */
+  gmls_linsolve_fn iterative;
+  void *iterative_user;
+  gmls_stokes_info info;
+};
+
+void gmls_stokes_opts_default(gmls_stokes_opts *o) {
+  memset(o, 0, sizeof(*o));
+  o->mu = 1.0;
+  o->degree = 2;
+  o->support_scale = 1.25;
+  o->kernel = GMLS_KERNEL_POWER;
+  o->kernel_power = 2;
+  o->solver = GMLS_SOLVER_DIRECT;
+}
+
+int gmls_stokes_create(susp_ctx *ctx, gmls_stokes **st) {
+  SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof(**st), st));
+  (*st)->ctx = ctx;
+  return SUSP_OK;
+}
+
+void gmls_stokes_set_solver(gmls_stokes *st, gmls_linsolve_fn fn, void *user) {
+  st->iterative = fn;
+  st->iterative_user = user;
+}
+
+static void linsys_free(gmls_linsys *s) {
+  susp_free(&s->rowptr);
+  susp_free(&s->col);
+  susp_free(&s->val);
+  susp_free(&s->rhs);
+  susp_free(&s->field);
+  memset(s, 0, sizeof(*s));
+}
+
+void gmls_stokes_destroy(gmls_stokes **st) {
+  if (!st || !*st) return;
+  gmls_stokes *s = *st;
+  gmls_stencils_destroy(&s->sv);
+  gmls_stencils_destroy(&s->sp);
+  gmls_stencils_destroy(&s->sl);
+  gmls_stencils_destroy(&s->sg);
+  linsys_free(&s->sys);
+  susp_free(&s->bodies);
+  susp_free(&s->x);
+  susp_free(&s->u);
+  susp_free(&s->p);
+  susp_free(&s->res);
+  susp_free(st);
+}
+
+/* ---- row builder ------------------------------------------------------------------------ */
+
+typedef struct entry {
+  long long c;
+  double v;
+} entry;
+
+typedef struct rowbuf {
+  int n, cap;
+  entry *e;
+} rowbuf;
+
+static int row_add(susp_ctx *ctx, rowbuf *r, long long c, double v) {
+  if (r->n == r->cap) {
+    const int cap = r->cap ? 2 * r->cap : 512;
+    entry *ne = realloc(r->e, sizeof(entry) * (size_t)cap);
+    SUSP_CHECK(ctx, ne, SUSP_ERR_MEMORY, "out of memory for a matrix row of %d entries", cap);
+    r->e = ne;
+    r->cap = cap;
+  }
+  r->e[r->n++] = (entry){c, v};
+  return SUSP_OK;
+}
+
+static int entry_cmp(const void *a, const void *b) {
+  const entry *p = a, *q = b;
+  return p->c < q->c ? -1 : (p->c > q->c);
+}
+
+/* The growing local CSR. */
+typedef struct csrbuf {
+  long long nnz, cap;
+  int nrow;
+} csrbuf;
+
+/* Sort the row by column, merge duplicates, append it to the system as local row sys->...
+ * r (entries exactly zero are kept: the pattern does not depend on the data). */
+static int row_flush(susp_ctx *ctx, gmls_linsys *s, csrbuf *cb, rowbuf *r, double rhs, int field) {
+  qsort(r->e, (size_t)r->n, sizeof(entry), entry_cmp);
+  int m = 0;
+  for (int q = 0; q < r->n; q++) {
+    if (m > 0 && r->e[m - 1].c == r->e[q].c)
+      r->e[m - 1].v += r->e[q].v;
+    else
+      r->e[m++] = r->e[q];
+  }
+  if (cb->nnz + m > cb->cap) {
+    long long cap = cb->cap ? 2 * cb->cap : 1 << 16;
+    while (cap < cb->nnz + m)
+      cap *= 2;
+    long long *nc = realloc(s->col, sizeof(long long) * (size_t)cap);
+    SUSP_CHECK(ctx, nc, SUSP_ERR_MEMORY, "out of memory for %lld matrix entries", cap);
+    s->col = nc;
+    double *nv = realloc(s->val, sizeof(double) * (size_t)cap);
+    SUSP_CHECK(ctx, nv, SUSP_ERR_MEMORY, "out of memory for %lld matrix entries", cap);
+    s->val = nv;
+    cb->cap = cap;
+  }
+  for (int q = 0; q < m; q++) {
+    s->col[cb->nnz + q] = r->e[q].c;
+    s->val[cb->nnz + q] = r->e[q].v;
+  }
+  cb->nnz += m;
+  s->rhs[cb->nrow] = rhs;
+  s->field[cb->nrow] = field;
+  s->rowptr[++cb->nrow] = cb->nnz;
+  r->n = 0;
+  return SUSP_OK;
+}
+
+/* Add scale x row o of target t of a div-free CSR (columns j*3+d -> unknown 4j+d). */
+static int add_vec_row(susp_ctx *ctx, rowbuf *r, const gmls_csr *a, int nout, int t, int o,
+                       double scale) {
+  const int row = t * nout + o;
+  for (int q = a->rowptr[row]; q < a->rowptr[row + 1]; q++) {
+    const int j = a->col[q] / 3, d = a->col[q] % 3;
+    SUSP_CALL(ctx, row_add(ctx, r, 4LL * j + d, scale * a->val[q]));
+  }
+  return SUSP_OK;
+}
+
+/* Add scale x row (t, o) of a scalar CSR (columns j -> the pressure unknown 4j+3). */
+static int add_p_row(susp_ctx *ctx, rowbuf *r, const gmls_csr *a, int nout, int t, int o,
+                     double scale) {
+  const int row = t * nout + o;
+  for (int q = a->rowptr[row]; q < a->rowptr[row + 1]; q++)
+    SUSP_CALL(ctx, row_add(ctx, r, 4LL * a->col[q] + 3, scale * a->val[q]));
+  return SUSP_OK;
+}
+
+/* ---- set-up ------------------------------------------------------------------------------ */
+
+static int params_for(const gmls_stokes *st, gmls_basis basis, gmls_params *p) {
+  SUSP_CALL(st->ctx, gmls_params_default(3, basis, st->o.degree, p));
+  p->k = (int)ceil(p->k * st->o.support_scale);
+  p->kernel = st->o.kernel;
+  p->kernel_power = st->o.kernel_power;
+  p->domain = st->cl->periodic ? &st->cl->dom : NULL;
+  p->nthreads = st->o.nthreads;
+  return SUSP_OK;
+}
+
+static int compute_stencils(gmls_stokes *st) {
+  susp_ctx *ctx = st->ctx;
+  const gmls_stokes_cloud *cl = st->cl;
+  const double *x = cl->pts.x;
+  const int nt = st->i1 - st->i0;
+  gmls_params pv, ps, pl;
+  SUSP_CALL(ctx, params_for(st, GMLS_BASIS_DIVFREE, &pv));
+  SUSP_CALL(ctx, params_for(st, GMLS_BASIS_SCALAR, &ps));
+  SUSP_CALL(ctx, params_for(st, GMLS_BASIS_STAGGERED, &pl));
+  st->info.neighbours[0] = pv.k;
+  st->info.neighbours[1] = ps.k;
+  st->info.neighbours[2] = pl.k;
+  const gmls_op cc = GMLS_OP_CURLCURL, gr = GMLS_OP_GRAD, sl = GMLS_OP_STAG_LAPLACIAN;
+  SUSP_CALL(ctx, gmls_stencils_compute(ctx, &pv, &cl->pts, nt, x + 3 * (size_t)st->i0, &cc, 1,
+                                       &st->sv));
+  SUSP_CALL(ctx, gmls_stencils_compute(ctx, &ps, &cl->pts, nt, x + 3 * (size_t)st->i0, &gr, 1,
+                                       &st->sp));
+  /* every point of the range: the fluid rows use the weights, the boundary rows (Neumann fit,
+   * stokes_neumann.c) the neighbour lists */
+  SUSP_CALL(ctx, gmls_stencils_compute(ctx, &pl, &cl->pts, nt, x + 3 * (size_t)st->i0, &sl, 1,
+                                       &st->sl));
+  const int b0 = cl->body_ptr[0], nbp = cl->body_ptr[st->nb] - b0;
+  if (st->last && nbp > 0)
+    SUSP_CALL(ctx, gmls_stencils_compute(ctx, &pv, &cl->pts, nbp, x + 3 * (size_t)b0, &gr, 1,
+                                         &st->sg));
+  double mc = gmls_stencils_max_cond(st->sv);
+  mc = fmax(mc, gmls_stencils_max_cond(st->sp));
+  if (st->sl) mc = fmax(mc, gmls_stencils_max_cond(st->sl));
+  if (st->sg) mc = fmax(mc, gmls_stencils_max_cond(st->sg));
+  MPI_Allreduce(&mc, &st->info.max_cond, 1, MPI_DOUBLE, MPI_MAX, susp_ctx_comm(ctx));
+  return SUSP_OK;
+}
+
+/* Displacement x - X of a surface point from its body centre (min image where periodic). */
+static void arm(const gmls_stokes *st, int b, const double *x, double r[3]) {
+  for (int k = 0; k < 3; k++)
+    r[k] = x[k] - st->bodies[b].centre[k];
+  if (st->cl->periodic) susp_domain_min_image(&st->cl->dom, r);
+}
+
+static int body_of(const gmls_stokes_cloud *cl, int i) {
+  for (int b = 0; b < cl->nbodies; b++)
+    if (i >= cl->body_ptr[b] && i < cl->body_ptr[b + 1]) return b;
+  return -1;
+}
+
+/* Forcing at x (zero without a force function). */
+static void forcing(const gmls_stokes *st, const double *x, double f[3], double *divf) {
+  f[0] = f[1] = f[2] = 0.0;
+  *divf = 0.0;
+  if (st->o.force_fn) st->o.force_fn(x, f, divf, st->o.user);
+}
+
+/* The three velocity rows of point i: momentum (fluid) or the Dirichlet condition (walls,
+ * bodies). */
+static int velocity_rows(gmls_stokes *st, int i, csrbuf *cb, rowbuf *r) {
+  susp_ctx *ctx = st->ctx;
+  const gmls_stokes_cloud *cl = st->cl;
+  const double *x = cl->pts.x + 3 * (size_t)i, mu = st->o.mu;
+  const int t = i - st->i0;
+  const gmls_csr *cc = gmls_stencils_op(st->sv, GMLS_OP_CURLCURL);
+  const gmls_csr *pg = gmls_stencils_op(st->sp, GMLS_OP_GRAD);
+  double f[3], divf;
+  forcing(st, x, f, &divf);
+  if (i < cl->nfluid) {
+    for (int c = 0; c < 3; c++) { /* mu curlcurl_h u + grad_h p = f (eq. 7.1.5) */
+      SUSP_CALL(ctx, add_vec_row(ctx, r, cc, 3, t, c, mu));
+      SUSP_CALL(ctx, add_p_row(ctx, r, pg, 3, t, c, 1.0));
+      SUSP_CALL(ctx, row_flush(ctx, &st->sys, cb, r, f[c], GMLS_FIELD_VELOCITY));
+    }
+    return SUSP_OK;
+  }
+  const int b = body_of(cl, i);
+  double w[3] = {0, 0, 0}, ra[3] = {0, 0, 0};
+  if (b < 0) {
+    if (st->o.wall_fn)
+      st->o.wall_fn(x, w, st->o.user);
+    else
+      for (int c = 0; c < 3; c++)
+        w[c] = st->o.u0[c] + st->o.grad_u[3 * c] * x[0] + st->o.grad_u[3 * c + 1] * x[1] +
+               st->o.grad_u[3 * c + 2] * x[2];
+  } else {
+    arm(st, b, x, ra);
+  }
+  for (int c = 0; c < 3; c++) { /* u = w on walls, u - V - Omega x r = 0 on bodies (7.1.7) */
+    SUSP_CALL(ctx, row_add(ctx, r, 4LL * i + c, 1.0));
+    if (b >= 0) {
+      const long long vb = 4LL * cl->pts.n + 6LL * b;
+      const int c1 = (c + 1) % 3, c2 = (c + 2) % 3;
+      /* (Omega x r)_c = Omega_c1 r_c2 - Omega_c2 r_c1 */
+      SUSP_CALL(ctx, row_add(ctx, r, vb + c, -1.0));
+      SUSP_CALL(ctx, row_add(ctx, r, vb + 3 + c1, -ra[c2]));
+      SUSP_CALL(ctx, row_add(ctx, r, vb + 3 + c2, ra[c1]));
+    }
+    SUSP_CALL(ctx, row_flush(ctx, &st->sys, cb, r, w[c], GMLS_FIELD_VELOCITY));
+  }
+  return SUSP_OK;
+}
+
+/* The pressure row of point i: the staggered Poisson equation (fluid) or the Poisson equation
+ * with the Neumann datum in the fit (boundary). */
+static int pressure_row(gmls_stokes *st, int i, csrbuf *cb, rowbuf *r) {
+  susp_ctx *ctx = st->ctx;
+  const gmls_stokes_cloud *cl = st->cl;
+  const double *x = cl->pts.x + 3 * (size_t)i, mu = st->o.mu;
+  const int t = i - st->i0;
+  const long long lam = 4LL * cl->pts.n + 6LL * st->nb;
+  double f[3], divf;
+  forcing(st, x, f, &divf);
+  SUSP_CALL(ctx, row_add(ctx, r, lam, 1.0));
+  if (i < cl->nfluid) { /* lap_h p + lambda = div f (eq. 7.1.6, staggered eqs. 7.1.3-7.1.4) */
+    SUSP_CALL(ctx, add_p_row(ctx, r, gmls_stencils_op(st->sl, GMLS_OP_STAG_LAPLACIAN), 1, t, 0,
+                             1.0));
+    return row_flush(ctx, &st->sys, cb, r, divf, GMLS_FIELD_PRESSURE);
+  }
+  /* lap q* = div f with the Neumann datum g = n . f - mu n . curlcurl_h u in the fit of q*
+   * (eq. 7.1.6; stokes_neumann.c): sum_k alpha_k p_k - beta mu n . curlcurl_h u + lambda
+   * = div f - beta n . f */
+  const gmls_csr *cc = gmls_stencils_op(st->sv, GMLS_OP_CURLCURL);
+  const double *n = cl->pts.normal + 3 * (size_t)i;
+  const int *ptr, *idx;
+  const double *eps;
+  gmls_stencils_neighbours(st->sl, &ptr, &idx, &eps);
+  const int cnt = ptr[t + 1] - ptr[t];
+  double *alpha = NULL, beta = 0.0, nf = 0.0;
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)cnt, sizeof(double), &alpha));
+  int rc = gmls_stokes_neumann_weights(ctx, &cl->pts, cl->periodic ? &cl->dom : NULL,
+                                       st->o.degree + 1, st->o.kernel, st->o.kernel_power, i,
+                                       idx + ptr[t], cnt, eps[t], alpha, &beta);
+  for (int k = 0; k < cnt && !rc; k++)
+    rc = row_add(ctx, r, 4LL * idx[ptr[t] + k] + 3, alpha[k]);
+  susp_free(&alpha);
+  SUSP_CALL(ctx, rc);
+  for (int k = 0; k < 3; k++) {
+    SUSP_CALL(ctx, add_vec_row(ctx, r, cc, 3, t, k, -beta * mu * n[k]));
+    nf += n[k] * f[k];
+  }
+  return row_flush(ctx, &st->sys, cb, r, divf - beta * nf, GMLS_FIELD_PRESSURE);
+}
+
+static int point_rows(gmls_stokes *st, int i, csrbuf *cb, rowbuf *r) {
+  SUSP_CALL(st->ctx, velocity_rows(st, i, cb, r));
+  return pressure_row(st, i, cb, r);
+}
+
+/* Add scale x traction component c at surface point q (local index tq in st->sg):
+ * t_c = -p n_c + mu sum_k (d_k u_c + d_c u_k) n_k. */
+static int add_traction(gmls_stokes *st, rowbuf *r, int q, int c, double scale) {
+  susp_ctx *ctx = st->ctx;
+  const gmls_csr *g = gmls_stencils_op(st->sg, GMLS_OP_GRAD); /* row o = l*3 + k: d_k u_l */
+  const double *n = st->cl->pts.normal + 3 * (size_t)q, mu = st->o.mu;
+  const int tq = q - st->cl->body_ptr[0];
+  SUSP_CALL(ctx, row_add(ctx, r, 4LL * q + 3, -scale * n[c]));
+  for (int k = 0; k < 3; k++) {
+    SUSP_CALL(ctx, add_vec_row(ctx, r, g, 9, tq, c * 3 + k, scale * mu * n[k]));
+    SUSP_CALL(ctx, add_vec_row(ctx, r, g, 9, tq, k * 3 + c, scale * mu * n[k]));
+  }
+  return SUSP_OK;
+}
+
+static int body_rows(gmls_stokes *st, int b, csrbuf *cb, rowbuf *r) {
+  susp_ctx *ctx = st->ctx;
+  const gmls_stokes_cloud *cl = st->cl;
+  const long long vb = 4LL * cl->pts.n + 6LL * b;
+  if (st->bodies[b].held) { /* V and Omega given: identity rows, values set per solve */
+    for (int c = 0; c < 6; c++) {
+      SUSP_CALL(ctx, row_add(ctx, r, vb + c, 1.0));
+      SUSP_CALL(ctx, row_flush(ctx, &st->sys, cb, r, 0.0, GMLS_FIELD_BODY));
+    }
+    return SUSP_OK;
+  }
+  /* sum_q w_q t_q = -F, sum_q w_q r_q x t_q = -T (eq. 7.1.7 with zero inertia) */
+  for (int c = 0; c < 3; c++) {
+    for (int q = cl->body_ptr[b]; q < cl->body_ptr[b + 1]; q++)
+      SUSP_CALL(ctx, add_traction(st, r, q, c, cl->pts.area[q]));
+    SUSP_CALL(ctx, row_flush(ctx, &st->sys, cb, r, 0.0, GMLS_FIELD_BODY));
+  }
+  for (int c = 0; c < 3; c++) {
+    const int c1 = (c + 1) % 3, c2 = (c + 2) % 3;
+    for (int q = cl->body_ptr[b]; q < cl->body_ptr[b + 1]; q++) {
+      double ra[3];
+      arm(st, b, cl->pts.x + 3 * (size_t)q, ra);
+      /* (r x t)_c = r_c1 t_c2 - r_c2 t_c1 */
+      SUSP_CALL(ctx, add_traction(st, r, q, c2, cl->pts.area[q] * ra[c1]));
+      SUSP_CALL(ctx, add_traction(st, r, q, c1, -cl->pts.area[q] * ra[c2]));
+    }
+    SUSP_CALL(ctx, row_flush(ctx, &st->sys, cb, r, 0.0, GMLS_FIELD_BODY));
+  }
+  return SUSP_OK;
+}
+
+static int assemble(gmls_stokes *st) {
+  susp_ctx *ctx = st->ctx;
+  const gmls_stokes_cloud *cl = st->cl;
+  gmls_linsys *s = &st->sys;
+  s->nglobal = 4LL * cl->pts.n + 6LL * st->nb + 1;
+  s->row0 = 4LL * st->i0;
+  s->nlocal = 4 * (st->i1 - st->i0) + (st->last ? 6 * st->nb + 1 : 0);
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)s->nlocal + 1, sizeof(long long), &s->rowptr));
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)s->nlocal + 1, sizeof(double), &s->rhs));
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)s->nlocal + 1, sizeof(int), &s->field));
+  csrbuf cb = {0, 0, 0};
+  rowbuf r = {0, 0, NULL};
+  int rc = SUSP_OK;
+  for (int i = st->i0; i < st->i1 && !rc; i++)
+    rc = point_rows(st, i, &cb, &r);
+  for (int b = 0; st->last && b < st->nb && !rc; b++)
+    rc = body_rows(st, b, &cb, &r);
+  if (st->last && !rc) { /* sum_i p_i = 0 */
+    for (int i = 0; i < cl->pts.n && !rc; i++)
+      rc = row_add(ctx, &r, 4LL * i + 3, 1.0);
+    if (!rc) rc = row_flush(ctx, s, &cb, &r, 0.0, GMLS_FIELD_MULTIPLIER);
+  }
+  free(r.e);
+  SUSP_CALL(ctx, rc);
+  SUSP_CHECK(ctx, cb.nrow == s->nlocal, SUSP_ERR_INTERNAL, "assembled %d of %d rows", cb.nrow,
+             s->nlocal);
+  s->nnz_local = cb.nnz;
+  long long nnz = cb.nnz;
+  MPI_Allreduce(&nnz, &st->info.nonzeros, 1, MPI_LONG_LONG, MPI_SUM, susp_ctx_comm(ctx));
+  return SUSP_OK;
+}
+
+int gmls_stokes_setup(gmls_stokes *st, const gmls_stokes_cloud *cl, const gmls_body *bodies,
+                      int nb, const gmls_stokes_opts *o) {
+  susp_ctx *ctx = st->ctx;
+  SUSP_CHECK(ctx, cl && cl->pts.n > 0 && nb == cl->nbodies, SUSP_ERR_INPUT,
+             "GMLS Stokes: the cloud has %d bodies, %d given", cl ? cl->nbodies : 0, nb);
+  SUSP_CHECK(ctx, o->mu > 0.0, SUSP_ERR_INPUT, "GMLS Stokes: viscosity %g must be positive",
+             o->mu);
+  SUSP_CHECK(ctx, o->degree >= 1 && o->degree <= 4, SUSP_ERR_INPUT,
+             "GMLS Stokes: degree m = %d out of range 1..4 (div-free basis)", o->degree);
+  SUSP_CHECK(ctx, o->support_scale >= 0.5 && o->support_scale <= 10.0, SUSP_ERR_INPUT,
+             "GMLS Stokes: support scale %g out of [0.5, 10]", o->support_scale);
+  SUSP_CHECK(ctx, !st->sv, SUSP_ERR_INPUT, "GMLS Stokes: setup called twice");
+  const double t0 = susp_wtime();
+  st->o = *o;
+  st->cl = cl;
+  st->nb = nb;
+  if (nb > 0) {
+    SUSP_CALL(ctx, susp_calloc(ctx, (size_t)nb, sizeof(gmls_body), &st->bodies));
+    memcpy(st->bodies, bodies, sizeof(gmls_body) * (size_t)nb);
+  }
+  const int rank = susp_ctx_rank(ctx);
+  int size = 1;
+  MPI_Comm_size(susp_ctx_comm(ctx), &size);
+  /* block partition of the points; the last rank also owns the body rows and lambda */
+  st->i0 = (int)((long long)cl->pts.n * rank / size);
+  st->i1 = (int)((long long)cl->pts.n * (rank + 1) / size);
+  st->last = rank == size - 1;
+  SUSP_CALL(ctx, compute_stencils(st));
+  const double t1 = susp_wtime();
+  SUSP_CALL(ctx, assemble(st));
+  const double t2 = susp_wtime();
+  const long long ng = st->sys.nglobal;
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)ng, sizeof(double), &st->x));
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)cl->pts.n * 3, sizeof(double), &st->u));
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)cl->pts.n, sizeof(double), &st->p));
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)nb + 1, sizeof(gmls_body_result), &st->res));
+  gmls_stokes_info *in = &st->info;
+  in->npoints = cl->pts.n;
+  in->nfluid = cl->nfluid;
+  in->nwall = cl->nwall;
+  in->nsurface = cl->pts.n - cl->nfluid - cl->nwall;
+  in->unknowns = ng;
+  in->time.stencils = t1 - t0;
+  in->time.assemble = t2 - t1;
+  return SUSP_OK;
+}
+
+/* ---- solve -------------------------------------------------------------------------------- */
+
+/* Traction quadrature of body b from the global solution x (last rank). */
+static void body_forces(const gmls_stokes *st, int b, const double *x, double f[3], double t[3]) {
+  const gmls_stokes_cloud *cl = st->cl;
+  const gmls_csr *g = gmls_stencils_op(st->sg, GMLS_OP_GRAD);
+  for (int c = 0; c < 3; c++)
+    f[c] = t[c] = 0.0;
+  for (int q = cl->body_ptr[b]; q < cl->body_ptr[b + 1]; q++) {
+    const int tq = q - cl->body_ptr[0];
+    double G[9] = {0}; /* G[l*3+k] = d_k u_l */
+    for (int o = 0; o < 9; o++)
+      for (int e = g->rowptr[tq * 9 + o]; e < g->rowptr[tq * 9 + o + 1]; e++)
+        G[o] += g->val[e] * x[4 * (g->col[e] / 3) + g->col[e] % 3];
+    const double *n = cl->pts.normal + 3 * (size_t)q, pq = x[4 * (size_t)q + 3];
+    double tr[3], ra[3];
+    for (int c = 0; c < 3; c++) {
+      tr[c] = -pq * n[c];
+      for (int k = 0; k < 3; k++)
+        tr[c] += st->o.mu * (G[c * 3 + k] + G[k * 3 + c]) * n[k];
+    }
+    arm(st, b, cl->pts.x + 3 * (size_t)q, ra);
+    const double w = cl->pts.area[q];
+    for (int c = 0; c < 3; c++) {
+      f[c] += w * tr[c];
+      t[c] += w * (ra[(c + 1) % 3] * tr[(c + 2) % 3] - ra[(c + 2) % 3] * tr[(c + 1) % 3]);
+    }
+  }
+}
+
+int gmls_stokes_solve(gmls_stokes *st, const gmls_body_input *in) {
+  susp_ctx *ctx = st->ctx;
+  SUSP_CHECK(ctx, st->sv, SUSP_ERR_INPUT, "GMLS Stokes: solve before setup");
+  SUSP_CHECK(ctx, in || st->nb == 0, SUSP_ERR_INPUT, "GMLS Stokes: no body input");
+  gmls_linsys *s = &st->sys;
+  const long long nb0 = 4LL * st->cl->pts.n;
+  if (st->last) /* body rows: -F, -T (free) or V, Omega (held) */
+    for (int b = 0; b < st->nb; b++)
+      for (int c = 0; c < 6; c++) {
+        const long long r = nb0 + 6LL * b + c - s->row0;
+        if (st->bodies[b].held)
+          s->rhs[r] = c < 3 ? in[b].v[c] : in[b].w[c - 3];
+        else
+          s->rhs[r] = c < 3 ? -in[b].f[c] : -in[b].t[c - 3];
+      }
+  gmls_linsolve_fn fn = gmls_linsolve_umfpack;
+  void *user = NULL;
+  if (st->o.solver == GMLS_SOLVER_ITERATIVE) {
+    SUSP_CHECK(ctx, st->iterative, SUSP_ERR_INPUT,
+               "GMLS Stokes: gmls.stokes_solver = iterative but no iterative solver is built in "
+               "(the Trilinos bridge); use direct");
+    fn = st->iterative;
+    user = st->iterative_user;
+  }
+  double *xl = NULL;
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)s->nlocal + 1, sizeof(double), &xl));
+  gmls_solve_stats stats;
+  memset(&stats, 0, sizeof(stats));
+  int rc = fn(ctx, s, xl, user, &stats);
+  if (rc) {
+    susp_free(&xl);
+    return rc;
+  }
+  /* gather the whole solution on every rank */
+  MPI_Comm comm = susp_ctx_comm(ctx);
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  int *cnt = NULL, *dsp = NULL;
+  rc = susp_calloc(ctx, (size_t)size, sizeof(int), &cnt);
+  if (!rc) rc = susp_calloc(ctx, (size_t)size, sizeof(int), &dsp);
+  if (!rc) {
+    int nl = s->nlocal;
+    MPI_Allgather(&nl, 1, MPI_INT, cnt, 1, MPI_INT, comm);
+    for (int r = 1; r < size; r++)
+      dsp[r] = dsp[r - 1] + cnt[r - 1];
+    MPI_Allgatherv(xl, nl, MPI_DOUBLE, st->x, cnt, dsp, MPI_DOUBLE, comm);
+  }
+  susp_free(&cnt);
+  susp_free(&dsp);
+  susp_free(&xl);
+  SUSP_CALL(ctx, rc);
+  for (int i = 0; i < st->cl->pts.n; i++) {
+    for (int c = 0; c < 3; c++)
+      st->u[3 * (size_t)i + c] = st->x[4 * (size_t)i + c];
+    st->p[i] = st->x[4 * (size_t)i + 3];
+  }
+  for (int b = 0; b < st->nb; b++) {
+    gmls_body_result *r = &st->res[b];
+    for (int c = 0; c < 3; c++) {
+      r->v[c] = st->x[nb0 + 6 * b + c];
+      r->w[c] = st->x[nb0 + 6 * b + 3 + c];
+    }
+    if (st->last) body_forces(st, b, st->x, r->f, r->t);
+    MPI_Bcast(r->f, 3, MPI_DOUBLE, size - 1, comm);
+    MPI_Bcast(r->t, 3, MPI_DOUBLE, size - 1, comm);
+  }
+  st->info.stats = stats;
+  st->info.time.solver_setup = stats.t_setup;
+  st->info.time.solve = stats.t_solve;
+  st->info.time.total = st->info.time.stencils + st->info.time.assemble + stats.t_setup +
+                        stats.t_solve;
+  return SUSP_OK;
+}
+
+int gmls_stokes_body(const gmls_stokes *st, int b, gmls_body_result *r) {
+  SUSP_CHECK(st->ctx, b >= 0 && b < st->nb, SUSP_ERR_INPUT, "GMLS Stokes: no body %d", b);
+  *r = st->res[b];
+  return SUSP_OK;
+}
+
+void gmls_stokes_field(const gmls_stokes *st, const double **u, const double **p) {
+  if (u) *u = st->u;
+  if (p) *p = st->p;
+}
+
+const gmls_linsys *gmls_stokes_system(const gmls_stokes *st) {
+  return &st->sys;
+}
+
+void gmls_stokes_get_info(const gmls_stokes *st, gmls_stokes_info *info) {
+  *info = st->info;
+}

@@ -1,0 +1,14 @@
+/* GMLS Stokes internals shared by gmls/stokes*.c. Never included from outside gmls/. */
+#ifndef SUSP_GMLS_STOKES_IMPL_H
+#define SUSP_GMLS_STOKES_IMPL_H
+
+#include "gmls_stokes.h"
+
+/* Weights of the boundary Poisson row (stokes_neumann.c): lap q*(x_i) = sum_k alpha[k] p_{nbr[k]}
+ * + beta g for the fit of degree deg to the cnt neighbours nbr (self included) of boundary point
+ * target and its Neumann datum g = n . grad p (n = pts->normal of target). alpha: [cnt]. */
+int gmls_stokes_neumann_weights(susp_ctx *ctx, const gmls_cloud *pts, const susp_domain *dom,
+                                int deg, gmls_kernel kernel, int kpow, int target, const int *nbr,
+                                int cnt, double eps, double *alpha, double *beta);
+
+#endif
