@@ -37,8 +37,14 @@
  * Geometry */
 
 /* Faces of the box, in the order of gmls_box.wall. */
-enum { GMLS_FACE_XLO = 0, GMLS_FACE_XHI, GMLS_FACE_YLO, GMLS_FACE_YHI, GMLS_FACE_ZLO,
-       GMLS_FACE_ZHI };
+enum {
+  GMLS_FACE_XLO = 0,
+  GMLS_FACE_XHI,
+  GMLS_FACE_YLO,
+  GMLS_FACE_YHI,
+  GMLS_FACE_ZLO,
+  GMLS_FACE_ZHI
+};
 
 typedef struct gmls_box {
   double lo[3], hi[3];
@@ -67,7 +73,11 @@ typedef struct gmls_cloud_opts {
 /* h = 0.1, jitter 0.3, seed 1, gap 0.5, no refinement. */
 void gmls_cloud_opts_default(gmls_cloud_opts *o);
 
-typedef enum gmls_point_kind { GMLS_PT_FLUID = 0, GMLS_PT_WALL = 1, GMLS_PT_BODY = 2 } gmls_point_kind;
+typedef enum gmls_point_kind {
+  GMLS_PT_FLUID = 0,
+  GMLS_PT_WALL = 1,
+  GMLS_PT_BODY = 2
+} gmls_point_kind;
 
 typedef struct gmls_stokes_cloud {
   gmls_cloud pts; /* all points: fluid [0, nfluid), walls [nfluid, nfluid + nwall), then
@@ -95,8 +105,12 @@ gmls_point_kind gmls_stokes_point_kind(const gmls_stokes_cloud *cl, int i);
 /* Rows [row0, row0 + nlocal) of an nglobal x nglobal system, CSR with global columns (sorted,
  * no duplicates within a row), and the right-hand side of those rows. field[r] tags each local
  * row/unknown (GMLS_FIELD_*) for block preconditioners (same numbering for rows and unknowns). */
-enum { GMLS_FIELD_VELOCITY = 0, GMLS_FIELD_PRESSURE = 1, GMLS_FIELD_BODY = 2,
-       GMLS_FIELD_MULTIPLIER = 3 };
+enum {
+  GMLS_FIELD_VELOCITY = 0,
+  GMLS_FIELD_PRESSURE = 1,
+  GMLS_FIELD_BODY = 2,
+  GMLS_FIELD_MULTIPLIER = 3
+};
 
 typedef struct gmls_linsys {
   long long nglobal, row0;
@@ -110,11 +124,11 @@ typedef struct gmls_linsys {
 } gmls_linsys;
 
 typedef struct gmls_solve_stats {
-  int iterations;       /* 0 for a direct solve */
-  double residual;      /* ||b - A x|| / ||b|| of the returned solution (computed here) */
+  int iterations;  /* 0 for a direct solve */
+  double residual; /* ||b - A x|| / ||b|| of the returned solution (computed here) */
   susp_solver_reason reason;
-  double t_setup;       /* factorisation / preconditioner set-up, s */
-  double t_solve;       /* solve, s */
+  double t_setup; /* factorisation / preconditioner set-up, s */
+  double t_solve; /* solve, s */
 } gmls_solve_stats;
 
 /* A linear solver: solve the distributed system, writing the local part of x [nlocal]
@@ -145,13 +159,13 @@ typedef struct gmls_stokes_opts {
   double support_scale; /* neighbour counts = scale x the defaults of gmls_params_default */
   gmls_kernel kernel;
   int kernel_power;
-  double u0[3];         /* wall velocity u = u0 + G x, G = grad_u [3][3] row-major */
+  double u0[3]; /* wall velocity u = u0 + G x, G = grad_u [3][3] row-major */
   double grad_u[9];
-  gmls_vec_fn wall_fn;  /* if set, the wall velocity instead of u0 + G x */
+  gmls_vec_fn wall_fn;    /* if set, the wall velocity instead of u0 + G x */
   gmls_force_fn force_fn; /* optional body force density in the fluid */
-  void *user;           /* for wall_fn, force_fn */
+  void *user;             /* for wall_fn, force_fn */
   gmls_solver_kind solver;
-  int nthreads;         /* stencil threads (0: OpenMP default) */
+  int nthreads; /* stencil threads (0: OpenMP default) */
 } gmls_stokes_opts;
 
 /* mu = 1, m = 2, support_scale 1.25 (with 1.0 the coupled m = 3 manufactured test jumped 20x
@@ -190,8 +204,8 @@ int gmls_stokes_create(susp_ctx *ctx, gmls_stokes **st);
 /* Replace the solver of GMLS_SOLVER_ITERATIVE (the Trilinos bridge plugs in here). */
 void gmls_stokes_set_solver(gmls_stokes *st, gmls_linsolve_fn fn, void *user);
 /* Stencils and matrix for the cloud (borrowed until destroy) and bodies (copied). */
-int gmls_stokes_setup(gmls_stokes *st, const gmls_stokes_cloud *cl, const gmls_body *bodies,
-                      int nb, const gmls_stokes_opts *o);
+int gmls_stokes_setup(gmls_stokes *st, const gmls_stokes_cloud *cl, const gmls_body *bodies, int nb,
+                      const gmls_stokes_opts *o);
 /* Solve with in[nb] (free: loads, held: velocities). */
 int gmls_stokes_solve(gmls_stokes *st, const gmls_body_input *in);
 int gmls_stokes_body(const gmls_stokes *st, int b, gmls_body_result *r);

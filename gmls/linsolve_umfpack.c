@@ -36,7 +36,8 @@ static int gather_counts(susp_ctx *ctx, long long mine, int **cnt, int **dsp) {
   MPI_Gather(&m, 1, MPI_INT, *cnt, 1, MPI_INT, 0, comm);
   long long off = 0;
   for (int r = 0; r < size && susp_ctx_rank(ctx) == 0; r++) {
-    SUSP_CHECK(ctx, off < 2147483647LL, SUSP_ERR_INPUT, "direct solver: system too large to gather");
+    SUSP_CHECK(ctx, off < 2147483647LL, SUSP_ERR_INPUT,
+               "direct solver: system too large to gather");
     (*dsp)[r] = (int)off;
     off += (*cnt)[r];
   }
@@ -111,12 +112,17 @@ static double residual(const gathered *g, const double *x) {
 static int factor_solve(susp_ctx *ctx, gathered *g, double *x, gmls_solve_stats *st) {
   double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
   umfpack_dl_defaults(control);
+  /* nested dissection (METIS via CHOLMOD) cuts the fill of these 3D stencil matrices; UMFPACK
+   * falls back to AMD/COLAMD if it was built without it */
+  control[UMFPACK_ORDERING] = getenv("SUSP_UMFPACK_ORDERING")
+                                  ? atof(getenv("SUSP_UMFPACK_ORDERING"))
+                                  : UMFPACK_ORDERING_METIS;
   void *sym = NULL, *num = NULL;
   const double t0 = susp_wtime();
   const SuiteSparse_long n = (SuiteSparse_long)g->n;
   int status = (int)umfpack_dl_symbolic(n, n, g->ap, g->ai, g->ax, &sym, control, info);
-  SUSP_CHECK(ctx, status == UMFPACK_OK, SUSP_ERR_SYSTEM, "UMFPACK symbolic factorisation: status %d",
-             status);
+  SUSP_CHECK(ctx, status == UMFPACK_OK, SUSP_ERR_SYSTEM,
+             "UMFPACK symbolic factorisation: status %d", status);
   status = (int)umfpack_dl_numeric(g->ap, g->ai, g->ax, sym, &num, control, info);
   umfpack_dl_free_symbolic(&sym);
   if (status != UMFPACK_OK) {

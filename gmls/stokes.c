@@ -13,15 +13,15 @@ struct gmls_stokes {
   const gmls_stokes_cloud *cl; /* borrowed */
   gmls_body *bodies;           /* [nb] copies */
   int nb;
-  int i0, i1; /* points whose rows this rank owns */
-  int last;   /* 1 on the last rank: it owns the body rows and the multiplier */
-  gmls_stencils *sv;  /* div-free curl curl at points [i0, i1) */
-  gmls_stencils *sp;  /* scalar gradient at points [i0, i1) */
-  gmls_stencils *sl;  /* staggered Laplacian at fluid points in [i0, i1) */
-  gmls_stencils *sg;  /* div-free gradient at every body point (last rank) */
+  int i0, i1;        /* points whose rows this rank owns */
+  int last;          /* 1 on the last rank: it owns the body rows and the multiplier */
+  gmls_stencils *sv; /* div-free curl curl at points [i0, i1) */
+  gmls_stencils *sp; /* scalar gradient at points [i0, i1) */
+  gmls_stencils *sl; /* staggered Laplacian at fluid points in [i0, i1) */
+  gmls_stencils *sg; /* div-free gradient at every body point (last rank) */
   gmls_linsys sys;
-  double *x;          /* [nglobal] solution of the last solve (every rank) */
-  double *u, *p;      /* [n][3], [n] */
+  double *x;             /* [nglobal] solution of the last solve (every rank) */
+  double *u, *p;         /* [n][3], [n] */
   gmls_body_result *res; /* [nb] */
   gmls_linsolve_fn iterative;
   void *iterative_user;
@@ -189,18 +189,18 @@ static int compute_stencils(gmls_stokes *st) {
   st->info.neighbours[1] = ps.k;
   st->info.neighbours[2] = pl.k;
   const gmls_op cc = GMLS_OP_CURLCURL, gr = GMLS_OP_GRAD, sl = GMLS_OP_STAG_LAPLACIAN;
-  SUSP_CALL(ctx, gmls_stencils_compute(ctx, &pv, &cl->pts, nt, x + 3 * (size_t)st->i0, &cc, 1,
-                                       &st->sv));
-  SUSP_CALL(ctx, gmls_stencils_compute(ctx, &ps, &cl->pts, nt, x + 3 * (size_t)st->i0, &gr, 1,
-                                       &st->sp));
+  SUSP_CALL(ctx,
+            gmls_stencils_compute(ctx, &pv, &cl->pts, nt, x + 3 * (size_t)st->i0, &cc, 1, &st->sv));
+  SUSP_CALL(ctx,
+            gmls_stencils_compute(ctx, &ps, &cl->pts, nt, x + 3 * (size_t)st->i0, &gr, 1, &st->sp));
   /* every point of the range: the fluid rows use the weights, the boundary rows (Neumann fit,
    * stokes_neumann.c) the neighbour lists */
-  SUSP_CALL(ctx, gmls_stencils_compute(ctx, &pl, &cl->pts, nt, x + 3 * (size_t)st->i0, &sl, 1,
-                                       &st->sl));
+  SUSP_CALL(ctx,
+            gmls_stencils_compute(ctx, &pl, &cl->pts, nt, x + 3 * (size_t)st->i0, &sl, 1, &st->sl));
   const int b0 = cl->body_ptr[0], nbp = cl->body_ptr[st->nb] - b0;
   if (st->last && nbp > 0)
-    SUSP_CALL(ctx, gmls_stencils_compute(ctx, &pv, &cl->pts, nbp, x + 3 * (size_t)b0, &gr, 1,
-                                         &st->sg));
+    SUSP_CALL(ctx,
+              gmls_stencils_compute(ctx, &pv, &cl->pts, nbp, x + 3 * (size_t)b0, &gr, 1, &st->sg));
   double mc = gmls_stencils_max_cond(st->sv);
   mc = fmax(mc, gmls_stencils_max_cond(st->sp));
   if (st->sl) mc = fmax(mc, gmls_stencils_max_cond(st->sl));
@@ -287,8 +287,8 @@ static int pressure_row(gmls_stokes *st, int i, csrbuf *cb, rowbuf *r) {
   forcing(st, x, f, &divf);
   SUSP_CALL(ctx, row_add(ctx, r, lam, 1.0));
   if (i < cl->nfluid) { /* lap_h p + lambda = div f (eq. 7.1.6, staggered eqs. 7.1.3-7.1.4) */
-    SUSP_CALL(ctx, add_p_row(ctx, r, gmls_stencils_op(st->sl, GMLS_OP_STAG_LAPLACIAN), 1, t, 0,
-                             1.0));
+    SUSP_CALL(ctx,
+              add_p_row(ctx, r, gmls_stencils_op(st->sl, GMLS_OP_STAG_LAPLACIAN), 1, t, 0, 1.0));
     return row_flush(ctx, &st->sys, cb, r, divf, GMLS_FIELD_PRESSURE);
   }
   /* lap q* = div f with the Neumann datum g = n . f - mu n . curlcurl_h u in the fit of q*
@@ -399,13 +399,12 @@ static int assemble(gmls_stokes *st) {
   return SUSP_OK;
 }
 
-int gmls_stokes_setup(gmls_stokes *st, const gmls_stokes_cloud *cl, const gmls_body *bodies,
-                      int nb, const gmls_stokes_opts *o) {
+int gmls_stokes_setup(gmls_stokes *st, const gmls_stokes_cloud *cl, const gmls_body *bodies, int nb,
+                      const gmls_stokes_opts *o) {
   susp_ctx *ctx = st->ctx;
   SUSP_CHECK(ctx, cl && cl->pts.n > 0 && nb == cl->nbodies, SUSP_ERR_INPUT,
              "GMLS Stokes: the cloud has %d bodies, %d given", cl ? cl->nbodies : 0, nb);
-  SUSP_CHECK(ctx, o->mu > 0.0, SUSP_ERR_INPUT, "GMLS Stokes: viscosity %g must be positive",
-             o->mu);
+  SUSP_CHECK(ctx, o->mu > 0.0, SUSP_ERR_INPUT, "GMLS Stokes: viscosity %g must be positive", o->mu);
   SUSP_CHECK(ctx, o->degree >= 1 && o->degree <= 4, SUSP_ERR_INPUT,
              "GMLS Stokes: degree m = %d out of range 1..4 (div-free basis)", o->degree);
   SUSP_CHECK(ctx, o->support_scale >= 0.5 && o->support_scale <= 10.0, SUSP_ERR_INPUT,
@@ -545,8 +544,8 @@ int gmls_stokes_solve(gmls_stokes *st, const gmls_body_input *in) {
   st->info.stats = stats;
   st->info.time.solver_setup = stats.t_setup;
   st->info.time.solve = stats.t_solve;
-  st->info.time.total = st->info.time.stencils + st->info.time.assemble + stats.t_setup +
-                        stats.t_solve;
+  st->info.time.total =
+      st->info.time.stencils + st->info.time.assemble + stats.t_setup + stats.t_solve;
   return SUSP_OK;
 }
 

@@ -62,7 +62,7 @@ static double local_h(const gmls_cloud_opts *o, double d) {
 /* A growable point list. */
 typedef struct plist {
   int n, cap;
-  double *x; /* [cap][3] */
+  double *x;  /* [cap][3] */
   double *hl; /* [cap] local spacing */
 } plist;
 
@@ -128,8 +128,7 @@ static int cand_cmp(const void *a, const void *b) {
   return p->idx - q->idx;
 }
 
-static int thin(susp_ctx *ctx, const gmls_stokes_cloud *cl, double h, const plist *in,
-                plist *out) {
+static int thin(susp_ctx *ctx, const gmls_stokes_cloud *cl, double h, const plist *in, plist *out) {
   int nc[3];
   long ncell = 1;
   for (int k = 0; k < 3; k++) {

@@ -77,8 +77,8 @@ int gmls_stokes_neumann_weights(susp_ctx *ctx, const gmls_cloud *pts, const susp
     const double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     sw[k] = sqrt(kernel_w(kernel, kpow, r));
     for (int b = 0; b < nb; b++)
-      a[(size_t)b * nrow + k] = sw[k] * ipow(d[0], e[b][0]) * ipow(d[1], e[b][1]) *
-                                ipow(d[2], e[b][2]);
+      a[(size_t)b * nrow + k] =
+          sw[k] * ipow(d[0], e[b][0]) * ipow(d[1], e[b][1]) * ipow(d[2], e[b][2]);
   }
   /* the Neumann sample: n . grad of x^e at 0 in scaled coordinates (linear monomials only) */
   sw[cnt] = 1.0;

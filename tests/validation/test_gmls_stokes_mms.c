@@ -85,8 +85,8 @@ static void study(int m, int nlev, const double *hs) {
     assert_true(e.res < 1e-10);
   }
   const double ru = tst_rate(nlev, hs, eu), rp = tst_rate(nlev, hs, ep);
-  printf("  observed order: velocity %.2f, pressure %.2f (expected %d, asserted >= %.1f)\n", ru,
-         rp, m - 1, m - 1.3);
+  printf("  observed order: velocity %.2f, pressure %.2f (expected %d, asserted >= %.1f)\n", ru, rp,
+         m - 1, m - 1.3);
   assert_true(ru >= m - 1.3);
   assert_true(rp >= m - 1.3);
 }
