@@ -198,6 +198,9 @@ typedef struct gmls_stokes_info {
   double max_cond;   /* largest local condition estimate */
   gmls_stokes_timing time;
   gmls_solve_stats stats;
+  double wall_force[3]; /* sum over the wall points of w t, t = sigma n with n out of the fluid:
+                         * the force of the fluid on the walls; the momentum balance of the fluid
+                         * is wall_force + sum of the body forces = int f dV */
 } gmls_stokes_info;
 
 int gmls_stokes_create(susp_ctx *ctx, gmls_stokes **st);

@@ -19,6 +19,8 @@ struct gmls_stokes {
   gmls_stencils *sp; /* scalar gradient at points [i0, i1) */
   gmls_stencils *sl; /* staggered Laplacian at fluid points in [i0, i1) */
   gmls_stencils *sg; /* div-free gradient at every body point (last rank) */
+  gmls_stencils *sw; /* div-free gradient at the wall points [w0, w1) of this rank */
+  int w0, w1;
   gmls_linsys sys;
   double *x;             /* [nglobal] solution of the last solve (every rank) */
   double *u, *p;         /* [n][3], [n] */
@@ -65,6 +67,7 @@ void gmls_stokes_destroy(gmls_stokes **st) {
   gmls_stencils_destroy(&s->sp);
   gmls_stencils_destroy(&s->sl);
   gmls_stencils_destroy(&s->sg);
+  gmls_stencils_destroy(&s->sw);
   linsys_free(&s->sys);
   susp_free(&s->bodies);
   susp_free(&s->x);
@@ -201,6 +204,11 @@ static int compute_stencils(gmls_stokes *st) {
   if (st->last && nbp > 0)
     SUSP_CALL(ctx,
               gmls_stencils_compute(ctx, &pv, &cl->pts, nbp, x + 3 * (size_t)b0, &gr, 1, &st->sg));
+  st->w0 = st->i0 > cl->nfluid ? st->i0 : cl->nfluid;
+  st->w1 = st->i1 < cl->nfluid + cl->nwall ? st->i1 : cl->nfluid + cl->nwall;
+  if (st->w1 > st->w0)
+    SUSP_CALL(ctx, gmls_stencils_compute(ctx, &pv, &cl->pts, st->w1 - st->w0,
+                                         x + 3 * (size_t)st->w0, &gr, 1, &st->sw));
   double mc = gmls_stencils_max_cond(st->sv);
   mc = fmax(mc, gmls_stencils_max_cond(st->sp));
   if (st->sl) mc = fmax(mc, gmls_stencils_max_cond(st->sl));
@@ -447,14 +455,16 @@ int gmls_stokes_setup(gmls_stokes *st, const gmls_stokes_cloud *cl, const gmls_b
 
 /* ---- solve -------------------------------------------------------------------------------- */
 
-/* Traction quadrature of body b from the global solution x (last rank). */
-static void body_forces(const gmls_stokes *st, int b, const double *x, double f[3], double t[3]) {
+/* Traction quadrature sum_q w_q t_q over the points [q0, q1) whose gradient stencils are the
+ * targets of g from point g0 on, and its moment about X (NULL: no moment). */
+static void traction_sum(const gmls_stokes *st, const gmls_stencils *gs, int g0, int q0, int q1,
+                         int b, const double *x, double f[3], double t[3]) {
   const gmls_stokes_cloud *cl = st->cl;
-  const gmls_csr *g = gmls_stencils_op(st->sg, GMLS_OP_GRAD);
+  const gmls_csr *g = gmls_stencils_op(gs, GMLS_OP_GRAD);
   for (int c = 0; c < 3; c++)
     f[c] = t[c] = 0.0;
-  for (int q = cl->body_ptr[b]; q < cl->body_ptr[b + 1]; q++) {
-    const int tq = q - cl->body_ptr[0];
+  for (int q = q0; q < q1; q++) {
+    const int tq = q - g0;
     double G[9] = {0}; /* G[l*3+k] = d_k u_l */
     for (int o = 0; o < 9; o++)
       for (int e = g->rowptr[tq * 9 + o]; e < g->rowptr[tq * 9 + o + 1]; e++)
@@ -466,7 +476,10 @@ static void body_forces(const gmls_stokes *st, int b, const double *x, double f[
       for (int k = 0; k < 3; k++)
         tr[c] += st->o.mu * (G[c * 3 + k] + G[k * 3 + c]) * n[k];
     }
-    arm(st, b, cl->pts.x + 3 * (size_t)q, ra);
+    if (b >= 0)
+      arm(st, b, cl->pts.x + 3 * (size_t)q, ra);
+    else
+      ra[0] = ra[1] = ra[2] = 0.0;
     const double w = cl->pts.area[q];
     for (int c = 0; c < 3; c++) {
       f[c] += w * tr[c];
@@ -531,13 +544,19 @@ int gmls_stokes_solve(gmls_stokes *st, const gmls_body_input *in) {
       st->u[3 * (size_t)i + c] = st->x[4 * (size_t)i + c];
     st->p[i] = st->x[4 * (size_t)i + 3];
   }
+  const gmls_stokes_cloud *cl = st->cl;
+  double fw[3] = {0, 0, 0}, tw[3];
+  if (st->sw) traction_sum(st, st->sw, st->w0, st->w0, st->w1, -1, st->x, fw, tw);
+  MPI_Allreduce(fw, st->info.wall_force, 3, MPI_DOUBLE, MPI_SUM, comm);
   for (int b = 0; b < st->nb; b++) {
     gmls_body_result *r = &st->res[b];
     for (int c = 0; c < 3; c++) {
       r->v[c] = st->x[nb0 + 6 * b + c];
       r->w[c] = st->x[nb0 + 6 * b + 3 + c];
     }
-    if (st->last) body_forces(st, b, st->x, r->f, r->t);
+    if (st->last)
+      traction_sum(st, st->sg, cl->body_ptr[0], cl->body_ptr[b], cl->body_ptr[b + 1], b, st->x,
+                   r->f, r->t);
     MPI_Bcast(r->f, 3, MPI_DOUBLE, size - 1, comm);
     MPI_Bcast(r->t, 3, MPI_DOUBLE, size - 1, comm);
   }

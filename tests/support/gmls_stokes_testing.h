@@ -63,4 +63,137 @@ static inline void tst_box(gmls_box *b, double lo, double hi, int walls) {
     b->wall[f] = walls;
 }
 
+/* Manufactured-solution study (tests/validation/test_gmls_stokes_mms.c): box [0, 1]^3 with walls
+ * on all faces, jittered cloud (jitter 0.3 h, seed 1), default Stokes options at degree m,
+ * direct solve; RMS errors over all points (pressure after removing the mean over the points). */
+typedef struct tst_mms_err {
+  double eu, ep, res;
+  long long nunk, nnz;
+  int npts;
+  double t;
+} tst_mms_err;
+
+static inline void tst_mms_run(int m, double h, tst_mms_err *e) {
+  susp_ctx *ctx = susp_test_ctx();
+  gmls_box box;
+  tst_box(&box, 0.0, 1.0, 1);
+  gmls_cloud_opts co;
+  gmls_cloud_opts_default(&co);
+  co.h = h;
+  gmls_stokes_cloud cl;
+  assert_int_equal(gmls_stokes_cloud_build(ctx, &box, NULL, 0, &co, &cl), 0);
+  gmls_stokes_opts o;
+  gmls_stokes_opts_default(&o);
+  o.degree = m;
+  o.wall_fn = tst_wall;
+  o.force_fn = tst_force;
+  gmls_stokes *st = NULL;
+  assert_int_equal(gmls_stokes_create(ctx, &st), 0);
+  assert_int_equal(gmls_stokes_setup(st, &cl, NULL, 0, &o), 0);
+  assert_int_equal(gmls_stokes_solve(st, NULL), 0);
+  const double *u, *p;
+  gmls_stokes_field(st, &u, &p);
+  double su = 0, sp = 0, pm = 0, pem = 0;
+  const int n = cl.pts.n;
+  for (int i = 0; i < n; i++) {
+    double ue[3], pe;
+    tst_exact(cl.pts.x + 3 * i, ue, &pe);
+    pm += p[i] / n;
+    pem += pe / n;
+  }
+  for (int i = 0; i < n; i++) {
+    double ue[3], pe;
+    tst_exact(cl.pts.x + 3 * i, ue, &pe);
+    for (int c = 0; c < 3; c++)
+      su += (u[3 * i + c] - ue[c]) * (u[3 * i + c] - ue[c]);
+    sp += (p[i] - pm - (pe - pem)) * (p[i] - pm - (pe - pem));
+  }
+  gmls_stokes_info in;
+  gmls_stokes_get_info(st, &in);
+  e->eu = sqrt(su / (3.0 * n));
+  e->ep = sqrt(sp / n);
+  e->res = in.stats.residual;
+  e->nunk = in.unknowns;
+  e->nnz = in.nonzeros;
+  e->npts = n;
+  e->t = in.time.total;
+  gmls_stokes_destroy(&st);
+  gmls_stokes_cloud_free(&cl);
+  susp_ctx_destroy(&ctx);
+}
+
+static inline void tst_mms_study(int m, int nlev, const double *hs) {
+  double eu[8], ep[8];
+  printf("m = %d: h, points, unknowns, nonzeros, |u - u_ex|_rms, |p - p_ex|_rms, residual, time\n",
+         m);
+  for (int l = 0; l < nlev; l++) {
+    tst_mms_err e;
+    tst_mms_run(m, hs[l], &e);
+    eu[l] = e.eu;
+    ep[l] = e.ep;
+    printf("  1/%-4.0f %7d %8lld %10lld  %.3e  %.3e  %.1e  %.2f s\n", 1.0 / hs[l], e.npts, e.nunk,
+           e.nnz, e.eu, e.ep, e.res, e.t);
+    assert_true(e.res < 1e-10);
+  }
+  const double ru = tst_rate(nlev, hs, eu), rp = tst_rate(nlev, hs, ep);
+  printf("  observed order: velocity %.2f, pressure %.2f (expected %d, asserted >= %.1f)\n", ru, rp,
+         m - 1, m - 1.3);
+  assert_true(ru >= m - 1.3);
+  assert_true(rp >= m - 1.3);
+}
+
+/* One sphere of radius a at the centre of the box [-1/2, 1/2]^3 with walls on all faces, N = 1/h
+ * lattice points per side, degree m; walls carry u = G x (grad_u [3][3] row-major, or NULL for
+ * none). held = 0: free with the load in (force, torque); held = 1: velocities in. */
+typedef struct tst_sphere_run {
+  gmls_body_result res;
+  gmls_stokes_info info;
+} tst_sphere_run;
+
+static inline void tst_sphere(int N, int m, double a, const double *grad_u, int held,
+                              const gmls_body_input *in, tst_sphere_run *out) {
+  susp_ctx *ctx = susp_test_ctx();
+  gmls_box box;
+  tst_box(&box, -0.5, 0.5, 1);
+  susp_shape sph;
+  assert_int_equal(susp_shape_sphere(ctx, a, &sph), 0);
+  gmls_body body;
+  memset(&body, 0, sizeof(body));
+  body.shape = &sph;
+  body.held = held;
+  gmls_cloud_opts co;
+  gmls_cloud_opts_default(&co);
+  co.h = 1.0 / N;
+  gmls_stokes_cloud cl;
+  assert_int_equal(gmls_stokes_cloud_build(ctx, &box, &body, 1, &co, &cl), 0);
+  gmls_stokes_opts o;
+  gmls_stokes_opts_default(&o);
+  o.degree = m;
+  if (grad_u) memcpy(o.grad_u, grad_u, sizeof(o.grad_u));
+  gmls_stokes *st = NULL;
+  assert_int_equal(gmls_stokes_create(ctx, &st), 0);
+  assert_int_equal(gmls_stokes_setup(st, &cl, &body, 1, &o), 0);
+  assert_int_equal(gmls_stokes_solve(st, in), 0);
+  assert_int_equal(gmls_stokes_body(st, 0, &out->res), 0);
+  gmls_stokes_get_info(st, &out->info);
+  gmls_stokes_destroy(&st);
+  gmls_stokes_cloud_free(&cl);
+  susp_ctx_destroy(&ctx);
+}
+
+static inline void tst_print_run(const char *what, int N, int m, const tst_sphere_run *r) {
+  const gmls_stokes_info *in = &r->info;
+  const gmls_body_result *b = &r->res;
+  printf("%s N = %d, m = %d: points %d (fluid %d, wall %d, surface %d), unknowns %lld, "
+         "nonzeros %lld\n  V = (%.6f, %.6f, %.6f), Omega = (%.6f, %.6f, %.6f)\n  F = (%.3e, %.3e, "
+         "%.3e), T = (%.3e, %.3e, %.3e), residual %.1e\n  wall force (%.3e, %.3e, %.3e)\n  time: "
+         "stencils %.2f s, assembly %.2f s, "
+         "factor %.2f s, solve %.2f s\n",
+         what, N, m, in->npoints, in->nfluid, in->nwall, in->nsurface, in->unknowns, in->nonzeros,
+         b->v[0], b->v[1], b->v[2], b->w[0], b->w[1], b->w[2], b->f[0], b->f[1], b->f[2], b->t[0],
+         b->t[1], b->t[2], in->stats.residual, in->wall_force[0], in->wall_force[1],
+         in->wall_force[2], in->time.stencils, in->time.assemble, in->time.solver_setup,
+         in->time.solve);
+}
+
 #endif
