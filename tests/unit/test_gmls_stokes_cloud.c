@@ -10,8 +10,8 @@
  *    by the divergence theorem against 4/3 pi abc; point-set and sdf shapes;
  *  - consistency: the exact quadratic Stokes solution (u = (xy, z^2 - y^2/2, x^2), p = x^2 - yz)
  *    satisfies the assembled rows to round-off for m = 2, 3 (every stencil reproduces polynomials
- *    of degree <= m); a free sphere in a rigid-body flow U + W x x moves with it (V = U + W x X,
- *    Omega = W) to round-off. */
+ *    of degree <= m) and the wall traction quadrature gives the exact force; a free sphere in a
+ * rigid-body flow U + W x x moves with it (V = U + W x X, Omega = W) to round-off. */
 #include "gmls_stokes_testing.h"
 
 #include <stdlib.h>
@@ -252,6 +252,16 @@ static void consistency(int m) {
   }
   printf("  max error of the solved fields %.2e\n", emax);
   assert_true(emax < 1e-8);
+  /* traction quadrature on the walls: sigma is linear, the wall stencils reproduce the quadratic
+   * u and the midpoint rule integrates linear functions exactly, so the wall force equals
+   * int sigma n dA = -int f dV = -(1, -3/2, -5/2) (momentum balance of the fluid) */
+  gmls_stokes_info info;
+  gmls_stokes_get_info(st, &info);
+  const double fw[3] = {-1.0, 1.5, 2.5};
+  printf("  wall force (%.12f, %.12f, %.12f)\n", info.wall_force[0], info.wall_force[1],
+         info.wall_force[2]);
+  for (int c = 0; c < 3; c++)
+    assert_close(info.wall_force[c], fw[c], 1e-9);
   free(x);
   gmls_stokes_destroy(&st);
   gmls_stokes_cloud_free(&cl);
