@@ -8,6 +8,9 @@
 #endif
 #ifdef SUSP_HAVE_GMLS
 #include "gmls.h"
+#ifdef SUSP_HAVE_GMLS
+#include "gmls_stokes.h"
+#endif
 #endif
 
 int susp_app_parse_args(susp_ctx *ctx, int argc, char **argv, int allow_restart, susp_app_args *a) {
@@ -60,13 +63,16 @@ int susp_app_options_create(susp_ctx *ctx, susp_options **opts) {
 #endif
 #ifdef SUSP_HAVE_GMLS
   tables[n++] = gmls_option_table();
+  tables[n++] = gmls_stokes_option_table();
 #endif
   SUSP_CALL(ctx, susp_options_create(ctx, tables, n, opts));
   return SUSP_OK;
 }
 
 const char *susp_app_backend_names(void) {
-#ifdef SUSP_HAVE_FCM
+#if defined(SUSP_HAVE_FCM) && defined(SUSP_HAVE_GMLS)
+  return "self fcm gmls";
+#elif defined(SUSP_HAVE_FCM)
   return "self fcm";
 #else
   return "self";
@@ -95,6 +101,9 @@ static int app_select_backend(susp_ctx *ctx, const susp_options *opts, susp_scen
   if (strcmp(want, "self") == 0) *ops = susp_backend_self();
 #ifdef SUSP_HAVE_FCM
   if (strcmp(want, "fcm") == 0) *ops = fcm_backend();
+#endif
+#ifdef SUSP_HAVE_GMLS
+  if (strcmp(want, "gmls") == 0) *ops = gmls_stokes_backend();
 #endif
   if (!*ops)
     return susp_options_error(opts, "scene.backend", "backend '%s' is not built (built: %s)", want,

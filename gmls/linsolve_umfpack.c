@@ -114,9 +114,7 @@ static int factor_solve(susp_ctx *ctx, gathered *g, double *x, gmls_solve_stats 
   umfpack_dl_defaults(control);
   /* nested dissection (METIS via CHOLMOD) cuts the fill of these 3D stencil matrices; UMFPACK
    * falls back to AMD/COLAMD if it was built without it */
-  control[UMFPACK_ORDERING] = getenv("SUSP_UMFPACK_ORDERING")
-                                  ? atof(getenv("SUSP_UMFPACK_ORDERING"))
-                                  : UMFPACK_ORDERING_METIS;
+  control[UMFPACK_ORDERING] = UMFPACK_ORDERING_METIS;
   void *sym = NULL, *num = NULL;
   const double t0 = susp_wtime();
   const SuiteSparse_long n = (SuiteSparse_long)g->n;
