@@ -10,9 +10,12 @@
  *                   div-free basis of degree m, grad p by scalar GMLS of degree m)
  *                   lap_h p + lambda = div f                       (eq. 7.1.6; staggered
  *                   Laplacian div_h grad_h of eqs. 7.1.3-7.1.4)
- *  wall point:      u = w(x) (background flow), and the Neumann condition
- *                   n . grad_h p + mu n . curlcurl_h u = n . f     (eq. 7.1.6)
- *  body surface:    u = V + Omega x (x - X)                        (eq. 7.1.7) and Neumann
+ *  wall point:      u = w(x) (background flow), and lap q* + lambda = div f where q* fits
+ *                   the neighbours' p and the Neumann datum n . grad p = n . f - mu n .
+ *                   curlcurl_h u (eq. 7.1.6) in one local least-squares problem
+ *                   (gmls/stokes_neumann.c: plain collocation of the Neumann condition was
+ *                   unstable, docs/gmls_stokes.md)
+ *  body surface:    u = V + Omega x (x - X)                        (eq. 7.1.7) and the same
  *  free body:       sum_q w_q t_q + F = 0, sum_q w_q (x_q - X) x t_q + T = 0, with the
  *                   traction t = -p n + mu (grad u + grad u^T) n (pressure included; grad u on
  *                   the div-free basis); held body: V, Omega given.
