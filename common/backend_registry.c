@@ -113,9 +113,8 @@ static const susp_backend_doc doc_toy = {
     fcm_option_table, SUSP_HAVE_FCM, 0, &doc_fcm_channel,                                          \
     "rebuild with FFTW3 (and its MPI library) installed (scripts/setup-deps.sh)")                  \
   X("gmls", "any", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC) | SUSP_DOMAIN_BIT(SUSP_DOMAIN_CHANNEL),   \
-    gmls_backend, SUSP_HAVE_GMLS_STOKES, gmls_option_table, SUSP_HAVE_GMLS, 0, NULL,               \
-    "rebuild with -DSUSP_WITH_GMLS=ON and Trilinos installed (scripts/setup-deps.sh); the GMLS "   \
-    "Stokes solver itself is not part of this version yet")                                        \
+    gmls_stokes_backend, SUSP_HAVE_GMLS_STOKES, gmls_option_table, SUSP_HAVE_GMLS, 0, NULL,        \
+    "rebuild with -DSUSP_WITH_GMLS=ON and SuiteSparse (UMFPACK) installed (scripts/setup-deps.sh)") \
   X("toy", "any", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC), susp_test_toy_backend,                    \
     SUSP_TEST_TOY_BACKEND, registry_no_options, 1, 1, &doc_toy,                                    \
     "test-only: built into susp_registry_test when CMake has -DSUSP_TEST_TOY_BACKEND=ON")

@@ -6,6 +6,15 @@ if(SUSP_GMLS_SOURCES)
   target_compile_options(susp_gmls PRIVATE ${SUSP_WARNINGS})
   target_link_libraries(susp_gmls PUBLIC susp_common)
   target_compile_definitions(susp_gmls PUBLIC SUSP_HAVE_GMLS=1)
+  # SuiteSparse UMFPACK: the serial direct reference solver of the Stokes system
+  # (Debian libsuitesparse-dev, scripts/setup-deps.sh).
+  find_path(SUSP_UMFPACK_INCLUDE suitesparse/umfpack.h REQUIRED)
+  find_library(SUSP_UMFPACK_LIB umfpack REQUIRED)
+  target_include_directories(susp_gmls PRIVATE ${SUSP_UMFPACK_INCLUDE})
+  target_link_libraries(susp_gmls PUBLIC ${SUSP_UMFPACK_LIB})
+  # the GMLS Stokes backend (gmls/stokes*.c; registry row `gmls`): direct solves need only
+  # UMFPACK, gmls.stokes_solver = iterative needs the Trilinos bridge below
+  target_compile_definitions(susp_gmls PUBLIC SUSP_HAVE_GMLS_STOKES=1)
 endif()
 
 # The Trilinos bridge: the one C++ translation unit (C API in trilinos_bridge.h). Trilinos'
@@ -28,7 +37,7 @@ if(TARGET susp_gmls AND SUSP_GMLS_STOKES)
   target_compile_definitions(susp_gmls PUBLIC SUSP_HAVE_TRILINOS=1)
   target_compile_definitions(susp_trilinos_bridge PUBLIC SUSP_HAVE_TRILINOS=1)
 elseif(TARGET susp_gmls)
-  message(STATUS "GMLS: operator core only (no Stokes solver, see above)")
+  message(STATUS "GMLS: Stokes with the direct (UMFPACK) solver only; no Trilinos bridge (see above)")
 endif()
 
 # Benchmark program (scripts/bench_gmls runs it); not part of the library.

@@ -27,7 +27,10 @@ static const susp_opt_def gmls_defs[] = {
     {"gmls.solver.krylov", SUSP_OPT_CHOICE, "gmres", 0, 0, "gmres|block_gmres|cg", 0,
      "Belos Krylov solver: gmres, block_gmres (all right-hand sides in one block space) or cg "
      "(SPD systems with a symmetric preconditioner only)"},
-    {"gmls.solver.preconditioner", SUSP_OPT_CHOICE, "teko", 0, 0,
+    /* default ilut: on the monolithic GMLS Stokes system (body and multiplier rows beside the
+     * pressure) GMRES + ILUT converged in 19 iterations at N = 8 while teko (zero pivots in the
+     * pressure-side block) and muelu (non-finite prolongator damping) failed (docs/gmls_stokes.md) */
+    {"gmls.solver.preconditioner", SUSP_OPT_CHOICE, "ilut", 0, 0,
      "none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko", 0,
      "Ifpack2 relaxation (jacobi, sgs), chebyshev, ilut, riluk; MueLu smoothed aggregation; "
      "teko: 2x2 velocity-pressure block preconditioner"},
@@ -62,6 +65,27 @@ static const susp_opt_def gmls_defs[] = {
      "inverse applied to the pressure block (or its Schur complement) inside Teko"},
     {"gmls.solver.simple_alpha", SUSP_OPT_REAL, "0.9", 1e-3, 1.0, NULL, 0,
      "SIMPLE pressure-update damping alpha"},
+    /* the Stokes cloud and system (gmls/stokes*.c, gmls_stokes.h) */
+    {"gmls.spacing", SUSP_OPT_REAL, "0", 0.0, 1e6, NULL, 0,
+     "target point spacing h of the GMLS Stokes cloud (0: from gmls.points_per_side)"},
+    {"gmls.points_per_side", SUSP_OPT_INT, "12", 2, 100000, NULL, 0,
+     "N: lattice points per side of the box (h = L_y / N) when gmls.spacing = 0"},
+    {"gmls.jitter", SUSP_OPT_REAL, "0.3", 0.0, 0.89, NULL, 0,
+     "lattice jitter as a fraction of the spacing (fixed seed: gmls.cloud_seed)"},
+    {"gmls.cloud_seed", SUSP_OPT_INT, "1", 0, 2147483647.0, NULL, 0, "seed of the lattice jitter"},
+    {"gmls.gap", SUSP_OPT_REAL, "0.5", 0.0, 2.0, NULL, 0,
+     "fluid points closer than gap x (local spacing) to a body surface are removed"},
+    {"gmls.walls", SUSP_OPT_LIST, "domain", 0, 0, "domain|all|x-|x+|y-|y+|z-|z+", 0,
+     "no-slip walls: faces of the box, `all`, or `domain` (the channel's walls); a direction "
+     "without walls is periodic"},
+    {"gmls.refine_spacing", SUSP_OPT_REAL, "0", 0.0, 1e6, NULL, 0,
+     "spacing at the body surfaces (0: no refinement)"},
+    {"gmls.refine_width", SUSP_OPT_REAL, "0", 0.0, 1e6, NULL, 0,
+     "distance from a surface over which the spacing grows back to h (0: 4 h)"},
+    {"gmls.support_scale", SUSP_OPT_REAL, "1.25", 0.5, 10.0, NULL, 0,
+     "neighbour counts of the Stokes stencils = scale x the GMLS defaults"},
+    {"gmls.stokes_solver", SUSP_OPT_CHOICE, "direct", 0, 0, "direct|iterative", 0,
+     "linear solver of the Stokes system: UMFPACK on rank 0 (direct) or the Trilinos bridge"},
     {NULL, SUSP_OPT_BOOL, NULL, 0, 0, NULL, 0, NULL}};
 
 static const susp_opt_table gmls_table = {"gmls", gmls_defs};

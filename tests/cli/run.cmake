@@ -23,3 +23,12 @@ set_tests_properties(cli.restart_exact_fcm PROPERTIES LABELS "unit" ENVIRONMENT 
 add_test(NAME cli.mobility_json
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mobility_json.sh $<TARGET_FILE:susp> ${C}/single_sphere.ini)
 set_tests_properties(cli.mobility_json PROPERTIES LABELS "unit" ENVIRONMENT "${SUSP_TEST_ENV}")
+
+# GMLS Stokes through the Trilinos bridge equals the direct solve (1 and 2 ranks).
+if(TARGET susp_trilinos_bridge)
+  add_test(NAME cli.gmls_stokes_iterative
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gmls_stokes_iterative.sh $<TARGET_FILE:susp>
+                   ${CMAKE_SOURCE_DIR}/cases/gmls_sphere_shear.ini)
+  set_tests_properties(cli.gmls_stokes_iterative PROPERTIES LABELS "validation;mpi"
+                       ENVIRONMENT "${SUSP_TEST_ENV}")
+endif()

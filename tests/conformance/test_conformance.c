@@ -443,6 +443,12 @@ int main(int argc, char **argv) {
     printf("%s.%s is not built (%s): skipped\n", argv[1], argv[2], c.row->enable_hint);
     return 77;
   }
+  if (!c.row->doc) { /* every check needs the documented domains and accuracy */
+    printf("%s.%s documents no single-sphere values or accuracy yet (susp_backend_doc in "
+           "common/backend_registry.c): NOT conformance-tested, skipped\n",
+           argv[1], argv[2]);
+    return 77;
+  }
   c.kind = c.row->domains & SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC) ? SUSP_DOMAIN_PERIODIC
                                                                   : SUSP_DOMAIN_CHANNEL;
   const struct CMUnitTest tests[] = {
