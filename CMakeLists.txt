@@ -6,6 +6,9 @@ option(SUSP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" 
 option(SUSP_WERROR "Treat warnings as errors (CI sets this)" OFF)
 option(SUSP_OPENMP "Use OpenMP for thread-parallel loops" ON)
 option(SUSP_WITH_GMLS "Build the GMLS backend" ON)
+option(SUSP_BENCHMARKS "Build the benchmark programs (fcm/, gmls/ bench/; CI builds them)" ON)
+include(GNUInstallDirs)
+include(CTest) # BUILD_TESTING (default ON): the tests and cmocka; OFF needs no cmocka
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -36,28 +39,33 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 if(NOT HDF5_IS_PARALLEL)
   message(FATAL_ERROR "susp needs the parallel (OpenMPI) HDF5 build: apt-get install libhdf5-openmpi-dev")
 endif()
+# LAPACKE (and the LAPACK under it) is linked only by the modules that call it: the GMLS
+# stencils and the FCM resistance matrices.
 set(BLA_VENDOR OpenBLAS)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 find_package(LAPACK REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
-pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+if(BUILD_TESTING)
+  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+endif()
 if(SUSP_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS C)
 endif()
 find_program(SUSP_PYTHON /usr/bin/python3)
 
 # ---- version information baked into the binary -----------------------------
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SUSP_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT SUSP_GIT_HASH)
-  set(SUSP_GIT_HASH "unknown")
-endif()
+# The git hash is read when the binary is built (target susp_version, cmake/susp_version.cmake),
+# so a commit after configuring still shows in `susp version` and run.h5.
+find_program(SUSP_GIT git)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set(SUSP_BUILD_FLAGS "${CMAKE_BUILD_TYPE} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${_bt}} sanitize=${SUSP_SANITIZE} openmp=${SUSP_OPENMP}")
-configure_file(cmake/susp_version.h.in ${CMAKE_BINARY_DIR}/generated/susp_version.h @ONLY)
+add_custom_target(susp_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}
+          -DOUT=${CMAKE_BINARY_DIR}/generated/susp_version.h -DVERSION=${PROJECT_VERSION}
+          "-DFLAGS=${SUSP_BUILD_FLAGS}" -DGIT=${SUSP_GIT} -P ${CMAKE_SOURCE_DIR}/cmake/susp_version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/susp_version.h
+  COMMENT "susp_version.h (git hash of HEAD)" VERBATIM)
 
 # ---- the project ------------------------------------------------------------
 add_subdirectory(common)
@@ -74,6 +82,12 @@ foreach(lib susp_fcm susp_gmls)
   endif()
 endforeach()
 add_subdirectory(app)
+add_dependencies(susp susp_version)
 
-enable_testing()
-add_subdirectory(tests)
+# ---- install: `cmake --install build --prefix P` gives P/bin/susp ---------------------
+install(TARGETS susp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/susp/cases)
+
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -94,7 +94,9 @@ static int app_select_backend(susp_ctx *ctx, const susp_options *opts, susp_scen
   *ops = NULL;
   if (strcmp(want, "self") == 0) *ops = susp_backend_self();
 #ifdef SUSP_HAVE_FCM
-  if (strcmp(want, "fcm") == 0) *ops = fcm_backend();
+  if (strcmp(want, "fcm") == 0)
+    *ops =
+        scene->domain.kind == SUSP_DOMAIN_CHANNEL ? fcm_backend_channel() : fcm_backend_periodic();
 #endif
   if (!*ops)
     return susp_options_error(opts, "scene.backend", "backend '%s' is not built (built: %s)", want,

@@ -7,7 +7,7 @@ target_compile_options(susp_common PRIVATE ${SUSP_WARNINGS})
 target_compile_definitions(susp_common PUBLIC _XOPEN_SOURCE=700)
 target_include_directories(susp_common SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(susp_common PUBLIC MPI::MPI_C ${HDF5_C_LIBRARIES} PkgConfig::INIH
-                                         PkgConfig::JANSSON PkgConfig::LAPACKE ${LAPACK_LIBRARIES} m)
+                                         PkgConfig::JANSSON m)
 if(SUSP_OPENMP)
   target_link_libraries(susp_common PUBLIC OpenMP::OpenMP_C)
 endif()

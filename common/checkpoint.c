@@ -120,18 +120,16 @@ static int ck_put(susp_checkpoint *ck, const char *name, susp_h5_type type, int 
   int k = ck_find(ck, name);
   if (k < 0 && ck->n == ck->cap) {
     int cap = ck->cap ? 2 * ck->cap : 16;
-    ck_entry *grown = realloc(ck->e, (size_t)cap * sizeof *grown);
-    if (!grown) {
+    if (susp_realloc(ck->ctx, (size_t)cap, sizeof *ck->e, &ck->e)) {
       free(data);
-      SUSP_CHECK(ck->ctx, 0, SUSP_ERR_MEMORY, "out of memory adding checkpoint entry '%s'", name);
+      return susp_error_trace(ck->ctx, SUSP_ERR_MEMORY, __FILE__, __LINE__, __func__, name);
     }
-    ck->e = grown;
     ck->cap = cap;
   }
-  char *copy = strdup(name);
-  if (!copy) {
+  char *copy = NULL;
+  if (susp_strdup(ck->ctx, name, &copy)) {
     free(data);
-    SUSP_CHECK(ck->ctx, 0, SUSP_ERR_MEMORY, "out of memory adding checkpoint entry '%s'", name);
+    return susp_error_trace(ck->ctx, SUSP_ERR_MEMORY, __FILE__, __LINE__, __func__, name);
   }
   if (k >= 0)
     ck_entry_free(&ck->e[k]);
@@ -163,8 +161,8 @@ int susp_checkpoint_set(susp_checkpoint *ck, const char *name, susp_h5_type type
     snprintf(what, sizeof what, "checkpoint entry '%s'", name);
     SUSP_CALL(ctx, susp_h5_check_finite(ctx, what, n, data, rank, dims));
   }
-  void *copy = malloc(bytes ? bytes : 1);
-  SUSP_CHECK(ctx, copy, SUSP_ERR_MEMORY, "out of memory copying checkpoint entry '%s'", name);
+  void *copy = NULL;
+  SUSP_CALL(ctx, susp_calloc(ctx, bytes ? bytes : 1, 1, &copy));
   if (bytes) memcpy(copy, data, bytes);
   SUSP_CALL(ctx, ck_put(ck, name, type, rank, dims, copy));
   return SUSP_OK;
@@ -192,8 +190,8 @@ int susp_checkpoint_set_string(susp_checkpoint *ck, const char *name, const char
   SUSP_CHECK(ck->ctx, ck_name_ok(name), SUSP_ERR_INTERNAL, "bad checkpoint entry name '%s'",
              name ? name : "(null)");
   SUSP_CHECK(ck->ctx, value, SUSP_ERR_INTERNAL, "checkpoint entry '%s': no string", name);
-  char *copy = strdup(value);
-  SUSP_CHECK(ck->ctx, copy, SUSP_ERR_MEMORY, "out of memory copying checkpoint entry '%s'", name);
+  char *copy = NULL;
+  SUSP_CALL(ck->ctx, susp_strdup(ck->ctx, value, &copy));
   SUSP_CALL(ck->ctx, ck_put(ck, name, SUSP_H5_STRING, 0, NULL, copy));
   return SUSP_OK;
 }
@@ -381,8 +379,8 @@ static int ck_read_entry(susp_h5 *f, const char *path, void *arg) {
     return SUSP_OK;
   }
   size_t n = ck_count(rank, dims);
-  void *data = malloc(n ? n * ck_elem_size(type) : 1);
-  SUSP_CHECK(ctx, data, SUSP_ERR_MEMORY, "out of memory reading '%s'", path);
+  void *data = NULL;
+  SUSP_CALL(ctx, susp_calloc(ctx, n ? n : 1, ck_elem_size(type), &data));
   int rc = susp_h5_read(f, path, type, n, data);
   if (rc) {
     free(data);
@@ -424,10 +422,8 @@ int susp_checkpoint_read(susp_ctx *ctx, const char *path, susp_checkpoint **out)
   susp_checkpoint *ck = NULL;
   int rc = susp_checkpoint_create(ctx, &ck);
   if (rc == SUSP_OK) {
-    ck->source = strdup(path);
-    rc = ck->source ? ck_read_file(ck, path)
-                    : susp_error_raise(ctx, SUSP_ERR_MEMORY, __FILE__, __LINE__, __func__,
-                                       "out of memory");
+    rc = susp_strdup(ctx, path, &ck->source);
+    if (rc == SUSP_OK) rc = ck_read_file(ck, path);
   }
   rc = susp_h5_agree(ctx, rc);
   if (rc) {

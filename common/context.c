@@ -5,14 +5,22 @@
 #include <string.h>
 
 int susp_ctx_create(MPI_Comm comm, susp_ctx **ctx) {
-  *ctx = calloc(1, sizeof **ctx);
-  if (!*ctx) return SUSP_ERR_MEMORY;
-  susp_ctx *c = *ctx;
+  *ctx = NULL;
+  susp_ctx *c = NULL;
+  if (susp_calloc(NULL, 1, sizeof *c, &c)) return SUSP_ERR_MEMORY;
   if (MPI_Comm_dup(comm, &c->comm) != MPI_SUCCESS) {
-    free(c);
-    *ctx = NULL;
+    susp_free(&c);
     return SUSP_ERR_SYSTEM;
   }
+  /* MPI's default handler aborts the job on any error; returning the code instead lets the
+   * SUSP_CALL_MPI checks report it (exit 1 with the failing call). Communicators derived from
+   * this one (FFTW's, HDF5's duplicates) inherit the handler. */
+  if (MPI_Comm_set_errhandler(c->comm, MPI_ERRORS_RETURN) != MPI_SUCCESS) {
+    MPI_Comm_free(&c->comm);
+    susp_free(&c);
+    return SUSP_ERR_SYSTEM;
+  }
+  *ctx = c;
   MPI_Comm_rank(c->comm, &c->rank);
   MPI_Comm_size(c->comm, &c->size);
   c->log_level = SUSP_LOG_INFO;
@@ -22,8 +30,7 @@ int susp_ctx_create(MPI_Comm comm, susp_ctx **ctx) {
 void susp_ctx_destroy(susp_ctx **ctx) {
   if (!ctx || !*ctx) return;
   MPI_Comm_free(&(*ctx)->comm);
-  free(*ctx);
-  *ctx = NULL;
+  susp_free(ctx);
 }
 
 MPI_Comm susp_ctx_comm(const susp_ctx *ctx) {

@@ -55,11 +55,8 @@ int susp_diag_contact_histogram(susp_ctx *ctx, int n, const int *counts, int max
 static int pairs_grow(susp_ctx *ctx, int need, int *cap, int **pairs, double **dist) {
   if (need <= *cap) return SUSP_OK;
   int c = *cap ? 2 * *cap : 64;
-  int *p = realloc(*pairs, 2 * (size_t)c * sizeof *p);
-  if (p) *pairs = p;
-  double *d = p ? realloc(*dist, (size_t)c * sizeof *d) : NULL;
-  if (d) *dist = d;
-  SUSP_CHECK(ctx, p && d, SUSP_ERR_MEMORY, "out of memory for %d pairs", c);
+  SUSP_CALL(ctx, susp_realloc(ctx, 2 * (size_t)c, sizeof **pairs, pairs));
+  SUSP_CALL(ctx, susp_realloc(ctx, (size_t)c, sizeof **dist, dist));
   *cap = c;
   return SUSP_OK;
 }

@@ -2,6 +2,7 @@
 #include "context_impl.h"
 
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -115,6 +116,28 @@ int susp_calloc(susp_ctx *ctx, size_t n, size_t size, void *ptr) {
   if (n == 0) return SUSP_OK;
   *p = calloc(n, size);
   SUSP_CHECK(ctx, *p != NULL, SUSP_ERR_MEMORY, "out of memory allocating %zu x %zu bytes", n, size);
+  return SUSP_OK;
+}
+
+int susp_realloc(susp_ctx *ctx, size_t n, size_t size, void *ptr) {
+  void **p = (void **)ptr;
+  if (n == 0) {
+    susp_free(ptr);
+    return SUSP_OK;
+  }
+  SUSP_CHECK(ctx, size == 0 || n <= SIZE_MAX / size, SUSP_ERR_MEMORY,
+             "allocation of %zu x %zu bytes overflows", n, size);
+  void *q = realloc(*p, n * size);
+  SUSP_CHECK(ctx, q != NULL, SUSP_ERR_MEMORY, "out of memory allocating %zu x %zu bytes", n, size);
+  *p = q;
+  return SUSP_OK;
+}
+
+int susp_strdup(susp_ctx *ctx, const char *s, char **out) {
+  *out = NULL;
+  const size_t len = strlen(s) + 1;
+  SUSP_CALL(ctx, susp_calloc(ctx, len, 1, out));
+  memcpy(*out, s, len);
   return SUSP_OK;
 }
 

@@ -80,6 +80,11 @@ void susp_error_clear(susp_ctx *ctx);
 
 /* Allocate n elements of type-size `size` into *ptr (zeroed); SUSP_ERR_MEMORY on failure. */
 int susp_calloc(susp_ctx *ctx, size_t n, size_t size, void *ptr);
+/* Resize *ptr to n elements of `size` bytes, keeping the contents (the new tail is not
+ * zeroed); on failure *ptr is unchanged and SUSP_ERR_MEMORY is raised. n = 0 frees. */
+int susp_realloc(susp_ctx *ctx, size_t n, size_t size, void *ptr);
+/* A copy of the string s into *out (free with susp_free); SUSP_ERR_MEMORY on failure. */
+int susp_strdup(susp_ctx *ctx, const char *s, char **out);
 /* Free *ptr and set it to NULL (ptr is a pointer to a pointer). */
 void susp_free(void *ptr);
 

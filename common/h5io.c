@@ -181,10 +181,9 @@ static int h5_open_impl(susp_ctx *ctx, const char *path, susp_h5_mode mode, susp
   SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof *f, &f));
   f->ctx = ctx;
   f->fid = -1;
-  f->path = strdup(path);
-  if (!f->path) {
-    free(f);
-    SUSP_CHECK(ctx, 0, SUSP_ERR_MEMORY, "out of memory opening '%s'", path);
+  if (susp_strdup(ctx, path, &f->path)) {
+    susp_free(&f);
+    return susp_error_trace(ctx, SUSP_ERR_MEMORY, __FILE__, __LINE__, __func__, path);
   }
   f->writable = mode != SUSP_H5_READ;
   f->active = mode == SUSP_H5_READ || susp_ctx_rank(ctx) == 0;
@@ -382,7 +381,7 @@ static int h5_info_open(susp_h5 *f, const char *path, hid_t dset, susp_h5_type *
                           SUSP_H5_MAX_RANK);
   if (rc == SUSP_OK) {
     hsize_t hd[SUSP_H5_MAX_RANK] = {0};
-    H5Sget_simple_extent_dims(space, hd, NULL);
+    if (H5Sget_simple_extent_dims(space, hd, NULL) < 0) rc = H5_FAIL(f, "query dataset", path);
     for (int d = 0; d < SUSP_H5_MAX_RANK; d++)
       dims[d] = d < r ? (size_t)hd[d] : 0;
     *rank = r;
@@ -459,11 +458,13 @@ static int h5_series_create(susp_h5 *f, const char *path, susp_h5_type type, int
   }
   hid_t space = h5_space(row_rank + 1, dims, maxdims), lcpl = h5_lcpl();
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-  H5Pset_chunk(dcpl, row_rank + 1, chunk);
-  hid_t dset = H5Dcreate2(f->fid, path, h5_file_type(type), space, lcpl, dcpl, H5P_DEFAULT);
+  /* a failed chunk layout makes the create fail below (an extendible set needs chunks) */
+  const int chunked = dcpl >= 0 && H5Pset_chunk(dcpl, row_rank + 1, chunk) >= 0;
+  hid_t dset =
+      chunked ? H5Dcreate2(f->fid, path, h5_file_type(type), space, lcpl, dcpl, H5P_DEFAULT) : -1;
   int rc = dset < 0 ? H5_FAIL(f, "create time series", path) : SUSP_OK;
   if (dset >= 0) H5Dclose(dset);
-  H5Pclose(dcpl);
+  if (dcpl >= 0) H5Pclose(dcpl);
   H5Pclose(lcpl);
   H5Sclose(space);
   return rc;
@@ -566,9 +567,11 @@ int susp_h5_rows(susp_h5 *f, const char *path, size_t *nrows) {
 static hid_t h5_string_type(size_t len) {
   hid_t t = H5Tcopy(H5T_C_S1);
   if (t < 0) return t;
-  H5Tset_size(t, len + 1);
-  H5Tset_strpad(t, H5T_STR_NULLTERM);
-  H5Tset_cset(t, H5T_CSET_UTF8);
+  if (H5Tset_size(t, len + 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0 ||
+      H5Tset_cset(t, H5T_CSET_UTF8) < 0) {
+    H5Tclose(t);
+    return -1; /* callers treat a negative id as the failure it is */
+  }
   return t;
 }
 
@@ -726,16 +729,13 @@ static herr_t h5_names_cb(hid_t g, const char *name, const H5L_info_t *info, voi
   (void)info;
   if (l->n == l->cap) {
     size_t cap = l->cap ? 2 * l->cap : 16;
-    char **grown = realloc(l->name, cap * sizeof *grown);
-    if (!grown) {
+    if (susp_realloc(NULL, cap, sizeof *l->name, &l->name)) {
       l->oom = 1;
       return 1;
     }
-    l->name = grown;
     l->cap = cap;
   }
-  l->name[l->n] = strdup(name);
-  if (!l->name[l->n]) {
+  if (susp_strdup(NULL, name, &l->name[l->n])) {
     l->oom = 1;
     return 1;
   }

@@ -43,10 +43,7 @@ static int grow(susp_ctx *ctx, void *ptr, long *cap, long need, size_t size) {
   long ncap = *cap > 0 ? *cap : 64;
   while (ncap < need)
     ncap *= 2;
-  void **p = (void **)ptr;
-  void *q = realloc(*p, (size_t)ncap * size);
-  SUSP_CHECK(ctx, q != NULL, SUSP_ERR_MEMORY, "out of memory growing a list to %ld entries", ncap);
-  *p = q;
+  SUSP_CALL(ctx, susp_realloc(ctx, (size_t)ncap, size, ptr));
   *cap = ncap;
   return SUSP_OK;
 }

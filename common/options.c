@@ -193,8 +193,8 @@ static int opt_parse(opt_entry *e, const char *value, char *why, size_t cap) {
       snprintf(why, cap, "expected %d comma-separated numbers, got %d", d->count, n);
       return 0;
     }
-    double *vals = calloc((size_t)n, sizeof *vals);
-    if (!vals) {
+    double *vals = NULL;
+    if (susp_calloc(NULL, (size_t)n, sizeof *vals, &vals)) {
       snprintf(why, cap, "out of memory");
       return 0;
     }
@@ -275,8 +275,8 @@ int susp_options_set(susp_options *opts, const char *key, const char *value, con
     return rc;
   }
   free(e->text);
-  e->text = strdup(val);
-  SUSP_CHECK(ctx, e->text, SUSP_ERR_MEMORY, "out of memory");
+  e->text = NULL;
+  SUSP_CALL(ctx, susp_strdup(ctx, val, &e->text));
   e->source = file ? OPT_SRC_FILE : OPT_SRC_OVERRIDE;
   snprintf(e->file, sizeof e->file, "%s", file ? file : "");
   e->line = line;
@@ -312,7 +312,10 @@ int susp_options_create(susp_ctx *ctx, const susp_opt_table *const *tables, int 
           return susp_error_raise(ctx, SUSP_ERR_INTERNAL, __FILE__, __LINE__, __func__,
                                   "default of '%s' is invalid: %s", d->key, why);
         }
-        e->text = strdup(d->default_value);
+        if (susp_strdup(ctx, d->default_value, &e->text)) {
+          susp_options_destroy(&o);
+          return SUSP_ERR_MEMORY;
+        }
       }
     }
   *out = o;
@@ -498,8 +501,8 @@ int susp_options_error(const susp_options *o, const char *key, const char *fmt, 
 
 char *susp_options_resolved_text(const susp_options *o) {
   size_t cap = 4096, len = 0;
-  char *buf = malloc(cap);
-  if (!buf) return NULL;
+  char *buf = NULL;
+  if (susp_calloc(o->ctx, cap, 1, &buf)) return NULL;
   buf[0] = '\0';
   char section[64] = "";
   for (int i = 0; i < o->n; i++) {
@@ -518,12 +521,10 @@ char *susp_options_resolved_text(const susp_options *o) {
     size_t l = strlen(line);
     if (len + l + 1 > cap) {
       cap = 2 * (len + l + 1);
-      char *nb = realloc(buf, cap);
-      if (!nb) {
+      if (susp_realloc(o->ctx, cap, 1, &buf)) {
         free(buf);
         return NULL;
       }
-      buf = nb;
     }
     memcpy(buf + len, line, l + 1);
     len += l;

@@ -73,6 +73,13 @@ double susp_particles_max_radius(const susp_particles *p) {
   return m;
 }
 
+double susp_particles_min_radius(const susp_particles *p, double fallback) {
+  double m = INFINITY;
+  for (int i = 0; p && i < p->n; i++)
+    m = fmin(m, p->radius[i]);
+  return isfinite(m) ? m : fallback;
+}
+
 double susp_particles_max_rho(const susp_particles *p) {
   double m = 0.0;
   for (int i = 0; i < p->n; i++)

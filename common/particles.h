@@ -38,5 +38,8 @@ double susp_particles_volume(const susp_particles *p);
 /* Largest radius, and largest rho. */
 double susp_particles_max_radius(const susp_particles *p);
 double susp_particles_max_rho(const susp_particles *p);
+/* Smallest radius; `fallback` when p is NULL or holds no particles (grids sized by the
+ * smallest radius then use the fallback as their length unit). */
+double susp_particles_min_radius(const susp_particles *p, double fallback);
 
 #endif

@@ -1,21 +1,44 @@
-# FCM backend: shared kernels in fcm/, the periodic box solver in periodic/, the channel solver
-# in channel/, the two-sphere resistance functions in lubrication/.
-file(GLOB SUSP_FCM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
-     ${CMAKE_CURRENT_SOURCE_DIR}/periodic/*.c ${CMAKE_CURRENT_SOURCE_DIR}/channel/*.c
-     ${CMAKE_CURRENT_SOURCE_DIR}/lubrication/*.c)
-add_library(susp_fcm STATIC ${SUSP_FCM_SOURCES})
-target_include_directories(susp_fcm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                           ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/periodic
-                           ${CMAKE_CURRENT_SOURCE_DIR}/channel ${CMAKE_CURRENT_SOURCE_DIR}/lubrication)
-target_compile_options(susp_fcm PRIVATE ${SUSP_WARNINGS})
-target_link_libraries(susp_fcm PUBLIC susp_common PkgConfig::FFTW3 ${FFTW3_MPI_LIB})
-target_include_directories(susp_fcm SYSTEM PUBLIC ${FFTW3_MPI_INCLUDE})
+# FCM backend: shared kernels in fcm/ (envelope widths, FFT plans, dipole tensor, stresslet
+# PCG), the periodic box solver in periodic/, the channel solver in channel/, the two-sphere
+# resistance functions in lubrication/. Public headers: include/ (fcm.h, fcm_periodic.h,
+# channel.h, resistance.h). Each folder is an object library whose own folder (and, for the
+# solvers, fcm/ with kernels_impl.h) is a PRIVATE include directory, so a *_impl.h included
+# from elsewhere fails to build. Sources are globbed: a new .c in a folder needs no edit here.
+set(SUSP_FCM_PARTS kernels periodic channel lubrication)
+set(SUSP_FCM_DIR_kernels .)
+set(SUSP_FCM_DIR_periodic periodic)
+set(SUSP_FCM_DIR_channel channel)
+set(SUSP_FCM_DIR_lubrication lubrication)
+set(SUSP_FCM_OBJECTS)
+foreach(part ${SUSP_FCM_PARTS})
+  set(dir ${CMAKE_CURRENT_SOURCE_DIR}/${SUSP_FCM_DIR_${part}})
+  file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.c)
+  add_library(susp_fcm_${part} OBJECT ${srcs})
+  target_include_directories(susp_fcm_${part} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                             PRIVATE ${dir})
+  if(NOT part STREQUAL "lubrication")
+    target_include_directories(susp_fcm_${part} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  endif()
+  target_include_directories(susp_fcm_${part} SYSTEM PRIVATE ${FFTW3_MPI_INCLUDE})
+  target_compile_options(susp_fcm_${part} PRIVATE ${SUSP_WARNINGS})
+  target_link_libraries(susp_fcm_${part} PUBLIC susp_common PRIVATE PkgConfig::FFTW3)
+  list(APPEND SUSP_FCM_OBJECTS $<TARGET_OBJECTS:susp_fcm_${part}>)
+endforeach()
+# The resistance matrices solve small dense systems (LAPACKE_dsyev): the only LAPACKE use in fcm/.
+target_link_libraries(susp_fcm_lubrication PRIVATE PkgConfig::LAPACKE)
+
+add_library(susp_fcm STATIC ${SUSP_FCM_OBJECTS})
+target_include_directories(susp_fcm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(susp_fcm PUBLIC susp_common
+                      PRIVATE PkgConfig::FFTW3 ${FFTW3_MPI_LIB} PkgConfig::LAPACKE ${LAPACK_LIBRARIES})
 target_compile_definitions(susp_fcm PUBLIC SUSP_HAVE_FCM=1)
 
 # Benchmarks (not tests): scripts/bench_fcm_periodic and scripts/bench_resistance run them.
-add_executable(bench_fcm_periodic periodic/bench/bench_fcm_periodic.c)
-target_compile_options(bench_fcm_periodic PRIVATE ${SUSP_WARNINGS})
-target_link_libraries(bench_fcm_periodic PRIVATE susp_fcm)
-add_executable(bench_resistance lubrication/bench/bench_resistance.c)
-target_compile_options(bench_resistance PRIVATE ${SUSP_WARNINGS})
-target_link_libraries(bench_resistance PRIVATE susp_fcm)
+if(SUSP_BENCHMARKS)
+  add_executable(bench_fcm_periodic periodic/bench/bench_fcm_periodic.c)
+  target_compile_options(bench_fcm_periodic PRIVATE ${SUSP_WARNINGS})
+  target_link_libraries(bench_fcm_periodic PRIVATE susp_fcm)
+  add_executable(bench_resistance lubrication/bench/bench_resistance.c)
+  target_compile_options(bench_resistance PRIVATE ${SUSP_WARNINGS})
+  target_link_libraries(bench_resistance PRIVATE susp_fcm)
+endif()

@@ -109,11 +109,17 @@ static int wspace_alloc(susp_ctx *ctx, const job *jb, wspace *w) {
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)nb, sizeof(lapack_int), &w->iw));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)nb, sizeof(lapack_int), &w->jpvt));
   double q1 = 0.0, q2 = 0.0, q3 = 0.0;
-  LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, mr, nb, w->a, mr, w->tau, &q1, -1);
-  if (jb->pivoted)
-    LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, mr, nb, w->a, mr, w->jpvt, w->tau, &q3, -1);
+  /* workspace queries (lwork = -1): a nonzero info is an argument error, a bug here */
+  lapack_int info = LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, mr, nb, w->a, mr, w->tau, &q1, -1);
+  if (!info && jb->pivoted)
+    info = LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, mr, nb, w->a, mr, w->jpvt, w->tau, &q3, -1);
   q1 = fmax(q1, q3);
-  LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'N', mr, nf, nb, w->a, mr, w->tau, w->b, mr, &q2, -1);
+  if (!info)
+    info = LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'N', mr, nf, nb, w->a, mr, w->tau, w->b, mr,
+                               &q2, -1);
+  SUSP_CHECK(ctx, info == 0, SUSP_ERR_INTERNAL,
+             "LAPACK workspace query failed (info %d) for a %d x %d least-squares problem",
+             (int)info, mr, nb);
   w->lwork = (int)fmax(fmax(q1, q2), (double)(nb + nf) * 64);
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)w->lwork, sizeof(double), &w->work));
   return SUSP_OK;

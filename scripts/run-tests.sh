@@ -1,10 +1,23 @@
 #!/usr/bin/env bash
-# Install dependencies, build (warnings are errors), and run the default test suite
-# (everything but the tests labelled slow). Pass -L slow to run the slow ones instead.
+# Install dependencies, check the formatting, build (warnings are errors), and run the default
+# test suite (everything but the tests labelled slow). Pass -L slow to run the slow ones instead.
+# SUSP_CI_SANITIZE=1 (set by .ci/run) also builds build-asan/ with ASan + UBSan (Debug) and runs
+# the same suite there. SUSP_SKIP_FORMAT=1 skips the clang-format check.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup-deps.sh
+if [ "${SUSP_SKIP_FORMAT:-0}" != 1 ] && git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+  # Every tracked C file as .clang-format has it (clang-format -i FILE fixes one).
+  git ls-files -z -- '*.c' '*.h' | xargs -0 clang-format --dry-run -Werror
+fi
 bash scripts/build.sh -DSUSP_WERROR=ON
 source scripts/env.sh
 if [ $# -eq 0 ]; then set -- -LE slow; fi
 ctest --test-dir build --output-on-failure -j 2 "$@"
+if [ "${SUSP_CI_SANITIZE:-0}" = 1 ]; then
+  start=$(date +%s)
+  BUILD_DIR=build-asan BUILD_TYPE=Debug bash scripts/build.sh -DSUSP_WERROR=ON -DSUSP_SANITIZE=ON \
+    -DSUSP_BENCHMARKS=OFF
+  ctest --test-dir build-asan --output-on-failure -j 2 "$@"
+  echo "run-tests: ASan + UBSan build and suite took $(($(date +%s) - start)) s"
+fi

@@ -33,6 +33,11 @@ foreach(label unit validation stability slow)
   endforeach()
 endforeach()
 
+# The FCM resistance study calls LAPACKE itself (the libraries link it privately).
+if(TARGET test_resistance_fcm_periodic)
+  target_link_libraries(test_resistance_fcm_periodic PRIVATE PkgConfig::LAPACKE ${LAPACK_LIBRARIES})
+endif()
+
 file(GLOB mpi_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.c)
 foreach(src ${mpi_srcs})
   get_filename_component(name ${src} NAME_WE)

@@ -1,11 +1,12 @@
-/* The FCM backend in a channel (fcm/channel_backend.h): grid choice, the mobility problem
- * with the rigidity constraint by PCG, warm start and grid-field output. */
+/* The FCM backend in a channel (fcm/channel.h; fcm_backend_channel in fcm/fcm.h): grid
+ * choice, the mobility problem with the rigidity constraint by the shared PCG, warm start and
+ * grid-field output. */
 #include <math.h>
 #include <string.h>
 
-#include "channel_backend.h"
-#include "stresslet_pcg.h"
+#include "channel_impl.h"
 #include "error.h"
+#include "particles.h"
 
 struct fcm_chan_backend {
   susp_ctx *ctx;
@@ -15,40 +16,15 @@ struct fcm_chan_backend {
   susp_flow flow;
   double mu;
   unsigned effects;
-  int solved;   /* a full solve (with the flow) is in the grid */
-  int cap;      /* particles the buffers below hold */
-  double *cg;   /* [6][cap][5]: x, r, z, p, q (basis coordinates), E (components) */
-  double *sg;   /* [cap][5] stresslet components, scratch */
-  double *warm; /* [cap][5] warm-start stresslets (components) */
-  int nwarm;
+  int solved;          /* a full solve (with the flow) is in the grid */
+  fcm_stresslet_ws sw; /* stresslet CG workspace and warm-start stresslets (kernels_impl.h) */
 };
-
-/* Smallest even m >= target whose prime factors are 2, 3, 5, 7 (the periodic solver's rule,
- * fcm_solver.c, repeated so that the two grids agree for the same options). */
-static int good_size(int target) {
-  for (int m = target < 4 ? 4 : target;; m++) {
-    if (m % 2) continue;
-    int r = m;
-    for (int f = 2; f <= 7; f++)
-      while (r % f == 0)
-        r /= f;
-    if (r == 1) return m;
-  }
-}
 
 int fcm_chan_default_points(double H, double h) {
   int N = 4;
   while (0.5 * H * sin(M_PI / N) > h && N < (1 << 15))
     N += 2;
   return N + 1;
-}
-
-static double min_radius(const susp_scene *scene) {
-  const susp_particles *pp = scene->particles;
-  double a = INFINITY;
-  for (int i = 0; pp && i < pp->n; i++)
-    a = fmin(a, pp->radius[i]);
-  return isfinite(a) ? a : 1.0;
 }
 
 /* Grid sizes {Nx, Ny, Nz} from the parameters (rule in channel_backend.h). */
@@ -61,7 +37,7 @@ static int grid_sizes(susp_ctx *ctx, const fcm_params *p, const susp_domain *dom
     SUSP_CHECK(ctx, target < 1 << 15, SUSP_ERR_INPUT,
                "grid of %.0f points along %c is too large (L = %g, h = %g)", target, "xyz"[d],
                dom -> length[d], h);
-    n[d] = good_size((int)target);
+    n[d] = fcm_fft_good_size((int)target);
   }
   n[1] = cheb > 0 ? cheb : fcm_chan_default_points(dom->length[1], h);
   SUSP_CHECK(ctx, n[1] >= 5 && n[1] < 1 << 15, SUSP_ERR_INPUT,
@@ -70,8 +46,8 @@ static int grid_sizes(susp_ctx *ctx, const fcm_params *p, const susp_domain *dom
 }
 
 int fcm_chan_backend_check(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts) {
-  SUSP_CHECK(ctx, scene->domain.kind == SUSP_DOMAIN_CHANNEL, SUSP_ERR_INTERNAL,
-             "channel backend on a periodic box");
+  SUSP_CHECK(ctx, scene->domain.kind == SUSP_DOMAIN_CHANNEL, SUSP_ERR_INPUT,
+             "the channel FCM backend needs a channel (a periodic box takes the periodic one)");
   const susp_flow_kind fk = scene->flow.kind;
   SUSP_CHECK(ctx, fk == SUSP_FLOW_NONE || fk == SUSP_FLOW_COUETTE || fk == SUSP_FLOW_POISEUILLE,
              SUSP_ERR_INPUT, "FCM in a channel takes no flow, couette or poiseuille");
@@ -86,7 +62,8 @@ int fcm_chan_backend_check(susp_ctx *ctx, const susp_scene *scene, const susp_op
     return susp_options_error(opts, "fcm.chebyshev_points",
                               "%ld Chebyshev points: give 0 (automatic) or at least 5", cheb);
   int n[3];
-  SUSP_CALL(ctx, grid_sizes(ctx, &p, &scene->domain, min_radius(scene), (int)cheb, n));
+  SUSP_CALL(ctx, grid_sizes(ctx, &p, &scene->domain,
+                            susp_particles_min_radius(scene->particles, 1.0), (int)cheb, n));
   return SUSP_OK;
 }
 
@@ -103,7 +80,9 @@ int fcm_chan_backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_op
   int rc = fcm_params_from_options(ctx, opts, &b->par);
   int n[3];
   const int cheb = (int)susp_options_get_int(opts, "fcm.chebyshev_points");
-  if (!rc) rc = grid_sizes(ctx, &b->par, &b->dom, min_radius(scene), cheb, n);
+  if (!rc)
+    rc = grid_sizes(ctx, &b->par, &b->dom, susp_particles_min_radius(scene->particles, 1.0), cheb,
+                    n);
   if (!rc) rc = fcm_channel_create(ctx, &b->ch);
   if (!rc) rc = fcm_channel_setup(b->ch, &b->dom, b->mu, n, b->par.fft_measure);
   if (!rc) rc = fcm_channel_set_envelope_tol(b->ch, b->par.envelope_tol);
@@ -116,41 +95,6 @@ int fcm_chan_backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_op
                 n[2]);
   *out = b;
   return SUSP_OK;
-}
-
-static int reserve(fcm_chan_backend *b, int n) {
-  if (n <= b->cap) return SUSP_OK;
-  susp_ctx *ctx = b->ctx;
-  double *warm = NULL;
-  SUSP_CALL(ctx, susp_calloc(ctx, 5 * (size_t)n, sizeof(double), &warm));
-  if (b->nwarm > 0) memcpy(warm, b->warm, 5 * (size_t)b->nwarm * sizeof(double));
-  susp_free(&b->warm);
-  b->warm = warm;
-  susp_free(&b->cg);
-  susp_free(&b->sg);
-  SUSP_CALL(ctx, susp_calloc(ctx, 30 * (size_t)n, sizeof(double), &b->cg));
-  SUSP_CALL(ctx, susp_calloc(ctx, 5 * (size_t)n, sizeof(double), &b->sg));
-  b->cap = n;
-  return SUSP_OK;
-}
-
-/* Orthonormal basis of symmetric traceless tensors (the same as fcm/fcm_stresslet.c):
- * B1 = (e11 - e22)/sqrt2, B2 = (e11 + e22 - 2 e33)/sqrt6, B3..B5 = (e_ij + e_ji)/sqrt2. */
-static void sym_to_basis(const double t[5], double c[5]) {
-  c[0] = (t[0] - t[3]) / M_SQRT2;
-  c[1] = 3.0 * (t[0] + t[3]) / sqrt(6.0);
-  c[2] = M_SQRT2 * t[1];
-  c[3] = M_SQRT2 * t[2];
-  c[4] = M_SQRT2 * t[4];
-}
-
-static void basis_to_sym(const double c[5], double t[5]) {
-  const double r6 = sqrt(6.0);
-  t[0] = c[0] / M_SQRT2 + c[1] / r6;
-  t[3] = -c[0] / M_SQRT2 + c[1] / r6;
-  t[1] = c[2] / M_SQRT2;
-  t[2] = c[3] / M_SQRT2;
-  t[4] = c[4] / M_SQRT2;
 }
 
 /* Zero, spread, solve (flow at t, or walls at rest with flow NULL), interpolate; timed. */
@@ -175,123 +119,55 @@ static int chan_pass(fcm_chan_backend *b, const susp_state *st, const susp_flow 
   return SUSP_OK;
 }
 
-static double norm3(const double *v) {
-  return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+/* The pass of fcm_stresslet_pass_fn: full passes carry the loads and the flow (its strain is
+ * in the solve itself, so E_inf = 0); dipole-only passes have the walls at rest. */
+typedef struct chan_op {
+  fcm_chan_backend *b;
+  const susp_state *st;
+  const double *F, *T;
+} chan_op;
+
+static int chan_stresslet_pass(void *user, int full, const double *S, double *vel, double *omega,
+                               double *E) {
+  const chan_op *op = user;
+  return chan_pass(op->b, op->st, full ? &op->b->flow : NULL, full ? op->F : NULL,
+                   full ? op->T : NULL, S, vel, omega, E);
 }
 
-/* Rate scale of the stopping test, as in fcm_stresslet.c: the background strain rate
- * |E_inf| = |s(t)| gamma / sqrt2 (Couette; the wall shear rate for Poiseuille) and the rates
- * |F| / (6 pi mu a^2), |T| / (8 pi mu a^3) the loads induce. */
-static double rate_scale(const fcm_chan_backend *b, const susp_state *st, const double *F,
-                         const double *T) {
+/* The constraint problem; the rate scale's background part is the flow's strain rate
+ * |E_inf| = |s(t)| gamma / sqrt2 (Couette; the wall shear rate for Poiseuille). */
+static fcm_stresslet_problem chan_stresslet_problem(fcm_chan_backend *b, chan_op *op) {
+  const susp_state *st = op->st;
   const double s = fabs(susp_flow_schedule(&b->flow, st->time));
-  double g = s * susp_flow_rate_scale(&b->flow, &b->dom) / M_SQRT2;
-  for (int i = 0; i < st->n; i++) {
-    const double a = st->radius[i];
-    if (F) g = fmax(g, norm3(F + 3 * i) / (6.0 * M_PI * b->mu * a * a));
-    if (T) g = fmax(g, norm3(T + 3 * i) / (8.0 * M_PI * b->mu * a * a * a));
-  }
-  return g;
-}
-
-/* q = K p = -coords(E(p)) with walls at rest and no other load (dipole-only response). */
-static int apply_K(fcm_chan_backend *b, const susp_state *st, const double *p, double *q) {
-  const int n = st->n;
-  double *E = b->cg + 25 * (size_t)b->cap;
-  for (int i = 0; i < n; i++)
-    basis_to_sym(p + 5 * i, b->sg + 5 * i);
-  SUSP_CALL(b->ctx, chan_pass(b, st, NULL, NULL, NULL, b->sg, NULL, NULL, E));
-  for (int i = 0; i < n; i++) {
-    sym_to_basis(E + 5 * i, q + 5 * i);
-    for (int k = 0; k < 5; k++)
-      q[5 * i + k] = -q[5 * i + k];
-  }
-  return SUSP_OK;
+  const double g0 = s * susp_flow_rate_scale(&b->flow, &b->dom) / M_SQRT2;
+  const fcm_stresslet_problem pb = {st->n,
+                                    st->radius,
+                                    b->mu,
+                                    b->par.stresslet_tol,
+                                    b->par.stresslet_max_iterations,
+                                    b->par.warm_start,
+                                    fcm_rate_scale(st->n, st->radius, b->mu, op->F, op->T, g0),
+                                    NULL,
+                                    chan_stresslet_pass,
+                                    op,
+                                    "fcm channel"};
+  return pb;
 }
 
 int fcm_chan_backend_apply_K(fcm_chan_backend *b, int n, const double *pos, const double *radius,
                              const double *p, double *q) {
-  SUSP_CALL(b->ctx, reserve(b, n));
+  SUSP_CALL(b->ctx, fcm_stresslet_ws_reserve(b->ctx, &b->sw, n));
   const susp_state st = {n, 0.0, pos, NULL, radius};
-  return apply_K(b, &st, p, q);
-}
-
-/* Full solve with the flow and the stresslets x (coordinates): motion and residual r. */
-static int full_pass(fcm_chan_backend *b, const susp_state *st, const double *F, const double *T,
-                     const double *x, double *r, double *vel, double *omega) {
-  const int n = st->n;
-  double *E = b->cg + 25 * (size_t)b->cap;
-  for (int i = 0; i < n; i++)
-    basis_to_sym(x + 5 * i, b->sg + 5 * i);
-  SUSP_CALL(b->ctx, chan_pass(b, st, &b->flow, F, T, b->sg, vel, omega, E));
-  for (int i = 0; i < n; i++)
-    sym_to_basis(E + 5 * i, r + 5 * i);
-  return SUSP_OK;
-}
-
-/* K applied for the shared PCG (stresslet_pcg.c). */
-typedef struct chan_op {
-  fcm_chan_backend *b;
-  const susp_state *st;
-} chan_op;
-
-static int chan_apply(void *user, const double *p, double *q) {
-  const chan_op *op = user;
-  return apply_K(op->b, op->st, p, q);
-}
-
-/* PCG on K x = e0 from x with residual r, as in the periodic solver. */
-static int cg_iterate(fcm_chan_backend *b, const susp_state *st, double target, double *x,
-                      double *r, susp_solver_stats *ss) {
-  chan_op op = {b, st};
-  const fcm_pcg_problem pcg = {st->n,  st->radius, b->mu, b->par.stresslet_max_iterations,
-                               target, chan_apply, &op,   b->cg + 2 * 5 * (size_t)b->cap};
-  return fcm_pcg_solve(b->ctx, &pcg, x, r, ss);
-}
-
-/* Stresslets for E = 0 (the flow's strain is in the solve itself); vel, omega from the
- * final full solve, which is also the last solve (its field is what write_fields shows). */
-static int stresslet_solve(fcm_chan_backend *b, const susp_state *st, const double *F,
-                           const double *T, double *vel, double *omega, susp_solver_stats *ss) {
-  const int n = st->n;
-  const size_t m = 5 * (size_t)n;
-  double *x = b->cg, *r = b->cg + 5 * (size_t)b->cap;
-  const int warm = b->par.warm_start && b->nwarm == n;
-  for (int i = 0; i < n; i++) {
-    if (warm)
-      sym_to_basis(b->warm + 5 * i, x + 5 * i);
-    else
-      memset(x + 5 * i, 0, 5 * sizeof(double));
-  }
-  const double gamma = rate_scale(b, st, F, T);
-  if (gamma == 0.0) memset(x, 0, m * sizeof(double)); /* S = 0 is exact: nothing drives */
-  SUSP_CALL(b->ctx, full_pass(b, st, F, T, x, r, vel, omega));
-  if (gamma > 0.0) {
-    SUSP_CALL(b->ctx, cg_iterate(b, st, b->par.stresslet_tol * gamma, x, r, ss));
-    if (ss->iterations > 0) {
-      SUSP_CALL(b->ctx, full_pass(b, st, F, T, x, r, vel, omega));
-      ss->residual = fcm_pcg_residual_max(r, n);
-    }
-    ss->residual /= gamma;
-  } else {
-    ss->reason = SUSP_SOLVER_CONVERGED;
-    ss->residual = 0.0;
-  }
-  for (int i = 0; i < n; i++)
-    basis_to_sym(x + 5 * i, b->warm + 5 * i);
-  b->nwarm = n;
-  if (ss->reason != SUSP_SOLVER_CONVERGED)
-    susp_log_warn(b->ctx,
-                  "fcm channel: stresslet CG stopped after %d iterations (reason %d), strain %.3g",
-                  ss->iterations, (int)ss->reason, ss->residual);
-  return SUSP_OK;
+  chan_op op = {b, &st, NULL, NULL};
+  const fcm_stresslet_problem pb = chan_stresslet_problem(b, &op);
+  return fcm_stresslet_apply_K(&pb, &b->sw, p, q);
 }
 
 int fcm_chan_backend_mobility(fcm_chan_backend *b, const susp_state *st, const susp_loads *loads,
                               susp_motion *out) {
   susp_ctx *ctx = b->ctx;
   const int n = st->n;
-  SUSP_CALL(ctx, reserve(b, n > 0 ? n : 1));
+  SUSP_CALL(ctx, fcm_stresslet_ws_reserve(ctx, &b->sw, n > 0 ? n : 1));
   const int rot = (b->effects & SUSP_EFFECT_ROTATION) != 0;
   const int str = (b->effects & SUSP_EFFECT_STRESSLET) != 0;
   const double *T = rot ? loads->torque : NULL;
@@ -301,7 +177,9 @@ int fcm_chan_backend_mobility(fcm_chan_backend *b, const susp_state *st, const s
   ss.residual = 0.0;
   if (str) {
     susp_timer_start(ctx, "fcm.channel.stresslet_cg");
-    const int rc = stresslet_solve(b, st, loads->force, T, out->vel, rot ? out->omega : NULL, &ss);
+    chan_op op = {b, st, loads->force, T};
+    const fcm_stresslet_problem pb = chan_stresslet_problem(b, &op);
+    const int rc = fcm_stresslet_solve(ctx, &pb, &b->sw, out->vel, rot ? out->omega : NULL, &ss);
     susp_timer_stop(ctx, "fcm.channel.stresslet_cg");
     SUSP_CALL(ctx, rc);
     ss.total_iterations += ss.iterations;
@@ -314,7 +192,7 @@ int fcm_chan_backend_mobility(fcm_chan_backend *b, const susp_state *st, const s
     for (int k = 0; k < 3 && out->omega && !rot; k++)
       out->omega[3 * i + k] = 0.0;
     for (int k = 0; k < 5 && out->stresslet; k++)
-      out->stresslet[5 * i + k] = str ? b->warm[5 * i + k] : 0.0;
+      out->stresslet[5 * i + k] = str ? b->sw.warm[5 * i + k] : 0.0;
   }
   out->stats = ss;
   return SUSP_OK;
@@ -401,17 +279,13 @@ int fcm_chan_backend_write_fields(fcm_chan_backend *b, susp_output *out, long lo
 }
 
 int fcm_chan_backend_warm_get(const fcm_chan_backend *b, int *n, const double **values) {
-  *n = b->nwarm;
-  *values = b->warm;
+  *n = b->sw.nwarm;
+  *values = b->sw.warm;
   return SUSP_OK;
 }
 
 int fcm_chan_backend_warm_set(fcm_chan_backend *b, int n, const double *values) {
-  SUSP_CHECK(b->ctx, n >= 0, SUSP_ERR_INPUT, "warm start with %d particles", n);
-  SUSP_CALL(b->ctx, reserve(b, n > 0 ? n : 1));
-  if (n > 0) memcpy(b->warm, values, 5 * (size_t)n * sizeof(double));
-  b->nwarm = n;
-  return SUSP_OK;
+  return fcm_stresslet_ws_warm_set(b->ctx, &b->sw, n, values);
 }
 
 fcm_channel *fcm_chan_backend_channel(fcm_chan_backend *b) {
@@ -422,8 +296,65 @@ void fcm_chan_backend_destroy(fcm_chan_backend **bp) {
   if (!bp || !*bp) return;
   fcm_chan_backend *b = *bp;
   fcm_channel_destroy(&b->ch);
-  susp_free(&b->cg);
-  susp_free(&b->sg);
-  susp_free(&b->warm);
+  fcm_stresslet_ws_free(&b->sw);
   susp_free(bp);
+}
+
+/* ---- the ops table (fcm_backend_channel, fcm/fcm.h) ---------------------------------- */
+static int ops_setup(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts,
+                     void **data) {
+  fcm_chan_backend *b = NULL;
+  SUSP_CALL(ctx, fcm_chan_backend_setup(ctx, scene, opts, &b));
+  *data = b;
+  return SUSP_OK;
+}
+
+static int ops_mobility(void *data, const susp_state *state, const susp_loads *loads,
+                        susp_motion *out) {
+  return fcm_chan_backend_mobility(data, state, loads, out);
+}
+
+static int ops_write_fields(void *data, susp_output *out, long long step, double time, int stride) {
+  return fcm_chan_backend_write_fields(data, out, step, time, stride);
+}
+
+/* The backend interface counts doubles; the backend counts particles (5 values each). */
+static int ops_warm_get(void *data, int *n, const double **values) {
+  fcm_chan_backend *b = data;
+  int particles = 0;
+  SUSP_CALL(b->ctx, fcm_chan_backend_warm_get(b, &particles, values));
+  *n = 5 * particles;
+  return SUSP_OK;
+}
+
+static int ops_warm_set(void *data, int n, const double *values) {
+  fcm_chan_backend *b = data;
+  SUSP_CHECK(b->ctx, n % 5 == 0, SUSP_ERR_INPUT,
+             "FCM warm start holds %d values, not 5 per particle", n);
+  return fcm_chan_backend_warm_set(b, n / 5, values);
+}
+
+static void ops_destroy(void **data) {
+  if (!data || !*data) return;
+  fcm_chan_backend *b = *data;
+  fcm_chan_backend_destroy(&b);
+  *data = NULL;
+}
+
+static const susp_backend_ops fcm_channel_ops = {
+    "fcm",
+    "force coupling method: Gaussian multipoles on a Fourier-Chebyshev channel grid, rigidity "
+    "by CG",
+    SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_CONTACT | SUSP_EFFECT_WALL_CONTACT |
+        SUSP_EFFECT_EXTERNAL_FORCE,
+    fcm_chan_backend_check,
+    ops_setup,
+    ops_mobility,
+    ops_write_fields,
+    ops_warm_get,
+    ops_warm_set,
+    ops_destroy};
+
+const susp_backend_ops *fcm_backend_channel(void) {
+  return &fcm_channel_ops;
 }

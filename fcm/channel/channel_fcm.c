@@ -6,8 +6,6 @@
 
 #include "channel_impl.h"
 #include "error.h"
-#include "fcm.h"
-#include "fcm_impl.h"
 
 enum { ENV_M = 0, ENV_D = 1, ENV_S = 2 }; /* monopole, dipole value, dipole slope */
 
@@ -97,7 +95,7 @@ static void axis_periodic(fcm_channel *ch, int d, double X, double a, double rc)
 static void axis_restrict_slab(fcm_channel *ch) {
   int *idx = ax_idx(ch, 0);
   double *v[3] = {ax_val(ch, 0, 0), ax_val(ch, 0, 1), ax_val(ch, 0, 2)};
-  const int lo = (int)ch->x_start, hi = lo + (int)ch->nx_local;
+  const int lo = (int)ch->fft.n0_start, hi = lo + (int)ch->fft.n0_local;
   int m = 0;
   for (int p = 0; p < ch->ax_m[0]; p++) {
     if (idx[p] < lo || idx[p] >= hi) continue;
@@ -169,7 +167,7 @@ static void spread_particle(fcm_channel *ch, const double F[3], const double G[9
   const double *mz = ax_val(ch, 2, 0), *dz = ax_val(ch, 2, 1), *sz = ax_val(ch, 2, 2);
   for (int a = 0; a < ch->ax_m[0]; a++)
     for (int k = 0; k < ch->ax_m[2]; k++) {
-      double *row = ch->grid + fcm_channel_index(ch, ix[a], 0, iz[k]);
+      double *row = ch->fft.grid + fcm_channel_index(ch, ix[a], 0, iz[k]);
       const double am = mx[a] * mz[k], ax_ = sx[a] * dz[k], ay = dx[a] * dz[k], az = dx[a] * sz[k];
       for (int b = 0; b < ch->ax_m[1]; b++) {
         double *p = row + 3 * (size_t)iy[b];
@@ -192,7 +190,7 @@ static void interp_particle(const fcm_channel *ch, double out[12]) {
   double acc[12] = {0};
   for (int a = 0; a < ch->ax_m[0]; a++)
     for (int k = 0; k < ch->ax_m[2]; k++) {
-      const double *row = ch->grid + fcm_channel_index(ch, ix[a], 0, iz[k]);
+      const double *row = ch->fft.grid + fcm_channel_index(ch, ix[a], 0, iz[k]);
       const double am = mx[a] * mz[k], ax_ = sx[a] * dz[k], ay = dx[a] * dz[k], az = dx[a] * sz[k];
       for (int b = 0; b < ch->ax_m[1]; b++) {
         const double *p = row + 3 * (size_t)iy[b];

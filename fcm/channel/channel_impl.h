@@ -1,33 +1,32 @@
-/* Channel Stokes solver internals. Never included from outside fcm/. */
+/* Channel Stokes solver internals. Private to fcm/channel/ (only its objects have this folder
+ * on their include path). */
 #ifndef SUSP_FCM_CHANNEL_IMPL_H
 #define SUSP_FCM_CHANNEL_IMPL_H
 
-#include <fftw3-mpi.h>
-
 #include "channel.h"
+#include "kernels_impl.h"
 
 struct fcm_channel {
   susp_ctx *ctx;
   susp_domain dom;
   double mu;
   int set_up;
-  int n[3];                    /* Nx, Ny (= N + 1 Chebyshev points), Nz */
-  int N;                       /* Chebyshev degree Ny - 1 */
-  double h[3];                 /* L_x / Nx, 0, L_z / Nz */
-  int nzp;                     /* 2 (Nz / 2 + 1): padded z length of the real array */
-  ptrdiff_t nx_local, x_start; /* real slab in x */
-  ptrdiff_t nk_local, k_start; /* transposed Fourier slab in kz index (0..Nz/2) */
-  ptrdiff_t alloc_local;       /* complex values to allocate */
-  double *grid;                /* [nx_local][nzp][Ny][3] real; FFTW-owned */
-  fftw_plan fwd, bwd;          /* 2D r2c / c2r in (x, z), howmany = 3 Ny */
-  fftw_plan dct;               /* REDFT00 of length Ny on 6 columns of scratch (DCT-I) */
-  double *col;                 /* [6][Ny] one mode: (component, re/im) columns; FFTW-owned */
-  double *work;                /* [16][Ny] mode-solve scratch */
-  double *y;                   /* [Ny] nodes, ascending */
-  double *w;                   /* [Ny] Clenshaw-Curtis weights on [0, H] */
-  int zero_flux;               /* cancel the flow rate driven by the mean body force */
-  double *hom;                 /* [nk_local][Nx][2 Ny + 2] per mode: v_e, v_o, Dv_e(1), Dv_o(1)
-                                  of the influence matrix, filled by the first solve */
+  int n[3];    /* Nx, Ny (= N + 1 Chebyshev points), Nz */
+  int N;       /* Chebyshev degree Ny - 1 */
+  double h[3]; /* L_x / Nx, 0, L_z / Nz */
+  int nzp;     /* 2 (Nz / 2 + 1): padded z length of the real array */
+  /* 2D r2c / c2r in (x, z), howmany = 3 Ny: real slab x in [fft.n0_start, + fft.n0_local),
+   * transposed Fourier slab in the kz index (0..Nz/2) [fft.n1_start, + fft.n1_local);
+   * fft.grid [n0_local][nzp][Ny][3] real, FFTW-owned */
+  fcm_fft fft;
+  fftw_plan dct; /* REDFT00 of length Ny on 6 columns of scratch (DCT-I) */
+  double *col;   /* [6][Ny] one mode: (component, re/im) columns; FFTW-owned */
+  double *work;  /* [16][Ny] mode-solve scratch */
+  double *y;     /* [Ny] nodes, ascending */
+  double *w;     /* [Ny] Clenshaw-Curtis weights on [0, H] */
+  int zero_flux; /* cancel the flow rate driven by the mean body force */
+  double *hom;   /* [nk_local][Nx][2 Ny + 2] per mode: v_e, v_o, Dv_e(1), Dv_o(1)
+                    of the influence matrix, filled by the first solve */
   int hom_ready;
   int narrow_dipoles; /* dipole-only passes use the dipole's support (channel.h) */
   /* Particle envelopes (channel_fcm.c). */

@@ -2,6 +2,7 @@
  * Wall-normal coordinate eta = 2 y / H - 1 in [-1, 1]; D_y = (2 / H) D_eta, so
  * (D_y^2 - k^2) = (2 / H)^2 (D_eta^2 - lam) with lam = k^2 (H / 2)^2. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "channel_impl.h"
@@ -13,32 +14,20 @@ int fcm_channel_create(susp_ctx *ctx, fcm_channel **ch) {
   return SUSP_OK;
 }
 
-static int plan_ffts(fcm_channel *ch, unsigned flags) {
+static int plan_ffts(fcm_channel *ch, int measure) {
   susp_ctx *ctx = ch->ctx;
-  MPI_Comm comm = susp_ctx_comm(ctx);
-  fftw_mpi_init(); /* idempotent */
-  const int Ny = ch->n[1];
-  const ptrdiff_t hm = 3 * (ptrdiff_t)Ny;
-  const ptrdiff_t nr[2] = {ch->n[0], ch->n[2]}, nc[2] = {ch->n[0], ch->n[2] / 2 + 1};
-  ch->alloc_local = fftw_mpi_local_size_many_transposed(2, nc, hm, FFTW_MPI_DEFAULT_BLOCK,
-                                                        FFTW_MPI_DEFAULT_BLOCK, comm, &ch->nx_local,
-                                                        &ch->x_start, &ch->nk_local, &ch->k_start);
-  ch->nzp = 2 * (ch->n[2] / 2 + 1);
-  ch->grid = fftw_alloc_real(2 * (size_t)(ch->alloc_local > 0 ? ch->alloc_local : 1));
+  const int Ny = ch->n[1], nxz[2] = {ch->n[0], ch->n[2]};
+  char what[64];
+  snprintf(what, sizeof what, "channel grid %d x %d x %d", ch->n[0], Ny, ch->n[2]);
+  SUSP_CALL(ctx, fcm_fft_plan(ctx, &ch->fft, 2, nxz, 3 * Ny, measure, what));
+  ch->nzp = ch->fft.nlast_padded;
   ch->col = fftw_alloc_real(6 * (size_t)Ny);
-  SUSP_CHECK(ctx, ch->grid && ch->col, SUSP_ERR_MEMORY,
-             "cannot allocate the channel grid (%d x %d x %d)", ch->n[0], Ny, ch->n[2]);
-  fftw_complex *c = (fftw_complex *)ch->grid;
-  ch->fwd = fftw_mpi_plan_many_dft_r2c(2, nr, hm, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK,
-                                       ch->grid, c, comm, flags | FFTW_MPI_TRANSPOSED_OUT);
-  ch->bwd = fftw_mpi_plan_many_dft_c2r(2, nr, hm, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK, c,
-                                       ch->grid, comm, flags | FFTW_MPI_TRANSPOSED_IN);
+  SUSP_CHECK(ctx, ch->col, SUSP_ERR_MEMORY, "cannot allocate the %s", what);
   const int len = Ny;
   const fftw_r2r_kind kind = FFTW_REDFT00;
-  ch->dct =
-      fftw_plan_many_r2r(1, &len, 6, ch->col, NULL, 1, Ny, ch->col, NULL, 1, Ny, &kind, flags);
-  SUSP_CHECK(ctx, ch->fwd && ch->bwd && ch->dct, SUSP_ERR_SYSTEM,
-             "FFTW could not plan the channel grid %d x %d x %d", ch->n[0], Ny, ch->n[2]);
+  ch->dct = fftw_plan_many_r2r(1, &len, 6, ch->col, NULL, 1, Ny, ch->col, NULL, 1, Ny, &kind,
+                               measure ? FFTW_MEASURE : FFTW_ESTIMATE);
+  SUSP_CHECK(ctx, ch->dct, SUSP_ERR_SYSTEM, "FFTW could not plan the %s", what);
   return SUSP_OK;
 }
 
@@ -76,7 +65,7 @@ int fcm_channel_setup(fcm_channel *ch, const susp_domain *dom, double viscosity,
   ch->h[0] = dom->length[0] / n[0];
   ch->h[1] = 0.0;
   ch->h[2] = dom->length[2] / n[2];
-  SUSP_CALL(ctx, plan_ffts(ch, fft_measure ? FFTW_MEASURE : FFTW_ESTIMATE));
+  SUSP_CALL(ctx, plan_ffts(ch, fft_measure));
   SUSP_CALL(ctx, setup_nodes(ch));
   fcm_channel_zero(ch);
   ch->env_tol = 1e-12;
@@ -274,12 +263,13 @@ static double wavenumber(int i, int n, double L) {
 static int solve_modes(fcm_channel *ch, double ub, double ut, double G) {
   const int nx = ch->n[0], nz = ch->n[2], Ny = ch->n[1];
   const double scale = 1.0 / ((double)nx * (double)nz);
-  fftw_complex *c = (fftw_complex *)ch->grid;
+  fftw_complex *c = (fftw_complex *)ch->fft.grid;
   if (!ch->hom) /* the homogeneous pairs depend on the mode only: kept from the first solve */
-    SUSP_CALL(ch->ctx, susp_calloc(ch->ctx, (size_t)(ch->nk_local > 0 ? ch->nk_local : 1) * nx,
-                                   (2 * (size_t)Ny + 2) * sizeof(double), &ch->hom));
-  for (ptrdiff_t jk = 0; jk < ch->nk_local; jk++) {
-    const int iz = (int)(ch->k_start + jk);
+    SUSP_CALL(ch->ctx,
+              susp_calloc(ch->ctx, (size_t)(ch->fft.n1_local > 0 ? ch->fft.n1_local : 1) * nx,
+                          (2 * (size_t)Ny + 2) * sizeof(double), &ch->hom));
+  for (ptrdiff_t jk = 0; jk < ch->fft.n1_local; jk++) {
+    const int iz = (int)(ch->fft.n1_start + jk);
     const double kz = 2.0 * M_PI * (double)iz / ch->dom.length[2];
     for (int ix = 0; ix < nx; ix++) {
       fftw_complex *mode = c + ((size_t)jk * nx + (size_t)ix) * 3 * (size_t)Ny;
@@ -312,14 +302,14 @@ int fcm_channel_solve(fcm_channel *ch, const susp_flow *flow, double t) {
     G = susp_flow_pressure_gradient(flow, t);
   }
   susp_timer_start(ctx, "channel.fft");
-  fftw_mpi_execute_dft_r2c(ch->fwd, ch->grid, (fftw_complex *)ch->grid);
+  fftw_mpi_execute_dft_r2c(ch->fft.fwd, ch->fft.grid, (fftw_complex *)ch->fft.grid);
   susp_timer_stop(ctx, "channel.fft");
   susp_timer_start(ctx, "channel.modes");
   const int rc = solve_modes(ch, ub, ut, G);
   susp_timer_stop(ctx, "channel.modes");
   SUSP_CALL(ctx, rc);
   susp_timer_start(ctx, "channel.fft");
-  fftw_mpi_execute_dft_c2r(ch->bwd, (fftw_complex *)ch->grid, ch->grid);
+  fftw_mpi_execute_dft_c2r(ch->fft.bwd, (fftw_complex *)ch->fft.grid, ch->fft.grid);
   susp_timer_stop(ctx, "channel.fft");
   return SUSP_OK;
 }
@@ -329,12 +319,12 @@ void fcm_channel_set_zero_flux(fcm_channel *ch, int on) {
 }
 
 double *fcm_channel_grid(fcm_channel *ch) {
-  return ch->grid;
+  return ch->fft.grid;
 }
 
 void fcm_channel_slab(const fcm_channel *ch, int *nx_local, int *x_start) {
-  *nx_local = (int)ch->nx_local;
-  *x_start = (int)ch->x_start;
+  *nx_local = (int)ch->fft.n0_local;
+  *x_start = (int)ch->fft.n0_start;
 }
 
 void fcm_channel_sizes(const fcm_channel *ch, int n[3], double h[3]) {
@@ -349,7 +339,8 @@ size_t fcm_channel_index(const fcm_channel *ch, int ix_local, int iy, int iz) {
 }
 
 void fcm_channel_zero(fcm_channel *ch) {
-  memset(ch->grid, 0, 2 * (size_t)(ch->alloc_local > 0 ? ch->alloc_local : 1) * sizeof(double));
+  memset(ch->fft.grid, 0,
+         2 * (size_t)(ch->fft.alloc_local > 0 ? ch->fft.alloc_local : 1) * sizeof(double));
 }
 
 const double *fcm_channel_nodes(const fcm_channel *ch) {
@@ -362,10 +353,8 @@ const double *fcm_channel_weights(const fcm_channel *ch) {
 void fcm_channel_destroy(fcm_channel **chp) {
   if (!chp || !*chp) return;
   fcm_channel *ch = *chp;
-  if (ch->fwd) fftw_destroy_plan(ch->fwd);
-  if (ch->bwd) fftw_destroy_plan(ch->bwd);
+  fcm_fft_destroy(&ch->fft);
   if (ch->dct) fftw_destroy_plan(ch->dct);
-  if (ch->grid) fftw_free(ch->grid);
   if (ch->col) fftw_free(ch->col);
   susp_free(&ch->y);
   susp_free(&ch->w);

@@ -4,14 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fcm_impl.h"
-
-double fcm_sigma_monopole(double a) {
-  return a / sqrt(M_PI);
-} /* eq. 2.1.5 */
-double fcm_sigma_dipole(double a) {
-  return a / cbrt(6.0 * sqrt(M_PI));
-} /* eq. 2.1.6 */
+#include "periodic_impl.h"
 
 /* Truncation radius: exp(-r^2 / (2 sigma^2)) = tol, with sigma_M for supports that carry a
  * monopole and sigma_D (smaller, about half the volume) for dipole-only work. */
@@ -87,7 +80,7 @@ static void axis_build(const fcm_solver *s, fcm_axis *ax, int d, double y, doubl
 
 /* Keep the x entries inside this rank's slab, as local indices. */
 static void axis_restrict_slab(const fcm_solver *s, fcm_axis *ax) {
-  const long lo = (long)s->x_start, hi = lo + (long)s->nx_local;
+  const long lo = (long)s->fft.n0_start, hi = lo + (long)s->fft.n0_local;
   int m = 0;
   for (int p = 0; p < ax->m; p++) {
     if (ax->idx[p] < lo || ax->idx[p] >= hi) continue;
@@ -437,7 +430,7 @@ void fcm_spread_particle(fcm_solver *s, const fcm_axis ax3[3], const double F[3]
   expand_z(az, em, ed, ex);
   for (int a = 0; a < ax->m; a++) {
     for (int b = 0; b < ay->m; b++) {
-      double *row = s->grid + ((size_t)ax->idx[a] * ny + (size_t)ay->idx[b]) * nzp * 3;
+      double *row = s->fft.grid + ((size_t)ax->idx[a] * ny + (size_t)ay->idx[b]) * nzp * 3;
       double A[6], B[6], C[6];
       spread_coefficients(F, G ? g : NULL, ax->gm[a] * ay->gm[b], ax->xgd[a] * ay->gd[b],
                           ax->gd[a] * ay->xgd[b], ax->gd[a] * ay->gd[b], A, B, C);
@@ -504,7 +497,7 @@ void fcm_interp_particle(fcm_solver *s, const fcm_axis ax3[3], unsigned what, do
   double v[3] = {0, 0, 0}, mo[9] = {0};
   for (int a = 0; a < ax->m; a++) {
     for (int b = 0; b < ay->m; b++) {
-      const double *row = s->grid + ((size_t)ax->idx[a] * ny + (size_t)ay->idx[b]) * nzp * 3;
+      const double *row = s->fft.grid + ((size_t)ax->idx[a] * ny + (size_t)ay->idx[b]) * nzp * 3;
       const double am = ax->gm[a] * ay->gm[b], ad = ax->gd[a] * ay->gd[b];
       const double adx = ax->xgd[a] * ay->gd[b], ady = ax->gd[a] * ay->xgd[b];
       double rm[3], rd[3], rx[3];

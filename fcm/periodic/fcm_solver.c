@@ -1,10 +1,9 @@
 /* The FCM solver object: grid choice, whole-grid passes (spread, solve, integrate, reduce),
  * the grand mobility product and the mobility problem. */
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
-#include "fcm_impl.h"
+#include "periodic_impl.h"
 
 int fcm_solver_create(susp_ctx *ctx, fcm_solver **out) {
   fcm_solver *s = NULL;
@@ -15,22 +14,11 @@ int fcm_solver_create(susp_ctx *ctx, fcm_solver **out) {
   return SUSP_OK;
 }
 
-/* Smallest even m >= target whose prime factors are 2, 3, 5, 7 (sizes FFTW does fastest). */
-static int fft_good_size(int target) {
-  for (int m = target < 4 ? 4 : target;; m++) {
-    if (m % 2) continue;
-    int r = m;
-    for (int f = 2; f <= 7; f++)
-      while (r % f == 0)
-        r /= f;
-    if (r == 1) return m;
-  }
-}
-
 static int check_params(susp_ctx *ctx, const fcm_params *p, const susp_domain *dom, double mu,
                         double amin) {
-  SUSP_CHECK(ctx, dom->kind == SUSP_DOMAIN_PERIODIC, SUSP_ERR_INPUT,
-             "the FCM solver handles triply periodic boxes only (channel support is issue 4)");
+  SUSP_CHECK(
+      ctx, dom->kind == SUSP_DOMAIN_PERIODIC, SUSP_ERR_INPUT,
+      "the periodic FCM solver handles triply periodic boxes only (fcm/channel/ solves channels)");
   SUSP_CHECK(ctx, mu > 0.0 && isfinite(mu), SUSP_ERR_INPUT, "viscosity %g must be positive", mu);
   SUSP_CHECK(ctx, amin > 0.0 && isfinite(amin), SUSP_ERR_INPUT,
              "smallest radius %g must be positive", amin);
@@ -59,7 +47,7 @@ int fcm_solver_setup(fcm_solver *s, const fcm_params *p, const susp_domain *dom,
     SUSP_CHECK(ctx, target < 1 << 15, SUSP_ERR_INPUT,
                "grid of %.0f points along %c is too large (L = %g, h = %g)", target, "xyz"[d],
                dom -> length[d], h);
-    s->n[d] = fft_good_size((int)target);
+    s->n[d] = fcm_fft_good_size((int)target);
     s->h[d] = dom->length[d] / s->n[d];
   }
   SUSP_CALL(ctx, fcm_stokes_plan(s));
@@ -81,44 +69,13 @@ void fcm_solver_grid(const fcm_solver *s, int n[3], double h[3]) {
 }
 
 int fcm_solver_reserve(fcm_solver *s, int n) {
-  if (n <= s->cap) return SUSP_OK;
   susp_ctx *ctx = s->ctx;
-  const size_t m = (size_t)n;
-  double *warm = NULL;
-  SUSP_CALL(ctx, susp_calloc(ctx, 5 * m, sizeof(double), &warm));
-  if (s->nwarm > 0) memcpy(warm, s->warm, sizeof(double) * 5 * (size_t)s->nwarm);
-  susp_free(&s->warm);
-  s->warm = warm;
+  SUSP_CALL(ctx, fcm_stresslet_ws_reserve(ctx, &s->sw, n));
+  if (n <= s->cap) return SUSP_OK;
   susp_free(&s->moments);
-  susp_free(&s->cg);
-  susp_free(&s->stresslet_g);
-  SUSP_CALL(ctx, susp_calloc(ctx, 12 * m, sizeof(double), &s->moments));
-  SUSP_CALL(ctx, susp_calloc(ctx, 30 * m, sizeof(double), &s->cg));
-  SUSP_CALL(ctx, susp_calloc(ctx, 5 * m, sizeof(double), &s->stresslet_g));
+  SUSP_CALL(ctx, susp_calloc(ctx, 12 * (size_t)n, sizeof(double), &s->moments));
   s->cap = n;
   return SUSP_OK;
-}
-
-/* G = S + (1/2) eps . T (seed eq. 2.1.8 and METHOD.md §1): G_ij = S_ij + (1/2) eps_ijk T_k. */
-void fcm_dipole_tensor(const double *T, const double *S, double G[9]) {
-  for (int c = 0; c < 9; c++)
-    G[c] = 0.0;
-  if (S) {
-    G[0] = S[0];
-    G[1] = G[3] = S[1];
-    G[2] = G[6] = S[2];
-    G[4] = S[3];
-    G[5] = G[7] = S[4];
-    G[8] = -S[0] - S[3];
-  }
-  if (T) {
-    G[1] += 0.5 * T[2];
-    G[3] -= 0.5 * T[2];
-    G[2] -= 0.5 * T[1];
-    G[6] += 0.5 * T[1];
-    G[5] += 0.5 * T[0];
-    G[7] -= 0.5 * T[0];
-  }
 }
 
 static int check_particles(fcm_solver *s, int n, const double *pos, const double *radius) {
@@ -140,7 +97,8 @@ static int check_particles(fcm_solver *s, int n, const double *pos, const double
 static void spread_all(fcm_solver *s, int n, const double *radius, const double *force,
                        const double *torque, const double *stresslet) {
   susp_timer_start(s->ctx, "fcm.spread");
-  memset(s->grid, 0, sizeof(double) * 2 * (size_t)(s->alloc_local > 0 ? s->alloc_local : 1));
+  memset(s->fft.grid, 0,
+         sizeof(double) * 2 * (size_t)(s->fft.alloc_local > 0 ? s->fft.alloc_local : 1));
   for (int o = 0; o < n; o++) {
     const int i = s->sup.order[o];
     const double *F = force ? force + 3 * i : NULL;
@@ -262,8 +220,8 @@ int fcm_solver_mobility(fcm_solver *s, const fcm_problem *pb, susp_motion *out) 
   st.iterations = 0;
   st.residual = 0.0;
   if (str) {
-    SUSP_CALL(ctx, fcm_stresslet_solve(s, pb, pb->force, torque, Einf, out->vel, out->omega,
-                                       s->stresslet_g, &st));
+    SUSP_CALL(ctx,
+              fcm_solver_stresslets(s, pb, pb->force, torque, Einf, out->vel, out->omega, &st));
     st.total_iterations += st.iterations;
     st.solves++;
   } else {
@@ -278,31 +236,27 @@ int fcm_solver_mobility(fcm_solver *s, const fcm_problem *pb, susp_motion *out) 
     for (int k = 0; k < 3 && out->omega; k++)
       out->omega[3 * i + k] = rot ? out->omega[3 * i + k] + Winf[k] : 0.0;
     for (int k = 0; k < 5 && out->stresslet; k++)
-      out->stresslet[5 * i + k] = str ? s->stresslet_g[5 * i + k] : 0.0;
+      out->stresslet[5 * i + k] = str ? s->sw.warm[5 * i + k] : 0.0;
   }
   out->stats = st;
   return SUSP_OK;
 }
 
 int fcm_solver_warm_start_get(const fcm_solver *s, int *n, const double **values) {
-  *n = s->nwarm;
-  *values = s->warm;
+  *n = s->sw.nwarm;
+  *values = s->sw.warm;
   return SUSP_OK;
 }
 
 int fcm_solver_warm_start_set(fcm_solver *s, int n, const double *values) {
-  SUSP_CHECK(s->ctx, n >= 0, SUSP_ERR_INPUT, "warm start with %d particles", n);
-  SUSP_CALL(s->ctx, fcm_solver_reserve(s, n));
-  if (n > 0) memcpy(s->warm, values, sizeof(double) * 5 * (size_t)n);
-  s->nwarm = n;
-  return SUSP_OK;
+  return fcm_stresslet_ws_warm_set(s->ctx, &s->sw, n, values);
 }
 
 size_t fcm_solver_memory(const fcm_solver *s) {
   size_t bytes = sizeof *s;
-  bytes += 2 * sizeof(double) * (size_t)(s->alloc_local > 0 ? s->alloc_local : 0);
+  bytes += 2 * sizeof(double) * (size_t)(s->fft.alloc_local > 0 ? s->fft.alloc_local : 0);
   bytes += 12 * (size_t)s->axis_cap * sizeof(double) + fcm_supports_memory(&s->sup);
-  bytes += (size_t)s->cap * sizeof(double) * (12 + 30 + 5 + 5);
+  bytes += (size_t)s->cap * sizeof(double) * 12 + fcm_stresslet_ws_memory(&s->sw);
   return bytes;
 }
 
@@ -312,9 +266,6 @@ void fcm_solver_destroy(fcm_solver **s) {
   fcm_stokes_destroy(p);
   fcm_supports_free(&p->sup);
   susp_free(&p->moments);
-  susp_free(&p->cg);
-  susp_free(&p->stresslet_g);
-  susp_free(&p->warm);
-  free(p);
-  *s = NULL;
+  fcm_stresslet_ws_free(&p->sw);
+  susp_free(s);
 }

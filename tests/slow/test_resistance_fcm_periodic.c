@@ -18,7 +18,7 @@
 
 #include <lapacke.h>
 
-#include "fcm.h"
+#include "fcm_periodic.h"
 #include "resistance.h"
 #include "susp_test.h"
 #include "fcm_testing.h"

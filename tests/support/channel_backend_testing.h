@@ -1,6 +1,6 @@
-/* Test helpers for the FCM channel backend (fcm/channel_backend.h): a channel scene built
- * directly (no case file) with pseudo-random non-overlapping spheres, Couette flow, and the
- * fcm option table. Include after susp_test.h. */
+/* Test helpers for the FCM channel backend (fcm/include/channel.h, fcm/channel/channel_backend.c):
+ * a channel scene built directly (no case file) with pseudo-random non-overlapping spheres, Couette
+ * flow, and the fcm option table. Include after susp_test.h. */
 #ifndef SUSP_CHANNEL_BACKEND_TESTING_H
 #define SUSP_CHANNEL_BACKEND_TESTING_H
 
@@ -8,7 +8,7 @@
 #include <stdint.h>
 #include <string.h>
 
-#include "channel_backend.h"
+#include "channel.h"
 
 static inline double cbt_rand(uint64_t *s) { /* splitmix64 (Steele, Lea & Flood 2014), [0,1) */
   uint64_t z = (*s += 0x9E3779B97F4A7C15ull);

@@ -5,7 +5,7 @@
 
 #include <math.h>
 
-#include "fcm.h"
+#include "fcm_periodic.h"
 
 /* Solver on a periodic box of sides L[3] with a/h = ppr for radius a_min, envelope tolerance
  * tol, FFTW_ESTIMATE planning (fast set-up for tests). */

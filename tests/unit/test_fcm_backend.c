@@ -61,19 +61,25 @@ static void test_check_domains(void **state) {
   (void)state;
   susp_ctx *ctx = susp_test_ctx();
   susp_options *opts = fcm_options(ctx);
-  const susp_backend_ops *ops = fcm_backend();
+  const susp_backend_ops *ops = fcm_backend_periodic(), *chan = fcm_backend_channel();
   assert_string_equal(ops->name, "fcm");
+  assert_string_equal(chan->name, "fcm");
   const unsigned want = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_CONTACT |
                         SUSP_EFFECT_WALL_CONTACT | SUSP_EFFECT_EXTERNAL_FORCE;
   assert_true(ops->supported_effects == want);
+  assert_true(chan->supported_effects == want);
   susp_scene sc;
-  /* Channels are dispatched to the channel backend (channel_backend.c), fields included;
-   * a periodic box has no field output yet. */
+  /* The channel table takes channels, fields included, and refuses a box; the periodic
+   * table refuses a channel, and a box has no field output yet. */
   scene_init(ctx, &sc, SUSP_DOMAIN_CHANNEL, 1);
   sc.fields_stride = 2;
-  assert_int_equal(ops->check(ctx, &sc, opts), 0);
+  assert_int_equal(chan->check(ctx, &sc, opts), 0);
+  assert_int_equal(ops->check(ctx, &sc, opts), SUSP_ERR_INPUT);
+  susp_error_clear(ctx);
   susp_particles_destroy(&sc.particles);
   scene_init(ctx, &sc, SUSP_DOMAIN_PERIODIC, 1);
+  assert_int_equal(chan->check(ctx, &sc, opts), SUSP_ERR_INPUT);
+  susp_error_clear(ctx);
   sc.fields_stride = 2;
   assert_int_equal(ops->check(ctx, &sc, opts), SUSP_ERR_INPUT);
   susp_error_clear(ctx);
@@ -119,7 +125,7 @@ static void test_backend_mobility_and_effects(void **state) {
   susp_ctx *ctx = susp_test_ctx();
   susp_options *opts = fcm_options(ctx);
   assert_int_equal(susp_options_set(opts, "fcm.fft_planner", "estimate", NULL, 0), 0);
-  const susp_backend_ops *ops = fcm_backend();
+  const susp_backend_ops *ops = fcm_backend_periodic();
   susp_scene sc;
   scene_init(ctx, &sc, SUSP_DOMAIN_PERIODIC, 2);
   sc.effects = SUSP_EFFECT_ROTATION;
@@ -200,7 +206,7 @@ static void test_backend_flow_schedule(void **state) {
   susp_ctx *ctx = susp_test_ctx();
   susp_options *opts = fcm_options(ctx);
   assert_int_equal(susp_options_set(opts, "fcm.fft_planner", "estimate", NULL, 0), 0);
-  const susp_backend_ops *ops = fcm_backend();
+  const susp_backend_ops *ops = fcm_backend_periodic();
   susp_scene sc;
   scene_init(ctx, &sc, SUSP_DOMAIN_PERIODIC, 1);
   sc.effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET;

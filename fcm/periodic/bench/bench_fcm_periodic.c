@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fcm.h"
+#include "fcm_periodic.h"
 
 static double rnd(unsigned long long *st) {
   *st = *st * 6364136223846793005ULL + 1442695040888963407ULL;
@@ -76,11 +76,11 @@ static double timer_seconds(susp_ctx *ctx, const char *phase, long *count) {
 static int run(susp_ctx *ctx, const bench_args *b) {
   const int n = b->n;
   const double L = cbrt(n * 4.0 / 3.0 * M_PI / b->phi), Ls[3] = {L, L, L};
-  double *pos = calloc(3 * (size_t)n, sizeof *pos), *rad = calloc((size_t)n, sizeof *rad);
-  double *F = calloc(3 * (size_t)n, sizeof *F), *T = calloc(3 * (size_t)n, sizeof *T);
-  double *V = calloc(3 * (size_t)n, sizeof *V), *W = calloc(3 * (size_t)n, sizeof *W);
-  double *S = calloc(5 * (size_t)n, sizeof *S);
-  if (!pos || !rad || !F || !T || !V || !W || !S) return SUSP_ERR_MEMORY;
+  /* one block: pos [n][3], rad [n], F, T, V, W [n][3], S [n][5] */
+  double *buf = NULL;
+  SUSP_CALL(ctx, susp_calloc(ctx, 21 * (size_t)n, sizeof *buf, &buf));
+  double *pos = buf, *rad = pos + 3 * (size_t)n, *F = rad + n, *T = F + 3 * (size_t)n;
+  double *V = T + 3 * (size_t)n, *W = V + 3 * (size_t)n, *S = W + 3 * (size_t)n;
   place(n, L, pos);
   unsigned long long st = 7;
   for (int i = 0; i < n; i++) {
@@ -157,7 +157,7 @@ static int run(susp_ctx *ctx, const bench_args *b) {
     fclose(f);
   }
   fcm_solver_destroy(&s);
-  free(pos), free(rad), free(F), free(T), free(V), free(W), free(S);
+  susp_free(&buf);
   return SUSP_OK;
 }
 

@@ -1,12 +1,12 @@
-/* FCM internals: the solver object, the grid and the envelope kernels. Never included from
- * outside fcm/. */
-#ifndef SUSP_FCM_IMPL_H
-#define SUSP_FCM_IMPL_H
+/* Periodic FCM solver internals: the solver object, the grid and the envelope kernels.
+ * Private to fcm/periodic/ (only its objects have this folder on their include path). */
+#ifndef SUSP_FCM_PERIODIC_IMPL_H
+#define SUSP_FCM_PERIODIC_IMPL_H
 
-#include <fftw3-mpi.h>
 #include <stddef.h>
 
-#include "fcm.h"
+#include "fcm_periodic.h"
+#include "kernels_impl.h"
 
 /* One axis of a particle's envelope support: the distinct (folded) grid indices the
  * truncated Gaussians touch and the 1D factors there (separable envelopes). The arrays point
@@ -45,23 +45,19 @@ struct fcm_solver {
   susp_domain dom;
   double mu;
   int set_up;
-  int n[3];                    /* grid points Nx, Ny, Nz */
-  double h[3];                 /* spacing L_d / N_d */
-  int nzp;                     /* padded z length of the real array: 2 (Nz/2 + 1) */
-  ptrdiff_t nx_local, x_start; /* real-space slab: x in [x_start, x_start + nx_local) */
-  ptrdiff_t ny_local, y_start; /* transposed Fourier slab: ky in [y_start, ...) */
-  ptrdiff_t alloc_local;       /* complex values to allocate (howmany = 3 included) */
-  double *grid; /* [nx_local][Ny][nzp][3] real force / velocity, in place; FFTW-owned */
-  fftw_plan fwd, bwd;
+  int n[3];    /* grid points Nx, Ny, Nz */
+  double h[3]; /* spacing L_d / N_d */
+  int nzp;     /* padded z length of the real array: 2 (Nz/2 + 1) */
+  /* 3D transforms, howmany = 3: real slab x in [fft.n0_start, + fft.n0_local), transposed
+   * Fourier slab ky in [fft.n1_start, + fft.n1_local); fft.grid [n0_local][Ny][nzp][3] holds
+   * the force, then the velocity, in place */
+  fcm_fft fft;
   int axis_cap;     /* largest grid dimension: bounds every axis' entry count */
   fcm_supports sup; /* per-solve support cache */
   /* Per-particle buffers, grown on demand. */
   int cap;
   double *moments;     /* [cap][12]: V (3) and first moments M_cj (9), reduced over ranks */
-  double *cg;          /* [6][cap][5]: s, r, z, p, q and a spare (CG vectors) */
-  double *stresslet_g; /* [cap][5] stresslets as components, scratch */
-  double *warm;        /* [cap][5] warm-start stresslets (components) */
-  int nwarm;           /* particles in warm (0: none) */
+  fcm_stresslet_ws sw; /* stresslet CG workspace and warm-start stresslets (kernels_impl.h) */
 };
 
 /* ---- envelope kernels (fcm_envelope.c) ---------------------------------------------- */
@@ -102,16 +98,11 @@ void fcm_moments_to_motion(const fcm_solver *s, int i, double a, double V[3], do
 int fcm_solver_reserve(fcm_solver *s, int n);
 
 /* ---- stresslet constraint (fcm_stresslet.c) ---------------------------------------- */
-/* Orthonormal basis of symmetric traceless tensors: coordinates <-> components. */
-void fcm_sym_to_basis(const double comp[5], double c[5]);
-/* G = S + (1/2) eps . T, [3][3] row-major, from a torque T [3] and stresslet S [5] (either may be
- * NULL); shared by the periodic solver and the channel (seed eq. 2.1.8). */
-void fcm_dipole_tensor(const double *T, const double *S, double G[9]);
-void fcm_basis_to_sym(const double c[5], double comp[5]);
-/* Solve K s = e0 for the stresslets by PCG (see fcm_stresslet.c); vel, omega hold the
- * motion with the initial stresslets and are updated. */
-int fcm_stresslet_solve(fcm_solver *s, const fcm_problem *pb, const double *force,
-                        const double *torque, const double Einf[5], double *vel, double *omega,
-                        double *stresslet, susp_solver_stats *st);
+/* The rigidity constraint of the problem (background strain Einf [5], components) by the
+ * shared PCG (kernels_impl.h): motion into vel, omega (may be NULL), stresslets into
+ * s->sw.warm. */
+int fcm_solver_stresslets(fcm_solver *s, const fcm_problem *pb, const double *force,
+                          const double *torque, const double Einf[5], double *vel, double *omega,
+                          susp_solver_stats *st);
 
 #endif

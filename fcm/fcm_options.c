@@ -1,0 +1,52 @@
+/* The fcm.* options and parameters, read by both FCM backends (fcm/fcm.h). */
+#include "fcm.h"
+
+static const susp_opt_def fcm_defs[] = {
+    {"fcm.grid_spacing", SUSP_OPT_REAL, "0", 0.0, 1e9, NULL, 0,
+     "grid spacing h (length units); 0: smallest radius / fcm.points_per_radius"},
+    {"fcm.points_per_radius", SUSP_OPT_REAL, "3", 0.5, 64.0, NULL, 0,
+     "grid points per smallest radius a/h, used when fcm.grid_spacing = 0"},
+    {"fcm.envelope_tol", SUSP_OPT_REAL, "1e-8", 1e-16, 0.1, NULL, 0,
+     "Gaussian envelopes are cut where exp(-r^2/(2 sigma^2)) falls below this"},
+    {"fcm.stresslet_tol", SUSP_OPT_REAL, "1e-6", 1e-14, 1.0, NULL, 0,
+     "stresslet CG stops when each particle's mean strain rate < tol * rate scale"},
+    {"fcm.stresslet_max_iterations", SUSP_OPT_INT, "200", 1, 100000, NULL, 0,
+     "most CG iterations of the rigidity constraint per mobility solve"},
+    {"fcm.stresslet_warm_start", SUSP_OPT_BOOL, "true", 0, 0, NULL, 0,
+     "start the stresslet CG from the previous solve's stresslets"},
+    {"fcm.fft_planner", SUSP_OPT_CHOICE, "measure", 0, 0, "estimate|measure", 0,
+     "FFTW planning effort (measure: slower setup, faster transforms)"},
+    {"fcm.chebyshev_points", SUSP_OPT_INT, "0", 0, 32767, NULL, 0,
+     "channel: Chebyshev points across; 0: N + 1, N the smallest even with "
+     "(H_y/2) sin(pi/N) <= grid spacing"},
+    {NULL, SUSP_OPT_BOOL, NULL, 0, 0, NULL, 0, NULL}};
+
+static const susp_opt_table fcm_table = {"fcm", fcm_defs};
+
+const susp_opt_table *fcm_option_table(void) {
+  return &fcm_table;
+}
+
+void fcm_params_default(fcm_params *p) {
+  p->grid_spacing = 0.0;
+  p->points_per_radius = 3.0;
+  p->envelope_tol = 1e-8;
+  p->stresslet_tol = 1e-6;
+  p->stresslet_max_iterations = 200;
+  p->warm_start = 1;
+  p->fft_measure = 1;
+}
+
+int fcm_params_from_options(susp_ctx *ctx, const susp_options *opts, fcm_params *p) {
+  fcm_params_default(p);
+  p->grid_spacing = susp_options_get_real(opts, "fcm.grid_spacing");
+  p->points_per_radius = susp_options_get_real(opts, "fcm.points_per_radius");
+  p->envelope_tol = susp_options_get_real(opts, "fcm.envelope_tol");
+  p->stresslet_tol = susp_options_get_real(opts, "fcm.stresslet_tol");
+  p->stresslet_max_iterations = (int)susp_options_get_int(opts, "fcm.stresslet_max_iterations");
+  p->warm_start = susp_options_get_bool(opts, "fcm.stresslet_warm_start");
+  p->fft_measure = susp_options_get_choice(opts, "fcm.fft_planner") == 1;
+  SUSP_CHECK(ctx, susp_error_code_get(ctx) == SUSP_OK, SUSP_ERR_INTERNAL,
+             "the fcm option table is not registered");
+  return SUSP_OK;
+}
