@@ -97,12 +97,4 @@ void fcm_moments_to_motion(const fcm_solver *s, int i, double a, double V[3], do
                            double E[5]);
 int fcm_solver_reserve(fcm_solver *s, int n);
 
-/* ---- stresslet constraint (fcm_stresslet.c) ---------------------------------------- */
-/* The rigidity constraint of the problem (background strain Einf [5], components) by the
- * shared PCG (kernels_impl.h): motion into vel, omega (may be NULL), stresslets into
- * s->sw.warm. */
-int fcm_solver_stresslets(fcm_solver *s, const fcm_problem *pb, const double *force,
-                          const double *torque, const double Einf[5], double *vel, double *omega,
-                          susp_solver_stats *st);
-
 #endif
