@@ -27,7 +27,7 @@ int fcm_chan_default_points(double H, double h) {
   return N + 1;
 }
 
-/* Grid sizes {Nx, Ny, Nz} from the parameters (rule in channel_backend.h). */
+/* Grid sizes {Nx, Ny, Nz} from the parameters (rule in fcm/include/channel.h). */
 static int grid_sizes(susp_ctx *ctx, const fcm_params *p, const susp_domain *dom, double amin,
                       int cheb, int n[3]) {
   const double h = p->grid_spacing > 0.0 ? p->grid_spacing : amin / p->points_per_radius;
