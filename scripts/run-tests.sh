@@ -7,7 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup-deps.sh
 if [ "${SUSP_SKIP_FORMAT:-0}" != 1 ] && git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
-  # Every tracked C file as .clang-format has it (clang-format -i FILE fixes one).
+  # Every tracked C file as .clang-format has it (clang-format 14, Debian 12; clang-format -i
+  # FILE fixes one).
   git ls-files -z -- '*.c' '*.h' | xargs -0 clang-format --dry-run -Werror
 fi
 bash scripts/build.sh -DSUSP_WERROR=ON

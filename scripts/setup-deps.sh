@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git clang-format
   libopenmpi-dev openmpi-bin
   libfftw3-dev libfftw3-mpi-dev
   libhdf5-openmpi-dev
