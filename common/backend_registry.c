@@ -104,17 +104,17 @@ static const susp_backend_doc doc_toy = {
 #define SUSP_BACKEND_LIST(X)                                                                       \
   X("self", "any", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC) | SUSP_DOMAIN_BIT(SUSP_DOMAIN_CHANNEL),   \
     susp_backend_self, 1, registry_no_options, 1, 0, &doc_self, "")                                \
-  /* FCM: fcm_backend() serves both domains today; the fcm/ split exports                          \
-   * fcm_backend_periodic() and fcm_backend_channel(), swapped in here at merge. */                \
-  X("fcm", "periodic", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC), fcm_backend, SUSP_HAVE_FCM,          \
+  /* FCM: one table per domain kind (fcm/periodic/, fcm/channel/) */                               \
+  X("fcm", "periodic", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC), fcm_backend_periodic, SUSP_HAVE_FCM, \
     fcm_option_table, SUSP_HAVE_FCM, 0, &doc_fcm_periodic,                                         \
     "rebuild with FFTW3 (and its MPI library) installed (scripts/setup-deps.sh)")                  \
-  X("fcm", "channel", SUSP_DOMAIN_BIT(SUSP_DOMAIN_CHANNEL), fcm_backend, SUSP_HAVE_FCM,            \
+  X("fcm", "channel", SUSP_DOMAIN_BIT(SUSP_DOMAIN_CHANNEL), fcm_backend_channel, SUSP_HAVE_FCM,    \
     fcm_option_table, SUSP_HAVE_FCM, 0, &doc_fcm_channel,                                          \
     "rebuild with FFTW3 (and its MPI library) installed (scripts/setup-deps.sh)")                  \
   X("gmls", "any", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC) | SUSP_DOMAIN_BIT(SUSP_DOMAIN_CHANNEL),   \
     gmls_stokes_backend, SUSP_HAVE_GMLS_STOKES, gmls_option_table, SUSP_HAVE_GMLS, 0, NULL,        \
-    "rebuild with -DSUSP_WITH_GMLS=ON and SuiteSparse (UMFPACK) installed (scripts/setup-deps.sh)") \
+    "rebuild with -DSUSP_WITH_GMLS=ON and SuiteSparse (UMFPACK) installed "                        \
+    "(scripts/setup-deps.sh)")                                                                     \
   X("toy", "any", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC), susp_test_toy_backend,                    \
     SUSP_TEST_TOY_BACKEND, registry_no_options, 1, 1, &doc_toy,                                    \
     "test-only: built into susp_registry_test when CMake has -DSUSP_TEST_TOY_BACKEND=ON")

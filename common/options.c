@@ -296,8 +296,8 @@ static int opt_parse(opt_entry *e, const char *value, char *why, size_t cap) {
       snprintf(why, cap, "expected %d comma-separated numbers, got %d", d->count, n);
       return 0;
     }
-    double *vals = calloc((size_t)n, sizeof *vals);
-    if (!vals) {
+    double *vals = NULL;
+    if (susp_calloc(NULL, (size_t)n, sizeof *vals, &vals)) {
       snprintf(why, cap, "out of memory");
       return 0;
     }
@@ -456,7 +456,10 @@ int susp_options_create(susp_ctx *ctx, const susp_opt_table *const *tables, int 
           return susp_error_raise(ctx, SUSP_ERR_INTERNAL, __FILE__, __LINE__, __func__,
                                   "default of '%s' is invalid: %s", d->key, why);
         }
-        e->text = strdup(d->default_value);
+        if (susp_strdup(ctx, d->default_value, &e->text)) {
+          susp_options_destroy(&o);
+          return SUSP_ERR_MEMORY;
+        }
       }
     }
   *out = o;
@@ -773,8 +776,8 @@ int susp_options_check_unused(const susp_options *o, const char *const *active, 
 
 char *susp_options_resolved_text(const susp_options *o) {
   size_t cap = 4096, len = 0;
-  char *buf = malloc(cap);
-  if (!buf) return NULL;
+  char *buf = NULL;
+  if (susp_calloc(o->ctx, cap, 1, &buf)) return NULL;
   buf[0] = '\0';
   char section[64] = "";
   for (int i = 0; i < o->n; i++) {
@@ -803,13 +806,11 @@ char *susp_options_resolved_text(const susp_options *o) {
     size_t l = strlen(line);
     if (len + l + 1 > cap) {
       cap = 2 * (len + l + 1);
-      char *nb = realloc(buf, cap);
-      if (!nb) {
+      if (susp_realloc(o->ctx, cap, 1, &buf)) {
         free(buf);
         free(line);
         return NULL;
       }
-      buf = nb;
     }
     memcpy(buf + len, line, l + 1);
     free(line);

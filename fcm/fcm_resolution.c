@@ -15,7 +15,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "channel_backend.h"
+#include "channel.h"
 #include "fcm.h"
 
 typedef struct res_point {

@@ -6,6 +6,7 @@
 
 #include "susp_test.h"
 #include "fcm.h"
+#include "fcm_periodic.h"
 
 /* One sphere of radius 1 in a periodic box of side L (scene fields the estimate reads). */
 static void one_sphere(susp_ctx *ctx, double L, susp_scene *scene, susp_particles *pp,
