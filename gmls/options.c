@@ -29,7 +29,8 @@ static const susp_opt_def gmls_defs[] = {
      "(SPD systems with a symmetric preconditioner only)"},
     /* default ilut: on the monolithic GMLS Stokes system (body and multiplier rows beside the
      * pressure) GMRES + ILUT converged in 19 iterations at N = 8 while teko (zero pivots in the
-     * pressure-side block) and muelu (non-finite prolongator damping) failed (docs/gmls_stokes.md) */
+     * pressure-side block) and muelu (non-finite prolongator damping) failed (docs/gmls_stokes.md)
+     */
     {"gmls.solver.preconditioner", SUSP_OPT_CHOICE, "ilut", 0, 0,
      "none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko", 0,
      "Ifpack2 relaxation (jacobi, sgs), chebyshev, ilut, riluk; MueLu smoothed aggregation; "

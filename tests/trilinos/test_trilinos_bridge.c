@@ -634,7 +634,7 @@ static void test_solver_options(void **state) {
   assert_int_equal(susp_options_create(fx->ctx, tables, 1, &opts), 0);
   susp_tri_solver_params p;
   assert_int_equal(gmls_solver_params_from_options(opts, &p), 0);
-  assert_int_equal(p.krylov, SUSP_TRI_GMRES); /* the table's defaults */
+  assert_int_equal(p.krylov, SUSP_TRI_GMRES);      /* the table's defaults */
   assert_int_equal(p.precond, SUSP_TRI_PREC_ILUT); /* gmls/options.c: why ilut, not teko */
   assert_int_equal(p.teko_type, SUSP_TRI_TEKO_GAUSS_SEIDEL);
   assert_close(p.tol, 1e-8, 0);

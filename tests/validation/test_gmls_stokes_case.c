@@ -17,6 +17,7 @@ static susp_options *case_options(susp_ctx *ctx) {
   for (int i = 0; i < nc; i++)
     tables[n++] = common[i];
   tables[n++] = gmls_option_table();
+  tables[n++] = susp_backend_option_table(); /* scene.backend (the registry) */
   susp_options *o = NULL;
   assert_int_equal(susp_options_create(ctx, tables, n, &o), 0);
   char path[1024];
