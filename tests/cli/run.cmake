@@ -32,3 +32,11 @@ if(TARGET susp_trilinos_bridge)
   set_tests_properties(cli.gmls_stokes_iterative PROPERTIES LABELS "validation;mpi"
                        ENVIRONMENT "${SUSP_TEST_ENV}")
 endif()
+
+# Checkpoint on 1 rank, continue on 2: the 1-rank run's state to round-off (FCM with rotation,
+# stresslets and contact; measured 8.9e-16 in the positions on 2026-12-17).
+add_test(NAME cli.restart_other_ranks
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_ranks.sh $<TARGET_FILE:susp>
+                 ${C}/fcm_settling.ini)
+set_tests_properties(cli.restart_other_ranks PROPERTIES LABELS "mpi" PROCESSORS 2
+                     ENVIRONMENT "${SUSP_TEST_ENV}")
