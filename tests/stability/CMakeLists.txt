@@ -29,10 +29,20 @@ set(short_cloud_cylinder_oscillating 300)
 set(short_plug_poiseuille_oscillating 200)
 set(short_default 20)
 set(short_fcm_channel_couette_sphere 3)
-foreach(c couette_channel_contacts cloud_cylinder_oscillating plug_poiseuille_oscillating default
-          fcm_channel_couette_sphere)
+set(short_gmls_sphere_shear 0) # a mobility case (steps = 0): the short form coarsens the cloud
+set(shortset_gmls_sphere_shear gmls.points_per_side=8)
+set(cases_run couette_channel_contacts cloud_cylinder_oscillating plug_poiseuille_oscillating
+    default fcm_channel_couette_sphere)
+if(TARGET susp_gmls)
+  list(APPEND cases_run gmls_sphere_shear)
+endif()
+foreach(c ${cases_run})
+  set(extra)
+  if(DEFINED shortset_${c})
+    set(extra --set ${shortset_${c}})
+  endif()
   susp_stability_test(case_${c}_short ${S}/run_case.sh ${SUSP_EXE} ${CASES}/${c}.ini --set
-                      time.steps=${short_${c}})
+                      time.steps=${short_${c}} ${extra})
   add_test(NAME slow.case_${c} COMMAND bash ${S}/run_case.sh ${SUSP_EXE} ${CASES}/${c}.ini)
   set_tests_properties(slow.case_${c} PROPERTIES LABELS "slow;stability" TIMEOUT 1200
                        ENVIRONMENT "${SUSP_TEST_ENV}")
