@@ -234,6 +234,7 @@ static void test_min_gap_all_pairs(void **state) {
     assert_int_equal(susp_diag_min_gap(ctx, &dom, 1, &pos[0][0], rad, &gap, &found), 0);
     assert_int_equal(found, 0);
   }
+  susp_ctx_destroy(&ctx);
 }
 
 static void test_displacement_gyration(void **state) {
