@@ -50,6 +50,7 @@ static void test_grid_matches_solver(void **state) {
     assert_true(r.memory >= (double)fcm_solver_memory(s));
     fcm_solver_destroy(&s);
   }
+  susp_ctx_destroy(&ctx);
 }
 
 /* The model against measurements: the issue's one sphere at 1 point per radius, 11 % off
@@ -84,6 +85,7 @@ static void test_model_reproduces_measurements(void **state) {
     assert_true(r.err[0] <= last);
     last = r.err[0];
   }
+  susp_ctx_destroy(&ctx);
 }
 
 static const struct CMUnitTest tests[] = {
