@@ -50,6 +50,16 @@ for t in "${targets[@]}"; do
     "$exe" "$work" "tests/fuzz/corpus/$t" -runs=0 -detect_leaks=1 -timeout=10 \
     -artifact_prefix="$art/" >"$log.leaks" 2>&1
   lrc=$?
+  # LeakSanitizer's own tracer can fail on these machines ("LeakSanitizer has encountered a fatal
+  # error", seen once in two CI-like runs, on inputs that pass the fuzz phase): that is the tool
+  # failing, not a leak, so it is reported as "leak check not run" and its empty artifact is
+  # dropped; a real leak ("detected memory leaks") still fails.
+  if [ "$lrc" -ne 0 ] && grep -q 'LeakSanitizer has encountered a fatal error' "$log.leaks" &&
+      ! grep -q 'detected memory leaks' "$log.leaks"; then
+    echo "fuzz: $t: leak check not run: LeakSanitizer's tracer failed (see $log.leaks)"
+    find "$art" -type f -empty -name 'crash-*' -delete
+    lrc=0
+  fi
   corpus=$(find "$work" "tests/fuzz/corpus/$t" -type f | wc -l)
   found=$(find "$art" -type f | wc -l)
   echo "fuzz: $t: ${runs:-?} inputs in ${seconds} s (${cov:-cov: ?} edges; exit $rc), leak check" \
