@@ -17,6 +17,8 @@
 
 #include "channel.h"
 #include "fcm.h"
+#include "kernels_impl.h"
+#include "particles.h"
 
 typedef struct res_point {
   double x, err;
@@ -71,27 +73,6 @@ static double res_model(const res_point *t, int n, double x, int clamp_hi) {
 
 /* ---- grid (the solvers' rules) ----------------------------------------------------------- */
 
-/* Smallest even m >= target whose prime factors are 2, 3, 5, 7: the rule of fcm_solver.c and
- * channel_backend.c (test_fcm_resolution checks that the grids agree with the solvers'). */
-static long res_good_size(long target) {
-  for (long m = target < 4 ? 4 : target;; m++) {
-    if (m % 2) continue;
-    long r = m;
-    for (long f = 2; f <= 7; f++)
-      while (r % f == 0)
-        r /= f;
-    if (r == 1) return m;
-  }
-}
-
-static double res_min_radius(const susp_scene *scene) {
-  const susp_particles *pp = scene->particles;
-  double a = INFINITY;
-  for (int i = 0; pp && i < pp->n; i++)
-    a = fmin(a, pp->radius[i]);
-  return isfinite(a) ? a : 1.0;
-}
-
 /* ---- memory available ---------------------------------------------------------------------- */
 
 /* MemAvailable from /proc/meminfo, else free physical pages (sysconf); 0 if neither is known. */
@@ -113,7 +94,7 @@ int fcm_resolution_estimate(susp_ctx *ctx, const fcm_params *p, const susp_scene
                             fcm_resolution *r) {
   memset(r, 0, sizeof *r);
   const susp_domain *dom = &scene->domain;
-  const double a = res_min_radius(scene);
+  const double a = susp_particles_min_radius(scene->particles, 1.0);
   const double h = p->grid_spacing > 0.0 ? p->grid_spacing : a / p->points_per_radius;
   SUSP_CHECK(ctx, h > 0.0 && isfinite(h), SUSP_ERR_INPUT, "FCM grid spacing %g", h);
   r->channel = dom->kind == SUSP_DOMAIN_CHANNEL;
@@ -123,7 +104,7 @@ int fcm_resolution_estimate(susp_ctx *ctx, const fcm_params *p, const susp_scene
     if (r->channel && d == 1) continue;
     const double target = ceil(dom->length[d] / h - 1e-9);
     /* beyond 2^31 points per axis nothing is meaningful; the memory guard refuses far earlier */
-    r->n[d] = target < 2e9 ? res_good_size((long)target) : (long)target;
+    r->n[d] = target < 2e9 ? fcm_fft_good_size((int)target) : (long)target; /* the solvers' rule */
     hmax = fmax(hmax, dom->length[d] / (double)r->n[d]);
   }
   r->a_over_h = a / hmax;
