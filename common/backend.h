@@ -106,6 +106,10 @@ typedef struct susp_backend_doc {
   double tol_single;           /* relative accuracy of drag and rotation */
   double tol_symmetry;         /* max |M - M^T| / max |M| of the small-N mobility matrix */
   const char *source;          /* where drag, rotation and the tolerances are documented */
+  /* Case keys the checks set on top of the defaults, "key = value; key = value" (NULL: none):
+   * settings for the single-sphere check, settings_small for the small-N checks (e.g. a
+   * resolution or a container that a backend's documented value needs). */
+  const char *settings, *settings_small;
 } susp_backend_doc;
 
 typedef struct susp_backend_entry {

@@ -37,7 +37,9 @@ static const susp_backend_doc doc_self = {
     1.0,
     1e-14,
     1e-14,
-    "common/backend.c: V = F / (6 pi mu a), Omega = T / (8 pi mu a^3) exactly"};
+    "common/backend.c: V = F / (6 pi mu a), Omega = T / (8 pi mu a^3) exactly",
+    NULL,
+    NULL};
 
 /* FCM, periodic box a/L = 0.1: the Gaussian lattice sum in closed form,
  * 6 pi mu a V / F = 1 - 2.837297 (a/L) + 4 (a/L)^3 (Hasimoto 1959 to O(a/L), the Gaussian's own
@@ -57,7 +59,9 @@ static const susp_backend_doc doc_fcm_periodic = {
     1e-5,
     1e-10,
     "tests/validation/test_fcm_periodic_self.c (lattice sum, Hasimoto 1959); "
-    "docs/accuracy_cost_fcm_periodic.md"};
+    "docs/accuracy_cost_fcm_periodic.md",
+    NULL,
+    NULL};
 
 /* FCM, channel H = 16a, sphere 3a from the wall y = 0: normal drag 0.64080 measured against
  * Brenner's (1961) exact 0.63727 (+0.55%) in docs/fcm_channel.md (L = 64a; L = 32a here: the
@@ -87,7 +91,39 @@ static const susp_backend_doc doc_fcm_channel = {
     1e-2,
     1e-7,
     "docs/fcm_channel.md (Brenner 1961 normal drag at h = 3a); Goldman, Cox & Brenner 1967 "
-    "(rotation near a wall); tests/validation/test_channel_sphere.c"};
+    "(rotation near a wall); tests/validation/test_channel_sphere.c",
+    NULL,
+    NULL};
+
+/* gmls: a sphere at the centre of a spherical container (gmls.container = sphere), a/R = 1/2
+ * (domain 4^3, R = 2): the exact wall-correction factor of a sphere translating in a concentric
+ * spherical container (Williams 1915, Haberman & Sayre 1958; Happel & Brenner 1965 sec. 4-21),
+ * 6 pi mu a V / F = 1 / K, K = (1 - l^5) / (1 - 9/4 l + 5/2 l^3 - 9/4 l^5 + l^6) = 7.2941 at
+ * l = 1/2, and of one rotating in a concentric shell (Lamb 1932 art. 334; Happel & Brenner),
+ * 8 pi mu a^3 Omega / T = 1 - l^3 = 0.875. PROVISIONAL tolerance: see the measured values
+ * printed by conformance.gmls.any and docs/accuracy_cost_gmls_stokes.md. The small-N checks
+ * run in the triply periodic box (Hasimoto frame) at h = 2a/3; the mobility matrix is not
+ * symmetric by construction (GMLS is not a Galerkin method): its asymmetry is a
+ * discretisation error, measured and bounded here. */
+#define GMLS_DOC_L 0.5
+static const susp_backend_doc doc_gmls = {
+    {4, 4, 4},
+    {8, 8, 8},
+    {2, 2, 2},
+    0,
+    2,
+    (1.0 - 2.25 * GMLS_DOC_L + 2.5 * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L -
+     2.25 * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L +
+     GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L) /
+        (1.0 - GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L),
+    1.0 - GMLS_DOC_L *GMLS_DOC_L *GMLS_DOC_L,
+    0.5,
+    0.5,
+    "Happel & Brenner 1965 sec. 4-21 (sphere in a spherical container); "
+    "docs/accuracy_cost_gmls_stokes.md",
+    "gmls.container = sphere; gmls.points_per_side = 16",
+    "gmls.points_per_side = 12"};
+#undef GMLS_DOC_L
 
 /* toy: free-space Rotne-Prager-Yamakawa (tests/conformance/toy_backend.c), whose self terms
  * are exactly the Stokes drag and rotation. */
@@ -101,7 +137,9 @@ static const susp_backend_doc doc_toy = {
     1.0,
     1e-14,
     1e-14,
-    "tests/conformance/toy_backend.c: RPY self mobility 1 / (6 pi mu a), 1 / (8 pi mu a^3)"};
+    "tests/conformance/toy_backend.c: RPY self mobility 1 / (6 pi mu a), 1 / (8 pi mu a^3)",
+    NULL,
+    NULL};
 
 /* ---- THE list ---------------------------------------------------------------------------------
  * X(name, variant, domain bits, ops getter, built, options getter, options built, test only,
@@ -118,7 +156,7 @@ static const susp_backend_doc doc_toy = {
     fcm_option_table, SUSP_HAVE_FCM, 0, &doc_fcm_channel,                                          \
     "rebuild with FFTW3 (and its MPI library) installed (scripts/setup-deps.sh)")                  \
   X("gmls", "any", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC) | SUSP_DOMAIN_BIT(SUSP_DOMAIN_CHANNEL),   \
-    gmls_stokes_backend, SUSP_HAVE_GMLS_STOKES, gmls_option_table, SUSP_HAVE_GMLS, 0, NULL,        \
+    gmls_stokes_backend, SUSP_HAVE_GMLS_STOKES, gmls_option_table, SUSP_HAVE_GMLS, 0, &doc_gmls,   \
     "rebuild with -DSUSP_WITH_GMLS=ON and SuiteSparse (UMFPACK) installed "                        \
     "(scripts/setup-deps.sh)")                                                                     \
   X("toy", "any", SUSP_DOMAIN_BIT(SUSP_DOMAIN_PERIODIC), susp_test_toy_backend,                    \

@@ -168,9 +168,14 @@ typedef enum gmls_solver_kind {
   GMLS_SOLVER_ITERATIVE = 1 /* the solver set by gmls_stokes_set_solver (Trilinos bridge) */
 } gmls_solver_kind;
 
-/* The serial direct reference solver (SuiteSparse UMFPACK), as a gmls_linsolve_fn. */
+/* The serial direct reference solver (SuiteSparse UMFPACK), as a gmls_linsolve_fn. user: NULL,
+ * or a gmls_umfpack_cache that keeps the LU factors between calls: a call whose gathered matrix
+ * equals the kept one (size and a 64-bit checksum of its arrays) only solves (t_setup = 0). */
 int gmls_linsolve_umfpack(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *user,
                           gmls_solve_stats *stats);
+typedef struct gmls_umfpack_cache gmls_umfpack_cache;
+int gmls_umfpack_cache_create(susp_ctx *ctx, gmls_umfpack_cache **c);
+void gmls_umfpack_cache_destroy(gmls_umfpack_cache **c);
 
 /* ---------------------------------------------------------------------------------------
  * The Stokes object */

@@ -109,7 +109,45 @@ static double residual(const gathered *g, const double *x) {
   return bb > 0.0 ? sqrt(rr / bb) : sqrt(rr);
 }
 
-static int factor_solve(susp_ctx *ctx, gathered *g, double *x, gmls_solve_stats *st) {
+/* The factorisation kept between solves (rank 0): its matrix's size and a checksum of its
+ * gathered arrays, which decide whether a new matrix is the same one. */
+struct gmls_umfpack_cache {
+  susp_ctx *ctx;
+  void *numeric; /* UMFPACK numeric object, NULL when empty */
+  long long n, nnz;
+  unsigned long long sum;
+};
+
+int gmls_umfpack_cache_create(susp_ctx *ctx, gmls_umfpack_cache **c) {
+  SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof(**c), c));
+  (*c)->ctx = ctx;
+  return SUSP_OK;
+}
+
+void gmls_umfpack_cache_destroy(gmls_umfpack_cache **c) {
+  if (!c || !*c) return;
+  if ((*c)->numeric) umfpack_dl_free_numeric(&(*c)->numeric);
+  susp_free(c);
+}
+
+/* 64-bit FNV-1a over bytes, continued from h. */
+static unsigned long long fnv1a(unsigned long long h, const void *data, size_t len) {
+  const unsigned char *b = data;
+  for (size_t i = 0; i < len; i++)
+    h = (h ^ b[i]) * 1099511628211ULL;
+  return h;
+}
+
+static unsigned long long matrix_sum(const gathered *g) {
+  const size_t n = (size_t)g->n, nnz = (size_t)g->ap[g->n];
+  unsigned long long h = 14695981039346656037ULL;
+  h = fnv1a(h, g->ap, (n + 1) * sizeof(*g->ap));
+  h = fnv1a(h, g->ai, nnz * sizeof(*g->ai));
+  return fnv1a(h, g->ax, nnz * sizeof(*g->ax));
+}
+
+static int factor_solve(susp_ctx *ctx, gathered *g, double *x, gmls_umfpack_cache *cache,
+                        gmls_solve_stats *st) {
   double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
   umfpack_dl_defaults(control);
   /* nested dissection (METIS via CHOLMOD) cuts the fill of these 3D stencil matrices; UMFPACK
@@ -118,6 +156,19 @@ static int factor_solve(susp_ctx *ctx, gathered *g, double *x, gmls_solve_stats 
   void *sym = NULL, *num = NULL;
   const double t0 = susp_wtime();
   const SuiteSparse_long n = (SuiteSparse_long)g->n;
+  const unsigned long long sum = cache ? matrix_sum(g) : 0;
+  if (cache && cache->numeric && cache->n == g->n && cache->nnz == (long long)g->ap[g->n] &&
+      cache->sum == sum) { /* the same matrix as the kept factorisation: solve only */
+    const int status = (int)umfpack_dl_solve(UMFPACK_At, g->ap, g->ai, g->ax, x, g->b,
+                                             cache->numeric, control, info);
+    SUSP_CHECK(ctx, status == UMFPACK_OK, SUSP_ERR_SYSTEM, "UMFPACK solve: status %d", status);
+    st->t_setup = 0.0;
+    st->t_solve = susp_wtime() - t0;
+    st->residual = residual(g, x);
+    st->iterations = 0;
+    st->reason = SUSP_SOLVER_CONVERGED;
+    return SUSP_OK;
+  }
   int status = (int)umfpack_dl_symbolic(n, n, g->ap, g->ai, g->ax, &sym, control, info);
   SUSP_CHECK(ctx, status == UMFPACK_OK, SUSP_ERR_SYSTEM,
              "UMFPACK symbolic factorisation: status %d", status);
@@ -132,7 +183,15 @@ static int factor_solve(susp_ctx *ctx, gathered *g, double *x, gmls_solve_stats 
   }
   const double t1 = susp_wtime();
   status = (int)umfpack_dl_solve(UMFPACK_At, g->ap, g->ai, g->ax, x, g->b, num, control, info);
-  umfpack_dl_free_numeric(&num);
+  if (cache && status == UMFPACK_OK) { /* keep it for the next solve with this matrix */
+    if (cache->numeric) umfpack_dl_free_numeric(&cache->numeric);
+    cache->numeric = num;
+    cache->n = g->n;
+    cache->nnz = (long long)g->ap[g->n];
+    cache->sum = sum;
+  } else {
+    umfpack_dl_free_numeric(&num);
+  }
   SUSP_CHECK(ctx, status == UMFPACK_OK, SUSP_ERR_SYSTEM, "UMFPACK solve: status %d", status);
   st->t_setup = t1 - t0;
   st->t_solve = susp_wtime() - t1;
@@ -144,7 +203,7 @@ static int factor_solve(susp_ctx *ctx, gathered *g, double *x, gmls_solve_stats 
 
 int gmls_linsolve_umfpack(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *user,
                           gmls_solve_stats *stats) {
-  (void)user;
+  gmls_umfpack_cache *cache = user;
   MPI_Comm comm = susp_ctx_comm(ctx);
   const int root = susp_ctx_rank(ctx) == 0;
   gathered g;
@@ -152,7 +211,7 @@ int gmls_linsolve_umfpack(susp_ctx *ctx, const gmls_linsys *sys, double *x, void
   double *xg = NULL;
   int rc = gather(ctx, sys, &g);
   if (!rc && root) rc = susp_calloc(ctx, (size_t)g.n, sizeof(double), &xg);
-  if (!rc && root) rc = factor_solve(ctx, &g, xg, stats);
+  if (!rc && root) rc = factor_solve(ctx, &g, xg, cache, stats);
   /* every rank learns the outcome before the collective scatter */
   MPI_Bcast(&rc, 1, MPI_INT, 0, comm);
   int *cnt = NULL, *dsp = NULL;

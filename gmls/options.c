@@ -3,6 +3,9 @@
 #include "gmls.h"
 #include "trilinos_bridge.h"
 
+#include <stddef.h>
+#include <string.h>
+
 static const susp_opt_def gmls_defs[] = {
     {"gmls.order", SUSP_OPT_INT, "2", 1, 6, NULL, 0,
      "polynomial degree m of the GMLS basis (div-free: 1..4, staggered: 1..5)"},
@@ -129,36 +132,64 @@ int gmls_params_from_options(const susp_options *opts, int dim, gmls_basis basis
   return SUSP_OK;
 }
 
+/* Where each gmls.solver.* key goes. The CHOICE keys are read by index: each choice list above
+ * is written in the order of its enum in trilinos_bridge.h (asserted below). */
+#define GMLS_SOLVER_TARGET(key, member) SUSP_OPT_TARGET(susp_tri_solver_params, key, member)
+static const susp_opt_target gmls_solver_targets[] = {
+    GMLS_SOLVER_TARGET("gmls.solver.krylov", krylov),
+    GMLS_SOLVER_TARGET("gmls.solver.preconditioner", precond),
+    GMLS_SOLVER_TARGET("gmls.solver.tol", tol),
+    GMLS_SOLVER_TARGET("gmls.solver.max_iterations", max_iterations),
+    GMLS_SOLVER_TARGET("gmls.solver.restart", restart),
+    GMLS_SOLVER_TARGET("gmls.solver.ilut_fill", ilut_fill),
+    GMLS_SOLVER_TARGET("gmls.solver.ilut_drop", ilut_drop),
+    GMLS_SOLVER_TARGET("gmls.solver.riluk_level", riluk_level),
+    GMLS_SOLVER_TARGET("gmls.solver.chebyshev_degree", chebyshev_degree),
+    GMLS_SOLVER_TARGET("gmls.solver.relax_sweeps", relax_sweeps),
+    GMLS_SOLVER_TARGET("gmls.solver.relax_damping", relax_damping),
+    GMLS_SOLVER_TARGET("gmls.solver.muelu_smoother", muelu_smoother),
+    GMLS_SOLVER_TARGET("gmls.solver.muelu_coarse_max", muelu_coarse_max),
+    GMLS_SOLVER_TARGET("gmls.solver.teko", teko_type),
+    GMLS_SOLVER_TARGET("gmls.solver.teko_velocity", teko_velocity_inverse),
+    GMLS_SOLVER_TARGET("gmls.solver.teko_pressure", teko_pressure_inverse),
+    GMLS_SOLVER_TARGET("gmls.solver.simple_alpha", teko_simple_alpha),
+};
+#undef GMLS_SOLVER_TARGET
+enum { GMLS_SOLVER_NTARGETS = sizeof gmls_solver_targets / sizeof gmls_solver_targets[0] };
+/* the choice words' order above = the enums' values */
+_Static_assert(SUSP_TRI_GMRES == 0 && SUSP_TRI_BLOCK_GMRES == 1 && SUSP_TRI_CG == 2,
+               "gmls.solver.krylov choices: gmres|block_gmres|cg");
+_Static_assert(
+    SUSP_TRI_PREC_NONE == 0 && SUSP_TRI_PREC_JACOBI == 1 && SUSP_TRI_PREC_SGS == 2 &&
+        SUSP_TRI_PREC_CHEBYSHEV == 3 && SUSP_TRI_PREC_ILUT == 4 && SUSP_TRI_PREC_RILUK == 5 &&
+        SUSP_TRI_PREC_MUELU == 6 && SUSP_TRI_PREC_TEKO == 7,
+    "gmls.solver.preconditioner choices: none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko");
+_Static_assert(SUSP_TRI_SMOOTH_SGS == 0 && SUSP_TRI_SMOOTH_CHEBYSHEV == 1 &&
+                   SUSP_TRI_SMOOTH_JACOBI == 2,
+               "gmls.solver.muelu_smoother choices: sgs|chebyshev|jacobi");
+_Static_assert(SUSP_TRI_TEKO_GAUSS_SEIDEL == 0 && SUSP_TRI_TEKO_JACOBI == 1 &&
+                   SUSP_TRI_TEKO_SIMPLE == 2,
+               "gmls.solver.teko choices: gauss_seidel|jacobi|simple");
+_Static_assert(SUSP_TRI_BLOCK_ILUT == 0 && SUSP_TRI_BLOCK_RILUK == 1 && SUSP_TRI_BLOCK_MUELU == 2,
+               "gmls.solver.teko_velocity / teko_pressure choices: ilut|riluk|muelu");
+
+int gmls_solver_option_targets(const susp_opt_target **targets) {
+  *targets = gmls_solver_targets;
+  return GMLS_SOLVER_NTARGETS;
+}
+
+void susp_tri_solver_params_default(susp_tri_solver_params *p) {
+  memset(p, 0, sizeof *p);
+  /* cannot fail for these targets: unit.test_options_defaults fills them the same way */
+  (void)susp_opt_defaults_fill(NULL, &gmls_table, gmls_solver_targets, GMLS_SOLVER_NTARGETS, p);
+  p->keep_history = 1;
+}
+
 #ifdef SUSP_HAVE_TRILINOS
 int gmls_solver_params_from_options(const susp_options *opts, susp_tri_solver_params *p) {
-  static const susp_tri_krylov krylov[] = {SUSP_TRI_GMRES, SUSP_TRI_BLOCK_GMRES, SUSP_TRI_CG};
-  static const susp_tri_precond prec[] = {
-      SUSP_TRI_PREC_NONE, SUSP_TRI_PREC_JACOBI, SUSP_TRI_PREC_SGS,   SUSP_TRI_PREC_CHEBYSHEV,
-      SUSP_TRI_PREC_ILUT, SUSP_TRI_PREC_RILUK,  SUSP_TRI_PREC_MUELU, SUSP_TRI_PREC_TEKO};
-  static const susp_tri_muelu_smoother smoother[] = {SUSP_TRI_SMOOTH_SGS, SUSP_TRI_SMOOTH_CHEBYSHEV,
-                                                     SUSP_TRI_SMOOTH_JACOBI};
-  static const susp_tri_teko_type teko[] = {SUSP_TRI_TEKO_GAUSS_SEIDEL, SUSP_TRI_TEKO_JACOBI,
-                                            SUSP_TRI_TEKO_SIMPLE};
-  static const susp_tri_block_inverse inv[] = {SUSP_TRI_BLOCK_ILUT, SUSP_TRI_BLOCK_RILUK,
-                                               SUSP_TRI_BLOCK_MUELU};
+  susp_ctx *ctx = susp_options_ctx(opts);
   susp_tri_solver_params_default(p);
-  p->krylov = krylov[susp_options_get_choice(opts, "gmls.solver.krylov")];
-  p->precond = prec[susp_options_get_choice(opts, "gmls.solver.preconditioner")];
-  p->tol = susp_options_get_real(opts, "gmls.solver.tol");
-  p->max_iterations = (int)susp_options_get_int(opts, "gmls.solver.max_iterations");
-  p->restart = (int)susp_options_get_int(opts, "gmls.solver.restart");
-  p->ilut_fill = susp_options_get_real(opts, "gmls.solver.ilut_fill");
-  p->ilut_drop = susp_options_get_real(opts, "gmls.solver.ilut_drop");
-  p->riluk_level = (int)susp_options_get_int(opts, "gmls.solver.riluk_level");
-  p->chebyshev_degree = (int)susp_options_get_int(opts, "gmls.solver.chebyshev_degree");
-  p->relax_sweeps = (int)susp_options_get_int(opts, "gmls.solver.relax_sweeps");
-  p->relax_damping = susp_options_get_real(opts, "gmls.solver.relax_damping");
-  p->muelu_smoother = smoother[susp_options_get_choice(opts, "gmls.solver.muelu_smoother")];
-  p->muelu_coarse_max = (int)susp_options_get_int(opts, "gmls.solver.muelu_coarse_max");
-  p->teko_type = teko[susp_options_get_choice(opts, "gmls.solver.teko")];
-  p->teko_velocity_inverse = inv[susp_options_get_choice(opts, "gmls.solver.teko_velocity")];
-  p->teko_pressure_inverse = inv[susp_options_get_choice(opts, "gmls.solver.teko_pressure")];
-  p->teko_simple_alpha = susp_options_get_real(opts, "gmls.solver.simple_alpha");
+  SUSP_CALL(ctx, susp_options_fill(opts, gmls_solver_targets, GMLS_SOLVER_NTARGETS, p));
   if (p->krylov == SUSP_TRI_CG && !susp_tri_precond_is_symmetric(p->precond))
     return susp_options_error(opts, "gmls.solver.preconditioner",
                               "gmls.solver.preconditioner = %s is not symmetric: CG needs none, "

@@ -36,6 +36,7 @@ struct gmls_stokes {
   gmls_stencils *cv; /* scalar value (pressure) at the control points */
   gmls_linsolve_fn iterative;
   void *iterative_user;
+  gmls_umfpack_cache *lu; /* the direct solver's factors, kept between solves of this matrix */
   gmls_stokes_info info;
 };
 
@@ -89,6 +90,7 @@ void gmls_stokes_destroy(gmls_stokes **st) {
   susp_free(&s->u);
   susp_free(&s->p);
   susp_free(&s->res);
+  gmls_umfpack_cache_destroy(&s->lu);
   susp_free(st);
 }
 
@@ -819,7 +821,8 @@ int gmls_stokes_solve(gmls_stokes *st, const gmls_body_input *in) {
           s->rhs[r] = c < 3 ? -in[b].f[c] : -in[b].t[c - 3];
       }
   gmls_linsolve_fn fn = gmls_linsolve_umfpack;
-  void *user = NULL;
+  if (!st->lu) SUSP_CALL(ctx, gmls_umfpack_cache_create(ctx, &st->lu));
+  void *user = st->lu; /* repeated solves (new loads, same matrix) reuse the LU factors */
   if (st->o.solver == GMLS_SOLVER_ITERATIVE) {
     SUSP_CHECK(ctx, st->iterative, SUSP_ERR_INPUT,
                "GMLS Stokes: gmls.stokes_solver = iterative but no iterative solver is built in "

@@ -29,7 +29,26 @@ typedef struct backend {
   double *ulast; /* [nlast][3] velocity */
   double *plast; /* [nlast] pressure */
   int *klast;    /* [nlast] gmls_point_kind */
+  /* The cloud and the assembled system of the last solve, reused (with the direct solver's LU
+   * factors) by the next call when the bodies and the time are the same: only the loads
+   * change, e.g. a mobility matrix assembled column by column. */
+  struct kept {
+    int n;                /* bodies; -1: nothing kept */
+    double *pos, *radius; /* [n][3], [n]: the state the cloud was built for */
+    double time;          /* the wall velocity's time */
+    susp_shape *sh;       /* [n + 1] */
+    gmls_body *bodies;    /* [n + 1] */
+    gmls_body_input *in;  /* [n + 1] */
+    gmls_stokes_cloud cl;
+    gmls_stokes *st;
+    struct wall_ctx *wall; /* what the wall velocity function reads (st's opts point at it) */
+  } kept;
 } backend;
+
+typedef struct wall_ctx {
+  const backend *b;
+  double t;
+} wall_ctx;
 
 static int walls_from_options(const susp_options *opts, const susp_domain *dom, gmls_box *box) {
   static const char *faces[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
@@ -212,6 +231,7 @@ static int gmls_setup(susp_ctx *ctx, const susp_scene *scene, const susp_options
   b->ctx = ctx;
   b->flow = scene->flow;
   b->dom = scene->domain;
+  b->kept.n = -1;
   SUSP_CALL(ctx, options_to(ctx, scene, opts, b));
 #ifdef SUSP_HAVE_TRILINOS
   if (b->sopts.solver == GMLS_SOLVER_ITERATIVE) {
@@ -221,11 +241,6 @@ static int gmls_setup(susp_ctx *ctx, const susp_scene *scene, const susp_options
 #endif
   return SUSP_OK;
 }
-
-typedef struct wall_ctx {
-  const backend *b;
-  double t;
-} wall_ctx;
 
 /* The background flow of the scene on the walls (Couette, Poiseuille, linear u = A x). */
 static void wall_velocity(const double x[3], double u[3], void *user) {
@@ -259,85 +274,114 @@ static int keep_field(backend *b, const gmls_stokes_cloud *cl, const gmls_stokes
   return SUSP_OK;
 }
 
-static int solve_once(backend *b, const susp_state *s, const susp_loads *l, susp_shape *sh,
-                      gmls_body *bodies, gmls_body_input *in, susp_motion *out) {
+static void kept_free(struct kept *k) {
+  gmls_stokes_destroy(&k->st);
+  gmls_stokes_cloud_free(&k->cl);
+  susp_free(&k->pos);
+  susp_free(&k->radius);
+  susp_free(&k->sh);
+  susp_free(&k->bodies);
+  susp_free(&k->in);
+  susp_free(&k->wall);
+  k->n = -1;
+}
+
+/* 1 if the kept system was built for exactly these bodies at this time. */
+static int kept_matches(const struct kept *k, const susp_state *s) {
+  return k->st && k->n == s->n && k->time == s->time &&
+         memcmp(k->pos, s->pos, 3 * (size_t)s->n * sizeof(double)) == 0 &&
+         memcmp(k->radius, s->radius, (size_t)s->n * sizeof(double)) == 0;
+}
+
+/* Build the cloud and assemble the system for the bodies of s (replacing what was kept). */
+static int kept_build(backend *b, const susp_state *s) {
   susp_ctx *ctx = b->ctx;
+  struct kept *k = &b->kept;
+  kept_free(k);
+  const size_t n = (size_t)s->n;
+  SUSP_CALL(ctx, susp_calloc(ctx, 3 * n + 1, sizeof(double), &k->pos));
+  SUSP_CALL(ctx, susp_calloc(ctx, n + 1, sizeof(double), &k->radius));
+  SUSP_CALL(ctx, susp_calloc(ctx, n + 1, sizeof(susp_shape), &k->sh));
+  SUSP_CALL(ctx, susp_calloc(ctx, n + 1, sizeof(gmls_body), &k->bodies));
+  SUSP_CALL(ctx, susp_calloc(ctx, n + 1, sizeof(gmls_body_input), &k->in));
+  SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof(wall_ctx), &k->wall));
+  memcpy(k->pos, s->pos, 3 * n * sizeof(double));
+  memcpy(k->radius, s->radius, n * sizeof(double));
   for (int i = 0; i < s->n; i++) {
-    SUSP_CALL(ctx, susp_shape_sphere(ctx, s->radius[i], &sh[i]));
-    bodies[i].shape = &sh[i];
-    for (int k = 0; k < 3; k++) {
-      bodies[i].centre[k] = s->pos[3 * i + k];
-      in[i].f[k] = l->force ? l->force[3 * i + k] : 0.0;
-      in[i].t[k] = l->torque ? l->torque[3 * i + k] : 0.0;
-    }
+    SUSP_CALL(ctx, susp_shape_sphere(ctx, s->radius[i], &k->sh[i]));
+    k->bodies[i].shape = &k->sh[i];
+    memcpy(k->bodies[i].centre, s->pos + 3 * i, sizeof(k->bodies[i].centre));
   }
-  gmls_stokes_cloud cl;
-  SUSP_CALL(ctx, gmls_stokes_cloud_build(ctx, &b->box, bodies, s->n, &b->copts, &cl));
-  wall_ctx wc = {b, s->time};
+  SUSP_CALL(ctx, gmls_stokes_cloud_build(ctx, &b->box, k->bodies, s->n, &b->copts, &k->cl));
+  k->wall->b = b;
+  k->wall->t = s->time;
   gmls_stokes_opts o = b->sopts;
   o.wall_fn = wall_velocity;
-  o.user = &wc;
-  gmls_stokes *st = NULL;
-  int rc = gmls_stokes_create(ctx, &st);
+  o.user = k->wall;
+  SUSP_CALL(ctx, gmls_stokes_create(ctx, &k->st));
 #ifdef SUSP_HAVE_TRILINOS
-  if (!rc && b->tri.env) gmls_stokes_set_solver(st, gmls_linsolve_trilinos, &b->tri);
+  if (b->tri.env) gmls_stokes_set_solver(k->st, gmls_linsolve_trilinos, &b->tri);
 #endif
-  if (!rc) rc = gmls_stokes_setup(st, &cl, bodies, s->n, &o);
-  if (!rc) rc = gmls_stokes_solve(st, in);
-  for (int i = 0; i < s->n && !rc; i++) {
-    gmls_body_result r;
-    rc = gmls_stokes_body(st, i, &r);
-    for (int k = 0; k < 3 && !rc; k++) {
-      out->vel[3 * i + k] = r.v[k];
-      out->omega[3 * i + k] = r.w[k];
-    }
-    /* the rigid bodies always satisfy the rigidity constraint: their stresslets (gmls_stokes.h,
-     * FCM's convention) are reported whenever the scene asks for them */
-    if (!rc && out->stresslet) {
-      double e[5] = {0, 0, 0, 0, 0};
-      if (triply_periodic(&b->box)) { /* the background stress's part, 2 mu E vol (Hasimoto) */
-        double g[9];
-        susp_flow_gradient(&b->flow, &b->dom, s->time, s->pos + 3 * i, g);
-        const double vol = 2.0 * b->sopts.mu * (4.0 / 3.0) * M_PI * pow(s->radius[i], 3);
-        e[0] = vol * g[0];
-        e[1] = vol * 0.5 * (g[1] + g[3]);
-        e[2] = vol * 0.5 * (g[2] + g[6]);
-        e[3] = vol * g[4];
-        e[4] = vol * 0.5 * (g[5] + g[7]);
-      }
-      for (int k = 0; k < 5; k++)
-        out->stresslet[5 * i + k] = r.s[k] + e[k];
-    }
+  SUSP_CALL(ctx, gmls_stokes_setup(k->st, &k->cl, k->bodies, s->n, &o));
+  k->n = s->n; /* complete: usable by the next call */
+  k->time = s->time;
+  return SUSP_OK;
+}
+
+/* The stresslet of body i (gmls_stokes.h, FCM's convention) plus, in the Hasimoto frame, the
+ * background stress's part 2 mu E vol. */
+static void body_stresslet(const backend *b, const susp_state *s, int i, const double rs[5],
+                           double out[5]) {
+  double e[5] = {0, 0, 0, 0, 0};
+  if (triply_periodic(&b->box)) {
+    double g[9];
+    susp_flow_gradient(&b->flow, &b->dom, s->time, s->pos + 3 * i, g);
+    const double vol = 2.0 * b->sopts.mu * (4.0 / 3.0) * M_PI * pow(s->radius[i], 3);
+    e[0] = vol * g[0];
+    e[1] = vol * 0.5 * (g[1] + g[3]);
+    e[2] = vol * 0.5 * (g[2] + g[6]);
+    e[3] = vol * g[4];
+    e[4] = vol * 0.5 * (g[5] + g[7]);
   }
-  if (!rc) rc = keep_field(b, &cl, st);
-  if (!rc) {
-    gmls_stokes_info info;
-    gmls_stokes_get_info(st, &info);
-    out->stats.reason = info.stats.reason;
-    out->stats.iterations = info.stats.iterations;
-    out->stats.residual = info.stats.residual;
-    out->stats.total_iterations += info.stats.iterations;
-    out->stats.solves++;
-  }
-  gmls_stokes_destroy(&st);
-  gmls_stokes_cloud_free(&cl);
-  return rc;
+  for (int k = 0; k < 5; k++)
+    out[k] = rs[k] + e[k];
 }
 
 static int gmls_mobility(void *data, const susp_state *s, const susp_loads *l, susp_motion *out) {
   backend *b = data;
   susp_ctx *ctx = b->ctx;
-  susp_shape *sh = NULL;
-  gmls_body *bodies = NULL;
-  gmls_body_input *in = NULL;
-  int rc = susp_calloc(ctx, (size_t)s->n + 1, sizeof(susp_shape), &sh);
-  if (!rc) rc = susp_calloc(ctx, (size_t)s->n + 1, sizeof(gmls_body), &bodies);
-  if (!rc) rc = susp_calloc(ctx, (size_t)s->n + 1, sizeof(gmls_body_input), &in);
-  if (!rc) rc = solve_once(b, s, l, sh, bodies, in, out);
-  susp_free(&sh);
-  susp_free(&bodies);
-  susp_free(&in);
-  return rc;
+  struct kept *k = &b->kept;
+  if (!kept_matches(k, s)) {
+    const int rc = kept_build(b, s);
+    if (rc) {
+      kept_free(k);
+      return rc;
+    }
+  }
+  for (int i = 0; i < s->n; i++)
+    for (int c = 0; c < 3; c++) {
+      k->in[i].f[c] = l->force ? l->force[3 * i + c] : 0.0;
+      k->in[i].t[c] = l->torque ? l->torque[3 * i + c] : 0.0;
+    }
+  SUSP_CALL(ctx, gmls_stokes_solve(k->st, k->in));
+  for (int i = 0; i < s->n; i++) {
+    gmls_body_result r;
+    SUSP_CALL(ctx, gmls_stokes_body(k->st, i, &r));
+    memcpy(out->vel + 3 * i, r.v, sizeof(r.v));
+    memcpy(out->omega + 3 * i, r.w, sizeof(r.w));
+    /* the rigid bodies always satisfy the rigidity constraint: their stresslets are reported
+     * whenever the scene asks for them */
+    if (out->stresslet) body_stresslet(b, s, i, r.s, out->stresslet + 5 * i);
+  }
+  SUSP_CALL(ctx, keep_field(b, &k->cl, k->st));
+  gmls_stokes_info info;
+  gmls_stokes_get_info(k->st, &info);
+  out->stats.reason = info.stats.reason;
+  out->stats.iterations = info.stats.iterations;
+  out->stats.residual = info.stats.residual;
+  out->stats.total_iterations += info.stats.iterations;
+  out->stats.solves++;
+  return SUSP_OK;
 }
 
 /* The velocity, pressure and point kind of the last solve on every stride-th point of the
@@ -389,6 +433,7 @@ static void gmls_destroy(void **data) {
     susp_free(&b->ulast);
     susp_free(&b->plast);
     susp_free(&b->klast);
+    kept_free(&b->kept);
   }
   susp_free(data);
 }

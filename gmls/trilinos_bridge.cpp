@@ -432,28 +432,6 @@ void mv_to_c(const mv_type &X, double *x, int nrows) {
 
 extern "C" {
 
-void susp_tri_solver_params_default(susp_tri_solver_params *p) {
-  std::memset(p, 0, sizeof *p);
-  p->krylov = SUSP_TRI_GMRES;
-  p->precond = SUSP_TRI_PREC_NONE;
-  p->tol = 1e-8;
-  p->max_iterations = 1000;
-  p->restart = 50;
-  p->ilut_fill = 2.0;
-  p->ilut_drop = 0.0;
-  p->riluk_level = 0;
-  p->chebyshev_degree = 3;
-  p->relax_sweeps = 1;
-  p->relax_damping = 1.0;
-  p->muelu_smoother = SUSP_TRI_SMOOTH_SGS;
-  p->muelu_coarse_max = 500;
-  p->teko_type = SUSP_TRI_TEKO_GAUSS_SEIDEL;
-  p->teko_velocity_inverse = SUSP_TRI_BLOCK_ILUT;
-  p->teko_pressure_inverse = SUSP_TRI_BLOCK_ILUT;
-  p->teko_simple_alpha = 0.9;
-  p->keep_history = 1;
-}
-
 const char *susp_tri_krylov_name(susp_tri_krylov k) {
   switch (k) {
   case SUSP_TRI_GMRES:

@@ -101,9 +101,10 @@ typedef struct susp_tri_solver_params {
   int keep_history;                             /* 1: record the residual history of each solve */
 } susp_tri_solver_params;
 
-/* Defaults: GMRES(50), no preconditioner, tol 1e-8, 1000 iterations, ILUT fill 2 / drop 0,
- * RILU(0), Chebyshev degree 3, 1 sweep undamped, MueLu SGS smoother and coarse size 500, Teko
- * block Gauss-Seidel with ILUT per block, SIMPLE alpha 0.9, history kept. */
+/* Defaults: those of the gmls.solver.* keys in the option table (gmls/options.c, the one place
+ * they are written: GMRES(100) + ILUT fill 2 / drop 0, tol 1e-8, 1000 iterations, RILU(0),
+ * Chebyshev degree 3, 1 sweep undamped, MueLu SGS smoother and coarse size 500, Teko block
+ * Gauss-Seidel with ILUT per block, SIMPLE alpha 0.9), history kept. Implemented in C. */
 void susp_tri_solver_params_default(susp_tri_solver_params *p);
 
 /* Names for logs and option parsing ("gmres", "block_gmres", "cg"; "none", "jacobi", "sgs",
@@ -172,6 +173,9 @@ void susp_tri_solver_destroy(susp_tri_solver **solver);
 /* The gmls.solver.* options (gmls/options.c, registered with gmls_option_table) into p.
  * CG with a nonsymmetric preconditioner is an input error citing the case-file line. */
 int gmls_solver_params_from_options(const susp_options *opts, susp_tri_solver_params *p);
+/* Where each gmls.solver.* key goes in susp_tri_solver_params (the table that
+ * susp_tri_solver_params_default fills from); returns the count. */
+int gmls_solver_option_targets(const susp_opt_target **targets);
 
 #ifdef __cplusplus
 }

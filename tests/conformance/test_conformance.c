@@ -53,6 +53,29 @@ static void set_key(susp_options *o, const char *key, const char *value) {
     fail_msg("setting %s = %s: %s", key, value, susp_error_message(susp_options_ctx(o)));
 }
 
+/* Copy [b, e) without its surrounding blanks into out (cap bytes). */
+static void trimmed(const char *b, const char *e, char *out, size_t cap) {
+  while (b < e && *b == ' ')
+    b++;
+  while (e > b && e[-1] == ' ')
+    e--;
+  snprintf(out, cap, "%.*s", (int)(e - b), b);
+}
+
+/* The row's extra keys, "key = value; key = value" (susp_backend_doc.settings). */
+static void set_keys(susp_options *o, const char *list) {
+  for (const char *item = list; item && *item;) {
+    const char *end = strchr(item, ';'), *eq = strchr(item, '=');
+    if (!end) end = item + strlen(item);
+    if (!eq || eq > end) fail_msg("documented setting '%.*s' has no '='", (int)(end - item), item);
+    char key[128], value[256];
+    trimmed(item, eq, key, sizeof key);
+    trimmed(eq + 1, end, value, sizeof value);
+    set_key(o, key, value);
+    item = *end ? end + 1 : end;
+  }
+}
+
 static void case_make(susp_ctx *ctx, const conf *c, const char *effects, int n, const double *pos,
                       int small, conf_case *cc) {
   const susp_backend_doc *doc = c->row->doc;
@@ -74,6 +97,7 @@ static void case_make(susp_ctx *ctx, const conf *c, const char *effects, int n, 
   set_key(cc->opts, "time.steps", "0");
   if (susp_options_module(cc->opts, "fcm.fft_planner"))
     set_key(cc->opts, "fcm.fft_planner", "estimate");
+  set_keys(cc->opts, small ? doc->settings_small : doc->settings);
   if (susp_scene_create(ctx, cc->opts, &cc->scene)) fail_msg("scene: %s", susp_error_message(ctx));
   memcpy(cc->scene->particles->pos, pos, sizeof(double) * 3 * (size_t)n);
   for (int i = 0; i < n; i++)

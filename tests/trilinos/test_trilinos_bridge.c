@@ -293,6 +293,7 @@ static void test_outcomes(void **state) {
   susp_tri_solver_params p;
   susp_tri_solver_params_default(&p);
   p.krylov = SUSP_TRI_CG;
+  p.precond = SUSP_TRI_PREC_NONE;
   p.tol = 1e-12;
   p.max_iterations = 5;
   outcome o = solve_case(fx->ctx, fx->env, &a, &p, NULL);
@@ -586,6 +587,7 @@ static void test_saddle_teko(void **state) {
   {
     susp_tri_solver_params p;
     susp_tri_solver_params_default(&p);
+    p.precond = SUSP_TRI_PREC_NONE;
     p.tol = 1e-10;
     p.restart = 200;
     outcome o = solve_case(fx->ctx, fx->env, &k, &p, NULL);

@@ -21,6 +21,7 @@
 #endif
 #ifdef SUSP_HAVE_GMLS
 #include "gmls.h"
+#include "trilinos_bridge.h"
 #endif
 #ifdef SUSP_HAVE_GMLS_STOKES
 #include "gmls_stokes.h"
@@ -169,6 +170,11 @@ static int gmls_cloud_defaults(susp_ctx *ctx, void *dst) {
   gmls_cloud_opts_default(dst);
   return SUSP_OK;
 }
+static int gmls_solver_defaults(susp_ctx *ctx, void *dst) {
+  (void)ctx;
+  susp_tri_solver_params_default(dst);
+  return SUSP_OK;
+}
 #endif
 
 static int bindings(binding *b) {
@@ -210,6 +216,10 @@ static int bindings(binding *b) {
                      sizeof(gmls_cloud_opts),
                      gmls_cloud_defaults,
                      "gmls"};
+  b[n] = (binding){"susp_tri_solver_params", NULL,  0, sizeof(susp_tri_solver_params),
+                   gmls_solver_defaults,     "gmls"};
+  b[n].n = gmls_solver_option_targets(&b[n].targets);
+  n++;
 #endif
   return n;
 }
