@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Install dependencies, check the formatting, build (warnings are errors), and run the default
 # test suite (everything but the tests labelled slow). Pass -L slow to run the slow ones instead.
-# SUSP_CI_SANITIZE=1 (set by .ci/run) also builds build-asan/ with ASan + UBSan (Debug) and runs
-# the same suite there. SUSP_SKIP_FORMAT=1 skips the clang-format check.
+# SUSP_CI_SANITIZE=1 (set by .ci/run) also builds build-asan/ with ASan + UBSan (RelWithDebInfo,
+# without the Trilinos bridge, whose tests alone would not fit CI's budget under the sanitizers;
+# the GMLS backend still runs with its direct solver) and runs the same suite there. SUSP_SKIP_FORMAT=1 skips the clang-format check.
 # SUSP_CI_FUZZ=1 then also fuzzes the case-file parser and the CSV reader for a bounded time
 # (SUSP_CI_FUZZ_SECONDS per target, default 30: 60 s in all; skipped with a note without clang).
 set -euo pipefail
@@ -22,8 +23,8 @@ if [ "${SUSP_CI_FUZZ:-0}" = 1 ]; then
 fi
 if [ "${SUSP_CI_SANITIZE:-0}" = 1 ]; then
   start=$(date +%s)
-  BUILD_DIR=build-asan BUILD_TYPE=Debug bash scripts/build.sh -DSUSP_WERROR=ON -DSUSP_SANITIZE=ON \
-    -DSUSP_BENCHMARKS=OFF
+  BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo bash scripts/build.sh -DSUSP_WERROR=ON \
+    -DSUSP_SANITIZE=ON -DSUSP_WITH_TRILINOS=OFF -DSUSP_BENCHMARKS=OFF
   ctest --test-dir build-asan --output-on-failure -j 2 "$@"
   echo "run-tests: ASan + UBSan build and suite took $(($(date +%s) - start)) s"
 fi
