@@ -174,6 +174,206 @@ int susp_shape_ellipsoid(susp_ctx *ctx, double a, double b, double c, susp_shape
   return SUSP_OK;
 }
 
+/* ---- bodies of revolution about z (capsule, torus) ------------------------------------------
+ * The surface is a meridian profile (rho(t), z(t)), t the arc length in [0, length], turned about
+ * the z axis. Sampling: nr rings at the midpoints t_j of equal arc-length bands, each ring k_j >= 3
+ * points equally spaced in azimuth (offset by the golden angle from ring to ring), k_j about
+ * proportional to rho(t_j) so the points are quasi-uniform, adjusted so that sum k_j = n. Every
+ * point of ring j carries the band's exact area 2 pi int rho dt over k_j: the weights sum to the
+ * area to round-off, each ring integrates the azimuthal modes |m| < k_j exactly (so int n dA = 0
+ * and int x n^T dA = V I in x and y to round-off), and the bands integrate in t to O(dt^2). */
+typedef struct meridian {
+  double rho, z, nrho, nz; /* position and outward unit normal in the meridian plane */
+} meridian;
+typedef meridian (*profile_fn)(const susp_shape *s, double t);
+typedef double (*band_fn)(const susp_shape *s, double t0, double t1); /* int_t0^t1 rho dt */
+
+/* Bands: the profile's smooth pieces [brk[p], brk[p+1]] (npieces of them) are each cut into
+ * equal bands, so that no band straddles a kink of the profile (a band across the cap-cylinder
+ * seam would make the midpoint rule first order). */
+enum { REV_MAX_PIECES = 4 };
+static int revolution_sample(const susp_shape *s, const double *brk, int npieces, profile_fn f,
+                             band_fn band, int n, double *pts, double *nrm, double *w) {
+  susp_ctx *ctx = s->ctx;
+  SUSP_CHECK(ctx, n >= 3 * npieces, SUSP_ERR_INPUT,
+             "a %s's surface sampling needs at least %d points (%d asked for)", s->ops->name,
+             3 * npieces, n);
+  const double area = s->ops->area(s), golden = M_PI * (3.0 - sqrt(5.0));
+  const double spacing = sqrt(area / n); /* target point spacing */
+  int nb[REV_MAX_PIECES], nr = 0;
+  for (int p = 0; p < npieces; p++) {
+    const double len = brk[p + 1] - brk[p];
+    nb[p] = len > 0.0 ? (int)fmax(1.0, (double)lround(len / spacing)) : 0;
+    nr += nb[p];
+  }
+  while (nr > n / 3) { /* few points: fewer bands (at least one per non-empty piece) */
+    int big = 0;
+    for (int p = 1; p < npieces; p++)
+      if (nb[p] > nb[big]) big = p;
+    SUSP_CHECK(ctx, nb[big] > 1, SUSP_ERR_INPUT, "a %s needs more than %d surface points",
+               s->ops->name, n);
+    nb[big]--;
+    nr--;
+  }
+  double *t0 = NULL, *t1 = NULL;
+  int *k = NULL, rc = susp_calloc(ctx, (size_t)nr, sizeof(int), &k);
+  if (!rc) rc = susp_calloc(ctx, (size_t)nr, sizeof(double), &t0);
+  if (!rc) rc = susp_calloc(ctx, (size_t)nr, sizeof(double), &t1);
+  int j = 0, total = 0;
+  for (int p = 0; p < npieces && !rc; p++)
+    for (int b = 0; b < nb[p]; b++, j++) {
+      const double dt = (brk[p + 1] - brk[p]) / nb[p];
+      t0[j] = brk[p] + b * dt;
+      t1[j] = t0[j] + dt;
+      k[j] = (int)lround(2.0 * M_PI * f(s, 0.5 * (t0[j] + t1[j])).rho / spacing);
+      if (k[j] < 3) k[j] = 3;
+      total += k[j];
+    }
+  while (!rc && total != n) { /* one point at a time where the azimuthal gap is widest/narrowest */
+    int best = -1;
+    double score = 0.0;
+    for (int i = 0; i < nr; i++) {
+      const double gap = f(s, 0.5 * (t0[i] + t1[i])).rho / k[i];
+      if (total < n ? (best < 0 || gap > score) : (k[i] > 3 && (best < 0 || gap < score)))
+        best = i, score = gap;
+    }
+    k[best] += total < n ? 1 : -1;
+    total += total < n ? 1 : -1;
+  }
+  for (int i = 0, q = 0; i < nr && !rc; i++) {
+    const meridian m = f(s, 0.5 * (t0[i] + t1[i]));
+    const double wi = 2.0 * M_PI * band(s, t0[i], t1[i]) / k[i];
+    for (int c = 0; c < k[i]; c++, q++) {
+      const double phi = golden * i + 2.0 * M_PI * c / k[i], cs = cos(phi), sn = sin(phi);
+      pts[3 * q] = m.rho * cs, pts[3 * q + 1] = m.rho * sn, pts[3 * q + 2] = m.z;
+      nrm[3 * q] = m.nrho * cs, nrm[3 * q + 1] = m.nrho * sn, nrm[3 * q + 2] = m.nz;
+      w[q] = wi;
+    }
+  }
+  susp_free(&k);
+  susp_free(&t0);
+  susp_free(&t1);
+  return rc;
+}
+
+/* ---- capsule (rod) ------------------------------------------------------------------------ */
+
+/* The segment from (0, 0, -l/2) to (0, 0, l/2) swept by a ball of radius r: the signed distance
+ * is exact, |x - closest point of the segment| - r. param = {r, l}. */
+static double capsule_signed_distance(const susp_shape *s, const double x[3]) {
+  const double r = s->param[0], hl = 0.5 * s->param[1];
+  const double zc = fmax(-hl, fmin(hl, x[2]));
+  return sqrt(x[0] * x[0] + x[1] * x[1] + (x[2] - zc) * (x[2] - zc)) - r;
+}
+
+/* Meridian from the south pole: the bottom cap (t < pi r / 2, polar angle t / r), the cylinder
+ * (length l), the top cap. */
+static meridian capsule_profile(const susp_shape *s, double t) {
+  const double r = s->param[0], l = s->param[1], t1 = 0.5 * M_PI * r, t2 = t1 + l;
+  meridian m;
+  if (t < t1) {
+    const double th = t / r;
+    m = (meridian){r * sin(th), -0.5 * l - r * cos(th), sin(th), -cos(th)};
+  } else if (t <= t2) {
+    m = (meridian){r, -0.5 * l + (t - t1), 1.0, 0.0};
+  } else {
+    const double al = (t - t2) / r;
+    m = (meridian){r * cos(al), 0.5 * l + r * sin(al), cos(al), sin(al)};
+  }
+  return m;
+}
+
+/* int rho dt over [t0, t1], piece by piece: r^2 (cos - cos) on the bottom cap, r dt on the
+ * cylinder, r^2 (sin - sin) on the top cap. */
+static double capsule_band(const susp_shape *s, double t0, double t1) {
+  const double r = s->param[0], l = s->param[1], b1 = 0.5 * M_PI * r, b2 = b1 + l;
+  double sum = 0.0, a, b;
+  if ((a = t0) < (b = fmin(t1, b1))) sum += r * r * (cos(a / r) - cos(b / r));
+  if ((a = fmax(t0, b1)) < (b = fmin(t1, b2))) sum += r * (b - a);
+  if ((a = fmax(t0, b2)) < (b = t1)) sum += r * r * (sin((b - b2) / r) - sin((a - b2) / r));
+  return sum;
+}
+
+static int capsule_sample(const susp_shape *s, int n, double *pts, double *nrm, double *w) {
+  const double r = s->param[0], l = s->param[1];
+  const double brk[4] = {0.0, 0.5 * M_PI * r, 0.5 * M_PI * r + l, M_PI * r + l};
+  return revolution_sample(s, brk, 3, capsule_profile, capsule_band, n, pts, nrm, w);
+}
+
+static double capsule_volume(const susp_shape *s) {
+  const double r = s->param[0], l = s->param[1];
+  return M_PI * r * r * l + 4.0 / 3.0 * M_PI * r * r * r;
+}
+static double capsule_area(const susp_shape *s) {
+  const double r = s->param[0], l = s->param[1];
+  return 2.0 * M_PI * r * l + 4.0 * M_PI * r * r;
+}
+static double capsule_bounding_radius(const susp_shape *s) {
+  return s->param[0] + 0.5 * s->param[1];
+}
+
+static const susp_shape_ops capsule_ops = {"capsule",      capsule_signed_distance,
+                                           capsule_sample, capsule_volume,
+                                           capsule_area,   capsule_bounding_radius};
+
+int susp_shape_capsule(susp_ctx *ctx, double r, double l, susp_shape *shape) {
+  SUSP_CHECK(ctx, r > 0.0 && l >= 0.0 && isfinite(r) && isfinite(l), SUSP_ERR_INPUT,
+             "capsule radius %g must be positive and its length %g non-negative", r, l);
+  shape_zero(ctx, &capsule_ops, shape);
+  shape->param[0] = r;
+  shape->param[1] = l;
+  return SUSP_OK;
+}
+
+/* ---- torus -------------------------------------------------------------------------------- */
+
+/* Ring torus about the z axis, centre-line radius R, tube radius r < R: the signed distance is
+ * exact, sqrt((rho - R)^2 + z^2) - r with rho = sqrt(x^2 + y^2). param = {R, r}. */
+static double torus_signed_distance(const susp_shape *s, const double x[3]) {
+  const double R = s->param[0], r = s->param[1];
+  const double q = sqrt(x[0] * x[0] + x[1] * x[1]) - R;
+  return sqrt(q * q + x[2] * x[2]) - r;
+}
+
+/* Meridian: the tube's circle, angle t / r from the outer equator. */
+static meridian torus_profile(const susp_shape *s, double t) {
+  const double R = s->param[0], r = s->param[1], th = t / r;
+  return (meridian){R + r * cos(th), r * sin(th), cos(th), sin(th)};
+}
+static double torus_band(const susp_shape *s, double t0, double t1) {
+  const double R = s->param[0], r = s->param[1];
+  return R * (t1 - t0) + r * r * (sin(t1 / r) - sin(t0 / r));
+}
+
+static int torus_sample(const susp_shape *s, int n, double *pts, double *nrm, double *w) {
+  const double brk[2] = {0.0, 2.0 * M_PI * s->param[1]};
+  return revolution_sample(s, brk, 1, torus_profile, torus_band, n, pts, nrm, w);
+}
+
+static double torus_volume(const susp_shape *s) {
+  return 2.0 * M_PI * M_PI * s->param[0] * s->param[1] * s->param[1];
+}
+static double torus_area(const susp_shape *s) {
+  return 4.0 * M_PI * M_PI * s->param[0] * s->param[1];
+}
+static double torus_bounding_radius(const susp_shape *s) {
+  return s->param[0] + s->param[1];
+}
+
+static const susp_shape_ops torus_ops = {
+    "torus", torus_signed_distance, torus_sample, torus_volume, torus_area, torus_bounding_radius};
+
+int susp_shape_torus(susp_ctx *ctx, double R, double r, susp_shape *shape) {
+  SUSP_CHECK(ctx, r > 0.0 && R > r && isfinite(R), SUSP_ERR_INPUT,
+             "torus radii: the tube radius %g must be positive and below the centre-line radius "
+             "%g (a ring torus)",
+             r, R);
+  shape_zero(ctx, &torus_ops, shape);
+  shape->param[0] = R;
+  shape->param[1] = r;
+  return SUSP_OK;
+}
+
 /* ---- user point set ---------------------------------------------------------------------- */
 
 static double points_signed_distance(const susp_shape *s, const double x[3]) {

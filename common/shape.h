@@ -1,7 +1,7 @@
 /* Shapes of rigid particles: an interface (signed distance, surface sampling with normals and
- * area weights, volume) implemented by spheres, ellipsoids, a user surface point set (normals
- * and weights given) and a user signed distance function. Coordinates are in the body frame
- * (centre at the origin); callers rotate and shift. */
+ * area weights, volume) implemented by spheres, ellipsoids, capsules, tori, a user surface point
+ * set (normals and weights given) and a user signed distance function. Coordinates are in the body
+ * frame (centre at the origin); callers rotate and shift. */
 #ifndef SUSP_SHAPE_H
 #define SUSP_SHAPE_H
 
@@ -28,8 +28,8 @@ typedef double (*susp_sdf_fn)(const double x[3], void *user);
 struct susp_shape {
   const susp_shape_ops *ops;
   susp_ctx *ctx;
-  double param[4]; /* sphere: radius; ellipsoid: semi-axes a, b, c; point set / sdf: bounding
-                    * radius in param[3] */
+  double param[4]; /* sphere: radius; ellipsoid: semi-axes a, b, c; capsule: r, l; torus: R, r;
+                    * point set / sdf: bounding radius in param[3] */
   /* point set (borrowed, caller keeps them alive): npts points [npts][3], outward unit
    * normals [npts][3], area weights [npts] */
   int npts;
@@ -46,6 +46,13 @@ int susp_shape_sphere(susp_ctx *ctx, double a, susp_shape *shape);
  * Fibonacci points mapped by diag(a, b, c), each weight the exact area element of the map,
  * (4 pi / n) abc |diag(1/a, 1/b, 1/c) u|. */
 int susp_shape_ellipsoid(susp_ctx *ctx, double a, double b, double c, susp_shape *shape);
+/* A capsule (rod, spherocylinder): the segment from (0, 0, -l/2) to (0, 0, l/2) swept by a ball
+ * of radius r (l = 0: a sphere). Signed distance exact; surface: rings of points along the
+ * meridian with exact band-area weights (common/shape.c, revolution_sample). */
+int susp_shape_capsule(susp_ctx *ctx, double r, double l, susp_shape *shape);
+/* A ring torus about the z axis: centre-line radius R, tube radius r < R. Signed distance exact;
+ * surface: rings along the tube's circle, as the capsule's. */
+int susp_shape_torus(susp_ctx *ctx, double R, double r, susp_shape *shape);
 /* A body given by its surface point set (arrays borrowed): sample_surface returns exactly these
  * n points (any other n is an input error); signed distance: |x - q| to the nearest point q,
  * negative when (x - q) . n_q < 0 (accurate to the point spacing near the surface); volume by
