@@ -44,4 +44,8 @@ if(SUSP_BENCHMARKS)
   add_executable(bench_resistance lubrication/bench/bench_resistance.c)
   target_compile_options(bench_resistance PRIVATE ${SUSP_WARNINGS})
   target_link_libraries(bench_resistance PRIVATE susp_fcm)
+  # scripts/accuracy_fcm_lubrication.py and scripts/bench_fcm_periodic run it
+  add_executable(study_lubrication lubrication/bench/study_lubrication.c)
+  target_compile_options(study_lubrication PRIVATE ${SUSP_WARNINGS})
+  target_link_libraries(study_lubrication PRIVATE susp_fcm PkgConfig::LAPACKE)
 endif()
