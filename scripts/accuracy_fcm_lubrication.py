@@ -15,8 +15,9 @@ series terms, lubrication_tol 1e-6, stresslet_tol 1e-6, 3 points per radius):
          against the finest run (5 points per radius, tolerances 1e-10, 800 nodes).
   chain  GMRES iterations against the gap (both gaps 1e-1..1e-5).
   phi    random packings of 100 spheres (common/packing.c, min gap 1e-3) at phi = 0.1..0.5:
-         iterations, pairs, seconds against the same solve without lubrication; and at
-         phi = 0.4 with minimum gaps 1e-2, 1e-3, 1e-4.
+         iterations, pairs, seconds against the same solve without lubrication (both without
+         the stresslet warm start: one cold solve each); and at phi = 0.4 with minimum gaps
+         1e-2, 1e-3, 1e-4.
 
 usage: /usr/bin/python3 scripts/accuracy_fcm_lubrication.py [--replot] [--json FILE]
                                                               [--only pair,three,chain,phi]
@@ -40,7 +41,7 @@ FIG = os.path.join(ROOT, "docs", "figures")
 # (label, option key, values, default value)
 SWEEPS = [
     ("cut-off xi_c", "fcm.lubrication_cutoff", ["0.2", "0.4", "0.8", "1.2"], "0.8"),
-    ("table nodes", "fcm.lubrication_table_nodes", ["50", "100", "200", "400", "800"], "400"),
+    ("table nodes", "fcm.lubrication_table_nodes", ["50", "100", "400", "800"], "400"),
     ("series terms", "fcm.lubrication_series_terms", ["30", "60", "100", "200"], "200"),
     ("GMRES tol", "fcm.lubrication_tol", ["1e-2", "1e-4", "1e-6", "1e-8"], "1e-6"),
     ("stresslet tol", "fcm.stresslet_tol", ["1e-2", "1e-4", "1e-6", "1e-8"], "1e-6"),
@@ -56,14 +57,20 @@ def study(*args):
     return [json.loads(l) for l in out.splitlines() if l.startswith("{")]
 
 
+def default_tag(kind, key, v, dflt):
+    """The all-defaults run stands for every sweep's default value (one run)."""
+    return f"{kind} {SWEEPS[0][1]}={SWEEPS[0][3]}" if v == dflt else f"{kind} {key}={v}"
+
+
 def run_pair(res):
-    for label, key, values, _ in SWEEPS:
+    for label, key, values, dflt in SWEEPS:
         for v in values:
-            tag = f"pair {key}={v}"
+            tag = default_tag("pair", key, v, dflt)
             if tag in res:
                 continue
-            lams = "1,0.5" if key == "fcm.lubrication_cutoff" and float(v) <= 1.2 else "1"
-            res[tag] = study("pair", f"lambdas={lams}", f"{key}={v}")
+            k, w = (SWEEPS[0][1], SWEEPS[0][3]) if v == dflt else (key, v)
+            lams = "1,0.5" if k == "fcm.lubrication_cutoff" and float(w) <= 1.2 else "1"
+            res[tag] = study("pair", f"lambdas={lams}", f"{k}={w}")
             print(tag, "done", file=sys.stderr, flush=True)
             save(res)
 
@@ -71,11 +78,12 @@ def run_pair(res):
 def run_three(res):
     if "three ref" not in res:
         res["three ref"] = study("three", "repeats=1", *REF3)
-    for label, key, values, _ in SWEEPS:
+    for label, key, values, dflt in SWEEPS:
         for v in values:
-            tag = f"three {key}={v}"
+            tag = default_tag("three", key, v, dflt)
             if tag not in res:
-                res[tag] = study("three", "repeats=3", f"{key}={v}")
+                k, w = (SWEEPS[0][1], SWEEPS[0][3]) if v == dflt else (key, v)
+                res[tag] = study("three", "repeats=3", f"{k}={w}")
                 print(tag, "done", file=sys.stderr, flush=True)
                 save(res)
 
@@ -86,13 +94,15 @@ def run_chain_phi(res):
     for phi in ("0.1", "0.2", "0.3", "0.4", "0.5"):
         tag = f"phi {phi}"
         if tag not in res:
-            res[tag] = study("packing", "n=100", f"phi={phi}", "min_gap=1e-3", "compare=1")
+            res[tag] = study("packing", "n=100", f"phi={phi}", "min_gap=1e-3", "compare=1",
+                             "fcm.stresslet_warm_start=false")
             print(tag, "done", file=sys.stderr, flush=True)
             save(res)
     for g in ("1e-2", "1e-4"):
         tag = f"gap {g}"
         if tag not in res:
-            res[tag] = study("packing", "n=100", "phi=0.4", f"min_gap={g}", "compare=1")
+            res[tag] = study("packing", "n=100", "phi=0.4", f"min_gap={g}", "compare=1",
+                             "fcm.stresslet_warm_start=false")
             save(res)
 
 
@@ -104,8 +114,15 @@ def save(res):
         json.dump(res, f, indent=1)
 
 
+def lookup(res, kind, key, v):
+    for label, k, values, dflt in SWEEPS:
+        if k == key:
+            return res.get(default_tag(kind, key, v, dflt))
+    return None
+
+
 def pair_rows(res, key, v):
-    rows = res.get(f"pair {key}={v}", [])
+    rows = lookup(res, "pair", key, v) or []
     out = {}
     for r in rows:
         k = (r["lambda"], r["mode"])
@@ -118,7 +135,7 @@ def pair_rows(res, key, v):
 
 def three_err(res, key, v):
     ref = res["three ref"][0]
-    r = res[f"three {key}={v}"][0]
+    r = lookup(res, "three", key, v)[0]
     Vr, Wr = np.array(ref["V"]), np.array(ref["W"])
     eV = np.abs(np.array(r["V"]) - Vr).max() / np.abs(Vr).max()
     eW = np.abs(np.array(r["W"]) - Wr).max() / np.abs(Wr).max()
@@ -162,7 +179,7 @@ def tables(res):
     print("|---|---|---|---|---|---|---|")
     for label, key, values, dflt in SWEEPS:
         for v in values:
-            if f"three {key}={v}" not in res:
+            if not lookup(res, "three", key, v):
                 continue
             eV, eW, r = three_err(res, key, v)
             mark = " (default)" if v == dflt else ""
@@ -223,7 +240,7 @@ def plots(res):
         for i, (label, key, values, dflt) in enumerate(SWEEPS):
             xs, ys, vs = [], [], []
             for v in values:
-                if f"three {key}={v}" in res:
+                if lookup(res, "three", key, v):
                     eV, eW, r = three_err(res, key, v)
                     xs.append(r["solve_s"])
                     ys.append(max(eV, eW, 1e-16))
