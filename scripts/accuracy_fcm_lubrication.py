@@ -14,13 +14,15 @@ series terms, lubrication_tol 1e-6, stresslet_tol 1e-6, 3 points per radius):
   three  three spheres in a bent chain (gaps 1e-2, 1e-3), random forces and torques: V, Omega
          against the finest run (5 points per radius, tolerances 1e-10, 800 nodes).
   chain  GMRES iterations against the gap (both gaps 1e-1..1e-5).
+  shear  two free spheres (lambda = 1) in simple shear, gaps 1e-3..4: Batchelor & Green's A, B
+         from the FCM solve and the exact functions, boxes 12^3, 16^3, 24^3.
   phi    random packings of 100 spheres (common/packing.c, min gap 1e-3) at phi = 0.1..0.5:
          iterations, pairs, seconds against the same solve without lubrication (both without
          the stresslet warm start: one cold solve each); and at phi = 0.4 with minimum gaps
          1e-2, 1e-3, 1e-4.
 
 usage: /usr/bin/python3 scripts/accuracy_fcm_lubrication.py [--replot] [--json FILE]
-                                                              [--only pair,three,chain,phi]
+                                                              [--only pair,three,chain,phi,shear]
 Run niced on a shared machine; about 10-20 min in all on one loaded core.
 """
 import json
@@ -62,11 +64,17 @@ def default_tag(kind, key, v, dflt):
     return f"{kind} {SWEEPS[0][1]}={SWEEPS[0][3]}" if v == dflt else f"{kind} {key}={v}"
 
 
+# ACC_QUICK=1: the pair sweep without these (each pair run is ~2-3 min on the loaded machine)
+QUICK_SKIP = {("fcm.lubrication_table_nodes", "100"), ("fcm.lubrication_series_terms", "100"),
+              ("fcm.lubrication_tol", "1e-8"), ("fcm.stresslet_tol", "1e-8")}
+
+
 def run_pair(res):
+    quick = os.environ.get("ACC_QUICK") == "1"
     for label, key, values, dflt in SWEEPS:
         for v in values:
             tag = default_tag("pair", key, v, dflt)
-            if tag in res:
+            if tag in res or (quick and (key, v) in QUICK_SKIP):
                 continue
             k, w = (SWEEPS[0][1], SWEEPS[0][3]) if v == dflt else (key, v)
             lams = "1,0.5" if k == "fcm.lubrication_cutoff" and float(w) <= 1.2 else "1"
@@ -103,6 +111,17 @@ def run_chain_phi(res):
         if tag not in res:
             res[tag] = study("packing", "n=100", "phi=0.4", f"min_gap={g}", "compare=1",
                              "fcm.stresslet_warm_start=false")
+            save(res)
+
+
+def run_shear(res):
+    # box sizes for the periodic-image scaling; 60 series terms in the backend and 100 in the
+    # reference keep each run to ~1 min (the A, B errors change by < 2e-4 relative at 200)
+    for L in ("12", "16", "24"):
+        tag = f"shear {L}"
+        if tag not in res:
+            res[tag] = study("shear", "lambdas=1", f"box={L}",
+                             "fcm.lubrication_series_terms=60", "ref_terms=100")
             save(res)
 
 
@@ -209,6 +228,26 @@ def tables(res):
     print()
 
 
+def shear_tables(res):
+    if "shear 12" not in res:
+        return
+    print("### Two free spheres in shear (lambda = 1): Batchelor & Green's A and B, FCM against "
+          "exact, three box sizes\n")
+    print("| xi | r | 1 - A exact | B exact | err 1 - A, L = 12 | 16 | 24 | err B, L = 12 | 16 | "
+          "24 | GMRES |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    rows = {L: {round(r["xi"], 6): r for r in res.get(f"shear {L}", [])} for L in (12, 16, 24)}
+    for xi in sorted(rows[12]):
+        r0 = rows[12][xi]
+        e = lambda L, q: (abs(rows[L][xi][q + "_fcm"] - rows[L][xi][q + "_exact"]) /
+                          abs((1 - rows[L][xi][q + "_exact"]) if q == "A" else
+                              rows[L][xi][q + "_exact"])) if xi in rows[L] else float("nan")
+        print(f"| {xi:g} | {r0['r']:.4f} | {1 - r0['A_exact']:.4e} | {r0['B_exact']:.4e} | " +
+              " | ".join(f"{e(L, 'A'):.1e}" for L in (12, 16, 24)) + " | " +
+              " | ".join(f"{e(L, 'B'):.1e}" for L in (12, 16, 24)) + f" | {r0['gmres']} |")
+    print()
+
+
 def plots(res):
     os.makedirs(FIG, exist_ok=True)
     fig, axs = plt.subplots(1, 3, figsize=(15, 4.5))
@@ -258,6 +297,27 @@ def plots(res):
         fig.savefig(os.path.join(FIG, "lubrication_three_error_time.png"), dpi=110)
         plt.close(fig)
 
+    if "shear 24" in res:
+        fig, ax = plt.subplots(figsize=(6.5, 4.5))
+        rr = res["shear 24"]
+        xi = np.array([r["xi"] for r in rr])
+        ax.loglog(xi, [1 - r["A_exact"] for r in rr], "k-", label="1 - A exact")
+        ax.loglog(xi, [1 - r["A_fcm"] for r in rr], "ko", mfc="none", label="1 - A FCM (L = 24)")
+        ax.loglog(xi, [r["B_exact"] for r in rr], "b-", label="B exact")
+        ax.loglog(xi, [r["B_fcm"] for r in rr], "bs", mfc="none", label="B FCM (L = 24)")
+        x = np.logspace(-3, 0.7, 50)
+        r = 2 + x
+        ax.loglog(x[x < 0.2], 4.077 * x[x < 0.2], "k:", label="B&G near field 4.077 xi")
+        ax.loglog(x, 16 / (3 * r**5) + 10 / (3 * r**8), "b--", label="B&G far field B")
+        ax.axvline(0.8, color="grey", lw=0.8)
+        ax.set_xlabel("gap xi = r/a - 2 (cut-off 0.8: grey)")
+        ax.set_title("free pair in simple shear, lambda = 1")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(os.path.join(FIG, "lubrication_shear_AB.png"), dpi=110)
+        plt.close(fig)
+
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
     if "chain" in res:
         g = [r["gap"] for r in res["chain"]]
@@ -291,7 +351,7 @@ def main():
     replot = "--replot" in args
     if "--json" in args:
         JSON = args[args.index("--json") + 1]
-    only = ["pair", "three", "chain", "phi"]
+    only = ["pair", "three", "chain", "phi", "shear"]
     if "--only" in args:
         only = args[args.index("--only") + 1].split(",")
     res = {}
@@ -305,8 +365,11 @@ def main():
             run_three(res)
         if "pair" in only:
             run_pair(res)
+        if "shear" in only:
+            run_shear(res)
         save(res)
     tables(res)
+    shear_tables(res)
     plots(res)
 
 
