@@ -47,3 +47,11 @@ if(TARGET susp_gmls AND SUSP_BENCHMARKS)
   # LAPACKE: the bare QR of the local problems, timed beside the stencils
   target_link_libraries(bench_gmls PRIVATE susp_gmls PkgConfig::LAPACKE ${LAPACK_LIBRARIES})
 endif()
+
+# The Stokes benchmark (scripts/bench_gmls_stokes runs it): phase times, iterations, peak RSS and
+# one matrix-vector product of the assembled operator, as JSON.
+if(TARGET susp_gmls AND SUSP_BENCHMARKS)
+  add_executable(bench_gmls_stokes ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_gmls_stokes.c)
+  target_compile_options(bench_gmls_stokes PRIVATE ${SUSP_WARNINGS})
+  target_link_libraries(bench_gmls_stokes PRIVATE susp_gmls)
+endif()

@@ -8,6 +8,8 @@
 
 #include <stdlib.h>
 
+#include "gmls_stokes_bodies.h"
+
 typedef struct out {
   gmls_body_result r;
   long long nnz;
@@ -81,9 +83,67 @@ static void test_ranks_agree(void **state) {
   susp_ctx_destroy(&world);
 }
 
+/* Force- and torque-free sphere in shear with the iterative solver (issue 11 "Force-free and
+ * torque-free bodies"): walled box [-1/2, 1/2]^3 carrying u = (0, 0, y), free sphere a = 0.25 at
+ * the centre with no load, N = 8, m = 2. The Krylov tolerance is set to 1e-10 (relative
+ * residual of GMRES(100) + ILUT; on 2 ranks ILUT is local to each rank's rows, so the iterates
+ * differ from one rank's). Asserted on 1 and 2 ranks:
+ *  - the net force and torque of the body on the fluid (minus the traction quadrature of the free
+ *    body rows) vanish to the solver tolerance: |F_h| < 1e-7 x 6 pi mu a |u_wall| and |T_h| <
+ *    1e-7 x 8 pi mu a^3 gamma (the scales of the Stokes drag at the wall speed 1/2 and the rotation
+ *    torque; measured in docs/gmls_stokes_validation.md);
+ *  - V, Omega equal the direct (UMFPACK) solve of the same system, itself the same on 1 and 2
+ *    ranks to 1e-10 (test_ranks_agree), to 1e-7: so 1 vs 2 ranks with the iterative solver agree
+ *    to 2e-7 (a relative residual 1e-10 times the conditioning of the body unknowns). */
+static void test_free_body_iterative(void **state) {
+  (void)state;
+#ifdef SUSP_HAVE_TRILINOS
+  susp_ctx *ctx = susp_test_ctx();
+  susp_tri_env *env = NULL;
+  assert_int_equal(susp_tri_env_create(ctx, &env), 0);
+  susp_shape sph;
+  const double a = 0.25;
+  assert_int_equal(susp_shape_sphere(ctx, a, &sph), 0);
+  tsb_case c;
+  tsb_case_init(&c, 1.0, 1.0 / 8, 2);
+  c.grad_u[7] = 1.0;
+  tsb_add(&c, &sph, 0.0, 0.0, 0.0, 0);
+  tsb_result rd, ri;
+  assert_int_equal(tsb_run(ctx, &c, NULL, &rd), 0);
+  c.iterative = 1;
+  c.tol = 1e-10;
+  assert_int_equal(tsb_run(ctx, &c, env, &ri), 0);
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const gmls_body_result *d = &rd.res[0], *it = &ri.res[0];
+  double dv = 0, df = 0, dt = 0;
+  for (int k = 0; k < 3; k++) {
+    dv = fmax(dv, fmax(fabs(d->v[k] - it->v[k]), fabs(d->w[k] - it->w[k])));
+    df = fmax(df, fabs(it->f[k]));
+    dt = fmax(dt, fabs(it->t[k]));
+  }
+  const double fs = 6.0 * M_PI * a * 0.5, ts = 8.0 * M_PI * a * a * a;
+  printf("np %d: GMRES %d iterations, residual %.2e; Omega_x %.10f (direct %.10f), max |iterative "
+         "- direct| %.2e; |F_h| / (6 pi a 0.5) = %.2e, |T_h| / (8 pi a^3) = %.2e; wall force "
+         "(%.3e, %.3e, %.3e)\n",
+         size, ri.info.stats.iterations, ri.info.stats.residual, it->w[0], d->w[0], dv, df / fs,
+         dt / ts, ri.info.wall_force[0], ri.info.wall_force[1], ri.info.wall_force[2]);
+  assert_int_equal(ri.info.stats.reason, SUSP_SOLVER_CONVERGED);
+  assert_true(ri.info.stats.residual < 1e-9);
+  assert_true(df < 1e-7 * fs);
+  assert_true(dt < 1e-7 * ts);
+  assert_true(dv < 1e-7);
+  susp_tri_env_destroy(&env);
+  susp_ctx_destroy(&ctx);
+#else
+  skip();
+#endif
+}
+
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_ranks_agree),
+      cmocka_unit_test(test_free_body_iterative),
   };
   return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
 }

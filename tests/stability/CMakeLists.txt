@@ -49,3 +49,9 @@ foreach(c ${cases_run})
   set_tests_properties(slow.case_${c} PROPERTIES LABELS "slow;stability" TIMEOUT 1200
                        ENVIRONMENT "${SUSP_TEST_ENV}")
 endforeach()
+
+# GMLS hard case from the command line: two spheres 0.1 a apart and one 0.05 a from a wall at a
+# coarse spacing, iterative solve (issue 11; docs/gmls_stokes_validation.md).
+if(TARGET susp_gmls AND TARGET susp_trilinos_bridge)
+  susp_stability_test(gmls_stokes_near_contact_cli ${S}/gmls_near_contact.sh ${SUSP_EXE})
+endif()

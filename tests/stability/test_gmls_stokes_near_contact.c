@@ -1,0 +1,131 @@
+/* GMLS Stokes hard cases at coarse spacing (label stability; issue 11 "Hard cases";
+ * docs/gmls_stokes_validation.md): a sphere 0.05 a from a wall, and two spheres 0.1 a apart,
+ * both with the iterative solver of the CLI (gmls.stokes_solver = iterative: Belos GMRES(100) +
+ * Ifpack2 ILUT, relative residual 1e-8) and with the direct one.
+ * The contract checked: either the run completes with every local fit accepted (the largest
+ * condition estimate below the 1e12 limit that gmls_params_default sets; gmls.max_condition does
+ * not reach the Stokes stencils, see the doc), the Krylov solve converged (reason CONVERGED,
+ * residual below the tolerance) or reported why, and no NaN/Inf in u, p or the body results; or
+ * it stops with SUSP_ERR_INPUT (exit 2 through the CLI) and a message that names the stencil
+ * target and its coordinates. Direction only (not accuracy: the gap is a fraction of h and the
+ * solution is not resolved there): each body moves along its load, the sphere at the wall slower
+ * than the unbounded Stokes value 1 / (6 pi mu a) (a wall only slows it; measured 0.79, the exact
+ * value at this gap is ~0.05); the pair's speed is printed, not bounded (it exceeds the isolated
+ * spheres' speed, see pair_case). Set-up: unit box [-1/2, 1/2]^3, walls on all faces, m = 2, h =
+ * 1/8 (gap 0.05 a = 0.1 h for the wall case, 0.1 a = 0.16 h for the pair: no fluid point lies in
+ * either gap, it is removed within 0.5 h of a surface). */
+#include "gmls_stokes_bodies.h"
+#include "susp_test.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static void check_outcome(const char *what, const tsb_case *c, const tsb_result *r) {
+  tsb_print(what, c, r);
+  if (r->rc) { /* the documented failure: bad input found before the solve, naming the target */
+    assert_int_equal(r->rc, SUSP_ERR_INPUT);
+    assert_non_null(strstr(r->msg, "target"));
+    assert_non_null(strstr(r->msg, "x = "));
+    return;
+  }
+  assert_true(r->nonfinite == 0);
+  assert_true(r->info.max_cond > 0.0 && r->info.max_cond < 1e12);
+  if (c->iterative) {
+    assert_int_equal(r->info.stats.reason, SUSP_SOLVER_CONVERGED);
+    assert_true(r->info.stats.iterations > 0);
+  }
+  /* the true relative residual (computed by the solver interface) at the Krylov tolerance (1e-8)
+   * with a factor 10 for the difference between the preconditioned and the true residual */
+  assert_true(r->info.stats.residual < (c->iterative ? 1e-7 : 1e-10));
+}
+
+/* Sphere a = 0.25 with its surface 0.05 a from the wall y = -1/2, pushed towards it by
+ * F = 6 pi mu a (unit Stokes velocity in unbounded fluid). */
+static void wall_case(void *env, int iterative) {
+  susp_ctx *ctx = susp_test_ctx();
+  const double a = 0.25, gap = 0.05 * a;
+  susp_shape sph;
+  assert_int_equal(susp_shape_sphere(ctx, a, &sph), 0);
+  tsb_case c;
+  tsb_case_init(&c, 1.0, 1.0 / 8, 2);
+  c.iterative = iterative;
+  const int b = tsb_add(&c, &sph, 0.0, -0.5 + a + gap, 0.0, 0);
+  c.in[b].f[1] = -6.0 * M_PI * a;
+  tsb_result r;
+  tsb_run(ctx, &c, env, &r);
+  check_outcome(iterative ? "sphere 0.05 a from a wall, iterative" : "sphere 0.05 a from a wall",
+                &c, &r);
+  if (!r.rc) {
+    /* towards the wall, slower than in unbounded fluid (V_y = -1 there) */
+    assert_true(r.res[0].v[1] < 0.0 && r.res[0].v[1] > -1.0);
+    assert_true(fabs(r.res[0].v[0]) < fabs(r.res[0].v[1]));
+    assert_true(fabs(r.res[0].v[2]) < fabs(r.res[0].v[1]));
+  }
+  susp_ctx_destroy(&ctx);
+}
+
+/* Spheres a = 0.2 on the x axis, surfaces 0.1 a apart, pushed together by +-6 pi mu a. */
+static void pair_case(void *env, int iterative) {
+  susp_ctx *ctx = susp_test_ctx();
+  const double a = 0.2, gap = 0.1 * a, d = a + 0.5 * gap;
+  susp_shape sph;
+  assert_int_equal(susp_shape_sphere(ctx, a, &sph), 0);
+  tsb_case c;
+  tsb_case_init(&c, 1.0, 1.0 / 8, 2);
+  c.iterative = iterative;
+  tsb_add(&c, &sph, -d, 0.0, 0.0, 0);
+  tsb_add(&c, &sph, d, 0.0, 0.0, 0);
+  c.in[0].f[0] = 6.0 * M_PI * a;
+  c.in[1].f[0] = -6.0 * M_PI * a;
+  tsb_result r;
+  tsb_run(ctx, &c, env, &r);
+  check_outcome(iterative ? "two spheres 0.1 a apart, iterative" : "two spheres 0.1 a apart", &c,
+                &r);
+  if (!r.rc) {
+    /* along the loads. NOT asserted, because it fails: the approach speed V_0x - V_1x is 2.095
+     * here (measured), above the 2 of two isolated spheres, where the exact pair (X11A - X12A =
+     * 3.22 at xi = 0.1, unbounded) approaches at 0.62: with no fluid point in a gap of 0.16 h the
+     * lubrication film does not exist for the discretisation (docs/gmls_stokes_validation.md:
+     * the handover to FCM's lubrication) */
+    const double vrel = r.res[0].v[0] - r.res[1].v[0];
+    printf("  approach speed %.4f (isolated spheres 2, exact unbounded pair 0.62)\n", vrel);
+    assert_true(r.res[0].v[0] > 0.0 && r.res[1].v[0] < 0.0);
+  }
+  susp_ctx_destroy(&ctx);
+}
+
+static void test_near_wall_direct(void **state) {
+  (void)state;
+  wall_case(NULL, 0);
+}
+
+static void test_close_pair_direct(void **state) {
+  (void)state;
+  pair_case(NULL, 0);
+}
+
+/* One Trilinos environment per program (Kokkos initialises once): both iterative cases here. */
+static void test_iterative(void **state) {
+  (void)state;
+#ifdef SUSP_HAVE_TRILINOS
+  susp_ctx *ctx = susp_test_ctx();
+  susp_tri_env *env = NULL;
+  assert_int_equal(susp_tri_env_create(ctx, &env), 0);
+  wall_case(env, 1);
+  pair_case(env, 1);
+  susp_tri_env_destroy(&env);
+  susp_ctx_destroy(&ctx);
+#else
+  skip();
+#endif
+}
+
+int main(int argc, char **argv) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_near_wall_direct),
+      cmocka_unit_test(test_close_pair_direct),
+      cmocka_unit_test(test_iterative),
+  };
+  return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
+}
