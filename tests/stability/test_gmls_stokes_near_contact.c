@@ -85,11 +85,11 @@ static void pair_case(void *env, int iterative) {
   if (!r.rc) {
     /* along the loads. NOT asserted, because it fails: the approach speed V_0x - V_1x is 2.095
      * here (measured), above the 2 of two isolated spheres, where the exact pair (X11A - X12A =
-     * 3.22 at xi = 0.1, unbounded) approaches at 0.62: with no fluid point in a gap of 0.16 h the
-     * lubrication film does not exist for the discretisation (docs/gmls_stokes_validation.md:
-     * the handover to FCM's lubrication) */
+     * 7.413 at xi = 0.1, unbounded) approaches at 2 / 7.413 = 0.27: with no fluid point in a gap of
+     * 0.16 h the lubrication film does not exist for the discretisation
+     * (docs/gmls_stokes_validation.md: the handover to FCM's lubrication) */
     const double vrel = r.res[0].v[0] - r.res[1].v[0];
-    printf("  approach speed %.4f (isolated spheres 2, exact unbounded pair 0.62)\n", vrel);
+    printf("  approach speed %.4f (isolated spheres 2, exact unbounded pair 0.27)\n", vrel);
     assert_true(r.res[0].v[0] > 0.0 && r.res[1].v[0] < 0.0);
   }
   susp_ctx_destroy(&ctx);
