@@ -86,15 +86,16 @@ static void test_ranks_agree(void **state) {
 /* Force- and torque-free sphere in shear with the iterative solver (issue 11 "Force-free and
  * torque-free bodies"): walled box [-1/2, 1/2]^3 carrying u = (0, 0, y), free sphere a = 0.25 at
  * the centre with no load, N = 8, m = 2. The Krylov tolerance is set to 1e-10 (relative
- * residual of GMRES(100) + ILUT; on 2 ranks ILUT is local to each rank's rows, so the iterates
- * differ from one rank's). Asserted on 1 and 2 ranks:
+ * residual of GMRES(100) + ILUT; on 2 ranks ILUT is local to each rank's rows: 86 iterations
+ * against 20 on one rank). Asserted on 1 and 2 ranks, with the measured values (2026-12-17):
+ *  - the true relative residual below 1e-9 (4.5e-11 / 7.5e-11);
  *  - the net force and torque of the body on the fluid (minus the traction quadrature of the free
- *    body rows) vanish to the solver tolerance: |F_h| < 1e-7 x 6 pi mu a |u_wall| and |T_h| <
- *    1e-7 x 8 pi mu a^3 gamma (the scales of the Stokes drag at the wall speed 1/2 and the rotation
- *    torque; measured in docs/gmls_stokes_validation.md);
+ *    body rows) vanish to the solver tolerance: |F_h| < 1e-9 x 6 pi mu a |u_wall| (the Stokes drag
+ *    at the wall speed 1/2) and |T_h| < 1e-9 x 8 pi mu a^3 gamma (measured 6.5e-14 / 3.6e-14 and
+ *    1.5e-14 / 3.8e-15 of those scales);
  *  - V, Omega equal the direct (UMFPACK) solve of the same system, itself the same on 1 and 2
- *    ranks to 1e-10 (test_ranks_agree), to 1e-7: so 1 vs 2 ranks with the iterative solver agree
- *    to 2e-7 (a relative residual 1e-10 times the conditioning of the body unknowns). */
+ *    ranks to 1e-10 (test_ranks_agree), to 1e-9 (measured 4.1e-14 / 4.8e-14): so 1 vs 2 ranks
+ *    with the iterative solver agree to 2e-9 at this tolerance (measured 1e-13). */
 static void test_free_body_iterative(void **state) {
   (void)state;
 #ifdef SUSP_HAVE_TRILINOS
@@ -130,9 +131,9 @@ static void test_free_body_iterative(void **state) {
          dt / ts, ri.info.wall_force[0], ri.info.wall_force[1], ri.info.wall_force[2]);
   assert_int_equal(ri.info.stats.reason, SUSP_SOLVER_CONVERGED);
   assert_true(ri.info.stats.residual < 1e-9);
-  assert_true(df < 1e-7 * fs);
-  assert_true(dt < 1e-7 * ts);
-  assert_true(dv < 1e-7);
+  assert_true(df < 1e-9 * fs);
+  assert_true(dt < 1e-9 * ts);
+  assert_true(dv < 1e-9);
   susp_tri_env_destroy(&env);
   susp_ctx_destroy(&ctx);
 #else
