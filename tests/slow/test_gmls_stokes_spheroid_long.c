@@ -5,9 +5,13 @@
  * Confinement (walled box of side L): translation carries a net force, its box correction is
  * O(a/L) and K(L) is extrapolated linearly in a/L; the free spheroid in shear is force- and
  * torque-free, its disturbance a stresslet whose wall reflection changes the rotation by
- * O((a/L)^3): Omega(L) is extrapolated linearly in (a/L)^3.
+ * O((a/L)^3): Omega(L) is extrapolated linearly in (a/L)^3. Default: r = 2, a = 0.3, h = 1/10,
+ * L = 1, 1.4 (about 3 min here); the figures are printed, and what holds at these spacings is
+ * asserted (below): neither the drags nor the Jeffery rates at phi != 45 deg are converged
+ * (docs/gmls_stokes_validation.md), so they are not compared with a tolerance.
  * TS_H, TS_M, TS_A (semi-major axis), TS_L (comma list), TS_R (comma list), TS_PHI (comma list,
- * degrees), TS_KINDS (comma list of 0 along, 1 across, 2 shear) override the defaults. */
+ * degrees, shear), TS_TPHI (the same for the translations, default 0), TS_KINDS (comma list of 0
+ * along, 1 across, 2 shear) override the defaults. */
 #include <stdlib.h>
 
 #include "gmls_stokes_spheroid.h"
@@ -34,23 +38,32 @@ static void test_spheroid_table(void **state) {
   const double h = getenv("TS_H") ? atof(getenv("TS_H")) : 1.0 / 10;
   const int m = getenv("TS_M") ? atoi(getenv("TS_M")) : 2;
   const double a = getenv("TS_A") ? atof(getenv("TS_A")) : 0.3;
-  double Ls[8], rs[4], phis[8], kinds[3];
+  double Ls[8], rs[4], phis[8], tphis[8], kinds[3], kref[8] = {0};
   const int nL = parse_list("TS_L", "1,1.4", Ls, 8);
-  const int nr = parse_list("TS_R", "2,4", rs, 4);
-  const int np = parse_list("TS_PHI", "0,45,90", phis, 8);
+  const int nr = parse_list("TS_R", "2", rs, 4); /* r = 4 needs h <= b / 3: N >= 40 */
+  const int np = parse_list("TS_PHI", "45,0,90", phis, 8);
   const int nk = parse_list("TS_KINDS", "0,1,2", kinds, 3);
+  const int ntp = parse_list("TS_TPHI", "0,90", tphis, 8); /* orientations of the translations */
   printf("a = %g, h = %g, m = %d\n", a, h, m);
   for (int ir = 0; ir < nr; ir++)
     for (int ik = 0; ik < nk; ik++) {
       const int kind = (int)kinds[ik];
-      for (int ip = 0; ip < (kind == 2 ? np : 1); ip++) {
-        const double phi = (kind == 2 ? phis[ip] : 0.0) * M_PI / 180.0;
+      for (int ip = 0; ip < (kind == 2 ? np : ntp); ip++) {
+        const double phi = (kind == 2 ? phis[ip] : tphis[ip]) * M_PI / 180.0;
         double x[8], v[8];
         for (int il = 0; il < nL; il++) {
           tss_out o;
           tss_run(ctx, kind, rs[ir], a, phi, Ls[il], h, m, NULL, &o);
           x[il] = kind == 2 ? pow(a / Ls[il], 3) : a / Ls[il];
           v[il] = kind == 2 ? o.omega : o.K;
+          /* asserted (what holds at these spacings; docs/gmls_stokes_validation.md): at phi = 45
+           * deg Omega_x = 1/2 in the box too (the y <-> z reflection), measured 5.1e-3 / 8e-5 at
+           * h = 1/10, L = 1 / 1.4; a translation does not depend on which axis of the cube the
+           * body axis lies along, beyond the cloud's noise (measured 2 % between y and z) */
+          if (kind == 2 && fabs(phi - 0.25 * M_PI) < 1e-12) assert_close(o.omega, 0.5, 1e-2);
+          if (kind < 2 && ip == 0) kref[il] = o.K;
+          if (kind < 2 && ip > 0 && fabs(tphis[ip] - 90.0) < 1e-12)
+            assert_rel_close(o.K, kref[il], 0.05);
           printf("r = %g, kind %d, phi = %3.0f deg, L = %4.2f: %s = %.5f (b/h = %.2f), points %d, "
                  "time %.1f s\n",
                  rs[ir], kind, phi * 180 / M_PI, Ls[il], kind == 2 ? "Omega_x" : "K", v[il],

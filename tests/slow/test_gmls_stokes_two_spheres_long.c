@@ -32,7 +32,7 @@ static void test_two_spheres_table(void **state) {
   (void)state;
   susp_ctx *ctx = susp_test_ctx();
   const double a = 0.25;
-  const double h = getenv("TS_H") ? atof(getenv("TS_H")) : 1.0 / 8;
+  const double h = getenv("TS_H") ? atof(getenv("TS_H")) : 1.0 / 10;
   const int m = getenv("TS_M") ? atoi(getenv("TS_M")) : 2;
   double Ls[8], gaps[8];
   const int nL = parse_list("TS_L", "1.5,2", Ls, 8);
@@ -46,6 +46,9 @@ static void test_two_spheres_table(void **state) {
       x1[il] = a / Ls[il];
       x2[il] = x1[il] * x1[il];
       K[il] = 0.5 * (o.K0 + o.K1);
+      /* the jittered cloud is not symmetric: equal and opposite forces to 5 % (measured <= 3.4 %)
+       */
+      assert_rel_close(o.K0, o.K1, 0.05);
       printf("gap %5.2f a, L = %4.2f: K0 = %.4f, K1 = %.4f, points %d, unknowns %lld, time %.1f "
              "s\n",
              gaps[ig], Ls[il], o.K0, o.K1, o.r.npoints, o.r.info.unknowns,
@@ -53,6 +56,22 @@ static void test_two_spheres_table(void **state) {
       fflush(stdout);
     }
     const double exact = gaps[ig] < 0 ? 1.0 : tsp_exact(ctx, gaps[ig]);
+    if (gaps[ig] > 0 && gaps[ig] <= 0.1 + 1e-12) {
+      /* the reference against an independent form: the lubrication asymptotics (Jeffrey &
+       * Onishi 1984, 1/xi, log(1/xi), xi log(1/xi) terms and the O(1) constants) */
+      susp_res_twin *tw = NULL;
+      susp_res_pair *pr = NULL;
+      assert_int_equal(susp_res_twin_create(ctx, 200, &tw), 0);
+      assert_int_equal(susp_res_pair_create(ctx, tw, 1.0, &pr), 0);
+      susp_res_values as;
+      assert_int_equal(susp_res_pair_asymptotic(ctx, pr, gaps[ig], &as), 0);
+      const double ea = as.v[SUSP_RES_XA][SUSP_RES_11] - as.v[SUSP_RES_XA][SUSP_RES_12];
+      printf("gap %5.2f a: X11A - X12A series %.5f, lubrication asymptotics %.5f\n", gaps[ig],
+             exact, ea);
+      assert_rel_close(ea, exact, 0.02);
+      susp_res_pair_destroy(&pr);
+      susp_res_twin_destroy(&tw);
+    }
     double s1, s2;
     const double e1 = nL > 1 ? tsb_extrapolate(nL, x1, K, &s1) : K[0];
     const double e2 = nL > 1 ? tsb_extrapolate(nL, x2, K, &s2) : K[0];
