@@ -88,6 +88,12 @@ static const susp_opt_def gmls_defs[] = {
      "spacing at the body surfaces (0: no refinement)"},
     {"gmls.refine_width", SUSP_OPT_REAL, "0", 0.0, 1e6, NULL, 0,
      "distance from a surface over which the spacing grows back to h (0: 4 h)"},
+    {"gmls.body_shape", SUSP_OPT_CHOICE, "sphere", 0, 0, "sphere|ellipsoid", 0,
+     "shape of every body: sphere (the particle radius) or ellipsoid (semi-axes "
+     "gmls.body_semi_axes x radius along the body axes, turned by the particle's orientation "
+     "quaternion)"},
+    {"gmls.body_semi_axes", SUSP_OPT_REALS, "1, 1, 1", 1e-3, 1e3, NULL, 3,
+     "ellipsoid semi-axes (a, b, c) in units of the particle radius, body frame"},
     {"gmls.support_scale", SUSP_OPT_REAL, "1.25", 0.5, 10.0, NULL, 0,
      "neighbour counts of the Stokes stencils = scale x the GMLS defaults"},
     {"gmls.stokes_solver", SUSP_OPT_CHOICE, "direct", 0, 0, "direct|iterative", 0,

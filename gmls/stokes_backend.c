@@ -1,9 +1,9 @@
-/* The gmls backend (scene.backend = gmls): the mobility problem of free spheres in a box with
- * walls, in a triply periodic box (Hasimoto frame) or in a spherical container (gmls.container),
- * one GMLS Stokes solve per call (the cloud is rebuilt for the current positions); stresslets,
- * the fluid field on the cloud (write_fields) and `susp check`'s report
- * (gmls_stokes_check_report). Its keys (gmls.spacing, gmls.walls, ...) are in the gmls option
- * table (gmls/options.c). */
+/* The gmls backend (scene.backend = gmls): the mobility problem of free bodies (gmls.body_shape:
+ * spheres, or ellipsoids turned by the particles' quaternions) in a box with walls, in a triply
+ * periodic box (Hasimoto frame) or in a spherical container (gmls.container), one GMLS Stokes solve
+ * per call (the cloud is rebuilt for the current positions); stresslets, the fluid field on the
+ * cloud (write_fields) and `susp check`'s report (gmls_stokes_check_report). Its keys
+ * (gmls.spacing, gmls.walls, ...) are in the gmls option table (gmls/options.c). */
 #include "gmls_stokes.h"
 #include "gmls_stokes_trilinos.h"
 
@@ -19,6 +19,8 @@ typedef struct backend {
   gmls_cloud_opts copts;
   gmls_stokes_opts sopts;
   susp_shape container; /* gmls.container = sphere: the box's container shape */
+  int ellipsoid;        /* gmls.body_shape = ellipsoid */
+  double axes[3];       /* gmls.body_semi_axes: semi-axes / particle radius (body frame) */
 #ifdef SUSP_HAVE_TRILINOS
   gmls_trilinos_solver tri; /* env created in setup when gmls.stokes_solver = iterative */
 #endif
@@ -66,6 +68,11 @@ static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options
   b->sopts.solver = susp_options_choice_is(opts, "gmls.stokes_solver", "iterative")
                         ? GMLS_SOLVER_ITERATIVE
                         : GMLS_SOLVER_DIRECT;
+  b->ellipsoid = susp_options_choice_is(opts, "gmls.body_shape", "ellipsoid");
+  const double *ax = NULL;
+  SUSP_CHECK(ctx, susp_options_get_reals(opts, "gmls.body_semi_axes", &ax) == 3, SUSP_ERR_INTERNAL,
+             "gmls.body_semi_axes: 3 values expected");
+  memcpy(b->axes, ax, sizeof(b->axes));
   gmls_cloud_opts_default(&b->copts);
   const double h = susp_options_get_real(opts, "gmls.spacing");
   b->copts.h = h > 0.0 ? h
@@ -116,6 +123,28 @@ static int gmls_check(susp_ctx *ctx, const susp_scene *scene, const susp_options
   return SUSP_OK;
 }
 
+/* Body i's shape and orientation (gmls.body_shape): a sphere of the particle's radius, or the
+ * ellipsoid with semi-axes radius x gmls.body_semi_axes in the body frame, turned by the
+ * particle's unit quaternion q = (w, x, y, z) (NULL: identity) into the world frame,
+ * R = [[1 - 2(y^2 + z^2), 2(xy - wz), 2(xz + wy)], [2(xy + wz), 1 - 2(x^2 + z^2), 2(yz - wx)],
+ *      [2(xz - wy), 2(yz + wx), 1 - 2(x^2 + y^2)]] (row-major, body to world). */
+static int body_shape(susp_ctx *ctx, const backend *b, double radius, const double *q,
+                      susp_shape *sh, gmls_body *body) {
+  memset(body->rot, 0, sizeof(body->rot));
+  body->shape = sh;
+  if (!b->ellipsoid) return susp_shape_sphere(ctx, radius, sh);
+  SUSP_CALL(ctx, susp_shape_ellipsoid(ctx, radius * b->axes[0], radius * b->axes[1],
+                                      radius * b->axes[2], sh));
+  if (q) {
+    const double w = q[0], x = q[1], y = q[2], z = q[3];
+    const double R[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+                         2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                         2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+    memcpy(body->rot, R, sizeof(R));
+  }
+  return SUSP_OK;
+}
+
 /* Neighbour count of one Stokes stencil family (as gmls/stokes.c sizes them). */
 static int stencil_k(const gmls_stokes_opts *o, gmls_basis basis) {
   return (int)ceil(gmls_default_count(3, basis, o->degree) * o->support_scale);
@@ -133,8 +162,7 @@ int gmls_stokes_check_report(susp_ctx *ctx, const susp_scene *scene, const susp_
   int rc = susp_calloc(ctx, (size_t)nb + 1, sizeof(susp_shape), &sh);
   if (!rc) rc = susp_calloc(ctx, (size_t)nb + 1, sizeof(gmls_body), &bodies);
   for (int i = 0; i < nb && !rc; i++) {
-    rc = susp_shape_sphere(ctx, pa->radius[i], &sh[i]);
-    bodies[i].shape = &sh[i];
+    rc = body_shape(ctx, &b, pa->radius[i], pa->quat ? pa->quat + 4 * i : NULL, &sh[i], &bodies[i]);
     memcpy(bodies[i].centre, pa->pos + 3 * i, sizeof(bodies[i].centre));
   }
   gmls_stokes_cloud cl;
@@ -263,8 +291,8 @@ static int solve_once(backend *b, const susp_state *s, const susp_loads *l, susp
                       gmls_body *bodies, gmls_body_input *in, susp_motion *out) {
   susp_ctx *ctx = b->ctx;
   for (int i = 0; i < s->n; i++) {
-    SUSP_CALL(ctx, susp_shape_sphere(ctx, s->radius[i], &sh[i]));
-    bodies[i].shape = &sh[i];
+    SUSP_CALL(ctx, body_shape(ctx, b, s->radius[i], s->quat ? s->quat + 4 * i : NULL, &sh[i],
+                              &bodies[i]));
     for (int k = 0; k < 3; k++) {
       bodies[i].centre[k] = s->pos[3 * i + k];
       in[i].f[k] = l->force ? l->force[3 * i + k] : 0.0;
@@ -298,7 +326,7 @@ static int solve_once(backend *b, const susp_state *s, const susp_loads *l, susp
       if (triply_periodic(&b->box)) { /* the background stress's part, 2 mu E vol (Hasimoto) */
         double g[9];
         susp_flow_gradient(&b->flow, &b->dom, s->time, s->pos + 3 * i, g);
-        const double vol = 2.0 * b->sopts.mu * (4.0 / 3.0) * M_PI * pow(s->radius[i], 3);
+        const double vol = 2.0 * b->sopts.mu * susp_shape_volume(&sh[i]);
         e[0] = vol * g[0];
         e[1] = vol * 0.5 * (g[1] + g[3]);
         e[2] = vol * 0.5 * (g[2] + g[6]);
@@ -395,8 +423,8 @@ static void gmls_destroy(void **data) {
 
 static const susp_backend_ops gmls_ops = {
     .name = "gmls",
-    .description = "staggered GMLS Stokes with resolved rigid spheres in a walled or periodic box "
-                   "or a spherical container (seed ch. 7)",
+    .description = "staggered GMLS Stokes with resolved rigid spheres or ellipsoids in a walled or "
+                   "periodic box or a spherical container (seed ch. 7)",
     .supported_effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_EXTERNAL_FORCE,
     .check = gmls_check,
     .setup = gmls_setup,

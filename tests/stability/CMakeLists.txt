@@ -33,10 +33,12 @@ set(short_gmls_sphere_shear 0) # a mobility case (steps = 0): the short form coa
 set(shortset_gmls_sphere_shear gmls.points_per_side=8)
 set(short_gmls_settling 0)
 set(shortset_gmls_settling gmls.points_per_side=8)
+set(short_gmls_spheroid_shear 0)
+set(shortset_gmls_spheroid_shear gmls.points_per_side=8)
 set(cases_run couette_channel_contacts cloud_cylinder_oscillating plug_poiseuille_oscillating
     default fcm_channel_couette_sphere)
 if(TARGET susp_gmls)
-  list(APPEND cases_run gmls_sphere_shear gmls_settling)
+  list(APPEND cases_run gmls_sphere_shear gmls_settling gmls_spheroid_shear)
 endif()
 foreach(c ${cases_run})
   set(extra)
@@ -54,4 +56,10 @@ endforeach()
 # coarse spacing, iterative solve (issue 11; docs/gmls_stokes_validation.md).
 if(TARGET susp_gmls AND TARGET susp_trilinos_bridge)
   susp_stability_test(gmls_stokes_near_contact_cli ${S}/gmls_near_contact.sh ${SUSP_EXE})
+endif()
+# The spheroid case (gmls.body_shape = ellipsoid, quaternion orientation) against the exact
+# Omega_x = 1/2 at 45 deg and Jeffery's ordering (docs/gmls_stokes_validation.md).
+if(TARGET susp_gmls)
+  susp_stability_test(gmls_spheroid_case ${S}/gmls_spheroid_case.sh ${SUSP_EXE}
+                      ${CMAKE_SOURCE_DIR}/cases/gmls_spheroid_shear.ini)
 endif()
