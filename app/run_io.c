@@ -23,6 +23,12 @@ struct susp_run_io {
   double *profile; /* [nbins][4]: phi, then <u>, <v>, <w> phasic means; owned */
   double *edges;   /* [nbins + 1] */
   long first_step; /* step the run (or restart) began at */
+  /* time averages of the particle stress over this run's output frames (docs/output.md) */
+  long nstress;              /* frames summed */
+  double stress_sum[9];      /* sum of sigma^p [3][3] */
+  double hydro_sum[9];       /* sum of its hydrodynamic part */
+  double visc_num, visc_den; /* sum sigma_yz gamma, sum mu gamma^2 (frames with gamma != 0) */
+  long nvisc;
 };
 
 static void run_io_meta(const susp_run_io *io, susp_output_meta *meta) {
@@ -99,6 +105,45 @@ static int output_profiles(susp_run_io *io, const susp_integrator *integ, long s
   return rc;
 }
 
+/* Shear rate du_z/dy of the background flow at the domain centre at time t (Couette, linear
+ * flows; 0 for Poiseuille, whose shear rate vanishes there, and for no flow). */
+static double run_io_shear_rate(const susp_scene *s, double t) {
+  const double c[3] = {0.5 * s->domain.length[0], 0.5 * s->domain.length[1],
+                       0.5 * s->domain.length[2]};
+  double g[9];
+  susp_flow_gradient(&s->flow, &s->domain, t, c, g);
+  return g[7]; /* du_z/dy */
+}
+
+/* Particle stress of the frame (seed eqs. 2.1.19-2.1.21, susp_diag_particle_stress): the
+ * tensors, the relative viscosity (eq. 2.2.5) where the flow has a shear rate, and the sums of
+ * the run's time averages. */
+static int output_stress(susp_run_io *io, const susp_step_report *rep, long step, double t) {
+  const susp_scene *s = io->scene;
+  susp_diag_stress ds;
+  SUSP_CALL(io->ctx, susp_diag_particle_stress(io->ctx, &s->domain, s->particles->n, rep->stresslet,
+                                               NULL, rep->contact_stress, &ds));
+  const size_t d33[2] = {3, 3};
+  SUSP_CALL(io->ctx, susp_output_tensor(io->out, "particle_stress", "force/area", step, t, 2, d33,
+                                        ds.total));
+  SUSP_CALL(io->ctx, susp_output_tensor(io->out, "particle_stress_hydrodynamic", "force/area", step,
+                                        t, 2, d33, ds.hydro));
+  for (int q = 0; q < 9; q++) {
+    io->stress_sum[q] += ds.total[q];
+    io->hydro_sum[q] += ds.hydro[q];
+  }
+  io->nstress++;
+  const double gamma = run_io_shear_rate(s, t), mu = s->viscosity;
+  const double mur = susp_diag_relative_viscosity(&ds, mu, gamma);
+  if (isfinite(mur)) {
+    SUSP_CALL(io->ctx, susp_output_scalar(io->out, "relative_viscosity", "1", step, t, mur));
+    io->visc_num += ds.total[5] * gamma;
+    io->visc_den += mu * gamma * gamma;
+    io->nvisc++;
+  }
+  return SUSP_OK;
+}
+
 int susp_run_io_output(susp_run_io *io, const susp_integrator *integ) {
   const susp_integrator_state *st = susp_integrator_get_state(integ);
   const susp_step_report *rep = susp_integrator_report(integ);
@@ -122,6 +167,7 @@ int susp_run_io_output(susp_run_io *io, const susp_integrator *integ) {
   if (!rc)
     rc = susp_output_scalar(io->out, "min_gap", "abar", st->step, t,
                             rep->contacts || rep->min_gap < 1e300 ? rep->min_gap : -1.0);
+  if (!rc) rc = output_stress(io, rep, st->step, t);
   if (!rc && io->scene->domain.kind == SUSP_DOMAIN_CHANNEL)
     rc = output_profiles(io, integ, st->step, t);
   if (!rc && io->scene->fields_stride > 0) /* the fields of the solve that gave this frame */
@@ -425,6 +471,35 @@ static int summary_fill(susp_run_io *io, const susp_integrator *integ, int exit_
     SUSP_CALL(ctx, susp_summary_set_number(sm, "diagnostics.min_gap", gap));
   else
     SUSP_CALL(ctx, susp_summary_set_null(sm, "diagnostics.min_gap"));
+  /* particle stress: the last frame's and the means over this run's output frames; the mean
+   * relative viscosity is the least-squares fit of sigma_yz = (mu_r - 1) mu gamma over the
+   * frames with a shear rate (the plain ratio in steady shear, defined in oscillating shear) */
+  susp_diag_stress ds;
+  SUSP_CALL(ctx, susp_diag_particle_stress(ctx, &s->domain, st->n, rep->stresslet, NULL,
+                                           rep->contact_stress, &ds));
+  SUSP_CALL(ctx, susp_summary_set_numbers(sm, "diagnostics.particle_stress", 9, ds.total));
+  SUSP_CALL(ctx,
+            susp_summary_set_numbers(sm, "diagnostics.particle_stress_hydrodynamic", 9, ds.hydro));
+  SUSP_CALL(ctx, susp_summary_set_int(sm, "diagnostics.stress_frames", io->nstress));
+  double mean[9], hmean[9];
+  for (int q = 0; q < 9; q++) {
+    mean[q] = io->nstress ? io->stress_sum[q] / io->nstress : 0.0;
+    hmean[q] = io->nstress ? io->hydro_sum[q] / io->nstress : 0.0;
+  }
+  SUSP_CALL(ctx, susp_summary_set_numbers(sm, "diagnostics.particle_stress_mean", 9, mean));
+  SUSP_CALL(
+      ctx, susp_summary_set_numbers(sm, "diagnostics.particle_stress_hydrodynamic_mean", 9, hmean));
+  const double mur = susp_diag_relative_viscosity(
+      &ds, s->viscosity, run_io_shear_rate(s, susp_integrator_time(integ)));
+  if (isfinite(mur))
+    SUSP_CALL(ctx, susp_summary_set_number(sm, "diagnostics.relative_viscosity", mur));
+  else
+    SUSP_CALL(ctx, susp_summary_set_null(sm, "diagnostics.relative_viscosity"));
+  if (io->nvisc > 0 && io->visc_den > 0.0)
+    SUSP_CALL(ctx, susp_summary_set_number(sm, "diagnostics.relative_viscosity_mean",
+                                           1.0 + io->visc_num / io->visc_den));
+  else
+    SUSP_CALL(ctx, susp_summary_set_null(sm, "diagnostics.relative_viscosity_mean"));
   SUSP_CALL(ctx, susp_summary_add_timers(sm, ctx));
   return SUSP_OK;
 }

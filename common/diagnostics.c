@@ -273,3 +273,36 @@ double susp_diag_gyration_radius(int n, const double *pos) {
       s += (pos[3 * i + d] - c[d]) * (pos[3 * i + d] - c[d]);
   return sqrt(s / n);
 }
+
+/* ---- particle stress ---------------------------------------------------------------------- */
+
+/* acc [3][3] += the full tensor of the five stored components (S11, S12, S13, S22, S23). */
+static void stresslet_add(const double s[5], double scale, double acc[9]) {
+  const double t[9] = {s[0], s[1], s[2], s[1], s[3], s[4], s[2], s[4], -s[0] - s[3]};
+  for (int q = 0; q < 9; q++)
+    acc[q] += scale * t[q];
+}
+
+int susp_diag_particle_stress(susp_ctx *ctx, const susp_domain *dom, int n, const double *stresslet,
+                              const double *stresslet_lub, const double *contact_stress,
+                              susp_diag_stress *out) {
+  const double vol = dom->length[0] * dom->length[1] * dom->length[2];
+  SUSP_CHECK(ctx, n >= 0 && vol > 0.0 && isfinite(vol), SUSP_ERR_INPUT,
+             "particle stress of %d particles in a domain of volume %g", n, vol);
+  memset(out, 0, sizeof *out);
+  for (int i = 0; stresslet && i < n; i++) /* seed eq. 2.1.19, first term */
+    stresslet_add(&stresslet[5 * i], 1.0 / vol, out->hydro);
+  for (int i = 0; stresslet_lub && i < n; i++)
+    stresslet_add(&stresslet_lub[5 * i], 1.0 / vol, out->lubrication);
+  if (contact_stress) memcpy(out->contact, contact_stress, sizeof out->contact);
+  for (int q = 0; q < 9; q++)
+    out->total[q] = out->hydro[q] + out->contact[q];
+  out->pressure = -(out->total[0] + out->total[4] + out->total[8]) / 3.0; /* eq. 2.1.21 */
+  return SUSP_OK;
+}
+
+double susp_diag_relative_viscosity(const susp_diag_stress *s, double viscosity,
+                                    double shear_rate) {
+  if (!(viscosity > 0.0) || shear_rate == 0.0) return NAN;
+  return 1.0 + s->total[5] / (viscosity * shear_rate); /* sigma_yz = total[1][2] */
+}

@@ -86,4 +86,34 @@ void susp_diag_displacement(int n, const double *pos0 /* [n][3] */, const double
 /* Radius of gyration of the centres: sqrt((1/n) sum_i |x_i - x_c|^2), x_c the mean centre. */
 double susp_diag_gyration_radius(int n, const double *pos /* [n][3] */);
 
+/* ---- particle stress ------------------------------------------------------------------------
+ * The particle contribution to the bulk stress, seed eqs. 2.1.19-2.1.21 (Batchelor 1970):
+ *   sigma^p = (1/V) sum_i S_i + sigma^C,
+ * S_i the hydrodynamic stresslet particle i exerts on the fluid: the solve's FCM stresslet plus
+ * the lubrication stresslet (seed eq. 2.1.17; the FCM backends' motion output holds the sum),
+ * convention S = +(20/3) pi mu a^3 E for a rigid sphere in strain E (docs/conventions.md), so a
+ * dilute suspension in shear has sigma^p_yz = (5/2) phi mu gamma (Einstein). sigma^C is the
+ * contact stress -(1/V) sum_pairs r_ij (x) F_ij (seed eq. 2.1.20; common/contact.c states the
+ * sign), Pi = -(1/3) tr sigma^C (eq. 2.1.21). V = L_x L_y L_z (the channel: L_y = H). The
+ * external-force dipole -(1/V) sum x_i F_ext,i is not included (not defined in a periodic box).
+ * All tensors [3][3] row-major, axes x (vorticity), y (gradient), z (flow). */
+typedef struct susp_diag_stress {
+  double hydro[9];       /* (1/V) sum_i S_i, lubrication part included (traceless) */
+  double lubrication[9]; /* (1/V) sum_i S^L_i: the lubrication part of hydro (0 if not given) */
+  double contact[9];     /* sigma^C as given */
+  double total[9];       /* sigma^p = hydro + contact */
+  double pressure;       /* -(1/3) tr total = the contact pressure Pi (hydro is traceless) */
+} susp_diag_stress;
+
+/* stresslet: [n][5] (S11, S12, S13, S22, S23), S33 = -S11 - S22, or NULL (no stresslets: hydro
+ * 0); stresslet_lub: [n][5] the lubrication part of stresslet, or NULL; contact_stress: [3][3]
+ * or NULL (0). SUSP_ERR_INPUT for n < 0 or a domain of zero volume. */
+int susp_diag_particle_stress(susp_ctx *ctx, const susp_domain *dom, int n, const double *stresslet,
+                              const double *stresslet_lub, const double *contact_stress,
+                              susp_diag_stress *out);
+
+/* Relative viscosity, seed eqs. 2.2.5 / 6.3.3: mu_r = 1 + sigma^p_yz / (mu gamma), gamma the
+ * shear rate du_z/dy of the background flow. Undefined (NAN) for gamma == 0 or mu <= 0. */
+double susp_diag_relative_viscosity(const susp_diag_stress *s, double viscosity, double shear_rate);
+
 #endif
