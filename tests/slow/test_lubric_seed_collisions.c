@@ -1,0 +1,194 @@
+/* Seed §2.2.1 (Table 2.2, runs A-F) and §6.2.3 (Table 6.1): two rough spheres colliding in
+ * simple shear u_z = gamma (y - c) (c the box centre), FCM periodic box with rotation,
+ * stresslets, lubrication and the contact force (seed eqs. 2.2.1 / 2.2.2, F_ref = 200 in units
+ * 6 pi mu abar^2 gamma, R_ref = rho_1 + rho_2).
+ *
+ * The run is driven here through the integrator (common/integrate.h) because `susp run`
+ * refuses a linear flow in a periodic box for time stepping (no Lees-Edwards images): the
+ * pair's periodic images across y stay where they are instead of being carried by the shear.
+ * Over one collision (gamma t = 80, the pair near the box centre) this is an error of the
+ * order of the images' effect, (a/L)^3; it is measured below by changing L. A channel is no
+ * substitute: its walls turn this pair onto swapping trajectories (docs/
+ * lubrication_seed_studies.md, scripts/study_seed_collisions).
+ *
+ * Set-up (seed: a = 1, gamma = 1, Delta_y(0) = 0.2 a, F_ref = 200, R_ref; ours: the rest):
+ * Delta_z(0) = 8 a (the spheres start 4 a either side of the box centre), box L^3 with
+ * L = 16 (and 20), dt = 0.05 (and 0.025) with the step controller's defaults, 2 FCM grid points
+ * per radius, run to gamma t = 2 Delta_z(0) / Delta_y(0) = 80 (the spheres end about 8 a
+ * apart). For lambda = 0.5 (Table 6.1) the small sphere is the upper one and R_ref, given in
+ * units of a_l, is read as the contact distance a_l + a_s + (R_ref - 2) a_l.
+ *
+ * Measured (whole steps): eps_min = min (r - a_1 - a_2) / a_l, |F|_max (units mu a_l^2 gamma),
+ * Delta_y(T). Environment: SUSP_SEED_RUNS (default "B"), SUSP_SEED_BOXES ("16,20"),
+ * SUSP_SEED_DTS ("0.05,0.025"): scripts/study_seed_collisions sets them to print the tables.
+ * Asserted (what does not depend on the open choices): in every run the pair comes into
+ * contact (|F|_max > 0) with eps_min inside the contact shell and positive, and leaves with an
+ * offset larger than it came with; between the two boxes and the two time steps eps_min,
+ * |F|_max and Delta_y(T) agree to the tolerances printed (set from the measured spread). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "susp_test.h"
+
+#include "backend.h"
+#include "fcm.h"
+#include "integrate.h"
+#include "options.h"
+#include "scene.h"
+
+typedef struct seed_run {
+  const char *name;
+  int model;
+  double lambda, rref;        /* R_ref in units of a_l */
+  double eps_s, fmax_s, dy_s; /* seed Table 2.2 / 6.1 (NAN where it gives none) */
+} seed_run;
+
+static const seed_run RUNS[] = {
+    {"A", 1, 1.0, 2.01, 0.00585, 19.485, 1.168},
+    {"B", 1, 1.0, 2.001, 0.000584, 19.520, 0.833},
+    {"C", 1, 1.0, 2.0001, 0.0000598, 15.810, 0.490},
+    {"D", 2, 1.0, 2.01, 0.00928, 19.545, 1.215},
+    {"E", 2, 1.0, 2.001, 0.000928, 19.723, 0.875},
+    {"F", 2, 1.0, 2.0001, 0.0000927, 19.845, 0.539},
+    {"L1", 1, 0.5, 2.1, 0.0488, NAN, NAN},
+    {"L2", 1, 0.5, 2.01, 0.00462, NAN, NAN},
+    {"L3", 1, 0.5, 2.001, 0.000358, NAN, NAN},
+    {"L4", 1, 0.5, 2.0004, 0.0001158, NAN, NAN},
+};
+
+typedef struct seed_result {
+  double eps_min, fmax, dy_final, seconds;
+  long rejected;
+} seed_result;
+
+static void write_text(const char *path, const char *text) {
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fputs(text, f);
+  fclose(f);
+}
+
+static void run_one(const seed_run *r, double L, double dt, seed_result *res) {
+  susp_ctx *ctx = susp_test_ctx();
+  char dir[128], path[256], text[2048];
+  susp_test_tmpdir_make(dir, sizeof dir, "seed_collision");
+  const double a1 = 1.0, a2 = r->lambda, dz0 = 8.0, dy0 = 0.2, c = 0.5 * L;
+  const double rho = (a1 + a2 + (r->rref - 2.0)) / (a1 + a2);
+  snprintf(path, sizeof path, "%s/pair.csv", dir);
+  snprintf(text, sizeof text,
+           "x,y,z,radius,rho\n%.17g,%.17g,%.17g,%.17g,%.17g\n%.17g,%.17g,%.17g,%.17g,%.17g\n", c,
+           c - 0.5 * dy0, c + 0.5 * dz0, a1, rho * a1, c, c + 0.5 * dy0, c - 0.5 * dz0, a2,
+           rho * a2);
+  write_text(path, text);
+  snprintf(text, sizeof text,
+           "[scene]\nbackend = fcm\neffects = contact, rotation, stresslet, lubrication\n"
+           "[domain]\nkind = periodic\nlength = %g, %g, %g\n"
+           "[flow]\nkind = linear\ngradient = 0, 0, 0, 0, 0, 0, 0, 1, 0\n"
+           "[particles]\nsource = csv\nfile = pair.csv\n"
+           "[contact]\nmodel = %d\nF_ref = 200\nforce_unit = 6pi_abar2_mu_gammadot\n"
+           "[time]\ndt = %g\nsteps = 0\n"
+           "[fcm]\nfft_planner = estimate\npoints_per_radius = 2\n",
+           L, L, L, r->model, dt);
+  snprintf(path, sizeof path, "%s/case.ini", dir);
+  write_text(path, text);
+  const susp_opt_table *tables[32];
+  const int nt = susp_backend_all_option_tables(tables, 32);
+  susp_options *opts = NULL;
+  assert_int_equal(susp_options_create(ctx, tables, nt, &opts), 0);
+  assert_int_equal(susp_options_read_file(opts, path), 0);
+  susp_scene *scene = NULL;
+  assert_int_equal(susp_scene_create(ctx, opts, &scene), 0);
+  susp_backend *b = NULL;
+  assert_int_equal(susp_backend_setup(ctx, fcm_backend_periodic(), scene, opts, &b), 0);
+  susp_integrator *it = NULL;
+  assert_int_equal(susp_integrator_create(ctx, scene, b, &it), 0);
+  const long steps = lround(2.0 * dz0 / dy0 / dt);
+  const susp_integrator_state *st = susp_integrator_get_state(it);
+  res->eps_min = INFINITY;
+  res->fmax = 0.0;
+  const double t0 = susp_wtime();
+  for (long s = 0; s <= steps; s++) {
+    assert_int_equal(susp_integrator_evaluate(it), 0);
+    const susp_step_report *rep = susp_integrator_report(it);
+    const double *x = st->pos, *f = rep->force;
+    const double d[3] = {x[3] - x[0], x[4] - x[1], x[5] - x[2]};
+    res->eps_min = fmin(res->eps_min, sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - a1 - a2);
+    res->fmax = fmax(res->fmax, sqrt(f[3] * f[3] + f[4] * f[4] + f[5] * f[5]));
+    res->dy_final = d[1];
+    if (s < steps) assert_int_equal(susp_integrator_step(it), 0);
+  }
+  res->seconds = susp_wtime() - t0;
+  res->rejected = st->rejected;
+  susp_integrator_destroy(&it);
+  susp_backend_destroy(&b);
+  susp_scene_destroy(&scene);
+  susp_options_destroy(&opts);
+  susp_test_tmpdir_remove(dir);
+  susp_ctx_destroy(&ctx);
+}
+
+/* Comma-separated list from the environment (or dflt) into out[cap] strings (static buffer). */
+static int split_env(const char *name, const char *dflt, char *buf, size_t len, char **out,
+                     int cap) {
+  const char *v = getenv(name);
+  snprintf(buf, len, "%s", v && *v ? v : dflt);
+  int n = 0;
+  for (char *tok = strtok(buf, ","); tok && n < cap; tok = strtok(NULL, ","))
+    out[n++] = tok;
+  return n;
+}
+
+static void test_seed_collisions(void **state) {
+  (void)state;
+  char rb[256], bb[128], db[128], *rn[16], *bn[4], *dn[4];
+  const int nr = split_env("SUSP_SEED_RUNS", "B", rb, sizeof rb, rn, 16);
+  const int nb = split_env("SUSP_SEED_BOXES", "16,20", bb, sizeof bb, bn, 4);
+  const int nd = split_env("SUSP_SEED_DTS", "0.05,0.025", db, sizeof db, dn, 4);
+  print_message("| run | lambda | model | R_ref | box | dt | eps_min / a_l (ours / seed) | "
+                "|F|_max mu a_l^2 gamma (ours / seed) | Delta_y(T) / a_l (ours / seed) | "
+                "rejected | s |\n");
+  /* spread over the boxes and time steps, relative to the first (box, dt) of each run */
+  static const double tol_eps = 0.05, tol_f = 0.05, tol_dy = 0.05;
+  for (int q = 0; q < nr; q++) {
+    const seed_run *r = NULL;
+    for (size_t k = 0; k < sizeof RUNS / sizeof RUNS[0]; k++)
+      if (strcmp(RUNS[k].name, rn[q]) == 0) r = &RUNS[k];
+    assert_non_null(r);
+    seed_result first = {0, 0, 0, 0, 0};
+    int have_first = 0;
+    for (int ib = 0; ib < nb; ib++)
+      for (int id = 0; id < nd; id++) {
+        if (ib > 0 && id > 0) continue; /* box and dt each changed alone */
+        const double L = atof(bn[ib]), dt = atof(dn[id]);
+        seed_result res = {0, 0, 0, 0, 0};
+        run_one(r, L, dt, &res);
+        print_message("| %s | %g | %s | %g | %g | %g | %.4g / %.4g | %.4g / %.5g | %.4g / %.4g | "
+                      "%ld | %.0f |\n",
+                      r->name, r->lambda, r->model == 1 ? "I" : "II", r->rref, L, dt, res.eps_min,
+                      r->eps_s, res.fmax, r->fmax_s, res.dy_final, r->dy_s, res.rejected,
+                      res.seconds);
+        assert_true(res.fmax > 0.0);
+        assert_true(res.eps_min > 0.0 && res.eps_min < r->rref - 2.0);
+        assert_true(fabs(res.dy_final) > 0.2);
+        if (!have_first) {
+          first = res;
+          have_first = 1;
+          continue;
+        }
+        const double de = fabs(res.eps_min / first.eps_min - 1.0),
+                     df = fabs(res.fmax / first.fmax - 1.0),
+                     dd = fabs(res.dy_final / first.dy_final - 1.0);
+        print_message("   against box %s, dt %s: eps_min %.2e, |F|_max %.2e, Delta_y(T) %.2e "
+                      "(tolerances %.0e, %.0e, %.0e)\n",
+                      bn[0], dn[0], de, df, dd, tol_eps, tol_f, tol_dy);
+        assert_true(de < tol_eps && df < tol_f && dd < tol_dy);
+      }
+  }
+}
+
+int main(int argc, char **argv) {
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_seed_collisions)};
+  return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
+}
