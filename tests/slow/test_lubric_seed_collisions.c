@@ -13,14 +13,14 @@
  *
  * Set-up (seed: a = 1, gamma = 1, Delta_y(0) = 0.2 a, F_ref = 200, R_ref; ours: the rest):
  * Delta_z(0) = 8 a (the spheres start 4 a either side of the box centre), box L^3 with
- * L = 16 (and 20), dt = 0.05 (and 0.025) with the step controller's defaults, 2 FCM grid points
+ * L = 16 (and 12), dt = 0.05 (and 0.1) with the step controller's defaults, 2 FCM grid points
  * per radius, run to gamma t = 2 Delta_z(0) / Delta_y(0) = 80 (the spheres end about 8 a
  * apart). For lambda = 0.5 (Table 6.1) the small sphere is the upper one and R_ref, given in
  * units of a_l, is read as the contact distance a_l + a_s + (R_ref - 2) a_l.
  *
  * Measured (whole steps): eps_min = min (r - a_1 - a_2) / a_l, |F|_max (units mu a_l^2 gamma),
- * Delta_y(T). Environment: SUSP_SEED_RUNS (default "B"), SUSP_SEED_BOXES ("16,20"),
- * SUSP_SEED_DTS ("0.05,0.025"): scripts/study_seed_collisions sets them to print the tables.
+ * Delta_y(T). Environment: SUSP_SEED_RUNS (default "B"), SUSP_SEED_BOXES ("16,12"),
+ * SUSP_SEED_DTS ("0.05,0.1"): scripts/study_seed_collisions sets them to print the tables.
  * Asserted (what does not depend on the open choices): in every run the pair comes into
  * contact (|F|_max > 0) with eps_min inside the contact shell and positive, and leaves with an
  * offset larger than it came with; between the two boxes and the two time steps eps_min,
@@ -144,8 +144,8 @@ static void test_seed_collisions(void **state) {
   (void)state;
   char rb[256], bb[128], db[128], *rn[16], *bn[4], *dn[4];
   const int nr = split_env("SUSP_SEED_RUNS", "B", rb, sizeof rb, rn, 16);
-  const int nb = split_env("SUSP_SEED_BOXES", "16,20", bb, sizeof bb, bn, 4);
-  const int nd = split_env("SUSP_SEED_DTS", "0.05,0.025", db, sizeof db, dn, 4);
+  const int nb = split_env("SUSP_SEED_BOXES", "16,12", bb, sizeof bb, bn, 4);
+  const int nd = split_env("SUSP_SEED_DTS", "0.05,0.1", db, sizeof db, dn, 4);
   print_message("| run | lambda | model | R_ref | box | dt | eps_min / a_l (ours / seed) | "
                 "|F|_max mu a_l^2 gamma (ours / seed) | Delta_y(T) / a_l (ours / seed) | "
                 "rejected | s |\n");

@@ -13,6 +13,9 @@ susp_stability_test(overlap_hint ${S}/hint.sh ${SUSP_EXE})
 susp_stability_test(restart_after_rejection ${S}/restart_rejection.sh ${SUSP_EXE} ${S}/cases/approach.ini 4 2)
 susp_stability_test(restart_after_rejection_fcm ${S}/restart_rejection.sh ${SUSP_EXE}
                     ${S}/cases/fcm_approach.ini 6 5)
+# Issue 12: a step too large for the contact stiffness / lubrication time scale is rejected
+susp_stability_test(lubric_step_rejection ${S}/lubric_rejection.sh ${SUSP_EXE}
+                    ${S}/cases/fcm_approach.ini)
 # The controller decides alike on every rank (rejections, halvings, the cap's pair search).
 add_test(NAME stability.mpi_ranks_agree_rejection
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cli/mpi_ranks.sh ${SUSP_EXE} ${MPIEXEC_EXECUTABLE}
@@ -33,8 +36,16 @@ set(short_gmls_sphere_shear 0) # a mobility case (steps = 0): the short form coa
 set(shortset_gmls_sphere_shear gmls.points_per_side=8)
 set(short_gmls_settling 0)
 set(shortset_gmls_settling gmls.points_per_side=8)
+# the seed-chapter cases with lubrication (issue 12): one step, with the cheap twin numbers
+# (15-40 s wall on the loaded shared machine, ~5 s CPU); ch6 (two sphere-wall tables, 33
+# spheres: 110 s wall) runs only in full (slow)
+foreach(c ch2_shear_collision ch4_cloud_oscillating_couette)
+  set(short_${c} 1)
+  set(shortset_${c} fcm.lubrication_series_terms=60)
+endforeach()
 set(cases_run couette_channel_contacts cloud_cylinder_oscillating plug_poiseuille_oscillating
-    default fcm_channel_couette_sphere)
+    default fcm_channel_couette_sphere ch2_shear_collision ch4_cloud_oscillating_couette
+    ch6_bidisperse_channel)
 if(TARGET susp_gmls)
   list(APPEND cases_run gmls_sphere_shear gmls_settling)
 endif()
@@ -43,8 +54,10 @@ foreach(c ${cases_run})
   if(DEFINED shortset_${c})
     set(extra --set ${shortset_${c}})
   endif()
-  susp_stability_test(case_${c}_short ${S}/run_case.sh ${SUSP_EXE} ${CASES}/${c}.ini --set
-                      time.steps=${short_${c}} ${extra})
+  if(DEFINED short_${c})
+    susp_stability_test(case_${c}_short ${S}/run_case.sh ${SUSP_EXE} ${CASES}/${c}.ini --set
+                        time.steps=${short_${c}} ${extra})
+  endif()
   add_test(NAME slow.case_${c} COMMAND bash ${S}/run_case.sh ${SUSP_EXE} ${CASES}/${c}.ini)
   set_tests_properties(slow.case_${c} PROPERTIES LABELS "slow;stability" TIMEOUT 1200
                        ENVIRONMENT "${SUSP_TEST_ENV}")
