@@ -24,7 +24,10 @@
  * Asserted (what does not depend on the open choices): in every run the pair comes into
  * contact (|F|_max > 0) with eps_min inside the contact shell and positive, and leaves with an
  * offset larger than it came with; between the two boxes and the two time steps eps_min,
- * |F|_max and Delta_y(T) agree to the tolerances printed (set from the measured spread). */
+ * |F|_max and Delta_y(T) agree to 5 % (an a-priori bound: the (a/L)^3 image effect is ~2e-4 at
+ * L = 16 and 6e-4 at L = 12, AB3's dt^3 error small at these steps; the spread has NOT been
+ * measured yet: one run of this test did not finish in the session that wrote it, see
+ * docs/lubrication_seed_studies.md). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
