@@ -120,6 +120,11 @@ static void run_one(const seed_run *r, double L, double dt, seed_result *res) {
     res->eps_min = fmin(res->eps_min, sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - a1 - a2);
     res->fmax = fmax(res->fmax, sqrt(f[3] * f[3] + f[4] * f[4] + f[5] * f[5]));
     res->dy_final = d[1];
+    if (s % 100 == 0) /* progress: the contact phase is the costly one */
+      print_message("   %s step %ld/%ld: t %.2f, gap %.3e, |F| %.3g, %ld rejected, %.0f s\n",
+                    r->name, s, steps, susp_integrator_time(it),
+                    sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - a1 - a2,
+                    sqrt(f[3] * f[3] + f[4] * f[4] + f[5] * f[5]), st->rejected, susp_wtime() - t0);
     if (s < steps) assert_int_equal(susp_integrator_step(it), 0);
   }
   res->seconds = susp_wtime() - t0;
