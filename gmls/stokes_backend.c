@@ -38,6 +38,8 @@ typedef struct backend {
   struct kept {
     int n;                /* bodies; -1: nothing kept */
     double *pos, *radius; /* [n][3], [n]: the state the cloud was built for */
+    double *quat;         /* [n][4] its orientations (ellipsoids turn with them) */
+    int has_quat;         /* 0: built without orientations (identity) */
     double time;          /* the wall velocity's time */
     susp_shape *sh;       /* [n + 1] */
     gmls_body *bodies;    /* [n + 1] */
