@@ -95,6 +95,34 @@ elseif(SUSP_WITH_GMLS)
   message(STATUS "SUSP_WITH_TRILINOS=OFF: GMLS Stokes solver off; ${SUSP_NO_TRILINOS_HINT}")
 endif()
 
+# Triangle-mesh bodies (common/mesh_bridge.cpp, C API common/mesh.h): assimp reads STL/OBJ/PLY,
+# CGAL (header-only; Boost, GMP, MPFR under it) gives the AABB-tree distance and inside queries.
+# Optional: without them everything else builds, and asking for a mesh body is an input error that
+# says how to enable it. Default ON when both are found.
+if(NOT DEFINED SUSP_WITH_MESH OR SUSP_WITH_MESH)
+  enable_language(CXX)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  find_package(assimp CONFIG QUIET)
+  set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+  find_package(CGAL CONFIG QUIET)
+endif()
+set(_susp_mesh_found OFF)
+if(assimp_FOUND AND CGAL_FOUND)
+  set(_susp_mesh_found ON)
+endif()
+option(SUSP_WITH_MESH "Triangle-mesh bodies: assimp + CGAL (libassimp-dev libcgal-dev)" ${_susp_mesh_found})
+set(SUSP_NO_MESH_HINT "mesh bodies need assimp and CGAL: run scripts/setup-deps.sh (apt-get install \
+libassimp-dev libcgal-dev) and reconfigure with -DSUSP_WITH_MESH=ON")
+if(SUSP_WITH_MESH AND NOT _susp_mesh_found)
+  message(FATAL_ERROR "SUSP_WITH_MESH=ON but assimp or CGAL was not found; ${SUSP_NO_MESH_HINT}")
+elseif(SUSP_WITH_MESH)
+  message(STATUS "assimp ${assimp_VERSION} and CGAL ${CGAL_VERSION} found: mesh bodies on")
+else()
+  message(STATUS "mesh bodies off; ${SUSP_NO_MESH_HINT}")
+endif()
+
 # ---- version information baked into the binary -----------------------------
 # The git hash is read when the binary is built (target susp_version, cmake/susp_version.cmake),
 # so a commit after configuring still shows in `susp version` and run.h5.

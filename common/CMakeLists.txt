@@ -14,3 +14,20 @@ target_link_libraries(susp_common PUBLIC MPI::MPI_C ${HDF5_C_LIBRARIES} PkgConfi
 if(SUSP_OPENMP)
   target_link_libraries(susp_common PUBLIC OpenMP::OpenMP_C)
 endif()
+
+# The mesh bridge (mesh_bridge.cpp, C API mesh.h): the shared layer's one C++ translation unit,
+# an object library folded into susp_common (CGAL's flags stay on this file; the C sources keep
+# theirs). -Wstrict-prototypes / -Wvla are C-only flags.
+if(SUSP_WITH_MESH)
+  add_library(susp_mesh_bridge OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/mesh_bridge.cpp)
+  target_compile_features(susp_mesh_bridge PRIVATE cxx_std_17)
+  target_include_directories(susp_mesh_bridge PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                                      ${CMAKE_BINARY_DIR}/generated)
+  target_compile_options(susp_mesh_bridge PRIVATE -Wall -Wextra -Wpedantic -Wshadow
+                         $<$<BOOL:${SUSP_WERROR}>:-Werror>)
+  # OpenMPI's deprecated C++ bindings are not wanted (context.h includes mpi.h for the C API).
+  target_compile_definitions(susp_mesh_bridge PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  target_link_libraries(susp_mesh_bridge PRIVATE MPI::MPI_C assimp::assimp CGAL::CGAL)
+  target_link_libraries(susp_common PRIVATE susp_mesh_bridge)
+  target_compile_definitions(susp_common PUBLIC SUSP_HAVE_MESH=1)
+endif()

@@ -3,6 +3,10 @@
 #include <math.h>
 #include <string.h>
 
+#ifdef SUSP_HAVE_MESH
+#include "mesh.h"
+#endif
+
 static void shape_zero(susp_ctx *ctx, const susp_shape_ops *ops, susp_shape *shape) {
   memset(shape, 0, sizeof(*shape));
   shape->ops = ops;
@@ -471,6 +475,137 @@ int susp_shape_sdf(susp_ctx *ctx, susp_sdf_fn fn, void *user, double bounding_ra
   shape->user = user;
   shape->param[3] = bounding_radius;
   return SUSP_OK;
+}
+
+/* ---- triangle mesh (common/mesh.h: assimp + CGAL) ---------------------------------------- */
+
+#ifdef SUSP_HAVE_MESH
+static double mesh_signed_distance(const susp_shape *s, const double x[3]) {
+  return susp_mesh_signed_distance(s->mesh, x);
+}
+
+/* Triangle t of the mesh: corners a, b, c, area and outward unit normal. */
+static double mesh_triangle(const susp_mesh *m, int t, const double **a, const double **b,
+                            const double **c, double nrm[3]) {
+  const double *v = susp_mesh_vertices(m);
+  const int *tri = susp_mesh_triangles(m) + 3 * t;
+  *a = v + 3 * tri[0];
+  *b = v + 3 * tri[1];
+  *c = v + 3 * tri[2];
+  const double u[3] = {(*b)[0] - (*a)[0], (*b)[1] - (*a)[1], (*b)[2] - (*a)[2]};
+  const double w[3] = {(*c)[0] - (*a)[0], (*c)[1] - (*a)[1], (*c)[2] - (*a)[2]};
+  const double cr[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                        u[0] * w[1] - u[1] * w[0]};
+  const double len = sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+  for (int d = 0; d < 3; d++)
+    nrm[d] = cr[d] / len;
+  return 0.5 * len;
+}
+
+/* n points: triangle t gets m_t = 1 + (R_t - R_{t-1}) of them, R_t = round((n - ntri) S_t / A)
+ * with S_t the area of triangles 0..t (cumulative rounding: the m_t sum to n, each within one of
+ * its area share). Its k x k subdivision (k = ceil(sqrt(m_t)), k^2 equal triangles, enumerated
+ * strip by strip) is cut into m_t runs of consecutive sub-triangles; a point is the centroid of
+ * its run (the mean of the sub-centroids: equal areas) and its weight the run's area. */
+static int mesh_sample(const susp_shape *s, int n, double *pts, double *nrm, double *w) {
+  const susp_mesh *m = s->mesh;
+  const int ntri = susp_mesh_ntri(m);
+  SUSP_CHECK(s->ctx, n >= ntri, SUSP_ERR_INPUT,
+             "a mesh body of %d triangles needs at least that many surface points (%d asked "
+             "for): ask for more points or use a coarser mesh",
+             ntri, n);
+  const double area = susp_mesh_area(m);
+  const long long extra = n - ntri;
+  double cum = 0.0;
+  long long r_prev = 0;
+  int out = 0;
+  for (int t = 0; t < ntri; t++) {
+    const double *a, *b, *c;
+    double nt[3];
+    const double at = mesh_triangle(m, t, &a, &b, &c, nt);
+    cum += at;
+    long long r = t == ntri - 1 ? extra : (long long)floor((double)extra * cum / area + 0.5);
+    if (r > extra) r = extra;
+    if (r < r_prev) r = r_prev;
+    const long long mt = 1 + r - r_prev;
+    r_prev = r;
+    long long k = (long long)ceil(sqrt((double)mt));
+    while (k * k < mt)
+      k++;
+    while ((k - 1) * (k - 1) >= mt)
+      k--;
+    const long long K = k * k;
+    /* sub-triangle q's centroid in the (b - a, c - a) coordinates, in units of 1/(3k): up
+     * triangles (3i + 1, 3j + 1), down ones (3i + 2, 3j + 2), row j = 0..k-1, i = 0..k-1-j */
+    long long q = 0, chunk = 0, end = K / mt;
+    double su = 0.0, sv = 0.0;
+    for (long long j = 0; j < k; j++)
+      for (long long i = 0; i + j < k; i++)
+        for (int down = 0; down < 2; down++) {
+          if (down && i + j > k - 2) continue;
+          su += (double)(3 * i + 1 + down);
+          sv += (double)(3 * j + 1 + down);
+          q++;
+          if (q == end) {
+            const long long begin = chunk * K / mt, size = end - begin;
+            const double u = su / (3.0 * (double)k * (double)size),
+                         v = sv / (3.0 * (double)k * (double)size);
+            for (int d = 0; d < 3; d++) {
+              pts[3 * out + d] = a[d] + u * (b[d] - a[d]) + v * (c[d] - a[d]);
+              nrm[3 * out + d] = nt[d];
+            }
+            w[out] = at * (double)size / (double)K;
+            out++;
+            chunk++;
+            end = (chunk + 1) * K / mt;
+            su = sv = 0.0;
+          }
+        }
+  }
+  SUSP_CHECK(s->ctx, out == n, SUSP_ERR_INTERNAL, "mesh sampling made %d points, not %d", out, n);
+  return SUSP_OK;
+}
+
+static double mesh_volume(const susp_shape *s) {
+  return susp_mesh_volume(s->mesh);
+}
+static double mesh_area(const susp_shape *s) {
+  return susp_mesh_area(s->mesh);
+}
+static double mesh_bounding_radius(const susp_shape *s) {
+  return susp_mesh_bounding_radius(s->mesh);
+}
+
+static const susp_shape_ops mesh_ops = {"mesh",    mesh_signed_distance, mesh_sample, mesh_volume,
+                                        mesh_area, mesh_bounding_radius};
+#endif
+
+int susp_shape_mesh(susp_ctx *ctx, const char *path, double scale, susp_shape *shape) {
+#ifdef SUSP_HAVE_MESH
+  susp_mesh *m = NULL;
+  SUSP_CALL(ctx, susp_mesh_read(ctx, path, scale, &m));
+  shape_zero(ctx, &mesh_ops, shape);
+  shape->mesh = m;
+  shape->param[0] = scale;
+  return SUSP_OK;
+#else
+  (void)shape;
+  (void)scale;
+  SUSP_CHECK(ctx, 0, SUSP_ERR_INPUT,
+             "mesh body %s: this susp was built without mesh support (SUSP_WITH_MESH off, or "
+             "assimp/CGAL not found): run scripts/setup-deps.sh (libassimp-dev, libcgal-dev) "
+             "and reconfigure with -DSUSP_WITH_MESH=ON",
+             path ? path : "(none)");
+  return SUSP_OK;
+#endif
+}
+
+void susp_shape_release(susp_shape *shape) {
+  if (!shape) return;
+#ifdef SUSP_HAVE_MESH
+  susp_mesh_destroy(shape->mesh);
+#endif
+  shape->mesh = NULL;
 }
 
 /* ---- dispatch ----------------------------------------------------------------------------- */

@@ -1,7 +1,9 @@
 /* Shapes of rigid particles: an interface (signed distance, surface sampling with normals and
  * area weights, volume) implemented by spheres, ellipsoids, capsules, tori, a user surface point
- * set (normals and weights given) and a user signed distance function. Coordinates are in the body
- * frame (centre at the origin); callers rotate and shift. */
+ * set (normals and weights given), a user signed distance function and a closed triangle mesh read
+ * from a file. Coordinates are in the body frame (centre at the origin); callers rotate and shift.
+ * Ownership: a shape made by susp_shape_mesh owns memory; every caller must end a shape's life
+ * with susp_shape_release (a no-op for the other shapes, so calling it always is correct). */
 #ifndef SUSP_SHAPE_H
 #define SUSP_SHAPE_H
 
@@ -34,8 +36,9 @@ struct susp_shape {
    * normals [npts][3], area weights [npts] */
   int npts;
   const double *pts, *nrm, *wts;
-  susp_sdf_fn sdf; /* user signed distance function */
-  void *user;      /* its data (borrowed) */
+  susp_sdf_fn sdf;        /* user signed distance function */
+  void *user;             /* its data (borrowed) */
+  struct susp_mesh *mesh; /* triangle mesh (common/mesh.h): owned, freed by susp_shape_release */
 };
 
 /* A sphere of radius a. */
@@ -64,6 +67,23 @@ int susp_shape_point_set(susp_ctx *ctx, int n, const double *points, const doubl
  * volume and area are not known (NAN). It serves to carve domains and to remove fluid points. */
 int susp_shape_sdf(susp_ctx *ctx, susp_sdf_fn fn, void *user, double bounding_radius,
                    susp_shape *shape);
+
+/* A closed triangle mesh read from an STL, OBJ or PLY file (assimp; common/mesh.h), its
+ * coordinates multiplied by scale and shifted so that the volume centroid of the polyhedron is
+ * the origin (the body frame's centre). An unreadable, open, inconsistently oriented or
+ * non-manifold mesh is an input error naming the file and the fault; so is a build without mesh
+ * support (CMake SUSP_WITH_MESH). Signed distance: exact distance to the closest point of the
+ * triangles (CGAL AABB tree), sign from CGAL's ray-parity inside test. Volume and area: those of
+ * the polyhedron, exact (divergence theorem). Surface (n >= number of triangles, else an input
+ * error): each triangle gets points in proportion to its area (at least one), placed at the
+ * centroids of equal-area groups of its uniform k x k subdivision, weight = group area; the
+ * weights sum to the area and int n dA = 0, int x n^T dA = V I hold to round-off for the
+ * polyhedron (x n^T is linear on each flat triangle); against the smooth body the error is the
+ * mesh's, O(h^2) in the edge length h. Release with susp_shape_release. */
+int susp_shape_mesh(susp_ctx *ctx, const char *path, double scale, susp_shape *shape);
+/* End a shape's life: frees what a mesh shape owns (no-op for the other shapes and for NULL).
+ * The shape must not be used afterwards (its ops stay, its mesh is gone). */
+void susp_shape_release(susp_shape *shape);
 
 double susp_shape_signed_distance(const susp_shape *s, const double x[3]);
 int susp_shape_sample_surface(const susp_shape *s, int n, double *points, double *normals,

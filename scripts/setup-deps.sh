@@ -11,6 +11,9 @@ packages=(
   liblapacke-dev libopenblas-dev
   libsuitesparse-dev
   libinih-dev libjansson-dev libcmocka-dev
+  # triangle-mesh bodies (common/mesh_bridge.cpp): assimp reads STL/OBJ/PLY, CGAL (header-only)
+  # answers distance and inside queries; optional in CMake (SUSP_WITH_MESH)
+  libassimp-dev libcgal-dev
   python3-numpy python3-h5py python3-matplotlib python3-meshio
   # Trilinos 13.2 for the GMLS Stokes solver (gmls/trilinos_bridge.cpp). The -dev packages do
   # not depend on each other: the whole set is listed (DEPENDENCIES.md). Tpetra + Belos:
