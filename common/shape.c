@@ -581,6 +581,7 @@ static const susp_shape_ops mesh_ops = {"mesh",    mesh_signed_distance, mesh_sa
 #endif
 
 int susp_shape_mesh(susp_ctx *ctx, const char *path, double scale, susp_shape *shape) {
+  memset(shape, 0, sizeof(*shape)); /* releasing a shape whose reading failed is then safe */
 #ifdef SUSP_HAVE_MESH
   susp_mesh *m = NULL;
   SUSP_CALL(ctx, susp_mesh_read(ctx, path, scale, &m));
@@ -589,7 +590,6 @@ int susp_shape_mesh(susp_ctx *ctx, const char *path, double scale, susp_shape *s
   shape->param[0] = scale;
   return SUSP_OK;
 #else
-  (void)shape;
   (void)scale;
   SUSP_CHECK(ctx, 0, SUSP_ERR_INPUT,
              "mesh body %s: this susp was built without mesh support (SUSP_WITH_MESH off, or "

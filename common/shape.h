@@ -82,7 +82,9 @@ int susp_shape_sdf(susp_ctx *ctx, susp_sdf_fn fn, void *user, double bounding_ra
  * mesh's, O(h^2) in the edge length h. Release with susp_shape_release. */
 int susp_shape_mesh(susp_ctx *ctx, const char *path, double scale, susp_shape *shape);
 /* End a shape's life: frees what a mesh shape owns (no-op for the other shapes and for NULL).
- * The shape must not be used afterwards (its ops stay, its mesh is gone). */
+ * Valid on any shape a constructor filled, and on one that susp_shape_mesh failed to fill (it
+ * zeroes the shape first). The shape must not be used afterwards. A mesh shape's struct owns
+ * its mesh: lend it by pointer (as gmls_body does); releasing two by-value copies frees twice. */
 void susp_shape_release(susp_shape *shape);
 
 double susp_shape_signed_distance(const susp_shape *s, const double x[3]);

@@ -111,7 +111,6 @@ static void check_body(const char *file, const susp_shape *exact, const double a
   /* signed distances: within delta R_max (+ float32 slack) of the analytic ones; the analytic
    * ellipsoid is exact outside only, so inside points there are on its minor axes */
   double worst = 0;
-  const double t1 = MPI_Wtime();
   for (int k = 0; k < nx; k++) {
     const double dm = susp_shape_signed_distance(&s, x[k]),
                  de = susp_shape_signed_distance(exact, x[k]);
@@ -120,9 +119,20 @@ static void check_body(const char *file, const susp_shape *exact, const double a
     assert_close(dm, de, delta * rmax + 1e-6);
     assert_true((dm < 0) == (de < 0)); /* the near-surface points are 1e-2 from it > delta */
   }
-  const double t_sd = MPI_Wtime() - t1;
-  print_message("  %d signed distances: max |mesh - exact| = %.3e (bound %.3e), %.1f us each\n", nx,
-                worst, delta * rmax, 1e6 * t_sd / nx);
+  /* cost: 2000 queries on a lattice through the bounding box (timing only, printed) */
+  const double t2 = MPI_Wtime();
+  double acc = 0;
+  for (int k = 0; k < 2000; k++) {
+    const double y[3] = {rmax * (-1.2 + 2.4 * (k % 13) / 12.0),
+                         rmax * (-1.2 + 2.4 * ((k / 13) % 13) / 12.0),
+                         rmax * (-1.2 + 2.4 * (k / 169) / 11.0)};
+    acc += susp_shape_signed_distance(&s, y);
+  }
+  const double t_sd = MPI_Wtime() - t2;
+  assert_true(isfinite(acc));
+  print_message("  %d signed distances: max |mesh - exact| = %.3e (bound %.3e); 2000 queries "
+                "%.1f us each\n",
+                nx, worst, delta * rmax, 1e6 * t_sd / 2000);
   /* sampling: exact moments of the polyhedron (round-off), and within the O(delta) volume
    * error of the smooth body's V I */
   const int ntri = susp_mesh_ntri(s.mesh), ns[3] = {ntri, 2 * ntri + 17, 4 * ntri};
@@ -241,7 +251,7 @@ static const char *tet_obj(int variant) {
 /* Error must be SUSP_ERR_INPUT with the path and `what` in the message. */
 static void expect_input_error(susp_ctx *ctx, const char *path, const char *what) {
   susp_shape s;
-  memset(&s, 0, sizeof s);
+  memset(&s, 0xff, sizeof s); /* garbage: susp_shape_mesh must zero it */
   assert_int_equal(susp_shape_mesh(ctx, path, 1.0, &s), SUSP_ERR_INPUT);
   const char *msg = susp_error_message(ctx);
   print_message("  %s -> %s\n", path, msg);
@@ -250,6 +260,7 @@ static void expect_input_error(susp_ctx *ctx, const char *path, const char *what
   assert_int_equal(susp_error_exit_code(SUSP_ERR_INPUT), 2);
   susp_error_clear(ctx);
   assert_null(s.mesh);
+  susp_shape_release(&s); /* safe after a failed read */
 }
 
 static void test_mesh_files(void **state) {
