@@ -127,7 +127,11 @@ static int lattice(susp_ctx *ctx, const gmls_stokes_cloud *cl, const gmls_body *
 
 /* Greedy thinning for the refined cloud: candidates in order of increasing local spacing
  * (finest first), each kept if no kept point lies within 0.85 x its local spacing (a cell list
- * of side h covers the largest exclusion radius). */
+ * of side h covers the largest exclusion radius), except that two points of the coarse lattice
+ * (candidates [0, ncoarse)) never exclude each other: its jittered neighbours can be as close as
+ * (1 - jitter) h, and with the test between them the thinning removed coarse points far from the
+ * bodies, so that the "refined" cloud had fewer fluid points than the plain one (1539 against
+ * 1560, sphere a = 0.25 in the unit box, N = 12, refine_h = h/2 over 0.15). */
 typedef struct cand {
   double hl;
   int idx;
@@ -139,7 +143,8 @@ static int cand_cmp(const void *a, const void *b) {
   return p->idx - q->idx;
 }
 
-static int thin(susp_ctx *ctx, const gmls_stokes_cloud *cl, double h, const plist *in, plist *out) {
+static int thin(susp_ctx *ctx, const gmls_stokes_cloud *cl, double h, int ncoarse, const plist *in,
+                plist *out) {
   int nc[3];
   long ncell = 1;
   for (int k = 0; k < 3; k++) {
@@ -147,11 +152,13 @@ static int thin(susp_ctx *ctx, const gmls_stokes_cloud *cl, double h, const plis
     ncell *= nc[k];
   }
   int *head = NULL, *next = NULL;
+  unsigned char *kc = NULL; /* [in->n] 1: kept point q came from the coarse lattice */
   cand *c = NULL;
   int rc = SUSP_OK;
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)ncell, sizeof(int), &head));
   if ((rc = susp_calloc(ctx, (size_t)in->n + 1, sizeof(int), &next))) goto done;
   if ((rc = susp_calloc(ctx, (size_t)in->n + 1, sizeof(cand), &c))) goto done;
+  if ((rc = susp_calloc(ctx, (size_t)in->n + 1, 1, &kc))) goto done;
   for (long q = 0; q < ncell; q++)
     head[q] = -1;
   for (int q = 0; q < in->n; q++)
@@ -159,6 +166,7 @@ static int thin(susp_ctx *ctx, const gmls_stokes_cloud *cl, double h, const plis
   qsort(c, (size_t)in->n, sizeof(cand), cand_cmp);
   for (int q = 0; q < in->n; q++) {
     const double *x = in->x + 3 * (size_t)c[q].idx, r = 0.85 * c[q].hl;
+    const int coarse = c[q].idx < ncoarse;
     int ci[3];
     for (int k = 0; k < 3; k++) {
       const double L = cl->box.hi[k] - cl->box.lo[k];
@@ -177,6 +185,7 @@ static int thin(susp_ctx *ctx, const gmls_stokes_cloud *cl, double h, const plis
           }
           if (skip) continue;
           for (int j = head[cc[0] + nc[0] * (cc[1] + nc[1] * cc[2])]; j >= 0; j = next[j]) {
+            if (coarse && kc[j]) continue;
             double d[3];
             for (int k = 0; k < 3; k++)
               d[k] = out->x[3 * (size_t)j + k] - x[k];
@@ -190,6 +199,7 @@ static int thin(susp_ctx *ctx, const gmls_stokes_cloud *cl, double h, const plis
     if (!ok) continue;
     const int cell = ci[0] + nc[0] * (ci[1] + nc[1] * ci[2]);
     next[out->n] = head[cell];
+    kc[out->n] = (unsigned char)coarse;
     head[cell] = out->n;
     if ((rc = plist_push(ctx, out, x, c[q].hl))) goto done;
   }
@@ -197,6 +207,7 @@ done:
   susp_free(&head);
   susp_free(&next);
   susp_free(&c);
+  susp_free(&kc);
   return rc;
 }
 
@@ -253,7 +264,7 @@ static int fluid_points(susp_ctx *ctx, gmls_stokes_cloud *cl, const gmls_body *b
   const int ncoarse = all.n;
   if ((rc = lattice(ctx, cl, bodies, nb, o, o->refine_h, w, &rng, &all, &rm_fine))) goto done;
   cl->nremoved = rm_coarse;
-  if ((rc = thin(ctx, cl, o->h, &all, fl))) goto done;
+  if ((rc = thin(ctx, cl, o->h, ncoarse, &all, fl))) goto done;
   cl->nrefined = fl->n - ncoarse;
 done:
   free(all.x);

@@ -94,6 +94,14 @@ static void test_sphere_cloud(void **state) {
          "%d fluid (%d added), %d surface points\n",
          cl.nfluid, cl.nremoved, cr.nfluid, cr.nrefined, cr.body_ptr[1] - cr.body_ptr[0]);
   assert_true(cr.nrefined > 0 && cr.nfluid > cl.nfluid);
+  /* points concentrate at the surface: fluid points within h of it, plain and refined */
+  int near_plain = 0, near_ref = 0;
+  for (int i = 0; i < cl.nfluid; i++)
+    near_plain += sd_sphere(&cl, b.centre, 0.25, i) < 0.1;
+  for (int i = 0; i < cr.nfluid; i++)
+    near_ref += sd_sphere(&cr, b.centre, 0.25, i) < 0.1;
+  printf("  fluid points within h of the surface: %d plain, %d refined\n", near_plain, near_ref);
+  assert_true(near_ref > 2 * near_plain);
   for (int i = 0; i < cr.nfluid; i++) {
     const double d = sd_sphere(&cr, b.centre, 0.25, i);
     const double hl = 0.05 + 0.05 * fmin(1.0, d / 0.2);
@@ -105,8 +113,10 @@ static void test_sphere_cloud(void **state) {
       for (int k = 0; k < 3; k++)
         r2 += (cr.pts.x[3 * i + k] - cr.pts.x[3 * j + k]) *
               (cr.pts.x[3 * i + k] - cr.pts.x[3 * j + k]);
-      /* the later-accepted point of the pair had the larger spacing */
-      assert_true(sqrt(r2) >= 0.85 * fmin(hl, hj) * (1.0 - 1e-12));
+      /* the later-accepted point of the pair had the larger spacing; two points of the coarse
+       * lattice are not thinned against each other (stokes_cloud.c, thin), their jittered
+       * separation is at least (1 - jitter) h */
+      assert_true(sqrt(r2) >= fmin(0.85 * fmin(hl, hj), (1.0 - o.jitter) * o.h) * (1.0 - 1e-12));
     }
   }
   gmls_stokes_cloud_free(&cr);
