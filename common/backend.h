@@ -110,6 +110,7 @@ typedef struct susp_backend_doc {
    * settings for the single-sphere check, settings_small for the small-N checks (e.g. a
    * resolution or a container that a backend's documented value needs). */
   const char *settings, *settings_small;
+  double tol_drag; /* relative accuracy of the drag when it differs from tol_single (0: same) */
 } susp_backend_doc;
 
 typedef struct susp_backend_entry {

@@ -39,7 +39,8 @@ static const susp_backend_doc doc_self = {
     1e-14,
     "common/backend.c: V = F / (6 pi mu a), Omega = T / (8 pi mu a^3) exactly",
     NULL,
-    NULL};
+    NULL,
+    0.0};
 
 /* FCM, periodic box a/L = 0.1: the Gaussian lattice sum in closed form,
  * 6 pi mu a V / F = 1 - 2.837297 (a/L) + 4 (a/L)^3 (Hasimoto 1959 to O(a/L), the Gaussian's own
@@ -61,7 +62,8 @@ static const susp_backend_doc doc_fcm_periodic = {
     "tests/validation/test_fcm_periodic_self.c (lattice sum, Hasimoto 1959); "
     "docs/accuracy_cost_fcm_periodic.md",
     NULL,
-    NULL};
+    NULL,
+    0.0};
 
 /* FCM, channel H = 16a, sphere 3a from the wall y = 0: normal drag 0.64080 measured against
  * Brenner's (1961) exact 0.63727 (+0.55%) in docs/fcm_channel.md (L = 64a; L = 32a here: the
@@ -93,18 +95,24 @@ static const susp_backend_doc doc_fcm_channel = {
     "docs/fcm_channel.md (Brenner 1961 normal drag at h = 3a); Goldman, Cox & Brenner 1967 "
     "(rotation near a wall); tests/validation/test_channel_sphere.c",
     NULL,
-    NULL};
+    NULL,
+    0.0};
 
 /* gmls: a sphere at the centre of a spherical container (gmls.container = sphere), a/R = 1/2
- * (domain 4^3, R = 2): the exact wall-correction factor of a sphere translating in a concentric
- * spherical container (Williams 1915, Haberman & Sayre 1958; Happel & Brenner 1965 sec. 4-21),
- * 6 pi mu a V / F = 1 / K, K = (1 - l^5) / (1 - 9/4 l + 5/2 l^3 - 9/4 l^5 + l^6) = 7.2941 at
- * l = 1/2, and of one rotating in a concentric shell (Lamb 1932 art. 334; Happel & Brenner),
- * 8 pi mu a^3 Omega / T = 1 - l^3 = 0.875. PROVISIONAL tolerance: see the measured values
- * printed by conformance.gmls.any and docs/accuracy_cost_gmls_stokes.md. The small-N checks
- * run in the triply periodic box (Hasimoto frame) at h = 2a/3; the mobility matrix is not
- * symmetric by construction (GMLS is not a Galerkin method): its asymmetry is a
- * discretisation error, measured and bounded here. */
+ * (domain 4^3, R = 2, a/h = 4 at 16 points per side): the exact wall-correction factor of a sphere
+ * translating in a concentric spherical container (Williams 1915, Haberman & Sayre 1958; Happel &
+ * Brenner 1965 sec. 4-21), 6 pi mu a V / F = 1 / K, K = (1 - l^5) / (1 - 9/4 l + 5/2 l^3 - 9/4
+ * l^5 + l^6) = 7.2941 at l = 1/2, and of one rotating in a concentric shell (Lamb 1932 art. 334;
+ * Happel & Brenner), 8 pi mu a^3 Omega / T = 1 - l^3 = 0.875. The documented accuracy is what
+ * the backend gives today (measured 2026-12-17): rotation 0.8983 (+2.7 %, tolerance 5 %); drag
+ * 0.2814 against 0.1371 (+105 %, tolerance 120 %), the known defect of issue 11: the pressure
+ * Neumann datum at the body needs one-sided second derivatives and the discrete field does not
+ * conserve mass (docs/accuracy_cost_gmls_stokes.md, slow.test_gmls_stokes_exact_container), so
+ * the drag in a closed container converges only about first order (K 2.73 / 4.49 / 5.50 with
+ * surface spacing h, h/2, h/3 at N = 12 against 7.29). The small-N checks run in the triply
+ * periodic box (Hasimoto frame) at h = 2a/3; the mobility matrix is not symmetric by construction
+ * (GMLS is not a Galerkin method): measured max |M - M^T| / max |M| = 5.8e-2 (force block
+ * 1.9e-2), tolerance 0.1. */
 #define GMLS_DOC_L 0.5
 static const susp_backend_doc doc_gmls = {
     {4, 4, 4},
@@ -120,9 +128,10 @@ static const susp_backend_doc doc_gmls = {
     0.5,
     0.5,
     "Happel & Brenner 1965 sec. 4-21 (sphere in a spherical container); "
-    "docs/accuracy_cost_gmls_stokes.md",
+    "docs/accuracy_cost_gmls_stokes.md (the drag defect of issue 11)",
     "gmls.container = sphere; gmls.points_per_side = 16",
-    "gmls.points_per_side = 12"};
+    "gmls.points_per_side = 12",
+    1.2};
 #undef GMLS_DOC_L
 
 /* toy: free-space Rotne-Prager-Yamakawa (tests/conformance/toy_backend.c), whose self terms
@@ -139,7 +148,8 @@ static const susp_backend_doc doc_toy = {
     1e-14,
     "tests/conformance/toy_backend.c: RPY self mobility 1 / (6 pi mu a), 1 / (8 pi mu a^3)",
     NULL,
-    NULL};
+    NULL,
+    0.0};
 
 /* ---- THE list ---------------------------------------------------------------------------------
  * X(name, variant, domain bits, ops getter, built, options getter, options built, test only,

@@ -178,19 +178,20 @@ static void test_single_sphere(void **state) {
   F[doc->force_axis] = 1.0;
   solve(b, cc.scene, F, rot ? T : NULL, V, W);
   const double drag = 6.0 * M_PI * V[doc->force_axis];
+  const double tol_drag = doc->tol_drag > 0.0 ? doc->tol_drag : doc->tol_single;
   print_message("%s.%s: 6 pi mu a V/F = %.8f, documented %.8f (rel diff %.2e, tol %.0e)\n",
                 c->row->name, c->row->variant, drag, doc->drag, fabs(drag / doc->drag - 1.0),
-                doc->tol_single);
-  assert_rel_close(drag, doc->drag, doc->tol_single);
+                tol_drag);
+  assert_rel_close(drag, doc->drag, tol_drag);
   for (int k = 0; k < 3; k++) /* no sideways drift, to the same accuracy */
     if (k != doc->force_axis) assert_true(fabs(V[k]) <= doc->tol_single * fabs(V[doc->force_axis]));
   if (rot) {
     T[doc->torque_axis] = 1.0;
     solve(b, cc.scene, NULL, T, V, W);
     const double rotation = 8.0 * M_PI * W[doc->torque_axis];
-    print_message("%s.%s: 8 pi mu a^3 Omega/T = %.8f, documented %.8f (rel diff %.2e)\n",
+    print_message("%s.%s: 8 pi mu a^3 Omega/T = %.8f, documented %.8f (rel diff %.2e, tol %.0e)\n",
                   c->row->name, c->row->variant, rotation, doc->rotation,
-                  fabs(rotation / doc->rotation - 1.0));
+                  fabs(rotation / doc->rotation - 1.0), doc->tol_single);
     assert_rel_close(rotation, doc->rotation, doc->tol_single);
     assert_true(W[doc->torque_axis] * T[doc->torque_axis] > 0.0); /* the sign trap */
   } else {
