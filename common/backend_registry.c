@@ -113,26 +113,21 @@ static const susp_backend_doc doc_fcm_channel = {
  * periodic box (Hasimoto frame) at h = 2a/3; the mobility matrix is not symmetric by construction
  * (GMLS is not a Galerkin method): measured max |M - M^T| / max |M| = 5.8e-2 (force block
  * 1.9e-2), tolerance 0.1. */
-#define GMLS_DOC_L 0.5
 static const susp_backend_doc doc_gmls = {
     {4, 4, 4},
     {8, 8, 8},
     {2, 2, 2},
     0,
     2,
-    (1.0 - 2.25 * GMLS_DOC_L + 2.5 * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L -
-     2.25 * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L +
-     GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L) /
-        (1.0 - GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L * GMLS_DOC_L),
-    1.0 - GMLS_DOC_L *GMLS_DOC_L *GMLS_DOC_L,
-    0.5,
-    0.5,
+    0.1328125 / 0.96875, /* 1 / K at l = 1/2: (1 - 9/8 + 5/16 - 9/128 + 1/64) / (1 - 1/32) */
+    0.875,               /* 1 - l^3 */
+    0.05,
+    0.1,
     "Happel & Brenner 1965 sec. 4-21 (sphere in a spherical container); "
     "docs/accuracy_cost_gmls_stokes.md (the drag defect of issue 11)",
     "gmls.container = sphere; gmls.points_per_side = 16",
     "gmls.points_per_side = 12",
     1.2};
-#undef GMLS_DOC_L
 
 /* toy: free-space Rotne-Prager-Yamakawa (tests/conformance/toy_backend.c), whose self terms
  * are exactly the Stokes drag and rotation. */
