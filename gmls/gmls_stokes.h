@@ -197,7 +197,10 @@ typedef struct gmls_stokes_opts {
   gmls_force_fn force_fn; /* optional body force density in the fluid */
   void *user;             /* for wall_fn, force_fn */
   gmls_solver_kind solver;
-  int nthreads; /* stencil threads (0: OpenMP default) */
+  int nthreads;    /* stencil threads (0: OpenMP default) */
+  double max_cond; /* largest accepted local condition estimate (gmls.max_condition; 0: the
+                    * GMLS default of gmls_params_default); a fit above it is an input error
+                    * naming the point */
 } gmls_stokes_opts;
 
 /* mu = 1, m = 2, support_scale 1.25 (with 1.0 the coupled m = 3 manufactured test jumped 20x

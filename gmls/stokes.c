@@ -215,6 +215,7 @@ static int params_for(const gmls_stokes *st, gmls_basis basis, gmls_params *p) {
   p->kernel_power = st->o.kernel_power;
   p->domain = st->cl->periodic ? &st->cl->dom : NULL;
   p->nthreads = st->o.nthreads;
+  if (st->o.max_cond > 0.0) p->max_cond = st->o.max_cond;
   return SUSP_OK;
 }
 

@@ -86,6 +86,7 @@ static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options
   b->sopts.degree = gp.degree;
   b->sopts.kernel = gp.kernel;
   b->sopts.kernel_power = gp.kernel_power;
+  b->sopts.max_cond = gp.max_cond; /* gmls.max_condition reaches the Stokes fits */
   b->sopts.support_scale = susp_options_get_real(opts, "gmls.support_scale");
   b->sopts.solver = susp_options_choice_is(opts, "gmls.stokes_solver", "iterative")
                         ? GMLS_SOLVER_ITERATIVE
