@@ -33,7 +33,7 @@ if(TARGET susp_gmls)
   # gmls.max_condition reaches the Stokes fits: a limit below the fits' condition estimates
   # (about 3e2 at N = 8) is an input error naming the target point and what to change
   susp_cli_test(NAME gmls_stokes_max_condition EXIT 2
-                PATTERN "GMLS stencil at target [0-9]+ .*badly conditioned.*hint: use a larger"
+                PATTERN "GMLS stencil at target [0-9]+ .*badly conditioned: estimated cond = [0-9.e+]+ > 50"
                 ARGS mobility ${CMAKE_SOURCE_DIR}/cases/gmls_sphere_shear.ini
                      --set gmls.points_per_side=8 --set gmls.max_condition=50)
   add_test(NAME cli.gmls_stokes_fields
