@@ -2,8 +2,9 @@
 # Fuzz the case-file parser and the CSV particle reader with libFuzzer (tests/fuzz/).
 #   bash scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]     (default 300 s; targets:
 #   case_file particles_csv)
-# Builds build-fuzz/ with clang (-DSUSP_FUZZ=ON: ASan + UBSan + coverage), runs each target from
-# its committed seed corpus (tests/fuzz/corpus/<target>, read only) into a working corpus
+# Builds build-fuzz/ with clang (-DSUSP_FUZZ=ON: ASan + UBSan + coverage; C only: no GMLS and no
+# mesh bridge, whose C++ the fuzzer flags would also reach), runs each target from its committed
+# seed corpus (tests/fuzz/corpus/<target>, read only) into a working corpus
 # build-fuzz/corpus/<target>, and prints how many inputs ran. A crash, leak, timeout or
 # property violation leaves its input in build-fuzz/artifacts/<target>/ and fails the script:
 # fix it, then copy the input into tests/fuzz/corpus/<target>/ so the replay test keeps it fixed.
@@ -23,7 +24,7 @@ fi
 build=${BUILD_DIR:-build-fuzz}
 echo "fuzz: building $build with $cc"
 CC=$cc cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSUSP_FUZZ=ON \
-  -DSUSP_WITH_GMLS=OFF -DSUSP_OPENMP=OFF >"$build.configure.log" 2>&1 \
+  -DSUSP_WITH_GMLS=OFF -DSUSP_WITH_MESH=OFF -DSUSP_OPENMP=OFF >"$build.configure.log" 2>&1 \
   || { cat "$build.configure.log" >&2; exit 1; }
 cmake --build "$build" -j "${SUSP_FUZZ_JOBS:-2}" --target "${targets[@]/#/fuzz_}" \
   >"$build.build.log" 2>&1 || { tail -40 "$build.build.log" >&2; exit 1; }
