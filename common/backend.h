@@ -110,7 +110,10 @@ typedef struct susp_backend_doc {
    * settings for the single-sphere check, settings_small for the small-N checks (e.g. a
    * resolution or a container that a backend's documented value needs). */
   const char *settings, *settings_small;
-  double tol_drag; /* relative accuracy of the drag when it differs from tol_single (0: same) */
+  /* relative accuracy of the drag when it differs from tol_single (0: the same); < 0: the
+   * backend's drag is known to be wrong (a documented open defect, named in source): it is
+   * printed and NOT asserted, so the row does not pass the drag check */
+  double tol_drag;
 } susp_backend_doc;
 
 typedef struct susp_backend_entry {

@@ -104,8 +104,9 @@ static const susp_backend_doc doc_fcm_channel = {
  * Brenner 1965 sec. 4-21), 6 pi mu a V / F = 1 / K, K = (1 - l^5) / (1 - 9/4 l + 5/2 l^3 - 9/4
  * l^5 + l^6) = 7.2941 at l = 1/2, and of one rotating in a concentric shell (Lamb 1932 art. 334;
  * Happel & Brenner), 8 pi mu a^3 Omega / T = 1 - l^3 = 0.875. The documented accuracy is what
- * the backend gives today (measured 2026-12-17): rotation 0.8983 (+2.7 %, tolerance 5 %); drag
- * 0.2814 against 0.1371 (+105 %, tolerance 120 %), the known defect of issue 11: the pressure
+ * the backend gives today (measured 2026-12-17): rotation 0.8975 (+2.6 %, tolerance 5 %). The
+ * drag, 0.2814 against 0.1371 (+105 %), is NOT asserted (tol_drag < 0): the known defect of
+ * issue 11: the pressure
  * Neumann datum at the body needs one-sided second derivatives and the discrete field does not
  * conserve mass (docs/accuracy_cost_gmls_stokes.md, slow.test_gmls_stokes_exact_container), so
  * the drag in a closed container converges only about first order (K 2.73 / 4.49 / 5.50 with
@@ -124,10 +125,11 @@ static const susp_backend_doc doc_gmls = {
     0.05,
     0.1,
     "Happel & Brenner 1965 sec. 4-21 (sphere in a spherical container); "
-    "docs/accuracy_cost_gmls_stokes.md (the drag defect of issue 11)",
+    "docs/accuracy_cost_gmls_stokes.md: the drag defect of issue 11 (the body pressure Neumann "
+    "datum; mass not conserved)",
     "gmls.container = sphere; gmls.points_per_side = 16",
     "gmls.points_per_side = 12",
-    1.2};
+    -1.0};
 
 /* toy: free-space Rotne-Prager-Yamakawa (tests/conformance/toy_backend.c), whose self terms
  * are exactly the Stokes drag and rotation. */

@@ -37,6 +37,7 @@
 
 #include "fcm.h"
 #include "flow.h"
+#include "lubric_shear_pair.h"
 #include "resistance.h"
 
 enum { LB = SUSP_RES_MAT_N, LH = SUSP_RES_MAT_N / 2 };
@@ -143,21 +144,9 @@ static void fcm_vs_exact(susp_ctx *ctx, const susp_res_twin *twin, double lambda
    * against 200 the errors below change by <= 4e-5 (1 - A) and 1.6e-4 (B), relative) */
   assert_int_equal(susp_options_set(opts, "fcm.lubrication_series_terms", "100", NULL, 0), 0);
   susp_scene sc;
-  memset(&sc, 0, sizeof sc);
-  snprintf(sc.backend, sizeof sc.backend, "fcm");
-  const double L[3] = {12.0, 12.0, 12.0}, cen[3] = {6.1, 5.9, 6.05};
-  assert_int_equal(susp_domain_init(ctx, SUSP_DOMAIN_PERIODIC, L, &sc.domain), 0);
-  sc.viscosity = 1.0;
-  sc.flow.kind = SUSP_FLOW_LINEAR; /* u_z = y */
-  sc.flow.schedule = SUSP_SCHEDULE_STEADY;
-  sc.flow.gradient[7] = 1.0;
-  sc.effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_LUBRICATION;
-  assert_int_equal(susp_particles_create(ctx, 2, &sc.particles), 0);
-  sc.particles->radius[0] = 1.0;
-  sc.particles->radius[1] = lambda;
-  const susp_backend_ops *ops = fcm_backend_periodic();
   void *data = NULL;
-  assert_int_equal(ops->setup(ctx, &sc, opts, &data), 0);
+  const susp_backend_ops *ops = lubric_shear_pair_setup(ctx, opts, lambda, &sc, &data);
+  const double cen[3] = {6.1, 5.9, 6.05};
   susp_res_pair *pair = NULL;
   assert_int_equal(susp_res_pair_create(ctx, twin, lambda, &pair), 0);
   double d[3];
