@@ -508,9 +508,10 @@ int susp_scene_check_particles(susp_ctx *ctx, const susp_scene *s) {
    * Hales 2005): a volume fraction above 1 is impossible input whatever else is wrong. */
   const double phi = susp_particles_volume(p) / susp_domain_volume(dom);
   SUSP_CHECK(ctx, phi <= 1.0, SUSP_ERR_INPUT,
-             "the particles' volume fraction is %g > 1: they cannot fit in the domain (%g x %g x "
-             "%g)",
-             phi, dom->length[0], dom->length[1], dom->length[2]);
+             "%s: the particles' volume fraction is %g > 1: they cannot fit in the domain (%g x "
+             "%g x %g)",
+             s->particle_file ? s->particle_file : "particles", phi, dom->length[0], dom->length[1],
+             dom->length[2]);
   /* No overlaps: r_ij >= a_i + a_j, found with the cell-list search (extents a_i). */
   susp_neighbor *nb = NULL;
   SUSP_CALL(ctx, susp_neighbor_create(ctx, dom, 0.0, &nb));
