@@ -3,7 +3,11 @@
 # test suite (everything but the tests labelled slow). Pass -L slow to run the slow ones instead.
 # SUSP_CI_SANITIZE=1 (set by .ci/run) also builds build-asan/ with ASan + UBSan (RelWithDebInfo,
 # without the Trilinos bridge, whose tests alone would not fit CI's budget under the sanitizers;
-# the GMLS backend still runs with its direct solver) and runs the same suite there. SUSP_SKIP_FORMAT=1 skips the clang-format check.
+# the GMLS backend still runs with its direct solver) and runs the same suite there, less the
+# tests in SANITIZE_SKIP: the ones that take over ~100 s each under the sanitizers (measured
+# 2026-12-17, docs/developing.md). They run unsanitized above; their code paths (lubrication,
+# the channel, GMLS pairs, restarts) are also reached by shorter sanitized tests.
+# SUSP_SKIP_FORMAT=1 skips the clang-format check.
 # SUSP_CI_FUZZ=1 then also fuzzes the case-file parser and the CSV reader for a bounded time
 # (SUSP_CI_FUZZ_SECONDS per target, default 30: 60 s in all; skipped with a note without clang).
 set -euo pipefail
@@ -25,6 +29,10 @@ if [ "${SUSP_CI_SANITIZE:-0}" = 1 ]; then
   start=$(date +%s)
   BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo bash scripts/build.sh -DSUSP_WERROR=ON \
     -DSUSP_SANITIZE=ON -DSUSP_WITH_TRILINOS=OFF -DSUSP_BENCHMARKS=OFF
-  ctest --test-dir build-asan --output-on-failure -j 2 "$@"
+  SANITIZE_SKIP='test_lubric_(pair|dense|shear|stability|mpi|batchelor_green)|lubric_step_rejection'
+  SANITIZE_SKIP+='|test_channel_sphere|test_fcm_pair|test_resistance_(exact|pd)|test_shape_mesh'
+  SANITIZE_SKIP+='|restart_exact_fcm|restart_other_ranks|conformance\.(fcm\.channel|gmls)'
+  SANITIZE_SKIP+='|case_ch[24]_|test_gmls_stokes_two_spheres'
+  ctest --test-dir build-asan --output-on-failure -j 2 -E "$SANITIZE_SKIP" "$@"
   echo "run-tests: ASan + UBSan build and suite took $(($(date +%s) - start)) s"
 fi
