@@ -1,6 +1,8 @@
 /* What run, check and mobility share: arguments, options, scene and backend selection. */
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "commands.h"
 
@@ -52,37 +54,51 @@ int susp_app_options_create(susp_ctx *ctx, susp_options **opts) {
 }
 
 /* Keys given for a module the case does not use: the shared layer and the registry are always
- * active, a backend's own table only when that backend runs (e.g. gmls.* on an FCM case). */
-static int app_check_unused(const susp_app_args *a, const susp_options *opts,
-                            const susp_backend_entry *row) {
+ * active, a backend's own table only when that backend runs (e.g. gmls.* on an FCM case), plus
+ * the modules in a->active_extra (susp compare: every compared backend's). */
+int susp_app_check_unused(const susp_app_args *a, const susp_options *opts,
+                          const susp_backend_entry *row) {
   const susp_opt_table *const *common = NULL;
   const int ncommon = susp_scene_option_tables(&common);
-  const char *active[40];
+  const char *active[40 + SUSP_APP_ACTIVE_EXTRA_MAX];
   int n = 0;
   for (int i = 0; i < ncommon && n < 38; i++)
     active[n++] = common[i]->module;
   active[n++] = susp_backend_option_table()->module;
   const susp_opt_table *own = row->options ? row->options() : NULL;
   if (own) active[n++] = own->module;
+  for (int i = 0; i < a->nactive_extra && i < SUSP_APP_ACTIVE_EXTRA_MAX; i++)
+    active[n++] = a->active_extra[i];
   char why[64];
   snprintf(why, sizeof why, "backend %s", row->name);
   return susp_options_check_unused(opts, active, n, why, a->strict);
 }
 
-int susp_app_load(susp_ctx *ctx, const susp_app_args *a, susp_options **opts, susp_scene **scene,
-                  const susp_backend_ops **ops) {
+int susp_app_load_scene(susp_ctx *ctx, const susp_app_args *a, susp_options **opts,
+                        susp_scene **scene) {
   *opts = NULL;
   *scene = NULL;
-  *ops = NULL;
-  const susp_backend_entry *row = NULL;
   int rc = susp_app_options_create(ctx, opts);
   if (!rc) rc = susp_options_read_file(*opts, a->case_path);
   for (int i = 0; !rc && i < a->nsets; i++)
     rc = susp_options_set_override(*opts, a->sets[i]);
   if (!rc && a->out_dir) rc = susp_options_set(*opts, "output.dir", a->out_dir, NULL, 0);
   if (!rc) rc = susp_scene_create(ctx, *opts, scene);
-  if (!rc) rc = susp_backend_select(ctx, *opts, *scene, &row);
-  if (!rc) rc = app_check_unused(a, *opts, row);
+  if (rc) {
+    susp_scene_destroy(scene);
+    susp_options_destroy(opts);
+    return susp_error_trace(ctx, rc, __FILE__, __LINE__, __func__, a->case_path);
+  }
+  return SUSP_OK;
+}
+
+int susp_app_load(susp_ctx *ctx, const susp_app_args *a, susp_options **opts, susp_scene **scene,
+                  const susp_backend_ops **ops) {
+  *ops = NULL;
+  const susp_backend_entry *row = NULL;
+  SUSP_CALL(ctx, susp_app_load_scene(ctx, a, opts, scene));
+  int rc = susp_backend_select(ctx, *opts, *scene, &row);
+  if (!rc) rc = susp_app_check_unused(a, *opts, row);
   if (!rc) {
     *ops = row->ops();
     rc = susp_backend_check(ctx, *ops, *scene, *opts);
@@ -93,5 +109,19 @@ int susp_app_load(susp_ctx *ctx, const susp_app_args *a, susp_options **opts, su
     *ops = NULL;
     return susp_error_trace(ctx, rc, __FILE__, __LINE__, __func__, a->case_path);
   }
+  return SUSP_OK;
+}
+
+int susp_app_make_dir(susp_ctx *ctx, const char *path) {
+  char buf[1024];
+  snprintf(buf, sizeof buf, "%s", path);
+  for (char *p = buf + 1; *p; p++) {
+    if (*p != '/') continue;
+    *p = '\0';
+    if (mkdir(buf, 0755) && errno != EEXIST) break;
+    *p = '/';
+  }
+  SUSP_CHECK(ctx, mkdir(buf, 0755) == 0 || errno == EEXIST, SUSP_ERR_SYSTEM,
+             "cannot create output directory '%s': %s", path, strerror(errno));
   return SUSP_OK;
 }

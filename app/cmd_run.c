@@ -1,27 +1,11 @@
 /* susp run CASE [--set key=value ...] [--out DIR] [--restart CHECKPOINT] */
-#include <errno.h>
 #include <stdio.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "commands.h"
 #include "integrate.h"
 #include "progress.h"
 #include "run_io.h"
-
-static int make_dir(susp_ctx *ctx, const char *path) {
-  char buf[1024];
-  snprintf(buf, sizeof buf, "%s", path);
-  for (char *p = buf + 1; *p; p++) {
-    if (*p != '/') continue;
-    *p = '\0';
-    if (mkdir(buf, 0755) && errno != EEXIST) break;
-    *p = '/';
-  }
-  SUSP_CHECK(ctx, mkdir(buf, 0755) == 0 || errno == EEXIST, SUSP_ERR_SYSTEM,
-             "cannot create output directory '%s': %s", path, strerror(errno));
-  return SUSP_OK;
-}
 
 typedef struct run_objects {
   susp_options *opts;
@@ -88,7 +72,7 @@ static int run_setup(susp_ctx *ctx, const susp_app_args *args, run_objects *r) {
     snprintf(dir, sizeof dir, "%s", r->scene->out_dir);
     snprintf(r->scene->out_dir, sizeof r->scene->out_dir, "%.480s/restart-%ld", dir, step);
   }
-  SUSP_CALL(ctx, make_dir(ctx, r->scene->out_dir));
+  SUSP_CALL(ctx, susp_app_make_dir(ctx, r->scene->out_dir));
   susp_timer_start(ctx, "setup");
   SUSP_CALL(ctx, susp_backend_setup(ctx, r->ops, r->scene, r->opts, &r->backend));
   SUSP_CALL(ctx, susp_integrator_create(ctx, r->scene, r->backend, &r->integ));

@@ -3,6 +3,8 @@
 #ifndef SUSP_APP_COMMANDS_H
 #define SUSP_APP_COMMANDS_H
 
+#include <stdio.h>
+
 #include "backend.h"
 #include "context.h"
 #include "options.h"
@@ -20,11 +22,17 @@ int susp_cmd_check(susp_ctx *ctx, int argc, char **argv);
 int susp_cmd_run(susp_ctx *ctx, int argc, char **argv);
 int susp_cmd_mobility(susp_ctx *ctx, int argc, char **argv);
 int susp_cmd_resistance(susp_ctx *ctx, int argc, char **argv);
+int susp_cmd_compare(susp_ctx *ctx, int argc, char **argv);
+/* The long help of `susp compare` (also `susp help compare`). */
+void susp_cmd_compare_help(FILE *f);
 
 /* Print the error recorded in ctx (rank 0) and return its exit code. */
 int susp_app_fail(susp_ctx *ctx);
 
-/* Command-line arguments shared by run/check/mobility. */
+/* Most extra active modules a command may name (susp_app_args.active_extra). */
+enum { SUSP_APP_ACTIVE_EXTRA_MAX = 8 };
+
+/* Command-line arguments shared by run/check/mobility/compare. */
 typedef struct susp_app_args {
   const char *case_path;
   const char *out_dir; /* --out, or NULL */
@@ -32,6 +40,10 @@ typedef struct susp_app_args {
   int strict;          /* --strict: a key no active module reads is an input error */
   int nsets;
   const char *sets[64]; /* --set key=value */
+  /* option modules read although the chosen backend does not own them (compare: every
+   * compared backend's), so their keys are not reported as unused; 0 for run/check/mobility */
+  int nactive_extra;
+  const char *active_extra[SUSP_APP_ACTIVE_EXTRA_MAX];
 } susp_app_args;
 
 int susp_app_parse_args(susp_ctx *ctx, int argc, char **argv, int allow_restart,
@@ -46,5 +58,19 @@ int susp_app_options_create(susp_ctx *ctx, susp_options **opts);
  * errors (exit 2). */
 int susp_app_load(susp_ctx *ctx, const susp_app_args *args, susp_options **opts, susp_scene **scene,
                   const susp_backend_ops **ops);
+
+/* The first half of susp_app_load: options from the case file and overrides, the scene
+ * resolved and checked (no backend chosen yet). Problems are input errors (exit 2). */
+int susp_app_load_scene(susp_ctx *ctx, const susp_app_args *args, susp_options **opts,
+                        susp_scene **scene);
+
+/* Report keys given for modules the case does not use (warnings; SUSP_ERR_INPUT with
+ * args->strict): active are the shared layer, the registry, the row's backend and
+ * args->active_extra. */
+int susp_app_check_unused(const susp_app_args *args, const susp_options *opts,
+                          const susp_backend_entry *row);
+
+/* mkdir -p (SUSP_ERR_SYSTEM naming the directory on failure). */
+int susp_app_make_dir(susp_ctx *ctx, const char *path);
 
 #endif

@@ -10,6 +10,10 @@ static const susp_command commands[] = {
      susp_cmd_run},
     {"mobility", "susp mobility CASE [--set key=value ...]   one mobility solve, JSON on stdout",
      susp_cmd_mobility},
+    {"compare",
+     "susp compare CASE [--backends fcm,gmls] [--refine] [--set ...]   cross-validate backends "
+     "(compare.json; --help)",
+     susp_cmd_compare},
     {"check", "susp check CASE [--set key=value ...]   validate and show what would be computed",
      susp_cmd_check},
     {"help",
