@@ -268,33 +268,39 @@ static int cmp_refine_sets(susp_ctx *ctx, const susp_options *o, double f, cmp_r
 
 /* ---- what a run solves ------------------------------------------------------------------ */
 
-/* Describe the boundary problem of a run, and whether its velocities need the frame shift. */
+/* Describe the boundary problem of a run (its boundaries, and body shapes when they are not
+ * spheres of the particle radius), and whether its velocities need the frame shift. */
 static void cmp_problem(const susp_scene *s, const susp_options *o, cmp_run *r, int *hasimoto) {
   *hasimoto = 0;
   const int channel = s->domain.kind == SUSP_DOMAIN_CHANNEL;
-  const char *scene_problem =
-      channel ? "channel (no-slip walls at y = 0 and y = H_y, periodic in x and z)"
-              : "triply periodic box";
-  snprintf(r->problem, sizeof r->problem, "%s", scene_problem);
-  if (strcmp(r->backend, "gmls") != 0) return;
-  if (!susp_options_choice_is(o, "gmls.container", "none")) {
-    snprintf(r->problem, sizeof r->problem, "spherical container (gmls.container), radius %g",
+  char where[CMP_PROBLEM_LEN], shape[CMP_PROBLEM_LEN] = "";
+  snprintf(where, sizeof where, "%s",
+           channel ? "channel (no-slip walls at y = 0 and y = H_y, periodic in x and z)"
+                   : "triply periodic box");
+  const int gmls = strcmp(r->backend, "gmls") == 0;
+  if (gmls && susp_options_choice_is(o, "gmls.body_shape", "ellipsoid")) {
+    const double *ax = NULL;
+    susp_options_get_reals(o, "gmls.body_semi_axes", &ax);
+    snprintf(shape, sizeof shape, "; ellipsoids (%g, %g, %g) x radius (gmls.body_shape)", ax[0],
+             ax[1], ax[2]);
+  }
+  if (gmls && !susp_options_choice_is(o, "gmls.container", "none")) {
+    snprintf(where, sizeof where, "spherical container (gmls.container), radius %g",
              susp_options_get_real(o, "gmls.container_radius"));
-    return;
+  } else if (gmls) {
+    static const char *const faces[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+    const int all = susp_options_list_has(o, "gmls.walls", "all");
+    if (susp_options_list_has(o, "gmls.walls", "domain") && !all) {
+      *hasimoto = !channel; /* the Hasimoto frame: zero mean fluid velocity */
+    } else {
+      int w = snprintf(where, sizeof where, "box with no-slip walls on");
+      for (int k = 0; k < 6 && w < (int)sizeof where; k++)
+        if (all || susp_options_list_has(o, "gmls.walls", faces[k]))
+          w += snprintf(where + w, sizeof where - (size_t)w, " %s", faces[k]);
+      if (w < (int)sizeof where) snprintf(where + w, sizeof where - (size_t)w, " (gmls.walls)");
+    }
   }
-  static const char *const faces[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
-  const int all = susp_options_list_has(o, "gmls.walls", "all");
-  const int domain = susp_options_list_has(o, "gmls.walls", "domain");
-  if (domain && !all) {
-    *hasimoto = !channel;
-    return;
-  }
-  int w = snprintf(r->problem, sizeof r->problem, "box with no-slip walls on");
-  for (int k = 0; k < 6 && w < (int)sizeof r->problem; k++)
-    if (all || susp_options_list_has(o, "gmls.walls", faces[k]))
-      w += snprintf(r->problem + w, sizeof r->problem - (size_t)w, " %s", faces[k]);
-  if (w < (int)sizeof r->problem)
-    snprintf(r->problem + w, sizeof r->problem - (size_t)w, " (gmls.walls)");
+  snprintf(r->problem, sizeof r->problem, "%.100s%.58s", where, shape);
 }
 
 /* Volume of body i as the run models it: a sphere, or the GMLS ellipsoid radius^3 x a b c. */

@@ -1,0 +1,41 @@
+# susp compare: cross-validation of backends (issue 14, docs/cross_validation.md). Test names
+# contain `crossval`. The scripts assert computed values (tests/cli/scripts/test_crossval_*.py).
+set(_cc ${CMAKE_CURRENT_SOURCE_DIR}/cases)
+set(_cs ${CMAKE_CURRENT_SOURCE_DIR}/scripts)
+set(_co ${CMAKE_CURRENT_BINARY_DIR}/crossval)
+function(susp_crossval_script name label script)
+  add_test(NAME cli.${name} COMMAND /usr/bin/python3 ${_cs}/${script} $<TARGET_FILE:susp> ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES LABELS "${label}" ENVIRONMENT "${SUSP_TEST_ENV}")
+endfunction()
+# --backends fcm,fcm at two settings: velocities equal `susp mobility`'s, differences, worst, RMS
+# and gaps recomputed, keys finite
+susp_crossval_script(crossval_fcm_fcm unit test_crossval_compare.py ${_cc}/crossval_three.ini
+                     ${_co}/fcm_fcm)
+# a backend that cannot run the case is skipped with the reason; --refine's FCM reference
+susp_crossval_script(crossval_skip unit test_crossval_skip.py ${_cc}/crossval_lubrication.ini
+                     ${_cc}/single_sphere.ini ${_co}/skip)
+# study 3 at xi = 0.1: FCM without / with lubrication against the exact two-sphere functions
+susp_crossval_script(crossval_two_spheres_fcm_exact validation test_crossval_two_spheres.py
+                     ${CMAKE_SOURCE_DIR}/cases/crossval_two_spheres.ini ${_co}/two_spheres)
+if(TARGET susp_gmls)
+  # the GMLS Hasimoto frame shifted into FCM's (N = 8: about 1 s)
+  susp_crossval_script(crossval_gmls_frame unit test_crossval_gmls_frame.py
+                       ${CMAKE_SOURCE_DIR}/cases/crossval_periodic_sphere.ini ${_co}/gmls_frame)
+endif()
+# bad input: exit 2 naming what is wrong (file/line/key for case keys)
+susp_cli_test(NAME crossval_bad_backend EXIT 2 PATTERN "--backends: there is no backend 'fcmm' \\(built:"
+              ARGS compare ${_cc}/single_sphere.ini --backends fcm,fcmm --out ${_co}/bad)
+susp_cli_test(NAME crossval_bad_run_set EXIT 2
+              PATTERN "--run-set 3:fcm.points_per_radius=4: K must be between 1 and 2"
+              ARGS compare ${_cc}/single_sphere.ini --backends fcm,fcm --run-set 3:fcm.points_per_radius=4)
+susp_cli_test(NAME crossval_bad_run_set_key EXIT 2 PATTERN "unknown key 'fcm.points_per_radus'"
+              ARGS compare ${_cc}/single_sphere.ini --backends fcm,fcm --run-set 2:fcm.points_per_radus=4)
+susp_cli_test(NAME crossval_typo_key EXIT 2
+              PATTERN "typo_key.ini:10: unknown key 'time.stepz' \\(did you mean 'time.steps'"
+              ARGS compare ${_cc}/typo_key.ini --backends fcm,self)
+susp_cli_test(NAME crossval_bad_factor EXIT 2 PATTERN "--refine-factor 0.5: expected a number in .1, 4."
+              ARGS compare ${_cc}/single_sphere.ini --refine-factor 0.5)
+susp_cli_test(NAME crossval_nothing EXIT 2 PATTERN "nothing to compare: 1 of the 2 runs could be solved"
+              ARGS compare ${_cc}/single_sphere.ini --backends fcm,toy --out ${_co}/nothing)
+susp_cli_test(NAME crossval_help EXIT 0 PATTERN "usage: susp compare CASE .--backends" ARGS help compare)
+susp_cli_test(NAME crossval_help_flag EXIT 0 PATTERN "--run-set K:key=value" ARGS compare --help)

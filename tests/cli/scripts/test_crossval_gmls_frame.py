@@ -1,0 +1,40 @@
+#!/usr/bin/python3
+"""susp compare --backends fcm,gmls on one sphere in the periodic box (issue 14): the GMLS run's
+velocity (Hasimoto frame: zero mean fluid velocity) is shifted into FCM's frame (zero mean over
+the box) by V_box = V - vol V / L^3, exactly what `susp mobility` gives minus the shift; both runs
+solve the same problem and every value is finite. The drag itself is printed, not asserted:
+GMLS's translating-body drag is the open defect of issue 11 (docs/cross_validation.md, study 1).
+Usage: test_crossval_gmls_frame.py SUSP CASE OUTDIR"""
+import json
+import math
+import subprocess
+import sys
+
+susp, case, out = sys.argv[1:4]
+n8 = "gmls.points_per_side=8"
+subprocess.run([susp, "compare", case, "--backends", "fcm,gmls", "--set", n8, "--out", out, "--log", "warn"],
+               check=True)
+with open(out + "/compare.json") as f:
+    d = json.load(f)
+runs = {r["label"]: r for r in d["runs"]}
+raw = json.loads(subprocess.run([susp, "mobility", case, "--set", "scene.backend=gmls", "--set", n8],
+                                check=True, capture_output=True, text=True).stdout)["velocity"][0]
+L, a = 4.0, 1.0  # cases/crossval_periodic_sphere.ini
+frac = 4 / 3 * math.pi * a**3 / L**3
+g = runs["gmls"]
+for c in range(3):
+    shift = frac * raw[c]
+    assert abs(g["frame_shift"][c] - shift) <= 1e-14 * (1 + abs(shift)), (c, g["frame_shift"], shift)
+    assert abs(g["velocity"][0][c] - (raw[c] - shift)) <= 1e-14 * (1 + abs(raw[c])), c
+assert runs["fcm"]["frame_shift"] == [0.0, 0.0, 0.0]
+(pair,) = d["pairs"]
+assert pair["same_problem"] is True and g["problem"] == runs["fcm"]["problem"] == "triply periodic box"
+for r in runs.values():
+    for q in ("velocity", "angular_velocity", "stresslet"):
+        assert all(math.isfinite(x) for row in r[q] for x in row), (r["label"], q)
+for q in ("velocity", "angular_velocity", "stresslet"):
+    assert all(math.isfinite(pair[q][k]) for k in ("worst_abs", "worst_rel", "rms_abs", "rms_rel", "scale"))
+K = {lab: 1 / (6 * math.pi * r["velocity"][0][0]) for lab, r in runs.items()}
+print(f"K (a/L = 0.25): FCM {K['fcm']:.4f}, GMLS N = 8 {K['gmls']:.4f} (Hasimoto / Sangani & Acrivos series "
+      f"2.844 at phi = 0.0654, scripts/crossval_periodic_sphere; the GMLS drag defect of issue 11); frame shift {g['frame_shift'][0]:.3e}")
+print("GMLS frame shift and JSON as expected")
