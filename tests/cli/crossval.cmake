@@ -39,3 +39,8 @@ susp_cli_test(NAME crossval_nothing EXIT 2 PATTERN "nothing to compare: 1 of the
               ARGS compare ${_cc}/single_sphere.ini --backends fcm,toy --out ${_co}/nothing)
 susp_cli_test(NAME crossval_help EXIT 0 PATTERN "usage: susp compare CASE .--backends" ARGS help compare)
 susp_cli_test(NAME crossval_help_flag EXIT 0 PATTERN "--run-set K:key=value" ARGS compare --help)
+# 1 and 2 ranks give the same compare.json (round-off)
+add_test(NAME cli.crossval_ranks
+         COMMAND /usr/bin/python3 ${_cs}/test_crossval_ranks.py ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:susp>
+                 ${_cc}/crossval_three.ini ${_co}/ranks)
+set_tests_properties(cli.crossval_ranks PROPERTIES LABELS "mpi" PROCESSORS 2 ENVIRONMENT "${SUSP_TEST_ENV}")
