@@ -116,7 +116,7 @@ static const char cmp_usage[] =
     "  --refine         also solve each at a refined reference setting (label NAME.ref):\n"
     "                   fcm: grid spacing / F, envelope_tol 1e-12, stresslet and lubrication\n"
     "                   tolerances / 100; gmls: spacing / F, solver tolerance / 100\n"
-    "  --refine-factor F  refinement factor F in (1, 4] (default 1.5)\n"
+    "  --refine-factor F  refinement factor F in (1, 4] (default 1.5; implies --refine)\n"
     "  --set, --out, --strict, --log as for `susp run`; --set applies to every run\n"
     "A backend that cannot run the scene is skipped with the reason. Writes DIR/compare.json\n"
     "(runs, skipped runs with reasons, per body the gap to the nearest neighbour or wall, per\n"
