@@ -260,6 +260,186 @@ static int revolution_sample(const susp_shape *s, const double *brk, int npieces
   return rc;
 }
 
+/* ---- superellipsoid ------------------------------------------------------------------------ */
+
+/* |x/a|^p + |y/b|^p + |z/c|^p = 1, p >= 2. param = {a, b, c, p}. g(x) = ||x / a||_p (the p-norm
+ * of (x/a, y/b, z/c)) is a norm, 1 on the surface, and its gradient is
+ * sgn(x_i) |x_i/a_i|^(p-1) / (a_i g^(p-1)). */
+static double superell_g(const double *a, double p, const double x[3], double grad[3]) {
+  double y[3], m = 0.0;
+  for (int i = 0; i < 3; i++) {
+    y[i] = fabs(x[i]) / a[i];
+    m = fmax(m, y[i]);
+  }
+  if (m == 0.0) {
+    if (grad) grad[0] = grad[1] = grad[2] = 0.0;
+    return 0.0;
+  }
+  double s = 0.0; /* scaled by the largest component: no overflow for large p */
+  for (int i = 0; i < 3; i++)
+    s += pow(y[i] / m, p);
+  const double g = m * pow(s, 1.0 / p);
+  if (grad)
+    for (int i = 0; i < 3; i++)
+      grad[i] = copysign(pow(y[i] / (g > 0.0 ? g : 1.0), p - 1.0) / a[i], x[i]);
+  return g;
+}
+
+/* First-order (Taubin) distance (g - 1) / |grad g|: the sign is exact, it is the exact distance
+ * for a sphere (p = 2, a = b = c) and within O(d^2 kappa) of it at distance d from the surface
+ * (kappa the largest curvature there); far away it stays a length of the right order. */
+static double superell_signed_distance(const susp_shape *s, const double x[3]) {
+  double gr[3];
+  const double g = superell_g(s->param, s->param[3], x, gr);
+  const double gn = sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
+  if (!(gn > 0.0)) return -fmin(s->param[0], fmin(s->param[1], s->param[2])); /* the centre */
+  return (g - 1.0) / gn;
+}
+
+/* The surface point, outward unit normal and area element dA/dOmega of the radial map of the unit
+ * direction u: x = D y with y = u / ||u||_p on the unit superball (D = diag(a, b, c)). For the
+ * star-shaped superball dA_y = |y|^2 / (u . n_y) dOmega (n_y the unit normal); the linear map
+ * scales it by det(D) |D^-1 n_y| and turns the normal into D^-1 n_y / |D^-1 n_y|. */
+static double superell_point(const double *a, double p, const double u[3], double x[3],
+                             double n[3]) {
+  const double one[3] = {1.0, 1.0, 1.0};
+  double gy[3];
+  const double nu = superell_g(one, p, u, NULL);
+  double y[3];
+  for (int i = 0; i < 3; i++)
+    y[i] = u[i] / nu;
+  (void)superell_g(one, p, y, gy);
+  const double gyn = sqrt(gy[0] * gy[0] + gy[1] * gy[1] + gy[2] * gy[2]);
+  double ny[3], dn[3];
+  for (int i = 0; i < 3; i++)
+    ny[i] = gy[i] / gyn;
+  const double r2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
+  const double dA_y = r2 / (u[0] * ny[0] + u[1] * ny[1] + u[2] * ny[2]);
+  for (int i = 0; i < 3; i++) {
+    x[i] = a[i] * y[i];
+    dn[i] = ny[i] / a[i];
+  }
+  const double dnn = sqrt(dn[0] * dn[0] + dn[1] * dn[1] + dn[2] * dn[2]);
+  for (int i = 0; i < 3; i++)
+    n[i] = dn[i] / dnn;
+  return dA_y * a[0] * a[1] * a[2] * dnn;
+}
+
+/* Fibonacci directions mapped radially (superell_point), weight (4 pi / n) dA/dOmega. For large
+ * p the map is uneven (weights up to about 3 sqrt(3) times larger at the corners than at the
+ * face centres of the near-cube) and the edges' curvature (radius ~ a / p) must be resolved
+ * before the moments converge. */
+static int superell_sample(const susp_shape *s, int n, double *pts, double *nrm, double *w) {
+  SUSP_CHECK(s->ctx, n >= 1, SUSP_ERR_INPUT, "surface sampling needs at least one point");
+  for (int k = 0; k < n; k++) {
+    double u[3];
+    fibonacci_unit(k, n, u);
+    w[k] = 4.0 * M_PI / n * superell_point(s->param, s->param[3], u, pts + 3 * k, nrm + 3 * k);
+  }
+  return SUSP_OK;
+}
+
+/* Volume of the unit l^p ball in 3D, (2 Gamma(1 + 1/p))^3 / Gamma(1 + 3/p) (Dirichlet's
+ * integral), times abc. */
+static double superell_volume(const susp_shape *s) {
+  const double p = s->param[3], g = 2.0 * tgamma(1.0 + 1.0 / p);
+  return s->param[0] * s->param[1] * s->param[2] * g * g * g / tgamma(1.0 + 3.0 / p);
+}
+
+/* Gauss-Legendre nodes and weights of order n on [-1, 1] (Newton on P_n from the Chebyshev-like
+ * first guess). z, w: [n]. */
+static void gauss_legendre_nodes(int n, double *z, double *w) {
+  for (int i = 0; i < n; i++) {
+    double x = cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 1.0;
+    for (int it = 0; it < 100; it++) {
+      double p0 = 1.0, p1 = x;
+      for (int k = 2; k <= n; k++) {
+        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = n * (x * p1 - p0) / (x * x - 1.0);
+      const double dx = p1 / dp;
+      x -= dx;
+      if (fabs(dx) < 1e-16) break;
+    }
+    z[i] = x;
+    w[i] = 2.0 / ((1.0 - x * x) * dp * dp);
+  }
+}
+
+/* Area: the six faces of the cube map (the direction v = (s, t, +-1) and its permutations,
+ * x = D v / ||v||_p), each face split into its four quadrants (|s|^p is not smooth at s = 0 for
+ * odd p) with NG x NG Gauss-Legendre points, the area element |x_s x x_t| from the exact
+ * derivatives x_s = D (e_s - v g_s / g) / g, g = ||v||_p, g_s = sgn(s) |s|^(p-1) g^(1-p). The map
+ * is smooth, so the rule converges fast (tests/unit/test_shape_superellipsoid.c: against an
+ * independent reference to 5e-14 at p = 2 .. 32). */
+static double superell_area(const susp_shape *s) {
+  enum { NG = 40 };
+  double z[NG], wz[NG];
+  gauss_legendre_nodes(NG, z, wz);
+  const double *a = s->param, p = s->param[3], one[3] = {1.0, 1.0, 1.0};
+  double sum = 0.0;
+  for (int ax = 0; ax < 3; ax++)
+    for (int sign = -1; sign <= 1; sign += 2) {
+      const int ia = (ax + 1) % 3, ib = (ax + 2) % 3;
+      for (int qa = 0; qa < 2; qa++)
+        for (int qb = 0; qb < 2; qb++)
+          for (int i = 0; i < NG; i++)
+            for (int j = 0; j < NG; j++) {
+              double v[3];
+              v[ax] = sign;
+              v[ia] = 0.5 * (z[i] + 1.0) * (qa ? 1.0 : -1.0);
+              v[ib] = 0.5 * (z[j] + 1.0) * (qb ? 1.0 : -1.0);
+              double gr[3];
+              const double g = superell_g(one, p, v, gr); /* gr = grad ||v||_p */
+              double xs[3], xt[3];
+              for (int d = 0; d < 3; d++) {
+                xs[d] = a[d] * ((d == ia) - v[d] * gr[ia] / g) / g;
+                xt[d] = a[d] * ((d == ib) - v[d] * gr[ib] / g) / g;
+              }
+              const double c[3] = {xs[1] * xt[2] - xs[2] * xt[1], xs[2] * xt[0] - xs[0] * xt[2],
+                                   xs[0] * xt[1] - xs[1] * xt[0]};
+              sum += 0.25 * wz[i] * wz[j] * sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+            }
+    }
+  return sum;
+}
+
+/* The farthest surface point from the centre: maximise sum a_i^2 y_i^2 over sum |y_i|^p = 1; with
+ * w_i = |y_i|^p the objective sum a_i^2 w_i^(2/p) is concave on the simplex, its maximum at
+ * w_i ~ a_i^q, q = 2p / (p - 2), value ||a||_q^2 (max a_i for p = 2). */
+static double superell_bounding_radius(const susp_shape *s) {
+  const double *a = s->param, p = s->param[3];
+  const double amax = fmax(a[0], fmax(a[1], a[2]));
+  if (p <= 2.0 + 1e-12) return amax;
+  const double q = 2.0 * p / (p - 2.0);
+  double sum = 0.0;
+  for (int i = 0; i < 3; i++)
+    sum += pow(a[i] / amax, q);
+  return amax * pow(sum, 1.0 / q);
+}
+
+static const susp_shape_ops superell_ops = {"superellipsoid", superell_signed_distance,
+                                            superell_sample,  superell_volume,
+                                            superell_area,    superell_bounding_radius};
+
+int susp_shape_superellipsoid(susp_ctx *ctx, double a, double b, double c, double p,
+                              susp_shape *shape) {
+  SUSP_CHECK(ctx, a > 0.0 && b > 0.0 && c > 0.0 && isfinite(a) && isfinite(b) && isfinite(c),
+             SUSP_ERR_INPUT, "superellipsoid semi-axes %g, %g, %g must be positive", a, b, c);
+  SUSP_CHECK(ctx, p >= 2.0 && p <= 1000.0, SUSP_ERR_INPUT,
+             "superellipsoid exponent p = %g out of [2, 1000] (p < 2 has edges, not a smooth "
+             "convex body)",
+             p);
+  shape_zero(ctx, &superell_ops, shape);
+  shape->param[0] = a;
+  shape->param[1] = b;
+  shape->param[2] = c;
+  shape->param[3] = p;
+  return SUSP_OK;
+}
+
 /* ---- capsule (rod) ------------------------------------------------------------------------ */
 
 /* The segment from (0, 0, -l/2) to (0, 0, l/2) swept by a ball of radius r: the signed distance
@@ -502,6 +682,150 @@ static double mesh_triangle(const susp_mesh *m, int t, const double **a, const d
   return 0.5 * len;
 }
 
+/* n < ntri points: the triangles are clustered into n groups of nearby triangles and each group
+ * gets one point. Seeds: farthest-point sampling of the triangle centroids (from triangle 0,
+ * deterministic), then 6 Lloyd sweeps (each triangle to the nearest seed, each seed to its
+ * group's area-weighted centroid). Each group's representative is its triangle whose centroid
+ * is nearest the group's mean; the triangles are then assigned once more to the nearest
+ * representative (every group keeps at least its own triangle, so none is empty). A point is the
+ * group's area-weighted centroid moved onto the surface along the group's mean normal
+ * (m = sum A_t n_t normalised; 8 steps x -= d(x) n), its normal that mean normal, its weight the
+ * group's area (a group with |m| < area / 2, i.e. strongly curved, or a point that did not reach
+ * the surface, gets its central triangle's centroid and facet normal instead). The weights sum
+ * to the area exactly; the moments are second order in the group size (docs/shapes.md).
+ * Cost O(n ntri) per sweep + 9 distance queries per point. */
+static int mesh_sample_clustered(const susp_shape *s, int n, double *pts, double *nrm, double *w) {
+  const susp_mesh *m = s->mesh;
+  susp_ctx *ctx = s->ctx;
+  const int ntri = susp_mesh_ntri(m);
+  double *cen = NULL, *ar = NULL, *seed = NULL, *dmin = NULL, *acc = NULL;
+  int *own = NULL, *rep = NULL;
+  int rc = susp_calloc(ctx, 3 * (size_t)ntri, sizeof(double), &cen);
+  if (!rc) rc = susp_calloc(ctx, (size_t)ntri, sizeof(double), &ar);
+  if (!rc) rc = susp_calloc(ctx, (size_t)ntri, sizeof(double), &dmin);
+  if (!rc) rc = susp_calloc(ctx, (size_t)ntri, sizeof(int), &own);
+  if (!rc) rc = susp_calloc(ctx, 3 * (size_t)n, sizeof(double), &seed);
+  if (!rc) rc = susp_calloc(ctx, 4 * (size_t)n, sizeof(double), &acc);
+  if (!rc) rc = susp_calloc(ctx, (size_t)n, sizeof(int), &rep);
+  if (rc) goto done;
+  for (int t = 0; t < ntri; t++) {
+    const double *a, *b, *c;
+    double nt[3];
+    ar[t] = mesh_triangle(m, t, &a, &b, &c, nt);
+    for (int d = 0; d < 3; d++)
+      cen[3 * t + d] = (a[d] + b[d] + c[d]) / 3.0;
+  }
+#define D2(p, q)                                                                                   \
+  (((p)[0] - (q)[0]) * ((p)[0] - (q)[0]) + ((p)[1] - (q)[1]) * ((p)[1] - (q)[1]) +                 \
+   ((p)[2] - (q)[2]) * ((p)[2] - (q)[2]))
+  /* farthest-point seeds */
+  for (int t = 0; t < ntri; t++)
+    dmin[t] = INFINITY;
+  int next = 0;
+  for (int k = 0; k < n; k++) {
+    memcpy(seed + 3 * k, cen + 3 * next, 3 * sizeof(double));
+    int far = 0;
+    for (int t = 0; t < ntri; t++) {
+      dmin[t] = fmin(dmin[t], D2(cen + 3 * t, seed + 3 * k));
+      if (dmin[t] > dmin[far]) far = t;
+    }
+    next = far;
+  }
+  for (int sweep = 0; sweep <= 7; sweep++) {
+    const int final = sweep == 7; /* the last sweep assigns to the representatives */
+    for (int t = 0; t < ntri; t++) {
+      double best = INFINITY;
+      for (int k = 0; k < n; k++) {
+        const double d = D2(cen + 3 * t, seed + 3 * k);
+        if (d < best) best = d, own[t] = k;
+      }
+    }
+    if (final) break;
+    memset(acc, 0, 4 * (size_t)n * sizeof(double));
+    for (int t = 0; t < ntri; t++) {
+      double *g = acc + 4 * own[t];
+      for (int d = 0; d < 3; d++)
+        g[d] += ar[t] * cen[3 * t + d];
+      g[3] += ar[t];
+    }
+    for (int k = 0; k < n; k++)
+      if (acc[4 * k + 3] > 0.0)
+        for (int d = 0; d < 3; d++)
+          seed[3 * k + d] = acc[4 * k + d] / acc[4 * k + 3];
+    if (sweep == 6) { /* snap: each group's triangle nearest its mean becomes its seed */
+      for (int k = 0; k < n; k++)
+        rep[k] = -1;
+      for (int t = 0; t < ntri; t++) {
+        const int k = own[t];
+        if (rep[k] < 0 || D2(cen + 3 * t, seed + 3 * k) < D2(cen + 3 * rep[k], seed + 3 * k))
+          rep[k] = t;
+      }
+      for (int k = 0; k < n; k++) {
+        if (rep[k] < 0) {
+          rc = susp_error_raise(ctx, SUSP_ERR_INTERNAL, __FILE__, __LINE__, __func__,
+                                "mesh sampling: cluster %d of %d is empty", k, n);
+          goto done;
+        }
+        memcpy(seed + 3 * k, cen + 3 * rep[k], 3 * sizeof(double));
+      }
+    }
+  }
+#undef D2
+  /* per group: area, area-weighted centroid and the area-weighted normal sum m = sum A_t n_t */
+  memset(acc, 0, 4 * (size_t)n * sizeof(double));
+  memset(seed, 0, 3 * (size_t)n * sizeof(double));
+  for (int t = 0; t < ntri; t++) {
+    const double *a, *b, *c;
+    double nt[3];
+    (void)mesh_triangle(m, t, &a, &b, &c, nt);
+    double *g = acc + 4 * own[t];
+    for (int d = 0; d < 3; d++) {
+      g[d] += ar[t] * cen[3 * t + d];
+      seed[3 * own[t] + d] += ar[t] * nt[d];
+    }
+    g[3] += ar[t];
+  }
+  for (int k = 0; k < n; k++) {
+    const double ak = acc[4 * k + 3], *mk = seed + 3 * k;
+    if (!(ak > 0.0)) {
+      rc = susp_error_raise(ctx, SUSP_ERR_INTERNAL, __FILE__, __LINE__, __func__,
+                            "mesh sampling: point %d of %d has no area", k, n);
+      goto done;
+    }
+    w[k] = ak;
+    const double mn = sqrt(mk[0] * mk[0] + mk[1] * mk[1] + mk[2] * mk[2]);
+    double *x = pts + 3 * k, *nk = nrm + 3 * k;
+    int ok = mn > 0.5 * ak; /* a nearly flat group: its mean normal is well defined */
+    if (ok) {
+      /* the group's centroid, moved onto the surface along the mean normal (x -= d(x) n) */
+      for (int d = 0; d < 3; d++) {
+        x[d] = acc[4 * k + d] / ak;
+        nk[d] = mk[d] / mn;
+      }
+      for (int it = 0; it < 8; it++) {
+        const double sd = susp_mesh_signed_distance(m, x);
+        for (int d = 0; d < 3; d++)
+          x[d] -= sd * nk[d];
+      }
+      ok = fabs(susp_mesh_signed_distance(m, x)) < 1e-13 * (1.0 + susp_mesh_bounding_radius(m));
+    }
+    if (!ok) { /* else the central triangle's centroid and facet normal */
+      const double *a, *b, *c;
+      (void)mesh_triangle(m, rep[k], &a, &b, &c, nk);
+      memcpy(x, cen + 3 * rep[k], 3 * sizeof(double));
+    }
+  }
+done:
+  susp_free(&cen);
+  susp_free(&ar);
+  susp_free(&seed);
+  susp_free(&dmin);
+  susp_free(&acc);
+  susp_free(&own);
+  susp_free(&rep);
+  return rc;
+}
+
 /* n points: triangle t gets m_t = 1 + (R_t - R_{t-1}) of them, R_t = round((n - ntri) S_t / A)
  * with S_t the area of triangles 0..t (cumulative rounding: the m_t sum to n, each within one of
  * its area share). Its k x k subdivision (k = ceil(sqrt(m_t)), k^2 equal triangles, enumerated
@@ -510,10 +834,9 @@ static double mesh_triangle(const susp_mesh *m, int t, const double **a, const d
 static int mesh_sample(const susp_shape *s, int n, double *pts, double *nrm, double *w) {
   const susp_mesh *m = s->mesh;
   const int ntri = susp_mesh_ntri(m);
-  SUSP_CHECK(s->ctx, n >= ntri, SUSP_ERR_INPUT,
-             "a mesh body of %d triangles needs at least that many surface points (%d asked "
-             "for): ask for more points or use a coarser mesh",
-             ntri, n);
+  SUSP_CHECK(s->ctx, n >= 4, SUSP_ERR_INPUT,
+             "a mesh body needs at least 4 surface points (%d asked for)", n);
+  if (n < ntri) return mesh_sample_clustered(s, n, pts, nrm, w);
   const double area = susp_mesh_area(m);
   const long long extra = n - ntri;
   double cum = 0.0;

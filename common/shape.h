@@ -30,7 +30,8 @@ typedef double (*susp_sdf_fn)(const double x[3], void *user);
 struct susp_shape {
   const susp_shape_ops *ops;
   susp_ctx *ctx;
-  double param[4]; /* sphere: radius; ellipsoid: semi-axes a, b, c; capsule: r, l; torus: R, r;
+  double param[4]; /* sphere: radius; ellipsoid: semi-axes a, b, c; superellipsoid: a, b, c, p;
+                    * capsule: r, l; torus: R, r;
                     * point set / sdf: bounding radius in param[3] */
   /* point set (borrowed, caller keeps them alive): npts points [npts][3], outward unit
    * normals [npts][3], area weights [npts] */
@@ -49,6 +50,15 @@ int susp_shape_sphere(susp_ctx *ctx, double a, susp_shape *shape);
  * Fibonacci points mapped by diag(a, b, c), each weight the exact area element of the map,
  * (4 pi / n) abc |diag(1/a, 1/b, 1/c) u|. */
 int susp_shape_ellipsoid(susp_ctx *ctx, double a, double b, double c, susp_shape *shape);
+/* A superellipsoid |x/a|^p + |y/b|^p + |z/c|^p = 1 with 2 <= p <= 1000 (p = 2: the ellipsoid; p to
+ * infinity: the box [-a, a] x [-b, b] x [-c, c]). Signed distance: the first-order estimate
+ * (g - 1) / |grad g| with g = ||(x/a, y/b, z/c)||_p (exact sign; exact for a sphere; O(d^2) off
+ * near the surface). Surface: Fibonacci directions u mapped radially onto the body, weight
+ * (4 pi / n) dA/dOmega (exact area element of the map). Volume exact,
+ * 8 abc Gamma(1 + 1/p)^3 / Gamma(1 + 3/p); area by Gauss-Legendre on the cube map (docs/shapes.md
+ * gives the accuracy); bounding radius exact, ||(a, b, c)||_q with q = 2p / (p - 2). */
+int susp_shape_superellipsoid(susp_ctx *ctx, double a, double b, double c, double p,
+                              susp_shape *shape);
 /* A capsule (rod, spherocylinder): the segment from (0, 0, -l/2) to (0, 0, l/2) swept by a ball
  * of radius r (l = 0: a sphere). Signed distance exact; surface: rings of points along the
  * meridian with exact band-area weights (common/shape.c, revolution_sample). */
@@ -74,12 +84,16 @@ int susp_shape_sdf(susp_ctx *ctx, susp_sdf_fn fn, void *user, double bounding_ra
  * non-manifold mesh is an input error naming the file and the fault; so is a build without mesh
  * support (CMake SUSP_WITH_MESH). Signed distance: exact distance to the closest point of the
  * triangles (CGAL AABB tree), sign from CGAL's ray-parity inside test. Volume and area: those of
- * the polyhedron, exact (divergence theorem). Surface (n >= number of triangles, else an input
- * error): each triangle gets points in proportion to its area (at least one), placed at the
- * centroids of equal-area groups of its uniform k x k subdivision, weight = group area; the
- * weights sum to the area and int n dA = 0, int x n^T dA = V I hold to round-off for the
- * polyhedron (x n^T is linear on each flat triangle); against the smooth body the error is the
- * mesh's, O(h^2) in the edge length h. Release with susp_shape_release. */
+ * the polyhedron, exact (divergence theorem). Surface, n >= number of triangles: each triangle
+ * gets points in proportion to its area (at least one), placed at the centroids of equal-area
+ * groups of its uniform k x k subdivision, weight = group area; the weights sum to the area and
+ * int n dA = 0, int x n^T dA = V I hold to round-off for the polyhedron (x n^T is linear on each
+ * flat triangle); against the smooth body the error is the mesh's, O(h^2) in the edge length h.
+ * 4 <= n < number of triangles (a fine mesh for a coarse GMLS surface): the triangles are
+ * clustered into n groups (farthest-point seeds + Lloyd sweeps on the centroids), one point per
+ * group: its centroid moved onto the surface along its mean normal, that normal, weight = the
+ * group's area (sum exact, moments second order in the group size). Release with
+ * susp_shape_release. */
 int susp_shape_mesh(susp_ctx *ctx, const char *path, double scale, susp_shape *shape);
 /* End a shape's life: frees what a mesh shape owns (no-op for the other shapes and for NULL).
  * Valid on any shape a constructor filled, and on one that susp_shape_mesh failed to fill (it

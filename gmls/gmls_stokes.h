@@ -77,7 +77,26 @@ typedef struct gmls_box {
    * [lo, hi] must contain the container; no direction is periodic. Borrowed. */
   const susp_shape *container;
   double container_centre[3];
+  /* A pipe (gmls_box_pipe; NULL: none): the container is then the cylinder of this radius about
+   * the line through container_centre along pipe->axis, and that direction is periodic (the
+   * others are not); wall points are rings on the cylinder (gmls/stokes_domain_pipe.c).
+   * Borrowed. */
+  const struct gmls_pipe *pipe;
 } gmls_box;
+
+/* A circular pipe: axis 0, 1, 2 (x, y, z) and radius R. */
+typedef struct gmls_pipe {
+  int axis;
+  double radius;
+} gmls_pipe;
+
+/* Make *box the pipe's periodic cell: [0, length] along the axis, [0, 2R] across, no walls,
+ * the container (filled here: a signed-distance shape of the cylinder, rho - R) centred in the
+ * box. pipe and container are borrowed by the box and must outlive every cloud built from it.
+ * The pressure is periodic along the axis (zero pressure drop per period); drive a flow with a
+ * body force (gmls_stokes_opts.force_fn). */
+int gmls_box_pipe(susp_ctx *ctx, const gmls_pipe *pipe, double length, gmls_box *box,
+                  susp_shape *container);
 
 typedef struct gmls_body {
   const susp_shape *shape; /* body frame (borrowed) */

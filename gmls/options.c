@@ -91,12 +91,30 @@ static const susp_opt_def gmls_defs[] = {
      "spacing at the body surfaces (0: no refinement)"},
     {"gmls.refine_width", SUSP_OPT_REAL, "0", 0.0, 1e6, NULL, 0,
      "distance from a surface over which the spacing grows back to h (0: 4 h)"},
-    {"gmls.body_shape", SUSP_OPT_CHOICE, "sphere", 0, 0, "sphere|ellipsoid", 0,
-     "shape of every body: sphere (the particle radius) or ellipsoid (semi-axes "
-     "gmls.body_semi_axes x radius along the body axes, turned by the particle's orientation "
-     "quaternion)"},
+    /* body shapes (docs/shapes.md); the choice order is the backend's body_kind enum */
+    {"gmls.body_shape", SUSP_OPT_CHOICE, "sphere", 0, 0,
+     "sphere|ellipsoid|superellipsoid|capsule|torus|mesh", 0,
+     "shape of every body, sizes in units of the particle radius, turned by the particle's "
+     "orientation quaternion: sphere (the radius), ellipsoid or superellipsoid "
+     "(gmls.body_semi_axes, gmls.body_exponent), capsule (gmls.body_capsule), torus "
+     "(gmls.body_torus), mesh (gmls.body_mesh, gmls.body_mesh_scale)"},
     {"gmls.body_semi_axes", SUSP_OPT_REALS, "1, 1, 1", 1e-3, 1e3, NULL, 3,
-     "ellipsoid semi-axes (a, b, c) in units of the particle radius, body frame"},
+     "ellipsoid / superellipsoid semi-axes (a, b, c) in units of the particle radius, body "
+     "frame"},
+    {"gmls.body_exponent", SUSP_OPT_REAL, "4", 2.0, 1000.0, NULL, 0,
+     "superellipsoid exponent p of |x/a|^p + |y/b|^p + |z/c|^p = 1 (2: the ellipsoid; large: "
+     "towards the box)"},
+    {"gmls.body_capsule", SUSP_OPT_REALS, "1, 1", 0.0, 1e3, NULL, 2,
+     "capsule (rod along the body z axis): half-length of its axis segment and its radius, in "
+     "units of the particle radius (radius > 0)"},
+    {"gmls.body_torus", SUSP_OPT_REALS, "1, 0.5", 0.0, 1e3, NULL, 2,
+     "ring torus about the body z axis: centre-line radius and tube radius, in units of the "
+     "particle radius (centre-line > tube > 0)"},
+    {"gmls.body_mesh", SUSP_OPT_STRING, "", 0, 1023, NULL, 0,
+     "closed triangle mesh (STL, OBJ or PLY) of gmls.body_shape = mesh, relative to the case "
+     "file's folder; centred at its volume centroid"},
+    {"gmls.body_mesh_scale", SUSP_OPT_REAL, "1", 1e-9, 1e9, NULL, 0,
+     "mesh coordinates x this x the particle radius = body-frame coordinates"},
     {"gmls.support_scale", SUSP_OPT_REAL, "1.25", 0.5, 10.0, NULL, 0,
      "neighbour counts of the Stokes stencils = scale x the GMLS defaults"},
     {"gmls.stokes_solver", SUSP_OPT_CHOICE, "direct", 0, 0, "direct|iterative", 0,

@@ -1,5 +1,6 @@
 /* The gmls backend (scene.backend = gmls): the mobility problem of free bodies (gmls.body_shape:
- * spheres, or ellipsoids turned by the particles' quaternions) in a box with walls, in a triply
+ * spheres, or ellipsoids, superellipsoids, capsules, tori or triangle meshes turned by the
+ * particles' quaternions) in a box with walls, in a triply
  * periodic box (Hasimoto frame) or in a spherical container (gmls.container), one GMLS Stokes solve
  * per call (the cloud is rebuilt when the bodies or the time changed, kept when only the loads
  * did); stresslets, the fluid field on the
@@ -12,6 +13,16 @@
 #include <stdio.h>
 #include <string.h>
 
+/* gmls.body_shape, in the order of its choice list (gmls/options.c) */
+typedef enum body_kind {
+  BODY_SPHERE = 0,
+  BODY_ELLIPSOID,
+  BODY_SUPERELLIPSOID,
+  BODY_CAPSULE,
+  BODY_TORUS,
+  BODY_MESH
+} body_kind;
+
 typedef struct backend {
   susp_ctx *ctx;
   susp_flow flow;
@@ -20,8 +31,13 @@ typedef struct backend {
   gmls_cloud_opts copts;
   gmls_stokes_opts sopts;
   susp_shape container; /* gmls.container = sphere: the box's container shape */
-  int ellipsoid;        /* gmls.body_shape = ellipsoid */
+  body_kind shape;      /* gmls.body_shape */
   double axes[3];       /* gmls.body_semi_axes: semi-axes / particle radius (body frame) */
+  double exponent;      /* gmls.body_exponent: the superellipsoid's p */
+  double capsule[2];    /* gmls.body_capsule: half-length, radius / particle radius */
+  double torus[2];      /* gmls.body_torus: centre-line and tube radius / particle radius */
+  double mesh_scale;    /* gmls.body_mesh_scale */
+  char mesh_path[1024]; /* gmls.body_mesh, joined to the case file's folder */
 #ifdef SUSP_HAVE_TRILINOS
   gmls_trilinos_solver tri; /* env created in setup when gmls.stokes_solver = iterative */
 #endif
@@ -41,9 +57,10 @@ typedef struct backend {
     double *quat;         /* [n][4] its orientations (ellipsoids turn with them) */
     int has_quat;         /* 0: built without orientations (identity) */
     double time;          /* the wall velocity's time */
-    susp_shape *sh;       /* [n + 1] */
-    gmls_body *bodies;    /* [n + 1] */
-    gmls_body_input *in;  /* [n + 1] */
+    susp_shape *sh;       /* [nsh]: released one by one (mesh shapes own memory) */
+    int nsh;
+    gmls_body *bodies;   /* [n + 1] */
+    gmls_body_input *in; /* [n + 1] */
     gmls_stokes_cloud cl;
     gmls_stokes *st;
     struct wall_ctx *wall; /* what the wall velocity function reads (st's opts point at it) */
@@ -77,6 +94,60 @@ static int triply_periodic(const gmls_box *box) {
   return !box->container && !box->wall[0] && !box->wall[2] && !box->wall[4];
 }
 
+/* The body-shape keys (gmls.body_*): sizes in units of the particle radius; a value that makes
+ * no body, or a mesh that cannot be read, is an input error naming the key's file and line. */
+static int body_options(susp_ctx *ctx, const susp_options *opts, backend *b) {
+  b->shape = (body_kind)susp_options_get_choice(opts, "gmls.body_shape");
+  const double *v = NULL;
+  SUSP_CHECK(ctx, susp_options_get_reals(opts, "gmls.body_semi_axes", &v) == 3, SUSP_ERR_INTERNAL,
+             "gmls.body_semi_axes: 3 values expected");
+  memcpy(b->axes, v, sizeof(b->axes));
+  b->exponent = susp_options_get_real(opts, "gmls.body_exponent");
+  SUSP_CHECK(ctx, susp_options_get_reals(opts, "gmls.body_capsule", &v) == 2, SUSP_ERR_INTERNAL,
+             "gmls.body_capsule: 2 values expected");
+  memcpy(b->capsule, v, sizeof(b->capsule));
+  SUSP_CHECK(ctx, susp_options_get_reals(opts, "gmls.body_torus", &v) == 2, SUSP_ERR_INTERNAL,
+             "gmls.body_torus: 2 values expected");
+  memcpy(b->torus, v, sizeof(b->torus));
+  b->mesh_scale = susp_options_get_real(opts, "gmls.body_mesh_scale");
+  if (b->shape == BODY_CAPSULE && !(b->capsule[1] > 0.0))
+    return susp_options_error(opts, "gmls.body_capsule",
+                              "gmls.body_capsule = %g, %g: the radius (second value) must be "
+                              "positive",
+                              b->capsule[0], b->capsule[1]);
+  if (b->shape == BODY_TORUS && !(b->torus[1] > 0.0 && b->torus[0] > b->torus[1]))
+    return susp_options_error(opts, "gmls.body_torus",
+                              "gmls.body_torus = %g, %g: a ring torus needs centre-line radius > "
+                              "tube radius > 0",
+                              b->torus[0], b->torus[1]);
+  if (b->shape != BODY_MESH) return SUSP_OK;
+  /* the mesh path, relative to the folder of the case file that set it */
+  const char *path = susp_options_get_string(opts, "gmls.body_mesh");
+  const char *file = susp_options_source_file(opts, "gmls.body_mesh");
+  const char *slash = file ? strrchr(file, '/') : NULL;
+  if (!path[0])
+    return susp_options_error(opts, "gmls.body_shape",
+                              "gmls.body_shape = mesh needs gmls.body_mesh (an STL, OBJ or PLY "
+                              "file)");
+  const int len = path[0] != '/' && slash ? snprintf(b->mesh_path, sizeof b->mesh_path, "%.*s/%s",
+                                                     (int)(slash - file), file, path)
+                                          : snprintf(b->mesh_path, sizeof b->mesh_path, "%s", path);
+  if (len >= (int)sizeof b->mesh_path)
+    return susp_options_error(opts, "gmls.body_mesh", "the mesh path is too long (%d characters)",
+                              len);
+  /* read it once here so that a bad file is reported before any work, with the key */
+  susp_shape probe;
+  if (susp_shape_mesh(ctx, b->mesh_path, b->mesh_scale, &probe)) {
+    char msg[600];
+    snprintf(msg, sizeof msg, "%s", susp_error_message(ctx));
+    susp_error_clear(ctx);
+    susp_shape_release(&probe);
+    return susp_options_error(opts, "gmls.body_mesh", "gmls.body_mesh = %s: %s", path, msg);
+  }
+  susp_shape_release(&probe);
+  return SUSP_OK;
+}
+
 static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts,
                       backend *b) {
   gmls_params gp;
@@ -91,11 +162,7 @@ static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options
   b->sopts.solver = susp_options_choice_is(opts, "gmls.stokes_solver", "iterative")
                         ? GMLS_SOLVER_ITERATIVE
                         : GMLS_SOLVER_DIRECT;
-  b->ellipsoid = susp_options_choice_is(opts, "gmls.body_shape", "ellipsoid");
-  const double *ax = NULL;
-  SUSP_CHECK(ctx, susp_options_get_reals(opts, "gmls.body_semi_axes", &ax) == 3, SUSP_ERR_INTERNAL,
-             "gmls.body_semi_axes: 3 values expected");
-  memcpy(b->axes, ax, sizeof(b->axes));
+  SUSP_CALL(ctx, body_options(ctx, opts, b));
   gmls_cloud_opts_default(&b->copts);
   const double h = susp_options_get_real(opts, "gmls.spacing");
   b->copts.h = h > 0.0 ? h
@@ -147,7 +214,8 @@ static int gmls_check(susp_ctx *ctx, const susp_scene *scene, const susp_options
 }
 
 /* Body i's shape and orientation (gmls.body_shape): a sphere of the particle's radius, or the
- * ellipsoid with semi-axes radius x gmls.body_semi_axes in the body frame, turned by the
+ * ellipsoid / superellipsoid with semi-axes radius x gmls.body_semi_axes, the capsule, torus or
+ * mesh with sizes radius x their keys (gmls/options.c), in the body frame, turned by the
  * particle's unit quaternion q = (w, x, y, z) (NULL: identity) into the world frame,
  * R = [[1 - 2(y^2 + z^2), 2(xy - wz), 2(xz + wy)], [2(xy + wz), 1 - 2(x^2 + z^2), 2(yz - wx)],
  *      [2(xz - wy), 2(yz + wx), 1 - 2(x^2 + y^2)]] (row-major, body to world). */
@@ -155,9 +223,28 @@ static int body_shape(susp_ctx *ctx, const backend *b, double radius, const doub
                       susp_shape *sh, gmls_body *body) {
   memset(body->rot, 0, sizeof(body->rot));
   body->shape = sh;
-  if (!b->ellipsoid) return susp_shape_sphere(ctx, radius, sh);
-  SUSP_CALL(ctx, susp_shape_ellipsoid(ctx, radius * b->axes[0], radius * b->axes[1],
-                                      radius * b->axes[2], sh));
+  const double *ax = b->axes;
+  switch (b->shape) {
+  case BODY_SPHERE:
+    return susp_shape_sphere(ctx, radius, sh);
+  case BODY_ELLIPSOID:
+    SUSP_CALL(ctx, susp_shape_ellipsoid(ctx, radius * ax[0], radius * ax[1], radius * ax[2], sh));
+    break;
+  case BODY_SUPERELLIPSOID:
+    SUSP_CALL(ctx, susp_shape_superellipsoid(ctx, radius * ax[0], radius * ax[1], radius * ax[2],
+                                             b->exponent, sh));
+    break;
+  case BODY_CAPSULE: /* susp_shape_capsule takes the tube radius and the full segment length */
+    SUSP_CALL(ctx,
+              susp_shape_capsule(ctx, radius * b->capsule[1], 2.0 * radius * b->capsule[0], sh));
+    break;
+  case BODY_TORUS:
+    SUSP_CALL(ctx, susp_shape_torus(ctx, radius * b->torus[0], radius * b->torus[1], sh));
+    break;
+  case BODY_MESH:
+    SUSP_CALL(ctx, susp_shape_mesh(ctx, b->mesh_path, radius * b->mesh_scale, sh));
+    break;
+  }
   if (q) {
     const double w = q[0], x = q[1], y = q[2], z = q[3];
     const double R[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
@@ -250,6 +337,8 @@ int gmls_stokes_check_report(susp_ctx *ctx, const susp_scene *scene, const susp_
     }
   }
   gmls_stokes_cloud_free(&cl);
+  for (int i = 0; sh && i <= nb; i++)
+    susp_shape_release(&sh[i]);
   susp_free(&sh);
   susp_free(&bodies);
   return rc;
@@ -312,6 +401,9 @@ static void kept_free(struct kept *k) {
   susp_free(&k->pos);
   susp_free(&k->radius);
   susp_free(&k->quat);
+  for (int i = 0; i < k->nsh; i++)
+    susp_shape_release(&k->sh[i]);
+  k->nsh = 0;
   susp_free(&k->sh);
   susp_free(&k->bodies);
   susp_free(&k->in);
@@ -338,6 +430,7 @@ static int kept_build(backend *b, const susp_state *s) {
   SUSP_CALL(ctx, susp_calloc(ctx, n + 1, sizeof(double), &k->radius));
   SUSP_CALL(ctx, susp_calloc(ctx, 4 * n + 1, sizeof(double), &k->quat));
   SUSP_CALL(ctx, susp_calloc(ctx, n + 1, sizeof(susp_shape), &k->sh));
+  k->nsh = (int)n + 1;
   SUSP_CALL(ctx, susp_calloc(ctx, n + 1, sizeof(gmls_body), &k->bodies));
   SUSP_CALL(ctx, susp_calloc(ctx, n + 1, sizeof(gmls_body_input), &k->in));
   SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof(wall_ctx), &k->wall));
@@ -478,8 +571,9 @@ static void gmls_destroy(void **data) {
 
 static const susp_backend_ops gmls_ops = {
     .name = "gmls",
-    .description = "staggered GMLS Stokes with resolved rigid spheres or ellipsoids in a walled or "
-                   "periodic box or a spherical container (seed ch. 7)",
+    .description = "staggered GMLS Stokes with resolved rigid bodies (spheres, ellipsoids, "
+                   "superellipsoids, capsules, tori, meshes) in a walled or periodic box or a "
+                   "spherical container (seed ch. 7)",
     .supported_effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_EXTERNAL_FORCE,
     .check = gmls_check,
     .setup = gmls_setup,

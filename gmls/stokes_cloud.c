@@ -1,6 +1,7 @@
 /* Point clouds for GMLS Stokes: a box with walls and periodic directions, jittered fluid
  * lattice, wall points, body surfaces from common/shape.h, optional refinement near bodies. */
 #include "gmls_stokes.h"
+#include "stokes_impl.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -224,7 +225,9 @@ static int check_geometry(susp_ctx *ctx, const gmls_box *box, const gmls_body *b
                "for a periodic direction)",
                "xyz"[k]);
   }
-  if (box->container) {
+  if (box->container && box->pipe) { /* a pipe: gmls/stokes_domain_pipe.c */
+    SUSP_CALL(ctx, gmls_pipe_check(ctx, box));
+  } else if (box->container) {
     for (int f = 0; f < 6; f++)
       SUSP_CHECK(ctx, !box->wall[f], SUSP_ERR_INPUT,
                  "a container replaces the box's walls (face %d has one)", f);
@@ -289,7 +292,8 @@ int gmls_stokes_cloud_build(susp_ctx *ctx, const gmls_box *box, const gmls_body 
     L[k] = box->hi[k] - box->lo[k];
   SUSP_CALL(ctx, susp_domain_init(ctx, SUSP_DOMAIN_PERIODIC, L, &cl->dom));
   for (int k = 0; k < 3; k++) {
-    cl->dom.periodic[k] = !box->wall[2 * k] && !box->container;
+    cl->dom.periodic[k] =
+        !box->wall[2 * k] && (!box->container || (box->pipe && k == box->pipe->axis));
     cl->periodic |= cl->dom.periodic[k];
   }
   plist fl = {0, 0, NULL, NULL};
@@ -304,8 +308,10 @@ int gmls_stokes_cloud_build(susp_ctx *ctx, const gmls_box *box, const gmls_body 
   int nwall = 0, nsurf = 0;
   for (int k = 0; k < 3; k++)
     if (box->wall[2 * k]) nwall += 2 * np[(k + 1) % 3] * np[(k + 2) % 3];
-  const int ncont =
-      box->container ? (int)fmax(12.0, ceil(susp_shape_area(box->container) / (o->h * o->h))) : 0;
+  const int ncont = box->pipe ? gmls_pipe_wall_count(box, o->h)
+                    : box->container
+                        ? (int)fmax(12.0, ceil(susp_shape_area(box->container) / (o->h * o->h)))
+                        : 0;
   nwall += ncont;
   const double hs = (o->refine_h > 0.0 && o->refine_h < o->h) ? o->refine_h : o->h;
   for (int b = 0; b < nb; b++)
@@ -337,7 +343,12 @@ int gmls_stokes_cloud_build(susp_ctx *ctx, const gmls_box *box, const gmls_body 
           cl->pts.area[q] = hk[a] * hk[b];
         }
   }
-  if (ncont > 0) { /* the container's wall: its surface points, normals out of the fluid */
+  if (ncont > 0 && box->pipe) { /* the pipe's wall rings */
+    if ((rc = gmls_pipe_wall_points(ctx, box, o->h, ncont, cl->pts.x + 3 * (size_t)q,
+                                    cl->pts.normal + 3 * (size_t)q, cl->pts.area + q)))
+      goto done;
+    q += ncont;
+  } else if (ncont > 0) { /* the container's wall: its surface points, normals out of the fluid */
     double *x = cl->pts.x + 3 * (size_t)q;
     if ((rc = susp_shape_sample_surface(box->container, ncont, x, cl->pts.normal + 3 * (size_t)q,
                                         cl->pts.area + q)))

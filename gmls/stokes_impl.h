@@ -12,4 +12,12 @@ int gmls_stokes_neumann_weights(susp_ctx *ctx, const gmls_cloud *pts, const susp
                                 int deg, gmls_kernel kernel, int kpow, int target, const int *nbr,
                                 int cnt, double eps, double self, double *alpha, double *beta);
 
+/* The pipe domain (gmls/stokes_domain_pipe.c), called by gmls/stokes_cloud.c when box->pipe is
+ * set: the geometry check, the wall-point count for spacing h and the wall points themselves
+ * ([n][3] positions, [n][3] normals out of the fluid, [n] area weights). */
+int gmls_pipe_check(susp_ctx *ctx, const gmls_box *box);
+int gmls_pipe_wall_count(const gmls_box *box, double h);
+int gmls_pipe_wall_points(susp_ctx *ctx, const gmls_box *box, double h, int n, double *x,
+                          double *nrm, double *w);
+
 #endif

@@ -148,8 +148,27 @@ static void check_body(const char *file, const susp_shape *exact, const double a
     assert_true(ex_smooth < 1.0 - pow(1 - delta, 3) + 1e-6);
     assert_true(align > 0.99); /* facet normals vs the smooth normals: angle O(h) */
   }
-  double dummy[3];
-  assert_int_equal(susp_shape_sample_surface(&s, ntri - 1, dummy, dummy, dummy), SUSP_ERR_INPUT);
+  /* fewer points than triangles: clustered sampling (one point per group of triangles, weight
+   * the group's area): the weights still sum to the area (checked in mesh_moments), the points
+   * lie on the mesh; the moments are first order in the group size h_g ~ sqrt(A / n), so they
+   * must shrink as n grows (observed rate printed) */
+  const int nc[3] = {200, 800, 3200};
+  double en_prev = 0, ex_prev = 0;
+  for (int q = 0; q < 3; q++) {
+    double en, ex, align;
+    const double t1 = MPI_Wtime();
+    mesh_moments(&s, nc[q], V, axes, &en, &ex, &align);
+    print_message("  clustered n = %4d (%.3f s): |int n|/A = %.2e, |int x n^T - V_P I|/V_P = "
+                  "%.2e, min n . n_exact = %.6f\n",
+                  nc[q], MPI_Wtime() - t1, en, ex, align);
+    if (q > 0) assert_true(ex < ex_prev && en < en_prev);
+    assert_true(align > 0.99);
+    en_prev = en;
+    ex_prev = ex;
+  }
+  assert_true(en_prev < 1e-2 && ex_prev < 1e-2);
+  double dummy[9];
+  assert_int_equal(susp_shape_sample_surface(&s, 3, dummy, dummy, dummy), SUSP_ERR_INPUT);
   susp_error_clear(ctx);
   susp_shape_release(&s);
   assert_null(s.mesh);
