@@ -82,11 +82,20 @@ static const susp_opt_def gmls_defs[] = {
     {"gmls.walls", SUSP_OPT_LIST, "domain", 0, 0, "domain|all|x-|x+|y-|y+|z-|z+", 0,
      "no-slip walls: faces of the box, `all`, or `domain` (the channel's walls); a direction "
      "without walls is periodic"},
-    {"gmls.container", SUSP_OPT_CHOICE, "none", 0, 0, "none|sphere", 0,
-     "closed container instead of the box's faces: sphere (radius gmls.container_radius, at the "
-     "centre of the domain box; fluid inside, no-slip wall points on it, no periodic direction)"},
+    {"gmls.container", SUSP_OPT_CHOICE, "none", 0, 0, "none|sphere|pipe", 0,
+     "container instead of the box's faces: sphere (radius gmls.container_radius, at the "
+     "centre of the domain box; fluid inside, no-slip wall points on it, no periodic direction) "
+     "or pipe (a circular cylinder wall along gmls.pipe_axis through the centre of the "
+     "cross-section, periodic along the axis; docs/gmls_domains.md)"},
     {"gmls.container_radius", SUSP_OPT_REAL, "0", 0.0, 1e6, NULL, 0,
-     "radius R of the spherical container (0: half the domain's shortest side)"},
+     "radius R of the spherical container or of the pipe (0: half the domain's shortest side, "
+     "for the pipe the shorter side across)"},
+    {"gmls.pipe_axis", SUSP_OPT_CHOICE, "z", 0, 0, "x|y|z", 0,
+     "axis of gmls.container = pipe (the period is the domain's length along it)"},
+    {"gmls.pipe_flux", SUSP_OPT_CHOICE, "zero", 0, 0, "zero|free", 0,
+     "condition along the pipe: zero (no net flux, the fluid at rest far from the bodies: a mean "
+     "pressure gradient fitted by a second solve) or free (periodic pressure, no pressure drop "
+     "per period; the loads also drive a net flux)"},
     {"gmls.refine_spacing", SUSP_OPT_REAL, "0", 0.0, 1e6, NULL, 0,
      "spacing at the body surfaces (0: no refinement)"},
     {"gmls.refine_width", SUSP_OPT_REAL, "0", 0.0, 1e6, NULL, 0,

@@ -30,7 +30,9 @@ typedef struct backend {
   gmls_box box;
   gmls_cloud_opts copts;
   gmls_stokes_opts sopts;
-  susp_shape container; /* gmls.container = sphere: the box's container shape */
+  susp_shape container; /* gmls.container = sphere or pipe: the box's container shape */
+  gmls_pipe pipe;       /* gmls.container = pipe: axis and radius (box.pipe points here) */
+  int pipe_zero_flux;   /* gmls.pipe_flux = zero: a second system under a mean pressure gradient */
   body_kind shape;      /* gmls.body_shape */
   double axes[3];       /* gmls.body_semi_axes: semi-axes / particle radius (body frame) */
   double exponent;      /* gmls.body_exponent: the superellipsoid's p */
@@ -63,6 +65,8 @@ typedef struct backend {
     gmls_body_input *in; /* [n + 1] */
     gmls_stokes_cloud cl;
     gmls_stokes *st;
+    gmls_stokes *stg; /* gmls.pipe_flux = zero: the same cloud under a unit mean pressure gradient
+                       * along the pipe (pipe_zero_flux) */
     struct wall_ctx *wall; /* what the wall velocity function reads (st's opts point at it) */
   } kept;
 } backend;
@@ -148,6 +152,42 @@ static int body_options(susp_ctx *ctx, const susp_options *opts, backend *b) {
   return SUSP_OK;
 }
 
+/* gmls.container = pipe (gmls/stokes_domain_pipe.c): a circular pipe of radius
+ * gmls.container_radius (0: half the shortest side across) along gmls.pipe_axis through the centre
+ * of the domain's cross-section, periodic along the axis with the domain's length as the period;
+ * the walls are at rest (flow.kind = none). */
+static int pipe_options(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts,
+                        backend *b) {
+  const double *L = scene->domain.length;
+  b->pipe.axis = susp_options_get_choice(opts, "gmls.pipe_axis");
+  const int ax = b->pipe.axis, a1 = (ax + 1) % 3, a2 = (ax + 2) % 3;
+  const double half = 0.5 * fmin(L[a1], L[a2]);
+  double R = susp_options_get_real(opts, "gmls.container_radius");
+  if (R == 0.0) R = half;
+  if (R > half * (1.0 + 1e-12))
+    return susp_options_error(opts, "gmls.container_radius",
+                              "gmls.container_radius = %g: the pipe does not fit the domain's "
+                              "cross-section (at most half its shorter side, %g)",
+                              R, half);
+  for (int f = 0; f < 6; f++)
+    if (b->box.wall[f])
+      return susp_options_error(opts, "gmls.walls",
+                                "gmls.container = pipe replaces the box's walls: leave "
+                                "gmls.walls = domain with a periodic-kind domain");
+  if (scene->flow.kind != SUSP_FLOW_NONE)
+    return susp_options_error(opts, "flow.kind",
+                              "gmls.container = pipe has its wall at rest: flow.kind = none (drive "
+                              "the bodies by forces)");
+  b->pipe.radius = R;
+  SUSP_CALL(ctx, gmls_box_pipe(ctx, &b->pipe, L[ax], &b->box, &b->container));
+  for (int k = 0; k < 3; k++) { /* the domain box, the pipe through its centre */
+    b->box.hi[k] = L[k];
+    b->box.container_centre[k] = 0.5 * L[k];
+  }
+  b->pipe_zero_flux = susp_options_choice_is(opts, "gmls.pipe_flux", "zero");
+  return SUSP_OK;
+}
+
 static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts,
                       backend *b) {
   gmls_params gp;
@@ -195,6 +235,8 @@ static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options
     for (int k = 0; k < 3; k++)
       b->box.container_centre[k] = 0.5 * scene->domain.length[k];
   }
+  if (susp_options_choice_is(opts, "gmls.container", "pipe"))
+    SUSP_CALL(ctx, pipe_options(ctx, scene, opts, b));
   /* the triply periodic box: the disturbance of a linear background flow (or none) */
   if (triply_periodic(&b->box) && scene->flow.kind != SUSP_FLOW_NONE &&
       scene->flow.kind != SUSP_FLOW_LINEAR)
@@ -369,8 +411,11 @@ static void wall_velocity(const double x[3], double u[3], void *user) {
   susp_flow_velocity(&w->b->flow, &w->b->dom, w->t, x, u);
 }
 
-/* Copy the cloud and the field of the last solve (write_fields reads them). */
-static int keep_field(backend *b, const gmls_stokes_cloud *cl, const gmls_stokes *st) {
+/* Copy the cloud and the field of the last solve (write_fields reads them); with stg (the pipe's
+ * pressure-gradient solve) the field is st's + alpha x stg's (the pressure without the mean
+ * gradient's linear part). */
+static int keep_field(backend *b, const gmls_stokes_cloud *cl, const gmls_stokes *st,
+                      const gmls_stokes *stg, double alpha) {
   susp_ctx *ctx = b->ctx;
   const int n = cl->pts.n;
   if (n != b->nlast) {
@@ -392,11 +437,20 @@ static int keep_field(backend *b, const gmls_stokes_cloud *cl, const gmls_stokes
   memcpy(b->plast, p, (size_t)n * sizeof(double));
   for (int i = 0; i < n; i++)
     b->klast[i] = (int)gmls_stokes_point_kind(cl, i);
+  if (stg) {
+    gmls_stokes_field(stg, &u, &p);
+    for (size_t i = 0; i < (size_t)n; i++) {
+      for (int c = 0; c < 3; c++)
+        b->ulast[3 * i + c] += alpha * u[3 * i + c];
+      b->plast[i] += alpha * p[i];
+    }
+  }
   return SUSP_OK;
 }
 
 static void kept_free(struct kept *k) {
   gmls_stokes_destroy(&k->st);
+  gmls_stokes_destroy(&k->stg);
   gmls_stokes_cloud_free(&k->cl);
   susp_free(&k->pos);
   susp_free(&k->radius);
@@ -418,6 +472,69 @@ static int kept_matches(const struct kept *k, const susp_state *s) {
          memcmp(k->radius, s->radius, (size_t)s->n * sizeof(double)) == 0 &&
          (s->quat ? k->has_quat && memcmp(k->quat, s->quat, 4 * (size_t)s->n * sizeof(double)) == 0
                   : !k->has_quat);
+}
+
+/* gmls.pipe_flux = zero: a unit force density along the pipe in the fluid (with a force
+ * volume x 1 on each body, pipe_zero_flux: together a mean pressure gradient -1). */
+static void pipe_unit_force(const double x[3], double f[3], double *divf, void *user) {
+  const gmls_pipe *p = user;
+  (void)x;
+  f[0] = f[1] = f[2] = 0.0;
+  f[p->axis] = 1.0;
+  *divf = 0.0;
+}
+
+/* Least-squares c of u_axis = c (1 - r^2 / R^2), the Poiseuille profile of flux pi R^2 c / 2,
+ * over the fluid points at least R from every body centre along the axis (min image): there the
+ * disturbance of a body, whose net flux is carried by the Poiseuille part, has decayed like
+ * exp(-4.47 z / R) (the slowest Stokes mode of a pipe). */
+static int pipe_flux_fit(const backend *b, const susp_state *s, const gmls_stokes *st, double *c) {
+  const gmls_stokes_cloud *cl = &b->kept.cl;
+  const int ax = b->pipe.axis, a1 = (ax + 1) % 3, a2 = (ax + 2) % 3;
+  const double R = b->pipe.radius, L = b->dom.length[ax];
+  const double *u, *p;
+  gmls_stokes_field(st, &u, &p);
+  double num = 0.0, den = 0.0;
+  for (int i = 0; i < cl->nfluid; i++) {
+    const double *x = cl->pts.x + 3 * (size_t)i;
+    int clear = 1;
+    for (int j = 0; j < s->n && clear; j++) {
+      const double dz = fabs(fmod(x[ax] - s->pos[3 * j + ax], L));
+      clear = fmin(dz, L - dz) >= R;
+    }
+    if (!clear) continue;
+    const double y1 = x[a1] - b->box.container_centre[a1], y2 = x[a2] - b->box.container_centre[a2];
+    const double phi = 1.0 - (y1 * y1 + y2 * y2) / (R * R);
+    num += u[3 * (size_t)i + ax] * phi;
+    den += phi * phi;
+  }
+  SUSP_CHECK(
+      b->ctx, den > 0.0, SUSP_ERR_INPUT,
+      "gmls.pipe_flux = zero: no fluid point is a pipe radius (%g) from every body along the "
+      "pipe: lengthen the period (the domain along gmls.pipe_axis)",
+      R);
+  *c = num / den;
+  return SUSP_OK;
+}
+
+/* gmls.pipe_flux = zero: solve the second system (unit mean pressure gradient, each body loaded
+ * with its volume along the axis) and return alpha such that the first solve + alpha x the second
+ * has zero net flux (both are periodic Stokes solutions on the same cloud: linear superposition).
+ */
+static int pipe_zero_flux(backend *b, const susp_state *s, double *alpha) {
+  struct kept *k = &b->kept;
+  for (int i = 0; i < s->n; i++) {
+    memset(k->in[i].f, 0, sizeof(k->in[i].f));
+    memset(k->in[i].t, 0, sizeof(k->in[i].t));
+    k->in[i].f[b->pipe.axis] = susp_shape_volume(&k->sh[i]);
+  }
+  SUSP_CALL(b->ctx, gmls_stokes_solve(k->stg, k->in));
+  double ca, cb;
+  SUSP_CALL(b->ctx, pipe_flux_fit(b, s, k->st, &ca));
+  SUSP_CALL(b->ctx, pipe_flux_fit(b, s, k->stg, &cb));
+  SUSP_CHECK(b->ctx, cb != 0.0, SUSP_ERR_INTERNAL, "pipe flux of the pressure-gradient solve is 0");
+  *alpha = -ca / cb;
+  return SUSP_OK;
 }
 
 /* Build the cloud and assemble the system for the bodies of s (replacing what was kept). */
@@ -454,6 +571,16 @@ static int kept_build(backend *b, const susp_state *s) {
   if (b->tri.env) gmls_stokes_set_solver(k->st, gmls_linsolve_trilinos, &b->tri);
 #endif
   SUSP_CALL(ctx, gmls_stokes_setup(k->st, &k->cl, k->bodies, s->n, &o));
+  if (b->pipe_zero_flux) { /* the wall is at rest: no wall function, the force reads the pipe */
+    gmls_stokes_opts og = b->sopts;
+    og.force_fn = pipe_unit_force;
+    og.user = &b->pipe;
+    SUSP_CALL(ctx, gmls_stokes_create(ctx, &k->stg));
+#ifdef SUSP_HAVE_TRILINOS
+    if (b->tri.env) gmls_stokes_set_solver(k->stg, gmls_linsolve_trilinos, &b->tri);
+#endif
+    SUSP_CALL(ctx, gmls_stokes_setup(k->stg, &k->cl, k->bodies, s->n, &og));
+  }
   k->n = s->n; /* complete: usable by the next call */
   k->time = s->time;
   return SUSP_OK;
@@ -495,16 +622,27 @@ static int gmls_mobility(void *data, const susp_state *s, const susp_loads *l, s
       k->in[i].t[c] = l->torque ? l->torque[3 * i + c] : 0.0;
     }
   SUSP_CALL(ctx, gmls_stokes_solve(k->st, k->in));
+  double alpha = 0.0; /* gmls.pipe_flux = zero: the weight of the pressure-gradient solve */
+  if (k->stg) SUSP_CALL(ctx, pipe_zero_flux(b, s, &alpha));
   for (int i = 0; i < s->n; i++) {
-    gmls_body_result r;
+    gmls_body_result r, rg;
     SUSP_CALL(ctx, gmls_stokes_body(k->st, i, &r));
+    if (k->stg) {
+      SUSP_CALL(ctx, gmls_stokes_body(k->stg, i, &rg));
+      for (int c = 0; c < 3; c++) {
+        r.v[c] += alpha * rg.v[c];
+        r.w[c] += alpha * rg.w[c];
+      }
+      for (int c = 0; c < 5; c++)
+        r.s[c] += alpha * rg.s[c];
+    }
     memcpy(out->vel + 3 * i, r.v, sizeof(r.v));
     memcpy(out->omega + 3 * i, r.w, sizeof(r.w));
     /* the rigid bodies always satisfy the rigidity constraint: their stresslets are reported
      * whenever the scene asks for them */
     if (out->stresslet) body_stresslet(b, s, i, r.s, out->stresslet + 5 * i);
   }
-  SUSP_CALL(ctx, keep_field(b, &k->cl, k->st));
+  SUSP_CALL(ctx, keep_field(b, &k->cl, k->st, k->stg, alpha));
   gmls_stokes_info info;
   gmls_stokes_get_info(k->st, &info);
   out->stats.reason = info.stats.reason;

@@ -32,3 +32,19 @@ if(TARGET susp_gmls)
                   ARGS mobility ${CMAKE_SOURCE_DIR}/cases/gmls_mesh_body.ini)
   endif()
 endif()
+# The pipe domain (gmls.container = pipe, docs/gmls_domains.md): the cloud is described, and a pipe that does not fit, one with box walls or
+# with a moving-wall flow is refused naming the key.
+if(TARGET susp_gmls)
+  set(_pipe ${CMAKE_SOURCE_DIR}/cases/gmls_pipe_sphere.ini)
+  susp_cli_test(NAME gmls_pipe_check EXIT 0
+                PATTERN "gmls cloud +[0-9]+ points: [0-9]+ fluid .*, 400 wall, [0-9]+ on body 0"
+                ARGS check ${_pipe} --set gmls.points_per_side=8)
+  # (the case itself runs in stability.case_gmls_pipe_sphere_short, N = 8, and slow.case_*)
+  susp_cli_test(NAME gmls_pipe_radius EXIT 2
+                PATTERN "gmls.container_radius.*does not fit the domain's cross-section"
+                ARGS check ${_pipe} --set gmls.container_radius=0.6)
+  susp_cli_test(NAME gmls_pipe_walls EXIT 2 PATTERN "gmls.walls.*pipe replaces the box's walls"
+                ARGS check ${_pipe} --set gmls.walls=all)
+  susp_cli_test(NAME gmls_pipe_flow EXIT 2 PATTERN "flow.kind.*pipe has its wall at rest"
+                ARGS check ${_pipe} --set flow.kind=linear)
+endif()
