@@ -1,9 +1,10 @@
 /* Shapes of rigid particles: an interface (signed distance, surface sampling with normals and
- * area weights, volume) implemented by spheres, ellipsoids, capsules, tori, a user surface point
- * set (normals and weights given), a user signed distance function and a closed triangle mesh read
- * from a file. Coordinates are in the body frame (centre at the origin); callers rotate and shift.
- * Ownership: a shape made by susp_shape_mesh owns memory; every caller must end a shape's life
- * with susp_shape_release (a no-op for the other shapes, so calling it always is correct). */
+ * area weights, volume) implemented by spheres, ellipsoids, superellipsoids, capsules, tori, a user
+ * surface point set (normals and weights given), a user signed distance function and a closed
+ * triangle mesh read from a file. Coordinates are in the body frame (centre at the origin); callers
+ * rotate and shift. Ownership: a shape made by susp_shape_mesh owns memory; every caller must end a
+ * shape's life with susp_shape_release (a no-op for the other shapes, so calling it always is
+ * correct). */
 #ifndef SUSP_SHAPE_H
 #define SUSP_SHAPE_H
 

@@ -1,7 +1,8 @@
 /* The gmls backend (scene.backend = gmls): the mobility problem of free bodies (gmls.body_shape:
  * spheres, or ellipsoids, superellipsoids, capsules, tori or triangle meshes turned by the
  * particles' quaternions) in a box with walls, in a triply
- * periodic box (Hasimoto frame) or in a spherical container (gmls.container), one GMLS Stokes solve
+ * periodic box (Hasimoto frame), a spherical container or a periodic pipe (gmls.container; the
+ * pipe's zero-flux condition superposes a second solve, pipe_zero_flux), one GMLS Stokes solve
  * per call (the cloud is rebuilt when the bodies or the time changed, kept when only the loads
  * did); stresslets, the fluid field on the
  * cloud (write_fields) and `susp check`'s report (gmls_stokes_check_report). Its keys
@@ -710,8 +711,8 @@ static void gmls_destroy(void **data) {
 static const susp_backend_ops gmls_ops = {
     .name = "gmls",
     .description = "staggered GMLS Stokes with resolved rigid bodies (spheres, ellipsoids, "
-                   "superellipsoids, capsules, tori, meshes) in a walled or periodic box or a "
-                   "spherical container (seed ch. 7)",
+                   "superellipsoids, capsules, tori, meshes) in a walled or periodic box, a "
+                   "spherical container or a periodic pipe (seed ch. 7)",
     .supported_effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_EXTERNAL_FORCE,
     .check = gmls_check,
     .setup = gmls_setup,

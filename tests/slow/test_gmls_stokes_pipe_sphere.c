@@ -27,7 +27,7 @@
  *
  * This is a study (label slow): it prints the table of K_h against the references for
  * lambda = 0.2 .. 0.5 at N = 12 and lambda = 0.3, 0.5 at N = 16 points across the diameter
- * (m = 3; about 5 minutes on the 2-core machine), and asserts only what
+ * (m = 3; about 7 minutes on the loaded 2-core machine), and asserts only what
  * must hold whatever the known drag defect of the GMLS translating sphere (issue 11; another
  * branch works on gmls/stokes.c): the free-body rows (force balance to 1e-8) and the flux fit of
  * solve B against its exact value (Poiseuille, c_B = g R^2 / (4 mu) up to the sphere's disturbance:
