@@ -225,7 +225,7 @@ static int check_geometry(susp_ctx *ctx, const gmls_box *box, const gmls_body *b
                "for a periodic direction)",
                "xyz"[k]);
   }
-  if (box->container && box->pipe) { /* a pipe: gmls/stokes_domain_pipe.c */
+  if (box->pipe) { /* a pipe: gmls/stokes_domain_pipe.c (checks its container too) */
     SUSP_CALL(ctx, gmls_pipe_check(ctx, box));
   } else if (box->container) {
     for (int f = 0; f < 6; f++)

@@ -118,6 +118,25 @@ static void pipe_flow(int N, int m, int kind, pipe_err *e) {
 
 static void test_pipe_poiseuille(void **state) {
   (void)state;
+  { /* a pipe that makes no cell is an input error */
+    susp_ctx *ctx = susp_test_ctx();
+    gmls_box box;
+    susp_shape cont;
+    const gmls_pipe bad_r = {2, -0.5}, bad_axis = {3, 0.5}, ok = {0, 0.5};
+    assert_int_equal(gmls_box_pipe(ctx, &bad_r, 1.0, &box, &cont), SUSP_ERR_INPUT);
+    susp_error_clear(ctx);
+    assert_int_equal(gmls_box_pipe(ctx, &bad_axis, 1.0, &box, &cont), SUSP_ERR_INPUT);
+    susp_error_clear(ctx);
+    assert_int_equal(gmls_box_pipe(ctx, &ok, 0.0, &box, &cont), SUSP_ERR_INPUT);
+    susp_error_clear(ctx);
+    assert_int_equal(gmls_box_pipe(ctx, &ok, 2.0, &box, &cont), 0); /* along x: [0, 2] x [0, 1]^2 */
+    assert_true(box.hi[0] == 2.0 && box.hi[1] == 1.0 && box.hi[2] == 1.0 && box.pipe == &ok);
+    const double on_axis[3] = {0.3, 0.0, 0.0}, off[3] = {0.0, 0.3, 0.4};
+    assert_close(susp_shape_signed_distance(&cont, on_axis), -0.5, 1e-15);
+    assert_close(susp_shape_signed_distance(&cont, off), 0.0, 1e-15);
+    susp_shape_release(&cont);
+    susp_ctx_destroy(&ctx);
+  }
   pipe_err e8, e10;
   pipe_flow(8, 2, PIPE_POISEUILLE, &e8);
   pipe_flow(10, 2, PIPE_POISEUILLE, &e10);
