@@ -48,3 +48,20 @@ if(TARGET susp_gmls)
   susp_cli_test(NAME gmls_pipe_flow EXIT 2 PATTERN "flow.kind.*pipe has its wall at rest"
                 ARGS check ${_pipe} --set flow.kind=linear)
 endif()
+# 1 and 2 ranks agree for the pipe (zero-flux superposition) and a mesh body
+if(TARGET susp_gmls)
+  add_test(NAME cli.gmls_pipe_ranks
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gmls_mobility_ranks.sh $<TARGET_FILE:susp>
+                   ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/cases/gmls_pipe_sphere.ini --set
+                   gmls.points_per_side=8)
+  set_tests_properties(cli.gmls_pipe_ranks PROPERTIES LABELS "mpi" PROCESSORS 2
+                       ENVIRONMENT "${SUSP_TEST_ENV}")
+  if(SUSP_WITH_MESH)
+    add_test(NAME cli.gmls_mesh_body_ranks
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gmls_mobility_ranks.sh $<TARGET_FILE:susp>
+                     ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/cases/gmls_mesh_body.ini --set
+                     gmls.points_per_side=8)
+    set_tests_properties(cli.gmls_mesh_body_ranks PROPERTIES LABELS "mpi" PROCESSORS 2
+                         ENVIRONMENT "${SUSP_TEST_ENV}")
+  endif()
+endif()
