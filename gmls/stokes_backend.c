@@ -1,6 +1,8 @@
 /* The gmls backend (scene.backend = gmls): the mobility problem of free bodies (gmls.body_shape:
- * spheres, or ellipsoids turned by the particles' quaternions) in a box with walls, in a triply
- * periodic box (Hasimoto frame) or in a spherical container (gmls.container), one GMLS Stokes solve
+ * spheres, or ellipsoids, superellipsoids, capsules, tori or triangle meshes turned by the
+ * particles' quaternions) in a box with walls, in a triply
+ * periodic box (Hasimoto frame), a spherical container or a periodic pipe (gmls.container; the
+ * pipe's zero-flux condition superposes a second solve, pipe_zero_flux), one GMLS Stokes solve
  * per call (the cloud is rebuilt when the bodies or the time changed, kept when only the loads
  * did); stresslets, the fluid field on the
  * cloud (write_fields) and `susp check`'s report (gmls_stokes_check_report). Its keys
@@ -12,6 +14,16 @@
 #include <stdio.h>
 #include <string.h>
 
+/* gmls.body_shape, in the order of its choice list (gmls/options.c) */
+typedef enum body_kind {
+  BODY_SPHERE = 0,
+  BODY_ELLIPSOID,
+  BODY_SUPERELLIPSOID,
+  BODY_CAPSULE,
+  BODY_TORUS,
+  BODY_MESH
+} body_kind;
+
 typedef struct backend {
   susp_ctx *ctx;
   susp_flow flow;
@@ -19,9 +31,16 @@ typedef struct backend {
   gmls_box box;
   gmls_cloud_opts copts;
   gmls_stokes_opts sopts;
-  susp_shape container; /* gmls.container = sphere: the box's container shape */
-  int ellipsoid;        /* gmls.body_shape = ellipsoid */
+  susp_shape container; /* gmls.container = sphere or pipe: the box's container shape */
+  gmls_pipe pipe;       /* gmls.container = pipe: axis and radius (box.pipe points here) */
+  int pipe_zero_flux;   /* gmls.pipe_flux = zero: a second system under a mean pressure gradient */
+  body_kind shape;      /* gmls.body_shape */
   double axes[3];       /* gmls.body_semi_axes: semi-axes / particle radius (body frame) */
+  double exponent;      /* gmls.body_exponent: the superellipsoid's p */
+  double capsule[2];    /* gmls.body_capsule: half-length, radius / particle radius */
+  double torus[2];      /* gmls.body_torus: centre-line and tube radius / particle radius */
+  double mesh_scale;    /* gmls.body_mesh_scale */
+  char mesh_path[1024]; /* gmls.body_mesh, joined to the case file's folder */
 #ifdef SUSP_HAVE_TRILINOS
   gmls_trilinos_solver tri; /* env created in setup when gmls.stokes_solver = iterative */
 #endif
@@ -41,11 +60,14 @@ typedef struct backend {
     double *quat;         /* [n][4] its orientations (ellipsoids turn with them) */
     int has_quat;         /* 0: built without orientations (identity) */
     double time;          /* the wall velocity's time */
-    susp_shape *sh;       /* [n + 1] */
-    gmls_body *bodies;    /* [n + 1] */
-    gmls_body_input *in;  /* [n + 1] */
+    susp_shape *sh;       /* [nsh]: released one by one (mesh shapes own memory) */
+    int nsh;
+    gmls_body *bodies;   /* [n + 1] */
+    gmls_body_input *in; /* [n + 1] */
     gmls_stokes_cloud cl;
     gmls_stokes *st;
+    gmls_stokes *stg; /* gmls.pipe_flux = zero: the same cloud under a unit mean pressure gradient
+                       * along the pipe (pipe_zero_flux) */
     struct wall_ctx *wall; /* what the wall velocity function reads (st's opts point at it) */
   } kept;
 } backend;
@@ -77,6 +99,96 @@ static int triply_periodic(const gmls_box *box) {
   return !box->container && !box->wall[0] && !box->wall[2] && !box->wall[4];
 }
 
+/* The body-shape keys (gmls.body_*): sizes in units of the particle radius; a value that makes
+ * no body, or a mesh that cannot be read, is an input error naming the key's file and line. */
+static int body_options(susp_ctx *ctx, const susp_options *opts, backend *b) {
+  b->shape = (body_kind)susp_options_get_choice(opts, "gmls.body_shape");
+  const double *v = NULL;
+  SUSP_CHECK(ctx, susp_options_get_reals(opts, "gmls.body_semi_axes", &v) == 3, SUSP_ERR_INTERNAL,
+             "gmls.body_semi_axes: 3 values expected");
+  memcpy(b->axes, v, sizeof(b->axes));
+  b->exponent = susp_options_get_real(opts, "gmls.body_exponent");
+  SUSP_CHECK(ctx, susp_options_get_reals(opts, "gmls.body_capsule", &v) == 2, SUSP_ERR_INTERNAL,
+             "gmls.body_capsule: 2 values expected");
+  memcpy(b->capsule, v, sizeof(b->capsule));
+  SUSP_CHECK(ctx, susp_options_get_reals(opts, "gmls.body_torus", &v) == 2, SUSP_ERR_INTERNAL,
+             "gmls.body_torus: 2 values expected");
+  memcpy(b->torus, v, sizeof(b->torus));
+  b->mesh_scale = susp_options_get_real(opts, "gmls.body_mesh_scale");
+  if (b->shape == BODY_CAPSULE && !(b->capsule[1] > 0.0))
+    return susp_options_error(opts, "gmls.body_capsule",
+                              "gmls.body_capsule = %g, %g: the radius (second value) must be "
+                              "positive",
+                              b->capsule[0], b->capsule[1]);
+  if (b->shape == BODY_TORUS && !(b->torus[1] > 0.0 && b->torus[0] > b->torus[1]))
+    return susp_options_error(opts, "gmls.body_torus",
+                              "gmls.body_torus = %g, %g: a ring torus needs centre-line radius > "
+                              "tube radius > 0",
+                              b->torus[0], b->torus[1]);
+  if (b->shape != BODY_MESH) return SUSP_OK;
+  /* the mesh path, relative to the folder of the case file that set it */
+  const char *path = susp_options_get_string(opts, "gmls.body_mesh");
+  const char *file = susp_options_source_file(opts, "gmls.body_mesh");
+  const char *slash = file ? strrchr(file, '/') : NULL;
+  if (!path[0])
+    return susp_options_error(opts, "gmls.body_shape",
+                              "gmls.body_shape = mesh needs gmls.body_mesh (an STL, OBJ or PLY "
+                              "file)");
+  const int len = path[0] != '/' && slash ? snprintf(b->mesh_path, sizeof b->mesh_path, "%.*s/%s",
+                                                     (int)(slash - file), file, path)
+                                          : snprintf(b->mesh_path, sizeof b->mesh_path, "%s", path);
+  if (len >= (int)sizeof b->mesh_path)
+    return susp_options_error(opts, "gmls.body_mesh", "the mesh path is too long (%d characters)",
+                              len);
+  /* read it once here so that a bad file is reported before any work, with the key */
+  susp_shape probe;
+  if (susp_shape_mesh(ctx, b->mesh_path, b->mesh_scale, &probe)) {
+    char msg[600];
+    snprintf(msg, sizeof msg, "%s", susp_error_message(ctx));
+    susp_error_clear(ctx);
+    susp_shape_release(&probe);
+    return susp_options_error(opts, "gmls.body_mesh", "gmls.body_mesh = %s: %s", path, msg);
+  }
+  susp_shape_release(&probe);
+  return SUSP_OK;
+}
+
+/* gmls.container = pipe (gmls/stokes_domain_pipe.c): a circular pipe of radius
+ * gmls.container_radius (0: half the shortest side across) along gmls.pipe_axis through the centre
+ * of the domain's cross-section, periodic along the axis with the domain's length as the period;
+ * the walls are at rest (flow.kind = none). */
+static int pipe_options(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts,
+                        backend *b) {
+  const double *L = scene->domain.length;
+  b->pipe.axis = susp_options_get_choice(opts, "gmls.pipe_axis");
+  const int ax = b->pipe.axis, a1 = (ax + 1) % 3, a2 = (ax + 2) % 3;
+  const double half = 0.5 * fmin(L[a1], L[a2]);
+  double R = susp_options_get_real(opts, "gmls.container_radius");
+  if (R == 0.0) R = half;
+  if (R > half * (1.0 + 1e-12))
+    return susp_options_error(opts, "gmls.container_radius",
+                              "gmls.container_radius = %g: the pipe does not fit the domain's "
+                              "cross-section (at most half its shorter side, %g)",
+                              R, half);
+  for (int f = 0; f < 6; f++)
+    if (b->box.wall[f])
+      return susp_options_error(opts, "gmls.walls",
+                                "gmls.container = pipe replaces the box's walls: leave "
+                                "gmls.walls = domain with a periodic-kind domain");
+  if (scene->flow.kind != SUSP_FLOW_NONE)
+    return susp_options_error(opts, "flow.kind",
+                              "gmls.container = pipe has its wall at rest: flow.kind = none (drive "
+                              "the bodies by forces)");
+  b->pipe.radius = R;
+  SUSP_CALL(ctx, gmls_box_pipe(ctx, &b->pipe, L[ax], &b->box, &b->container));
+  for (int k = 0; k < 3; k++) { /* the domain box, the pipe through its centre */
+    b->box.hi[k] = L[k];
+    b->box.container_centre[k] = 0.5 * L[k];
+  }
+  b->pipe_zero_flux = susp_options_choice_is(opts, "gmls.pipe_flux", "zero");
+  return SUSP_OK;
+}
+
 static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts,
                       backend *b) {
   gmls_params gp;
@@ -91,11 +203,7 @@ static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options
   b->sopts.solver = susp_options_choice_is(opts, "gmls.stokes_solver", "iterative")
                         ? GMLS_SOLVER_ITERATIVE
                         : GMLS_SOLVER_DIRECT;
-  b->ellipsoid = susp_options_choice_is(opts, "gmls.body_shape", "ellipsoid");
-  const double *ax = NULL;
-  SUSP_CHECK(ctx, susp_options_get_reals(opts, "gmls.body_semi_axes", &ax) == 3, SUSP_ERR_INTERNAL,
-             "gmls.body_semi_axes: 3 values expected");
-  memcpy(b->axes, ax, sizeof(b->axes));
+  SUSP_CALL(ctx, body_options(ctx, opts, b));
   gmls_cloud_opts_default(&b->copts);
   const double h = susp_options_get_real(opts, "gmls.spacing");
   b->copts.h = h > 0.0 ? h
@@ -128,6 +236,8 @@ static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options
     for (int k = 0; k < 3; k++)
       b->box.container_centre[k] = 0.5 * scene->domain.length[k];
   }
+  if (susp_options_choice_is(opts, "gmls.container", "pipe"))
+    SUSP_CALL(ctx, pipe_options(ctx, scene, opts, b));
   /* the triply periodic box: the disturbance of a linear background flow (or none) */
   if (triply_periodic(&b->box) && scene->flow.kind != SUSP_FLOW_NONE &&
       scene->flow.kind != SUSP_FLOW_LINEAR)
@@ -147,7 +257,8 @@ static int gmls_check(susp_ctx *ctx, const susp_scene *scene, const susp_options
 }
 
 /* Body i's shape and orientation (gmls.body_shape): a sphere of the particle's radius, or the
- * ellipsoid with semi-axes radius x gmls.body_semi_axes in the body frame, turned by the
+ * ellipsoid / superellipsoid with semi-axes radius x gmls.body_semi_axes, the capsule, torus or
+ * mesh with sizes radius x their keys (gmls/options.c), in the body frame, turned by the
  * particle's unit quaternion q = (w, x, y, z) (NULL: identity) into the world frame,
  * R = [[1 - 2(y^2 + z^2), 2(xy - wz), 2(xz + wy)], [2(xy + wz), 1 - 2(x^2 + z^2), 2(yz - wx)],
  *      [2(xz - wy), 2(yz + wx), 1 - 2(x^2 + y^2)]] (row-major, body to world). */
@@ -155,9 +266,28 @@ static int body_shape(susp_ctx *ctx, const backend *b, double radius, const doub
                       susp_shape *sh, gmls_body *body) {
   memset(body->rot, 0, sizeof(body->rot));
   body->shape = sh;
-  if (!b->ellipsoid) return susp_shape_sphere(ctx, radius, sh);
-  SUSP_CALL(ctx, susp_shape_ellipsoid(ctx, radius * b->axes[0], radius * b->axes[1],
-                                      radius * b->axes[2], sh));
+  const double *ax = b->axes;
+  switch (b->shape) {
+  case BODY_SPHERE:
+    return susp_shape_sphere(ctx, radius, sh);
+  case BODY_ELLIPSOID:
+    SUSP_CALL(ctx, susp_shape_ellipsoid(ctx, radius * ax[0], radius * ax[1], radius * ax[2], sh));
+    break;
+  case BODY_SUPERELLIPSOID:
+    SUSP_CALL(ctx, susp_shape_superellipsoid(ctx, radius * ax[0], radius * ax[1], radius * ax[2],
+                                             b->exponent, sh));
+    break;
+  case BODY_CAPSULE: /* susp_shape_capsule takes the tube radius and the full segment length */
+    SUSP_CALL(ctx,
+              susp_shape_capsule(ctx, radius * b->capsule[1], 2.0 * radius * b->capsule[0], sh));
+    break;
+  case BODY_TORUS:
+    SUSP_CALL(ctx, susp_shape_torus(ctx, radius * b->torus[0], radius * b->torus[1], sh));
+    break;
+  case BODY_MESH:
+    SUSP_CALL(ctx, susp_shape_mesh(ctx, b->mesh_path, radius * b->mesh_scale, sh));
+    break;
+  }
   if (q) {
     const double w = q[0], x = q[1], y = q[2], z = q[3];
     const double R[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
@@ -250,6 +380,8 @@ int gmls_stokes_check_report(susp_ctx *ctx, const susp_scene *scene, const susp_
     }
   }
   gmls_stokes_cloud_free(&cl);
+  for (int i = 0; sh && i <= nb; i++)
+    susp_shape_release(&sh[i]);
   susp_free(&sh);
   susp_free(&bodies);
   return rc;
@@ -280,8 +412,11 @@ static void wall_velocity(const double x[3], double u[3], void *user) {
   susp_flow_velocity(&w->b->flow, &w->b->dom, w->t, x, u);
 }
 
-/* Copy the cloud and the field of the last solve (write_fields reads them). */
-static int keep_field(backend *b, const gmls_stokes_cloud *cl, const gmls_stokes *st) {
+/* Copy the cloud and the field of the last solve (write_fields reads them); with stg (the pipe's
+ * pressure-gradient solve) the field is st's + alpha x stg's (the pressure without the mean
+ * gradient's linear part). */
+static int keep_field(backend *b, const gmls_stokes_cloud *cl, const gmls_stokes *st,
+                      const gmls_stokes *stg, double alpha) {
   susp_ctx *ctx = b->ctx;
   const int n = cl->pts.n;
   if (n != b->nlast) {
@@ -303,15 +438,27 @@ static int keep_field(backend *b, const gmls_stokes_cloud *cl, const gmls_stokes
   memcpy(b->plast, p, (size_t)n * sizeof(double));
   for (int i = 0; i < n; i++)
     b->klast[i] = (int)gmls_stokes_point_kind(cl, i);
+  if (stg) {
+    gmls_stokes_field(stg, &u, &p);
+    for (size_t i = 0; i < (size_t)n; i++) {
+      for (int c = 0; c < 3; c++)
+        b->ulast[3 * i + c] += alpha * u[3 * i + c];
+      b->plast[i] += alpha * p[i];
+    }
+  }
   return SUSP_OK;
 }
 
 static void kept_free(struct kept *k) {
   gmls_stokes_destroy(&k->st);
+  gmls_stokes_destroy(&k->stg);
   gmls_stokes_cloud_free(&k->cl);
   susp_free(&k->pos);
   susp_free(&k->radius);
   susp_free(&k->quat);
+  for (int i = 0; i < k->nsh; i++)
+    susp_shape_release(&k->sh[i]);
+  k->nsh = 0;
   susp_free(&k->sh);
   susp_free(&k->bodies);
   susp_free(&k->in);
@@ -328,6 +475,69 @@ static int kept_matches(const struct kept *k, const susp_state *s) {
                   : !k->has_quat);
 }
 
+/* gmls.pipe_flux = zero: a unit force density along the pipe in the fluid (with a force
+ * volume x 1 on each body, pipe_zero_flux: together a mean pressure gradient -1). */
+static void pipe_unit_force(const double x[3], double f[3], double *divf, void *user) {
+  const gmls_pipe *p = user;
+  (void)x;
+  f[0] = f[1] = f[2] = 0.0;
+  f[p->axis] = 1.0;
+  *divf = 0.0;
+}
+
+/* Least-squares c of u_axis = c (1 - r^2 / R^2), the Poiseuille profile of flux pi R^2 c / 2,
+ * over the fluid points at least R from every body centre along the axis (min image): there the
+ * disturbance of a body, whose net flux is carried by the Poiseuille part, has decayed like
+ * exp(-4.47 z / R) (the slowest Stokes mode of a pipe). */
+static int pipe_flux_fit(const backend *b, const susp_state *s, const gmls_stokes *st, double *c) {
+  const gmls_stokes_cloud *cl = &b->kept.cl;
+  const int ax = b->pipe.axis, a1 = (ax + 1) % 3, a2 = (ax + 2) % 3;
+  const double R = b->pipe.radius, L = b->dom.length[ax];
+  const double *u, *p;
+  gmls_stokes_field(st, &u, &p);
+  double num = 0.0, den = 0.0;
+  for (int i = 0; i < cl->nfluid; i++) {
+    const double *x = cl->pts.x + 3 * (size_t)i;
+    int clear = 1;
+    for (int j = 0; j < s->n && clear; j++) {
+      const double dz = fabs(fmod(x[ax] - s->pos[3 * j + ax], L));
+      clear = fmin(dz, L - dz) >= R;
+    }
+    if (!clear) continue;
+    const double y1 = x[a1] - b->box.container_centre[a1], y2 = x[a2] - b->box.container_centre[a2];
+    const double phi = 1.0 - (y1 * y1 + y2 * y2) / (R * R);
+    num += u[3 * (size_t)i + ax] * phi;
+    den += phi * phi;
+  }
+  SUSP_CHECK(
+      b->ctx, den > 0.0, SUSP_ERR_INPUT,
+      "gmls.pipe_flux = zero: no fluid point is a pipe radius (%g) from every body along the "
+      "pipe: lengthen the period (the domain along gmls.pipe_axis)",
+      R);
+  *c = num / den;
+  return SUSP_OK;
+}
+
+/* gmls.pipe_flux = zero: solve the second system (unit mean pressure gradient, each body loaded
+ * with its volume along the axis) and return alpha such that the first solve + alpha x the second
+ * has zero net flux (both are periodic Stokes solutions on the same cloud: linear superposition).
+ */
+static int pipe_zero_flux(backend *b, const susp_state *s, double *alpha) {
+  struct kept *k = &b->kept;
+  for (int i = 0; i < s->n; i++) {
+    memset(k->in[i].f, 0, sizeof(k->in[i].f));
+    memset(k->in[i].t, 0, sizeof(k->in[i].t));
+    k->in[i].f[b->pipe.axis] = susp_shape_volume(&k->sh[i]);
+  }
+  SUSP_CALL(b->ctx, gmls_stokes_solve(k->stg, k->in));
+  double ca, cb;
+  SUSP_CALL(b->ctx, pipe_flux_fit(b, s, k->st, &ca));
+  SUSP_CALL(b->ctx, pipe_flux_fit(b, s, k->stg, &cb));
+  SUSP_CHECK(b->ctx, cb != 0.0, SUSP_ERR_INTERNAL, "pipe flux of the pressure-gradient solve is 0");
+  *alpha = -ca / cb;
+  return SUSP_OK;
+}
+
 /* Build the cloud and assemble the system for the bodies of s (replacing what was kept). */
 static int kept_build(backend *b, const susp_state *s) {
   susp_ctx *ctx = b->ctx;
@@ -338,6 +548,7 @@ static int kept_build(backend *b, const susp_state *s) {
   SUSP_CALL(ctx, susp_calloc(ctx, n + 1, sizeof(double), &k->radius));
   SUSP_CALL(ctx, susp_calloc(ctx, 4 * n + 1, sizeof(double), &k->quat));
   SUSP_CALL(ctx, susp_calloc(ctx, n + 1, sizeof(susp_shape), &k->sh));
+  k->nsh = (int)n + 1;
   SUSP_CALL(ctx, susp_calloc(ctx, n + 1, sizeof(gmls_body), &k->bodies));
   SUSP_CALL(ctx, susp_calloc(ctx, n + 1, sizeof(gmls_body_input), &k->in));
   SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof(wall_ctx), &k->wall));
@@ -361,6 +572,16 @@ static int kept_build(backend *b, const susp_state *s) {
   if (b->tri.env) gmls_stokes_set_solver(k->st, gmls_linsolve_trilinos, &b->tri);
 #endif
   SUSP_CALL(ctx, gmls_stokes_setup(k->st, &k->cl, k->bodies, s->n, &o));
+  if (b->pipe_zero_flux) { /* the wall is at rest: no wall function, the force reads the pipe */
+    gmls_stokes_opts og = b->sopts;
+    og.force_fn = pipe_unit_force;
+    og.user = &b->pipe;
+    SUSP_CALL(ctx, gmls_stokes_create(ctx, &k->stg));
+#ifdef SUSP_HAVE_TRILINOS
+    if (b->tri.env) gmls_stokes_set_solver(k->stg, gmls_linsolve_trilinos, &b->tri);
+#endif
+    SUSP_CALL(ctx, gmls_stokes_setup(k->stg, &k->cl, k->bodies, s->n, &og));
+  }
   k->n = s->n; /* complete: usable by the next call */
   k->time = s->time;
   return SUSP_OK;
@@ -402,16 +623,27 @@ static int gmls_mobility(void *data, const susp_state *s, const susp_loads *l, s
       k->in[i].t[c] = l->torque ? l->torque[3 * i + c] : 0.0;
     }
   SUSP_CALL(ctx, gmls_stokes_solve(k->st, k->in));
+  double alpha = 0.0; /* gmls.pipe_flux = zero: the weight of the pressure-gradient solve */
+  if (k->stg) SUSP_CALL(ctx, pipe_zero_flux(b, s, &alpha));
   for (int i = 0; i < s->n; i++) {
-    gmls_body_result r;
+    gmls_body_result r, rg;
     SUSP_CALL(ctx, gmls_stokes_body(k->st, i, &r));
+    if (k->stg) {
+      SUSP_CALL(ctx, gmls_stokes_body(k->stg, i, &rg));
+      for (int c = 0; c < 3; c++) {
+        r.v[c] += alpha * rg.v[c];
+        r.w[c] += alpha * rg.w[c];
+      }
+      for (int c = 0; c < 5; c++)
+        r.s[c] += alpha * rg.s[c];
+    }
     memcpy(out->vel + 3 * i, r.v, sizeof(r.v));
     memcpy(out->omega + 3 * i, r.w, sizeof(r.w));
     /* the rigid bodies always satisfy the rigidity constraint: their stresslets are reported
      * whenever the scene asks for them */
     if (out->stresslet) body_stresslet(b, s, i, r.s, out->stresslet + 5 * i);
   }
-  SUSP_CALL(ctx, keep_field(b, &k->cl, k->st));
+  SUSP_CALL(ctx, keep_field(b, &k->cl, k->st, k->stg, alpha));
   gmls_stokes_info info;
   gmls_stokes_get_info(k->st, &info);
   out->stats.reason = info.stats.reason;
@@ -478,8 +710,9 @@ static void gmls_destroy(void **data) {
 
 static const susp_backend_ops gmls_ops = {
     .name = "gmls",
-    .description = "staggered GMLS Stokes with resolved rigid spheres or ellipsoids in a walled or "
-                   "periodic box or a spherical container (seed ch. 7)",
+    .description = "staggered GMLS Stokes with resolved rigid bodies (spheres, ellipsoids, "
+                   "superellipsoids, capsules, tori, meshes) in a walled or periodic box, a "
+                   "spherical container or a periodic pipe (seed ch. 7)",
     .supported_effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_EXTERNAL_FORCE,
     .check = gmls_check,
     .setup = gmls_setup,
