@@ -283,8 +283,16 @@ static void cmp_problem(const susp_scene *s, const susp_options *o, cmp_run *r, 
     susp_options_get_reals(o, "gmls.body_semi_axes", &ax);
     snprintf(shape, sizeof shape, "; ellipsoids (%g, %g, %g) x radius (gmls.body_shape)", ax[0],
              ax[1], ax[2]);
+  } else if (gmls && !susp_options_choice_is(o, "gmls.body_shape", "sphere")) {
+    /* the frame shift (cmp_body_volume) still uses the particle sphere's volume */
+    snprintf(shape, sizeof shape, "; %s bodies (gmls.body_shape)",
+             susp_options_get_choice_word(o, "gmls.body_shape"));
   }
-  if (gmls && !susp_options_choice_is(o, "gmls.container", "none")) {
+  if (gmls && susp_options_choice_is(o, "gmls.container", "pipe")) {
+    snprintf(where, sizeof where, "pipe (gmls.container) of radius %g along %s",
+             susp_options_get_real(o, "gmls.container_radius"),
+             susp_options_get_choice_word(o, "gmls.pipe_axis"));
+  } else if (gmls && !susp_options_choice_is(o, "gmls.container", "none")) {
     snprintf(where, sizeof where, "spherical container (gmls.container), radius %g",
              susp_options_get_real(o, "gmls.container_radius"));
   } else if (gmls) {
