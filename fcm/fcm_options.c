@@ -36,6 +36,9 @@ static const susp_opt_def fcm_defs[] = {
     {"fcm.lubrication_solver", SUSP_OPT_CHOICE, "gmres", 0, 0, "gmres|dense", 0,
      "lubrication: gmres (CHOLMOD-preconditioned, production) or dense (LAPACK, 6n FCM solves: "
      "a reference for small n)"},
+    {"fcm.lubrication_route", SUSP_OPT_CHOICE, "saddle", 0, 0, "saddle|nested", 0,
+     "lubrication, gmres solver: saddle (one GMRES over velocities and stresslets together, one "
+     "Stokes solve per iteration) or nested (GMRES whose every iteration holds a stresslet CG)"},
     {"fcm.lubrication_table_nodes", SUSP_OPT_INT, "400", 16, 100000, NULL, 0,
      "lubrication: nodes of each size ratio's resistance table (uniform in ln xi on [1e-6, 4])"},
     {"fcm.lubrication_series_terms", SUSP_OPT_INT, "200", 12, 600, NULL, 0,
@@ -64,6 +67,7 @@ static const susp_opt_target fcm_targets[] = {
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_tol", lub_tol),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_max_iterations", lub_max_iterations),
     SUSP_OPT_TARGET_IS(fcm_params, "fcm.lubrication_solver", lub_dense, "dense"),
+    SUSP_OPT_TARGET_IS(fcm_params, "fcm.lubrication_route", lub_saddle, "saddle"),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_table_nodes", lub_table_nodes),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_series_terms", lub_series_terms)};
 enum { FCM_NTARGETS = sizeof fcm_targets / sizeof fcm_targets[0] };

@@ -103,6 +103,7 @@ int fcm_chan_backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_op
     lp.tol = b->par.lub_tol;
     lp.max_iterations = b->par.lub_max_iterations;
     lp.dense = b->par.lub_dense;
+    lp.saddle = b->par.lub_saddle;
     lp.table_nodes = b->par.lub_table_nodes;
     lp.twin_kmax = b->par.lub_series_terms;
     rc = fcm_lub_create(ctx, &lp, &b->dom, b->mu, &b->lub);
@@ -287,6 +288,32 @@ static int lub_mob(void *user, int background, const double *load, double *u, do
   return SUSP_OK;
 }
 
+/* The grand mobility pass for the saddle route (fcm_lub_pass_fn): one channel Stokes solve of
+ * the loads and stresslets (background = 1: with the flow and moving walls, whose strain is in
+ * the solve itself), disturbance motion u [n][nd] and strain E [n][5]. */
+static int lub_pass(void *user, int background, const double *load, const double *S, double *u,
+                    double *E) {
+  lub_mob_ctx *c = user;
+  fcm_chan_backend *b = c->b;
+  const int n = c->st->n, nd = c->nd;
+  for (int i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++) {
+      c->v.force[3 * i + k] = load[(size_t)nd * i + k];
+      c->v.torque[3 * i + k] = nd == 6 ? load[(size_t)nd * i + 3 + k] : 0.0;
+    }
+  SUSP_CALL(b->ctx, chan_pass(b, c->st, background ? &b->flow : NULL, c->v.force,
+                              nd == 6 ? c->v.torque : NULL, S, c->v.vel, c->v.omg, E));
+  for (int i = 0; i < n; i++) {
+    double v[3] = {0, 0, 0}, w[3] = {0, 0, 0};
+    if (background) lub_background(b, c->st->time, c->st->pos + 3 * i, v, w, NULL);
+    for (int k = 0; k < 3; k++) {
+      u[(size_t)nd * i + k] = c->v.vel[3 * i + k] - v[k];
+      if (nd == 6) u[(size_t)nd * i + 3 + k] = c->v.omg[3 * i + k] - w[k];
+    }
+  }
+  return SUSP_OK;
+}
+
 static int lub_mobility(fcm_chan_backend *b, const susp_state *st, const susp_loads *loads,
                         susp_motion *out) {
   susp_ctx *ctx = b->ctx;
@@ -315,7 +342,13 @@ static int lub_mobility(fcm_chan_backend *b, const susp_state *st, const susp_lo
   SUSP_CALL(ctx, fcm_lub_update(b->lub, n, nd, st->pos, st->radius, c.v.einf, c.v.dwall));
   susp_solver_stats ss = out->stats;
   long cg = 0;
-  SUSP_CALL(ctx, fcm_lub_solve(b->lub, lub_mob, &c, c.v.F, c.v.u, c.v.S, c.v.SL, &ss, &cg));
+  SUSP_CALL(ctx, fcm_stresslet_ws_reserve(ctx, &b->sw, n > 0 ? n : 1));
+  const fcm_lub_fcm fl = {lub_mob, lub_pass, &c,
+                          b->par.warm_start && b->sw.nwarm == n ? b->sw.warm : NULL};
+  SUSP_CALL(ctx, fcm_lub_solve(b->lub, &fl, c.v.F, c.v.u, c.v.S, c.v.SL, &ss, &cg, NULL));
+  /* the saddle route leaves the warm start alone: the next solve starts from these */
+  if (fcm_lub_active(b->lub) && b->par.lub_saddle && !b->par.lub_dense)
+    SUSP_CALL(ctx, fcm_stresslet_ws_warm_set(ctx, &b->sw, n, c.v.S));
   for (int i = 0; i < n; i++) {
     double v[3], w[3];
     lub_background(b, st->time, st->pos + 3 * i, v, w, NULL);

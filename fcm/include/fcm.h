@@ -45,6 +45,8 @@ typedef struct fcm_params {
   double lub_tol;         /* GMRES relative residual */
   int lub_max_iterations; /* GMRES iterations per mobility solve */
   int lub_dense;          /* 1: dense direct reference solve (small n) */
+  int lub_saddle;         /* 1: one GMRES over (U, Omega, S) (saddle); 0: GMRES over stresslet
+                             CGs (nested) */
   int lub_table_nodes;    /* nodes of each size ratio's resistance table */
   int lub_series_terms;   /* twin-multipole order of the exact functions */
 } fcm_params;

@@ -42,6 +42,7 @@ typedef struct fcm_lub_params {
   int max_iterations;  /* GMRES iterations (all restarts) */
   int restart;         /* GMRES restart length */
   int dense;           /* 1: the dense direct reference path instead of GMRES */
+  int saddle;          /* 1: the one-level saddle-point GMRES (fcm_lub_solve); 0: nested */
 } fcm_lub_params;
 
 void fcm_lub_params_default(fcm_lub_params *p);
@@ -53,6 +54,26 @@ void fcm_lub_params_default(fcm_lub_params *p);
  * S (may be NULL) receives the FCM stresslets [n][5] (components), st the CG stats. */
 typedef int (*fcm_lub_mobility_fn)(void *user, int background, const double *load, double *u,
                                    double *S, susp_solver_stats *st);
+
+/* One Stokes solve of the grand FCM mobility, no rigidity constraint (the saddle route):
+ * loads [n][nd] (force, then torque when nd = 6; on the fluid) and stresslets S [n][5]
+ * (components; NULL: zero) -> disturbance velocities u [n][nd] and the envelope-averaged strain
+ * rates E [n][5] (components). background = 1: with the case's flow and moving walls, E
+ * including the background strain E_inf (so that E = 0 is the rigidity constraint); 0: fluid
+ * and walls at rest. */
+typedef int (*fcm_lub_pass_fn)(void *user, int background, const double *load, const double *S,
+                               double *u, double *E);
+
+/* What fcm_lub_solve calls: the constrained mobility (nested route, dense reference, no pair
+ * active), the single pass (saddle route; NULL: the nested route whatever the parameter), their
+ * user pointer, and the stresslets [n][5] (components) the saddle route starts from (NULL: 0;
+ * the backends pass their solver's warm-start stresslets). */
+typedef struct fcm_lub_fcm {
+  fcm_lub_mobility_fn mob;
+  fcm_lub_pass_fn pass;
+  void *user;
+  const double *S_warm;
+} fcm_lub_fcm;
 
 int fcm_lub_create(susp_ctx *ctx, const fcm_lub_params *p, const susp_domain *dom, double mu,
                    fcm_lub **out);
@@ -100,11 +121,17 @@ int fcm_lub_buffers_reserve(susp_ctx *ctx, double **buf, int *cap, int n, int wi
 /* The coupled solve for the configuration of the last update: loads F [n][nd] (may be NULL:
  * zero) -> u [n][nd] (disturbance motion, consistent with the FCM solve of the final loads,
  * whose stresslets go to S [n][5] if not NULL) and the lubrication stresslets SL [n][5] (may be
- * NULL). st: GMRES iterations and reason; residual = |u - M(F - R^L u - f0) - u_E| / |u|
- * from the last, physical FCM solve. cg_iterations (may be NULL): stresslet CG iterations of
- * all the FCM solves. Not converging is reported in st. */
-int fcm_lub_solve(fcm_lub *l, fcm_lub_mobility_fn mob, void *user, const double *F, double *u,
-                  double *S, double *SL, susp_solver_stats *st, long *cg_iterations);
+ * NULL). st: GMRES iterations and reason.
+ * Nested route (par.saddle = 0): GMRES on (I + M R^L) u = b, every application of M one
+ * stresslet CG; residual = |u - M(F - R^L u - f0) - u_E| / |u| from the last, physical FCM
+ * solve; cg_iterations (may be NULL): stresslet CG iterations of all the FCM solves.
+ * Saddle route (par.saddle = 1 and fcm->pass): one GMRES over (u, S) together, each iteration
+ * one Stokes solve (lub_solve.c); residual = the true relative residual of that system from the
+ * last pass; cg_iterations: 0 (no CG). passes (may be NULL): Stokes solves made (both routes:
+ * the nested route's are counted from the CG iterations, 2 + iterations per CG that iterates).
+ * Not converging is reported in st. */
+int fcm_lub_solve(fcm_lub *l, const fcm_lub_fcm *fcm, const double *F, double *u, double *S,
+                  double *SL, susp_solver_stats *st, long *cg_iterations, long *passes);
 
 /* Smallest eigenvalue, over the table nodes below the cut-off and the size ratio lambda, of
  * D (M_self^-1 + R^L_UU) D for one pair (12 x 12, D = diag(M_self)^1/2; xi_c of l): the matrix

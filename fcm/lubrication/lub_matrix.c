@@ -58,6 +58,7 @@ void fcm_lub_params_default(fcm_lub_params *p) {
   p->max_iterations = 200;
   p->restart = 40;
   p->dense = 0;
+  p->saddle = 0;
 }
 
 int fcm_lub_create(susp_ctx *ctx, const fcm_lub_params *p, const susp_domain *dom, double mu,

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "error.h"
+#include "kernels_impl.h"
 #include "lub_impl.h"
 
 void fcm_lub_solver_free(fcm_lub *l) {
@@ -115,9 +116,11 @@ static int lub_precond(fcm_lub *l, const double *x, double *y) {
 
 typedef struct lub_call {
   fcm_lub_mobility_fn mob;
+  fcm_lub_pass_fn pass;
   void *user;
-  long cg;
+  long cg, passes;
   susp_solver_reason worst;
+  double *ld, *Sc, *Vo, *Eo; /* saddle route scratch: loads, velocities [n][nd]; S, E [n][5] */
 } lub_call;
 
 static int lub_mob(fcm_lub *l, lub_call *c, int background, const double *load, double *u,
@@ -125,6 +128,7 @@ static int lub_mob(fcm_lub *l, lub_call *c, int background, const double *load, 
   susp_solver_stats st = {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0};
   SUSP_CALL(l->ctx, c->mob(c->user, background, load, u, S, &st));
   c->cg += st.iterations;
+  c->passes += 1 + st.iterations + (st.iterations > 0); /* fcm_stresslet_solve's passes */
   if (st.reason != SUSP_SOLVER_CONVERGED && st.reason != SUSP_SOLVER_NOT_RUN) c->worst = st.reason;
   return SUSP_OK;
 }
@@ -146,22 +150,32 @@ static int lub_op(fcm_lub *l, lub_call *c, const double *z, double *w, double *f
   return SUSP_OK;
 }
 
-/* Restarted right-preconditioned GMRES from x = 0 (modified Gram-Schmidt, Givens). */
-static int lub_gmres(fcm_lub *l, lub_call *c, const double *b, double *x, susp_solver_stats *st) {
+/* The Krylov problem: operator w = A z (scratch f [m]) and right preconditioner y = P^-1 x on
+ * vectors of length m. */
+typedef struct lub_krylov {
+  size_t m;
+  int (*op)(fcm_lub *l, lub_call *c, const double *z, double *w, double *f);
+  int (*prec)(fcm_lub *l, const double *x, double *y);
+} lub_krylov;
+
+/* Restarted right-preconditioned GMRES from x = 0 (modified Gram-Schmidt, Givens); stops at
+ * |b - A x| <= tol |b| (bnorm > 0: that |b| instead of b's own norm). */
+static int lub_gmres(fcm_lub *l, lub_call *c, const lub_krylov *kp, const double *b, double bnorm,
+                     double *x, susp_solver_stats *st) {
   susp_ctx *ctx = l->ctx;
-  const size_t m = (size_t)l->n * l->nd;
+  const size_t m = kp->m;
   const int kr = l->par.restart;
   SUSP_CALL(ctx, lub_work(l, (size_t)(kr + 4) * m + (size_t)(kr + 1) * (kr + 4)));
   double *V = l->work, *w = V + (size_t)(kr + 1) * m, *f = w + m, *z = f + m;
   double *H = z + m, *g = H + (size_t)(kr + 1) * kr; /* Hessenberg [kr+1][kr], g [kr+1] */
   memset(x, 0, m * sizeof(double));
-  const double bn = sqrt(lub_dot(b, b, m));
+  const double rn0 = sqrt(lub_dot(b, b, m)), bn = bnorm > 0.0 ? bnorm : rn0;
   st->iterations = 0;
   st->reason = SUSP_SOLVER_CONVERGED;
   st->residual = 0.0;
-  if (bn == 0.0) return SUSP_OK;
+  if (rn0 == 0.0) return SUSP_OK;
   const double target = l->par.tol * bn;
-  double rn = bn;
+  double rn = rn0;
   memcpy(w, b, m * sizeof(double)); /* residual of x = 0 */
   st->reason = SUSP_SOLVER_MAX_ITERATIONS;
   double sn_[512], cs_[512], y[512]; /* Givens rotations, the small solve */
@@ -174,9 +188,9 @@ static int lub_gmres(fcm_lub *l, lub_call *c, const double *b, double *x, susp_s
     int j = 0;
     for (; j < kr && st->iterations < l->par.max_iterations; j++) {
       st->iterations++;
-      SUSP_CALL(ctx, lub_precond(l, V + (size_t)j * m, z));
+      SUSP_CALL(ctx, kp->prec(l, V + (size_t)j * m, z));
       double *vn = V + (size_t)(j + 1) * m;
-      SUSP_CALL(ctx, lub_op(l, c, z, vn, f));
+      SUSP_CALL(ctx, kp->op(l, c, z, vn, f));
       for (int i = 0; i <= j; i++) {
         const double h = lub_dot(vn, V + (size_t)i * m, m);
         H[i * kr + j] = h;
@@ -221,7 +235,7 @@ static int lub_gmres(fcm_lub *l, lub_call *c, const double *b, double *x, susp_s
     for (int i = 0; i < j; i++)
       for (size_t k = 0; k < m; k++)
         f[k] += y[i] * V[(size_t)i * m + k];
-    SUSP_CALL(ctx, lub_precond(l, f, z));
+    SUSP_CALL(ctx, kp->prec(l, f, z));
     for (size_t k = 0; k < m; k++)
       x[k] += z[k];
     st->residual = rn / bn;
@@ -231,7 +245,7 @@ static int lub_gmres(fcm_lub *l, lub_call *c, const double *b, double *x, susp_s
     }
     if (st->iterations >= l->par.max_iterations) break;
     /* restart: true residual w = b - A x */
-    SUSP_CALL(ctx, lub_op(l, c, x, w, f));
+    SUSP_CALL(ctx, kp->op(l, c, x, w, f));
     for (size_t k = 0; k < m; k++)
       w[k] = b[k] - w[k];
     rn = sqrt(lub_dot(w, w, m));
@@ -242,6 +256,133 @@ static int lub_gmres(fcm_lub *l, lub_call *c, const double *b, double *x, susp_s
     }
   }
   return SUSP_OK;
+}
+
+/* ---- saddle route ----------------------------------------------------------------------
+ * The rigidity constraint and the lubrication in one linear system over x = (u, s): u [n][nd]
+ * the disturbance motion, s [n][5] the FCM stresslets in the orthonormal basis
+ * (fcm/kernels_impl.h). With the grand mobility pass H(f, S) = (V, E) (one Stokes solve, no
+ * constraint: fcm_lub_pass_fn), the two conditions
+ *     u = V(F - f0 - R^L u, S),   E(F - f0 - R^L u, S) = 0   (E including E_inf)
+ * are, H being linear,
+ *     A x = [ u + H_V(R^L u, -S) ; D H_E(R^L u, -S) ] = b = [ V ; D E ](F - f0, S = 0)
+ * (D = diag(a_i) on the strain rows, so that every row is a velocity and the residual norm
+ * mixes like quantities). Eliminating s gives back the nested route's (I + M R^L) u = b (M the
+ * constrained mobility: the Schur complement), so both solve the same problem. Each GMRES
+ * iteration is one Stokes solve. Right preconditioner, block diagonal:
+ *   velocity block (I + M_self R^L)^-1 = K^-1 M_self^-1 (the nested route's, CHOLMOD),
+ *   stresslet block (D K_self)^-1 = (20/3) pi mu a_i^2 per particle (K_self = the unbounded
+ *   self stresslet block, the stresslet CG's preconditioner),
+ * exact for isolated spheres (a sphere's own force does not strain it, and its own stresslet
+ * does not move it). */
+
+/* w = A z (z, w [m_u + 5n]); f unused (the scratch of lub_call is used). */
+static int lub_saddle_op(fcm_lub *l, lub_call *c, const double *z, double *w, double *f) {
+  (void)f;
+  const int n = l->n;
+  const size_t m = (size_t)n * l->nd;
+  fcm_lub_apply(l, z, c->ld);
+  for (int i = 0; i < n; i++) {
+    double comp[5];
+    fcm_basis_to_sym(z + m + 5 * (size_t)i, comp);
+    for (int k = 0; k < 5; k++)
+      c->Sc[5 * i + k] = -comp[k];
+  }
+  c->passes++;
+  SUSP_CALL(l->ctx, c->pass(c->user, 0, c->ld, c->Sc, c->Vo, c->Eo));
+  for (size_t k = 0; k < m; k++)
+    w[k] = z[k] + c->Vo[k];
+  for (int i = 0; i < n; i++) {
+    double *wi = w + m + 5 * (size_t)i;
+    fcm_sym_to_basis(c->Eo + 5 * i, wi);
+    for (int k = 0; k < 5; k++)
+      wi[k] *= l->radius[i];
+  }
+  return SUSP_OK;
+}
+
+/* y = P^-1 x: the velocity block by CHOLMOD, the stresslet block per particle. */
+static int lub_saddle_precond(fcm_lub *l, const double *x, double *y) {
+  const int n = l->n;
+  const size_t m = (size_t)n * l->nd;
+  SUSP_CALL(l->ctx, lub_precond(l, x, y));
+  for (int i = 0; i < n; i++) {
+    const double a = l->radius[i], cs = 20.0 / 3.0 * M_PI * l->mu * a * a;
+    for (int k = 0; k < 5; k++)
+      y[m + 5 * (size_t)i + k] = cs * x[m + 5 * (size_t)i + k];
+  }
+  return SUSP_OK;
+}
+
+/* One physical pass (background on) with the loads load - R^L x_u and the stresslets of x_s:
+ * r = [V - x_u ; D E], the residual of A x = b; V, E left in c->Vo, c->Eo. */
+static int lub_saddle_residual(fcm_lub *l, lub_call *c, const double *load, const double *x,
+                               double *r) {
+  const int n = l->n;
+  const size_t m = (size_t)n * l->nd;
+  fcm_lub_apply(l, x, c->ld);
+  for (size_t k = 0; k < m; k++)
+    c->ld[k] = load[k] - c->ld[k];
+  for (int i = 0; i < n; i++)
+    fcm_basis_to_sym(x + m + 5 * (size_t)i, c->Sc + 5 * i);
+  c->passes++;
+  SUSP_CALL(l->ctx, c->pass(c->user, 1, c->ld, c->Sc, c->Vo, c->Eo));
+  for (size_t k = 0; k < m; k++)
+    r[k] = c->Vo[k] - x[k];
+  for (int i = 0; i < n; i++) {
+    double *ri = r + m + 5 * (size_t)i;
+    fcm_sym_to_basis(c->Eo + 5 * i, ri);
+    for (int k = 0; k < 5; k++)
+      ri[k] *= l->radius[i];
+  }
+  return SUSP_OK;
+}
+
+/* The saddle solve from x0 = (0, S_warm): |b| from the pass with the loads alone, r0 from the
+ * pass at x0 (the same pass when there is no warm start), GMRES on A d = r0 to
+ * |r| <= tol |b|, x = x0 + d, and the last physical pass at x: the motion returned (u = V, as
+ * the nested route's last solve) and the true residual. u [m_u], S [n][5] components. */
+static int lub_saddle_solve(fcm_lub *l, lub_call *c, const double *load, const double *S_warm,
+                            double *u, double *S, susp_solver_stats *gs) {
+  susp_ctx *ctx = l->ctx;
+  const int n = l->n;
+  const size_t m = (size_t)n * l->nd, mt = m + 5 * (size_t)n;
+  double *buf = NULL; /* x, r, d [mt]; ld, Vo [m]; Sc, Eo [5n] */
+  SUSP_CALL(ctx, susp_calloc(ctx, 3 * mt + 2 * m + 10 * (size_t)n, sizeof(double), &buf));
+  double *x = buf, *r = x + mt, *d = r + mt;
+  c->ld = d + mt;
+  c->Vo = c->ld + m;
+  c->Sc = c->Vo + m;
+  c->Eo = c->Sc + 5 * (size_t)n;
+  int rc = lub_saddle_residual(l, c, load, x, r); /* x = 0: r = b */
+  if (rc) goto out;
+  const double bn = sqrt(lub_dot(r, r, mt));
+  if (S_warm) {
+    for (int i = 0; i < n; i++)
+      fcm_sym_to_basis(S_warm + 5 * i, x + m + 5 * (size_t)i);
+    rc = lub_saddle_residual(l, c, load, x, r);
+    if (rc) goto out;
+  }
+  const lub_krylov kp = {mt, lub_saddle_op, lub_saddle_precond};
+  rc = lub_gmres(l, c, &kp, r, bn, d, gs);
+  if (rc) goto out;
+  for (size_t k = 0; k < mt; k++)
+    x[k] += d[k];
+  rc = lub_saddle_residual(l, c, load, x, r);
+  if (rc) goto out;
+  memcpy(u, c->Vo, m * sizeof(double));
+  for (int i = 0; i < n && S; i++)
+    fcm_basis_to_sym(x + m + 5 * (size_t)i, S + 5 * i);
+  gs->residual = bn > 0.0 ? sqrt(lub_dot(r, r, mt)) / bn : 0.0;
+  if (gs->reason == SUSP_SOLVER_CONVERGED && !(gs->residual <= 10.0 * l->par.tol)) {
+    /* the recurrence converged but the true residual did not follow (loss of orthogonality):
+       reported, not hidden */
+    gs->reason = SUSP_SOLVER_MAX_ITERATIONS;
+  }
+out:
+  c->ld = c->Vo = c->Sc = c->Eo = NULL;
+  susp_free(&buf);
+  return rc;
 }
 
 /* Dense reference: A = I + M R^L assembled from n nd homogeneous solves, dgesv. */
@@ -278,11 +419,13 @@ static int lub_dense_solve(fcm_lub *l, lub_call *c, const double *b, double *x,
   return SUSP_OK;
 }
 
-int fcm_lub_solve(fcm_lub *l, fcm_lub_mobility_fn mob, void *user, const double *F, double *u,
-                  double *S, double *SL, susp_solver_stats *st, long *cg_iterations) {
+int fcm_lub_solve(fcm_lub *l, const fcm_lub_fcm *fcm, const double *F, double *u, double *S,
+                  double *SL, susp_solver_stats *st, long *cg_iterations, long *passes) {
   susp_ctx *ctx = l->ctx;
   const size_t m = (size_t)l->n * l->nd;
-  lub_call c = {mob, user, 0, SUSP_SOLVER_CONVERGED};
+  lub_call c = {fcm->mob, fcm->pass, fcm->user, 0, 0, SUSP_SOLVER_CONVERGED,
+                NULL,     NULL,      NULL,      NULL};
+  const int saddle = l->par.saddle && !l->par.dense && fcm->pass;
   double *buf = NULL; /* [3][m]: loads, f0 / scratch, b */
   SUSP_CALL(ctx, susp_calloc(ctx, 3 * (m > 0 ? m : 1), sizeof(double), &buf));
   double *load = buf, *f0 = buf + m, *b = buf + 2 * m;
@@ -295,8 +438,10 @@ int fcm_lub_solve(fcm_lub *l, fcm_lub_mobility_fn mob, void *user, const double 
     rc = lub_mob(l, &c, 1, load, u, S);
     goto done;
   }
-  rc = lub_mob(l, &c, 1, load, b, NULL);
-  if (rc) goto done;
+  if (!saddle) {
+    rc = lub_mob(l, &c, 1, load, b, NULL);
+    if (rc) goto done;
+  }
   susp_timer_start(ctx, "fcm.lubrication.solve");
   if (l->par.dense) {
     rc = lub_dense_solve(l, &c, b, u, &gs);
@@ -306,12 +451,15 @@ int fcm_lub_solve(fcm_lub *l, fcm_lub_mobility_fn mob, void *user, const double 
     if (!rc && !ok) {
       susp_log_warn(ctx, "lubrication: M_self^-1 + R^L is not positive definite (CHOLMOD)");
       gs.reason = SUSP_SOLVER_BREAKDOWN;
+    } else if (!rc && saddle) {
+      rc = lub_saddle_solve(l, &c, load, fcm->S_warm, u, S, &gs);
     } else if (!rc) {
-      rc = lub_gmres(l, &c, b, u, &gs);
+      const lub_krylov kp = {m, lub_op, lub_precond};
+      rc = lub_gmres(l, &c, &kp, b, 0.0, u, &gs);
     }
   }
   susp_timer_stop(ctx, "fcm.lubrication.solve");
-  if (rc) goto done;
+  if (rc || saddle) goto done; /* the saddle route ended with its physical pass */
   /* the physical solve with the final lubrication loads */
   fcm_lub_apply(l, u, f0);
   for (size_t k = 0; k < m; k++)
@@ -340,6 +488,7 @@ done:
   st->iterations = gs.iterations;
   st->residual = gs.residual;
   if (cg_iterations) *cg_iterations = c.cg;
+  if (passes) *passes = c.passes;
   return SUSP_OK;
 }
 

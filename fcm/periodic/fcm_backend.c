@@ -81,6 +81,7 @@ static int backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_opti
     lp.tol = p.lub_tol;
     lp.max_iterations = p.lub_max_iterations;
     lp.dense = p.lub_dense;
+    lp.saddle = p.lub_saddle;
     lp.table_nodes = p.lub_table_nodes;
     lp.twin_kmax = p.lub_series_terms;
     rc = fcm_lub_create(ctx, &lp, &scene->domain, scene->viscosity, &b->lub);
@@ -161,6 +162,32 @@ static int lub_mob(void *user, int background, const double *load, double *u, do
   return SUSP_OK;
 }
 
+/* The grand mobility pass for the saddle route (fcm_lub_pass_fn): one Stokes solve of the
+ * loads and stresslets, disturbance motion u [n][nd] and strain E [n][5], background = 1
+ * adding the background strain (the periodic solve itself carries no background flow). */
+static int lub_pass(void *user, int background, const double *load, const double *S, double *u,
+                    double *E) {
+  lub_mob_ctx *c = user;
+  const int n = c->state->n, nd = c->nd;
+  for (int i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++) {
+      c->v.force[3 * i + k] = load[(size_t)nd * i + k];
+      c->v.torque[3 * i + k] = nd == 6 ? load[(size_t)nd * i + 3 + k] : 0.0;
+    }
+  SUSP_CALL(c->b->ctx, fcm_solver_apply(c->b->solver, n, c->state->pos, c->state->radius,
+                                        c->v.force, nd == 6 ? c->v.torque : NULL, S, c->v.vel,
+                                        c->v.omg, E));
+  for (int i = 0; i < n; i++) {
+    for (int k = 0; k < 3; k++) {
+      u[(size_t)nd * i + k] = c->v.vel[3 * i + k];
+      if (nd == 6) u[(size_t)nd * i + 3 + k] = c->v.omg[3 * i + k];
+    }
+    for (int k = 0; k < 5 && background; k++)
+      E[5 * i + k] += c->v.einf[5 * i + k];
+  }
+  return SUSP_OK;
+}
+
 /* The mobility with lubrication: the correction for this configuration, then the coupled solve
  * (the plain FCM solve when no pair is below the cut-off). */
 static int lub_mobility(fcm_backend_data *b, const susp_state *state, const susp_loads *loads,
@@ -188,7 +215,15 @@ static int lub_mobility(fcm_backend_data *b, const susp_state *state, const susp
   SUSP_CALL(ctx, fcm_lub_update(b->lub, n, nd, state->pos, state->radius, c.v.einf, NULL));
   susp_solver_stats st = out->stats;
   long cg = 0;
-  SUSP_CALL(ctx, fcm_lub_solve(b->lub, lub_mob, &c, c.v.F, c.v.u, c.v.S, c.v.SL, &st, &cg));
+  int nwarm = 0;
+  const double *warm = NULL;
+  SUSP_CALL(ctx, fcm_solver_warm_start_get(b->solver, &nwarm, &warm));
+  const fcm_solver *s = b->solver;
+  const fcm_lub_fcm fl = {lub_mob, lub_pass, &c, s->par.warm_start && nwarm == n ? warm : NULL};
+  SUSP_CALL(ctx, fcm_lub_solve(b->lub, &fl, c.v.F, c.v.u, c.v.S, c.v.SL, &st, &cg, NULL));
+  /* the saddle route leaves the solver's warm start alone: the next solve starts from these */
+  if (fcm_lub_active(b->lub) && s->par.lub_saddle && !s->par.lub_dense)
+    SUSP_CALL(ctx, fcm_solver_warm_start_set(b->solver, n, c.v.S));
   double w[3];
   lub_winf(grad, w);
   for (int i = 0; i < n; i++) {
