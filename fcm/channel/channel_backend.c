@@ -347,8 +347,8 @@ static int lub_mobility(fcm_chan_backend *b, const susp_state *st, const susp_lo
                           b->par.warm_start && b->sw.nwarm == n ? b->sw.warm : NULL};
   SUSP_CALL(ctx, fcm_lub_solve(b->lub, &fl, c.v.F, c.v.u, c.v.S, c.v.SL, &ss, &cg, NULL));
   /* the saddle route leaves the warm start alone: the next solve starts from these */
-  if (fcm_lub_active(b->lub) && b->par.lub_saddle && !b->par.lub_dense)
-    SUSP_CALL(ctx, fcm_stresslet_ws_warm_set(ctx, &b->sw, n, c.v.S));
+  const int saddle = fcm_lub_active(b->lub) && b->par.lub_saddle && !b->par.lub_dense;
+  if (saddle) SUSP_CALL(ctx, fcm_stresslet_ws_warm_set(ctx, &b->sw, n, c.v.S));
   for (int i = 0; i < n; i++) {
     double v[3], w[3];
     lub_background(b, st->time, st->pos + 3 * i, v, w, NULL);
@@ -360,7 +360,8 @@ static int lub_mobility(fcm_chan_backend *b, const susp_state *st, const susp_lo
       out->stresslet[5 * i + k] = c.v.S[5 * i + k] + c.v.SL[5 * i + k];
   }
   b->solved = 1;
-  ss.total_iterations = out->stats.total_iterations + cg;
+  /* iterations: the stresslet CGs' (nested route), the GMRES's (saddle: no CG) */
+  ss.total_iterations = out->stats.total_iterations + cg + (saddle ? ss.iterations : 0);
   ss.solves = out->stats.solves + 1;
   out->stats = ss;
   return SUSP_OK;

@@ -41,7 +41,9 @@ struct fcm_lub {
   cholmod_common cc;
   int cc_started;
   cholmod_factor *L;
-  double *work; /* GMRES / dense workspace */
+  double *work;            /* GMRES / dense workspace */
+  double *uw;              /* [uw_cap][6] saddle route: the last solve's u, its warm start */
+  int uw_cap, uw_n, uw_nd; /* particles uw holds, and n, nd of the last solve (uw_n = 0: none) */
   size_t work_cap;
 };
 

@@ -24,6 +24,8 @@ void fcm_lub_solver_free(fcm_lub *l) {
   }
   susp_free(&l->work);
   l->work_cap = 0;
+  susp_free(&l->uw);
+  l->uw_cap = l->uw_n = 0;
 }
 
 static int lub_work(fcm_lub *l, size_t m) {
@@ -338,8 +340,9 @@ static int lub_saddle_residual(fcm_lub *l, lub_call *c, const double *load, cons
   return SUSP_OK;
 }
 
-/* The saddle solve from x0 = (0, S_warm): |b| from the pass with the loads alone, r0 from the
- * pass at x0 (the same pass when there is no warm start), GMRES on A d = r0 to
+/* The saddle solve from x0 = (u_warm, S_warm) (S_warm NULL: x0 = 0; u_warm: the previous
+ * saddle solve's u when it had the same n and nd, else 0): |b| from the pass with the loads
+ * alone, r0 from the pass at x0 (the same pass when x0 = 0), GMRES on A d = r0 to
  * |r| <= tol |b|, x = x0 + d, and the last physical pass at x: the motion returned (u = V, as
  * the nested route's last solve) and the true residual. u [m_u], S [n][5] components. */
 static int lub_saddle_solve(fcm_lub *l, lub_call *c, const double *load, const double *S_warm,
@@ -357,7 +360,9 @@ static int lub_saddle_solve(fcm_lub *l, lub_call *c, const double *load, const d
   int rc = lub_saddle_residual(l, c, load, x, r); /* x = 0: r = b */
   if (rc) goto out;
   const double bn = sqrt(lub_dot(r, r, mt));
+  const int warm_u = S_warm && l->uw_n == n && l->uw_nd == l->nd;
   if (S_warm) {
+    if (warm_u) memcpy(x, l->uw, m * sizeof(double));
     for (int i = 0; i < n; i++)
       fcm_sym_to_basis(S_warm + 5 * i, x + m + 5 * (size_t)i);
     rc = lub_saddle_residual(l, c, load, x, r);
@@ -371,6 +376,16 @@ static int lub_saddle_solve(fcm_lub *l, lub_call *c, const double *load, const d
   rc = lub_saddle_residual(l, c, load, x, r);
   if (rc) goto out;
   memcpy(u, c->Vo, m * sizeof(double));
+  if (n > l->uw_cap) {
+    susp_free(&l->uw);
+    l->uw_cap = l->uw_n = 0;
+    rc = susp_calloc(ctx, (size_t)n * 6, sizeof(double), &l->uw);
+    if (rc) goto out;
+    l->uw_cap = n;
+  }
+  memcpy(l->uw, x, m * sizeof(double)); /* the next solve's warm start */
+  l->uw_n = n;
+  l->uw_nd = l->nd;
   for (int i = 0; i < n && S; i++)
     fcm_basis_to_sym(x + m + 5 * (size_t)i, S + 5 * i);
   gs->residual = bn > 0.0 ? sqrt(lub_dot(r, r, mt)) / bn : 0.0;
@@ -423,7 +438,7 @@ int fcm_lub_solve(fcm_lub *l, const fcm_lub_fcm *fcm, const double *F, double *u
                   double *SL, susp_solver_stats *st, long *cg_iterations, long *passes) {
   susp_ctx *ctx = l->ctx;
   const size_t m = (size_t)l->n * l->nd;
-  lub_call c = {fcm->mob, fcm->pass, fcm->user, 0, 0, SUSP_SOLVER_CONVERGED,
+  lub_call c = {fcm->mob, fcm->pass, fcm->user, 0,   0, SUSP_SOLVER_CONVERGED,
                 NULL,     NULL,      NULL,      NULL};
   const int saddle = l->par.saddle && !l->par.dense && fcm->pass;
   double *buf = NULL; /* [3][m]: loads, f0 / scratch, b */

@@ -174,9 +174,9 @@ static int lub_pass(void *user, int background, const double *load, const double
       c->v.force[3 * i + k] = load[(size_t)nd * i + k];
       c->v.torque[3 * i + k] = nd == 6 ? load[(size_t)nd * i + 3 + k] : 0.0;
     }
-  SUSP_CALL(c->b->ctx, fcm_solver_apply(c->b->solver, n, c->state->pos, c->state->radius,
-                                        c->v.force, nd == 6 ? c->v.torque : NULL, S, c->v.vel,
-                                        c->v.omg, E));
+  SUSP_CALL(c->b->ctx,
+            fcm_solver_apply(c->b->solver, n, c->state->pos, c->state->radius, c->v.force,
+                             nd == 6 ? c->v.torque : NULL, S, c->v.vel, c->v.omg, E));
   for (int i = 0; i < n; i++) {
     for (int k = 0; k < 3; k++) {
       u[(size_t)nd * i + k] = c->v.vel[3 * i + k];
@@ -222,8 +222,8 @@ static int lub_mobility(fcm_backend_data *b, const susp_state *state, const susp
   const fcm_lub_fcm fl = {lub_mob, lub_pass, &c, s->par.warm_start && nwarm == n ? warm : NULL};
   SUSP_CALL(ctx, fcm_lub_solve(b->lub, &fl, c.v.F, c.v.u, c.v.S, c.v.SL, &st, &cg, NULL));
   /* the saddle route leaves the solver's warm start alone: the next solve starts from these */
-  if (fcm_lub_active(b->lub) && s->par.lub_saddle && !s->par.lub_dense)
-    SUSP_CALL(ctx, fcm_solver_warm_start_set(b->solver, n, c.v.S));
+  const int saddle = fcm_lub_active(b->lub) && s->par.lub_saddle && !s->par.lub_dense;
+  if (saddle) SUSP_CALL(ctx, fcm_solver_warm_start_set(b->solver, n, c.v.S));
   double w[3];
   lub_winf(grad, w);
   for (int i = 0; i < n; i++) {
@@ -236,7 +236,8 @@ static int lub_mobility(fcm_backend_data *b, const susp_state *state, const susp
     for (int k = 0; k < 5 && out->stresslet; k++)
       out->stresslet[5 * i + k] = c.v.S[5 * i + k] + c.v.SL[5 * i + k];
   }
-  st.total_iterations = out->stats.total_iterations + cg;
+  /* iterations: the stresslet CGs' (nested route), the GMRES's (saddle: no CG) */
+  st.total_iterations = out->stats.total_iterations + cg + (saddle ? st.iterations : 0);
   st.solves = out->stats.solves + 1;
   out->stats = st;
   return SUSP_OK;

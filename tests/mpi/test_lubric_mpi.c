@@ -3,7 +3,9 @@
  * computed redundantly by each rank), periodic box (a chain with gaps 1e-4 .. 0.3) and
  * channel (a sphere 1e-2 a from the bottom wall next to a close pair). Requirement (the FCM
  * MPI tests' and DESIGN.md's): the same GMRES iteration count and a maximum relative
- * difference below 1e-10, i.e. round-off. Run on 1 and 2 ranks. */
+ * difference below 1e-10, i.e. round-off. Both routes of fcm.lubrication_route: nested (GMRES
+ * over stresslet CGs) and saddle (one GMRES over velocities and stresslets). Run on 1 and 2
+ * ranks. */
 #include <math.h>
 #include <string.h>
 
@@ -28,12 +30,14 @@ typedef struct result {
   int it;
 } result;
 
-static void run(susp_ctx *ctx, int channel, int n, const double *pos, result *r) {
+static void run(susp_ctx *ctx, int channel, const char *route, int n, const double *pos,
+                result *r) {
   const susp_opt_table *tables[1] = {fcm_option_table()};
   susp_options *opts = NULL;
   assert_int_equal(susp_options_create(ctx, tables, 1, &opts), 0);
   /* a solver test, not an accuracy one: 60 twin-multipole terms (set-up 1/100 of the default's) */
   assert_int_equal(susp_options_set(opts, "fcm.lubrication_series_terms", "60", NULL, 0), 0);
+  assert_int_equal(susp_options_set(opts, "fcm.lubrication_route", route, NULL, 0), 0);
   susp_scene sc;
   memset(&sc, 0, sizeof sc);
   snprintf(sc.backend, sizeof sc.backend, "fcm");
@@ -70,17 +74,18 @@ static void run(susp_ctx *ctx, int channel, int n, const double *pos, result *r)
   susp_options_destroy(&opts);
 }
 
-static void compare(int channel, int n, const double *pos) {
+static void compare(int channel, const char *route, int n, const double *pos) {
   susp_ctx *world = susp_test_ctx(), *self = NULL;
   assert_int_equal(susp_ctx_create(MPI_COMM_SELF, &self), 0);
   result r[2];
-  run(world, channel, n, pos, &r[0]);
-  run(self, channel, n, pos, &r[1]);
+  run(world, channel, route, n, pos, &r[0]);
+  run(self, channel, route, n, pos, &r[1]);
   const double dv = max_rel(r[0].V, r[1].V, 3 * n), dw = max_rel(r[0].W, r[1].W, 3 * n);
   const double ds = max_rel(r[0].S, r[1].S, 5 * n);
-  print_message("%s: %d ranks vs 1: GMRES %d vs %d, max rel diff V %.2e, Omega %.2e, S %.2e\n",
-                channel ? "channel" : "periodic", susp_ctx_size(world), r[0].it, r[1].it, dv, dw,
-                ds);
+  print_message("%s, %s route: %d ranks vs 1: GMRES %d vs %d, max rel diff V %.2e, Omega %.2e, "
+                "S %.2e\n",
+                channel ? "channel" : "periodic", route, susp_ctx_size(world), r[0].it, r[1].it, dv,
+                dw, ds);
   assert_int_equal(r[0].it, r[1].it);
   assert_true(dv < 1e-10 && dw < 1e-10 && ds < 1e-10);
   susp_ctx_destroy(&self);
@@ -91,13 +96,15 @@ static void test_periodic_ranks(void **state) {
   (void)state;
   const double pos[3 * NP] = {3.0,  3.0, 1.0, 3.0,  3.0, 3.0001, 3.3, 3.2,
                               4.99, 3.4, 3.5, 7.25, 3.0, 2.9,    9.3};
-  compare(0, NP, pos);
+  compare(0, "nested", NP, pos);
+  compare(0, "saddle", NP, pos);
 }
 
 static void test_channel_ranks(void **state) {
   (void)state;
   const double pos[3 * 3] = {2.0, 1.01, 2.0, 3.0, 2.4, 4.0, 3.1, 2.45, 6.001};
-  compare(1, 3, pos);
+  compare(1, "nested", 3, pos);
+  compare(1, "saddle", 3, pos);
 }
 
 int main(int argc, char **argv) {

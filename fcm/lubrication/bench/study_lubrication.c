@@ -22,6 +22,13 @@
  *          a periodic box of the volume that gives phi; random forces and torques: GMRES
  *          iterations, pairs, the smallest gap, times; with compare=1 also the same solve with
  *          the lubrication effect off (same grid), for the cost ratio.
+ *   routes the packing's lubricated solve by both routes of fcm.lubrication_route (nested,
+ *          saddle), each on its own backend: one cold solve (stresslets from zero) and then
+ *          steps=3 solves as in AB3 time stepping (each one at the positions moved by
+ *          dt V, dt such that the fastest sphere moves 1e-4 a, with the warm start the stepping
+ *          has: the previous solve's stresslets); per route one JSON line with the GMRES
+ *          iterations, Stokes solves (count of the solver's timer fcm.solve) and seconds of the
+ *          cold solve (less the one-off table set-up it holds) and per step (mean).
  * Options given as fcm.key=value go to the backend's option table (docs/lubrication.md).
  * Times: wall seconds per mobility solve after one untimed warm-up solve (which builds the
  * correction tables); setup_s is the backend set-up plus that warm-up. Prints on rank 0. */
@@ -43,7 +50,7 @@ typedef struct study_args {
   int nopt;
   const char *keys[MAX_OPTS], *vals[MAX_OPTS]; /* fcm.* options, in order */
   double box, gap1, gap2, phi, min_gap, lambdas[4];
-  int nlambda, n, ref_terms, compare, repeats;
+  int nlambda, n, ref_terms, compare, repeats, steps;
   unsigned long long seed;
 } study_args;
 
@@ -64,6 +71,7 @@ static int parse(int argc, char **argv, study_args *a) {
   a->n = 100;
   a->ref_terms = 200;
   a->repeats = 1;
+  a->steps = 3;
   a->seed = 3;
   a->nlambda = 2;
   a->lambdas[0] = 1.0;
@@ -93,6 +101,8 @@ static int parse(int argc, char **argv, study_args *a) {
       a->ref_terms = atoi(v);
     } else if (strcmp(k, "compare") == 0) {
       a->compare = atoi(v);
+    } else if (strcmp(k, "steps") == 0) {
+      a->steps = atoi(v);
     } else if (strcmp(k, "repeats") == 0) {
       a->repeats = atoi(v);
     } else if (strcmp(k, "seed") == 0) {
@@ -497,13 +507,111 @@ static int run_packing(susp_ctx *ctx, const study_args *a) {
   return SUSP_OK;
 }
 
+/* Count of the timer `name` (0 when it has not run). */
+static long timer_count(const susp_ctx *ctx, const char *name) {
+  for (int i = 0; i < susp_timer_count(ctx); i++) {
+    const susp_timer_entry e = susp_timer_get(ctx, i);
+    if (strcmp(e.phase, name) == 0) return e.count;
+  }
+  return 0;
+}
+
+/* Seconds of the timer `name` on this rank (0 when it has not run). */
+static double timer_seconds(const susp_ctx *ctx, const char *name) {
+  for (int i = 0; i < susp_timer_count(ctx); i++) {
+    const susp_timer_entry e = susp_timer_get(ctx, i);
+    if (strcmp(e.phase, name) == 0) return e.seconds;
+  }
+  return 0.0;
+}
+
+static int run_routes(susp_ctx *ctx, const study_args *a) {
+  static const char *routes[2] = {"nested", "saddle"};
+  const double box = cbrt(a->n * 4.0 / 3.0 * M_PI / a->phi), L[3] = {box, box, box};
+  susp_domain dom;
+  SUSP_CALL(ctx, susp_domain_init(ctx, SUSP_DOMAIN_PERIODIC, L, &dom));
+  susp_packing_params pp;
+  SUSP_CALL(ctx, susp_packing_params_default(ctx, &pp));
+  pp.phi = a->phi;
+  pp.min_gap = a->min_gap;
+  pp.seed = a->seed;
+  susp_particles *p = NULL;
+  susp_packing_stats ps;
+  SUSP_CALL(ctx, susp_packing_generate(ctx, &dom, &pp, &p, &ps));
+  const int n = p->n;
+  double *buf = NULL; /* F, T, V, W [n][3], S [n][5], pos [n][3] */
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n * 20, sizeof(double), &buf));
+  double *F = buf, *T = buf + 3 * (size_t)n, *V = buf + 6 * (size_t)n, *W = buf + 9 * (size_t)n;
+  double *S = buf + 12 * (size_t)n, *pos = buf + 17 * (size_t)n;
+  loads(n, 9, F, T);
+  study_args b = *a;
+  SUSP_CHECK(ctx, b.nopt < MAX_OPTS, SUSP_ERR_INPUT, "too many options");
+  b.keys[b.nopt++] = "fcm.lubrication_route";
+  for (int r = 0; r < 2; r++) {
+    b.vals[b.nopt - 1] = routes[r];
+    memcpy(pos, p->pos, 3 * (size_t)n * sizeof(double));
+    rig g;
+    SUSP_CALL(ctx,
+              rig_open(ctx, &b, box, n, p->radius,
+                       SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_LUBRICATION, &g));
+    susp_solver_stats st;
+    double sec = 0.0, cold_s = 0.0, step_s = 0.0;
+    /* the one-off set-up inside the first solve (twin-multipole numbers, the pair table) */
+    const double setup0 =
+        timer_seconds(ctx, "fcm.lubrication.twin") + timer_seconds(ctx, "fcm.lubrication.table");
+    long n0 = timer_count(ctx, "fcm.solve"), cold_stokes = 0, step_stokes = 0;
+    int cold_it = 0;
+    long step_it = 0;
+    int worst = 0;
+    for (int k = 0; k <= a->steps; k++) {
+      SUSP_CALL(ctx, solve(&g, n, pos, p->radius, F, T, V, W, S, &st, &sec));
+      const long n1 = timer_count(ctx, "fcm.solve");
+      worst |= st.reason != SUSP_SOLVER_CONVERGED;
+      if (k == 0) {
+        cold_it = st.iterations;
+        cold_stokes = n1 - n0;
+        cold_s = sec - (timer_seconds(ctx, "fcm.lubrication.twin") +
+                        timer_seconds(ctx, "fcm.lubrication.table") - setup0);
+      } else {
+        step_it += st.iterations;
+        step_stokes += n1 - n0;
+        step_s += sec;
+      }
+      n0 = n1;
+      double vmax = 0.0;
+      for (int i = 0; i < 3 * n; i++)
+        vmax = fmax(vmax, fabs(V[i]));
+      const double dt = vmax > 0.0 ? 1e-4 / vmax : 0.0; /* radius 1 */
+      for (int i = 0; i < 3 * n; i++) {
+        pos[i] += dt * V[i];
+        pos[i] -= box * floor(pos[i] / box);
+      }
+    }
+    const int ns = a->steps > 0 ? a->steps : 1;
+    if (susp_ctx_rank(ctx) == 0)
+      printf("{\"case\": \"routes\", \"route\": \"%s\", \"n\": %d, \"phi\": %.4f, "
+             "\"min_gap\": %.3e, \"cold_gmres\": %d, \"cold_stokes\": %ld, \"cold_s\": %.3f, "
+             "\"steps\": %d, \"step_gmres\": %.2f, \"step_stokes\": %.2f, \"step_s\": %.3f, "
+             "\"converged\": %s, \"ranks\": %d}\n",
+             routes[r], n, ps.phi, ps.min_gap, cold_it, cold_stokes, cold_s, a->steps,
+             (double)step_it / ns, (double)step_stokes / ns, step_s / ns, worst ? "false" : "true",
+             susp_ctx_size(ctx));
+    fflush(stdout);
+    rig_close(&g);
+  }
+  susp_free(&buf);
+  susp_particles_destroy(&p);
+  return SUSP_OK;
+}
+
 int main(int argc, char **argv) {
   MPI_Init(&argc, &argv);
   study_args a;
   int rc = parse(argc, argv, &a);
   if (rc) {
-    fprintf(stderr, "usage: study_lubrication pair|three|chain|shear|packing [name=value ...] "
-                    "[fcm.key=value ...] (see the file's header)\n");
+    fprintf(stderr,
+            "usage: study_lubrication pair|three|chain|shear|packing|routes [name=value ...] "
+            "[fcm.key=value ...] (see the file's header)\n");
     MPI_Finalize();
     return 2;
   }
@@ -521,6 +629,8 @@ int main(int argc, char **argv) {
       rc = run_shear(ctx, &a);
     else if (strcmp(a.mode, "packing") == 0)
       rc = run_packing(ctx, &a);
+    else if (strcmp(a.mode, "routes") == 0)
+      rc = run_routes(ctx, &a);
     else
       rc = 2;
     if (rc) susp_error_print(ctx);
