@@ -7,7 +7,16 @@
  * the squeezing modes, so the iteration count is bounded independently of the gaps. The dense
  * reference assembles M column by column (n nd homogeneous FCM solves) and solves
  * (I + M R^L) u = b with LAPACK dgesv. Either way a last physical FCM solve with the loads
- * F - f0 - R^L u gives the motion and stresslets that are returned, and the true residual. */
+ * F - f0 - R^L u gives the motion and stresslets that are returned, and the true residual.
+ * That is the nested route (fcm.lubrication_route = nested): every application of M is a
+ * stresslet CG of 6-17 Stokes solves. The saddle route (fcm.lubrication_route = saddle, below)
+ * puts the stresslets among the GMRES unknowns instead, so that each iteration is one Stokes
+ * solve. Why a single saddle-point GMRES rather than a flexible outer GMRES with truncated
+ * inner CGs: the inner CG would still cost several passes per outer iteration and its
+ * truncation changes the operator from iteration to iteration; the one-level system has the
+ * same solution (its Schur complement in the stresslets is I + M R^L), a block-diagonal
+ * preconditioner that is exact for isolated spheres, and a plain warm start from the previous
+ * step's (u, S). */
 #include <lapacke.h>
 #include <math.h>
 #include <string.h>
