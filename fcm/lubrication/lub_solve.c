@@ -187,7 +187,9 @@ static int lub_gmres(fcm_lub *l, lub_call *c, const lub_krylov *kp, const double
   if (rn0 == 0.0) return SUSP_OK;
   const double target = l->par.tol * bn;
   double rn = rn0;
-  memcpy(w, b, m * sizeof(double)); /* residual of x = 0 */
+  st->residual = rn0 / bn;
+  if (rn0 <= target) return SUSP_OK; /* a warm start already within the tolerance */
+  memcpy(w, b, m * sizeof(double));  /* residual of x = 0 */
   st->reason = SUSP_SOLVER_MAX_ITERATIONS;
   double sn_[512], cs_[512], y[512]; /* Givens rotations, the small solve */
   SUSP_CHECK(ctx, kr <= 511, SUSP_ERR_INPUT, "GMRES restart %d above 511", kr);
