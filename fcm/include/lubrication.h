@@ -10,8 +10,11 @@
  * (u_inf(Y) - U_wall) for walls) and u_E the FCM response to the flow. Route (docs/
  * lubrication.md): restarted GMRES on (I + M R^L) u = b, right-preconditioned by
  * (I + M_self R^L)^-1 = (M_self^-1 + R^L)^-1 M_self^-1, the sparse SPD matrix
- * M_self^-1 + R^L factored once per solve by CHOLMOD; or the dense reference (LAPACK dgesv
- * on the assembled (I + M R^L), 6n mobility applications).
+ * M_self^-1 + R^L factored once per solve by CHOLMOD (fcm.lubrication_route = nested); or
+ * the same problem as one GMRES over (u, S) together, one Stokes solve per iteration
+ * (fcm.lubrication_route = saddle, fcm/lubrication/lub_solve.c, docs/accuracy_cost_fcm_
+ * lubrication.md sec. 8); or the dense reference (LAPACK dgesv on the assembled (I + M R^L),
+ * 6n mobility applications).
  *
  * Gaps: xi = (r - a_i - a_j) / abar, abar = (a_i + a_j)/2 (docs/conventions.md); pairs with
  * xi < xi_c are corrected. Unequal sizes: the pair's functions are those of size ratio
