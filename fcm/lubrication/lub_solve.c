@@ -188,8 +188,8 @@ static int lub_gmres(fcm_lub *l, lub_call *c, const lub_krylov *kp, const double
   const double target = l->par.tol * bn;
   double rn = rn0;
   st->residual = rn0 / bn;
-  if (rn0 <= target) return SUSP_OK; /* a warm start already within the tolerance */
-  memcpy(w, b, m * sizeof(double));  /* residual of x = 0 */
+  if (bnorm > 0.0 && rn0 <= target) return SUSP_OK; /* a warm start already within tol */
+  memcpy(w, b, m * sizeof(double));                 /* residual of x = 0 */
   st->reason = SUSP_SOLVER_MAX_ITERATIONS;
   double sn_[512], cs_[512], y[512]; /* Givens rotations, the small solve */
   SUSP_CHECK(ctx, kr <= 511, SUSP_ERR_INPUT, "GMRES restart %d above 511", kr);
