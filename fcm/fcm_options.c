@@ -36,7 +36,7 @@ static const susp_opt_def fcm_defs[] = {
     {"fcm.lubrication_solver", SUSP_OPT_CHOICE, "gmres", 0, 0, "gmres|dense", 0,
      "lubrication: gmres (CHOLMOD-preconditioned, production) or dense (LAPACK, 6n FCM solves: "
      "a reference for small n)"},
-    {"fcm.lubrication_route", SUSP_OPT_CHOICE, "nested", 0, 0, "nested|saddle", 0,
+    {"fcm.lubrication_route", SUSP_OPT_CHOICE, "saddle", 0, 0, "nested|saddle", 0,
      "lubrication, gmres solver: saddle (one GMRES over velocities and stresslets together, one "
      "Stokes solve per iteration) or nested (GMRES whose every iteration holds a stresslet CG)"},
     {"fcm.lubrication_table_nodes", SUSP_OPT_INT, "400", 16, 100000, NULL, 0,

@@ -8,6 +8,12 @@
  * - a random packing at phi = 0.5 (common/packing.c, minimum gap 1e-3) and a bidisperse one,
  *   lambda = 0.5, phi = 0.4, half the spheres small by number: the solve converges within 40
  *   iterations and everything is finite. Iterations, residuals and times are printed;
+ * - both for the nested route (fcm.lubrication_route = nested: GMRES over the velocities, the
+ *   bounds above) and for the saddle route (the default: one GMRES over velocities and
+ *   stresslets, so more unknowns and iterations, each one Stokes solve instead of a stresslet
+ *   CG of 6-9; test_lubric_saddle.c checks it uses fewer Stokes solves): there the gap sweep
+ *   asserts the gap independence (smallest gaps <= widest + 1) and both clusters convergence
+ *   and finite results, without the nested route's absolute bounds;
  * - a solve that cannot converge reaches the front end as SUSP_ERR_NOT_CONVERGED (what the
  *   integrator's step rejection retries).
  * The exact functions use 60 twin-multipole terms (fcm.lubrication_series_terms): this is a
@@ -42,10 +48,12 @@ typedef struct rig {
   void *data;
 } rig;
 
-static void rig_open(susp_ctx *ctx, rig *g, const double L[3], int n, const double *rad) {
+static void rig_open(susp_ctx *ctx, rig *g, const double L[3], int n, const double *rad,
+                     const char *route) {
   memset(g, 0, sizeof *g);
   const susp_opt_table *tables[1] = {fcm_option_table()};
   assert_int_equal(susp_options_create(ctx, tables, 1, &g->opts), 0);
+  assert_int_equal(susp_options_set(g->opts, "fcm.lubrication_route", route, NULL, 0), 0);
   /* a solver test, not an accuracy one: 60 twin-multipole terms (set-up 1/100 of the default's) */
   assert_int_equal(susp_options_set(g->opts, "fcm.lubrication_series_terms", "60", NULL, 0), 0);
   snprintf(g->sc.backend, sizeof g->sc.backend, "fcm");
@@ -90,12 +98,12 @@ static int solve(rig *g, int n, const double *pos, const double *rad, unsigned l
   return out.stats.iterations;
 }
 
-static void test_gap_sweep(void **state) {
-  (void)state;
+static void gap_sweep(const char *route) {
+  const int nested = strcmp(route, "nested") == 0;
   susp_ctx *ctx = susp_test_ctx();
   const double L[3] = {8.0, 8.0, 8.0}, rad[3] = {1.0, 1.0, 1.0};
   rig g;
-  rig_open(ctx, &g, L, 3, rad);
+  rig_open(ctx, &g, L, 3, rad, route);
   static const double gaps[5] = {1e-1, 1e-2, 1e-3, 1e-4, 1e-5};
   int it[5];
   for (int q = 0; q < 5; q++) {
@@ -104,9 +112,9 @@ static void test_gap_sweep(void **state) {
     double res = 0.0;
     const double t0 = now();
     it[q] = solve(&g, 3, pos, rad, 5, &res);
-    print_message("gap %.0e: GMRES %d iterations, residual %.2e, %.2f s\n", gaps[q], it[q], res,
-                  now() - t0);
-    assert_true(it[q] <= 12);
+    print_message("%s route, gap %.0e: GMRES %d iterations, residual %.2e, %.2f s\n", route,
+                  gaps[q], it[q], res, now() - t0);
+    if (nested) assert_true(it[q] <= 12);
   }
   const int wide =
       it[0] > it[1] ? (it[0] > it[2] ? it[0] : it[2]) : (it[1] > it[2] ? it[1] : it[2]);
@@ -116,7 +124,13 @@ static void test_gap_sweep(void **state) {
   susp_ctx_destroy(&ctx);
 }
 
-static void cluster(double phi, double lambda, double small_fraction, double L) {
+static void test_gap_sweep(void **state) {
+  (void)state;
+  gap_sweep("nested");
+  gap_sweep("saddle");
+}
+
+static void cluster(double phi, double lambda, double small_fraction, double L, const char *route) {
   susp_ctx *ctx = susp_test_ctx();
   const double Lb[3] = {L, L, L};
   susp_domain dom;
@@ -131,14 +145,14 @@ static void cluster(double phi, double lambda, double small_fraction, double L) 
   susp_packing_stats ps;
   assert_int_equal(susp_packing_generate(ctx, &dom, &pp, &p, &ps), 0);
   rig g;
-  rig_open(ctx, &g, Lb, p->n, p->radius);
+  rig_open(ctx, &g, Lb, p->n, p->radius, route);
   double res = 0.0;
   const double t0 = now();
   const int it = solve(&g, p->n, p->pos, p->radius, 9, &res);
-  print_message("phi %.2f lambda %.2f: %d spheres (%d small), box %.2f, min gap %.2e; GMRES %d "
-                "iterations, residual %.2e, %.2f s\n",
-                ps.phi, lambda, p->n, ps.n_small, L, ps.min_gap, it, res, now() - t0);
-  assert_true(it <= 40);
+  print_message("%s route, phi %.2f lambda %.2f: %d spheres (%d small), box %.2f, min gap %.2e; "
+                "GMRES %d iterations, residual %.2e, %.2f s\n",
+                route, ps.phi, lambda, p->n, ps.n_small, L, ps.min_gap, it, res, now() - t0);
+  if (strcmp(route, "nested") == 0) assert_true(it <= 40);
   rig_close(&g);
   susp_particles_destroy(&p);
   susp_ctx_destroy(&ctx);
@@ -146,12 +160,14 @@ static void cluster(double phi, double lambda, double small_fraction, double L) 
 
 static void test_cluster_dense(void **state) {
   (void)state;
-  cluster(0.5, 1.0, 0.0, 6.4);
+  cluster(0.5, 1.0, 0.0, 6.4, "nested");
+  cluster(0.5, 1.0, 0.0, 6.4, "saddle");
 }
 
 static void test_cluster_bidisperse(void **state) {
   (void)state;
-  cluster(0.4, 0.5, 0.5, 6.2);
+  cluster(0.4, 0.5, 0.5, 6.2, "nested");
+  cluster(0.4, 0.5, 0.5, 6.2, "saddle");
 }
 
 /* A lubrication solve that cannot converge (one GMRES iteration allowed) goes through the

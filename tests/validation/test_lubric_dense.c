@@ -35,6 +35,10 @@ static void solve(susp_ctx *ctx, susp_scene *sc, const char *solver, int n, cons
   assert_int_equal(susp_options_set(opts, "fcm.stresslet_tol", "1e-10", NULL, 0), 0);
   assert_int_equal(susp_options_set(opts, "fcm.lubrication_tol", "1e-10", NULL, 0), 0);
   assert_int_equal(susp_options_set(opts, "fcm.lubrication_solver", solver, NULL, 0), 0);
+  /* the nested route: its stresslet CG and the dense reference truncate the stresslet envelope
+   * alike, so the two agree to the solver tolerance (the saddle route, which does not, differs
+   * by 3.6e-7 here and is checked against the dense reference in test_lubric_saddle.c) */
+  assert_int_equal(susp_options_set(opts, "fcm.lubrication_route", "nested", NULL, 0), 0);
   /* a solver test, not an accuracy one: 60 twin-multipole terms (set-up 1/100 of the default's) */
   assert_int_equal(susp_options_set(opts, "fcm.lubrication_series_terms", "60", NULL, 0), 0);
   const susp_backend_ops *ops =
