@@ -185,6 +185,22 @@ typedef void (*gmls_vec_fn)(const double x[3], double out[3], void *user);
 /* Body force density f(x) and its divergence. */
 typedef void (*gmls_force_fn)(const double x[3], double f[3], double *divf, void *user);
 
+/* The pressure row at boundary points (walls, body surfaces). */
+typedef enum gmls_pressure_bc {
+  GMLS_PBC_NEUMANN = 0,   /* lap q* = div f with the Neumann datum n . f - mu n . curlcurl_h u
+                           * in the local fit of q* (stokes_neumann.c) */
+  GMLS_PBC_DIVERGENCE = 1 /* div_h u = 0 by a component-wise scalar GMLS gradient of degree m
+                           * (one-sided first derivatives; Henshaw, Kreiss & Reyna 1994,
+                           * Gresho & Sani 1987): the boundary pressures are fixed through the
+                           * interior rows */
+} gmls_pressure_bc;
+
+/* The viscous operator of the fluid momentum rows. */
+typedef enum gmls_momentum_form {
+  GMLS_MOM_CURLCURL = 0, /* mu curlcurl_h u on the div-free basis (eq. 7.1.5) */
+  GMLS_MOM_LAPLACIAN = 1 /* -mu lap_h u, each component by scalar GMLS of degree m */
+} gmls_momentum_form;
+
 typedef struct gmls_stokes_opts {
   double mu;            /* viscosity */
   int degree;           /* m of all three reconstructions (div-free 1..4) */
@@ -201,6 +217,8 @@ typedef struct gmls_stokes_opts {
   double max_cond; /* largest accepted local condition estimate (gmls.max_condition; 0: the
                     * GMLS default of gmls_params_default); a fit above it is an input error
                     * naming the point */
+  gmls_pressure_bc pressure_bc; /* boundary pressure row (gmls.pressure_bc) */
+  gmls_momentum_form momentum;  /* viscous operator of the momentum rows */
 } gmls_stokes_opts;
 
 /* mu = 1, m = 2, support_scale 1.25 (with 1.0 the coupled m = 3 manufactured test jumped 20x

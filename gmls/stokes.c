@@ -206,6 +206,15 @@ static int add_p_row(susp_ctx *ctx, rowbuf *r, const gmls_csr *a, int nout, int 
   return SUSP_OK;
 }
 
+/* Add scale x row (t, o) of a scalar CSR applied to velocity component c (columns j -> 4j+c). */
+static int add_u_row(susp_ctx *ctx, rowbuf *r, const gmls_csr *a, int nout, int t, int o, int c,
+                     double scale) {
+  const int row = t * nout + o;
+  for (int q = a->rowptr[row]; q < a->rowptr[row + 1]; q++)
+    SUSP_CALL(ctx, row_add(ctx, r, 4LL * a->col[q] + c, scale * a->val[q]));
+  return SUSP_OK;
+}
+
 /* ---- set-up ------------------------------------------------------------------------------ */
 
 static int params_for(const gmls_stokes *st, gmls_basis basis, gmls_params *p) {
@@ -232,10 +241,12 @@ static int compute_stencils(gmls_stokes *st) {
   st->info.neighbours[1] = ps.k;
   st->info.neighbours[2] = pl.k;
   const gmls_op cc = GMLS_OP_CURLCURL, gr = GMLS_OP_GRAD, sl = GMLS_OP_STAG_LAPLACIAN;
+  const gmls_op grlap[2] = {GMLS_OP_GRAD, GMLS_OP_LAPLACIAN};
   SUSP_CALL(ctx,
             gmls_stencils_compute(ctx, &pv, &cl->pts, nt, x + 3 * (size_t)st->i0, &cc, 1, &st->sv));
   SUSP_CALL(ctx,
-            gmls_stencils_compute(ctx, &ps, &cl->pts, nt, x + 3 * (size_t)st->i0, &gr, 1, &st->sp));
+            gmls_stencils_compute(ctx, &ps, &cl->pts, nt, x + 3 * (size_t)st->i0, grlap,
+                                  st->o.momentum == GMLS_MOM_LAPLACIAN ? 2 : 1, &st->sp));
   /* every point of the range: the fluid rows use the weights, the boundary rows (Neumann fit,
    * stokes_neumann.c) the neighbour lists */
   SUSP_CALL(ctx,
@@ -442,7 +453,11 @@ static int velocity_rows(gmls_stokes *st, int i, csrbuf *cb, rowbuf *r) {
   forcing(st, x, f, &divf);
   if (i < cl->nfluid) {
     for (int c = 0; c < 3; c++) { /* mu curlcurl_h u + grad_h p = f (eq. 7.1.5) */
-      SUSP_CALL(ctx, add_vec_row(ctx, r, cc, 3, t, c, mu));
+      if (st->o.momentum == GMLS_MOM_LAPLACIAN) /* -mu lap_h u_c */
+        SUSP_CALL(ctx,
+                  add_u_row(ctx, r, gmls_stencils_op(st->sp, GMLS_OP_LAPLACIAN), 1, t, 0, c, -mu));
+      else
+        SUSP_CALL(ctx, add_vec_row(ctx, r, cc, 3, t, c, mu));
       SUSP_CALL(ctx, add_p_row(ctx, r, pg, 3, t, c, 1.0));
       if (st->hasimoto) SUSP_CALL(ctx, row_add(ctx, r, hasimoto_col(st) + c, 1.0));
       SUSP_CALL(ctx, row_flush(ctx, &st->sys, cb, r, f[c], GMLS_FIELD_VELOCITY));
@@ -496,6 +511,14 @@ static int pressure_row(gmls_stokes *st, int i, csrbuf *cb, rowbuf *r) {
   const long long lam = 4LL * cl->pts.n + 6LL * st->nb;
   double f[3], divf;
   forcing(st, x, f, &divf);
+  if (i >= cl->nfluid && st->o.pressure_bc == GMLS_PBC_DIVERGENCE) {
+    /* div_h u = 0: sum_c d_c u_c by the scalar GMLS gradient of the velocity components (the
+     * pressure unknowns of boundary points enter through the interior rows only) */
+    const gmls_csr *pg = gmls_stencils_op(st->sp, GMLS_OP_GRAD);
+    for (int c = 0; c < 3; c++)
+      SUSP_CALL(ctx, add_u_row(ctx, r, pg, 3, t, c, c, 1.0));
+    return row_flush(ctx, &st->sys, cb, r, 0.0, GMLS_FIELD_PRESSURE);
+  }
   SUSP_CALL(ctx, row_add(ctx, r, lam, 1.0));
   if (i < cl->nfluid) { /* lap_h p + lambda = div f (eq. 7.1.6, staggered eqs. 7.1.3-7.1.4) */
     SUSP_CALL(ctx,

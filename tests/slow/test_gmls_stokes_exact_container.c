@@ -166,6 +166,8 @@ static void run(cresult *out) {
   gmls_stokes_opts o;
   gmls_stokes_opts_default(&o);
   o.degree = m;
+  o.pressure_bc = (gmls_pressure_bc)envi("GC_PBC", (int)o.pressure_bc);
+  o.momentum = (gmls_momentum_form)envi("GC_MOM", (int)o.momentum);
   gmls_stokes *st = NULL;
   assert_int_equal(gmls_stokes_create(ctx, &st), 0);
   assert_int_equal(gmls_stokes_setup(st, &cl, &body, 1, &o), 0);
