@@ -189,10 +189,13 @@ typedef void (*gmls_force_fn)(const double x[3], double f[3], double *divf, void
 typedef enum gmls_pressure_bc {
   GMLS_PBC_NEUMANN = 0,   /* lap q* = div f with the Neumann datum n . f - mu n . curlcurl_h u
                            * in the local fit of q* (stokes_neumann.c) */
-  GMLS_PBC_DIVERGENCE = 1 /* div_h u = 0 by a component-wise scalar GMLS gradient of degree m
+  GMLS_PBC_DIVERGENCE = 1, /* div_h u = 0 by a component-wise scalar GMLS gradient of degree m
                            * (one-sided first derivatives; Henshaw, Kreiss & Reyna 1994,
                            * Gresho & Sani 1987): the boundary pressures are fixed through the
                            * interior rows */
+  GMLS_PBC_SURFACE = 2    /* as NEUMANN, with n . curlcurl u on body surfaces from the no-slip
+                           * identity n . curlcurl w = div_S (d_n w), w = u - V - Omega x r
+                           * (one-sided first derivatives and a 2-D surface fit) */
 } gmls_pressure_bc;
 
 /* The viscous operator of the fluid momentum rows. */
@@ -219,6 +222,8 @@ typedef struct gmls_stokes_opts {
                     * naming the point */
   gmls_pressure_bc pressure_bc; /* boundary pressure row (gmls.pressure_bc) */
   gmls_momentum_form momentum;  /* viscous operator of the momentum rows */
+  int bc_degree; /* degree of the div-free fits of the boundary datum (n . curlcurl u, and the
+                  * d_n w of GMLS_PBC_SURFACE) at boundary points; 0: degree */
 } gmls_stokes_opts;
 
 /* mu = 1, m = 2, support_scale 1.25 (with 1.0 the coupled m = 3 manufactured test jumped 20x

@@ -119,3 +119,101 @@ done:
   susp_free(&v);
   return rc;
 }
+
+/* Surface divergence weights (gmls_stokes_surface_div_weights, stokes_impl.h). Near the target
+ * the surface is the graph x(s) = x_i + s_1 t_1 + s_2 t_2 + O(s^2) n over its tangent plane, so
+ * at s = 0 the surface derivatives of a field v are d v / d s_a and div_S v = t_a . dv/ds_a. Each
+ * ambient component of v is fitted by the 2-D monomials of degree <= deg in (s_1, s_2) / eps
+ * (weighted least squares, the kernel of the Stokes fits, eps the distance of the farthest
+ * neighbour x 1.5, QR of sqrt(W) P); the coefficient of s_a is sum_j sqrt(W_j) [Q R^-T e_a]_j v_j. */
+int gmls_stokes_surface_div_weights(susp_ctx *ctx, const gmls_cloud *pts, int deg,
+                                    gmls_kernel kernel, int kpow, int target, const int *nbr,
+                                    int cnt, double *c) {
+  enum { MAXB = 28 }; /* 2-D monomials of degree <= 6 */
+  SUSP_CHECK(ctx, deg >= 1 && deg <= 6, SUSP_ERR_INPUT, "surface fit degree %d out of 1..6", deg);
+  int e[MAXB][2], nb = 0;
+  for (int d = 0; d <= deg; d++)
+    for (int a = d; a >= 0; a--, nb++) {
+      e[nb][0] = a;
+      e[nb][1] = d - a;
+    }
+  SUSP_CHECK(ctx, cnt >= nb, SUSP_ERR_INPUT,
+             "GMLS Stokes: surface point %d has %d surface neighbours for a fit of %d functions",
+             target, cnt, nb);
+  const double *xi = pts->x + 3 * (size_t)target, *n = pts->normal + 3 * (size_t)target;
+  double t[2][3]; /* t_1 = n x e_k / |.| (k the axis least aligned with n), t_2 = n x t_1 */
+  int k0 = 0;
+  for (int k = 1; k < 3; k++)
+    if (fabs(n[k]) < fabs(n[k0])) k0 = k;
+  double ek[3] = {0, 0, 0};
+  ek[k0] = 1.0;
+  t[0][0] = n[1] * ek[2] - n[2] * ek[1];
+  t[0][1] = n[2] * ek[0] - n[0] * ek[2];
+  t[0][2] = n[0] * ek[1] - n[1] * ek[0];
+  const double tn = sqrt(t[0][0] * t[0][0] + t[0][1] * t[0][1] + t[0][2] * t[0][2]);
+  for (int k = 0; k < 3; k++)
+    t[0][k] /= tn;
+  t[1][0] = n[1] * t[0][2] - n[2] * t[0][1];
+  t[1][1] = n[2] * t[0][0] - n[0] * t[0][2];
+  t[1][2] = n[0] * t[0][1] - n[1] * t[0][0];
+  double *a = NULL, *sw = NULL, *s = NULL, *qr_tau = NULL, *v = NULL;
+  int rc = SUSP_OK;
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)cnt * nb, sizeof(double), &a));
+  if ((rc = susp_calloc(ctx, (size_t)cnt, sizeof(double), &sw))) goto done;
+  if ((rc = susp_calloc(ctx, (size_t)cnt * 2, sizeof(double), &s))) goto done;
+  if ((rc = susp_calloc(ctx, (size_t)nb, sizeof(double), &qr_tau))) goto done;
+  if ((rc = susp_calloc(ctx, (size_t)cnt * 2, sizeof(double), &v))) goto done;
+  double eps = 0.0;
+  for (int j = 0; j < cnt; j++) {
+    double d[3];
+    for (int k = 0; k < 3; k++)
+      d[k] = pts->x[3 * (size_t)nbr[j] + k] - xi[k];
+    for (int q = 0; q < 2; q++)
+      s[2 * j + q] = d[0] * t[q][0] + d[1] * t[q][1] + d[2] * t[q][2];
+    eps = fmax(eps, sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
+  }
+  eps *= 1.5;
+  for (int j = 0; j < cnt; j++) {
+    const double s1 = s[2 * j] / eps, s2 = s[2 * j + 1] / eps;
+    sw[j] = sqrt(gmls_kernel_w(kernel, kpow, sqrt(s1 * s1 + s2 * s2)));
+    for (int b = 0; b < nb; b++)
+      a[(size_t)b * cnt + j] = sw[j] * gmls_ipow(s1, e[b][0]) * gmls_ipow(s2, e[b][1]);
+  }
+  lapack_int info = LAPACKE_dgeqrf(LAPACK_COL_MAJOR, cnt, nb, a, cnt, qr_tau);
+  if (!info) {
+    double rcond = 0.0;
+    info = LAPACKE_dtrcon(LAPACK_COL_MAJOR, '1', 'U', 'N', nb, a, cnt, &rcond);
+    if (!info && !(rcond * 1e12 >= 1.0)) {
+      susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                       "GMLS Stokes: the surface fit at point %d (x = %g, %g, %g) is badly "
+                       "conditioned (cond %.3g)",
+                       target, xi[0], xi[1], xi[2], rcond > 0 ? 1.0 / rcond : INFINITY);
+      rc = SUSP_ERR_INPUT;
+      goto done;
+    }
+  }
+  /* the linear monomials s_1, s_2 are terms 1 and 2 */
+  v[1] = 1.0;
+  v[cnt + 2] = 1.0;
+  if (!info) info = LAPACKE_dtrtrs(LAPACK_COL_MAJOR, 'U', 'T', 'N', nb, 2, a, cnt, v, cnt);
+  for (int q = 0; q < 2 && !info; q++) /* zero the tail below the nb solved entries */
+    for (int j = nb; j < cnt; j++)
+      v[(size_t)q * cnt + j] = 0.0;
+  if (!info) info = LAPACKE_dormqr(LAPACK_COL_MAJOR, 'L', 'N', cnt, 2, nb, a, cnt, qr_tau, v, cnt);
+  if (info) {
+    susp_error_raise(ctx, SUSP_ERR_SYSTEM, __FILE__, __LINE__, __func__,
+                     "LAPACK failed (info %d) in the surface fit at point %d", (int)info, target);
+    rc = SUSP_ERR_SYSTEM;
+    goto done;
+  }
+  for (int j = 0; j < cnt; j++)
+    for (int k = 0; k < 3; k++)
+      c[3 * (size_t)j + k] = sw[j] * (v[j] * t[0][k] + v[(size_t)cnt + j] * t[1][k]) / eps;
+done:
+  susp_free(&a);
+  susp_free(&sw);
+  susp_free(&s);
+  susp_free(&qr_tau);
+  susp_free(&v);
+  return rc;
+}

@@ -168,6 +168,8 @@ static void run(cresult *out) {
   o.degree = m;
   o.pressure_bc = (gmls_pressure_bc)envi("GC_PBC", (int)o.pressure_bc);
   o.momentum = (gmls_momentum_form)envi("GC_MOM", (int)o.momentum);
+  o.bc_degree = envi("GC_BCDEG", o.bc_degree);
+  o.support_scale = envd("GC_SUPPORT", o.support_scale);
   gmls_stokes *st = NULL;
   assert_int_equal(gmls_stokes_create(ctx, &st), 0);
   assert_int_equal(gmls_stokes_setup(st, &cl, &body, 1, &o), 0);
@@ -363,6 +365,8 @@ static void run(cresult *out) {
           }
         }
         beta = up / (2.0 * n[cm]);
+        if (getenv("GC_DUMP"))
+          printf("DUMP %d %d %.10e %.10e %.10e\n", kind, i, pu, beta, gex);
         const double gh = pu / beta; /* the Neumann datum -mu n . curlcurl_h u of the row */
         spl[kind - 2][5] += (gh - gex) * (gh - gex);
         spl[kind - 2][6] += (pp + beta * gex) * (pp + beta * gex);
