@@ -185,25 +185,6 @@ typedef void (*gmls_vec_fn)(const double x[3], double out[3], void *user);
 /* Body force density f(x) and its divergence. */
 typedef void (*gmls_force_fn)(const double x[3], double f[3], double *divf, void *user);
 
-/* The pressure row at boundary points (walls, body surfaces). */
-typedef enum gmls_pressure_bc {
-  GMLS_PBC_NEUMANN = 0,   /* lap q* = div f with the Neumann datum n . f - mu n . curlcurl_h u
-                           * in the local fit of q* (stokes_neumann.c) */
-  GMLS_PBC_DIVERGENCE = 1, /* div_h u = 0 by a component-wise scalar GMLS gradient of degree m
-                           * (one-sided first derivatives; Henshaw, Kreiss & Reyna 1994,
-                           * Gresho & Sani 1987): the boundary pressures are fixed through the
-                           * interior rows */
-  GMLS_PBC_SURFACE = 2    /* as NEUMANN, with n . curlcurl u on body surfaces from the no-slip
-                           * identity n . curlcurl w = div_S (d_n w), w = u - V - Omega x r
-                           * (one-sided first derivatives and a 2-D surface fit) */
-} gmls_pressure_bc;
-
-/* The viscous operator of the fluid momentum rows. */
-typedef enum gmls_momentum_form {
-  GMLS_MOM_CURLCURL = 0, /* mu curlcurl_h u on the div-free basis (eq. 7.1.5) */
-  GMLS_MOM_LAPLACIAN = 1 /* -mu lap_h u, each component by scalar GMLS of degree m */
-} gmls_momentum_form;
-
 typedef struct gmls_stokes_opts {
   double mu;            /* viscosity */
   int degree;           /* m of all three reconstructions (div-free 1..4) */
@@ -216,14 +197,14 @@ typedef struct gmls_stokes_opts {
   gmls_force_fn force_fn; /* optional body force density in the fluid */
   void *user;             /* for wall_fn, force_fn */
   gmls_solver_kind solver;
-  int nthreads;    /* stencil threads (0: OpenMP default) */
-  double max_cond; /* largest accepted local condition estimate (gmls.max_condition; 0: the
-                    * GMLS default of gmls_params_default); a fit above it is an input error
-                    * naming the point */
-  gmls_pressure_bc pressure_bc; /* boundary pressure row (gmls.pressure_bc) */
-  gmls_momentum_form momentum;  /* viscous operator of the momentum rows */
-  int bc_degree; /* degree of the div-free fits of the boundary datum (n . curlcurl u, and the
-                  * d_n w of GMLS_PBC_SURFACE) at boundary points; 0: degree */
+  int nthreads;        /* stencil threads (0: OpenMP default) */
+  double max_cond;     /* largest accepted local condition estimate (gmls.max_condition; 0: the
+                        * GMLS default of gmls_params_default); a fit above it is an input error
+                        * naming the point */
+  int bc_degree;       /* degree of the div-free fit of the Neumann datum n . curlcurl_h u at
+                        * boundary points (0: degree) */
+  int bc_kernel_power; /* kernel power of that fit and of the boundary Neumann fit (0:
+                        * kernel_power) */
 } gmls_stokes_opts;
 
 /* mu = 1, m = 2, support_scale 1.25 (with 1.0 the coupled m = 3 manufactured test jumped 20x

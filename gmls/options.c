@@ -99,6 +99,13 @@ static const susp_opt_def gmls_defs[] = {
      "ellipsoid semi-axes (a, b, c) in units of the particle radius, body frame"},
     {"gmls.support_scale", SUSP_OPT_REAL, "1.25", 0.5, 10.0, NULL, 0,
      "neighbour counts of the Stokes stencils = scale x the GMLS defaults"},
+    {"gmls.bc_degree", SUSP_OPT_INT, "0", 0, 4, NULL, 0,
+     "degree of the div-free fit of the Neumann datum n . curlcurl u in the boundary pressure "
+     "rows (0: gmls.order; docs/accuracy_cost_gmls_stokes.md, \"Boundary treatments\")"},
+    {"gmls.bc_kernel_power", SUSP_OPT_INT, "0", 0, 12, NULL, 0,
+     "kernel power of the boundary pressure fits (the datum and the Neumann fit; 0: "
+     "gmls.kernel_power): 8 halves the drag error of a sphere a = 3 h at m = 3 without "
+     "refinement, 16 was erratic"},
     {"gmls.stokes_solver", SUSP_OPT_CHOICE, "direct", 0, 0, "direct|iterative", 0,
      "linear solver of the Stokes system: UMFPACK on rank 0 (direct) or the Trilinos bridge"},
     {NULL, SUSP_OPT_BOOL, NULL, 0, 0, NULL, 0, NULL}};

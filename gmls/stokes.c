@@ -23,8 +23,8 @@ struct gmls_stokes {
   gmls_stencils *sl; /* staggered Laplacian at fluid points in [i0, i1) */
   gmls_stencils *sg; /* div-free gradient at every body point (last rank) */
   gmls_stencils *sw; /* div-free gradient at the wall points [w0, w1) of this rank */
-  gmls_stencils *sd; /* bc_degree > 0: div-free curl curl and gradient of degree bc_degree at
-                      * every boundary point [nfluid, n) (every rank) */
+  gmls_stencils *sd; /* div-free curl curl of the Neumann datum at the boundary points of
+                      * [i0, i1) (local index i - max(i0, nfluid)); NULL: sv's is used */
   int w0, w1;
   gmls_linsys sys;
   double *x;             /* [nglobal] solution of the last solve (every rank) */
@@ -209,15 +209,6 @@ static int add_p_row(susp_ctx *ctx, rowbuf *r, const gmls_csr *a, int nout, int 
   return SUSP_OK;
 }
 
-/* Add scale x row (t, o) of a scalar CSR applied to velocity component c (columns j -> 4j+c). */
-static int add_u_row(susp_ctx *ctx, rowbuf *r, const gmls_csr *a, int nout, int t, int o, int c,
-                     double scale) {
-  const int row = t * nout + o;
-  for (int q = a->rowptr[row]; q < a->rowptr[row + 1]; q++)
-    SUSP_CALL(ctx, row_add(ctx, r, 4LL * a->col[q] + c, scale * a->val[q]));
-  return SUSP_OK;
-}
-
 /* ---- set-up ------------------------------------------------------------------------------ */
 
 static int params_for(const gmls_stokes *st, gmls_basis basis, gmls_params *p) {
@@ -244,32 +235,32 @@ static int compute_stencils(gmls_stokes *st) {
   st->info.neighbours[1] = ps.k;
   st->info.neighbours[2] = pl.k;
   const gmls_op cc = GMLS_OP_CURLCURL, gr = GMLS_OP_GRAD, sl = GMLS_OP_STAG_LAPLACIAN;
-  const gmls_op grlap[2] = {GMLS_OP_GRAD, GMLS_OP_LAPLACIAN};
   SUSP_CALL(ctx,
             gmls_stencils_compute(ctx, &pv, &cl->pts, nt, x + 3 * (size_t)st->i0, &cc, 1, &st->sv));
   SUSP_CALL(ctx,
-            gmls_stencils_compute(ctx, &ps, &cl->pts, nt, x + 3 * (size_t)st->i0, grlap,
-                                  st->o.momentum == GMLS_MOM_LAPLACIAN ? 2 : 1, &st->sp));
+            gmls_stencils_compute(ctx, &ps, &cl->pts, nt, x + 3 * (size_t)st->i0, &gr, 1, &st->sp));
   /* every point of the range: the fluid rows use the weights, the boundary rows (Neumann fit,
    * stokes_neumann.c) the neighbour lists */
   SUSP_CALL(ctx,
             gmls_stencils_compute(ctx, &pl, &cl->pts, nt, x + 3 * (size_t)st->i0, &sl, 1, &st->sl));
   const int b0 = cl->body_ptr[0], nbp = cl->body_ptr[st->nb] - b0;
-  if ((st->last || st->o.pressure_bc == GMLS_PBC_SURFACE) && nbp > 0)
+  if (st->last && nbp > 0)
     SUSP_CALL(ctx,
               gmls_stencils_compute(ctx, &pv, &cl->pts, nbp, x + 3 * (size_t)b0, &gr, 1, &st->sg));
-  if (st->o.bc_degree > 0 && cl->pts.n > cl->nfluid) {
-    gmls_params pd;
-    SUSP_CALL(ctx, gmls_params_default(3, GMLS_BASIS_DIVFREE, st->o.bc_degree, &pd));
+  const int d0 = st->i0 > cl->nfluid ? st->i0 : cl->nfluid;
+  const int bdeg = st->o.bc_degree > 0 ? st->o.bc_degree : st->o.degree;
+  const int bpow = st->o.bc_kernel_power > 0 ? st->o.bc_kernel_power : st->o.kernel_power;
+  if ((bdeg != st->o.degree || bpow != st->o.kernel_power) && st->i1 > d0) {
+    gmls_params pd = pv; /* the datum's own fit: degree bc_degree, kernel power bc_kernel_power */
+    SUSP_CALL(ctx, gmls_params_default(3, GMLS_BASIS_DIVFREE, bdeg, &pd));
     pd.k = (int)ceil(pd.k * st->o.support_scale);
     pd.kernel = pv.kernel;
-    pd.kernel_power = pv.kernel_power;
+    pd.kernel_power = bpow;
     pd.domain = pv.domain;
     pd.nthreads = pv.nthreads;
     pd.max_cond = pv.max_cond;
-    const gmls_op ccg[2] = {GMLS_OP_CURLCURL, GMLS_OP_GRAD};
-    SUSP_CALL(ctx, gmls_stencils_compute(ctx, &pd, &cl->pts, cl->pts.n - cl->nfluid,
-                                         x + 3 * (size_t)cl->nfluid, ccg, 2, &st->sd));
+    SUSP_CALL(ctx, gmls_stencils_compute(ctx, &pd, &cl->pts, st->i1 - d0, x + 3 * (size_t)d0, &cc,
+                                         1, &st->sd));
   }
   st->w0 = st->i0 > cl->nfluid ? st->i0 : cl->nfluid;
   st->w1 = st->i1 < cl->nfluid + cl->nwall ? st->i1 : cl->nfluid + cl->nwall;
@@ -469,11 +460,7 @@ static int velocity_rows(gmls_stokes *st, int i, csrbuf *cb, rowbuf *r) {
   forcing(st, x, f, &divf);
   if (i < cl->nfluid) {
     for (int c = 0; c < 3; c++) { /* mu curlcurl_h u + grad_h p = f (eq. 7.1.5) */
-      if (st->o.momentum == GMLS_MOM_LAPLACIAN) /* -mu lap_h u_c */
-        SUSP_CALL(ctx,
-                  add_u_row(ctx, r, gmls_stencils_op(st->sp, GMLS_OP_LAPLACIAN), 1, t, 0, c, -mu));
-      else
-        SUSP_CALL(ctx, add_vec_row(ctx, r, cc, 3, t, c, mu));
+      SUSP_CALL(ctx, add_vec_row(ctx, r, cc, 3, t, c, mu));
       SUSP_CALL(ctx, add_p_row(ctx, r, pg, 3, t, c, 1.0));
       if (st->hasimoto) SUSP_CALL(ctx, row_add(ctx, r, hasimoto_col(st) + c, 1.0));
       SUSP_CALL(ctx, row_flush(ctx, &st->sys, cb, r, f[c], GMLS_FIELD_VELOCITY));
@@ -517,65 +504,6 @@ static int velocity_rows(gmls_stokes *st, int i, csrbuf *cb, rowbuf *r) {
   return SUSP_OK;
 }
 
-/* Add scale x n . curlcurl u at surface point i of body b by the no-slip identity
- * n . curlcurl w = div_S (d_n w) for w = u - V - Omega x r (w = 0 on the surface, div w = 0:
- * d_n w is tangential and d_nn w_n = -div_S (d_n w); curlcurl of a rigid motion is 0):
- * d_n w at the body's points by the one-sided div-free gradient (st->sg) minus Omega x n, its
- * surface divergence by the 2-D fit of gmls_stokes_surface_div_weights over the nearest points
- * of the same surface (2 x the fit's functions + 1). */
-static int add_surface_datum(gmls_stokes *st, rowbuf *r, int i, int b, double scale) {
-  susp_ctx *ctx = st->ctx;
-  const gmls_stokes_cloud *cl = st->cl;
-  const int p0 = cl->body_ptr[b], np = cl->body_ptr[b + 1] - p0, deg = st->o.degree;
-  int cnt = 2 * (deg + 1) * (deg + 2) / 2 + 1;
-  if (cnt > np) cnt = np;
-  int *nbr = NULL;
-  double *d2 = NULL, *c = NULL;
-  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)cnt, sizeof(int), &nbr));
-  int rc = susp_calloc(ctx, (size_t)cnt, sizeof(double), &d2);
-  if (!rc) rc = susp_calloc(ctx, (size_t)cnt * 3, sizeof(double), &c);
-  /* the cnt nearest surface points by insertion into a sorted list */
-  int have = 0;
-  const double *xi = cl->pts.x + 3 * (size_t)i;
-  for (int j = p0; j < p0 + np && !rc; j++) {
-    double dd = 0.0;
-    for (int k = 0; k < 3; k++)
-      dd += (cl->pts.x[3 * (size_t)j + k] - xi[k]) * (cl->pts.x[3 * (size_t)j + k] - xi[k]);
-    if (have == cnt && dd >= d2[cnt - 1]) continue;
-    int q = have < cnt ? have++ : cnt - 1;
-    for (; q > 0 && d2[q - 1] > dd; q--) {
-      d2[q] = d2[q - 1];
-      nbr[q] = nbr[q - 1];
-    }
-    d2[q] = dd;
-    nbr[q] = j;
-  }
-  if (!rc)
-    rc = gmls_stokes_surface_div_weights(ctx, &cl->pts, deg, st->o.kernel, st->o.kernel_power, i,
-                                         nbr, cnt, c);
-  /* row l*3 + k: d_k u_l, targets from body_ptr[0] (sg) or from nfluid (sd) */
-  const gmls_csr *g = gmls_stencils_op(st->sd ? st->sd : st->sg, GMLS_OP_GRAD);
-  const int g0 = st->sd ? cl->nfluid : cl->body_ptr[0];
-  const long long vb = 4LL * cl->pts.n + 6LL * b;
-  for (int q = 0; q < cnt && !rc; q++) {
-    const int j = nbr[q], tj = j - g0;
-    const double *nj = cl->pts.normal + 3 * (size_t)j;
-    for (int l = 0; l < 3 && !rc; l++) {
-      const double cl_ = scale * c[3 * q + l];
-      for (int k = 0; k < 3 && !rc; k++)
-        rc = add_vec_row(ctx, r, g, 9, tj, l * 3 + k, cl_ * nj[k]);
-      /* -(Omega x n)_l = -(Omega_l1 n_l2 - Omega_l2 n_l1) */
-      const int l1 = (l + 1) % 3, l2 = (l + 2) % 3;
-      if (!rc) rc = row_add(ctx, r, vb + 3 + l1, -cl_ * nj[l2]);
-      if (!rc) rc = row_add(ctx, r, vb + 3 + l2, cl_ * nj[l1]);
-    }
-  }
-  susp_free(&nbr);
-  susp_free(&d2);
-  susp_free(&c);
-  return rc;
-}
-
 /* The pressure row of point i: the staggered Poisson equation (fluid) or the Poisson equation
  * with the Neumann datum in the fit (boundary). */
 static int pressure_row(gmls_stokes *st, int i, csrbuf *cb, rowbuf *r) {
@@ -586,14 +514,6 @@ static int pressure_row(gmls_stokes *st, int i, csrbuf *cb, rowbuf *r) {
   const long long lam = 4LL * cl->pts.n + 6LL * st->nb;
   double f[3], divf;
   forcing(st, x, f, &divf);
-  if (i >= cl->nfluid && st->o.pressure_bc == GMLS_PBC_DIVERGENCE) {
-    /* div_h u = 0: sum_c d_c u_c by the scalar GMLS gradient of the velocity components (the
-     * pressure unknowns of boundary points enter through the interior rows only) */
-    const gmls_csr *pg = gmls_stencils_op(st->sp, GMLS_OP_GRAD);
-    for (int c = 0; c < 3; c++)
-      SUSP_CALL(ctx, add_u_row(ctx, r, pg, 3, t, c, c, 1.0));
-    return row_flush(ctx, &st->sys, cb, r, 0.0, GMLS_FIELD_PRESSURE);
-  }
   SUSP_CALL(ctx, row_add(ctx, r, lam, 1.0));
   if (i < cl->nfluid) { /* lap_h p + lambda = div f (eq. 7.1.6, staggered eqs. 7.1.3-7.1.4) */
     SUSP_CALL(ctx,
@@ -611,25 +531,21 @@ static int pressure_row(gmls_stokes *st, int i, csrbuf *cb, rowbuf *r) {
   const int cnt = ptr[t + 1] - ptr[t];
   double *alpha = NULL, beta = 0.0, nf = 0.0;
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)cnt, sizeof(double), &alpha));
-  int rc =
-      gmls_stokes_neumann_weights(ctx, &cl->pts, cl->periodic ? &cl->dom : NULL, st->o.degree + 1,
-                                  st->o.kernel, st->o.kernel_power, i, idx + ptr[t], cnt, eps[t],
-                                  i >= cl->nfluid + cl->nwall ? 10.0 : 1.0, alpha, &beta);
+  int rc = gmls_stokes_neumann_weights(
+      ctx, &cl->pts, cl->periodic ? &cl->dom : NULL, st->o.degree + 1, st->o.kernel,
+      st->o.bc_kernel_power > 0 ? st->o.bc_kernel_power : st->o.kernel_power, i, idx + ptr[t], cnt,
+      eps[t], i >= cl->nfluid + cl->nwall ? 10.0 : 1.0, alpha, &beta);
   for (int k = 0; k < cnt && !rc; k++)
     rc = row_add(ctx, r, 4LL * idx[ptr[t] + k] + 3, alpha[k]);
   susp_free(&alpha);
   SUSP_CALL(ctx, rc);
-  const int bi = body_of(cl, i);
-  if (bi >= 0 && st->o.pressure_bc == GMLS_PBC_SURFACE && !st->hasimoto)
-    SUSP_CALL(ctx, add_surface_datum(st, r, i, bi, -beta * mu));
   for (int k = 0; k < 3; k++) {
-    if (!(bi >= 0 && st->o.pressure_bc == GMLS_PBC_SURFACE && !st->hasimoto)) {
-      if (st->sd)
-        SUSP_CALL(ctx, add_vec_row(ctx, r, gmls_stencils_op(st->sd, GMLS_OP_CURLCURL), 3,
-                                   i - cl->nfluid, k, -beta * mu * n[k]));
-      else
-        SUSP_CALL(ctx, add_vec_row(ctx, r, cc, 3, t, k, -beta * mu * n[k]));
-    }
+    if (st->sd) /* the datum's own fit (bc_degree, bc_kernel_power) */
+      SUSP_CALL(ctx,
+                add_vec_row(ctx, r, gmls_stencils_op(st->sd, GMLS_OP_CURLCURL), 3,
+                            i - (st->i0 > cl->nfluid ? st->i0 : cl->nfluid), k, -beta * mu * n[k]));
+    else
+      SUSP_CALL(ctx, add_vec_row(ctx, r, cc, 3, t, k, -beta * mu * n[k]));
     if (st->hasimoto) SUSP_CALL(ctx, row_add(ctx, r, hasimoto_col(st) + k, -beta * n[k]));
     nf += n[k] * f[k];
   }
@@ -783,6 +699,11 @@ int gmls_stokes_setup(gmls_stokes *st, const gmls_stokes_cloud *cl, const gmls_b
              "GMLS Stokes: degree m = %d out of range 1..4 (div-free basis)", o->degree);
   SUSP_CHECK(ctx, o->support_scale >= 0.5 && o->support_scale <= 10.0, SUSP_ERR_INPUT,
              "GMLS Stokes: support scale %g out of [0.5, 10]", o->support_scale);
+  SUSP_CHECK(ctx, o->bc_degree >= 0 && o->bc_degree <= 4, SUSP_ERR_INPUT,
+             "GMLS Stokes: boundary datum degree %d out of range 0..4 (div-free basis)",
+             o->bc_degree);
+  SUSP_CHECK(ctx, o->bc_kernel_power >= 0, SUSP_ERR_INPUT,
+             "GMLS Stokes: boundary kernel power %d is negative", o->bc_kernel_power);
   SUSP_CHECK(ctx, !st->sv, SUSP_ERR_INPUT, "GMLS Stokes: setup called twice");
   const double t0 = susp_wtime();
   st->o = *o;

@@ -88,6 +88,8 @@ static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options
   b->sopts.kernel_power = gp.kernel_power;
   b->sopts.max_cond = gp.max_cond; /* gmls.max_condition reaches the Stokes fits */
   b->sopts.support_scale = susp_options_get_real(opts, "gmls.support_scale");
+  b->sopts.bc_degree = (int)susp_options_get_int(opts, "gmls.bc_degree");
+  b->sopts.bc_kernel_power = (int)susp_options_get_int(opts, "gmls.bc_kernel_power");
   b->sopts.solver = susp_options_choice_is(opts, "gmls.stokes_solver", "iterative")
                         ? GMLS_SOLVER_ITERATIVE
                         : GMLS_SOLVER_DIRECT;

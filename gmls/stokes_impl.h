@@ -12,12 +12,4 @@ int gmls_stokes_neumann_weights(susp_ctx *ctx, const gmls_cloud *pts, const susp
                                 int deg, gmls_kernel kernel, int kpow, int target, const int *nbr,
                                 int cnt, double eps, double self, double *alpha, double *beta);
 
-/* Surface divergence at surface point target from its cnt surface neighbours nbr (self
- * included): div_S v(x_target) = sum_j c[j] . v(x_nbr[j]) for a vector field v sampled at the
- * neighbours, by a weighted least-squares fit of degree deg in the tangent-plane coordinates
- * (stokes_neumann.c). c: [cnt][3]. */
-int gmls_stokes_surface_div_weights(susp_ctx *ctx, const gmls_cloud *pts, int deg,
-                                    gmls_kernel kernel, int kpow, int target, const int *nbr,
-                                    int cnt, double *c);
-
 #endif

@@ -13,7 +13,8 @@
  * values, so the reference does not rest on the recalled formula alone.
  *
  * What it measures (environment variables GC_N (12), GC_M (2), GC_L (0.5), GC_SEED (1),
- * GC_REFINE (refine_h / h, 0 = off), GC_RWIDTH (refine_width / h), GC_GAP):
+ * GC_REFINE (refine_h / h, 0 = off), GC_RWIDTH (refine_width / h), GC_GAP, GC_SUPPORT
+ * (gmls_stokes_opts.support_scale)):
  *  1. the free solve under F = 6 pi mu a e_x: K_h = U0 / V_x against K;
  *  2. mass conservation of the computed field: the net volume flux through planes x = c across the
  *     container (fluid part by GMLS interpolation of u on a polar grid, plus the body's V_x pi
@@ -29,6 +30,20 @@
  * sphere of radius 3 h) has RMS error 13.0 against RMS n . grad p 21.0 (62 %), and the Neumann fit
  * itself, given the exact datum, leaves 27 % of its terms (86 against 318); the wall rows of the
  * container: 13 % and 11 %. m = 3: K_h = 3.30, flux 119 %, datum part 181 against 501 needed.
+ * Boundary treatments tried on this diagnostic (2026-12-17, branch gmlsbc, commits bc3a188 and
+ * ba065fd hold the code; docs/accuracy_cost_gmls_stokes.md, "Container"), K_h error at N = 12,
+ * m = 2 with surface spacing h / h/2 / h/3 (GC_REFINE 1, 0.5, 0.3333): the default -62.5 / -38.5 /
+ * -24.8 % (flux 149 / 97 / 66 %); div_h u = 0 as the boundary pressure row (Henshaw, Kreiss &
+ * Reyna 1994) -81 % at h (noise: V_y = 0.24 V_x; with the Laplacian momentum form +607 %); the
+ * no-slip identity n . curlcurl w = div_S (d_n w) for the body datum -72.1 / -53.4 / -45.4 %;
+ * the datum from div-free fits of degree 4 -53.7 / -26.1 / -10.9 % at 4x the time. m = 3 with the
+ * default treatment: -54.7 / -24.6 / -8.9 % (flux 119 / 57 / 21 %; 2.7 / 7.3 / 20.6 s), the best
+ * for its cost (tests/slow/test_gmls_stokes_container_refined.c). Every datum estimate on the
+ * exact field is 0.38-0.51 of n . grad p at N = 12 and it converges slowly under uniform
+ * refinement (RMS error 62 / 51 / 42 % at N = 12 / 18 / 24; walls 13 / 5 / 3 %); a larger
+ * support makes it worse (GC_SUPPORT 2.5: 68 %): the one-sided fits reach towards the exact
+ * field's singularity at the sphere's centre, only a = 3 h away, so only a finer surface
+ * spacing helps.
  * The ctest run (N = 12, m = 2, l = 0.5) asserts the exact field (finite differences, boundary
  * values, K from B), that the plane quadrature conserves the exact field's volume to 1 %, and that
  * the control-sphere force of the exact field is within 2 % of the load (the diagnosis above).  */
@@ -166,10 +181,10 @@ static void run(cresult *out) {
   gmls_stokes_opts o;
   gmls_stokes_opts_default(&o);
   o.degree = m;
-  o.pressure_bc = (gmls_pressure_bc)envi("GC_PBC", (int)o.pressure_bc);
-  o.momentum = (gmls_momentum_form)envi("GC_MOM", (int)o.momentum);
-  o.bc_degree = envi("GC_BCDEG", o.bc_degree);
   o.support_scale = envd("GC_SUPPORT", o.support_scale);
+  o.kernel_power = envi("GC_KPOW", o.kernel_power);
+  o.bc_degree = envi("GC_BCDEG", o.bc_degree);
+  o.bc_kernel_power = envi("GC_BCKPOW", o.bc_kernel_power);
   gmls_stokes *st = NULL;
   assert_int_equal(gmls_stokes_create(ctx, &st), 0);
   assert_int_equal(gmls_stokes_setup(st, &cl, &body, 1, &o), 0);
@@ -365,8 +380,6 @@ static void run(cresult *out) {
           }
         }
         beta = up / (2.0 * n[cm]);
-        if (getenv("GC_DUMP"))
-          printf("DUMP %d %d %.10e %.10e %.10e\n", kind, i, pu, beta, gex);
         const double gh = pu / beta; /* the Neumann datum -mu n . curlcurl_h u of the row */
         spl[kind - 2][5] += (gh - gex) * (gh - gex);
         spl[kind - 2][6] += (pp + beta * gex) * (pp + beta * gex);

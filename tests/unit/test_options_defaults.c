@@ -153,6 +153,8 @@ static const susp_opt_target gmls_stokes_targets[] = {
     SUSP_OPT_TARGET(gmls_stokes_opts, "gmls.order", degree),
     SUSP_OPT_TARGET(gmls_stokes_opts, "gmls.support_scale", support_scale),
     SUSP_OPT_TARGET(gmls_stokes_opts, "gmls.kernel_power", kernel_power),
+    SUSP_OPT_TARGET(gmls_stokes_opts, "gmls.bc_degree", bc_degree),
+    SUSP_OPT_TARGET(gmls_stokes_opts, "gmls.bc_kernel_power", bc_kernel_power),
     SUSP_OPT_TARGET_IS(gmls_stokes_opts, "gmls.stokes_solver", solver, "iterative")};
 static const susp_opt_target gmls_cloud_targets[] = {
     SUSP_OPT_TARGET(gmls_cloud_opts, "gmls.jitter", jitter),
