@@ -109,8 +109,10 @@ static const susp_backend_doc doc_fcm_channel = {
  * issue 11: the pressure
  * Neumann datum at the body needs one-sided second derivatives and the discrete field does not
  * conserve mass (docs/accuracy_cost_gmls_stokes.md, slow.test_gmls_stokes_exact_container), so
- * the drag in a closed container converges only about first order (K 2.73 / 4.49 / 5.50 with
- * surface spacing h, h/2, h/3 at N = 12 against 7.29). The small-N checks run in the triply
+ * the drag converges only with near-body refinement (m = 2: K 2.73 / 4.49 / 5.50 with surface
+ * spacing h, h/2, h/3 at N = 12 against 7.29; m = 3: -54.7 / -24.6 / -8.9 / -2.6 % at h ... h/4,
+ * docs/accuracy_cost_gmls_stokes.md "Boundary treatments"), minutes per solve: too slow for this
+ * row, whose drag therefore stays printed, not asserted. The small-N checks run in the triply
  * periodic box (Hasimoto frame) at h = 2a/3; the mobility matrix is not symmetric by construction
  * (GMLS is not a Galerkin method): measured max |M - M^T| / max |M| = 5.8e-2 (force block
  * 1.9e-2), tolerance 0.1. */

@@ -20,12 +20,15 @@
  * (to 1e-12), their count is ceil(area / h^2). (The solve, l = 0.5, m = 3, N = 8 and 12, a few
  * seconds): the free-body rows hold (F_h = -F, T_h = -T to 1e-9), |V_y|, |V_z| < 0.1 |V_x|
  * (the cloud breaks the symmetry: measured 0.08 at N = 8, 2e-3 at N = 12), and
- * both errors shrink from N = 8 to N = 12. NOT converged: measured K_h = U0 / V = 1.477, 3.042
- * (N = 8, 12) and 3.851 at N = 16 against 7.294; Omega ratio 1.320, 1.030, 0.957 against 0.875
+ * both errors shrink from N = 8 to N = 12. NOT converged: measured K_h = U0 / V = 1.582, 3.302
+ * (N = 8, 12; 2026-12-17 on branch gmlsbc; an earlier version read 1.477, 3.042) and 3.851 at
+ * N = 16 against 7.294; Omega ratio 1.320, 0.970 (earlier 1.030), 0.957 against 0.875
  * (tests/slow/test_gmls_stokes_container_long.c adds N = 16 and l = 0.25, whose body has 2 h at
  * N = 16: K_h = 0.820 against 2.105). Asserted at N = 12 only as the documented bounds
  * K_h / K > 0.3 and |Omega / Omega_exact - 1| < 0.3 (the body traction is under-resolved, as in
- * docs/gmls_stokes.md). */
+ * docs/gmls_stokes.md). With gmls_stokes_opts.bc_kernel_power = 8 at N = 12 the drag error is
+ * -21.9 % (asserted < 25 % and below the default's); what converges is near-body refinement
+ * (tests/slow/test_gmls_stokes_container_refined.c). */
 #include "gmls_stokes_testing.h"
 
 typedef struct cont_run {
@@ -53,7 +56,7 @@ static void container_cloud(susp_ctx *ctx, int N, double l, susp_shape *cont, su
   assert_int_equal(gmls_stokes_cloud_build(ctx, &box, body, 1, &co, cl), 0);
 }
 
-static void cont_solve(int N, int m, double l, cont_run *out) {
+static void cont_solve(int N, int m, int bc_kernel_power, double l, cont_run *out) {
   susp_ctx *ctx = susp_test_ctx();
   susp_shape cont, sph;
   gmls_body body;
@@ -62,6 +65,7 @@ static void cont_solve(int N, int m, double l, cont_run *out) {
   gmls_stokes_opts o;
   gmls_stokes_opts_default(&o);
   o.degree = m;
+  o.bc_kernel_power = bc_kernel_power;
   gmls_stokes *st = NULL;
   assert_int_equal(gmls_stokes_create(ctx, &st), 0);
   assert_int_equal(gmls_stokes_setup(st, &cl, &body, 1, &o), 0);
@@ -78,6 +82,7 @@ static void cont_solve(int N, int m, double l, cont_run *out) {
     assert_true(fabs(out->res.t[c] + in.t[c]) < 1e-9 * in.t[2]);
   }
   const double *V = out->res.v;
+  printf("bc_kernel_power %d: ", bc_kernel_power);
   printf("l = %.2f, N = %d, m = %d: U0 / V_x = %.4f (exact K %.4f, %+.1f %%), Omega_z ratio %.4f "
          "(exact %.4f, %+.1f %%)\n  V = (%.5f, %.1e, %.1e), points %d (wall %d, surface %d), "
          "time %.1f s\n",
@@ -127,14 +132,21 @@ static void test_solve(void **state) {
   (void)state;
   const double l = 0.5, K = k_exact(l), W = 1.0 - l * l * l;
   cont_run r8, r12;
-  cont_solve(8, 3, l, &r8);
-  cont_solve(12, 3, l, &r12);
+  cont_solve(8, 3, 0, l, &r8);
+  cont_solve(12, 3, 0, l, &r12);
   const double ek8 = fabs(1.0 / (r8.res.v[0] * K) - 1.0),
                ek12 = fabs(1.0 / (r12.res.v[0] * K) - 1.0);
   const double ew8 = fabs(r8.res.w[2] / W - 1.0), ew12 = fabs(r12.res.w[2] / W - 1.0);
   assert_true(ek12 < ek8 && ew12 < ew8);
   assert_true(1.0 / (r12.res.v[0] * K) > 0.3);
   assert_true(ew12 < 0.3);
+  /* gmls.bc_kernel_power = 8 (the boundary datum and Neumann fits with a sharper kernel): at
+   * N = 12 K_h error -21.9 % against -54.7 % with the default (measured 2026-12-17;
+   * docs/accuracy_cost_gmls_stokes.md, "Boundary treatments"): asserted below 25 % */
+  cont_run rk;
+  cont_solve(12, 3, 8, l, &rk);
+  const double ekk = fabs(1.0 / (rk.res.v[0] * K) - 1.0);
+  assert_true(ekk < 0.25 && ekk < ek12);
 }
 
 int main(int argc, char **argv) {
