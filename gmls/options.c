@@ -105,7 +105,7 @@ static const susp_opt_def gmls_defs[] = {
     {"gmls.bc_kernel_power", SUSP_OPT_INT, "0", 0, 12, NULL, 0,
      "kernel power of the boundary pressure fits (the datum and the Neumann fit; 0: "
      "gmls.kernel_power): 8 halves the drag error of a sphere a = 3 h at m = 3 without "
-     "refinement, 16 was erratic"},
+     "refinement but worsens the sphere-in-shear rotation 4-50x; 16 was erratic"},
     {"gmls.stokes_solver", SUSP_OPT_CHOICE, "direct", 0, 0, "direct|iterative", 0,
      "linear solver of the Stokes system: UMFPACK on rank 0 (direct) or the Trilinos bridge"},
     {NULL, SUSP_OPT_BOOL, NULL, 0, 0, NULL, 0, NULL}};

@@ -101,6 +101,7 @@ static double run_one(int kind, int N, int m) {
   gmls_stokes_opts_default(&o);
   o.degree = m;
   o.support_scale = envd("GX_SUPPORT", o.support_scale);
+  o.bc_kernel_power = envi("GX_BCKPOW", o.bc_kernel_power);
   o.wall_fn = wall_exact;
   o.user = &ec;
   gmls_stokes *st = NULL;
