@@ -251,7 +251,7 @@ static int compute_stencils(gmls_stokes *st) {
   const int bdeg = st->o.bc_degree > 0 ? st->o.bc_degree : st->o.degree;
   const int bpow = st->o.bc_kernel_power > 0 ? st->o.bc_kernel_power : st->o.kernel_power;
   if ((bdeg != st->o.degree || bpow != st->o.kernel_power) && st->i1 > d0) {
-    gmls_params pd = pv; /* the datum's own fit: degree bc_degree, kernel power bc_kernel_power */
+    gmls_params pd; /* the datum's own fit: degree bc_degree, kernel power bc_kernel_power */
     SUSP_CALL(ctx, gmls_params_default(3, GMLS_BASIS_DIVFREE, bdeg, &pd));
     pd.k = (int)ceil(pd.k * st->o.support_scale);
     pd.kernel = pv.kernel;
@@ -271,6 +271,7 @@ static int compute_stencils(gmls_stokes *st) {
   mc = fmax(mc, gmls_stencils_max_cond(st->sp));
   if (st->sl) mc = fmax(mc, gmls_stencils_max_cond(st->sl));
   if (st->sg) mc = fmax(mc, gmls_stencils_max_cond(st->sg));
+  if (st->sd) mc = fmax(mc, gmls_stencils_max_cond(st->sd));
   MPI_Allreduce(&mc, &st->info.max_cond, 1, MPI_DOUBLE, MPI_MAX, susp_ctx_comm(ctx));
   return SUSP_OK;
 }
