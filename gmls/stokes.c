@@ -23,6 +23,8 @@ struct gmls_stokes {
   gmls_stencils *sl; /* staggered Laplacian at fluid points in [i0, i1) */
   gmls_stencils *sg; /* div-free gradient at every body point (last rank) */
   gmls_stencils *sw; /* div-free gradient at the wall points [w0, w1) of this rank */
+  gmls_stencils *sd; /* div-free curl curl of the Neumann datum at the boundary points of
+                      * [i0, i1) (local index i - max(i0, nfluid)); NULL: sv's is used */
   int w0, w1;
   gmls_linsys sys;
   double *x;             /* [nglobal] solution of the last solve (every rank) */
@@ -78,6 +80,7 @@ void gmls_stokes_destroy(gmls_stokes **st) {
   gmls_stencils_destroy(&s->sl);
   gmls_stencils_destroy(&s->sg);
   gmls_stencils_destroy(&s->sw);
+  gmls_stencils_destroy(&s->sd);
   gmls_stencils_destroy(&s->cg);
   gmls_stencils_destroy(&s->cv);
   susp_free(&s->cptr);
@@ -244,6 +247,21 @@ static int compute_stencils(gmls_stokes *st) {
   if (st->last && nbp > 0)
     SUSP_CALL(ctx,
               gmls_stencils_compute(ctx, &pv, &cl->pts, nbp, x + 3 * (size_t)b0, &gr, 1, &st->sg));
+  const int d0 = st->i0 > cl->nfluid ? st->i0 : cl->nfluid;
+  const int bdeg = st->o.bc_degree > 0 ? st->o.bc_degree : st->o.degree;
+  const int bpow = st->o.bc_kernel_power > 0 ? st->o.bc_kernel_power : st->o.kernel_power;
+  if ((bdeg != st->o.degree || bpow != st->o.kernel_power) && st->i1 > d0) {
+    gmls_params pd; /* the datum's own fit: degree bc_degree, kernel power bc_kernel_power */
+    SUSP_CALL(ctx, gmls_params_default(3, GMLS_BASIS_DIVFREE, bdeg, &pd));
+    pd.k = (int)ceil(pd.k * st->o.support_scale);
+    pd.kernel = pv.kernel;
+    pd.kernel_power = bpow;
+    pd.domain = pv.domain;
+    pd.nthreads = pv.nthreads;
+    pd.max_cond = pv.max_cond;
+    SUSP_CALL(ctx, gmls_stencils_compute(ctx, &pd, &cl->pts, st->i1 - d0, x + 3 * (size_t)d0, &cc,
+                                         1, &st->sd));
+  }
   st->w0 = st->i0 > cl->nfluid ? st->i0 : cl->nfluid;
   st->w1 = st->i1 < cl->nfluid + cl->nwall ? st->i1 : cl->nfluid + cl->nwall;
   if (st->w1 > st->w0)
@@ -253,6 +271,7 @@ static int compute_stencils(gmls_stokes *st) {
   mc = fmax(mc, gmls_stencils_max_cond(st->sp));
   if (st->sl) mc = fmax(mc, gmls_stencils_max_cond(st->sl));
   if (st->sg) mc = fmax(mc, gmls_stencils_max_cond(st->sg));
+  if (st->sd) mc = fmax(mc, gmls_stencils_max_cond(st->sd));
   MPI_Allreduce(&mc, &st->info.max_cond, 1, MPI_DOUBLE, MPI_MAX, susp_ctx_comm(ctx));
   return SUSP_OK;
 }
@@ -513,16 +532,21 @@ static int pressure_row(gmls_stokes *st, int i, csrbuf *cb, rowbuf *r) {
   const int cnt = ptr[t + 1] - ptr[t];
   double *alpha = NULL, beta = 0.0, nf = 0.0;
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)cnt, sizeof(double), &alpha));
-  int rc =
-      gmls_stokes_neumann_weights(ctx, &cl->pts, cl->periodic ? &cl->dom : NULL, st->o.degree + 1,
-                                  st->o.kernel, st->o.kernel_power, i, idx + ptr[t], cnt, eps[t],
-                                  i >= cl->nfluid + cl->nwall ? 10.0 : 1.0, alpha, &beta);
+  int rc = gmls_stokes_neumann_weights(
+      ctx, &cl->pts, cl->periodic ? &cl->dom : NULL, st->o.degree + 1, st->o.kernel,
+      st->o.bc_kernel_power > 0 ? st->o.bc_kernel_power : st->o.kernel_power, i, idx + ptr[t], cnt,
+      eps[t], i >= cl->nfluid + cl->nwall ? 10.0 : 1.0, alpha, &beta);
   for (int k = 0; k < cnt && !rc; k++)
     rc = row_add(ctx, r, 4LL * idx[ptr[t] + k] + 3, alpha[k]);
   susp_free(&alpha);
   SUSP_CALL(ctx, rc);
   for (int k = 0; k < 3; k++) {
-    SUSP_CALL(ctx, add_vec_row(ctx, r, cc, 3, t, k, -beta * mu * n[k]));
+    if (st->sd) /* the datum's own fit (bc_degree, bc_kernel_power) */
+      SUSP_CALL(ctx,
+                add_vec_row(ctx, r, gmls_stencils_op(st->sd, GMLS_OP_CURLCURL), 3,
+                            i - (st->i0 > cl->nfluid ? st->i0 : cl->nfluid), k, -beta * mu * n[k]));
+    else
+      SUSP_CALL(ctx, add_vec_row(ctx, r, cc, 3, t, k, -beta * mu * n[k]));
     if (st->hasimoto) SUSP_CALL(ctx, row_add(ctx, r, hasimoto_col(st) + k, -beta * n[k]));
     nf += n[k] * f[k];
   }
@@ -676,6 +700,11 @@ int gmls_stokes_setup(gmls_stokes *st, const gmls_stokes_cloud *cl, const gmls_b
              "GMLS Stokes: degree m = %d out of range 1..4 (div-free basis)", o->degree);
   SUSP_CHECK(ctx, o->support_scale >= 0.5 && o->support_scale <= 10.0, SUSP_ERR_INPUT,
              "GMLS Stokes: support scale %g out of [0.5, 10]", o->support_scale);
+  SUSP_CHECK(ctx, o->bc_degree >= 0 && o->bc_degree <= 4, SUSP_ERR_INPUT,
+             "GMLS Stokes: boundary datum degree %d out of range 0..4 (div-free basis)",
+             o->bc_degree);
+  SUSP_CHECK(ctx, o->bc_kernel_power >= 0, SUSP_ERR_INPUT,
+             "GMLS Stokes: boundary kernel power %d is negative", o->bc_kernel_power);
   SUSP_CHECK(ctx, !st->sv, SUSP_ERR_INPUT, "GMLS Stokes: setup called twice");
   const double t0 = susp_wtime();
   st->o = *o;
