@@ -536,17 +536,6 @@ static json_t *cmp_diff(int q, const cmp_run *A, const cmp_run *B, int n, cmp_di
 
 /* ---- output ----------------------------------------------------------------------------- */
 
-static json_t *cmp_rows(const double *a, int n, int k) {
-  json_t *arr = json_array();
-  for (int i = 0; i < n; i++) {
-    json_t *row = json_array();
-    for (int c = 0; c < k; c++)
-      json_array_append_new(row, json_real(a[k * i + c]));
-    json_array_append_new(arr, row);
-  }
-  return arr;
-}
-
 static json_t *cmp_run_json(const cmp_run *r, int n) {
   json_t *o = json_object();
   json_object_set_new(o, "label", json_string(r->label));
@@ -566,9 +555,11 @@ static json_t *cmp_run_json(const cmp_run *r, int n) {
   json_object_set_new(
       o, "frame_shift",
       json_pack("[f,f,f]", r->frame_shift[0], r->frame_shift[1], r->frame_shift[2]));
-  json_object_set_new(o, "velocity", cmp_rows(r->vel, n, 3));
-  json_object_set_new(o, "angular_velocity", r->has_omega ? cmp_rows(r->omega, n, 3) : json_null());
-  json_object_set_new(o, "stresslet", r->stresslet ? cmp_rows(r->stresslet, n, 5) : json_null());
+  json_object_set_new(o, "velocity", susp_app_json_rows(r->vel, n, 3));
+  json_object_set_new(o, "angular_velocity",
+                      r->has_omega ? susp_app_json_rows(r->omega, n, 3) : json_null());
+  json_object_set_new(o, "stresslet",
+                      r->stresslet ? susp_app_json_rows(r->stresslet, n, 5) : json_null());
   json_object_set_new(o, "seconds",
                       json_pack("{s:f,s:f}", "setup", r->setup_s, "mobility", r->mobility_s));
   json_object_set_new(o, "solver",

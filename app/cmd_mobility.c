@@ -7,7 +7,8 @@
 #include "commands.h"
 #include "integrate.h"
 
-static json_t *rows_json(const double *a, int n, int k) {
+/* [n][k] row-major values as a JSON array of n rows (commands.h). */
+json_t *susp_app_json_rows(const double *a, int n, int k) {
   json_t *arr = json_array();
   for (int i = 0; i < n; i++) {
     json_t *row = json_array();
@@ -26,11 +27,11 @@ static json_t *mobility_json(const susp_ctx *ctx, const susp_scene *s,
   susp_effects_format(s->effects, eff, sizeof eff);
   json_object_set_new(root, "effects", json_string(eff));
   json_object_set_new(root, "particles", json_integer(s->particles->n));
-  json_object_set_new(root, "velocity", rows_json(rep->vel, s->particles->n, 3));
-  json_object_set_new(root, "angular_velocity", rows_json(rep->omega, s->particles->n, 3));
-  json_object_set_new(root, "force", rows_json(rep->force, s->particles->n, 3));
+  json_object_set_new(root, "velocity", susp_app_json_rows(rep->vel, s->particles->n, 3));
+  json_object_set_new(root, "angular_velocity", susp_app_json_rows(rep->omega, s->particles->n, 3));
+  json_object_set_new(root, "force", susp_app_json_rows(rep->force, s->particles->n, 3));
   if (rep->stresslet)
-    json_object_set_new(root, "stresslet", rows_json(rep->stresslet, s->particles->n, 5));
+    json_object_set_new(root, "stresslet", susp_app_json_rows(rep->stresslet, s->particles->n, 5));
   json_t *solver = json_object();
   json_object_set_new(solver, "reason", json_string(susp_solver_reason_name(rep->stats.reason)));
   json_object_set_new(solver, "iterations", json_integer(rep->stats.iterations));

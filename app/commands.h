@@ -3,6 +3,7 @@
 #ifndef SUSP_APP_COMMANDS_H
 #define SUSP_APP_COMMANDS_H
 
+#include <jansson.h>
 #include <stdio.h>
 
 #include "backend.h"
@@ -61,6 +62,9 @@ int susp_app_load(susp_ctx *ctx, const susp_app_args *args, susp_options **opts,
 
 /* The first half of susp_app_load: options from the case file and overrides, the scene
  * resolved and checked (no backend chosen yet). Problems are input errors (exit 2). */
+/* [n][k] row-major values as a JSON array of n arrays of k numbers (cmd_mobility.c). */
+json_t *susp_app_json_rows(const double *a, int n, int k);
+
 int susp_app_load_scene(susp_ctx *ctx, const susp_app_args *args, susp_options **opts,
                         susp_scene **scene);
 

@@ -250,6 +250,20 @@ static void lub_background(const fcm_chan_backend *b, double t, const double *Y,
   }
 }
 
+/* The disturbance motion u [n][nd] of the velocities in c->v (background = 1: less the flow's
+ * velocity and rotation at each centre). */
+static void lub_disturbance(const lub_mob_ctx *c, int background, double *u) {
+  const int n = c->st->n, nd = c->nd;
+  for (int i = 0; i < n; i++) {
+    double v[3] = {0, 0, 0}, w[3] = {0, 0, 0};
+    if (background) lub_background(c->b, c->st->time, c->st->pos + 3 * i, v, w, NULL);
+    for (int k = 0; k < 3; k++) {
+      u[(size_t)nd * i + k] = c->v.vel[3 * i + k] - v[k];
+      if (nd == 6) u[(size_t)nd * i + 3 + k] = c->v.omg[3 * i + k] - w[k];
+    }
+  }
+}
+
 /* The constrained FCM mobility for fcm_lub_solve (background = 0: walls at rest, no flow, the
  * physical warm start saved and restored); output: disturbance motion u [n][nd]. */
 static int lub_mob(void *user, int background, const double *load, double *u, double *S,
@@ -276,14 +290,7 @@ static int lub_mob(void *user, int background, const double *load, double *u, do
     b->sw.nwarm = nwarm;
   }
   SUSP_CALL(b->ctx, rc);
-  for (int i = 0; i < n; i++) {
-    double v[3] = {0, 0, 0}, w[3] = {0, 0, 0};
-    if (background) lub_background(b, c->st->time, c->st->pos + 3 * i, v, w, NULL);
-    for (int k = 0; k < 3; k++) {
-      u[(size_t)nd * i + k] = c->v.vel[3 * i + k] - v[k];
-      if (nd == 6) u[(size_t)nd * i + 3 + k] = c->v.omg[3 * i + k] - w[k];
-    }
-  }
+  lub_disturbance(c, background, u);
   *st = mo.stats;
   return SUSP_OK;
 }
@@ -303,14 +310,7 @@ static int lub_pass(void *user, int background, const double *load, const double
     }
   SUSP_CALL(b->ctx, chan_pass(b, c->st, background ? &b->flow : NULL, c->v.force,
                               nd == 6 ? c->v.torque : NULL, S, c->v.vel, c->v.omg, E));
-  for (int i = 0; i < n; i++) {
-    double v[3] = {0, 0, 0}, w[3] = {0, 0, 0};
-    if (background) lub_background(b, c->st->time, c->st->pos + 3 * i, v, w, NULL);
-    for (int k = 0; k < 3; k++) {
-      u[(size_t)nd * i + k] = c->v.vel[3 * i + k] - v[k];
-      if (nd == 6) u[(size_t)nd * i + 3 + k] = c->v.omg[3 * i + k] - w[k];
-    }
-  }
+  lub_disturbance(c, background, u);
   return SUSP_OK;
 }
 
