@@ -16,52 +16,22 @@
 
 #include "fcm.h"
 #include "flow.h"
+#include "lubric_solver_compare.h"
 
 static double rnd(unsigned long long *st) {
   *st = *st * 6364136223846793005ULL + 1442695040888963407ULL;
   return (double)(*st >> 11) * (1.0 / 9007199254740992.0);
 }
 
-typedef struct result {
-  double vel[3 * 20], om[3 * 20], S[5 * 20];
-  int iterations;
-} result;
-
+/* The solver (gmres or dense) on the nested route: its stresslet CG and the dense reference
+ * truncate the stresslet envelope alike, so the two agree to the solver tolerance (the saddle
+ * route, which does not, differs by 3.6e-7 here and is checked against the dense reference in
+ * test_lubric_saddle.c). */
 static void solve(susp_ctx *ctx, susp_scene *sc, const char *solver, int n, const double *pos,
-                  const double *rad, const double *F, const double *T, result *r) {
-  const susp_opt_table *tables[1] = {fcm_option_table()};
-  susp_options *opts = NULL;
-  assert_int_equal(susp_options_create(ctx, tables, 1, &opts), 0);
-  assert_int_equal(susp_options_set(opts, "fcm.stresslet_tol", "1e-10", NULL, 0), 0);
-  assert_int_equal(susp_options_set(opts, "fcm.lubrication_tol", "1e-10", NULL, 0), 0);
-  assert_int_equal(susp_options_set(opts, "fcm.lubrication_solver", solver, NULL, 0), 0);
-  /* the nested route: its stresslet CG and the dense reference truncate the stresslet envelope
-   * alike, so the two agree to the solver tolerance (the saddle route, which does not, differs
-   * by 3.6e-7 here and is checked against the dense reference in test_lubric_saddle.c) */
-  assert_int_equal(susp_options_set(opts, "fcm.lubrication_route", "nested", NULL, 0), 0);
-  /* a solver test, not an accuracy one: 60 twin-multipole terms (set-up 1/100 of the default's) */
-  assert_int_equal(susp_options_set(opts, "fcm.lubrication_series_terms", "60", NULL, 0), 0);
-  const susp_backend_ops *ops =
-      sc->domain.kind == SUSP_DOMAIN_CHANNEL ? fcm_backend_channel() : fcm_backend_periodic();
-  void *data = NULL;
-  assert_int_equal(ops->setup(ctx, sc, opts, &data), 0);
-  const susp_state st = {n, 0.0, pos, NULL, rad};
-  const susp_loads ld = {F, T};
-  susp_motion out = {r->vel, r->om, r->S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}};
-  assert_int_equal(ops->mobility(data, &st, &ld, &out), 0);
-  assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
-  r->iterations = out.stats.iterations;
-  ops->destroy(&data);
-  susp_options_destroy(&opts);
-}
-
-static double max_rel(const double *a, const double *b, int m) {
-  double d = 0.0, s = 0.0;
-  for (int k = 0; k < m; k++) {
-    d = fmax(d, fabs(a[k] - b[k]));
-    s = fmax(s, fabs(b[k]));
-  }
-  return d / s;
+                  const double *rad, const double *F, const double *T, lubric_result *r) {
+  const char *const set[] = {"fcm.lubrication_solver", solver, "fcm.lubrication_route", "nested",
+                             NULL};
+  lubric_solve(ctx, sc, set, n, pos, rad, F, T, r);
 }
 
 /* n spheres on a jittered chain along z with gaps from gaps[], lateral offsets, radii rad;
@@ -113,11 +83,11 @@ static void test_dense_periodic(void **state) {
   sc.effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_LUBRICATION;
   assert_int_equal(susp_particles_create(ctx, N, &sc.particles), 0);
   memcpy(sc.particles->radius, rad, sizeof rad);
-  result g, d;
+  lubric_result g, d;
   solve(ctx, &sc, "gmres", N, pos, rad, F, T, &g);
   solve(ctx, &sc, "dense", N, pos, rad, F, T, &d);
-  const double ev = max_rel(g.vel, d.vel, 3 * N), eo = max_rel(g.om, d.om, 3 * N);
-  const double es = max_rel(g.S, d.S, 5 * N);
+  const double ev = lubric_max_rel(g.vel, d.vel, 3 * N), eo = lubric_max_rel(g.om, d.om, 3 * N);
+  const double es = lubric_max_rel(g.S, d.S, 5 * N);
   print_message("periodic, %d spheres, gaps 1e-4..0.6, shear: GMRES %d iterations; "
                 "|dU| %.2e |dOmega| %.2e |dS| %.2e (relative to max)\n",
                 N, g.iterations, ev, eo, es);
@@ -149,11 +119,11 @@ static void test_dense_channel(void **state) {
   sc.effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_LUBRICATION;
   assert_int_equal(susp_particles_create(ctx, N, &sc.particles), 0);
   memcpy(sc.particles->radius, rad, sizeof rad);
-  result g, d;
+  lubric_result g, d;
   solve(ctx, &sc, "gmres", N, pos, rad, F, T, &g);
   solve(ctx, &sc, "dense", N, pos, rad, F, T, &d);
-  const double ev = max_rel(g.vel, d.vel, 3 * N), eo = max_rel(g.om, d.om, 3 * N);
-  const double es = max_rel(g.S, d.S, 5 * N);
+  const double ev = lubric_max_rel(g.vel, d.vel, 3 * N), eo = lubric_max_rel(g.om, d.om, 3 * N);
+  const double es = lubric_max_rel(g.S, d.S, 5 * N);
   print_message("channel, %d spheres (lambda 0.5), near both walls, Couette: GMRES %d "
                 "iterations; |dU| %.2e |dOmega| %.2e |dS| %.2e\n",
                 N, g.iterations, ev, eo, es);

@@ -27,68 +27,28 @@
 
 #include "fcm.h"
 #include "flow.h"
-
-enum { NMAX = 12 };
+#include "lubric_solver_compare.h"
 
 static double rnd(unsigned long long *st) {
   *st = *st * 6364136223846793005ULL + 1442695040888963407ULL;
   return (double)(*st >> 11) * (1.0 / 9007199254740992.0);
 }
 
-typedef struct result {
-  double vel[3 * NMAX], om[3 * NMAX], S[5 * NMAX];
-  int iterations;
-  long stokes; /* Stokes solves of the mobility call (the solver's timer count) */
-} result;
-
-static long timer_count(const susp_ctx *ctx, const char *name) {
-  for (int i = 0; i < susp_timer_count(ctx); i++) {
-    const susp_timer_entry e = susp_timer_get(ctx, i);
-    if (strcmp(e.phase, name) == 0) return e.count;
-  }
-  return 0;
-}
-
+/* solver (gmres | dense) on route (saddle | nested), on a coarse grid (a/h = 2) and table (50
+ * nodes): the routes are compared on the same discrete operator, whatever its accuracy */
 static void solve(susp_ctx *ctx, susp_scene *sc, const char *solver, const char *route, int n,
                   const double *pos, const double *rad, const double *F, const double *T,
-                  result *r) {
-  const susp_opt_table *tables[1] = {fcm_option_table()};
-  susp_options *opts = NULL;
-  assert_int_equal(susp_options_create(ctx, tables, 1, &opts), 0);
-  assert_int_equal(susp_options_set(opts, "fcm.stresslet_tol", "1e-10", NULL, 0), 0);
-  assert_int_equal(susp_options_set(opts, "fcm.lubrication_tol", "1e-10", NULL, 0), 0);
-  assert_int_equal(susp_options_set(opts, "fcm.lubrication_solver", solver, NULL, 0), 0);
-  assert_int_equal(susp_options_set(opts, "fcm.lubrication_route", route, NULL, 0), 0);
-  /* a solver test, not an accuracy one: 60 twin-multipole terms (set-up 1/100 of the default's) */
-  assert_int_equal(susp_options_set(opts, "fcm.lubrication_series_terms", "60", NULL, 0), 0);
-  /* a coarse grid (a/h = 2) and table (50 nodes): the routes are compared on the same discrete
-     operator, whatever its accuracy */
-  assert_int_equal(susp_options_set(opts, "fcm.lubrication_table_nodes", "50", NULL, 0), 0);
-  assert_int_equal(susp_options_set(opts, "fcm.points_per_radius", "2", NULL, 0), 0);
-  const int channel = sc->domain.kind == SUSP_DOMAIN_CHANNEL;
-  const susp_backend_ops *ops = channel ? fcm_backend_channel() : fcm_backend_periodic();
-  void *data = NULL;
-  assert_int_equal(ops->setup(ctx, sc, opts, &data), 0);
-  const susp_state st = {n, 0.0, pos, NULL, rad};
-  const susp_loads ld = {F, T};
-  susp_motion out = {r->vel, r->om, r->S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}};
-  const char *timer = channel ? "fcm.channel.solve" : "fcm.solve";
-  const long before = timer_count(ctx, timer);
-  assert_int_equal(ops->mobility(data, &st, &ld, &out), 0);
-  r->stokes = timer_count(ctx, timer) - before;
-  assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
-  r->iterations = out.stats.iterations;
-  ops->destroy(&data);
-  susp_options_destroy(&opts);
-}
-
-static double max_rel(const double *a, const double *b, int m) {
-  double d = 0.0, s = 0.0;
-  for (int k = 0; k < m; k++) {
-    d = fmax(d, fabs(a[k] - b[k]));
-    s = fmax(s, fabs(b[k]));
-  }
-  return d / s;
+                  lubric_result *r) {
+  const char *const set[] = {"fcm.lubrication_solver",
+                             solver,
+                             "fcm.lubrication_route",
+                             route,
+                             "fcm.lubrication_table_nodes",
+                             "50",
+                             "fcm.points_per_radius",
+                             "2",
+                             NULL};
+  lubric_solve(ctx, sc, set, n, pos, rad, F, T, r);
 }
 
 /* nx x ny x nz spheres of radius 1 from corner c0, neighbours gap[d] apart along axis d;
@@ -114,14 +74,14 @@ static int lattice(const int nn[3], const double gap[3], const double c0[3],
 
 static void check(susp_ctx *ctx, susp_scene *sc, const char *what, int n, const double *pos,
                   const double *rad, const double *F, const double *T) {
-  static result sa, ne, de; /* static: three results of 12 spheres each */
+  static lubric_result sa, ne, de; /* static: three results of up to LUBRIC_NMAX spheres each */
   solve(ctx, sc, "gmres", "saddle", n, pos, rad, F, T, &sa);
   solve(ctx, sc, "gmres", "nested", n, pos, rad, F, T, &ne);
   solve(ctx, sc, "dense", "nested", n, pos, rad, F, T, &de);
-  const double sv = max_rel(sa.vel, de.vel, 3 * n), so = max_rel(sa.om, de.om, 3 * n);
-  const double ss = max_rel(sa.S, de.S, 5 * n);
-  const double nv = max_rel(ne.vel, de.vel, 3 * n), no = max_rel(ne.om, de.om, 3 * n);
-  const double ns = max_rel(ne.S, de.S, 5 * n);
+  const double sv = lubric_max_rel(sa.vel, de.vel, 3 * n), so = lubric_max_rel(sa.om, de.om, 3 * n);
+  const double ss = lubric_max_rel(sa.S, de.S, 5 * n);
+  const double nv = lubric_max_rel(ne.vel, de.vel, 3 * n), no = lubric_max_rel(ne.om, de.om, 3 * n);
+  const double ns = lubric_max_rel(ne.S, de.S, 5 * n);
   print_message("%s, %d spheres: saddle %d GMRES iterations, %ld Stokes solves; nested %d "
                 "iterations, %ld solves; dense %ld solves\n"
                 "  saddle - dense: |dU| %.2e |dOmega| %.2e |dS| %.2e; nested - dense: %.2e %.2e "
@@ -138,7 +98,7 @@ static void test_saddle_periodic(void **state) {
   susp_ctx *ctx = susp_test_ctx();
   const int nn[3] = {2, 2, 3};
   const double gap[3] = {1e-3, 2e-2, 0.3}, c0[3] = {2.0, 2.0, 2.0};
-  double pos[3 * NMAX], F[3 * NMAX], T[3 * NMAX], rad[NMAX];
+  double pos[3 * LUBRIC_NMAX], F[3 * LUBRIC_NMAX], T[3 * LUBRIC_NMAX], rad[LUBRIC_NMAX];
   const int n = lattice(nn, gap, c0, 5, pos, F, T);
   for (int i = 0; i < n; i++)
     rad[i] = 1.0;
@@ -166,7 +126,7 @@ static void test_saddle_channel(void **state) {
   const double gap[3] = {1e-3, 5e-2, 1e-3}, c0[3] = {2.0, 1.02, 2.0};
   /* heights 1.02 (wall gap 2e-2) and 3.07; top wall at 4.17: gap 0.1 */
   const double L[3] = {8.0, 1.02 + 2.05 + 1.1, 8.0};
-  double pos[3 * NMAX], F[3 * NMAX], T[3 * NMAX], rad[NMAX];
+  double pos[3 * LUBRIC_NMAX], F[3 * LUBRIC_NMAX], T[3 * LUBRIC_NMAX], rad[LUBRIC_NMAX];
   const int n = lattice(nn, gap, c0, 9, pos, F, T);
   for (int i = 0; i < n; i++)
     rad[i] = 1.0;
