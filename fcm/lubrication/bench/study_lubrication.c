@@ -432,8 +432,12 @@ static int run_three(susp_ctx *ctx, const study_args *a, int sweep) {
   return SUSP_OK;
 }
 
-static int run_packing(susp_ctx *ctx, const study_args *a) {
-  const double box = cbrt(a->n * 4.0 / 3.0 * M_PI / a->phi), L[3] = {box, box, box};
+/* A random packing of a->n spheres at a->phi (minimum gap a->min_gap, seed a->seed) in the
+ * periodic cube of side L[k] that holds them. */
+static int study_packing(susp_ctx *ctx, const study_args *a, double L[3], susp_particles **p,
+                         susp_packing_stats *ps) {
+  const double box = cbrt(a->n * 4.0 / 3.0 * M_PI / a->phi);
+  L[0] = L[1] = L[2] = box;
   susp_domain dom;
   SUSP_CALL(ctx, susp_domain_init(ctx, SUSP_DOMAIN_PERIODIC, L, &dom));
   susp_packing_params pp;
@@ -441,9 +445,15 @@ static int run_packing(susp_ctx *ctx, const study_args *a) {
   pp.phi = a->phi;
   pp.min_gap = a->min_gap;
   pp.seed = a->seed;
+  return susp_packing_generate(ctx, &dom, &pp, p, ps);
+}
+
+static int run_packing(susp_ctx *ctx, const study_args *a) {
+  double L[3];
   susp_particles *p = NULL;
   susp_packing_stats ps;
-  SUSP_CALL(ctx, susp_packing_generate(ctx, &dom, &pp, &p, &ps));
+  SUSP_CALL(ctx, study_packing(ctx, a, L, &p, &ps));
+  const double box = L[0];
   const int n = p->n;
   double *buf = NULL;
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n * 17, sizeof(double), &buf));
@@ -527,17 +537,11 @@ static double timer_seconds(const susp_ctx *ctx, const char *name) {
 
 static int run_routes(susp_ctx *ctx, const study_args *a) {
   static const char *routes[2] = {"nested", "saddle"};
-  const double box = cbrt(a->n * 4.0 / 3.0 * M_PI / a->phi), L[3] = {box, box, box};
-  susp_domain dom;
-  SUSP_CALL(ctx, susp_domain_init(ctx, SUSP_DOMAIN_PERIODIC, L, &dom));
-  susp_packing_params pp;
-  SUSP_CALL(ctx, susp_packing_params_default(ctx, &pp));
-  pp.phi = a->phi;
-  pp.min_gap = a->min_gap;
-  pp.seed = a->seed;
+  double L[3];
   susp_particles *p = NULL;
   susp_packing_stats ps;
-  SUSP_CALL(ctx, susp_packing_generate(ctx, &dom, &pp, &p, &ps));
+  SUSP_CALL(ctx, study_packing(ctx, a, L, &p, &ps));
+  const double box = L[0];
   const int n = p->n;
   double *buf = NULL; /* F, T, V, W [n][3], S [n][5], pos [n][3] */
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n * 20, sizeof(double), &buf));
