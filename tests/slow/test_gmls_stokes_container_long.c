@@ -12,26 +12,19 @@
 static void run(int N, double l, double *k, double *w) {
   susp_ctx *ctx = susp_test_ctx();
   const double R = 0.5, a = l * R;
-  susp_shape cont, sph;
-  assert_int_equal(susp_shape_sphere(ctx, R, &cont), 0);
-  assert_int_equal(susp_shape_sphere(ctx, a, &sph), 0);
-  gmls_box box;
-  tst_box(&box, -R, R, 0);
-  box.container = &cont;
-  gmls_body body;
-  memset(&body, 0, sizeof(body));
-  body.shape = &sph;
+  tst_container sc;
+  tst_container_init(ctx, R, a, &sc);
   gmls_cloud_opts co;
   gmls_cloud_opts_default(&co);
   co.h = 1.0 / N;
   gmls_stokes_cloud cl;
-  assert_int_equal(gmls_stokes_cloud_build(ctx, &box, &body, 1, &co, &cl), 0);
+  assert_int_equal(gmls_stokes_cloud_build(ctx, &sc.box, &sc.body, 1, &co, &cl), 0);
   gmls_stokes_opts o;
   gmls_stokes_opts_default(&o);
   o.degree = 3;
   gmls_stokes *st = NULL;
   assert_int_equal(gmls_stokes_create(ctx, &st), 0);
-  assert_int_equal(gmls_stokes_setup(st, &cl, &body, 1, &o), 0);
+  assert_int_equal(gmls_stokes_setup(st, &cl, &sc.body, 1, &o), 0);
   gmls_body_input in;
   memset(&in, 0, sizeof(in));
   in.f[0] = 6.0 * M_PI * a;
@@ -43,8 +36,7 @@ static void run(int N, double l, double *k, double *w) {
   gmls_stokes_get_info(st, &info);
   *k = 1.0 / r.v[0];
   *w = r.w[2];
-  const double K =
-      (1.0 - pow(l, 5)) / (1.0 - 2.25 * l + 2.5 * pow(l, 3) - 2.25 * pow(l, 5) + pow(l, 6));
+  const double K = tst_container_k_exact(l);
   printf("l = %.2f N = %2d: U0 / V = %.4f (K %.4f), Omega ratio %.4f (%.4f), points %d, %.1f s\n",
          l, N, *k, K, *w, 1.0 - l * l * l, info.npoints, info.time.total);
   gmls_stokes_destroy(&st);
@@ -58,8 +50,7 @@ static void test_refine(void **state) {
   const int Ns[3] = {8, 12, 16};
   for (int il = 0; il < 2; il++) {
     const double l = ls[il], W = 1.0 - l * l * l;
-    const double K =
-        (1.0 - pow(l, 5)) / (1.0 - 2.25 * l + 2.5 * pow(l, 3) - 2.25 * pow(l, 5) + pow(l, 6));
+    const double K = tst_container_k_exact(l);
     double ek[3], ew[3];
     for (int n = 0; n < 3; n++) {
       double k, w;

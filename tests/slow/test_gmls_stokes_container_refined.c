@@ -20,22 +20,11 @@
  * l = 0.25 < 0.22 and < 0.06. */
 #include "gmls_stokes_testing.h"
 
-static double k_exact(double l) {
-  return (1.0 - pow(l, 5)) / (1.0 - 2.25 * l + 2.5 * pow(l, 3) - 2.25 * pow(l, 5) + pow(l, 6));
-}
-
 static void run(double l, double refine, double *k, double *w) {
   susp_ctx *ctx = susp_test_ctx();
   const double R = 0.5, a = l * R, h = 1.0 / 12.0;
-  susp_shape cont, sph;
-  assert_int_equal(susp_shape_sphere(ctx, R, &cont), 0);
-  assert_int_equal(susp_shape_sphere(ctx, a, &sph), 0);
-  gmls_box box;
-  tst_box(&box, -R, R, 0);
-  box.container = &cont;
-  gmls_body body;
-  memset(&body, 0, sizeof(body));
-  body.shape = &sph;
+  tst_container sc;
+  tst_container_init(ctx, R, a, &sc);
   gmls_cloud_opts co;
   gmls_cloud_opts_default(&co);
   co.h = h;
@@ -44,13 +33,13 @@ static void run(double l, double refine, double *k, double *w) {
     co.refine_width = 3.0 * h;
   }
   gmls_stokes_cloud cl;
-  assert_int_equal(gmls_stokes_cloud_build(ctx, &box, &body, 1, &co, &cl), 0);
+  assert_int_equal(gmls_stokes_cloud_build(ctx, &sc.box, &sc.body, 1, &co, &cl), 0);
   gmls_stokes_opts o;
   gmls_stokes_opts_default(&o);
   o.degree = 3;
   gmls_stokes *st = NULL;
   assert_int_equal(gmls_stokes_create(ctx, &st), 0);
-  assert_int_equal(gmls_stokes_setup(st, &cl, &body, 1, &o), 0);
+  assert_int_equal(gmls_stokes_setup(st, &cl, &sc.body, 1, &o), 0);
   gmls_body_input in;
   memset(&in, 0, sizeof(in));
   in.f[0] = 6.0 * M_PI * a;
@@ -65,7 +54,7 @@ static void run(double l, double refine, double *k, double *w) {
   assert_true(fabs(r.t[2] + in.t[2]) < 1e-8 * in.t[2]);
   *k = 1.0 / r.v[0];
   *w = r.w[2];
-  const double K = k_exact(l), W = 1.0 - l * l * l;
+  const double K = tst_container_k_exact(l), W = 1.0 - l * l * l;
   printf("| %.2f | h/%.0f | %d | %d | %.4f | %+.1f %% | %.4f | %+.2f %% | %.1f |\n", l,
          1.0 / refine, info.npoints, info.nsurface, *k, 100.0 * (*k / K - 1.0), *w,
          100.0 * (*w / W - 1.0), info.time.total);
@@ -80,7 +69,7 @@ static void test_container_refined(void **state) {
   printf("| l = a/R | surface spacing | points | surface points | K_h | K error | Omega ratio | "
          "error | s |\n");
   for (int il = 0; il < 2; il++) {
-    const double l = ls[il], K = k_exact(l), W = 1.0 - l * l * l;
+    const double l = ls[il], K = tst_container_k_exact(l), W = 1.0 - l * l * l;
     double ek[3], ew[3];
     for (int n = 0; n < 3; n++) {
       double k, w;

@@ -104,10 +104,6 @@ static void cexact_eval(const cexact *e, const double x[3], double u[3], double 
   if (p) *p = ct * (2 * e->B / (r * r) + 20 * e->D * r);
 }
 
-static double k_exact(double l) {
-  return (1.0 - pow(l, 5)) / (1.0 - 2.25 * l + 2.5 * pow(l, 3) - 2.25 * pow(l, 5) + pow(l, 6));
-}
-
 static int envi(const char *k, int d) {
   const char *s = getenv(k);
   return s ? atoi(s) : d;
@@ -118,7 +114,7 @@ static double envd(const char *k, double d) {
 }
 
 /* The exact field is a Stokes flow with the stated boundary values (finite differences). */
-static void check_exact(const cexact *e) {
+static void chectst_container_k_exact(const cexact *e) {
   const double pts[3][3] = {{0.31, 0.12, -0.07}, {-0.2, 0.25, 0.1}, {0.05, -0.1, 0.33}};
   const double hh = 1e-4;
   for (int q = 0; q < 3; q++) {
@@ -158,15 +154,8 @@ static void run(cresult *out) {
   const int N = envi("GC_N", 12), m = envi("GC_M", 2), seed = envi("GC_SEED", 1);
   const double l = envd("GC_L", 0.5), R = 0.5, a = l * R, h = 1.0 / N, mu = 1.0;
   susp_ctx *ctx = susp_test_ctx();
-  susp_shape cont, sph;
-  assert_int_equal(susp_shape_sphere(ctx, R, &cont), 0);
-  assert_int_equal(susp_shape_sphere(ctx, a, &sph), 0);
-  gmls_box box;
-  tst_box(&box, -R, R, 0);
-  box.container = &cont;
-  gmls_body body;
-  memset(&body, 0, sizeof(body));
-  body.shape = &sph;
+  tst_container sc;
+  tst_container_init(ctx, R, a, &sc);
   gmls_cloud_opts co;
   gmls_cloud_opts_default(&co);
   co.h = h;
@@ -177,7 +166,7 @@ static void run(cresult *out) {
     co.refine_width = envd("GC_RWIDTH", 3.0) * h;
   }
   gmls_stokes_cloud cl;
-  assert_int_equal(gmls_stokes_cloud_build(ctx, &box, &body, 1, &co, &cl), 0);
+  assert_int_equal(gmls_stokes_cloud_build(ctx, &sc.box, &sc.body, 1, &co, &cl), 0);
   gmls_stokes_opts o;
   gmls_stokes_opts_default(&o);
   o.degree = m;
@@ -187,7 +176,7 @@ static void run(cresult *out) {
   o.bc_kernel_power = envi("GC_BCKPOW", o.bc_kernel_power);
   gmls_stokes *st = NULL;
   assert_int_equal(gmls_stokes_create(ctx, &st), 0);
-  assert_int_equal(gmls_stokes_setup(st, &cl, &body, 1, &o), 0);
+  assert_int_equal(gmls_stokes_setup(st, &cl, &sc.body, 1, &o), 0);
   gmls_body_input in;
   memset(&in, 0, sizeof(in));
   in.f[0] = 6.0 * M_PI * mu * a;
@@ -196,7 +185,7 @@ static void run(cresult *out) {
   assert_int_equal(gmls_stokes_body(st, 0, &res), 0);
   gmls_stokes_info info;
   gmls_stokes_get_info(st, &info);
-  const double K = k_exact(l), V = res.v[0];
+  const double K = tst_container_k_exact(l), V = res.v[0];
   out->kh = 1.0 / V;
   out->kerr = out->kh / K - 1.0;
   printf("container l = %.2f N = %d m = %d seed %d: points %d (fluid %d, wall %d, surface %d), "
@@ -432,8 +421,8 @@ static void test_exact_container(void **state) {
   const double l = envd("GC_L", 0.5);
   cexact e;
   cexact_init(&e, l * 0.5, 0.5, 1.0);
-  check_exact(&e);
-  assert_true(fabs(e.B / (0.75 * e.a) / k_exact(l) - 1.0) < 1e-12);
+  chectst_container_k_exact(&e);
+  assert_true(fabs(e.B / (0.75 * e.a) / tst_container_k_exact(l) - 1.0) < 1e-12);
   cresult r;
   run(&r);
   assert_true(isfinite(r.kh));

@@ -63,6 +63,30 @@ static inline void tst_box(gmls_box *b, double lo, double hi, int walls) {
     b->wall[f] = walls;
 }
 
+/* The concentric-sphere scene of the container tests (tests/slow/test_gmls_stokes_*container*):
+ * a fixed spherical container of radius R in the box [-R, R]^3 and a body sphere of radius a at
+ * its centre. The box and body point into the struct: keep it in place while they are used. */
+typedef struct tst_container {
+  susp_shape cont, sph;
+  gmls_box box;
+  gmls_body body;
+} tst_container;
+
+static inline void tst_container_init(susp_ctx *ctx, double R, double a, tst_container *c) {
+  assert_int_equal(susp_shape_sphere(ctx, R, &c->cont), 0);
+  assert_int_equal(susp_shape_sphere(ctx, a, &c->sph), 0);
+  tst_box(&c->box, -R, R, 0);
+  c->box.container = &c->cont;
+  memset(&c->body, 0, sizeof(c->body));
+  c->body.shape = &c->sph;
+}
+
+/* Translation wall-correction factor K = F / (6 pi mu a U) of a sphere at the centre of a
+ * spherical container, l = a / R (Haberman & Sayre 1958; Happel & Brenner 1965 sec. 4-21). */
+static inline double tst_container_k_exact(double l) {
+  return (1.0 - pow(l, 5)) / (1.0 - 2.25 * l + 2.5 * pow(l, 3) - 2.25 * pow(l, 5) + pow(l, 6));
+}
+
 /* Manufactured-solution study (tests/validation/test_gmls_stokes_mms.c): box [0, 1]^3 with walls
  * on all faces, jittered cloud (jitter 0.3 h, seed 1), default Stokes options at degree m,
  * direct solve; RMS errors over all points (pressure after removing the mean over the points). */
