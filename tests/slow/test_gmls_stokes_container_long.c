@@ -3,8 +3,9 @@
  * l = a / R = 0.5 and 0.25, m = 3, N = 8, 12, 16, free under F = 6 pi mu a e_x and
  * T = 8 pi mu a^3 e_z. Exact: K = (1 - l^5) / (1 - 9/4 l + 5/2 l^3 - 9/4 l^5 + l^6) (Haberman &
  * Sayre 1958; Happel & Brenner 1965 §4.22), Omega ratio 1 - l^3.
- * Measured (2026-12-17): l = 0.5: U0 / V = 1.477, 3.042, 3.851 (K = 7.294), Omega ratio 1.320,
- * 1.030, 0.957 (0.875); l = 0.25: 0.525, 0.680, 0.820 (K = 2.105), 3.271, 1.783, 1.401 (0.984).
+ * Measured (2026-12-17, after the near-body cloud fix of gmls/stokes_cloud.c): l = 0.5:
+ * U0 / V = 1.582, 3.302, 4.153 (K = 7.294), Omega ratio 1.320, 0.970, 0.893 (0.875); l = 0.25:
+ * 0.521, 0.896, 1.071 (K = 2.105), -11.21, 1.575, 1.171 (0.984).
  * NOT converged (the sphere has a = 2 h at N = 16 for l = 0.25). Asserted: both errors shrink
  * monotonically with N for each l (the documented trend). */
 #include "gmls_stokes_testing.h"
