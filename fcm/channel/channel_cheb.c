@@ -21,72 +21,117 @@ static double coef_b2(int n, int j) {
   return (coef_b(n - 1, j) - coef_b(n + 1, j)) / (2.0 * n);
 }
 
-/* (B^2 a)_n for the parity-p entries of a (stored compactly: a[k] = a_{2k+p}, k < K). */
-static double b2_row(int n, int p, int K, const double *a) {
-  double s = 0.0;
-  for (int j = n - 2; j <= n + 2; j += 2) {
-    const int k = (j - p) / 2;
-    if (j < 0 || k >= K) continue;
-    s += coef_b2(n, j) * a[k];
-  }
-  return s;
+/* The factored operator of one parity p: K = (N - 2 - p) / 2 + 1 tau rows (n = 2k + p <= N - 2)
+ * and K + 1 output coefficients (n <= N). Layout in the plan, per parity, 8 K + 4 doubles:
+ * sub, minv, cp [K]: the tridiagonal rows' sub-diagonal, inverse pivots and the Thomas
+ * superdiagonal ratios; yv [K]: the solution for the right-hand side lam e_0 (the coupling to
+ * the integration constant c_p); s [K]: the boundary functional sum_n (B^2 x)_n = s . x;
+ * lo, di, hi [K + 1]: the bands of u = B^2 x (coefficients of x_{k-1}, x_k, x_{k+1}); then
+ * s . yv. */
+typedef struct {
+  int K;
+  double *sub, *minv, *cp, *yv, *s, *lo, *di, *hi, *sy;
+} helm_parity_plan;
+
+static int parity_rows(int N, int p) {
+  return (N - 2 - p) / 2 + 1;
 }
 
-/* Thomas algorithm for two right-hand sides; the systems are diagonally dominant (row n:
- * |diag| = 1 + lam / (2 (n^2 - 1)) exceeds the sum of the off-diagonal moduli by 1 for
- * n >= 3, and rows 0..2 are lower triangular or dominant too), so no pivoting is needed. */
-static void thomas2(int K, const double *sub, const double *dia, const double *sup, double *x,
-                    double *y, double *cp) {
-  double m = dia[0];
-  cp[0] = K > 1 ? sup[0] / m : 0.0;
-  x[0] /= m;
-  y[0] /= m;
-  for (int k = 1; k < K; k++) {
-    m = dia[k] - sub[k] * cp[k - 1];
-    cp[k] = k < K - 1 ? sup[k] / m : 0.0;
-    x[k] = (x[k] - sub[k] * x[k - 1]) / m;
-    y[k] = (y[k] - sub[k] * y[k - 1]) / m;
-  }
-  for (int k = K - 2; k >= 0; k--) {
-    x[k] -= cp[k] * x[k + 1];
-    y[k] -= cp[k] * y[k + 1];
+static helm_parity_plan parity_plan(int N, int p, const double *plan) {
+  double *q = (double *)plan;
+  if (p == 1) q += 8 * parity_rows(N, 0) + 4;
+  const int K = parity_rows(N, p);
+  helm_parity_plan h = {K,         q + 0,     q + K,         q + 2 * K,     q + 3 * K,
+                        q + 4 * K, q + 5 * K, q + 6 * K + 1, q + 7 * K + 2, q + 8 * K + 3};
+  return h;
+}
+
+/* u = B^2 x for the parity's K + 1 output coefficients u_{2k+p}. */
+static void apply_b2(const helm_parity_plan *h, int p, const double *x, double *u) {
+  const int K = h->K;
+  for (int k = 0; k <= K; k++) {
+    double v = k < K ? h->di[k] * x[k] : 0.0;
+    if (k > 0) v += h->lo[k] * x[k - 1];
+    if (k + 1 < K) v += h->hi[k] * x[k + 1];
+    u[2 * k + p] = v;
   }
 }
 
-/* One parity p of the Helmholtz solve. Unknowns: a_n (n = p, p+2, ... <= M = N-2), the
- * coefficients of u'', and the integration constant c_p; u = B^2 a + c_0 T_0 + c_1 T_1.
- * Rows n <= M: a_n - lam (B^2 a)_n - lam c_p delta_{np} = f_n (the tau equations); one
- * boundary row: sum_{n = p mod 2} (B^2 a)_n + c_p = g (the even or odd part of u(+-1)).
- * With a = x + c_p y, T x = f, T y = lam e_0, the boundary row gives c_p. */
-static void helm_parity(int N, int p, double lam, const double *f, double g, double *u, double *w) {
-  const int M = N - 2, K = (M - p) / 2 + 1;
-  double *sub = w, *dia = w + K, *sup = w + 2 * K, *x = w + 3 * K, *y = w + 4 * K, *cp = w + 5 * K;
-  for (int k = 0; k < K; k++) {
+/* Forward and back substitution with the cached pivots (the Thomas algorithm; the systems are
+ * diagonally dominant: row n has |diag| = 1 + lam / (2 (n^2 - 1)), which exceeds the sum of
+ * the off-diagonal moduli by 1 for n >= 3, and rows 0..2 are lower triangular or dominant
+ * too, so no pivoting is needed). */
+static void thomas_solve(const helm_parity_plan *h, double *x) {
+  const int K = h->K;
+  x[0] *= h->minv[0];
+  for (int k = 1; k < K; k++)
+    x[k] = (x[k] - h->sub[k] * x[k - 1]) * h->minv[k];
+  for (int k = K - 2; k >= 0; k--)
+    x[k] -= h->cp[k] * x[k + 1];
+}
+
+/* One parity p. Unknowns: a_n (n = p, p+2, ... <= M = N-2), the coefficients of u'', and the
+ * integration constant c_p; u = B^2 a + c_0 T_0 + c_1 T_1. Rows n <= M: a_n - lam (B^2 a)_n -
+ * lam c_p delta_{np} = f_n (the tau equations); one boundary row: sum_{n = p mod 2} (B^2 a)_n
+ * + c_p = g (the even or odd part of u(+-1)). With a = x + c_p y, T x = f, T y = lam e_0, the
+ * boundary row gives c_p. The factor depends on lam only: one per Fourier mode. */
+static void factor_parity(int N, int p, double lam, double *plan) {
+  const helm_parity_plan h = parity_plan(N, p, plan);
+  const int K = h.K;
+  for (int k = 0; k <= K; k++) {
     const int n = 2 * k + p;
-    sub[k] = -lam * coef_b2(n, n - 2);
-    dia[k] = 1.0 - lam * coef_b2(n, n);
-    sup[k] = -lam * coef_b2(n, n + 2);
-    x[k] = f[n];
-    y[k] = k == 0 ? lam : 0.0;
+    h.lo[k] = coef_b2(n, n - 2);
+    h.di[k] = coef_b2(n, n);
+    h.hi[k] = coef_b2(n, n + 2);
   }
-  thomas2(K, sub, dia, sup, x, y, cp);
-  double sx = 0.0, sy = 0.0;
-  for (int n = p; n <= N; n += 2) {
-    sx += b2_row(n, p, K, x);
-    sy += b2_row(n, p, K, y);
+  double prev_cp = 0.0;
+  for (int k = 0; k < K; k++) {
+    h.sub[k] = -lam * h.lo[k];
+    const double m = 1.0 - lam * h.di[k] - (k > 0 ? h.sub[k] * prev_cp : 0.0);
+    h.minv[k] = 1.0 / m;
+    h.cp[k] = prev_cp = k < K - 1 ? -lam * h.hi[k] / m : 0.0;
+    h.yv[k] = k == 0 ? lam : 0.0;
+    /* s_k: the B^2 coefficients of x_k summed over the output rows k - 1, k, k + 1 */
+    h.s[k] = h.lo[k + 1] + h.di[k] + (k > 0 ? h.hi[k - 1] : 0.0);
   }
-  const double c = (g - sx) / (1.0 + sy);
+  thomas_solve(&h, h.yv);
+  double sy = 0.0;
   for (int k = 0; k < K; k++)
-    x[k] += c * y[k];
-  for (int n = p; n <= N; n += 2)
-    u[n] = b2_row(n, p, K, x);
+    sy += h.s[k] * h.yv[k];
+  *h.sy = sy;
+}
+
+static void solve_parity(int N, int p, const double *plan, const double *f, double g, double *u,
+                         double *x) {
+  const helm_parity_plan h = parity_plan(N, p, plan);
+  for (int k = 0; k < h.K; k++)
+    x[k] = f[2 * k + p];
+  thomas_solve(&h, x);
+  double sx = 0.0;
+  for (int k = 0; k < h.K; k++)
+    sx += h.s[k] * x[k];
+  const double c = (g - sx) / (1.0 + *h.sy);
+  for (int k = 0; k < h.K; k++)
+    x[k] += c * h.yv[k];
+  apply_b2(&h, p, x, u);
   u[p] += c;
+}
+
+void fcm_cheb_helm_factor(int N, double lam, double *plan) {
+  factor_parity(N, 0, lam, plan);
+  factor_parity(N, 1, lam, plan);
+}
+
+void fcm_cheb_helm_solve(int N, const double *plan, const double *f, double g_top, double g_bottom,
+                         double *u, double *work) {
+  solve_parity(N, 0, plan, f, 0.5 * (g_top + g_bottom), u, work);
+  solve_parity(N, 1, plan, f, 0.5 * (g_top - g_bottom), u, work);
 }
 
 void fcm_cheb_helmholtz(int N, double lam, const double *f, double g_top, double g_bottom,
                         double *u, double *work) {
-  helm_parity(N, 0, lam, f, 0.5 * (g_top + g_bottom), u, work);
-  helm_parity(N, 1, lam, f, 0.5 * (g_top - g_bottom), u, work);
+  fcm_cheb_helm_factor(N, lam, work);
+  fcm_cheb_helm_solve(N, work, f, g_top, g_bottom, u, work + FCM_CHEB_HELM_PLAN(N));
 }
 
 /* c_{k-1} b_{k-1} = b_{k+1} + 2 k a_k (Canuto et al. 2006, eq. 2.4.22). */

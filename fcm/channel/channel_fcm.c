@@ -2,6 +2,8 @@
  * and the Chebyshev y grid, wall treatment by moment renormalisation, spreading and
  * envelope-weighted interpolation (seed eqs. 2.1.1, 2.1.3-2.1.10; METHOD.md §1, §1b). */
 #include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "channel_impl.h"
@@ -35,11 +37,13 @@ static int reserve(fcm_channel *ch, int n) {
       cap = cap > ch->n[d] ? cap : ch->n[d];
     ch->ax_cap = cap;
     SUSP_CALL(ctx, susp_calloc(ctx, 3 * (size_t)cap, sizeof(int), &ch->ax_idx));
-    SUSP_CALL(ctx, susp_calloc(ctx, 9 * (size_t)cap, sizeof(double), &ch->ax_val));
+    SUSP_CALL(ctx, susp_calloc(ctx, 12 * (size_t)cap, sizeof(double), &ch->ax_val));
   }
   if (n > ch->mom_cap) {
     susp_free(&ch->mom);
+    susp_free(&ch->order);
     SUSP_CALL(ctx, susp_calloc(ctx, 12 * (size_t)n, sizeof(double), &ch->mom));
+    SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n, sizeof(susp_channel_order_key), &ch->order));
     ch->mom_cap = n;
   }
   return SUSP_OK;
@@ -49,6 +53,7 @@ void fcm_channel_envelope_free(fcm_channel *ch) {
   susp_free(&ch->ax_idx);
   susp_free(&ch->ax_val);
   susp_free(&ch->mom);
+  susp_free(&ch->order);
   ch->ax_cap = ch->mom_cap = 0;
 }
 
@@ -159,8 +164,11 @@ static int support_build(fcm_channel *ch, const double pos[3], double a, int mon
   return 1;
 }
 
-/* f_c += F_c gM + G_cj dD_j over the support (loops x, z, y with y innermost). */
+/* f_c += F_c gM + G_cj dD_j over the support (loops x, z, y with y innermost). Per (x, z)
+ * row the x and z factors are folded into the load first, dD_j = (s_x d_z d_y, d_x d_z s_y,
+ * d_x s_z d_y): f_c += A_c m_y + B_c d_y + C_c s_y, three multiply-adds per component. */
 static void spread_particle(fcm_channel *ch, const double F[3], const double G[9]) {
+  if (ch->ax_m[1] == 0) return;
   const int *ix = ax_idx(ch, 0), *iy = ax_idx(ch, 1), *iz = ax_idx(ch, 2);
   const double *mx = ax_val(ch, 0, 0), *dx = ax_val(ch, 0, 1), *sx = ax_val(ch, 0, 2);
   const double *my = ax_val(ch, 1, 0), *dy = ax_val(ch, 1, 1), *sy = ax_val(ch, 1, 2);
@@ -168,45 +176,99 @@ static void spread_particle(fcm_channel *ch, const double F[3], const double G[9
   for (int a = 0; a < ch->ax_m[0]; a++)
     for (int k = 0; k < ch->ax_m[2]; k++) {
       double *row = ch->fft.grid + fcm_channel_index(ch, ix[a], 0, iz[k]);
-      const double am = mx[a] * mz[k], ax_ = sx[a] * dz[k], ay = dx[a] * dz[k], az = dx[a] * sz[k];
-      for (int b = 0; b < ch->ax_m[1]; b++) {
-        double *p = row + 3 * (size_t)iy[b];
-        const double wm = am * my[b], d0 = ax_ * dy[b], d1 = ay * sy[b], d2 = az * dy[b];
-        for (int c = 0; c < 3; c++)
-          p[c] += F[c] * wm + G[3 * c] * d0 + G[3 * c + 1] * d1 + G[3 * c + 2] * d2;
+      const double am = mx[a] * mz[k], w0 = sx[a] * dz[k], w1 = dx[a] * dz[k], w2 = dx[a] * sz[k];
+      double A[3], B[3], C[3];
+      for (int c = 0; c < 3; c++) {
+        A[c] = F[c] * am;
+        B[c] = G[3 * c] * w0 + G[3 * c + 2] * w2;
+        C[c] = G[3 * c + 1] * w1;
       }
+      double *restrict p = row + 3 * (size_t)iy[0]; /* the y nodes are consecutive */
+      for (int b = 0; b < ch->ax_m[1]; b++)
+        for (int c = 0; c < 3; c++)
+          p[3 * b + c] += A[c] * my[b] + B[c] * dy[b] + C[c] * sy[b];
     }
 }
 
 /* out[0..2] += sum w u_c gM, out[3 + 3c + j] += -sum w u_c dD_j (= <d_j u_c>), with the
- * quadrature weights h_x h_z w_y. */
-static void interp_particle(const fcm_channel *ch, double out[12]) {
+ * quadrature weights h_x h_z w_y. Per (x, z) row the y sums of u_c times w_y m_y, w_y d_y and
+ * w_y s_y come first (three multiply-adds per component), then the row's x and z factors.
+ * wy: [3][ax_m[1]] scratch for the weighted y factors. */
+static void interp_particle(const fcm_channel *ch, double out[12], double *wy) {
   const int *ix = ch->ax_idx, *iy = ch->ax_idx + ch->ax_cap, *iz = ch->ax_idx + 2 * ch->ax_cap;
   const size_t c3 = (size_t)ch->ax_cap;
   const double *mx = ch->ax_val, *dx = mx + c3, *sx = mx + 2 * c3;
   const double *my = mx + 3 * c3, *dy = mx + 4 * c3, *sy = mx + 5 * c3;
   const double *mz = mx + 6 * c3, *dz = mx + 7 * c3, *sz = mx + 8 * c3;
   const double hxz = ch->h[0] * ch->h[2];
+  const int ny = ch->ax_m[1];
+  if (ny == 0) return;
+  double *wm = wy, *wd = wy + ny, *ws = wy + 2 * ny;
+  for (int b = 0; b < ny; b++) {
+    const double w = ch->w[iy[b]];
+    wm[b] = w * my[b];
+    wd[b] = w * dy[b];
+    ws[b] = w * sy[b];
+  }
   double acc[12] = {0};
   for (int a = 0; a < ch->ax_m[0]; a++)
     for (int k = 0; k < ch->ax_m[2]; k++) {
       const double *row = ch->fft.grid + fcm_channel_index(ch, ix[a], 0, iz[k]);
-      const double am = mx[a] * mz[k], ax_ = sx[a] * dz[k], ay = dx[a] * dz[k], az = dx[a] * sz[k];
-      for (int b = 0; b < ch->ax_m[1]; b++) {
-        const double *p = row + 3 * (size_t)iy[b];
-        const double wy = ch->w[iy[b]];
-        const double wm = am * my[b] * wy, d0 = ax_ * dy[b] * wy, d1 = ay * sy[b] * wy,
-                     d2 = az * dy[b] * wy;
+      double rm[3] = {0, 0, 0}, rd[3] = {0, 0, 0}, rs[3] = {0, 0, 0};
+      const double *p = row + 3 * (size_t)iy[0]; /* the y nodes are consecutive */
+      for (int b = 0; b < ny; b++)
         for (int c = 0; c < 3; c++) {
-          acc[c] += p[c] * wm;
-          acc[3 + 3 * c] -= p[c] * d0;
-          acc[4 + 3 * c] -= p[c] * d1;
-          acc[5 + 3 * c] -= p[c] * d2;
+          rm[c] += p[3 * b + c] * wm[b];
+          rd[c] += p[3 * b + c] * wd[b];
+          rs[c] += p[3 * b + c] * ws[b];
         }
+      const double am = mx[a] * mz[k], w0 = sx[a] * dz[k], w1 = dx[a] * dz[k], w2 = dx[a] * sz[k];
+      for (int c = 0; c < 3; c++) {
+        acc[c] += am * rm[c];
+        acc[3 + 3 * c] -= w0 * rd[c];
+        acc[4 + 3 * c] -= w1 * rs[c];
+        acc[5 + 3 * c] -= w2 * rd[c];
       }
     }
   for (int q = 0; q < 12; q++)
     out[q] += hxz * acc[q];
+}
+
+/* Spreading and interpolation are bound by the latency of the grid rows a support touches
+ * (a support is ~ 20^3 points, far larger than the caches' reach when particles come in
+ * random order). Visiting the particles along a Morton (Z-order) curve of cells of the
+ * support radius makes consecutive supports overlap, so most rows are still cached. */
+static uint64_t spread_bits(uint64_t v) { /* 21 bits -> every third of 63 */
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+static int cmp_order_key(const void *a, const void *b) {
+  const susp_channel_order_key *p = a, *q = b;
+  return p->key < q->key ? -1 : p->key > q->key ? 1 : p->index - q->index;
+}
+
+/* ch->order [n]: the particle indices in Morton order of cells of the largest support radius. */
+static void visit_order(fcm_channel *ch, int n, const double *pos, const double *radius) {
+  double amax = 0.0;
+  for (int i = 0; i < n; i++)
+    amax = radius[i] > amax ? radius[i] : amax;
+  const double cell = cut_radius(ch, amax > 0.0 ? amax : 1.0, 1);
+  for (int i = 0; i < n; i++) {
+    uint64_t c[3];
+    for (int d = 0; d < 3; d++) {
+      const double q = floor(pos[3 * i + d] / cell);
+      c[d] = (uint64_t)(q < 0.0 ? 0.0 : q > 2097151.0 ? 2097151.0 : q);
+    }
+    ch->order[i].key = spread_bits(c[0]) << 2 | spread_bits(c[2]) << 1 | spread_bits(c[1]);
+    ch->order[i].index = i;
+  }
+  qsort(ch->order, (size_t)n, sizeof *ch->order, cmp_order_key);
 }
 
 static int check_particles(fcm_channel *ch, int n, const double *pos, const double *radius) {
@@ -228,7 +290,9 @@ int fcm_channel_spread(fcm_channel *ch, int n, const double *pos, const double *
   SUSP_CALL(ch->ctx, check_particles(ch, n, pos, radius));
   const double zero[3] = {0, 0, 0};
   susp_timer_start(ch->ctx, "fcm.channel.spread");
-  for (int i = 0; i < n; i++) {
+  visit_order(ch, n, pos, radius);
+  for (int o = 0; o < n; o++) {
+    const int i = ch->order[o].index;
     if (!support_build(ch, pos + 3 * i, radius[i], force || !ch->narrow_dipoles)) continue;
     double G[9];
     fcm_dipole_tensor(torque ? torque + 3 * i : NULL, stresslet ? stresslet + 5 * i : NULL, G);
@@ -265,9 +329,12 @@ int fcm_channel_interp(fcm_channel *ch, int n, const double *pos, const double *
   SUSP_CALL(ctx, check_particles(ch, n, pos, radius));
   susp_timer_start(ctx, "fcm.channel.interpolate");
   memset(ch->mom, 0, 12 * (size_t)n * sizeof(double));
-  for (int i = 0; i < n; i++)
+  visit_order(ch, n, pos, radius);
+  for (int o = 0; o < n; o++) {
+    const int i = ch->order[o].index;
     if (support_build(ch, pos + 3 * i, radius[i], vel || !ch->narrow_dipoles))
-      interp_particle(ch, ch->mom + 12 * i);
+      interp_particle(ch, ch->mom + 12 * i, ch->ax_val + 9 * (size_t)ch->ax_cap);
+  }
   if (n > 0) {
     const int rc =
         MPI_Allreduce(MPI_IN_PLACE, ch->mom, 12 * n, MPI_DOUBLE, MPI_SUM, susp_ctx_comm(ctx));

@@ -3,8 +3,16 @@
 #ifndef SUSP_FCM_CHANNEL_IMPL_H
 #define SUSP_FCM_CHANNEL_IMPL_H
 
+#include <stdint.h>
+
 #include "channel.h"
 #include "kernels_impl.h"
+
+/* A particle's place on the visiting curve of spreading and interpolation (channel_fcm.c). */
+typedef struct {
+  uint64_t key;
+  int index;
+} susp_channel_order_key;
 
 struct fcm_channel {
   susp_ctx *ctx;
@@ -21,7 +29,8 @@ struct fcm_channel {
   fcm_fft fft;
   fftw_plan dct; /* REDFT00 of length Ny on 6 columns of scratch (DCT-I) */
   double *col;   /* [6][Ny] one mode: (component, re/im) columns; FFTW-owned */
-  double *work;  /* [16][Ny] mode-solve scratch */
+  double *work;  /* [24 Ny + FCM_CHEB_HELM_WORK(N)] mode-solve scratch */
+  double *helm;  /* [FCM_CHEB_HELM_PLAN(N)] the current mode's factored Helmholtz operator */
   double *y;     /* [Ny] nodes, ascending */
   double *w;     /* [Ny] Clenshaw-Curtis weights on [0, H] */
   int zero_flux; /* cancel the flow rate driven by the mean body force */
@@ -33,10 +42,12 @@ struct fcm_channel {
   double env_tol; /* Gaussians cut where exp(-r^2 / (2 sigma^2)) < env_tol */
   int ax_cap;     /* entries per axis in the scratch below */
   int *ax_idx;    /* [3][ax_cap] grid indices (x local to the slab) */
-  double *ax_val; /* [3][3][ax_cap] per axis: monopole, dipole, dipole slope */
+  double *ax_val; /* [3][3][ax_cap] per axis: monopole, dipole, dipole slope; then [3][ax_cap]
+                     interpolation scratch (the y factors times the weights) */
   int ax_m[3];    /* entries in use per axis */
   int mom_cap;
-  double *mom; /* [mom_cap][12] per particle: V (3), <grad u> (9) */
+  double *mom;                   /* [mom_cap][12] per particle: V (3), <grad u> (9) */
+  susp_channel_order_key *order; /* [mom_cap] the visiting order of the particles */
 };
 
 /* Channel envelope scratch release (channel_fcm.c). */

@@ -36,7 +36,9 @@ static int setup_nodes(fcm_channel *ch) {
   const double H = ch->dom.length[1];
   SUSP_CALL(ch->ctx, susp_calloc(ch->ctx, (size_t)Ny, sizeof(double), &ch->y));
   SUSP_CALL(ch->ctx, susp_calloc(ch->ctx, (size_t)Ny, sizeof(double), &ch->w));
-  SUSP_CALL(ch->ctx, susp_calloc(ch->ctx, 32 * (size_t)Ny, sizeof(double), &ch->work));
+  SUSP_CALL(ch->ctx, susp_calloc(ch->ctx, 24 * (size_t)Ny + FCM_CHEB_HELM_WORK(N), sizeof(double),
+                                 &ch->work));
+  SUSP_CALL(ch->ctx, susp_calloc(ch->ctx, FCM_CHEB_HELM_PLAN(N), sizeof(double), &ch->helm));
   fcm_cheb_cc_weights(N, ch->w);
   for (int j = 0; j < Ny; j++) {
     /* y_j = (H/2)(1 - cos(pi j / N)), written with a sine so that the centre is exact */
@@ -173,31 +175,31 @@ static void end_slopes(int N, const double *v, double *top, double *bottom) {
 
 /* Homogeneous pair for the influence matrix: phi_e (phi = 1 at both walls) and phi_o
  * (+1 / -1), with v_e, v_o from (D^2 - lam) v = phi, v = 0; returns D v_e(1) and D v_o(1)
- * (by parity D v_e(-1) = -D v_e(1), D v_o(-1) = D v_o(1)). ve, vo: [N+1]. */
-static void homogeneous(fcm_channel *ch, double lam, double *ve, double *vo, double *de,
-                        double *dd) {
+ * (by parity D v_e(-1) = -D v_e(1), D v_o(-1) = D v_o(1)). ve, vo: [N+1]. ch->helm holds
+ * the mode's factored operator. */
+static void homogeneous(fcm_channel *ch, double *ve, double *vo, double *de, double *dd) {
   const int N = ch->N, Ny = ch->n[1];
   double *zero = ch->work + 20 * Ny, *phi = ch->work + 21 * Ny, *hw = ch->work + 24 * Ny;
   double t, b;
   memset(zero, 0, (size_t)Ny * sizeof(double));
-  fcm_cheb_helmholtz(N, lam, zero, 1.0, 1.0, phi, hw);
-  fcm_cheb_helmholtz(N, lam, phi, 0.0, 0.0, ve, hw);
+  fcm_cheb_helm_solve(N, ch->helm, zero, 1.0, 1.0, phi, hw);
+  fcm_cheb_helm_solve(N, ch->helm, phi, 0.0, 0.0, ve, hw);
   end_slopes(N, ve, de, &b);
-  fcm_cheb_helmholtz(N, lam, zero, 1.0, -1.0, phi, hw);
-  fcm_cheb_helmholtz(N, lam, phi, 0.0, 0.0, vo, hw);
+  fcm_cheb_helm_solve(N, ch->helm, zero, 1.0, -1.0, phi, hw);
+  fcm_cheb_helm_solve(N, ch->helm, phi, 0.0, 0.0, vo, hw);
   end_slopes(N, vo, dd, &t);
 }
 
 /* v for one part (re or im) of the fourth-order problem (D^2 - lam)^2 v = rhs with
  * v = Dv = 0 at eta = +-1: particular solution with v = 0, phi = (D^2 - lam) v = 0 at the
  * walls, plus the homogeneous pair that cancels the slopes (influence matrix). */
-static void solve_v(fcm_channel *ch, double lam, const double *rhs, const double *ve,
-                    const double *vo, double de, double dd, double *v) {
+static void solve_v(fcm_channel *ch, const double *rhs, const double *ve, const double *vo,
+                    double de, double dd, double *v) {
   const int N = ch->N, Ny = ch->n[1];
   double *phi = ch->work + 21 * Ny, *hw = ch->work + 24 * Ny;
   double top, bottom;
-  fcm_cheb_helmholtz(N, lam, rhs, 0.0, 0.0, phi, hw);
-  fcm_cheb_helmholtz(N, lam, phi, 0.0, 0.0, v, hw);
+  fcm_cheb_helm_solve(N, ch->helm, rhs, 0.0, 0.0, phi, hw);
+  fcm_cheb_helm_solve(N, ch->helm, phi, 0.0, 0.0, v, hw);
   end_slopes(N, v, &top, &bottom);
   const double alpha = -(top - bottom) / (2.0 * de), beta = -(top + bottom) / (2.0 * dd);
   for (int k = 0; k <= N; k++)
@@ -222,7 +224,8 @@ static void mode_solve(fcm_channel *ch, double kx, double kz, double *hm, int fi
     fcm_cheb_derivative(N, F[0][r], dfx + r * Ny);
     fcm_cheb_derivative(N, F[2][r], dfz + r * Ny);
   }
-  if (fill) homogeneous(ch, lam, ve, vo, hm + 2 * Ny, hm + 2 * Ny + 1);
+  fcm_cheb_helm_factor(N, lam, ch->helm); /* one factor for the mode's six solves */
+  if (fill) homogeneous(ch, ve, vo, hm + 2 * Ny, hm + 2 * Ny + 1);
   const double de = hm[2 * Ny], dd = hm[2 * Ny + 1];
   /* rhs of (D^2-lam)^2 v: (H/2)^4 / mu [(2/H)(i kx D f_x + i kz D f_z) + k^2 f_y];
    * i (a + i b) = -b + i a. Then omega: (H/2)^2 / mu [-(i kz f_x - i kx f_z)]. */
@@ -232,10 +235,10 @@ static void mode_solve(fcm_channel *ch, double kx, double kz, double *hm, int fi
     double *rv = rhs + r * Ny;
     for (int k = 0; k <= N; k++)
       rv[k] = s4 * (sg * sy * (kx * dfx[o * Ny + k] + kz * dfz[o * Ny + k]) + k2 * F[1][r][k]);
-    solve_v(ch, lam, rv, ve, vo, de, dd, v + r * Ny);
+    solve_v(ch, rv, ve, vo, de, dd, v + r * Ny);
     for (int k = 0; k <= N; k++)
       rv[k] = -s2 * sg * (kz * F[0][o][k] - kx * F[2][o][k]);
-    fcm_cheb_helmholtz(N, lam, rv, 0.0, 0.0, om + r * Ny, hw);
+    fcm_cheb_helm_solve(N, ch->helm, rv, 0.0, 0.0, om + r * Ny, hw);
     fcm_cheb_derivative(N, v + r * Ny, dv + r * Ny);
     for (int k = 0; k <= N; k++)
       dv[r * Ny + k] *= sy;
@@ -359,6 +362,7 @@ void fcm_channel_destroy(fcm_channel **chp) {
   susp_free(&ch->y);
   susp_free(&ch->w);
   susp_free(&ch->work);
+  susp_free(&ch->helm);
   susp_free(&ch->hom);
   fcm_channel_envelope_free(ch);
   susp_free(chp);

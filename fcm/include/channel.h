@@ -118,9 +118,16 @@ int fcm_channel_mobility(fcm_channel *ch, const susp_flow *flow, double t, int n
 /* ---- Chebyshev building blocks (exposed for tests) ---------------------------------- */
 /* Solve (D^2 - lam) u = f on [-1, 1], u(1) = g_top, u(-1) = g_bottom, lam >= 0, by the
  * Chebyshev integration (tau) method: f [N+1] Chebyshev coefficients (0..N-2 used), u [N+1]
- * coefficients (degree N). work: [6 (N + 1)] doubles. N >= 3. */
+ * coefficients (degree N). work: [FCM_CHEB_HELM_WORK(N)] doubles. N >= 3. */
 void fcm_cheb_helmholtz(int N, double lam, const double *f, double g_top, double g_bottom,
                         double *u, double *work);
+/* The same in two parts, for many solves with one lam (one Fourier mode): factor the operator
+ * into plan [FCM_CHEB_HELM_PLAN(N)] once (O(N)), then solve with work [N + 1] as scratch. */
+#define FCM_CHEB_HELM_PLAN(N) (8 * ((size_t)(N) + 1) + 8)
+#define FCM_CHEB_HELM_WORK(N) (FCM_CHEB_HELM_PLAN(N) + (size_t)(N) + 1)
+void fcm_cheb_helm_factor(int N, double lam, double *plan);
+void fcm_cheb_helm_solve(int N, const double *plan, const double *f, double g_top, double g_bottom,
+                         double *u, double *work);
 /* Coefficients of the derivative d/deta of the degree-N series a [N+1] into b [N+1]. */
 void fcm_cheb_derivative(int N, const double *a, double *b);
 /* Clenshaw-Curtis weights w [N+1] on [-1, 1] at the Gauss-Lobatto points. */

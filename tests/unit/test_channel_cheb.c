@@ -45,7 +45,7 @@ static void test_helmholtz_smooth(void **state) {
   const int N = 40;
   const double lams[] = {0.0, 1.0, 100.0, 1e4, 1e6};
   double *f = calloc(N + 1, sizeof(double)), *u = calloc(N + 1, sizeof(double));
-  double *w = calloc(6 * (N + 1), sizeof(double));
+  double *w = calloc(FCM_CHEB_HELM_WORK(N), sizeof(double));
   for (size_t i = 0; i < sizeof lams / sizeof lams[0]; i++) {
     double lam = lams[i];
     cheb_interp(N, g_sin, &lam, f);
@@ -69,7 +69,7 @@ static void test_helmholtz_boundary_layer(void **state) {
   const int N = 96;
   const double q = 30.0, lam = q * q;
   double *f = calloc(N + 1, sizeof(double)), *u = calloc(N + 1, sizeof(double));
-  double *w = calloc(6 * (N + 1), sizeof(double));
+  double *w = calloc(FCM_CHEB_HELM_WORK(N), sizeof(double));
   fcm_cheb_helmholtz(N, lam, f, 1.0, 1.0, u, w);
   double err = 0.0;
   for (int j = 0; j <= 400; j++) {
