@@ -27,7 +27,8 @@ struct fcm_channel {
    * transposed Fourier slab in the kz index (0..Nz/2) [fft.n1_start, + fft.n1_local);
    * fft.grid [n0_local][nzp][Ny][3] real, FFTW-owned */
   fcm_fft fft;
-  fftw_plan dct; /* REDFT00 of length Ny on 6 columns of scratch (DCT-I) */
+  fftw_plan dct; /* REDFT00 (DCT-I) in y of all local modes, in place on fft.grid; NULL when
+                    this rank holds no Fourier mode */
   double *col;   /* [6][Ny] one mode: (component, re/im) columns; FFTW-owned */
   double *work;  /* [24 Ny + FCM_CHEB_HELM_WORK(N)] mode-solve scratch */
   double *helm;  /* [FCM_CHEB_HELM_PLAN(N)] the current mode's factored Helmholtz operator */

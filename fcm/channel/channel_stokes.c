@@ -23,11 +23,21 @@ static int plan_ffts(fcm_channel *ch, int measure) {
   ch->nzp = ch->fft.nlast_padded;
   ch->col = fftw_alloc_real(6 * (size_t)Ny);
   SUSP_CHECK(ctx, ch->col, SUSP_ERR_MEMORY, "cannot allocate the %s", what);
-  const int len = Ny;
-  const fftw_r2r_kind kind = FFTW_REDFT00;
-  ch->dct = fftw_plan_many_r2r(1, &len, 6, ch->col, NULL, 1, Ny, ch->col, NULL, 1, Ny, &kind,
-                               measure ? FFTW_MEASURE : FFTW_ESTIMATE);
-  SUSP_CHECK(ctx, ch->dct, SUSP_ERR_SYSTEM, "FFTW could not plan the %s", what);
+  /* The Chebyshev transforms in y of every local Fourier mode in one plan, in place on the
+   * transposed slab: per mode [Ny][3] complex = [Ny][6] doubles, so a column (component,
+   * re/im) has stride 6 and the modes stride 6 Ny. DCT-I (REDFT00) is its own inverse up to
+   * the scale 2 N, so one plan serves both directions. Planned before the grid holds data
+   * (FFTW_MEASURE overwrites it). */
+  const ptrdiff_t modes = ch->fft.n1_local * (ptrdiff_t)ch->n[0];
+  if (modes > 0) {
+    const fftw_iodim64 dim = {Ny, 6, 6};
+    const fftw_iodim64 many[2] = {{modes, 6 * (ptrdiff_t)Ny, 6 * (ptrdiff_t)Ny}, {6, 1, 1}};
+    const fftw_r2r_kind kind = FFTW_REDFT00;
+    ch->dct = fftw_plan_guru64_r2r(1, &dim, 2, many, ch->fft.grid, ch->fft.grid, &kind,
+                                   measure ? FFTW_MEASURE : FFTW_ESTIMATE);
+    SUSP_CHECK(ctx, ch->dct, SUSP_ERR_SYSTEM, "FFTW could not plan the y transforms of the %s",
+               what);
+  }
   return SUSP_OK;
 }
 
@@ -94,12 +104,11 @@ static void cols_scatter(const fcm_channel *ch, fftw_complex *mode) {
         mode[3 * j + c][r] = ch->col[(2 * c + r) * Ny + j];
 }
 
-/* Values at the ascending nodes -> Chebyshev coefficients in eta. DCT-I gives
- * Y_k = 2 sum'' v_j cos(pi j k / N) over descending nodes; a_k = Y_k / (N cbar_k)
+/* Values at the ascending nodes -> Chebyshev coefficients in eta, after the DCT-I of the
+ * whole slab: Y_k = 2 sum'' v_j cos(pi j k / N) over descending nodes; a_k = Y_k / (N cbar_k)
  * (cbar = 2 at k = 0, N), and ascending order flips the sign of odd k. */
 static void cols_to_coeffs(fcm_channel *ch) {
   const int Ny = ch->n[1], N = ch->N;
-  fftw_execute(ch->dct);
   for (int q = 0; q < 6; q++)
     for (int k = 0; k <= N; k++) {
       const double cb = (k == 0 || k == N) ? 2.0 : 1.0;
@@ -107,6 +116,8 @@ static void cols_to_coeffs(fcm_channel *ch) {
     }
 }
 
+/* Coefficients -> the input of the DCT-I back to values (applied to the whole slab after the
+ * mode loop): v_j = sum'' over k with the half weights at the ends. */
 static void cols_to_values(fcm_channel *ch) {
   const int Ny = ch->n[1], N = ch->N;
   for (int q = 0; q < 6; q++)
@@ -114,7 +125,6 @@ static void cols_to_values(fcm_channel *ch) {
       const double h = (k == 0 || k == N) ? 1.0 : 0.5;
       ch->col[q * Ny + k] *= ((k & 1) ? -h : h);
     }
-  fftw_execute(ch->dct);
 }
 
 /* int_-1^1 of a Chebyshev series: sum over even n of 2 a_n / (1 - n^2). */
@@ -307,10 +317,16 @@ int fcm_channel_solve(fcm_channel *ch, const susp_flow *flow, double t) {
   susp_timer_start(ctx, "fcm.channel.fft");
   fftw_mpi_execute_dft_r2c(ch->fft.fwd, ch->fft.grid, (fftw_complex *)ch->fft.grid);
   susp_timer_stop(ctx, "fcm.channel.fft");
+  susp_timer_start(ctx, "fcm.channel.dct");
+  if (ch->dct) fftw_execute(ch->dct); /* values in y -> (unscaled) Chebyshev transforms */
+  susp_timer_stop(ctx, "fcm.channel.dct");
   susp_timer_start(ctx, "fcm.channel.modes");
   const int rc = solve_modes(ch, ub, ut, G);
   susp_timer_stop(ctx, "fcm.channel.modes");
   SUSP_CALL(ctx, rc);
+  susp_timer_start(ctx, "fcm.channel.dct");
+  if (ch->dct) fftw_execute(ch->dct); /* coefficients (half-weighted ends) -> values */
+  susp_timer_stop(ctx, "fcm.channel.dct");
   susp_timer_start(ctx, "fcm.channel.fft");
   fftw_mpi_execute_dft_c2r(ch->fft.bwd, (fftw_complex *)ch->fft.grid, ch->fft.grid);
   susp_timer_stop(ctx, "fcm.channel.fft");
