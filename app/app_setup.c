@@ -1,10 +1,14 @@
 /* What run, check and mobility share: arguments, options, scene and backend selection. */
+/* fmemopen (POSIX.1-2008) for a case given as text */
+#define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
 #include "commands.h"
+#include "plan.h"
 
 int susp_app_parse_args(susp_ctx *ctx, int argc, char **argv, int allow_restart, susp_app_args *a) {
   memset(a, 0, sizeof *a);
@@ -79,7 +83,16 @@ int susp_app_load_scene(susp_ctx *ctx, const susp_app_args *a, susp_options **op
   *opts = NULL;
   *scene = NULL;
   int rc = susp_app_options_create(ctx, opts);
-  if (!rc) rc = susp_options_read_file(*opts, a->case_path);
+  if (!rc && a->case_text) {
+    FILE *f = fmemopen((void *)a->case_text, strlen(a->case_text), "r");
+    rc = f ? susp_options_read_stream(*opts, f, a->case_path)
+           : susp_error_raise(ctx, SUSP_ERR_SYSTEM, __FILE__, __LINE__, __func__,
+                              "cannot read the case text of '%s': %s", a->case_path,
+                              strerror(errno));
+    if (f) fclose(f);
+  } else if (!rc) {
+    rc = susp_options_read_file(*opts, a->case_path);
+  }
   for (int i = 0; !rc && i < a->nsets; i++)
     rc = susp_options_set_override(*opts, a->sets[i]);
   if (!rc && a->out_dir) rc = susp_options_set(*opts, "output.dir", a->out_dir, NULL, 0);
@@ -97,7 +110,9 @@ int susp_app_load(susp_ctx *ctx, const susp_app_args *a, susp_options **opts, su
   *ops = NULL;
   const susp_backend_entry *row = NULL;
   SUSP_CALL(ctx, susp_app_load_scene(ctx, a, opts, scene));
-  int rc = susp_backend_select(ctx, *opts, *scene, &row);
+  /* scene.backend = auto: by the predicted accuracy and cost (plan.h) */
+  int rc = susp_plan_auto(ctx, *opts, *scene);
+  if (!rc) rc = susp_backend_select(ctx, *opts, *scene, &row);
   if (!rc) rc = susp_app_check_unused(a, *opts, row);
   if (!rc) {
     *ops = row->ops();

@@ -27,9 +27,11 @@ int susp_cmd_help(susp_ctx *ctx, int argc, char **argv) {
     return susp_app_fail(ctx);
   }
   const char *prefix = argc > 1 ? argv[1] : NULL;
-  if (prefix && strcmp(prefix, "compare") == 0) { /* a command with a long help, not a key */
+  if (prefix && (strcmp(prefix, "compare") == 0 || strcmp(prefix, "verify") == 0)) {
+    /* a command with a long help, not a key */
     susp_options_destroy(&opts);
-    if (susp_ctx_rank(ctx) == 0) susp_cmd_compare_help(stdout);
+    if (susp_ctx_rank(ctx) == 0)
+      (strcmp(prefix, "compare") == 0 ? susp_cmd_compare_help : susp_cmd_verify_help)(stdout);
     return 0;
   }
   if (prefix && susp_options_count_prefix(opts, prefix) == 0) {

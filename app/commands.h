@@ -24,8 +24,11 @@ int susp_cmd_run(susp_ctx *ctx, int argc, char **argv);
 int susp_cmd_mobility(susp_ctx *ctx, int argc, char **argv);
 int susp_cmd_resistance(susp_ctx *ctx, int argc, char **argv);
 int susp_cmd_compare(susp_ctx *ctx, int argc, char **argv);
-/* The long help of `susp compare` (also `susp help compare`). */
+int susp_cmd_verify(susp_ctx *ctx, int argc, char **argv);
+int susp_cmd_plan(susp_ctx *ctx, int argc, char **argv);
+/* The long help of `susp compare` and `susp verify` (also `susp help compare|verify`). */
 void susp_cmd_compare_help(FILE *f);
+void susp_cmd_verify_help(FILE *f);
 
 /* Print the error recorded in ctx (rank 0) and return its exit code. */
 int susp_app_fail(susp_ctx *ctx);
@@ -36,6 +39,9 @@ enum { SUSP_APP_ACTIVE_EXTRA_MAX = 8 };
 /* Command-line arguments shared by run/check/mobility/compare. */
 typedef struct susp_app_args {
   const char *case_path;
+  /* the case's text itself (susp verify: a run's stored case), read instead of the file
+   * case_path, which then only names it (messages, the folder of relative paths); or NULL */
+  const char *case_text;
   const char *out_dir; /* --out, or NULL */
   const char *restart; /* --restart, or NULL */
   int strict;          /* --strict: a key no active module reads is an input error */

@@ -14,6 +14,13 @@ static const susp_command commands[] = {
      "susp compare CASE [--backends fcm,gmls] [--refine] [--set ...]   cross-validate backends "
      "(compare.json; --help)",
      susp_cmd_compare},
+    {"verify",
+     "susp verify RUN.h5 --frame K [--backend fcm|gmls] [--set ...]   re-solve a stored frame at "
+     "high fidelity (verify_frameK.json; --help)",
+     susp_cmd_verify},
+    {"plan",
+     "susp plan CASE [--set ...]   predicted error, memory, cost per backend; auto's choice",
+     susp_cmd_plan},
     {"check", "susp check CASE [--set key=value ...]   validate and show what would be computed",
      susp_cmd_check},
     {"help",

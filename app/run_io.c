@@ -435,6 +435,14 @@ static int summary_fill(susp_run_io *io, const susp_integrator *integ, int exit_
   SUSP_CALL(ctx, susp_summary_set_string(sm, "scene.name", s->name));
   SUSP_CALL(ctx, susp_summary_set_string(sm, "scene.backend", s->backend));
   SUSP_CALL(ctx, susp_summary_set_string(sm, "scene.backend_reason", s->backend_reason));
+  SUSP_CALL(ctx, susp_summary_set_number(sm, "scene.tolerance", s->tolerance));
+  if (s->predicted_error > 0) { /* scene.backend = auto (app/plan.h): at the case's settings */
+    SUSP_CALL(ctx, susp_summary_set_number(sm, "scene.predicted_error", s->predicted_error));
+    SUSP_CALL(
+        ctx, susp_summary_set_number(sm, "scene.predicted_seconds_per_step", s->predicted_seconds));
+    SUSP_CALL(ctx,
+              susp_summary_set_number(sm, "scene.predicted_memory_bytes", s->predicted_memory));
+  }
   SUSP_CALL(ctx, susp_summary_set_int(sm, "scene.particles", st->n));
   SUSP_CALL(ctx, susp_summary_set_int(sm, "scene.mpi_ranks", susp_ctx_size(ctx)));
   SUSP_CALL(ctx, susp_summary_set_numbers(sm, "scene.domain_length", 3, s->domain.length));

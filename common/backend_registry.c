@@ -292,7 +292,10 @@ int susp_backend_select(susp_ctx *ctx, const susp_options *opts, susp_scene *sce
   const susp_domain_kind kind = scene->domain.kind;
   const char *where = kind == SUSP_DOMAIN_CHANNEL ? "channel" : "box";
   int named = 0;
-  if (strcmp(want, "auto") == 0) {
+  if (strcmp(want, "auto") == 0 && scene->backend[0]) {
+    /* the caller chose already (app/plan.c: by accuracy and cost) and wrote the reason */
+    want = scene->backend;
+  } else if (strcmp(want, "auto") == 0) {
     /* GMLS for non-spherical particles or complex domains; every particle is a sphere and
      * every domain a box or channel so far, so FCM when it is built, else self. */
     const susp_backend_entry *fcm = registry_find("fcm", kind, &named);

@@ -26,6 +26,10 @@ static const susp_opt_def scene_defs[] = {
     {"scene.effects", SUSP_OPT_LIST, "none", 0, 0, SUSP_EFFECT_CHOICES, 0,
      "comma-separated effects to simulate (nothing else is computed): " SUSP_EFFECT_HELP},
     {"scene.seed", SUSP_OPT_INT, "1", 0, 9.2e18, NULL, 0, "random seed (packing generator)"},
+    /* the accuracy `susp plan` and scene.backend = auto choose by (app/plan.c) */
+    {"scene.tolerance", SUSP_OPT_REAL, "1e-2", 1e-12, 1, NULL, 0,
+     "requested relative error of the particle velocities: scene.backend = auto and `susp plan` "
+     "choose the backend and settings predicted to meet it (docs/cross_validation.md)"},
     {NULL, 0, NULL, 0, 0, NULL, 0, NULL}};
 
 static const susp_opt_def domain_defs[] = {
@@ -539,6 +543,7 @@ int susp_scene_create(susp_ctx *ctx, const susp_options *o, susp_scene **out) {
   snprintf(s->name, sizeof s->name, "%s", susp_options_get_string(o, "scene.name"));
   /* s->backend is resolved from scene.backend by susp_backend_select (the registry) */
   s->seed = (unsigned long long)susp_options_get_int(o, "scene.seed");
+  s->tolerance = susp_options_get_real(o, "scene.tolerance");
   snprintf(s->out_dir, sizeof s->out_dir, "%s", susp_options_get_string(o, "output.dir"));
   s->profile_bins = (int)susp_options_get_int(o, "output.profile_bins");
   s->fields_stride = (int)susp_options_get_int(o, "output.fields");

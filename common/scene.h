@@ -59,6 +59,10 @@ typedef struct susp_scene {
   char name[SUSP_SCENE_NAME_MAX + 1];
   char backend[16];         /* backend name, resolved by susp_backend_select ("self", "fcm") */
   char backend_reason[160]; /* why `auto` chose it */
+  double tolerance;         /* scene.tolerance: requested relative error of the velocities */
+  /* what `auto` predicted for the chosen backend at the case's settings (app/plan.h; 0: not
+   * predicted): relative error of the velocities, seconds per step, memory in bytes */
+  double predicted_error, predicted_seconds, predicted_memory;
   unsigned effects;
   susp_domain domain;
   susp_flow flow;

@@ -1,0 +1,519 @@
+/* Backend choice by accuracy and cost (plan.h). The models and their sources:
+ *   [F]  FCM discretisation error, memory and cost: fcm_resolution_estimate (fcm/fcm_resolution.c,
+ *        docs/validation.md "Resolution guard", docs/accuracy_cost_fcm_*.md).
+ *   [X3] FCM modelling error at a gap: docs/cross_validation.md study 3 (two equal spheres
+ *        squeezed together against the exact functions, the worst mode): plain FCM +0.14 /
+ *        +1.7 / +9.3 / +106 / +1226 % at gaps 2 / 1 / 0.5 / 0.1 / 0.01 a; with lubrication the
+ *        same above the cut-off (fcm.lubrication_cutoff, 0.8: +1.7 % at gap 1, +3 % for
+ *        lambda = 0.5 just above it) and -0.25 / -0.075 / -0.010 % at 0.5 / 0.1 / 0.01 below.
+ *        Used for the smallest gap to another body, an own periodic image or a wall (the wall
+ *        by analogy: no sphere-wall table was measured).
+ *   [G]  GMLS drag error of a sphere against the surface resolution a / h_s,
+ *        docs/accuracy_cost_gmls_stokes.md, "Boundary treatments" and the container_refined
+ *        table (sphere in a spherical container, l = 0.5, a = 3 h at N = 12):
+ *        m = 2: 62.5 / 38.5 / 24.8 % at a / h_s = 3 / 6 / 9; m = 3: 54.7 / 24.6 / 8.9 / 2.6 % at
+ *        3 / 6 / 9 / 12; below a / h_s = 3 the l = 0.25 row (a = 1.5 h): 57.4 %.
+ *   [GC] GMLS cost and memory: measured on this machine (docs/cross_validation.md "susp plan",
+ *        GMLS calibration), direct solver (UMFPACK) and m = 2 / 3.
+ * Each model is piecewise linear in log10(error) against log10(x) between its points, constant
+ * before the first and along the last segment after the last (capped at 1 = 100 %). */
+#include "plan.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#ifdef SUSP_HAVE_FCM
+#include "fcm.h"
+#endif
+
+typedef struct plan_point {
+  double x, err;
+} plan_point;
+
+#define PLAN_NPTS(t) ((int)(sizeof(t) / sizeof((t)[0])))
+
+/* [X3] plain FCM against the exact two-sphere functions, x = gap / a */
+static const plan_point FCM_GAP_PLAIN[] = {
+    {0.01, 12.26}, {0.1, 1.06}, {0.5, 0.093}, {1.0, 0.017}, {2.0, 0.0014}};
+/* [X3] FCM with lubrication below the cut-off */
+static const plan_point FCM_GAP_LUB[] = {{0.01, 1.0e-4}, {0.1, 7.5e-4}, {0.5, 2.5e-3}};
+/* [X3] the worst case just above the cut-off (lambda = 0.5) */
+#define FCM_GAP_LUB_ABOVE 0.03
+/* [G] drag error against a / h_s */
+static const plan_point GMLS_M2[] = {{1.5, 0.574}, {3.0, 0.625}, {6.0, 0.385}, {9.0, 0.248}};
+static const plan_point GMLS_M3[] = {
+    {1.5, 0.574}, {3.0, 0.547}, {6.0, 0.246}, {9.0, 0.089}, {12.0, 0.026}};
+
+/* log-log interpolation (plan.c header); capped at 1 */
+static double plan_model(const plan_point *t, int n, double x) {
+  if (x <= t[0].x) return fmin(1.0, t[0].err);
+  int k = 0;
+  while (k < n - 2 && x > t[k + 1].x)
+    k++;
+  const double f = (log10(x) - log10(t[k].x)) / (log10(t[k + 1].x) - log10(t[k].x));
+  return fmin(1.0, pow(10.0, log10(t[k].err) + f * (log10(t[k + 1].err) - log10(t[k].err))));
+}
+
+/* ---- the scene ---------------------------------------------------------------------------- */
+
+/* Smallest surface gap of the scene (bodies, own periodic images, channel walls) and the
+ * radius of the body that has it. */
+static double plan_min_gap(const susp_scene *s, double *radius) {
+  const susp_particles *p = s->particles;
+  const susp_domain *dom = &s->domain;
+  double g = INFINITY;
+  *radius = p->n ? p->radius[0] : 1.0;
+  for (int i = 0; i < p->n; i++) {
+    const double a = p->radius[i];
+    for (int j = i + 1; j < p->n; j++) {
+      double d[3] = {p->pos[3 * j] - p->pos[3 * i], p->pos[3 * j + 1] - p->pos[3 * i + 1],
+                     p->pos[3 * j + 2] - p->pos[3 * i + 2]};
+      susp_domain_min_image(dom, d);
+      const double gij = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - a - p->radius[j];
+      if (gij < g) {
+        g = gij;
+        *radius = fmin(a, p->radius[j]);
+      }
+    }
+    for (int k = 0; k < 3; k++)
+      if (dom->periodic[k] && dom->length[k] - 2 * a < g) {
+        g = dom->length[k] - 2 * a;
+        *radius = a;
+      }
+    if (dom->kind == SUSP_DOMAIN_CHANNEL) {
+      const double y = p->pos[3 * i + 1];
+      const double gw = fmin(y - a, dom->length[1] - y - a);
+      if (gw < g) {
+        g = gw;
+        *radius = a;
+      }
+    }
+  }
+  return g;
+}
+
+/* MemAvailable of this node (bytes; 0 unknown). */
+static double plan_mem_available(void) {
+  FILE *f = fopen("/proc/meminfo", "r");
+  char line[256];
+  double kb = 0.0;
+  while (f && fgets(line, sizeof line, f))
+    if (sscanf(line, "MemAvailable: %lf kB", &kb) == 1) break;
+  if (f) fclose(f);
+  return kb * 1024.0;
+}
+
+/* The GMLS keys that make a problem only GMLS can pose: bodies that are not spheres, or a
+ * curved container. Writes what it is into why. */
+static int plan_needs_gmls(const susp_options *o, char *why, size_t len) {
+  why[0] = '\0';
+  if (!susp_options_module(o, "gmls.body_shape")) return 0; /* GMLS not built */
+  if (!susp_options_choice_is(o, "gmls.body_shape", "sphere")) {
+    snprintf(why, len, "%s bodies (gmls.body_shape)",
+             susp_options_get_choice_word(o, "gmls.body_shape"));
+    return 1;
+  }
+  if (!susp_options_choice_is(o, "gmls.container", "none")) {
+    snprintf(why, len, "a %s container (gmls.container)",
+             susp_options_get_choice_word(o, "gmls.container"));
+    return 1;
+  }
+  return 0;
+}
+
+/* ---- GMLS --------------------------------------------------------------------------------- */
+
+/* [GC] seconds per solve and bytes, direct solver, from the measured points and order: a power
+ * law c (n / 1000)^e fitted to two measured sizes per order (docs/cross_validation.md). */
+typedef struct plan_gmls_cost {
+  double t1000, t_exp; /* seconds per solve at 1000 points, exponent */
+  double m1000, m_exp; /* bytes at 1000 points, exponent */
+} plan_gmls_cost;
+static const plan_gmls_cost GMLS_COST_M2 = {1.0, 1.6, 3.0e8, 1.3};
+static const plan_gmls_cost GMLS_COST_M3 = {2.5, 1.6, 6.0e8, 1.3};
+
+/* Points of the refinement shell around a sphere of radius a: the spacing grows linearly from
+ * hs at the surface to h at distance w; the lattice's own points there are already counted. */
+static double plan_shell_points(double a, double h, double hs, double w) {
+  if (!(hs < h) || w <= 0) return 0.0;
+  const int nq = 32;
+  double sum = 0.0;
+  for (int q = 0; q < nq; q++) {
+    const double r = (q + 0.5) * w / nq, hr = hs + (h - hs) * r / w;
+    sum += 4.0 * M_PI * (a + r) * (a + r) * (1.0 / (hr * hr * hr) - 1.0 / (h * h * h)) * w / nq;
+  }
+  return sum;
+}
+
+/* The estimate at lattice spacing h, surface spacing hs and order m (everything else from the
+ * options): points, memory, cost and predicted error. */
+static void plan_gmls_at(const susp_scene *s, const susp_options *o, double h, double hs, int m,
+                         susp_plan_gmls_estimate *e) {
+  const susp_domain *dom = &s->domain;
+  const susp_particles *p = s->particles;
+  const double *L = dom->length;
+  e->h = h;
+  e->h_surface = hs;
+  e->order = m;
+  double fluid = L[0] * L[1] * L[2], walls = 0.0; /* volume, wall area */
+  int hasimoto = 0;
+  const char *container = susp_options_get_choice_word(o, "gmls.container");
+  double R = susp_options_get_real(o, "gmls.container_radius");
+  if (strcmp(container, "sphere") == 0) {
+    if (R == 0.0) R = 0.5 * fmin(L[0], fmin(L[1], L[2]));
+    fluid = 4.0 / 3.0 * M_PI * R * R * R;
+    walls = 4.0 * M_PI * R * R;
+  } else if (strcmp(container, "pipe") == 0) {
+    const int ax = susp_options_get_choice(o, "gmls.pipe_axis");
+    if (R == 0.0) R = 0.5 * fmin(L[(ax + 1) % 3], L[(ax + 2) % 3]);
+    fluid = M_PI * R * R * L[ax];
+    walls = 2.0 * M_PI * R * L[ax];
+  } else {
+    static const char *const faces[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+    const int all = susp_options_list_has(o, "gmls.walls", "all");
+    const int from_dom = susp_options_list_has(o, "gmls.walls", "domain");
+    int nwalls = 0;
+    for (int f = 0; f < 6; f++)
+      if (all || susp_options_list_has(o, "gmls.walls", faces[f]) ||
+          (from_dom && !dom->periodic[f / 2])) {
+        walls += L[(f / 2 + 1) % 3] * L[(f / 2 + 2) % 3];
+        nwalls++;
+      }
+    hasimoto = nwalls == 0;
+  }
+  double surface = 0.0, shell = 0.0, body_volume = 0.0;
+  const double width = susp_options_get_real(o, "gmls.refine_width") > 0
+                           ? susp_options_get_real(o, "gmls.refine_width")
+                           : 4.0 * h;
+  for (int i = 0; i < p->n; i++) {
+    const double a = p->radius[i];
+    body_volume += 4.0 / 3.0 * M_PI * a * a * a;
+    surface += 4.0 * M_PI * a * a / (hs * hs);
+    shell += plan_shell_points(a, h, hs, width);
+  }
+  e->points = fmax(fluid - body_volume, 0.0) / (h * h * h) + walls / (h * h) + surface + shell;
+  e->unknowns = 4.0 * e->points + 6.0 * p->n + 1.0 + 3.0 * hasimoto;
+  const plan_gmls_cost *c = m >= 3 ? &GMLS_COST_M3 : &GMLS_COST_M2;
+  const double x = e->points / 1000.0;
+  e->memory = c->m1000 * pow(x, c->m_exp);
+  const int two = strcmp(container, "pipe") == 0 &&
+                  susp_options_choice_is(o, "gmls.pipe_flux", "zero"); /* two systems */
+  e->seconds_per_step = (two ? 2.0 : 1.0) * c->t1000 * pow(x, c->t_exp);
+  double radius = 1.0;
+  e->min_gap = plan_min_gap(s, &radius);
+  const double amin = susp_particles_min_radius(p, 1.0);
+  e->predicted = m >= 3 ? plan_model(GMLS_M3, PLAN_NPTS(GMLS_M3), amin / hs)
+                        : plan_model(GMLS_M2, PLAN_NPTS(GMLS_M2), amin / hs);
+  if (p->n > 0 && e->min_gap < hs) e->predicted = 1.0; /* a gap below the spacing: unresolved */
+  e->available = plan_mem_available();
+}
+
+/* The case's settings: spacing, surface spacing and order. */
+static void plan_gmls_case(const susp_scene *s, const susp_options *o, double *h, double *hs,
+                           int *m) {
+  const double sp = susp_options_get_real(o, "gmls.spacing");
+  *h = sp > 0 ? sp : s->domain.length[1] / (double)susp_options_get_int(o, "gmls.points_per_side");
+  const double rs = susp_options_get_real(o, "gmls.refine_spacing");
+  *hs = rs > 0 && rs < *h ? rs : *h;
+  *m = (int)susp_options_get_int(o, "gmls.order");
+}
+
+int susp_plan_gmls_estimate_compute(susp_ctx *ctx, const susp_scene *scene,
+                                    const susp_options *opts, susp_plan_gmls_estimate *est) {
+  memset(est, 0, sizeof *est);
+  SUSP_CHECK(ctx, susp_options_module(opts, "gmls.spacing"), SUSP_ERR_INPUT,
+             "the GMLS backend is not built in this susp");
+  double h = 0, hs = 0;
+  int m = 2;
+  plan_gmls_case(scene, opts, &h, &hs, &m);
+  plan_gmls_at(scene, opts, h, hs, m, est);
+  return SUSP_OK;
+}
+
+/* ---- the backends --------------------------------------------------------------------------- */
+
+/* Whether the backend named `name` can run the scene: built, serving the domain, its effects
+ * and its own checks (the registry front end's input errors, taken as the reason). */
+static int plan_runnable(susp_ctx *ctx, const susp_scene *s, const susp_options *o,
+                         const char *name, char *why, size_t len) {
+  const susp_backend_entry *rows = NULL;
+  const int nrows = susp_backend_registry(&rows);
+  const susp_backend_entry *row = NULL;
+  int named = 0;
+  for (int r = 0; r < nrows && !row; r++)
+    if (strcmp(rows[r].name, name) == 0) {
+      named = 1;
+      if (rows[r].domains & SUSP_DOMAIN_BIT(s->domain.kind)) row = &rows[r];
+    }
+  if (!named || !row) {
+    snprintf(why, len, "the %s backend does not serve this domain", name);
+    return 0;
+  }
+  if (!row->ops) {
+    snprintf(why, len, "not built (%s)", row->enable_hint);
+    return 0;
+  }
+  const int rc = susp_backend_check(ctx, row->ops(), s, o);
+  if (rc) {
+    snprintf(why, len, "%s", susp_error_message(ctx));
+    susp_error_clear(ctx);
+    return 0;
+  }
+  return 1;
+}
+
+#ifdef SUSP_HAVE_FCM
+/* [X3] FCM's modelling error at the smallest gap g (over radius). */
+static double plan_fcm_gap_error(double g, int lubrication, double cutoff) {
+  if (!isfinite(g)) return 0.0;
+  if (lubrication && g < cutoff) return plan_model(FCM_GAP_LUB, PLAN_NPTS(FCM_GAP_LUB), g);
+  const double plain = plan_model(FCM_GAP_PLAIN, PLAN_NPTS(FCM_GAP_PLAIN), g);
+  return lubrication && g < 1.0 ? fmax(plain, FCM_GAP_LUB_ABOVE) : plain;
+}
+
+static int plan_fcm(susp_ctx *ctx, const susp_scene *s, const susp_options *o, double g,
+                    susp_plan_backend *b, double tol) {
+  fcm_params p;
+  SUSP_CALL(ctx, fcm_params_from_options(ctx, o, &p));
+  const int lub = (s->effects & SUSP_EFFECT_LUBRICATION) != 0;
+  const double model = plan_fcm_gap_error(g, lub, p.lub_cutoff);
+  const long cheb = susp_options_get_int(o, "fcm.chebyshev_points");
+  fcm_resolution r;
+  SUSP_CALL(ctx, fcm_resolution_estimate(ctx, &p, s, (int)cheb, &r));
+  b->case_error = fmin(1.0, r.predicted + model);
+  b->case_seconds = r.seconds_per_step;
+  b->case_memory = r.memory;
+  const double avail = plan_mem_available();
+  /* candidates: points per radius (the grid rule of fcm_resolution), the case's tolerances */
+  static const double ladder[] = {1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0};
+  int best = -1, accurate = -1;
+  double best_s = INFINITY, best_e = INFINITY;
+  fcm_resolution rb;
+  memset(&rb, 0, sizeof rb);
+  for (int k = 0; k < PLAN_NPTS(ladder); k++) {
+    fcm_params q = p;
+    q.grid_spacing = 0.0;
+    q.points_per_radius = ladder[k];
+    fcm_resolution rk;
+    SUSP_CALL(ctx, fcm_resolution_estimate(ctx, &q, s, 0, &rk));
+    const double e = fmin(1.0, rk.predicted + model);
+    if (avail > 0 && rk.memory > avail) continue;
+    if (e <= tol && rk.seconds_per_step < best_s) {
+      best = k;
+      best_s = rk.seconds_per_step;
+      rb = rk;
+    }
+    if (e < best_e - 1e-15) {
+      best_e = e;
+      accurate = k;
+      if (best < 0) rb = rk;
+    }
+  }
+  b->meets = best >= 0;
+  const int k = best >= 0 ? best : accurate;
+  if (k < 0) {
+    snprintf(b->settings, sizeof b->settings, "(no grid fits in memory)");
+    b->error = b->seconds = b->memory = INFINITY;
+    return SUSP_OK;
+  }
+  if (best < 0) { /* the most accurate: recompute its figures */
+    fcm_params q = p;
+    q.grid_spacing = 0.0;
+    q.points_per_radius = ladder[k];
+    SUSP_CALL(ctx, fcm_resolution_estimate(ctx, &q, s, 0, &rb));
+  }
+  b->error = fmin(1.0, rb.predicted + model);
+  b->seconds = rb.seconds_per_step;
+  b->memory = rb.memory;
+  snprintf(b->settings, sizeof b->settings, "fcm.points_per_radius=%g (grid %ld x %ld x %ld)%s",
+           ladder[k], rb.n[0], rb.n[1], rb.n[2],
+           lub || model <= tol ? "" : "; add lubrication to scene.effects");
+  snprintf(b->detail, sizeof b->detail,
+           "discretisation %.2g (grid %.2g, envelope %.2g, stresslet CG %.2g) + model %.2g at "
+           "the smallest gap %.3g a (%s)",
+           rb.predicted, rb.err_grid[0], rb.err_env[0], rb.err_str[0], model, g,
+           lub ? "with lubrication" : "no lubrication");
+  return SUSP_OK;
+}
+#endif
+
+static void plan_gmls(const susp_scene *s, const susp_options *o, susp_plan_backend *b,
+                      double tol) {
+  double h = 0, hs = 0;
+  int m = 2;
+  plan_gmls_case(s, o, &h, &hs, &m);
+  susp_plan_gmls_estimate e;
+  plan_gmls_at(s, o, h, hs, m, &e);
+  b->case_error = e.predicted;
+  b->case_seconds = e.seconds_per_step;
+  b->case_memory = e.memory;
+  /* candidates: N points across H_y (the lattice) x surface refinement h / r, order 3 (the
+   * converging treatment, [G]) */
+  static const int sides[] = {8, 12, 16, 24, 32, 48, 64};
+  static const int refine[] = {1, 2, 3, 4};
+  double best_s = INFINITY, best_e = INFINITY;
+  susp_plan_gmls_estimate best, accurate;
+  int nbest = 0, nacc = 0, rb = 1, ra = 1, sb = 0, sa = 0;
+  memset(&best, 0, sizeof best);
+  memset(&accurate, 0, sizeof accurate);
+  for (int i = 0; i < PLAN_NPTS(sides); i++)
+    for (int j = 0; j < PLAN_NPTS(refine); j++) {
+      const double hi = s->domain.length[1] / sides[i];
+      susp_plan_gmls_estimate c;
+      plan_gmls_at(s, o, hi, hi / refine[j], 3, &c);
+      if (c.available > 0 && c.memory > c.available) continue;
+      if (c.predicted <= tol && c.seconds_per_step < best_s) {
+        best = c;
+        best_s = c.seconds_per_step;
+        nbest = 1;
+        sb = sides[i];
+        rb = refine[j];
+      }
+      if (c.predicted < best_e - 1e-15 ||
+          (fabs(c.predicted - best_e) <= 1e-15 && c.seconds_per_step < accurate.seconds_per_step)) {
+        accurate = c;
+        best_e = c.predicted;
+        nacc = 1;
+        sa = sides[i];
+        ra = refine[j];
+      }
+    }
+  b->meets = nbest;
+  const susp_plan_gmls_estimate *c = nbest ? &best : &accurate;
+  const int side = nbest ? sb : sa, r = nbest ? rb : ra;
+  if (!nbest && !nacc) {
+    snprintf(b->settings, sizeof b->settings, "(no cloud fits in memory)");
+    b->error = b->seconds = b->memory = INFINITY;
+    return;
+  }
+  b->error = c->predicted;
+  b->seconds = c->seconds_per_step;
+  b->memory = c->memory;
+  if (r > 1)
+    snprintf(b->settings, sizeof b->settings,
+             "gmls.order=3 gmls.points_per_side=%d gmls.refine_spacing=%.4g (about %.3g points)",
+             side, c->h / r, c->points);
+  else
+    snprintf(b->settings, sizeof b->settings,
+             "gmls.order=3 gmls.points_per_side=%d (about %.3g points)", side, c->points);
+  snprintf(b->detail, sizeof b->detail,
+           "drag error of a sphere at a / h_surface = %.3g (m = 3)%s; at the case's settings "
+           "%.3g points, a / h_surface = %.3g (m = %d)",
+           susp_particles_min_radius(s->particles, 1.0) / c->h_surface,
+           c->min_gap < c->h_surface ? ", the smallest gap is below the spacing" : "", e.points,
+           susp_particles_min_radius(s->particles, 1.0) / hs, m);
+}
+
+int susp_plan_make(susp_ctx *ctx, const susp_scene *s, const susp_options *o, susp_plan *plan) {
+  memset(plan, 0, sizeof *plan);
+  plan->choice = -1;
+  plan->tolerance = s->tolerance > 0 ? s->tolerance : 1e-2;
+  plan->n = s->particles->n;
+  plan->phi = susp_particles_volume(s->particles) / susp_domain_volume(&s->domain);
+  double radius = 1.0;
+  const double g = plan_min_gap(s, &radius);
+  plan->min_gap_over_radius = g / radius;
+  char needs[128];
+  plan->needs_gmls = plan_needs_gmls(o, needs, sizeof needs);
+  static const char *const names[SUSP_PLAN_MAX_BACKENDS] = {"fcm", "gmls"};
+  plan->nbackends = SUSP_PLAN_MAX_BACKENDS;
+  for (int k = 0; k < SUSP_PLAN_MAX_BACKENDS; k++) {
+    susp_plan_backend *b = &plan->b[k];
+    snprintf(b->name, sizeof b->name, "%s", names[k]);
+    b->runnable = plan_runnable(ctx, s, o, names[k], b->why_not, sizeof b->why_not);
+    if (k == 0 && b->runnable && plan->needs_gmls) {
+      b->runnable = 0;
+      snprintf(b->why_not, sizeof b->why_not,
+               "FCM models spheres in a box or channel only: "
+               "the case has %s",
+               needs);
+    }
+    if (!b->runnable) continue;
+#ifdef SUSP_HAVE_FCM
+    if (k == 0) SUSP_CALL(ctx, plan_fcm(ctx, s, o, plan->min_gap_over_radius, b, plan->tolerance));
+#endif
+    if (k == 1) plan_gmls(s, o, b, plan->tolerance);
+  }
+  /* the choice: the only runnable one; else the cheapest meeting the tolerance; else the most
+   * accurate */
+  const susp_plan_backend *F = &plan->b[0], *G = &plan->b[1];
+  const char *where = s->domain.kind == SUSP_DOMAIN_CHANNEL ? "channel" : "periodic box";
+  if (plan->needs_gmls && G->runnable) {
+    plan->choice = 1;
+    snprintf(plan->reason, sizeof plan->reason, "auto: %.60s, so GMLS (predicted error %.2g)",
+             needs, G->case_error);
+  } else if (F->runnable && G->runnable) {
+    int pick;
+    if (F->meets != G->meets)
+      pick = F->meets ? 0 : 1;
+    else if (F->meets)
+      pick = F->seconds <= G->seconds ? 0 : 1;
+    else
+      pick = F->error <= G->error ? 0 : 1;
+    plan->choice = pick;
+    const susp_plan_backend *c = &plan->b[pick], *other = &plan->b[1 - pick];
+    snprintf(plan->reason, sizeof plan->reason,
+             "auto: spheres in a %s, tolerance %.2g: %s %s (%.2g, %.2g s/step) vs %s %.2g", where,
+             plan->tolerance, c->name, c->meets ? "meets it" : "is closest", c->error, c->seconds,
+             other->name, other->error);
+  } else if (F->runnable || G->runnable) {
+    plan->choice = F->runnable ? 0 : 1;
+    snprintf(plan->reason, sizeof plan->reason, "auto: only %s can run this scene (%.2g)",
+             plan->b[plan->choice].name, plan->b[plan->choice].case_error);
+  } else {
+    snprintf(plan->reason, sizeof plan->reason,
+             "auto: neither FCM nor GMLS can run this scene, so the free-draining self backend");
+  }
+  return SUSP_OK;
+}
+
+void susp_plan_print(const susp_plan *p, FILE *f) {
+  fprintf(f,
+          "plan       tolerance %.3g (scene.tolerance) on the relative error of the particle "
+          "velocities\n",
+          p->tolerance);
+  fprintf(f, "scene      %d particles, volume fraction %.4f, smallest gap %.3g a%s\n", p->n, p->phi,
+          p->min_gap_over_radius, p->needs_gmls ? "; needs GMLS (shape or container)" : "");
+  for (int k = 0; k < p->nbackends; k++) {
+    const susp_plan_backend *b = &p->b[k];
+    if (!b->runnable) {
+      fprintf(f, "%-10s cannot run the case: %s\n", b->name, b->why_not);
+      continue;
+    }
+    fprintf(f, "%-10s case settings: predicted error %.2g, %.3g MiB, %.3g s per step\n", b->name,
+            b->case_error, b->case_memory / 1048576.0, b->case_seconds);
+    fprintf(f, "%-10s %s: %s\n", "",
+            b->meets ? "cheapest meeting the tolerance"
+                     : "does NOT meet the tolerance; most accurate",
+            b->settings);
+    fprintf(f, "%-10s   predicted error %.2g, %.3g MiB, %.3g s per step\n", "", b->error,
+            b->memory / 1048576.0, b->seconds);
+    fprintf(f, "%-10s   %s\n", "", b->detail);
+  }
+  fprintf(f, "choice     %s -- %s\n", p->choice >= 0 ? p->b[p->choice].name : "self", p->reason);
+  fprintf(f, "note       seconds per step are for one core of the reference machine "
+             "(scripts/bench_plan measures them); errors from the measured tables in "
+             "docs/cross_validation.md \"susp plan\"\n");
+}
+
+int susp_plan_auto(susp_ctx *ctx, const susp_options *o, susp_scene *scene) {
+  if (!susp_options_choice_is(o, "scene.backend", "auto")) return SUSP_OK;
+  susp_plan plan;
+  SUSP_CALL(ctx, susp_plan_make(ctx, scene, o, &plan));
+  if (plan.choice < 0) return SUSP_OK; /* the registry's own rule: self */
+  const susp_plan_backend *b = &plan.b[plan.choice];
+  snprintf(scene->backend, sizeof scene->backend, "%s", b->name);
+  snprintf(scene->backend_reason, sizeof scene->backend_reason, "%s", plan.reason);
+  scene->predicted_error = b->case_error;
+  scene->predicted_seconds = b->case_seconds;
+  scene->predicted_memory = b->case_memory;
+  susp_log_info(ctx, "%s", plan.reason);
+  if (b->case_error > plan.tolerance)
+    susp_log_warn(ctx,
+                  "the %s backend's predicted error at the case's settings, %.2g, is above "
+                  "scene.tolerance = %.2g: `susp plan` gives settings that meet it (%s)",
+                  b->name, b->case_error, plan.tolerance, b->meets ? b->settings : "none does");
+  return SUSP_OK;
+}
