@@ -16,7 +16,9 @@
  *   [GC] GMLS cost and memory: measured on this machine (docs/cross_validation.md "susp plan",
  *        GMLS calibration), direct solver (UMFPACK) and m = 2 / 3.
  * Each model is piecewise linear in log10(error) against log10(x) between its points, constant
- * before the first and along the last segment after the last (capped at 1 = 100 %). */
+ * before the first, and after the last along the last segment (FCM's gap tables: the error
+ * falls off with the gap) or constant (GMLS: the last measured value is taken as a floor, since
+ * the observed orders 1.2 .. 4.3 are pre-asymptotic); capped at 1 = 100 %. */
 #include "plan.h"
 
 #include <math.h>
@@ -46,9 +48,11 @@ static const plan_point GMLS_M2[] = {{1.5, 0.574}, {3.0, 0.625}, {6.0, 0.385}, {
 static const plan_point GMLS_M3[] = {
     {1.5, 0.574}, {3.0, 0.547}, {6.0, 0.246}, {9.0, 0.089}, {12.0, 0.026}};
 
-/* log-log interpolation (plan.c header); capped at 1 */
-static double plan_model(const plan_point *t, int n, double x) {
+/* log-log interpolation (plan.c header); capped at 1. hold_last: constant past the last point
+ * (a measured floor, not an order to extrapolate: the GMLS tables' orders are pre-asymptotic). */
+static double plan_model(const plan_point *t, int n, double x, int hold_last) {
   if (x <= t[0].x) return fmin(1.0, t[0].err);
+  if (hold_last && x >= t[n - 1].x) return fmin(1.0, t[n - 1].err);
   int k = 0;
   while (k < n - 2 && x > t[k + 1].x)
     k++;
@@ -125,14 +129,20 @@ static int plan_needs_gmls(const susp_options *o, char *why, size_t len) {
 
 /* ---- GMLS --------------------------------------------------------------------------------- */
 
-/* [GC] seconds per solve and bytes, direct solver, from the measured points and order: a power
- * law c (n / 1000)^e fitted to two measured sizes per order (docs/cross_validation.md). */
+/* [GC] seconds per solve and bytes, direct solver, from the measured points and order: power
+ * laws c (n / 1000)^e (docs/cross_validation.md, "GMLS calibration"). */
 typedef struct plan_gmls_cost {
   double t1000, t_exp; /* seconds per solve at 1000 points, exponent */
   double m1000, m_exp; /* bytes at 1000 points, exponent */
 } plan_gmls_cost;
-static const plan_gmls_cost GMLS_COST_M2 = {1.0, 1.6, 3.0e8, 1.3};
-static const plan_gmls_cost GMLS_COST_M3 = {2.5, 1.6, 6.0e8, 1.3};
+/* m = 2: `susp mobility cases/gmls_sphere_shear.ini` (walled box, one sphere, direct solver) at
+ * N = 12 / 16: 2538 / 5455 points, 6.75 / 14.1 s, peak RSS 344 / 792 MB (this machine, load 7,
+ * 2026-12-17), with the N = 24 / 32 rows of docs/accuracy_cost_gmls_stokes.md (16609 points,
+ * 101 s; about 37000 points, 681 s, 9.4 GB); least-squares fits in log-log: within 1.4x of
+ * every point. m = 3: the same case at N = 12 / 16: 11.3 / 26.5 s, 528 / 1275 MB (1.7-1.9x
+ * the time and 1.55x the memory of m = 2, exponents taken from m = 2). */
+static const plan_gmls_cost GMLS_COST_M2 = {1.0, 1.73, 1.03e8, 1.245};
+static const plan_gmls_cost GMLS_COST_M3 = {1.8, 1.73, 1.6e8, 1.245};
 
 /* Points of the refinement shell around a sphere of radius a: the spacing grows linearly from
  * hs at the surface to h at distance w; the lattice's own points there are already counted. */
@@ -204,8 +214,8 @@ static void plan_gmls_at(const susp_scene *s, const susp_options *o, double h, d
   double radius = 1.0;
   e->min_gap = plan_min_gap(s, &radius);
   const double amin = susp_particles_min_radius(p, 1.0);
-  e->predicted = m >= 3 ? plan_model(GMLS_M3, PLAN_NPTS(GMLS_M3), amin / hs)
-                        : plan_model(GMLS_M2, PLAN_NPTS(GMLS_M2), amin / hs);
+  e->predicted = m >= 3 ? plan_model(GMLS_M3, PLAN_NPTS(GMLS_M3), amin / hs, 1)
+                        : plan_model(GMLS_M2, PLAN_NPTS(GMLS_M2), amin / hs, 1);
   if (p->n > 0 && e->min_gap < hs) e->predicted = 1.0; /* a gap below the spacing: unresolved */
   e->available = plan_mem_available();
 }
@@ -268,8 +278,8 @@ static int plan_runnable(susp_ctx *ctx, const susp_scene *s, const susp_options 
 /* [X3] FCM's modelling error at the smallest gap g (over radius). */
 static double plan_fcm_gap_error(double g, int lubrication, double cutoff) {
   if (!isfinite(g)) return 0.0;
-  if (lubrication && g < cutoff) return plan_model(FCM_GAP_LUB, PLAN_NPTS(FCM_GAP_LUB), g);
-  const double plain = plan_model(FCM_GAP_PLAIN, PLAN_NPTS(FCM_GAP_PLAIN), g);
+  if (lubrication && g < cutoff) return plan_model(FCM_GAP_LUB, PLAN_NPTS(FCM_GAP_LUB), g, 0);
+  const double plain = plan_model(FCM_GAP_PLAIN, PLAN_NPTS(FCM_GAP_PLAIN), g, 0);
   return lubrication && g < 1.0 ? fmax(plain, FCM_GAP_LUB_ABOVE) : plain;
 }
 
@@ -331,10 +341,10 @@ static int plan_fcm(susp_ctx *ctx, const susp_scene *s, const susp_options *o, d
            ladder[k], rb.n[0], rb.n[1], rb.n[2],
            lub || model <= tol ? "" : "; add lubrication to scene.effects");
   snprintf(b->detail, sizeof b->detail,
-           "discretisation %.2g (grid %.2g, envelope %.2g, stresslet CG %.2g) + model %.2g at "
-           "the smallest gap %.3g a (%s)",
-           rb.predicted, rb.err_grid[0], rb.err_env[0], rb.err_str[0], model, g,
-           lub ? "with lubrication" : "no lubrication");
+           "discretisation %.2g (V %.2g: grid %.2g, envelope %.2g, stresslet CG %.2g; Omega "
+           "%.2g) + model %.2g at the smallest gap %.3g a (%s)",
+           rb.predicted, rb.err[0], rb.err_grid[0], rb.err_env[0], rb.err_str[0], rb.err[1], model,
+           g, lub ? "with lubrication" : "no lubrication");
   return SUSP_OK;
 }
 #endif

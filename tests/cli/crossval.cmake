@@ -44,3 +44,32 @@ add_test(NAME cli.crossval_ranks
          COMMAND /usr/bin/python3 ${_cs}/test_crossval_ranks.py ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:susp>
                  ${_cc}/crossval_three.ini ${_co}/ranks)
 set_tests_properties(cli.crossval_ranks PROPERTIES LABELS "mpi" PROCESSORS 2 ENVIRONMENT "${SUSP_TEST_ENV}")
+# susp verify (issue 14): a frame of a small FCM run against its refined reference; the error
+# shrinks when the production grid is refined; stored vs re-solved; files and summary.json
+susp_crossval_script(crossval_verify validation test_crossval_verify.py
+                     ${_cc}/crossval_verify8.ini ${_co}/verify)
+# bad frame, missing or foreign file, no --frame, the GMLS memory refusal: exit 2 before work
+susp_crossval_script(crossval_verify_refusals validation test_crossval_verify_refusals.py
+                     ${_cc}/crossval_verify8.ini ${_co}/verify_refusals)
+susp_cli_test(NAME crossval_verify_missing EXIT 2 PATTERN "cannot read run file 'no/such/run.h5'"
+              ARGS verify no/such/run.h5 --frame 0)
+susp_cli_test(NAME crossval_verify_help EXIT 0 PATTERN "usage: susp verify RUN.h5 --frame K"
+              ARGS help verify)
+susp_cli_test(NAME crossval_verify_help_flag EXIT 0 PATTERN "--refine-factor F"
+              ARGS verify --help)
+# susp plan and scene.backend = auto by the predicted accuracy and cost; scene.tolerance checked
+if(TARGET susp_gmls)
+  set(_plan_gmls "")
+else()
+  set(_plan_gmls nogmls)
+endif()
+susp_crossval_script(crossval_plan validation test_crossval_plan.py
+                     ${CMAKE_SOURCE_DIR}/cases/default.ini ${_cc}/crossval_dense_box.ini
+                     ${CMAKE_SOURCE_DIR}/cases/gmls_spheroid_shear.ini
+                     ${CMAKE_SOURCE_DIR}/cases/gmls_pipe_sphere.ini ${_co}/plan ${_plan_gmls})
+susp_cli_test(NAME crossval_tolerance_range EXIT 2
+              PATTERN "crossval_bad_tolerance.ini:4: .*scene.tolerance"
+              ARGS plan ${_cc}/crossval_bad_tolerance.ini)
+susp_cli_test(NAME crossval_tolerance_set EXIT 2 PATTERN "scene.tolerance"
+              ARGS check ${_cc}/single_sphere.ini --set scene.tolerance=0)
+susp_cli_test(NAME crossval_plan_help EXIT 0 PATTERN "usage: susp plan CASE" ARGS plan --help)
