@@ -73,3 +73,9 @@ susp_cli_test(NAME crossval_tolerance_range EXIT 2
 susp_cli_test(NAME crossval_tolerance_set EXIT 2 PATTERN "scene.tolerance"
               ARGS check ${_cc}/single_sphere.ini --set scene.tolerance=0)
 susp_cli_test(NAME crossval_plan_help EXIT 0 PATTERN "usage: susp plan CASE" ARGS plan --help)
+# susp verify on 1 and 2 ranks: the same verify_frame1.json (round-off)
+add_test(NAME cli.crossval_verify_ranks
+         COMMAND /usr/bin/python3 ${_cs}/test_crossval_verify_ranks.py ${MPIEXEC_EXECUTABLE}
+                 $<TARGET_FILE:susp> ${_cc}/crossval_verify8.ini ${_co}/verify_ranks)
+set_tests_properties(cli.crossval_verify_ranks PROPERTIES LABELS "mpi" PROCESSORS 2
+                     ENVIRONMENT "${SUSP_TEST_ENV}")
