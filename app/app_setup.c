@@ -50,6 +50,20 @@ int susp_app_parse_args(susp_ctx *ctx, int argc, char **argv, int allow_restart,
   return SUSP_OK;
 }
 
+void susp_app_activate_backend(susp_app_args *a, const char *name) {
+  const susp_backend_entry *rows = NULL;
+  const int nrows = susp_backend_registry(&rows);
+  for (int r = 0; r < nrows; r++) {
+    const susp_opt_table *t = rows[r].options ? rows[r].options() : NULL;
+    if (!t || (name && strcmp(rows[r].name, name) != 0)) continue;
+    int dup = 0;
+    for (int k = 0; k < a->nactive_extra; k++)
+      dup |= strcmp(a->active_extra[k], t->module) == 0;
+    if (!dup && a->nactive_extra < SUSP_APP_ACTIVE_EXTRA_MAX)
+      a->active_extra[a->nactive_extra++] = t->module;
+  }
+}
+
 int susp_app_options_create(susp_ctx *ctx, susp_options **opts) {
   const susp_opt_table *tables[32];
   const int n = susp_backend_all_option_tables(tables, 32);

@@ -231,18 +231,8 @@ static int cmp_make_runs(susp_ctx *ctx, cmp_state *st) {
 /* Every compared backend's option module is active in every run (their keys are read by
  * some run), so none of them is reported as unused. */
 static void cmp_active_modules(cmp_args *a) {
-  const susp_backend_entry *rows = NULL;
-  const int nrows = susp_backend_registry(&rows);
   for (int i = 0; i < a->nitems; i++)
-    for (int r = 0; r < nrows; r++) {
-      const susp_opt_table *t = rows[r].options ? rows[r].options() : NULL;
-      if (strcmp(rows[r].name, a->items[i]) != 0 || !t) continue;
-      int dup = 0;
-      for (int k = 0; k < a->app.nactive_extra; k++)
-        dup |= strcmp(a->app.active_extra[k], t->module) == 0;
-      if (!dup && a->app.nactive_extra < SUSP_APP_ACTIVE_EXTRA_MAX)
-        a->app.active_extra[a->app.nactive_extra++] = t->module;
-    }
+    susp_app_activate_backend(&a->app, a->items[i]);
 }
 
 static int cmp_write(susp_ctx *ctx, const cmp_state *st, const char *path) {

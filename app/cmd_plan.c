@@ -66,16 +66,7 @@ int susp_cmd_plan(susp_ctx *ctx, int argc, char **argv) {
     }
   susp_app_args args;
   if (susp_app_parse_args(ctx, argc, argv, 0, &args)) return susp_app_fail(ctx);
-  /* every backend's keys are read: the plan weighs them all */
-  const susp_backend_entry *rows = NULL;
-  const int nrows = susp_backend_registry(&rows);
-  for (int r = 0; r < nrows && args.nactive_extra < SUSP_APP_ACTIVE_EXTRA_MAX; r++) {
-    const susp_opt_table *t = rows[r].options ? rows[r].options() : NULL;
-    int dup = !t;
-    for (int k = 0; k < args.nactive_extra && !dup; k++)
-      dup = strcmp(args.active_extra[k], t->module) == 0;
-    if (!dup) args.active_extra[args.nactive_extra++] = t->module;
-  }
+  susp_app_activate_backend(&args, NULL); /* every backend's keys are read: the plan weighs all */
   susp_options *opts = NULL;
   susp_scene *scene = NULL;
   if (susp_app_load_scene(ctx, &args, &opts, &scene)) return susp_app_fail(ctx);

@@ -319,6 +319,7 @@ static int verify_load_production(susp_ctx *ctx, verify_state *st) {
   st->case_args.case_text = fr->case_text;
   st->case_args.nsets = 0; /* --set belongs to the reference run */
   st->case_args.strict = 0;
+  susp_app_activate_backend(&st->case_args, NULL); /* a run's case may hold any backend's keys */
   char run_dir[VERIFY_PATH_LEN];
   verify_dir_of(st->args.run_path, run_dir, sizeof run_dir);
   verify_summary_backend(run_dir, st->prod_backend, sizeof st->prod_backend);
@@ -407,16 +408,7 @@ static int verify_solve(susp_ctx *ctx, verify_state *st) {
   for (int k = 0; k < st->args.app.nsets && ref_args.nsets < 63; k++)
     ref_args.sets[ref_args.nsets++] = st->args.app.sets[k];
   /* every backend's keys may appear in the run's case (compare, or a case that names several) */
-  const susp_backend_entry *rows = NULL;
-  const int nrows = susp_backend_registry(&rows);
-  for (int r = 0; r < nrows; r++) {
-    const susp_opt_table *t = rows[r].options ? rows[r].options() : NULL;
-    if (!t || ref_args.nactive_extra >= SUSP_APP_ACTIVE_EXTRA_MAX) continue;
-    int dup = 0;
-    for (int k = 0; k < ref_args.nactive_extra; k++)
-      dup |= strcmp(ref_args.active_extra[k], t->module) == 0;
-    if (!dup) ref_args.active_extra[ref_args.nactive_extra++] = t->module;
-  }
+  susp_app_activate_backend(&ref_args, NULL);
   if (strcmp(ref->backend, "fcm") == 0) {
     if (strcmp(st->prod_backend, "fcm") == 0) {
       int none = 0;

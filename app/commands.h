@@ -56,6 +56,10 @@ typedef struct susp_app_args {
 int susp_app_parse_args(susp_ctx *ctx, int argc, char **argv, int allow_restart,
                         susp_app_args *args);
 
+/* Mark the option module of backend `name` (NULL: of every backend in the registry) active in
+ * args, so that its keys are not reported as unused (compare, verify, plan). */
+void susp_app_activate_backend(susp_app_args *args, const char *name);
+
 /* Create the option store with every module's table (shared layer and built backends). */
 int susp_app_options_create(susp_ctx *ctx, susp_options **opts);
 

@@ -24,8 +24,9 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <unistd.h>
 
+#include "crossval.h"
+#include "neighbor.h"
 #ifdef SUSP_HAVE_FCM
 #include "fcm.h"
 #endif
@@ -62,40 +63,72 @@ static double plan_model(const plan_point *t, int n, double x, int hold_last) {
 
 /* ---- the scene ---------------------------------------------------------------------------- */
 
-/* Smallest surface gap of the scene (bodies, own periodic images, channel walls) and the
- * radius of the body that has it. */
-static double plan_min_gap(const susp_scene *s, double *radius) {
+/* Smallest surface gap g of the scene (bodies, own periodic images, channel walls) and the
+ * radius of the body that has it: crossval_gaps (all pairs) up to PLAN_GAP_ALL_PAIRS bodies,
+ * beyond that the cell list (common/neighbor.h) over pairs closer than 2 a_max (a larger gap
+ * is reported as that bound: the models are flat there). */
+enum { PLAN_GAP_ALL_PAIRS = 2000 };
+static int plan_min_gap(susp_ctx *ctx, const susp_scene *s, double *g, double *radius) {
   const susp_particles *p = s->particles;
   const susp_domain *dom = &s->domain;
-  double g = INFINITY;
+  *g = INFINITY;
   *radius = p->n ? p->radius[0] : 1.0;
-  for (int i = 0; i < p->n; i++) {
-    const double a = p->radius[i];
-    for (int j = i + 1; j < p->n; j++) {
-      double d[3] = {p->pos[3 * j] - p->pos[3 * i], p->pos[3 * j + 1] - p->pos[3 * i + 1],
-                     p->pos[3 * j + 2] - p->pos[3 * i + 2]};
-      susp_domain_min_image(dom, d);
-      const double gij = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - a - p->radius[j];
-      if (gij < g) {
-        g = gij;
-        *radius = fmin(a, p->radius[j]);
+  if (p->n == 0) return SUSP_OK;
+  crossval_body *b = NULL;
+  if (p->n <= PLAN_GAP_ALL_PAIRS) {
+    SUSP_CALL(ctx, susp_calloc(ctx, (size_t)p->n, sizeof *b, &b));
+    crossval_gaps(s, b);
+    for (int i = 0; i < p->n; i++)
+      if (b[i].gap < *g) {
+        *g = b[i].gap;
+        *radius = p->radius[i];
       }
+    susp_free(&b);
+    return SUSP_OK;
+  }
+  double amax = 0.0, lmin = INFINITY;
+  for (int i = 0; i < p->n; i++)
+    amax = fmax(amax, p->radius[i]);
+  for (int k = 0; k < 3; k++)
+    if (dom->periodic[k]) lmin = fmin(lmin, dom->length[k]);
+  /* the cell list sees one image only: pair cut-offs below L/2 */
+  const double reach = fmax(0.0, fmin(2.0 * amax, 0.5 * lmin - 2.0 * amax - 1e-9));
+  double *ext = NULL;
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)p->n, sizeof(double), &ext));
+  for (int i = 0; i < p->n; i++)
+    ext[i] = p->radius[i] + 0.5 * reach;
+  susp_neighbor *nb = NULL;
+  susp_pair_list pl = {0};
+  int rc = susp_neighbor_create(ctx, dom, 0.0, &nb);
+  if (!rc) rc = susp_neighbor_update(nb, p->n, p->pos, ext, NULL);
+  if (!rc) rc = susp_neighbor_pairs(nb, &pl);
+  *g = reach;
+  for (long k = 0; !rc && k < pl.npairs; k++) {
+    const double gij = pl.dist[k] - p->radius[pl.i[k]] - p->radius[pl.j[k]];
+    if (gij < *g) {
+      *g = gij;
+      *radius = fmin(p->radius[pl.i[k]], p->radius[pl.j[k]]);
     }
+  }
+  susp_neighbor_destroy(&nb);
+  susp_free(&ext);
+  SUSP_CALL(ctx, rc);
+  for (int i = 0; i < p->n; i++) { /* own images and walls */
+    const double a = p->radius[i];
     for (int k = 0; k < 3; k++)
-      if (dom->periodic[k] && dom->length[k] - 2 * a < g) {
-        g = dom->length[k] - 2 * a;
+      if (dom->periodic[k] && dom->length[k] - 2 * a < *g) {
+        *g = dom->length[k] - 2 * a;
         *radius = a;
       }
     if (dom->kind == SUSP_DOMAIN_CHANNEL) {
-      const double y = p->pos[3 * i + 1];
-      const double gw = fmin(y - a, dom->length[1] - y - a);
-      if (gw < g) {
-        g = gw;
+      const double y = p->pos[3 * i + 1], gw = fmin(y - a, dom->length[1] - y - a);
+      if (gw < *g) {
+        *g = gw;
         *radius = a;
       }
     }
   }
-  return g;
+  return SUSP_OK;
 }
 
 /* MemAvailable of this node (bytes; 0 unknown). */
@@ -144,15 +177,18 @@ typedef struct plan_gmls_cost {
 static const plan_gmls_cost GMLS_COST_M2 = {1.0, 1.73, 1.03e8, 1.245};
 static const plan_gmls_cost GMLS_COST_M3 = {1.8, 1.73, 1.6e8, 1.245};
 
-/* Points of the refinement shell around a sphere of radius a: the spacing grows linearly from
- * hs at the surface to h at distance w; the lattice's own points there are already counted. */
-static double plan_shell_points(double a, double h, double hs, double w) {
-  if (!(hs < h) || w <= 0) return 0.0;
+/* Points of the refinement shells around nb spheres whose radii sum to sa (and whose squares
+ * sum to sa2): the spacing grows linearly from hs at a surface to h at distance w, the
+ * lattice's own points there are already counted; sum_i int_0^w 4 pi (a_i + r)^2
+ * (h(r)^-3 - h^-3) dr by the midpoint rule. */
+static double plan_shell_points(int nb, double sa, double sa2, double h, double hs, double w) {
+  if (!(hs < h) || w <= 0 || nb == 0) return 0.0;
   const int nq = 32;
   double sum = 0.0;
   for (int q = 0; q < nq; q++) {
     const double r = (q + 0.5) * w / nq, hr = hs + (h - hs) * r / w;
-    sum += 4.0 * M_PI * (a + r) * (a + r) * (1.0 / (hr * hr * hr) - 1.0 / (h * h * h)) * w / nq;
+    sum += 4.0 * M_PI * (sa2 + 2.0 * r * sa + nb * r * r) *
+           (1.0 / (hr * hr * hr) - 1.0 / (h * h * h)) * w / nq;
   }
   return sum;
 }
@@ -160,7 +196,7 @@ static double plan_shell_points(double a, double h, double hs, double w) {
 /* The estimate at lattice spacing h, surface spacing hs and order m (everything else from the
  * options): points, memory, cost and predicted error. */
 static void plan_gmls_at(const susp_scene *s, const susp_options *o, double h, double hs, int m,
-                         susp_plan_gmls_estimate *e) {
+                         double min_gap, susp_plan_gmls_estimate *e) {
   const susp_domain *dom = &s->domain;
   const susp_particles *p = s->particles;
   const double *L = dom->length;
@@ -193,7 +229,7 @@ static void plan_gmls_at(const susp_scene *s, const susp_options *o, double h, d
       }
     hasimoto = nwalls == 0;
   }
-  double surface = 0.0, shell = 0.0, body_volume = 0.0;
+  double surface = 0.0, body_volume = 0.0, sa = 0.0, sa2 = 0.0;
   const double width = susp_options_get_real(o, "gmls.refine_width") > 0
                            ? susp_options_get_real(o, "gmls.refine_width")
                            : 4.0 * h;
@@ -201,8 +237,10 @@ static void plan_gmls_at(const susp_scene *s, const susp_options *o, double h, d
     const double a = p->radius[i];
     body_volume += 4.0 / 3.0 * M_PI * a * a * a;
     surface += 4.0 * M_PI * a * a / (hs * hs);
-    shell += plan_shell_points(a, h, hs, width);
+    sa += a;
+    sa2 += a * a;
   }
+  const double shell = plan_shell_points(p->n, sa, sa2, h, hs, width);
   e->points = fmax(fluid - body_volume, 0.0) / (h * h * h) + walls / (h * h) + surface + shell;
   e->unknowns = 4.0 * e->points + 6.0 * p->n + 1.0 + 3.0 * hasimoto;
   const plan_gmls_cost *c = m >= 3 ? &GMLS_COST_M3 : &GMLS_COST_M2;
@@ -211,8 +249,7 @@ static void plan_gmls_at(const susp_scene *s, const susp_options *o, double h, d
   const int two = strcmp(container, "pipe") == 0 &&
                   susp_options_choice_is(o, "gmls.pipe_flux", "zero"); /* two systems */
   e->seconds_per_step = (two ? 2.0 : 1.0) * c->t1000 * pow(x, c->t_exp);
-  double radius = 1.0;
-  e->min_gap = plan_min_gap(s, &radius);
+  e->min_gap = min_gap;
   const double amin = susp_particles_min_radius(p, 1.0);
   e->predicted = m >= 3 ? plan_model(GMLS_M3, PLAN_NPTS(GMLS_M3), amin / hs, 1)
                         : plan_model(GMLS_M2, PLAN_NPTS(GMLS_M2), amin / hs, 1);
@@ -235,10 +272,11 @@ int susp_plan_gmls_estimate_compute(susp_ctx *ctx, const susp_scene *scene,
   memset(est, 0, sizeof *est);
   SUSP_CHECK(ctx, susp_options_module(opts, "gmls.spacing"), SUSP_ERR_INPUT,
              "the GMLS backend is not built in this susp");
-  double h = 0, hs = 0;
+  double h = 0, hs = 0, g = INFINITY, radius = 1.0;
   int m = 2;
   plan_gmls_case(scene, opts, &h, &hs, &m);
-  plan_gmls_at(scene, opts, h, hs, m, est);
+  SUSP_CALL(ctx, plan_min_gap(ctx, scene, &g, &radius));
+  plan_gmls_at(scene, opts, h, hs, m, g, est);
   return SUSP_OK;
 }
 
@@ -349,13 +387,13 @@ static int plan_fcm(susp_ctx *ctx, const susp_scene *s, const susp_options *o, d
 }
 #endif
 
-static void plan_gmls(const susp_scene *s, const susp_options *o, susp_plan_backend *b,
-                      double tol) {
+static void plan_gmls(const susp_scene *s, const susp_options *o, double min_gap,
+                      susp_plan_backend *b, double tol) {
   double h = 0, hs = 0;
   int m = 2;
   plan_gmls_case(s, o, &h, &hs, &m);
   susp_plan_gmls_estimate e;
-  plan_gmls_at(s, o, h, hs, m, &e);
+  plan_gmls_at(s, o, h, hs, m, min_gap, &e);
   b->case_error = e.predicted;
   b->case_seconds = e.seconds_per_step;
   b->case_memory = e.memory;
@@ -372,7 +410,7 @@ static void plan_gmls(const susp_scene *s, const susp_options *o, susp_plan_back
     for (int j = 0; j < PLAN_NPTS(refine); j++) {
       const double hi = s->domain.length[1] / sides[i];
       susp_plan_gmls_estimate c;
-      plan_gmls_at(s, o, hi, hi / refine[j], 3, &c);
+      plan_gmls_at(s, o, hi, hi / refine[j], 3, min_gap, &c);
       if (c.available > 0 && c.memory > c.available) continue;
       if (c.predicted <= tol && c.seconds_per_step < best_s) {
         best = c;
@@ -422,8 +460,8 @@ int susp_plan_make(susp_ctx *ctx, const susp_scene *s, const susp_options *o, su
   plan->tolerance = s->tolerance > 0 ? s->tolerance : 1e-2;
   plan->n = s->particles->n;
   plan->phi = susp_particles_volume(s->particles) / susp_domain_volume(&s->domain);
-  double radius = 1.0;
-  const double g = plan_min_gap(s, &radius);
+  double g = INFINITY, radius = 1.0;
+  SUSP_CALL(ctx, plan_min_gap(ctx, s, &g, &radius));
   plan->min_gap_over_radius = g / radius;
   char needs[128];
   plan->needs_gmls = plan_needs_gmls(o, needs, sizeof needs);
@@ -444,7 +482,7 @@ int susp_plan_make(susp_ctx *ctx, const susp_scene *s, const susp_options *o, su
 #ifdef SUSP_HAVE_FCM
     if (k == 0) SUSP_CALL(ctx, plan_fcm(ctx, s, o, plan->min_gap_over_radius, b, plan->tolerance));
 #endif
-    if (k == 1) plan_gmls(s, o, b, plan->tolerance);
+    if (k == 1) plan_gmls(s, o, g, b, plan->tolerance);
   }
   /* the choice: the only runnable one; else the cheapest meeting the tolerance; else the most
    * accurate */
