@@ -221,8 +221,9 @@ static const char registry_choices[] = "auto" SUSP_BACKEND_LIST(SUSP_REGISTRY_CH
 
 static const susp_opt_def registry_defs[] = {
     {"scene.backend", SUSP_OPT_CHOICE, "auto", 0, 0, registry_choices, 0,
-     "solver backend (`susp version` lists the built ones); auto picks FCM for spheres in a box "
-     "or channel when it is built, else the free-draining self backend"},
+     "solver backend (`susp version` lists the built ones); auto: GMLS for non-sphere bodies or a "
+     "curved container, else the one `susp plan` predicts meets scene.tolerance most cheaply "
+     "(docs/cross_validation.md), else the free-draining self backend"},
     {NULL, SUSP_OPT_BOOL, NULL, 0, 0, NULL, 0, NULL}};
 static const susp_opt_table registry_table = {"scene", registry_defs};
 
