@@ -55,3 +55,11 @@ if(TARGET susp_gmls AND SUSP_BENCHMARKS)
   target_compile_options(bench_gmls_stokes PRIVATE ${SUSP_WARNINGS})
   target_link_libraries(bench_gmls_stokes PRIVATE susp_gmls)
 endif()
+
+# The moving-body benchmark (scripts/bench_gmls_moving runs it): a step's phases, local against
+# full rebuild, as JSON.
+if(TARGET susp_gmls AND SUSP_BENCHMARKS)
+  add_executable(bench_gmls_moving ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_gmls_moving.c)
+  target_compile_options(bench_gmls_moving PRIVATE ${SUSP_WARNINGS})
+  target_link_libraries(bench_gmls_moving PRIVATE susp_gmls)
+endif()

@@ -2,6 +2,7 @@
  * body forces and torques. The equations and the numbering are in gmls_stokes.h. */
 #include "gmls_stokes.h"
 #include "stokes_impl.h"
+#include "stokes_local_impl.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -40,6 +41,10 @@ struct gmls_stokes {
   void *iterative_user;
   gmls_umfpack_cache *lu; /* the direct solver's factors, kept between solves of this matrix */
   gmls_stokes_info info;
+  /* gmls.rebuild = local (gmls/stokes_local.c): the system of the old cloud whose still-valid
+   * stencils the next setup copies, and the old <-> new point map (both borrowed; NULL: none) */
+  const gmls_stokes *reuse_prev;
+  gmls_point_map *reuse_map;
 };
 
 void gmls_stokes_opts_default(gmls_stokes_opts *o) {
@@ -56,6 +61,11 @@ int gmls_stokes_create(susp_ctx *ctx, gmls_stokes **st) {
   SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof(**st), st));
   (*st)->ctx = ctx;
   return SUSP_OK;
+}
+
+void gmls_stokes_set_reuse(gmls_stokes *st, const gmls_stokes *prev, gmls_point_map *map) {
+  st->reuse_prev = prev;
+  st->reuse_map = map;
 }
 
 void gmls_stokes_set_solver(gmls_stokes *st, gmls_linsolve_fn fn, void *user) {
@@ -222,10 +232,21 @@ static int params_for(const gmls_stokes *st, gmls_basis basis, gmls_params *p) {
   return SUSP_OK;
 }
 
+/* The stencils of op at the cloud points [first, first + nt): computed, or with a previous system
+ * (gmls_stokes_set_reuse) copied from its stencils old (targets from old_first on) where still
+ * valid (gmls/stokes_local.c). */
+static int point_stencils(gmls_stokes *st, const gmls_params *p, int first, int nt, gmls_op op,
+                          const gmls_stencils *old, int old_first, gmls_stencils **out) {
+  const gmls_cloud *pts = &st->cl->pts;
+  if (!st->reuse_prev)
+    return gmls_stencils_compute(st->ctx, p, pts, nt, pts->x + 3 * (size_t)first, &op, 1, out);
+  return gmls_stencils_reuse(st->ctx, p, pts, first, nt, &op, 1, old, old_first, st->reuse_map,
+                             out);
+}
+
 static int compute_stencils(gmls_stokes *st) {
   susp_ctx *ctx = st->ctx;
   const gmls_stokes_cloud *cl = st->cl;
-  const double *x = cl->pts.x;
   const int nt = st->i1 - st->i0;
   gmls_params pv, ps, pl;
   SUSP_CALL(ctx, params_for(st, GMLS_BASIS_DIVFREE, &pv));
@@ -235,18 +256,19 @@ static int compute_stencils(gmls_stokes *st) {
   st->info.neighbours[1] = ps.k;
   st->info.neighbours[2] = pl.k;
   const gmls_op cc = GMLS_OP_CURLCURL, gr = GMLS_OP_GRAD, sl = GMLS_OP_STAG_LAPLACIAN;
+  const gmls_stokes *pr = st->reuse_prev; /* NULL: every stencil computed */
   SUSP_CALL(ctx,
-            gmls_stencils_compute(ctx, &pv, &cl->pts, nt, x + 3 * (size_t)st->i0, &cc, 1, &st->sv));
+            point_stencils(st, &pv, st->i0, nt, cc, pr ? pr->sv : NULL, pr ? pr->i0 : 0, &st->sv));
   SUSP_CALL(ctx,
-            gmls_stencils_compute(ctx, &ps, &cl->pts, nt, x + 3 * (size_t)st->i0, &gr, 1, &st->sp));
+            point_stencils(st, &ps, st->i0, nt, gr, pr ? pr->sp : NULL, pr ? pr->i0 : 0, &st->sp));
   /* every point of the range: the fluid rows use the weights, the boundary rows (Neumann fit,
    * stokes_neumann.c) the neighbour lists */
   SUSP_CALL(ctx,
-            gmls_stencils_compute(ctx, &pl, &cl->pts, nt, x + 3 * (size_t)st->i0, &sl, 1, &st->sl));
+            point_stencils(st, &pl, st->i0, nt, sl, pr ? pr->sl : NULL, pr ? pr->i0 : 0, &st->sl));
   const int b0 = cl->body_ptr[0], nbp = cl->body_ptr[st->nb] - b0;
   if (st->last && nbp > 0)
-    SUSP_CALL(ctx,
-              gmls_stencils_compute(ctx, &pv, &cl->pts, nbp, x + 3 * (size_t)b0, &gr, 1, &st->sg));
+    SUSP_CALL(ctx, point_stencils(st, &pv, b0, nbp, gr, pr ? pr->sg : NULL,
+                                  pr ? pr->cl->body_ptr[0] : 0, &st->sg));
   const int d0 = st->i0 > cl->nfluid ? st->i0 : cl->nfluid;
   const int bdeg = st->o.bc_degree > 0 ? st->o.bc_degree : st->o.degree;
   const int bpow = st->o.bc_kernel_power > 0 ? st->o.bc_kernel_power : st->o.kernel_power;
@@ -259,14 +281,15 @@ static int compute_stencils(gmls_stokes *st) {
     pd.domain = pv.domain;
     pd.nthreads = pv.nthreads;
     pd.max_cond = pv.max_cond;
-    SUSP_CALL(ctx, gmls_stencils_compute(ctx, &pd, &cl->pts, st->i1 - d0, x + 3 * (size_t)d0, &cc,
-                                         1, &st->sd));
+    SUSP_CALL(ctx, point_stencils(st, &pd, d0, st->i1 - d0, cc, pr ? pr->sd : NULL,
+                                  pr ? (pr->i0 > pr->cl->nfluid ? pr->i0 : pr->cl->nfluid) : 0,
+                                  &st->sd));
   }
   st->w0 = st->i0 > cl->nfluid ? st->i0 : cl->nfluid;
   st->w1 = st->i1 < cl->nfluid + cl->nwall ? st->i1 : cl->nfluid + cl->nwall;
   if (st->w1 > st->w0)
-    SUSP_CALL(ctx, gmls_stencils_compute(ctx, &pv, &cl->pts, st->w1 - st->w0,
-                                         x + 3 * (size_t)st->w0, &gr, 1, &st->sw));
+    SUSP_CALL(ctx, point_stencils(st, &pv, st->w0, st->w1 - st->w0, gr, pr ? pr->sw : NULL,
+                                  pr ? pr->w0 : 0, &st->sw));
   double mc = gmls_stencils_max_cond(st->sv);
   mc = fmax(mc, gmls_stencils_max_cond(st->sp));
   if (st->sl) mc = fmax(mc, gmls_stencils_max_cond(st->sl));

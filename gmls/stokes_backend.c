@@ -9,6 +9,7 @@
  * (gmls.spacing, gmls.walls, ...) are in the gmls option table (gmls/options.c). */
 #include "gmls_stokes.h"
 #include "gmls_stokes_trilinos.h"
+#include "stokes_local_impl.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -34,6 +35,7 @@ typedef struct backend {
   susp_shape container; /* gmls.container = sphere or pipe: the box's container shape */
   gmls_pipe pipe;       /* gmls.container = pipe: axis and radius (box.pipe points here) */
   int pipe_zero_flux;   /* gmls.pipe_flux = zero: a second system under a mean pressure gradient */
+  int rebuild_local;    /* gmls.rebuild = local: after a move, copy the stencils still valid */
   body_kind shape;      /* gmls.body_shape */
   double axes[3];       /* gmls.body_semi_axes: semi-axes / particle radius (body frame) */
   double exponent;      /* gmls.body_exponent: the superellipsoid's p */
@@ -70,6 +72,15 @@ typedef struct backend {
                        * along the pipe (pipe_zero_flux) */
     struct wall_ctx *wall; /* what the wall velocity function reads (st's opts point at it) */
   } kept;
+  /* rebuilds of the run, [0] full, [1] local: count and seconds per phase (the cloud includes
+   * the old <-> new point map), point and stencil-target counts of the local ones; logged at the
+   * end (gmls_destroy) */
+  struct rebuild_stats {
+    long count[2];
+    double cloud[2], stencils[2], assemble[2], precond[2], krylov[2];
+    long long reused, computed, kept, added;
+    int last_local;
+  } rebuild;
 } backend;
 
 typedef struct wall_ctx {
@@ -216,6 +227,7 @@ static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options
   b->copts.gap = susp_options_get_real(opts, "gmls.gap");
   b->copts.refine_h = susp_options_get_real(opts, "gmls.refine_spacing");
   b->copts.refine_width = susp_options_get_real(opts, "gmls.refine_width");
+  b->rebuild_local = susp_options_choice_is(opts, "gmls.rebuild", "local");
   SUSP_CALL(ctx, walls_from_options(opts, &scene->domain, &b->box));
   if (susp_options_choice_is(opts, "gmls.container", "sphere")) {
     /* a spherical container at the centre of the domain box replaces its faces */
@@ -263,13 +275,17 @@ static int gmls_check(susp_ctx *ctx, const susp_scene *scene, const susp_options
  * mesh with sizes radius x their keys (gmls/options.c), in the body frame, turned by the
  * particle's unit quaternion q = (w, x, y, z) (NULL: identity) into the world frame,
  * R = [[1 - 2(y^2 + z^2), 2(xy - wz), 2(xz + wy)], [2(xy + wz), 1 - 2(x^2 + z^2), 2(yz - wx)],
- *      [2(xz - wy), 2(yz + wx), 1 - 2(x^2 + y^2)]] (row-major, body to world). */
+ *      [2(xz - wy), 2(yz + wx), 1 - 2(x^2 + y^2)]] (row-major, body to world). have_shape: sh
+ * was made by an earlier call for the same radius (gmls.rebuild = local): only the orientation. */
 static int body_shape(susp_ctx *ctx, const backend *b, double radius, const double *q,
-                      susp_shape *sh, gmls_body *body) {
+                      susp_shape *sh, gmls_body *body, int have_shape) {
   memset(body->rot, 0, sizeof(body->rot));
   body->shape = sh;
   const double *ax = b->axes;
-  switch (b->shape) {
+  if (have_shape && b->shape == BODY_SPHERE) return SUSP_OK; /* sh made by an earlier call */
+  switch (have_shape ? -1 : (int)b->shape) {
+  case -1: /* sh made by an earlier call for the same radius: only the orientation */
+    break;
   case BODY_SPHERE:
     return susp_shape_sphere(ctx, radius, sh);
   case BODY_ELLIPSOID:
@@ -317,7 +333,8 @@ int gmls_stokes_check_report(susp_ctx *ctx, const susp_scene *scene, const susp_
   int rc = susp_calloc(ctx, (size_t)nb + 1, sizeof(susp_shape), &sh);
   if (!rc) rc = susp_calloc(ctx, (size_t)nb + 1, sizeof(gmls_body), &bodies);
   for (int i = 0; i < nb && !rc; i++) {
-    rc = body_shape(ctx, &b, pa->radius[i], pa->quat ? pa->quat + 4 * i : NULL, &sh[i], &bodies[i]);
+    rc = body_shape(ctx, &b, pa->radius[i], pa->quat ? pa->quat + 4 * i : NULL, &sh[i], &bodies[i],
+                    0);
     memcpy(bodies[i].centre, pa->pos + 3 * i, sizeof(bodies[i].centre));
   }
   gmls_stokes_cloud cl;
@@ -540,11 +557,17 @@ static int pipe_zero_flux(backend *b, const susp_state *s, double *alpha) {
   return SUSP_OK;
 }
 
-/* Build the cloud and assemble the system for the bodies of s (replacing what was kept). */
-static int kept_build(backend *b, const susp_state *s) {
+/* Build the cloud and assemble the system for the bodies of s into k (zeroed by the caller).
+ * prev (gmls.rebuild = local; NULL: full rebuild): the system of the previous step, whose body
+ * shapes are taken over when the radius is the same (a mesh is then not read again) and whose
+ * stencils are copied where their support did not change (gmls/stokes_local_impl.h). The cloud
+ * is built whole either way: the builder is deterministic (the jitter of a lattice point is a
+ * function of its lattice index and gmls.cloud_seed), so it is the cloud of a full rebuild, and
+ * it costs a small part of the stencils (docs/accuracy_cost_gmls_geometry.md). */
+static int kept_make(backend *b, const susp_state *s, struct kept *prev, struct kept *k) {
   susp_ctx *ctx = b->ctx;
-  struct kept *k = &b->kept;
-  kept_free(k);
+  const double t0 = susp_wtime();
+  k->n = -1;
   const size_t n = (size_t)s->n;
   SUSP_CALL(ctx, susp_calloc(ctx, 3 * n + 1, sizeof(double), &k->pos));
   SUSP_CALL(ctx, susp_calloc(ctx, n + 1, sizeof(double), &k->radius));
@@ -559,33 +582,88 @@ static int kept_build(backend *b, const susp_state *s) {
   if (s->quat) memcpy(k->quat, s->quat, 4 * n * sizeof(double));
   k->has_quat = s->quat != NULL;
   for (int i = 0; i < s->n; i++) {
+    const int same = prev && prev->radius[i] == s->radius[i];
+    if (same) { /* the body-frame shape does not depend on the pose: take it over */
+      k->sh[i] = prev->sh[i];
+      memset(&prev->sh[i], 0, sizeof(prev->sh[i])); /* now owned by k */
+    }
     SUSP_CALL(ctx, body_shape(ctx, b, s->radius[i], s->quat ? s->quat + 4 * i : NULL, &k->sh[i],
-                              &k->bodies[i]));
+                              &k->bodies[i], same));
     memcpy(k->bodies[i].centre, s->pos + 3 * i, sizeof(k->bodies[i].centre));
   }
   SUSP_CALL(ctx, gmls_stokes_cloud_build(ctx, &b->box, k->bodies, s->n, &b->copts, &k->cl));
+  gmls_point_map map;
+  memset(&map, 0, sizeof(map));
+  if (prev) SUSP_CALL(ctx, gmls_point_map_build(ctx, &prev->cl, &k->cl, &map));
+  const double t1 = susp_wtime();
   k->wall->b = b;
   k->wall->t = s->time;
   gmls_stokes_opts o = b->sopts;
   o.wall_fn = wall_velocity;
   o.user = k->wall;
-  SUSP_CALL(ctx, gmls_stokes_create(ctx, &k->st));
+  int rc = gmls_stokes_create(ctx, &k->st);
 #ifdef SUSP_HAVE_TRILINOS
-  if (b->tri.env) gmls_stokes_set_solver(k->st, gmls_linsolve_trilinos, &b->tri);
+  if (!rc && b->tri.env) gmls_stokes_set_solver(k->st, gmls_linsolve_trilinos, &b->tri);
 #endif
-  SUSP_CALL(ctx, gmls_stokes_setup(k->st, &k->cl, k->bodies, s->n, &o));
-  if (b->pipe_zero_flux) { /* the wall is at rest: no wall function, the force reads the pipe */
+  if (!rc && prev) gmls_stokes_set_reuse(k->st, prev->st, &map);
+  if (!rc) rc = gmls_stokes_setup(k->st, &k->cl, k->bodies, s->n, &o);
+  if (!rc && b->pipe_zero_flux) { /* the wall is at rest: no wall function, the force reads the
+                                   * pipe */
     gmls_stokes_opts og = b->sopts;
     og.force_fn = pipe_unit_force;
     og.user = &b->pipe;
-    SUSP_CALL(ctx, gmls_stokes_create(ctx, &k->stg));
+    rc = gmls_stokes_create(ctx, &k->stg);
 #ifdef SUSP_HAVE_TRILINOS
-    if (b->tri.env) gmls_stokes_set_solver(k->stg, gmls_linsolve_trilinos, &b->tri);
+    if (!rc && b->tri.env) gmls_stokes_set_solver(k->stg, gmls_linsolve_trilinos, &b->tri);
 #endif
-    SUSP_CALL(ctx, gmls_stokes_setup(k->stg, &k->cl, k->bodies, s->n, &og));
+    if (!rc && prev && prev->stg) gmls_stokes_set_reuse(k->stg, prev->stg, &map);
+    if (!rc) rc = gmls_stokes_setup(k->stg, &k->cl, k->bodies, s->n, &og);
   }
+  if (k->st) gmls_stokes_set_reuse(k->st, NULL, NULL);
+  if (k->stg) gmls_stokes_set_reuse(k->stg, NULL, NULL);
+  /* the rebuild's statistics (gmls_rebuild_stats; logged at the end of the run) */
+  struct rebuild_stats *r = &b->rebuild;
+  if (!rc) {
+    gmls_stokes_info info;
+    gmls_stokes_get_info(k->st, &info);
+    const int local = prev != NULL;
+    r->count[local]++;
+    r->cloud[local] += t1 - t0;
+    r->stencils[local] += info.time.stencils;
+    r->assemble[local] += info.time.assemble;
+    r->reused += map.reused;
+    r->computed += prev ? map.computed : 0;
+    r->kept += prev ? map.n_new - map.nadded : 0;
+    r->added += prev ? map.nadded : 0;
+    r->last_local = local;
+    susp_log_debug(ctx,
+                   "gmls %s rebuild: %d points (%d new), stencils %lld copied / %lld computed, "
+                   "cloud %.3g s, stencils %.3g s, assembly %.3g s",
+                   local ? "local" : "full", map.n_new, map.nadded, map.reused, map.computed,
+                   t1 - t0, info.time.stencils, info.time.assemble);
+  }
+  gmls_point_map_free(&map);
+  SUSP_CALL(ctx, rc);
   k->n = s->n; /* complete: usable by the next call */
   k->time = s->time;
+  return SUSP_OK;
+}
+
+/* Replace the kept system by one for the bodies of s: rebuilt whole, or (gmls.rebuild = local,
+ * with a previous system for as many bodies) from the previous one's still-valid stencils. */
+static int kept_build(backend *b, const susp_state *s) {
+  struct kept next;
+  memset(&next, 0, sizeof(next));
+  const int local =
+      b->rebuild_local && b->kept.st && b->kept.n == s->n && b->kept.has_quat == (s->quat != NULL);
+  if (!local) kept_free(&b->kept);
+  const int rc = kept_make(b, s, local ? &b->kept : NULL, &next);
+  kept_free(&b->kept);
+  if (rc) {
+    kept_free(&next);
+    return rc;
+  }
+  b->kept = next;
   return SUSP_OK;
 }
 
@@ -648,6 +726,8 @@ static int gmls_mobility(void *data, const susp_state *s, const susp_loads *l, s
   SUSP_CALL(ctx, keep_field(b, &k->cl, k->st, k->stg, alpha));
   gmls_stokes_info info;
   gmls_stokes_get_info(k->st, &info);
+  b->rebuild.precond[b->rebuild.last_local] += info.time.solver_setup;
+  b->rebuild.krylov[b->rebuild.last_local] += info.time.solve;
   out->stats.reason = info.stats.reason;
   out->stats.iterations = info.stats.iterations;
   out->stats.residual = info.stats.residual;
@@ -698,6 +778,22 @@ static int gmls_write_fields(void *data, susp_output *out, long long step, doubl
 static void gmls_destroy(void **data) {
   backend *b = *data;
   if (b) {
+    const struct rebuild_stats *r = &b->rebuild;
+    for (int l = 0; l < 2; l++)
+      if (r->count[l] > 0)
+        susp_log_info(b->ctx,
+                      "gmls %s rebuilds: %ld, seconds per rebuild (this rank): cloud %.4g, "
+                      "stencils %.4g, assembly %.4g, preconditioner %.4g, Krylov %.4g%s",
+                      l ? "local" : "full", r->count[l], r->cloud[l] / r->count[l],
+                      r->stencils[l] / r->count[l], r->assemble[l] / r->count[l],
+                      r->precond[l] / r->count[l], r->krylov[l] / r->count[l],
+                      l ? "" : " (the first of a local run is full)");
+    if (r->count[1] > 0)
+      susp_log_info(b->ctx,
+                    "gmls local rebuilds: %.1f %% of the points kept, %.1f %% of the stencil "
+                    "targets copied",
+                    100.0 * (double)r->kept / (double)(r->kept + r->added),
+                    100.0 * (double)r->reused / (double)(r->reused + r->computed));
 #ifdef SUSP_HAVE_TRILINOS
     susp_tri_env_destroy(&b->tri.env);
 #endif

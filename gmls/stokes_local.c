@@ -1,0 +1,366 @@
+/* Local rebuild after the bodies moved (gmls/stokes_local_impl.h): the old <-> new point map of
+ * two clouds and the stencil sets that copy the still-valid stencils of the old cloud. */
+#include "stokes_local_impl.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* A point with its index, sorted by its coordinates (bit-identical positions compare equal). */
+typedef struct keyed {
+  double x[3];
+  int idx;
+} keyed;
+
+static int keyed_cmp(const void *pa, const void *pb) {
+  const keyed *a = pa, *b = pb;
+  for (int k = 0; k < 3; k++)
+    if (a->x[k] != b->x[k]) return a->x[k] < b->x[k] ? -1 : 1;
+  return (a->idx > b->idx) - (a->idx < b->idx);
+}
+
+/* Pair old points [a0, a1) with new points [b0, b1) at identical positions. */
+static int match_range(susp_ctx *ctx, const double *xo, int a0, int a1, const double *xn, int b0,
+                       int b1, gmls_point_map *m) {
+  const int na = a1 - a0, nb = b1 - b0;
+  if (na <= 0 || nb <= 0) return SUSP_OK;
+  keyed *ka = NULL, *kb = NULL;
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)na, sizeof(keyed), &ka));
+  int rc = susp_calloc(ctx, (size_t)nb, sizeof(keyed), &kb);
+  if (!rc) {
+    for (int i = 0; i < na; i++) {
+      memcpy(ka[i].x, xo + 3 * (size_t)(a0 + i), sizeof(ka[i].x));
+      ka[i].idx = a0 + i;
+    }
+    for (int i = 0; i < nb; i++) {
+      memcpy(kb[i].x, xn + 3 * (size_t)(b0 + i), sizeof(kb[i].x));
+      kb[i].idx = b0 + i;
+    }
+    qsort(ka, (size_t)na, sizeof(keyed), keyed_cmp);
+    qsort(kb, (size_t)nb, sizeof(keyed), keyed_cmp);
+    int i = 0, j = 0;
+    while (i < na && j < nb) {
+      const int c = memcmp(ka[i].x, kb[j].x, sizeof(ka[i].x)) == 0 ? 0 : keyed_cmp(&ka[i], &kb[j]);
+      if (c == 0) {
+        m->old_to_new[ka[i].idx] = kb[j].idx;
+        m->new_to_old[kb[j].idx] = ka[i].idx;
+        i++;
+        j++;
+      } else if (c < 0) {
+        i++;
+      } else {
+        j++;
+      }
+    }
+  }
+  susp_free(&ka);
+  susp_free(&kb);
+  return rc;
+}
+
+/* Cell of coordinate v in direction k of the added-point grid (wrapped where periodic). */
+static int grid_cell(const gmls_point_map *m, int k, double v) {
+  int c = (int)floor((v - m->lo[k]) / m->cell[k]);
+  if (m->periodic[k]) {
+    c %= m->nc[k];
+    if (c < 0) c += m->nc[k];
+  } else {
+    c = c < 0 ? 0 : (c >= m->nc[k] ? m->nc[k] - 1 : c);
+  }
+  return c;
+}
+
+/* The cell grid over the added points, cells of side >= reach (the largest support radius a
+ * test will ask about is found per call; here reach is the box's h-independent bound of
+ * grid_reach below, so a target's query covers its own cell and the 26 around it). */
+static int grid_build(susp_ctx *ctx, const gmls_stokes_cloud *cl, double reach, gmls_point_map *m) {
+  long ncell = 1;
+  for (int k = 0; k < 3; k++) {
+    const double L = cl->box.hi[k] - cl->box.lo[k];
+    m->lo[k] = cl->box.lo[k];
+    m->periodic[k] = cl->periodic && cl->dom.periodic[k];
+    m->nc[k] = (int)fmax(1.0, floor(L / reach));
+    m->cell[k] = L / m->nc[k];
+    ncell *= m->nc[k];
+  }
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)ncell + 1, sizeof(int), &m->start));
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)m->nadded + 1, sizeof(int), &m->sorted));
+  int *cellof = NULL;
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)m->nadded + 1, sizeof(int), &cellof));
+  int q = 0;
+  for (int i = 0; i < m->n_new; i++) {
+    if (m->new_to_old[i] >= 0) continue;
+    const double *x = m->xnew + 3 * (size_t)i;
+    cellof[q] = grid_cell(m, 0, x[0]) +
+                m->nc[0] * (grid_cell(m, 1, x[1]) + m->nc[1] * grid_cell(m, 2, x[2]));
+    m->start[cellof[q] + 1]++;
+    q++;
+  }
+  for (long c = 0; c < ncell; c++)
+    m->start[c + 1] += m->start[c];
+  int *fill = NULL;
+  int rc = susp_calloc(ctx, (size_t)ncell + 1, sizeof(int), &fill);
+  if (!rc) {
+    memcpy(fill, m->start, sizeof(int) * (size_t)ncell);
+    q = 0;
+    for (int i = 0; i < m->n_new; i++)
+      if (m->new_to_old[i] < 0) m->sorted[fill[cellof[q++]]++] = i;
+  }
+  susp_free(&fill);
+  susp_free(&cellof);
+  return rc;
+}
+
+int gmls_point_map_build(susp_ctx *ctx, const gmls_stokes_cloud *co, const gmls_stokes_cloud *cn,
+                         gmls_point_map *m) {
+  memset(m, 0, sizeof(*m));
+  SUSP_CHECK(ctx, co->nbodies == cn->nbodies, SUSP_ERR_INTERNAL,
+             "local rebuild: %d bodies before, %d after", co->nbodies, cn->nbodies);
+  m->n_old = co->pts.n;
+  m->n_new = cn->pts.n;
+  m->xnew = cn->pts.x;
+  m->dom = cn->dom;
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)m->n_old + 1, sizeof(int), &m->old_to_new));
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)m->n_new + 1, sizeof(int), &m->new_to_old));
+  for (int i = 0; i < m->n_old; i++)
+    m->old_to_new[i] = -1;
+  for (int i = 0; i < m->n_new; i++)
+    m->new_to_old[i] = -1;
+  const double *xo = co->pts.x, *xn = cn->pts.x;
+  SUSP_CALL(ctx, match_range(ctx, xo, 0, co->nfluid, xn, 0, cn->nfluid, m));
+  SUSP_CALL(ctx, match_range(ctx, xo, co->nfluid, co->nfluid + co->nwall, xn, cn->nfluid,
+                             cn->nfluid + cn->nwall, m));
+  for (int b = 0; b < co->nbodies; b++)
+    SUSP_CALL(ctx, match_range(ctx, xo, co->body_ptr[b], co->body_ptr[b + 1], xn, cn->body_ptr[b],
+                               cn->body_ptr[b + 1], m));
+  m->monotone = 1;
+  int last = -1;
+  for (int i = 0; i < m->n_old; i++) {
+    if (m->old_to_new[i] < 0) continue;
+    if (m->old_to_new[i] <= last) m->monotone = 0;
+    last = m->old_to_new[i];
+  }
+  for (int i = 0; i < m->n_new; i++)
+    m->nadded += m->new_to_old[i] < 0;
+  /* cells of side >= the largest support radius of the Stokes stencils: about 2.9 h at m = 2 and
+   * 3.5 h at m = 4 (k ~ 1.25 x 2.7 x the basis size nearest points); a target whose eps exceeds
+   * the cell is tested against all added points (below) */
+  double vol = 1.0;
+  for (int k = 0; k < 3; k++)
+    vol *= cn->box.hi[k] - cn->box.lo[k];
+  const double h = cbrt(vol / fmax(1.0, (double)cn->pts.n));
+  SUSP_CALL(ctx, grid_build(ctx, cn, 4.0 * h, m));
+  return SUSP_OK;
+}
+
+void gmls_point_map_free(gmls_point_map *m) {
+  if (!m) return;
+  susp_free(&m->old_to_new);
+  susp_free(&m->new_to_old);
+  susp_free(&m->start);
+  susp_free(&m->sorted);
+  memset(m, 0, sizeof(*m));
+}
+
+/* 1 if an added point lies closer than eps to y (min image where periodic). */
+static int added_within(const gmls_point_map *m, const double y[3], double eps) {
+  if (m->nadded == 0) return 0;
+  const double e2 = eps * eps;
+  int lo[3], hi[3], all = 0;
+  for (int k = 0; k < 3; k++) {
+    if (eps > m->cell[k]) all = 1;
+    const int c = grid_cell(m, k, y[k]);
+    lo[k] = c - 1;
+    hi[k] = c + 1;
+    if (m->periodic[k] && m->nc[k] <= 3) { /* the block wraps onto itself: every cell once */
+      lo[k] = 0;
+      hi[k] = m->nc[k] - 1;
+    }
+  }
+  if (all) { /* support wider than a cell: every added point */
+    for (int q = 0; q < m->nadded; q++) {
+      double d[3];
+      gmls_disp(&m->dom, 3, m->xnew + 3 * (size_t)m->sorted[q], y, d);
+      if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < e2) return 1;
+    }
+    return 0;
+  }
+  for (int a = lo[0]; a <= hi[0]; a++)
+    for (int b = lo[1]; b <= hi[1]; b++)
+      for (int c = lo[2]; c <= hi[2]; c++) {
+        int cc[3] = {a, b, c}, skip = 0;
+        for (int k = 0; k < 3; k++) {
+          if (m->periodic[k])
+            cc[k] = (cc[k] % m->nc[k] + m->nc[k]) % m->nc[k];
+          else
+            skip |= cc[k] < 0 || cc[k] >= m->nc[k];
+        }
+        if (skip) continue;
+        const int cell = cc[0] + m->nc[0] * (cc[1] + m->nc[1] * cc[2]);
+        for (int q = m->start[cell]; q < m->start[cell + 1]; q++) {
+          double d[3];
+          gmls_disp(&m->dom, 3, m->xnew + 3 * (size_t)m->sorted[q], y, d);
+          if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < e2) return 1;
+        }
+      }
+  return 0;
+}
+
+/* Old target index of new target t (-1: none), when its old stencil is still exact: the target
+ * kept, every neighbour kept, no added point within eps, and (for a map that reorders kept
+ * points) the renumbered neighbours still in the (distance, index) order of the search. */
+static int old_target(const gmls_point_map *m, const gmls_cloud *src, const gmls_stencils *old,
+                      int old_first, int inew) {
+  const int io = m->new_to_old[inew], ot = io - old_first;
+  if (io < 0 || ot < 0 || ot >= old->nt) return -1;
+  for (int k = old->nbr_ptr[ot]; k < old->nbr_ptr[ot + 1]; k++)
+    if (m->old_to_new[old->nbr_idx[k]] < 0) return -1;
+  const double *y = src->x + 3 * (size_t)inew;
+  if (added_within(m, y, old->eps[ot])) return -1;
+  if (!m->monotone) {
+    double dprev = -1.0;
+    int jprev = -1;
+    for (int k = old->nbr_ptr[ot]; k < old->nbr_ptr[ot + 1]; k++) {
+      const int j = m->old_to_new[old->nbr_idx[k]];
+      double d[3];
+      gmls_disp(&m->dom, 3, src->x + 3 * (size_t)j, y, d);
+      const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      if (d2 == dprev && j < jprev) return -1;
+      dprev = d2;
+      jprev = j;
+    }
+  }
+  return ot;
+}
+
+/* Column kind of an operator's CSR: source index x ncomp + component, or a plain node index. */
+static int op_node_columns(gmls_op op) {
+  return op == GMLS_OP_STAG_LAPLACIAN;
+}
+
+int gmls_stencils_reuse(susp_ctx *ctx, const gmls_params *p, const gmls_cloud *src, int first,
+                        int nt, const gmls_op *ops, int nops, const gmls_stencils *old,
+                        int old_first, gmls_point_map *map, gmls_stencils **out) {
+  *out = NULL;
+  const double *tx = src->x + 3 * (size_t)first;
+  int usable = old && map && !(p->store & GMLS_STORE_FUNCTIONALS) && old->dim == 3 &&
+               src->dim == 3 && old->p.basis == p->basis && old->p.degree == p->degree &&
+               old->p.k == p->k;
+  for (int q = 0; q < nops && usable; q++)
+    usable = ops[q] != GMLS_OP_EDGE_DIV && old->op[ops[q]] != NULL;
+  if (!usable) {
+    SUSP_CALL(ctx, gmls_stencils_compute(ctx, p, src, nt, tx, ops, nops, out));
+    if (map) map->computed += nt;
+    return SUSP_OK;
+  }
+  int *from = NULL;  /* [nt] old target, or -(1 + position in the fresh set) */
+  double *fx = NULL; /* [nfresh][3] targets computed fresh */
+  gmls_stencils *fresh = NULL, *s = NULL;
+  int rc = susp_calloc(ctx, (size_t)nt + 1, sizeof(int), &from);
+  if (!rc) rc = susp_calloc(ctx, 3 * (size_t)nt + 1, sizeof(double), &fx);
+  int nfresh = 0;
+  for (int t = 0; t < nt && !rc; t++) {
+    const int ot = old_target(map, src, old, old_first, first + t);
+    if (ot >= 0) {
+      from[t] = ot;
+    } else {
+      memcpy(fx + 3 * (size_t)nfresh, tx + 3 * (size_t)t, 3 * sizeof(double));
+      from[t] = -1 - nfresh++;
+    }
+  }
+  if (!rc && nfresh > 0) rc = gmls_stencils_compute(ctx, p, src, nfresh, fx, ops, nops, &fresh);
+  if (!rc) rc = susp_calloc(ctx, 1, sizeof(*s), &s);
+  if (rc) goto done;
+  s->nt = nt;
+  s->dim = 3;
+  s->p = *p;
+  s->p.domain = NULL;
+  if (fresh) s->timing = gmls_stencils_timing(fresh);
+  /* an upper bound: the old maximum may come from a target not copied */
+  s->max_cond = fresh ? fmax(old->max_cond, gmls_stencils_max_cond(fresh)) : old->max_cond;
+  /* neighbour lists: copied (renumbered) or fresh */
+  if ((rc = susp_calloc(ctx, (size_t)nt + 1, sizeof(int), &s->nbr_ptr))) goto done;
+  if ((rc = susp_calloc(ctx, (size_t)nt + 1, sizeof(double), &s->eps))) goto done;
+  for (int t = 0; t < nt; t++) {
+    const int f = from[t];
+    const int cnt = f >= 0 ? old->nbr_ptr[f + 1] - old->nbr_ptr[f]
+                           : fresh->nbr_ptr[-1 - f + 1] - fresh->nbr_ptr[-1 - f];
+    s->nbr_ptr[t + 1] = s->nbr_ptr[t] + cnt;
+    s->eps[t] = f >= 0 ? old->eps[f] : fresh->eps[-1 - f];
+  }
+  if ((rc = susp_calloc(ctx, (size_t)s->nbr_ptr[nt] + 1, sizeof(int), &s->nbr_idx))) goto done;
+  for (int t = 0; t < nt; t++) {
+    const int f = from[t];
+    int *dst = s->nbr_idx + s->nbr_ptr[t];
+    if (f >= 0)
+      for (int k = old->nbr_ptr[f]; k < old->nbr_ptr[f + 1]; k++)
+        *dst++ = map->old_to_new[old->nbr_idx[k]];
+    else
+      for (int k = fresh->nbr_ptr[-1 - f]; k < fresh->nbr_ptr[-f]; k++)
+        *dst++ = fresh->nbr_idx[k];
+  }
+  /* operator weights: row r = t * nout + o; columns renumbered for copied targets */
+  for (int q = 0; q < nops && !rc; q++) {
+    const gmls_csr *a = old->op[ops[q]], *b = fresh ? gmls_stencils_op(fresh, ops[q]) : NULL;
+    const int nout = a->nrows / old->nt, nd = op_node_columns(ops[q]) ? 1 : a->ncols / map->n_old;
+    long nnz = 0;
+    for (int t = 0; t < nt; t++) {
+      const int f = from[t];
+      const gmls_csr *c = f >= 0 ? a : b;
+      const int ct = f >= 0 ? f : -1 - f;
+      nnz += c->rowptr[(ct + 1) * nout] - c->rowptr[ct * nout];
+    }
+    gmls_csr *m = NULL;
+    if ((rc = gmls_csr_alloc(ctx, nt * nout, src->n * nd, (int)nnz, &m))) break;
+    s->op[ops[q]] = m;
+    int e = 0;
+    for (int t = 0; t < nt; t++) {
+      const int f = from[t];
+      const gmls_csr *c = f >= 0 ? a : b;
+      const int ct = f >= 0 ? f : -1 - f;
+      for (int o = 0; o < nout; o++) {
+        const int r = ct * nout + o;
+        for (int z = c->rowptr[r]; z < c->rowptr[r + 1]; z++, e++) {
+          m->col[e] = f >= 0 ? map->old_to_new[c->col[z] / nd] * nd + c->col[z] % nd : c->col[z];
+          m->val[e] = c->val[z];
+        }
+        m->rowptr[t * nout + o + 1] = e;
+      }
+    }
+  }
+  if (!rc && old->edge_grad) { /* staggered: the edge gradient, rows are edge ids */
+    const gmls_csr *a = old->edge_grad, *b = fresh ? gmls_stencils_edge_grad(fresh) : NULL;
+    const int ne = s->nbr_ptr[nt];
+    gmls_csr *g = NULL;
+    if (!(rc = gmls_csr_alloc(ctx, ne, src->n, 2 * (ne - nt), &g))) {
+      s->edge_grad = g;
+      int e = 0;
+      for (int t = 0; t < nt; t++) {
+        const int f = from[t];
+        const gmls_csr *c = f >= 0 ? a : b;
+        const int k0 = f >= 0 ? old->nbr_ptr[f] : fresh->nbr_ptr[-1 - f];
+        const int cnt = s->nbr_ptr[t + 1] - s->nbr_ptr[t];
+        for (int k = 0; k < cnt; k++) {
+          for (int z = c->rowptr[k0 + k]; z < c->rowptr[k0 + k + 1]; z++, e++) {
+            g->col[e] = f >= 0 ? map->old_to_new[c->col[z]] : c->col[z];
+            g->val[e] = c->val[z];
+          }
+          g->rowptr[s->nbr_ptr[t] + k + 1] = e;
+        }
+      }
+    }
+  }
+  if (!rc) {
+    map->reused += nt - nfresh;
+    map->computed += nfresh;
+  }
+done:
+  susp_free(&from);
+  susp_free(&fx);
+  gmls_stencils_destroy(&fresh);
+  if (rc)
+    gmls_stencils_destroy(&s);
+  else
+    *out = s;
+  return rc;
+}
