@@ -676,6 +676,15 @@ static int body_rows(gmls_stokes *st, int b, csrbuf *cb, rowbuf *r) {
   return SUSP_OK;
 }
 
+/* gmls.rebuild = local: the old point whose rows point i takes over (renumbered), or -1 to
+ * assemble them: every stencil of i copied (gmls/stokes_local.c) and its rows on this rank. */
+static int copy_source(const gmls_stokes *st, int i) {
+  const gmls_point_map *m = st->reuse_map;
+  const int io = m->new_to_old[i];
+  if (!m->monotone || io < 0 || m->fresh[i]) return -1;
+  return io >= st->reuse_prev->i0 && io < st->reuse_prev->i1 ? io : -1;
+}
+
 static int assemble(gmls_stokes *st) {
   susp_ctx *ctx = st->ctx;
   const gmls_stokes_cloud *cl = st->cl;
@@ -689,8 +698,21 @@ static int assemble(gmls_stokes *st) {
   csrbuf cb = {0, 0, 0};
   rowbuf r = {0, 0, NULL};
   int rc = SUSP_OK;
-  for (int i = st->i0; i < st->i1 && !rc; i++)
-    rc = point_rows(st, i, &cb, &r);
+  const gmls_stokes *pr = st->reuse_prev; /* gmls.rebuild = local: rows copied where valid */
+  for (int i = st->i0; i < st->i1 && !rc; i++) {
+    const int io = pr ? copy_source(st, i) : -1;
+    if (io < 0) {
+      rc = point_rows(st, i, &cb, &r);
+    } else if (i < cl->nfluid) { /* momentum and pressure rows of a fluid point */
+      rc = gmls_linsys_copy_rows(ctx, s, &cb.nnz, &cb.cap, &cb.nrow, &pr->sys, 4 * (io - pr->i0), 4,
+                                 st->reuse_map);
+    } else { /* boundary: the velocity rows again (the wall data may depend on the time) */
+      rc = velocity_rows(st, i, &cb, &r);
+      if (!rc)
+        rc = gmls_linsys_copy_rows(ctx, s, &cb.nnz, &cb.cap, &cb.nrow, &pr->sys,
+                                   4 * (io - pr->i0) + 3, 1, st->reuse_map);
+    }
+  }
   for (int b = 0; st->last && b < st->nb && !rc; b++)
     rc = body_rows(st, b, &cb, &r);
   if (st->last && !rc) { /* sum_i p_i = 0 */

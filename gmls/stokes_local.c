@@ -122,6 +122,7 @@ int gmls_point_map_build(susp_ctx *ctx, const gmls_stokes_cloud *co, const gmls_
   m->dom = cn->dom;
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)m->n_old + 1, sizeof(int), &m->old_to_new));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)m->n_new + 1, sizeof(int), &m->new_to_old));
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)m->n_new + 1, 1, &m->fresh));
   for (int i = 0; i < m->n_old; i++)
     m->old_to_new[i] = -1;
   for (int i = 0; i < m->n_new; i++)
@@ -159,7 +160,38 @@ void gmls_point_map_free(gmls_point_map *m) {
   susp_free(&m->new_to_old);
   susp_free(&m->start);
   susp_free(&m->sorted);
+  susp_free(&m->fresh);
+  susp_free(&m->guard_c);
+  susp_free(&m->guard_r);
   memset(m, 0, sizeof(*m));
+}
+
+int gmls_point_map_guard(susp_ctx *ctx, gmls_point_map *m, const double *old_c, const double *new_c,
+                         const double *radius, int nb, double reach) {
+  susp_free(&m->guard_c);
+  susp_free(&m->guard_r);
+  m->nguard = 0;
+  SUSP_CALL(ctx, susp_calloc(ctx, 6 * (size_t)nb + 1, sizeof(double), &m->guard_c));
+  SUSP_CALL(ctx, susp_calloc(ctx, 2 * (size_t)nb + 1, sizeof(double), &m->guard_r));
+  for (int b = 0; b < nb; b++) {
+    if (memcmp(old_c + 3 * b, new_c + 3 * b, 3 * sizeof(double)) == 0) continue;
+    for (int side = 0; side < 2; side++) {
+      memcpy(m->guard_c + 3 * (size_t)m->nguard, (side ? new_c : old_c) + 3 * b,
+             3 * sizeof(double));
+      m->guard_r[m->nguard++] = radius[b] + reach;
+    }
+  }
+  return SUSP_OK;
+}
+
+/* 1 if y is inside a guard sphere (gmls_point_map_guard). */
+static int guarded(const gmls_point_map *m, const double y[3]) {
+  for (int g = 0; g < m->nguard; g++) {
+    double d[3];
+    gmls_disp(&m->dom, 3, m->guard_c + 3 * (size_t)g, y, d);
+    if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < m->guard_r[g] * m->guard_r[g]) return 1;
+  }
+  return 0;
 }
 
 /* 1 if an added point lies closer than eps to y (min image where periodic). */
@@ -216,7 +248,7 @@ static int old_target(const gmls_point_map *m, const gmls_cloud *src, const gmls
   for (int k = old->nbr_ptr[ot]; k < old->nbr_ptr[ot + 1]; k++)
     if (m->old_to_new[old->nbr_idx[k]] < 0) return -1;
   const double *y = src->x + 3 * (size_t)inew;
-  if (added_within(m, y, old->eps[ot])) return -1;
+  if (added_within(m, y, old->eps[ot]) || guarded(m, y)) return -1;
   if (!m->monotone) {
     double dprev = -1.0;
     int jprev = -1;
@@ -250,7 +282,10 @@ int gmls_stencils_reuse(susp_ctx *ctx, const gmls_params *p, const gmls_cloud *s
     usable = ops[q] != GMLS_OP_EDGE_DIV && old->op[ops[q]] != NULL;
   if (!usable) {
     SUSP_CALL(ctx, gmls_stencils_compute(ctx, p, src, nt, tx, ops, nops, out));
-    if (map) map->computed += nt;
+    if (map) {
+      map->computed += nt;
+      memset(map->fresh + first, 1, (size_t)nt);
+    }
     return SUSP_OK;
   }
   int *from = NULL;  /* [nt] old target, or -(1 + position in the fresh set) */
@@ -266,6 +301,7 @@ int gmls_stencils_reuse(susp_ctx *ctx, const gmls_params *p, const gmls_cloud *s
     } else {
       memcpy(fx + 3 * (size_t)nfresh, tx + 3 * (size_t)t, 3 * sizeof(double));
       from[t] = -1 - nfresh++;
+      map->fresh[first + t] = 1;
     }
   }
   if (!rc && nfresh > 0) rc = gmls_stencils_compute(ctx, p, src, nfresh, fx, ops, nops, &fresh);
@@ -363,4 +399,43 @@ done:
   else
     *out = s;
   return rc;
+}
+
+int gmls_linsys_copy_rows(susp_ctx *ctx, gmls_linsys *sys, long long *nnz, long long *cap,
+                          int *nrow, const gmls_linsys *prev, int r0, int nr,
+                          const gmls_point_map *m) {
+  SUSP_CHECK(ctx, m->monotone && r0 >= 0 && r0 + nr <= prev->nlocal, SUSP_ERR_INTERNAL,
+             "local rebuild: rows %d..%d of %d cannot be copied", r0, r0 + nr, prev->nlocal);
+  const long long add = prev->rowptr[r0 + nr] - prev->rowptr[r0];
+  if (*nnz + add > *cap) { /* grow as gmls/stokes.c's row builder does */
+    long long c = *cap ? 2 * *cap : 1 << 16;
+    while (c < *nnz + add)
+      c *= 2;
+    long long *nc = realloc(sys->col, sizeof(long long) * (size_t)c);
+    SUSP_CHECK(ctx, nc, SUSP_ERR_MEMORY, "out of memory for %lld matrix entries", c);
+    sys->col = nc;
+    double *nv = realloc(sys->val, sizeof(double) * (size_t)c);
+    SUSP_CHECK(ctx, nv, SUSP_ERR_MEMORY, "out of memory for %lld matrix entries", c);
+    sys->val = nv;
+    *cap = c;
+  }
+  const long long pts_old = 4LL * m->n_old, shift = 4LL * (m->n_new - m->n_old);
+  for (int r = r0; r < r0 + nr; r++) {
+    for (long long q = prev->rowptr[r]; q < prev->rowptr[r + 1]; q++) {
+      const long long c = prev->col[q];
+      long long cn = c + shift;
+      if (c < pts_old) {
+        const int j = m->old_to_new[c / 4];
+        SUSP_CHECK(ctx, j >= 0, SUSP_ERR_INTERNAL,
+                   "local rebuild: a copied row refers to removed point %lld", c / 4);
+        cn = 4LL * j + c % 4;
+      }
+      sys->col[*nnz] = cn;
+      sys->val[(*nnz)++] = prev->val[q];
+    }
+    sys->rhs[*nrow] = prev->rhs[r];
+    sys->field[*nrow] = prev->field[r];
+    sys->rowptr[++*nrow] = *nnz;
+  }
+  return SUSP_OK;
 }

@@ -32,7 +32,12 @@ typedef struct gmls_point_map {
   int *start;  /* [ncell + 1] */
   int *sorted; /* [nadded] new point indices, by cell */
   susp_domain dom;
-  const double *xnew; /* [n_new][3] the new cloud's positions (borrowed) */
+  const double *xnew;   /* [n_new][3] the new cloud's positions (borrowed) */
+  unsigned char *fresh; /* [n_new] 1: a stencil at this point was computed (not copied), so its
+                         * rows are assembled again; 0: its rows may be copied */
+  /* guard (gmls_point_map_guard): targets closer than guard_r[g] to guard_c[g] are recomputed */
+  int nguard;
+  double *guard_c, *guard_r; /* [nguard][3], [nguard] */
   /* counters over the stencil sets built through this map */
   long long reused, computed;
 } gmls_point_map;
@@ -42,6 +47,24 @@ typedef struct gmls_point_map {
 int gmls_point_map_build(susp_ctx *ctx, const gmls_stokes_cloud *cl_old,
                          const gmls_stokes_cloud *cl_new, gmls_point_map *m);
 void gmls_point_map_free(gmls_point_map *m);
+
+/* Stencils whose weights depend on a body's pose and not only on the points (an enrichment of
+ * the fit near a body, say) must be recomputed when it moves: this marks every target closer
+ * than bounding radius + reach to the old or the new centre of each body that moved (old_c,
+ * new_c: [nb][3]; radius: [nb] bounding radii) as one to compute. The stencils of today's
+ * stokes.c depend on the points only and need no guard. */
+int gmls_point_map_guard(susp_ctx *ctx, gmls_point_map *m, const double *old_c, const double *new_c,
+                         const double *radius, int nb, double reach);
+
+/* Append the local rows [r0, r0 + nr) of prev (the system of the old cloud) to the CSR being
+ * assembled in sys (*nnz entries and *nrow rows so far, *cap allocated: gmls/stokes.c's row
+ * builder), with the columns renumbered through m: unknown 4 j + c of old point j becomes
+ * 4 old_to_new[j] + c, the unknowns after the points (bodies, multiplier, mean pressure gradient)
+ * move by 4 (n_new - n_old). Valid for rows whose stencils were all copied (m->fresh = 0) and
+ * whose right-hand side does not depend on the time, with m->monotone (the columns stay sorted). */
+int gmls_linsys_copy_rows(susp_ctx *ctx, gmls_linsys *sys, long long *nnz, long long *cap,
+                          int *nrow, const gmls_linsys *prev, int r0, int nr,
+                          const gmls_point_map *m);
 
 /* Stencils of ops at the nt cloud points [first, first + nt) of src (the new cloud), as
  * gmls_stencils_compute would give them, copying the targets of old (the stencils of the old

@@ -71,7 +71,7 @@ static void run_system(int ellipsoid) {
   in.f[1] = -6.0 * M_PI * 0.25;
   gmls_stokes_cloud clp; /* the previous step's cloud and system (local path) */
   gmls_stokes *stp = NULL;
-  double fmin_copied = 1.0;
+  double fmin_copied = 1.0, prev_c[3] = {0, 0, 0};
   const int nsteps = 3;
   for (int step = 0; step <= nsteps; step++) {
     gmls_body body;
@@ -93,6 +93,11 @@ static void run_system(int ellipsoid) {
     memset(&map, 0, sizeof(map));
     if (stp) {
       assert_int_equal(gmls_point_map_build(ctx, &clp, &cll, &map), 0);
+      if (ellipsoid) { /* exercise the guard: everything within 0.3 + h of the body recomputed */
+        const double rb = susp_shape_bounding_radius(&sh);
+        assert_int_equal(gmls_point_map_guard(ctx, &map, prev_c, body.centre, &rb, 1, co.h), 0);
+        assert_int_equal(map.nguard, 2);
+      }
       gmls_stokes_set_reuse(stl, stp, &map);
     }
     assert_int_equal(gmls_stokes_setup(stl, &cll, &body, 1, &so), 0);
@@ -128,6 +133,7 @@ static void run_system(int ellipsoid) {
     if (step > 0) gmls_stokes_cloud_free(&clp);
     stp = stl;
     clp = cll;
+    memcpy(prev_c, body.centre, sizeof(prev_c));
   }
   assert_true(fmin_copied > 0.5);
   gmls_stokes_destroy(&stp);
