@@ -64,9 +64,10 @@ typedef struct backend {
     double time;          /* the wall velocity's time */
     susp_shape *sh;       /* [nsh]: released one by one (mesh shapes own memory) */
     int nsh;
-    gmls_body *bodies;   /* [n + 1] */
-    gmls_body_input *in; /* [n + 1] */
-    gmls_stokes_cloud cl;
+    gmls_body *bodies;     /* [n + 1] */
+    gmls_body_input *in;   /* [n + 1] */
+    gmls_stokes_cloud *cl; /* owned, on the heap: st borrows it, and the kept struct is copied
+                            * whole when a local rebuild replaces it (kept_build) */
     gmls_stokes *st;
     gmls_stokes *stg; /* gmls.pipe_flux = zero: the same cloud under a unit mean pressure gradient
                        * along the pipe (pipe_zero_flux) */
@@ -471,7 +472,8 @@ static int keep_field(backend *b, const gmls_stokes_cloud *cl, const gmls_stokes
 static void kept_free(struct kept *k) {
   gmls_stokes_destroy(&k->st);
   gmls_stokes_destroy(&k->stg);
-  gmls_stokes_cloud_free(&k->cl);
+  gmls_stokes_cloud_free(k->cl);
+  susp_free(&k->cl);
   susp_free(&k->pos);
   susp_free(&k->radius);
   susp_free(&k->quat);
@@ -509,7 +511,7 @@ static void pipe_unit_force(const double x[3], double f[3], double *divf, void *
  * disturbance of a body, whose net flux is carried by the Poiseuille part, has decayed like
  * exp(-4.47 z / R) (the slowest Stokes mode of a pipe). */
 static int pipe_flux_fit(const backend *b, const susp_state *s, const gmls_stokes *st, double *c) {
-  const gmls_stokes_cloud *cl = &b->kept.cl;
+  const gmls_stokes_cloud *cl = b->kept.cl;
   const int ax = b->pipe.axis, a1 = (ax + 1) % 3, a2 = (ax + 2) % 3;
   const double R = b->pipe.radius, L = b->dom.length[ax];
   const double *u, *p;
@@ -591,10 +593,15 @@ static int kept_make(backend *b, const susp_state *s, struct kept *prev, struct 
                               &k->bodies[i], same));
     memcpy(k->bodies[i].centre, s->pos + 3 * i, sizeof(k->bodies[i].centre));
   }
-  SUSP_CALL(ctx, gmls_stokes_cloud_build(ctx, &b->box, k->bodies, s->n, &b->copts, &k->cl));
+  SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof(*k->cl), &k->cl));
+  SUSP_CALL(ctx, gmls_stokes_cloud_build(ctx, &b->box, k->bodies, s->n, &b->copts, k->cl));
   gmls_point_map map;
   memset(&map, 0, sizeof(map));
-  if (prev) SUSP_CALL(ctx, gmls_point_map_build(ctx, &prev->cl, &k->cl, &map));
+  if (prev) {
+    const int rcm = gmls_point_map_build(ctx, prev->cl, k->cl, &map);
+    if (rcm) gmls_point_map_free(&map);
+    SUSP_CALL(ctx, rcm);
+  }
   const double t1 = susp_wtime();
   k->wall->b = b;
   k->wall->t = s->time;
@@ -606,7 +613,7 @@ static int kept_make(backend *b, const susp_state *s, struct kept *prev, struct 
   if (!rc && b->tri.env) gmls_stokes_set_solver(k->st, gmls_linsolve_trilinos, &b->tri);
 #endif
   if (!rc && prev) gmls_stokes_set_reuse(k->st, prev->st, &map);
-  if (!rc) rc = gmls_stokes_setup(k->st, &k->cl, k->bodies, s->n, &o);
+  if (!rc) rc = gmls_stokes_setup(k->st, k->cl, k->bodies, s->n, &o);
   if (!rc && b->pipe_zero_flux) { /* the wall is at rest: no wall function, the force reads the
                                    * pipe */
     gmls_stokes_opts og = b->sopts;
@@ -617,7 +624,7 @@ static int kept_make(backend *b, const susp_state *s, struct kept *prev, struct 
     if (!rc && b->tri.env) gmls_stokes_set_solver(k->stg, gmls_linsolve_trilinos, &b->tri);
 #endif
     if (!rc && prev && prev->stg) gmls_stokes_set_reuse(k->stg, prev->stg, &map);
-    if (!rc) rc = gmls_stokes_setup(k->stg, &k->cl, k->bodies, s->n, &og);
+    if (!rc) rc = gmls_stokes_setup(k->stg, k->cl, k->bodies, s->n, &og);
   }
   if (k->st) gmls_stokes_set_reuse(k->st, NULL, NULL);
   if (k->stg) gmls_stokes_set_reuse(k->stg, NULL, NULL);
@@ -723,7 +730,7 @@ static int gmls_mobility(void *data, const susp_state *s, const susp_loads *l, s
      * whenever the scene asks for them */
     if (out->stresslet) body_stresslet(b, s, i, r.s, out->stresslet + 5 * i);
   }
-  SUSP_CALL(ctx, keep_field(b, &k->cl, k->st, k->stg, alpha));
+  SUSP_CALL(ctx, keep_field(b, k->cl, k->st, k->stg, alpha));
   gmls_stokes_info info;
   gmls_stokes_get_info(k->st, &info);
   b->rebuild.precond[b->rebuild.last_local] += info.time.solver_setup;

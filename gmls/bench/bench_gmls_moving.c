@@ -12,17 +12,27 @@
  * preconditioner, Krylov) and locally from the previous step's local system (cloud + point map,
  * the stencils whose support changed, assembly, preconditioner, Krylov). Prints one JSON object
  * (rank 0): the phase times summed over the steps after the first (max over ranks), the share
- * of stencil targets copied, and the largest |V_local - V_full|, |Omega_local - Omega_full|. */
+ * of stencil targets copied, and the largest |V_local - V_full|, |Omega_local - Omega_full|.
+ * On a shared machine the wall times move with the load; the process CPU time of each path
+ * (cloud, set-up = stencils + assembly, solve = preconditioner + Krylov) is printed beside them
+ * (with OMP_NUM_THREADS = 1 it is the work done, whatever the load). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "gmls_stokes.h"
 #include "gmls_stokes_trilinos.h"
 #include "stokes_local_impl.h"
 
 enum { PH_CLOUD, PH_STENCILS, PH_ASSEMBLY, PH_PRECOND, PH_KRYLOV, PH_COUNT };
+
+static double cpu_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static int die(susp_ctx *ctx) {
   susp_error_print(ctx);
@@ -85,6 +95,7 @@ int main(int argc, char **argv) {
   memset(&in, 0, sizeof(in));
   in.f[1] = -6.0 * M_PI * a;
   double t[2][PH_COUNT] = {{0}}; /* [full, local][phase], steps 1.. */
+  double cpu[2][3] = {{0}};      /* [full, local][cloud, set-up, solve] process CPU seconds */
   double dmax = 0.0, copied = 0.0;
   long long nreused = 0, ncomputed = 0;
   int npoints = 0, nadded = 0, iters[2] = {0, 0};
@@ -96,23 +107,23 @@ int main(int argc, char **argv) {
     gmls_body body;
     memset(&body, 0, sizeof(body));
     body.shape = &sph;
-    const double c0[3] = {0.45, 0.55, 0.48}, dx[3] = {0.3, -0.5, 0.2};
+    const double x0[3] = {0.45, 0.55, 0.48}, dx[3] = {0.3, -0.5, 0.2};
     for (int k = 0; k < 3; k++)
-      body.centre[k] = c0[k] + step * dx[k] * co.h;
+      body.centre[k] = x0[k] + step * dx[k] * co.h;
     gmls_body_result r[2];
     gmls_stokes *keep = NULL;
     gmls_stokes_cloud keepcl;
     for (int local = 0; local < 2; local++) {
       if (step == 0 && local == 0) continue; /* the first local build is a full one */
       MPI_Barrier(MPI_COMM_WORLD);
-      const double t0 = susp_wtime();
+      const double t0 = susp_wtime(), c0 = cpu_now();
       gmls_stokes_cloud cl;
       if (gmls_stokes_cloud_build(ctx, &box, &body, 1, &co, &cl)) return die(ctx);
       gmls_point_map map;
       memset(&map, 0, sizeof(map));
       const int reuse = local && stp;
       if (reuse && gmls_point_map_build(ctx, &clp, &cl, &map)) return die(ctx);
-      const double t1 = susp_wtime();
+      const double t1 = susp_wtime(), c1 = cpu_now();
       gmls_stokes *st = NULL;
       if (gmls_stokes_create(ctx, &st)) return die(ctx);
 #ifdef SUSP_HAVE_TRILINOS
@@ -123,8 +134,10 @@ int main(int argc, char **argv) {
 #endif
       if (reuse) gmls_stokes_set_reuse(st, stp, &map);
       if (gmls_stokes_setup(st, &cl, &body, 1, &o)) return die(ctx);
+      const double c2 = cpu_now();
       gmls_stokes_set_reuse(st, NULL, NULL);
       if (gmls_stokes_solve(st, &in)) return die(ctx);
+      const double c3 = cpu_now();
       if (gmls_stokes_body(st, 0, &r[local])) return die(ctx);
       gmls_stokes_info info;
       gmls_stokes_get_info(st, &info);
@@ -135,6 +148,10 @@ int main(int argc, char **argv) {
         MPI_Allreduce(ph, phm, PH_COUNT, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
         for (int q = 0; q < PH_COUNT; q++)
           t[local][q] += phm[q];
+        double cp[3] = {c1 - c0, c2 - c1, c3 - c2}, cpm[3];
+        MPI_Allreduce(cp, cpm, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+        for (int q = 0; q < 3; q++)
+          cpu[local][q] += cpm[q];
         iters[local] += info.stats.iterations;
         if (local) {
           long long cnt[2] = {map.reused, map.computed}, tot[2];
@@ -189,6 +206,13 @@ int main(int argc, char **argv) {
       sf += t[0][q];
       sl += t[1][q];
     }
+    for (int l = 0; l < 2; l++)
+      printf(" \"cpu_seconds_per_step_%s\": {\"cloud\": %.4f, \"setup\": %.4f, \"solve\": %.4f},\n",
+             l ? "local" : "full", cpu[l][0] / nsteps, cpu[l][1] / nsteps, cpu[l][2] / nsteps);
+    printf(" \"cpu_ratio_rebuild_local_over_full\": %.3f, \"cpu_ratio_step_local_over_full\": "
+           "%.3f,\n",
+           (cpu[1][0] + cpu[1][1]) / (cpu[0][0] + cpu[0][1]),
+           (cpu[1][0] + cpu[1][1] + cpu[1][2]) / (cpu[0][0] + cpu[0][1] + cpu[0][2]));
     printf(" \"ratio_rebuild_local_over_full\": %.3f, \"ratio_step_local_over_full\": %.3f}\n",
            rl / rf, sl / sf);
     fflush(stdout);
