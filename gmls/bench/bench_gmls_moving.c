@@ -6,16 +6,17 @@
  * A free sphere of radius a (default 0.25) settling in the closed unit box (six no-slip walls,
  * F = -6 pi a e_y), N = 1/h lattice points per side, jitter 0.3 (seed 1), degree m (default 2),
  * solver "iterative" (default: Belos GMRES(100) + Ifpack2 ILUT, relative residual 1e-8, the CLI
- * defaults) or "direct" (UMFPACK). The body starts at (0.45, 0.55, 0.48) and moves by
- * (0.3, -0.5, 0.2) h per step (a prescribed move, so that both paths see the same states).
- * Each step is rebuilt twice on the same state: whole (cloud, every stencil, assembly,
- * preconditioner, Krylov) and locally from the previous step's local system (cloud + point map,
- * the stencils whose support changed, assembly, preconditioner, Krylov). Prints one JSON object
- * (rank 0): the phase times summed over the steps after the first (max over ranks), the share
- * of stencil targets copied, and the largest |V_local - V_full|, |Omega_local - Omega_full|.
- * On a shared machine the wall times move with the load; the process CPU time of each path
- * (cloud, set-up = stencils + assembly, solve = preconditioner + Krylov) is printed beside them
- * (with OMP_NUM_THREADS = 1 it is the work done, whatever the load). */
+ * defaults), "direct" (UMFPACK) or "none" (the rebuild only, nothing solved: the preconditioner and
+ * Krylov phases are the same for both paths, which assemble the same matrix). The body starts at
+ * (0.45, 0.55, 0.48) and moves by (0.3, -0.5, 0.2) h per step (a prescribed move, so that both
+ * paths see the same states). Each step is rebuilt twice on the same state: whole (cloud, every
+ * stencil, assembly, preconditioner, Krylov) and locally from the previous step's local system
+ * (cloud + point map, the stencils whose support changed, assembly, preconditioner, Krylov). Prints
+ * one JSON object (rank 0): the phase times summed over the steps after the first (max over ranks),
+ * the share of stencil targets copied, and the largest |V_local - V_full|, |Omega_local -
+ * Omega_full|. On a shared machine the wall times move with the load; the process CPU time of each
+ * path (cloud, set-up = stencils + assembly, solve = preconditioner + Krylov) is printed beside
+ * them (with OMP_NUM_THREADS = 1 it is the work done, whatever the load). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -42,12 +43,13 @@ static int die(susp_ctx *ctx) {
 int main(int argc, char **argv) {
   MPI_Init(&argc, &argv);
   if (argc < 2) {
-    fprintf(stderr, "usage: bench_gmls_moving N [m] [iterative|direct] [a] [steps]\n");
+    fprintf(stderr, "usage: bench_gmls_moving N [m] [iterative|direct|none] [a] [steps]\n");
     MPI_Finalize();
     return 2;
   }
   const int N = atoi(argv[1]), m = argc > 2 ? atoi(argv[2]) : 2;
-  const int iterative = argc > 3 ? strcmp(argv[3], "direct") != 0 : 1;
+  const int nosolve = argc > 3 && strcmp(argv[3], "none") == 0;
+  const int iterative = argc > 3 ? strcmp(argv[3], "direct") != 0 && !nosolve : 1;
   const double a = argc > 4 ? atof(argv[4]) : 0.25;
   const int nsteps = argc > 5 ? atoi(argv[5]) : 3;
   susp_ctx *ctx = NULL;
@@ -136,9 +138,10 @@ int main(int argc, char **argv) {
       if (gmls_stokes_setup(st, &cl, &body, 1, &o)) return die(ctx);
       const double c2 = cpu_now();
       gmls_stokes_set_reuse(st, NULL, NULL);
-      if (gmls_stokes_solve(st, &in)) return die(ctx);
+      memset(&r[local], 0, sizeof(r[local]));
+      if (!nosolve && gmls_stokes_solve(st, &in)) return die(ctx);
       const double c3 = cpu_now();
-      if (gmls_stokes_body(st, 0, &r[local])) return die(ctx);
+      if (!nosolve && gmls_stokes_body(st, 0, &r[local])) return die(ctx);
       gmls_stokes_info info;
       gmls_stokes_get_info(st, &info);
       if (step > 0) {
@@ -188,8 +191,11 @@ int main(int argc, char **argv) {
            "\"ranks\": %d, \"solver\": \"%s\", \"steps\": %d, \"points\": %d, \"unknowns\": %lld,\n"
            " \"new_points_per_step\": %.1f, \"stencil_targets_copied\": %.4f, "
            "\"iterations_full\": %d, \"iterations_local\": %d, \"max_dV_dOmega\": %.3e,\n",
-           N, m, a, size, iterative ? "gmres_ilut" : "umfpack", nsteps, npoints, unknowns,
-           (double)nadded / nsteps, copied, iters[0], iters[1], dmax);
+           N, m, a, size,
+           nosolve     ? "none"
+           : iterative ? "gmres_ilut"
+                       : "umfpack",
+           nsteps, npoints, unknowns, (double)nadded / nsteps, copied, iters[0], iters[1], dmax);
     for (int l = 0; l < 2; l++) {
       printf(" \"seconds_per_step_%s\": {", l ? "local" : "full");
       double tot = 0.0;
