@@ -101,8 +101,9 @@ static const susp_opt_def gmls_defs[] = {
     {"gmls.refine_width", SUSP_OPT_REAL, "0", 0.0, 1e6, NULL, 0,
      "distance from a surface over which the spacing grows back to h (0: 4 h)"},
     {"gmls.rebuild", SUSP_OPT_CHOICE, "local", 0, 0, "local|full", 0,
-     "after the bodies move: local (copy the stencils whose support did not change, compute the "
-     "others, re-assemble; the same system as full) or full (every stencil computed again)"},
+     "after the bodies move: local (copy the stencils and matrix rows whose support did not "
+     "change, compute the others: the same system as full; docs/gmls_stokes.md) or full (every "
+     "stencil computed and every row assembled again)"},
     /* body shapes (docs/shapes.md); the choice order is the backend's body_kind enum */
     {"gmls.body_shape", SUSP_OPT_CHOICE, "sphere", 0, 0,
      "sphere|ellipsoid|superellipsoid|capsule|torus|mesh", 0,

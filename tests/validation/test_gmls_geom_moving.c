@@ -52,10 +52,13 @@ static void rot_x(double t, double r[9]) {
   memcpy(r, m, sizeof(m));
 }
 
-static void run_system(int ellipsoid) {
+/* kind 0: sphere, closed box; 1: turning ellipsoid, closed box; 2: sphere in the triply periodic
+ * box (Hasimoto frame) across the faces x = 0 and z = 0 */
+static void run_system(int kind) {
   susp_ctx *ctx = susp_test_ctx();
+  const int ellipsoid = kind == 1;
   gmls_box box;
-  tst_box(&box, 0.0, 1.0, 1);
+  tst_box(&box, 0.0, 1.0, kind != 2);
   susp_shape sh;
   if (ellipsoid)
     assert_int_equal(susp_shape_ellipsoid(ctx, 0.15, 0.15, 0.3, &sh), 0);
@@ -72,14 +75,15 @@ static void run_system(int ellipsoid) {
   gmls_stokes_cloud clp; /* the previous step's cloud and system (local path) */
   gmls_stokes *stp = NULL;
   double fmin_copied = 1.0, prev_c[3] = {0, 0, 0};
-  const int nsteps = 3;
+  const int nsteps = kind == 2 ? 2 : 3;
   for (int step = 0; step <= nsteps; step++) {
     gmls_body body;
     memset(&body, 0, sizeof(body));
     body.shape = &sh;
-    const double c0[3] = {0.45, 0.55, 0.48}, dx[3] = {0.02, -0.04, 0.01};
+    const double c0[3] = {0.45, 0.55, 0.48}, c2[3] = {0.06, 0.55, 0.97},
+                 dx[3] = {0.02, -0.04, 0.01};
     for (int k = 0; k < 3; k++)
-      body.centre[k] = c0[k] + step * dx[k];
+      body.centre[k] = (kind == 2 ? c2[k] : c0[k]) + step * dx[k];
     if (ellipsoid) rot_x(0.3 + 0.1 * step, body.rot);
     gmls_stokes_cloud clf, cll;
     assert_int_equal(gmls_stokes_cloud_build(ctx, &box, &body, 1, &co, &clf), 0);
@@ -121,8 +125,11 @@ static void run_system(int ellipsoid) {
     gmls_stokes_get_info(stl, &inl);
     printf("%s step %d: %d points (%d new), stencils copied %.1f %% (%.3f s, full %.3f s), "
            "|A_l - A_f| / |A| = %.2e, |dV|, |dOmega| <= %.2e\n",
-           ellipsoid ? "ellipsoid" : "sphere", step, cll.pts.n, map.nadded, 100.0 * copied,
-           inl.time.stencils, inf.time.stencils, d, dv);
+           kind == 1   ? "ellipsoid"
+           : kind == 2 ? "periodic sphere"
+                       : "sphere",
+           step, cll.pts.n, map.nadded, 100.0 * copied, inl.time.stencils, inf.time.stencils, d,
+           dv);
     assert_true(d <= 1e-14);
     assert_true(dv <= 1e-12);
     if (stp) fmin_copied = fmin(fmin_copied, copied);
@@ -135,7 +142,7 @@ static void run_system(int ellipsoid) {
     clp = cll;
     memcpy(prev_c, body.centre, sizeof(prev_c));
   }
-  assert_true(fmin_copied > 0.5);
+  assert_true(fmin_copied > (kind == 2 ? 0.25 : 0.5)); /* measured 54 / 66 / 33 %: N = 8 */
   gmls_stokes_destroy(&stp);
   gmls_stokes_cloud_free(&clp);
   susp_shape_release(&sh);
@@ -150,6 +157,11 @@ static void test_system_sphere(void **state) {
 static void test_system_ellipsoid(void **state) {
   (void)state;
   run_system(1);
+}
+
+static void test_system_periodic(void **state) {
+  (void)state;
+  run_system(2);
 }
 
 /* cases/gmls_settling.ini at N = 10, m = 2, with gmls.rebuild set */
@@ -225,6 +237,7 @@ int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_system_sphere),
       cmocka_unit_test(test_system_ellipsoid),
+      cmocka_unit_test(test_system_periodic),
       cmocka_unit_test(test_backend_settling),
   };
   return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
