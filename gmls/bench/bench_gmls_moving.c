@@ -1,13 +1,15 @@
 /* Cost of a moving-body step, local against full rebuild (scripts/bench_gmls_moving;
  * docs/accuracy_cost_gmls_geometry.md, "Moving bodies").
  *
- *   bench_gmls_moving N [m] [solver] [a] [steps]
+ *   bench_gmls_moving N [m] [solver] [a] [steps] [box]
  *
  * A free sphere of radius a (default 0.25) settling in the closed unit box (six no-slip walls,
  * F = -6 pi a e_y), N = 1/h lattice points per side, jitter 0.3 (seed 1), degree m (default 2),
  * solver "iterative" (default: Belos GMRES(100) + Ifpack2 ILUT, relative residual 1e-8, the CLI
  * defaults), "direct" (UMFPACK) or "none" (the rebuild only, nothing solved: the preconditioner and
- * Krylov phases are the same for both paths, which assemble the same matrix). The body starts at
+ * Krylov phases are the same for both paths, which assemble the same matrix). box "closed"
+ * (default) or "periodic": the triply periodic box (Hasimoto frame), where the body loads are
+ * the surface quadrature (no control spheres, gmls/stokes.c control_setup). The body starts at
  * (0.45, 0.55, 0.48) and moves by (0.3, -0.5, 0.2) h per step (a prescribed move, so that both
  * paths see the same states). Each step is rebuilt twice on the same state: whole (cloud, every
  * stencil, assembly, preconditioner, Krylov) and locally from the previous step's local system
@@ -43,7 +45,9 @@ static int die(susp_ctx *ctx) {
 int main(int argc, char **argv) {
   MPI_Init(&argc, &argv);
   if (argc < 2) {
-    fprintf(stderr, "usage: bench_gmls_moving N [m] [iterative|direct|none] [a] [steps]\n");
+    fprintf(
+        stderr,
+        "usage: bench_gmls_moving N [m] [iterative|direct|none] [a] [steps] [closed|periodic]\n");
     MPI_Finalize();
     return 2;
   }
@@ -52,6 +56,7 @@ int main(int argc, char **argv) {
   const int iterative = argc > 3 ? strcmp(argv[3], "direct") != 0 && !nosolve : 1;
   const double a = argc > 4 ? atof(argv[4]) : 0.25;
   const int nsteps = argc > 5 ? atoi(argv[5]) : 3;
+  const int periodic = argc > 6 && strcmp(argv[6], "periodic") == 0;
   susp_ctx *ctx = NULL;
   if (susp_ctx_create(MPI_COMM_WORLD, &ctx)) {
     MPI_Finalize();
@@ -84,7 +89,7 @@ int main(int argc, char **argv) {
   for (int k = 0; k < 3; k++)
     box.hi[k] = 1.0;
   for (int f = 0; f < 6; f++)
-    box.wall[f] = 1;
+    box.wall[f] = !periodic;
   susp_shape sph;
   if (susp_shape_sphere(ctx, a, &sph)) return die(ctx);
   gmls_cloud_opts co;
@@ -187,11 +192,11 @@ int main(int argc, char **argv) {
   if (rank == 0) {
     static const char *names[PH_COUNT] = {"cloud", "stencils", "assembly", "preconditioner",
                                           "krylov"};
-    printf("{\"case\": \"sphere_settling_closed_box\", \"N\": %d, \"m\": %d, \"a\": %g, "
+    printf("{\"case\": \"sphere_settling_%s_box\", \"N\": %d, \"m\": %d, \"a\": %g, "
            "\"ranks\": %d, \"solver\": \"%s\", \"steps\": %d, \"points\": %d, \"unknowns\": %lld,\n"
            " \"new_points_per_step\": %.1f, \"stencil_targets_copied\": %.4f, "
            "\"iterations_full\": %d, \"iterations_local\": %d, \"max_dV_dOmega\": %.3e,\n",
-           N, m, a, size,
+           periodic ? "periodic" : "closed", N, m, a, size,
            nosolve     ? "none"
            : iterative ? "gmres_ilut"
                        : "umfpack",
