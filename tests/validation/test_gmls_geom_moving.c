@@ -1,19 +1,23 @@
 /* Moving bodies with local rebuild (gmls.rebuild = local, gmls/stokes_local_impl.h) against a
  * full rebuild over several steps.
  *
- * 1. System level: a free sphere a = 0.25 settling in the closed unit box (N = 10, m = 2,
- *    F = -6 pi a e_y), moved by (0.02, -0.04, 0.01) = 0.46 h per step for 4 steps (and an
- *    ellipsoid 1 : 1 : 2 turned by 0.1 rad about x per step as it moves). Each step the cloud of
- *    a full build and the cloud of the local path (the same builder) are compared point by point
+ * 1. System level, N = 8 (h = 0.125), m = 2, F = -6 pi a e_y, moved by (0.02, -0.04, 0.01)
+ *    (0.37 h) per step: a free sphere a = 0.25 in the closed unit box (3 moves), an ellipsoid
+ *    0.15 x 0.15 x 0.3 turned by 0.1 rad about x per step as it moves (3 moves, with a guard of
+ *    h around the body: gmls_point_map_guard), and the sphere in the triply periodic box (the
+ *    Hasimoto frame) across the faces x = 0 and z = 1 (2 moves). Each step the cloud of a full
+ *    build and the cloud of the local path (the same builder) are compared point by point
  *    (bit-identical: the jitter of a lattice point is a function of its lattice index), then the
- *    system set up with the previous step's stencils copied where valid is compared with the one
- *    computed whole: same pattern, values equal to 1e-14 relative to the largest entry (measured:
- *    bit-identical, 0), and V, Omega of the direct solve equal to 1e-12 (measured 0). The
- *    fraction of stencil targets copied must exceed 70 % (measured: 85-89 % at N = 10 with this
- *    box; the rebuilt band is one support radius around the added, removed and moved points).
- * 2. Backend level: the same settling scene through the gmls backend table with gmls.rebuild =
- *    local and = full, the state advanced by the local run's V (dt = 0.04): body V and Omega
- *    equal to 1e-12 over 4 steps (the direct solver: both solve the same matrix).
+ *    system set up with the previous step's stencils and rows copied where valid is compared
+ *    with the one computed whole: same pattern, values and right-hand side equal to 1e-14
+ *    relative to the largest entry (measured: 0 in every step), and after the last move V, Omega
+ *    of the direct solve equal to 1e-12 (measured 0). Share of stencil targets copied, asserted
+ *    as a floor of what was measured (2026-12-17): sphere 54-56 %, ellipsoid 66-68 % (floor
+ *    50 %), periodic sphere 33-34 % (floor 25 %): the box is only 8 h wide and the rebuilt band
+ *    is about gap h + move + eps (eps ~ 2.9 h) around the old and new surfaces.
+ * 2. Backend level: cases/gmls_settling.ini at N = 8, m = 2 through the gmls backend table with
+ *    gmls.rebuild = local and = full, the state advanced by the local run's V (dt = 0.04):
+ *    body V and Omega equal to 1e-12 over 3 steps (measured 0: both solve the same matrix).
  * Reference: the full rebuild (the method's own definition of the step); no physical value is
  * asserted here. */
 #include "gmls_stokes_testing.h"
