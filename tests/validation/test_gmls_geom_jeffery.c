@@ -10,9 +10,10 @@
  * Omega_x near pi/2 0.251-0.255, 25 % above Jeffery's 0.2 (confinement between the moving z
  * walls), the quarter orbit reached at t = 3.717 (-5.3 % against t_J). Asserted: the
  * quarter-orbit time within 8 % of t_J, and Omega_x at phi = 0 within 10 % of Jeffery's
- * r^2 / (r^2 + 1) = 0.8. These are
- * measured bounds of this confined, coarse scene, not a convergence claim (the GMLS rotation is
- * accurate to a few % where resolved: docs/accuracy_cost_gmls_geometry.md). */
+ * r^2 / (r^2 + 1) = 0.8. These are measured bounds of this confined, coarse scene, not a
+ * convergence claim (at N = 10 the case
+ * gives t = 3.59, -8.5 %: the confinement, not the resolution, sets the difference;
+ * docs/accuracy_cost_gmls_geometry.md). */
 #include "gmls_stokes_testing.h"
 #include "scene.h"
 
