@@ -85,6 +85,19 @@ typedef enum gmls_support_kind {
                             * other source; all sources with |x_j - x_i| < eps_i */
 } gmls_support_kind;
 
+/* Enrichment of the local spaces with the Stokes singularities of spheres (gmls/enrich.c): a
+ * target whose distance to a centre's sphere, |x_t - X_c| - a_c, is below band gets, per such
+ * centre (at most 4, the first in order), extra columns in its local problem: on the div-free
+ * basis the Stokeslet, potential dipole and rotlet about X_c (9 functions), on the scalar and
+ * staggered bases the Stokeslet pressure r_k / r^3 (3); other bases: input error. 3D only.
+ * Borrowed by the parameters; the weights then reproduce these functions exactly. */
+typedef struct gmls_enrich {
+  int n;                /* centres */
+  const double *centre; /* [n][3] X_c */
+  const double *radius; /* [n] a_c: the sphere and the length scale of the functions */
+  double band;          /* enrich targets with |x_t - X_c| - a_c < band */
+} gmls_enrich;
+
 typedef struct gmls_params {
   int dim; /* 2 or 3 */
   gmls_basis basis;
@@ -98,6 +111,7 @@ typedef struct gmls_params {
   const susp_domain *domain; /* periodic images; NULL for an open set of points */
   int nthreads;              /* OpenMP threads (0: the OpenMP default) */
   int store;                 /* GMLS_STORE_* bits: what gmls_stencils_compute keeps */
+  const gmls_enrich *enrich; /* NULL (default): polynomial spaces only */
 } gmls_params;
 
 /* What a stencil computation stores: CSR matrices per operator (default) and/or the compact

@@ -113,6 +113,20 @@ static inline void gmls_disp(const susp_domain *dom, int dim, const double *xj, 
   if (dom) susp_domain_min_image(dom, d);
 }
 
+/* Enrichment (enrich.c): at most GMLS_ENRICH_MAXC centres per target; derivative orders up to
+ * GMLS_ENRICH_MAXDER - 2 on top of the functions' own. */
+enum { GMLS_ENRICH_MAXC = 4, GMLS_ENRICH_MAXDER = 6 };
+/* Functions per centre for a basis (0: the basis has no enrichment). */
+int gmls_enrich_per_centre(gmls_basis basis);
+/* d^e (physical coordinates, |e| <= 4) of component comp of enrichment function f (0 ..
+ * per_centre - 1) at x = y - X_c, with length scale a. */
+double gmls_enrich_eval(gmls_basis basis, int f, int comp, const int e[3], const double x[3],
+                        double a);
+/* The centres (indices into en, at most GMLS_ENRICH_MAXC) that enrich a target at y; returns
+ * their number (0 for en == NULL). */
+int gmls_enrich_select(const gmls_enrich *en, const susp_domain *dom, const double *y,
+                       int *centres);
+
 /* Neighbour search (search.c, a cell grid over the sources): for each target t of tx [nt][dim] the
  * sources of its support, nearest first (ties by index): ptr [nt+1] (caller's), *idx
  * [ptr[nt]] (allocated here), eps [nt] support radii (caller's). */

@@ -204,6 +204,17 @@ typedef void (*gmls_vec_fn)(const double x[3], double out[3], void *user);
 /* Body force density f(x) and its divergence. */
 typedef void (*gmls_force_fn)(const double x[3], double f[3], double *divf, void *user);
 
+/* Enrichment of the stencils near sphere bodies with the Stokes singularities at their centres
+ * (gmls/enrich.c, gmls.h gmls_enrich): none; velocity: the div-free fits (momentum rows, the
+ * Neumann datum, the traction) get the Stokeslet, potential dipole and rotlet of the body;
+ * stokes: also the pressure fits (grad p, the staggered Laplacian, the Neumann fit, the control
+ * spheres' pressure) the Stokeslet pressure. Only sphere bodies are enriched. */
+typedef enum gmls_enrich_mode {
+  GMLS_ENRICH_NONE = 0,
+  GMLS_ENRICH_VELOCITY = 1,
+  GMLS_ENRICH_STOKES = 2
+} gmls_enrich_mode;
+
 typedef struct gmls_stokes_opts {
   double mu;            /* viscosity */
   int degree;           /* m of all three reconstructions (div-free 1..4) */
@@ -216,18 +227,23 @@ typedef struct gmls_stokes_opts {
   gmls_force_fn force_fn; /* optional body force density in the fluid */
   void *user;             /* for wall_fn, force_fn */
   gmls_solver_kind solver;
-  int nthreads;        /* stencil threads (0: OpenMP default) */
-  double max_cond;     /* largest accepted local condition estimate (gmls.max_condition; 0: the
-                        * GMLS default of gmls_params_default); a fit above it is an input error
-                        * naming the point */
-  int bc_degree;       /* degree of the div-free fit of the Neumann datum n . curlcurl_h u at
-                        * boundary points (0: degree) */
-  int bc_kernel_power; /* kernel power of that fit and of the boundary Neumann fit (0:
-                        * kernel_power) */
+  int nthreads;            /* stencil threads (0: OpenMP default) */
+  double max_cond;         /* largest accepted local condition estimate (gmls.max_condition; 0: the
+                            * GMLS default of gmls_params_default); a fit above it is an input error
+                            * naming the point */
+  int bc_degree;           /* degree of the div-free fit of the Neumann datum n . curlcurl_h u at
+                            * boundary points (0: degree) */
+  int bc_kernel_power;     /* kernel power of that fit and of the boundary Neumann fit (0:
+                            * kernel_power) */
+  gmls_enrich_mode enrich; /* singular enrichment near sphere bodies (default stokes) */
+  double enrich_band;      /* stencils whose target lies within enrich_band * h of a sphere's
+                            * surface are enriched, h = (box volume / fluid points)^(1/3)
+                            * (0: 3; default 3) */
 } gmls_stokes_opts;
 
 /* mu = 1, m = 2, support_scale 1.25 (with 1.0 the coupled m = 3 manufactured test jumped 20x
- * at one cloud, see docs/gmls_stokes.md), power kernel p = 2, no flow, direct solver. */
+ * at one cloud, see docs/gmls_stokes.md), power kernel p = 2, no flow, direct solver, Stokes
+ * enrichment within 3 h of sphere bodies (docs/accuracy_cost_gmls_stokes.md, "Enrichment"). */
 void gmls_stokes_opts_default(gmls_stokes_opts *o);
 
 typedef struct gmls_stokes gmls_stokes;

@@ -49,6 +49,8 @@ typedef struct job {
   int pivoted;   /* general staggered basis: pivoted QR, rank = rank */
   int oshift;    /* eps scaling of the samples (1: (q_j - q_i)/|x_j - x_i|) */
   int rank;      /* expected rank of the local problem */
+  int eper;      /* enrichment functions per centre (0: none; gmls_params.enrich) */
+  int maxe;      /* enrichment columns at most: eper * GMLS_ENRICH_MAXC */
   gmls_stencils *s;
   int maxrow;
   int *status;  /* [nt] 0 ok, else a TS_ code */
@@ -78,11 +80,15 @@ typedef struct wspace {
   double *b;    /* [maxrow][nf] column-major right-hand sides, then weights */
   double *work; /* [lwork] */
   int lwork;
-  double *pw;       /* [3][maxpow+1] powers of the scaled displacement */
-  double *dtr;      /* [3 nb] dtrcon */
-  lapack_int *iw;   /* [nb] */
-  lapack_int *jpvt; /* [nb] column pivots of dgeqp3 */
-  int r;            /* numerical rank of the last factorisation */
+  double *pw;                /* [3][maxpow+1] powers of the scaled displacement */
+  double *dtr;               /* [3 nb] dtrcon */
+  lapack_int *iw;            /* [nb] */
+  lapack_int *jpvt;          /* [nb] column pivots of dgeqp3 */
+  int r;                     /* numerical rank of the last factorisation */
+  int nbt;                   /* columns of the current target: nb + ne */
+  int ne;                    /* enrichment columns of the current target */
+  int cen[GMLS_ENRICH_MAXC]; /* its enriching centres */
+  double *lam;               /* [nf][nb + maxe] functionals of the current target (enriched only) */
   double t_asm, t_fac, t_app, t_sto;
 } wspace;
 
@@ -96,10 +102,11 @@ static void wspace_free(wspace *w) {
   susp_free(&w->dtr);
   susp_free(&w->iw);
   susp_free(&w->jpvt);
+  susp_free(&w->lam);
 }
 
 static int wspace_alloc(susp_ctx *ctx, const job *jb, wspace *w) {
-  const int nb = jb->sp.nb, nf = jb->fn.nf, mr = jb->maxrow > 1 ? jb->maxrow : 1;
+  const int nb = jb->sp.nb + jb->maxe, nf = jb->fn.nf, mr = jb->maxrow > 1 ? jb->maxrow : 1;
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)mr * nb, sizeof(double), &w->a));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)mr, sizeof(double), &w->sw));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)nb, sizeof(double), &w->tau));
@@ -108,6 +115,7 @@ static int wspace_alloc(susp_ctx *ctx, const job *jb, wspace *w) {
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)3 * nb, sizeof(double), &w->dtr));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)nb, sizeof(lapack_int), &w->iw));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)nb, sizeof(lapack_int), &w->jpvt));
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)nb * nf, sizeof(double), &w->lam));
   double q1 = 0.0, q2 = 0.0, q3 = 0.0;
   /* workspace queries (lwork = -1): a nonzero info is an argument error, a bug here */
   lapack_int info = LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, mr, nb, w->a, mr, w->tau, &q1, -1);
@@ -141,7 +149,53 @@ static void assemble_edge_vector(const gmls_space *sp, const double *pw, int mp,
     }
 }
 
-/* Fill w->a (nrow x nb, column-major) and w->sw for target t; returns the number of rows. */
+/* The enrichment columns nb .. nb + ne of target t (gmls/enrich.c) and their functionals in
+ * w->lam: a sample of an enrichment function phi in the scaled problem is the physical sample
+ * (phi(x_j), or (phi(x_j) - phi(x_t)) / |d_j| for edge samples, d_j scaled) times the row
+ * factor, and a functional of derivative order o is eps^o times the physical derivative at the
+ * target, the same scaling as the monomials of the scaled coordinates. */
+static void assemble_enrich(const job *jb, int t, int nrow, wspace *w) {
+  const gmls_stencils *s = jb->s;
+  const gmls_enrich *en = jb->p->enrich;
+  const int nb = jb->sp.nb, nc = jb->sp.ncomp, nf = jb->fn.nf, nbt = w->nbt;
+  const int k0 = s->nbr_ptr[t], cnt = s->nbr_ptr[t + 1] - k0, first = jb->staggered;
+  const double eps = s->eps[t];
+  const double *y = jb->tx + (size_t)t * 3;
+  const int e0[3] = {0, 0, 0};
+  for (int q = 0; q < w->ne; q++) {
+    const int c = w->cen[q / jb->eper], f = q % jb->eper, col = nb + q;
+    const double a = en->radius[c];
+    double xt[3];
+    gmls_disp(jb->p->domain, 3, y, en->centre + 3 * (size_t)c, xt);
+    const double ft = first ? gmls_enrich_eval(jb->p->basis, f, 0, e0, xt, a) : 0.0;
+    for (int k = first; k < cnt; k++) {
+      double d[3], xj[3];
+      const double *pj = jb->src->x + (size_t)s->nbr_idx[k0 + k] * 3;
+      gmls_disp(jb->p->domain, 3, pj, y, d);
+      for (int i = 0; i < 3; i++)
+        xj[i] = xt[i] + d[i]; /* x_j - X_c through the target's image */
+      const int row0 = (k - first) * nc;
+      double rs = w->sw[row0];
+      if (first) rs *= eps / sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      for (int cc = 0; cc < nc; cc++)
+        w->a[(size_t)col * nrow + row0 + cc] =
+            rs * (gmls_enrich_eval(jb->p->basis, f, cc, e0, xj, a) - ft);
+    }
+    for (int fi = 0; fi < nf; fi++) {
+      double v = 0.0;
+      for (int i = 0; i < jb->fn.natom[fi]; i++) {
+        const gmls_atom *at = &jb->fn.atom[fi][i];
+        v += at->coef * gmls_enrich_eval(jb->p->basis, f, at->comp, at->e, xt, a);
+      }
+      w->lam[(size_t)fi * nbt + col] = v * pow(eps, jb->fn.order[fi]);
+    }
+  }
+  for (int fi = 0; fi < nf; fi++)
+    for (int b = 0; b < nb; b++)
+      w->lam[(size_t)fi * nbt + b] = jb->lambda[fi * nb + b];
+}
+
+/* Fill w->a (nrow x nbt, column-major) and w->sw for target t; returns the number of rows. */
 static int assemble(const job *jb, int t, wspace *w) {
   const gmls_stencils *s = jb->s;
   const gmls_space *sp = &jb->sp;
@@ -151,7 +205,9 @@ static int assemble(const job *jb, int t, wspace *w) {
   const int nrow = (cnt - first) * nc;
   const double eps = s->eps[t];
   const double *y = jb->tx + (size_t)t * dim;
-  memset(w->a, 0, sizeof(double) * (size_t)nrow * sp->nb);
+  w->ne = jb->eper ? jb->eper * gmls_enrich_select(jb->p->enrich, jb->p->domain, y, w->cen) : 0;
+  w->nbt = sp->nb + w->ne;
+  memset(w->a, 0, sizeof(double) * (size_t)nrow * w->nbt);
   for (int k = first; k < cnt; k++) {
     double d[3];
     gmls_disp(jb->p->domain, dim, jb->src->x + (size_t)s->nbr_idx[k0 + k] * dim, y, d);
@@ -181,6 +237,7 @@ static int assemble(const job *jb, int t, wspace *w) {
         w->a[(size_t)b * nrow + row0 + tm->comp] += rs * tm->coef * m;
       }
   }
+  if (w->ne) assemble_enrich(jb, t, nrow, w);
   return nrow;
 }
 
@@ -201,7 +258,8 @@ static int factor_pivoted(const job *jb, int nrow, wspace *w) {
 
 /* QR and condition estimate (of R, or of R11 for the pivoted QR); returns a TS_ code. */
 static int factor(const job *jb, int nrow, wspace *w, double *cond) {
-  int nb = jb->sp.nb;
+  int nb = w->nbt;
+  if (nrow < nb) return TS_FEW;
   lapack_int info = 0;
   if (jb->pivoted) {
     const int st = factor_pivoted(jb, nrow, w);
@@ -225,11 +283,12 @@ static int factor(const job *jb, int nrow, wspace *w, double *cond) {
 /* b <- S Q [R^-T lambda^T; 0] eps^-order: the weights of every functional on every row
  * (pivoted: S Q [R11^-T (P^T lambda^T)_1..r; 0]). */
 static int solve_functionals(const job *jb, int t, int nrow, wspace *w) {
-  const int nb = jb->sp.nb, nf = jb->fn.nf, r = w->r;
+  const int nb = w->nbt, nf = jb->fn.nf, r = w->r;
+  const double *lam = w->ne ? w->lam : jb->lambda; /* [nf][nb] */
   memset(w->b, 0, sizeof(double) * (size_t)nrow * nf);
   for (int f = 0; f < nf; f++)
     for (int b = 0; b < r; b++)
-      w->b[(size_t)f * nrow + b] = jb->lambda[f * nb + (jb->pivoted ? w->jpvt[b] - 1 : b)];
+      w->b[(size_t)f * nrow + b] = lam[f * nb + (jb->pivoted ? w->jpvt[b] - 1 : b)];
   lapack_int info =
       LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'U', 'T', 'N', r, nf, w->a, nrow, w->b, nrow);
   if (info) return TS_LAPACK;
@@ -369,6 +428,20 @@ static int setup_job(susp_ctx *ctx, job *jb, const gmls_op *ops, int nops) {
   jb->pivoted = p->basis == GMLS_BASIS_STAGGERED_VECTOR;
   jb->oshift = p->basis == GMLS_BASIS_STAGGERED;
   jb->rank = jb->pivoted ? gmls_basis_size(p->dim, GMLS_BASIS_STAGGERED, p->degree) : jb->sp.nb;
+  if (p->enrich && p->enrich->n > 0) {
+    jb->eper = gmls_enrich_per_centre(p->basis);
+    SUSP_CHECK(ctx, p->dim == 3 && jb->eper > 0, SUSP_ERR_INPUT,
+               "GMLS enrichment: the %s basis in %dD has no Stokes enrichment (div-free, scalar "
+               "and staggered bases in 3D)",
+               gmls_basis_name(p->basis), p->dim);
+    SUSP_CHECK(ctx, p->enrich->centre && p->enrich->radius, SUSP_ERR_INPUT,
+               "GMLS enrichment: %d centres without positions or radii", p->enrich->n);
+    for (int c = 0; c < p->enrich->n; c++)
+      SUSP_CHECK(ctx, p->enrich->radius[c] > 0.0, SUSP_ERR_INPUT,
+                 "GMLS enrichment: centre %d has radius %g (must be positive)", c,
+                 p->enrich->radius[c]);
+    jb->maxe = jb->eper * GMLS_ENRICH_MAXC;
+  }
   return SUSP_OK;
 }
 
@@ -472,6 +545,11 @@ static int report_failure(susp_ctx *ctx, const job *jb) {
     const double *y = jb->tx + (size_t)t * jb->s->dim;
     SUSP_CHECK(ctx, st != TS_MEMORY, SUSP_ERR_MEMORY, "GMLS workspace: out of memory");
     SUSP_CHECK(ctx, st != TS_LAPACK, SUSP_ERR_INTERNAL, "GMLS target %d: LAPACK failed", t);
+    SUSP_CHECK(ctx, st != TS_FEW, SUSP_ERR_INPUT,
+               "GMLS target %d (x = %g, %g, %g): %d neighbours are too few for its basis with "
+               "the Stokes enrichment (%d + %d functions)",
+               t, y[0], y[1], jb->s->dim == 3 ? y[2] : 0.0,
+               jb->s->nbr_ptr[t + 1] - jb->s->nbr_ptr[t], jb->sp.nb, jb->maxe);
     if (st == TS_RANK) {
       susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
                        "GMLS stencil at target %d (x = %g, %g, %g): numerical rank of the %s "

@@ -39,6 +39,8 @@ struct gmls_stokes {
   gmls_linsolve_fn iterative;
   void *iterative_user;
   gmls_umfpack_cache *lu; /* the direct solver's factors, kept between solves of this matrix */
+  gmls_enrich enr;        /* the sphere bodies as enrichment centres (enrich_setup) */
+  double *enr_x, *enr_a;  /* [enr.n][3] centres, [enr.n] radii */
   gmls_stokes_info info;
 };
 
@@ -50,6 +52,8 @@ void gmls_stokes_opts_default(gmls_stokes_opts *o) {
   o->kernel = GMLS_KERNEL_POWER;
   o->kernel_power = 2;
   o->solver = GMLS_SOLVER_DIRECT;
+  o->enrich = GMLS_ENRICH_STOKES;
+  o->enrich_band = 3.0;
 }
 
 int gmls_stokes_create(susp_ctx *ctx, gmls_stokes **st) {
@@ -94,6 +98,8 @@ void gmls_stokes_destroy(gmls_stokes **st) {
   susp_free(&s->p);
   susp_free(&s->res);
   gmls_umfpack_cache_destroy(&s->lu);
+  susp_free(&s->enr_x);
+  susp_free(&s->enr_a);
   susp_free(st);
 }
 
@@ -219,6 +225,34 @@ static int params_for(const gmls_stokes *st, gmls_basis basis, gmls_params *p) {
   p->domain = st->cl->periodic ? &st->cl->dom : NULL;
   p->nthreads = st->o.nthreads;
   if (st->o.max_cond > 0.0) p->max_cond = st->o.max_cond;
+  const int pressure = basis == GMLS_BASIS_SCALAR || basis == GMLS_BASIS_STAGGERED;
+  if (st->enr.n > 0 &&
+      (basis == GMLS_BASIS_DIVFREE || (pressure && st->o.enrich == GMLS_ENRICH_STOKES)))
+    p->enrich = &st->enr;
+  return SUSP_OK;
+}
+
+/* The enrichment centres: every sphere body (its centre and radius), band enrich_band * h. */
+static int enrich_setup(gmls_stokes *st) {
+  susp_ctx *ctx = st->ctx;
+  const gmls_stokes_cloud *cl = st->cl;
+  memset(&st->enr, 0, sizeof(st->enr));
+  if (st->o.enrich == GMLS_ENRICH_NONE || st->nb == 0 || cl->nfluid == 0) return SUSP_OK;
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)st->nb * 3, sizeof(double), &st->enr_x));
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)st->nb, sizeof(double), &st->enr_a));
+  int n = 0;
+  for (int b = 0; b < st->nb; b++) {
+    const susp_shape *sh = st->bodies[b].shape;
+    if (!sh || !sh->ops || strcmp(sh->ops->name, "sphere") != 0) continue;
+    memcpy(st->enr_x + 3 * (size_t)n, st->bodies[b].centre, sizeof(double) * 3);
+    st->enr_a[n++] = sh->param[0];
+  }
+  double vol = 1.0;
+  for (int k = 0; k < 3; k++)
+    vol *= cl->box.hi[k] - cl->box.lo[k];
+  const double h = cbrt(vol / cl->nfluid);
+  st->enr = (gmls_enrich){n, st->enr_x, st->enr_a,
+                          (st->o.enrich_band > 0.0 ? st->o.enrich_band : 3.0) * h};
   return SUSP_OK;
 }
 
@@ -259,6 +293,7 @@ static int compute_stencils(gmls_stokes *st) {
     pd.domain = pv.domain;
     pd.nthreads = pv.nthreads;
     pd.max_cond = pv.max_cond;
+    pd.enrich = pv.enrich;
     SUSP_CALL(ctx, gmls_stencils_compute(ctx, &pd, &cl->pts, st->i1 - d0, x + 3 * (size_t)d0, &cc,
                                          1, &st->sd));
   }
@@ -535,7 +570,8 @@ static int pressure_row(gmls_stokes *st, int i, csrbuf *cb, rowbuf *r) {
   int rc = gmls_stokes_neumann_weights(
       ctx, &cl->pts, cl->periodic ? &cl->dom : NULL, st->o.degree + 1, st->o.kernel,
       st->o.bc_kernel_power > 0 ? st->o.bc_kernel_power : st->o.kernel_power, i, idx + ptr[t], cnt,
-      eps[t], i >= cl->nfluid + cl->nwall ? 10.0 : 1.0, alpha, &beta);
+      eps[t], i >= cl->nfluid + cl->nwall ? 10.0 : 1.0,
+      st->enr.n > 0 && st->o.enrich == GMLS_ENRICH_STOKES ? &st->enr : NULL, alpha, &beta);
   for (int k = 0; k < cnt && !rc; k++)
     rc = row_add(ctx, r, 4LL * idx[ptr[t] + k] + 3, alpha[k]);
   susp_free(&alpha);
@@ -703,6 +739,11 @@ int gmls_stokes_setup(gmls_stokes *st, const gmls_stokes_cloud *cl, const gmls_b
   SUSP_CHECK(ctx, o->bc_degree >= 0 && o->bc_degree <= 4, SUSP_ERR_INPUT,
              "GMLS Stokes: boundary datum degree %d out of range 0..4 (div-free basis)",
              o->bc_degree);
+  SUSP_CHECK(ctx,
+             o->enrich >= GMLS_ENRICH_NONE && o->enrich <= GMLS_ENRICH_STOKES &&
+                 o->enrich_band >= 0.0,
+             SUSP_ERR_INPUT, "GMLS Stokes: enrichment mode %d / band %g out of range",
+             (int)o->enrich, o->enrich_band);
   SUSP_CHECK(ctx, o->bc_kernel_power >= 0, SUSP_ERR_INPUT,
              "GMLS Stokes: boundary kernel power %d is negative", o->bc_kernel_power);
   SUSP_CHECK(ctx, !st->sv, SUSP_ERR_INPUT, "GMLS Stokes: setup called twice");
@@ -724,6 +765,7 @@ int gmls_stokes_setup(gmls_stokes *st, const gmls_stokes_cloud *cl, const gmls_b
   st->hasimoto = !cl->box.container && !cl->box.wall[0] && !cl->box.wall[2] && !cl->box.wall[4];
   SUSP_CHECK(ctx, !st->hasimoto || cl->nfluid > 0, SUSP_ERR_INPUT,
              "GMLS Stokes: a triply periodic box without fluid points");
+  SUSP_CALL(ctx, enrich_setup(st));
   SUSP_CALL(ctx, compute_stencils(st));
   if (st->last)
     SUSP_CALL(ctx, control_setup(st));

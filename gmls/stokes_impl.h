@@ -10,7 +10,8 @@
  * the square root of the kernel weight of the target's own sample. alpha: [cnt]. */
 int gmls_stokes_neumann_weights(susp_ctx *ctx, const gmls_cloud *pts, const susp_domain *dom,
                                 int deg, gmls_kernel kernel, int kpow, int target, const int *nbr,
-                                int cnt, double eps, double self, double *alpha, double *beta);
+                                int cnt, double eps, double self, const gmls_enrich *en,
+                                double *alpha, double *beta);
 
 /* The pipe domain (gmls/stokes_domain_pipe.c), called by gmls/stokes_cloud.c when box->pipe is
  * set: the geometry check, the wall-point count for spacing h and the wall points themselves

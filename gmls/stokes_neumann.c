@@ -34,16 +34,23 @@
 
 int gmls_stokes_neumann_weights(susp_ctx *ctx, const gmls_cloud *pts, const susp_domain *dom,
                                 int deg, gmls_kernel kernel, int kpow, int target, const int *nbr,
-                                int cnt, double eps, double self, double *alpha, double *beta) {
+                                int cnt, double eps, double self, const gmls_enrich *en,
+                                double *alpha, double *beta) {
   enum { MAXB = 84 }; /* C(6 + 3, 3): degree <= 6 */
   int e[MAXB][3];
   SUSP_CHECK(ctx, deg >= 1 && deg <= 6, SUSP_ERR_INPUT, "Neumann fit degree %d out of 1..6", deg);
   gmls_space sp; /* the scalar Taylor monomials of degree <= deg, one term each */
   SUSP_CALL(ctx, gmls_space_build(ctx, 3, GMLS_BASIS_SCALAR, deg, &sp));
-  const int nb = sp.nb, nrow = cnt + 1;
+  int nb = sp.nb;
+  const int nrow = cnt + 1;
   for (int b = 0; b < nb; b++)
     memcpy(e[b], sp.terms[sp.tptr[b]].e, sizeof(e[b]));
   gmls_space_free(&sp);
+  const double *xi = pts->x + 3 * (size_t)target, *n = pts->normal + 3 * (size_t)target;
+  /* the Stokeslet pressures of the enriching centres as extra columns (gmls/enrich.c) */
+  int cen[GMLS_ENRICH_MAXC];
+  const int ne = 3 * gmls_enrich_select(en, dom, xi, cen), np = nb;
+  nb += ne;
   SUSP_CHECK(ctx, nrow >= nb, SUSP_ERR_INPUT,
              "GMLS Stokes: boundary point %d has %d neighbours for a Neumann fit of %d functions",
              target, cnt, nb);
@@ -53,7 +60,10 @@ int gmls_stokes_neumann_weights(susp_ctx *ctx, const gmls_cloud *pts, const susp
   if ((rc = susp_calloc(ctx, (size_t)nrow, sizeof(double), &sw))) goto done;
   if ((rc = susp_calloc(ctx, (size_t)nb, sizeof(double), &tau))) goto done;
   if ((rc = susp_calloc(ctx, (size_t)nrow, sizeof(double), &v))) goto done;
-  const double *xi = pts->x + 3 * (size_t)target, *n = pts->normal + 3 * (size_t)target;
+  double xt[GMLS_ENRICH_MAXC][3]; /* x_i - X_c */
+  for (int q = 0; q < ne / 3; q++)
+    gmls_disp(dom, 3, xi, en->centre + 3 * (size_t)cen[q], xt[q]);
+  const int e0[3] = {0, 0, 0};
   for (int k = 0; k < cnt; k++) {
     double d[3];
     for (int c = 0; c < 3; c++)
@@ -64,13 +74,30 @@ int gmls_stokes_neumann_weights(susp_ctx *ctx, const gmls_cloud *pts, const susp
     const double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     sw[k] = sqrt(gmls_kernel_w(kernel, kpow, r));
     if (nbr[k] == target) sw[k] *= self;
-    for (int b = 0; b < nb; b++)
+    for (int b = 0; b < np; b++)
       a[(size_t)b * nrow + k] =
           sw[k] * gmls_ipow(d[0], e[b][0]) * gmls_ipow(d[1], e[b][1]) * gmls_ipow(d[2], e[b][2]);
+    for (int q = 0; q < ne; q++) { /* physical sample phi(x_j), x_j - X = x_i - X + eps d */
+      double xj[3];
+      for (int c = 0; c < 3; c++)
+        xj[c] = xt[q / 3][c] + eps * d[c];
+      a[(size_t)(np + q) * nrow + k] =
+          sw[k] * gmls_enrich_eval(GMLS_BASIS_SCALAR, q % 3, 0, e0, xj, en->radius[cen[q / 3]]);
+    }
   }
   /* the Neumann sample: n . grad of x^e at 0 in scaled coordinates (linear monomials only) */
   sw[cnt] = 1.0;
-  for (int b = 0; b < nb; b++) {
+  for (int q = 0; q < ne; q++) { /* eps n . grad phi(x_i); its Laplacian (tau) is 0 */
+    double g = 0.0;
+    for (int c = 0; c < 3; c++) {
+      const int ec[3] = {c == 0, c == 1, c == 2};
+      g += n[c] *
+           gmls_enrich_eval(GMLS_BASIS_SCALAR, q % 3, 0, ec, xt[q / 3], en->radius[cen[q / 3]]);
+    }
+    a[(size_t)(np + q) * nrow + cnt] = eps * g;
+    tau[np + q] = 0.0;
+  }
+  for (int b = 0; b < np; b++) {
     const int deg1 = e[b][0] + e[b][1] + e[b][2];
     double s = 0.0;
     for (int c = 0; deg1 == 1 && c < 3; c++)

@@ -14,7 +14,8 @@
  *
  * What it measures (environment variables GC_N (12), GC_M (2), GC_L (0.5), GC_SEED (1),
  * GC_REFINE (refine_h / h, 0 = off), GC_RWIDTH (refine_width / h), GC_GAP, GC_SUPPORT
- * (gmls_stokes_opts.support_scale)):
+ * (gmls_stokes_opts.support_scale), GC_ENRICH (gmls_stokes_opts.enrich: 0 none, 1 velocity, 2
+ * stokes), GC_EBAND (enrich_band)):
  *  1. the free solve under F = 6 pi mu a e_x: K_h = U0 / V_x against K;
  *  2. mass conservation of the computed field: the net volume flux through planes x = c across the
  *     container (fluid part by GMLS interpolation of u on a polar grid, plus the body's V_x pi
@@ -174,6 +175,8 @@ static void run(cresult *out) {
   o.kernel_power = envi("GC_KPOW", o.kernel_power);
   o.bc_degree = envi("GC_BCDEG", o.bc_degree);
   o.bc_kernel_power = envi("GC_BCKPOW", o.bc_kernel_power);
+  o.enrich = (gmls_enrich_mode)envi("GC_ENRICH", o.enrich);
+  o.enrich_band = envd("GC_EBAND", o.enrich_band);
   gmls_stokes *st = NULL;
   assert_int_equal(gmls_stokes_create(ctx, &st), 0);
   assert_int_equal(gmls_stokes_setup(st, &cl, &sc.body, 1, &o), 0);

@@ -1,0 +1,119 @@
+/* Enrichment of the GMLS local spaces with the Stokes singularities of a sphere (gmls.h,
+ * gmls_enrich).
+ *
+ * A polynomial of degree m over a support of radius eps ~ a cannot follow the 1/r, 1/r^3
+ * decay of the flow next to a sphere of radius a = 3 h (docs/accuracy_cost_gmls_stokes.md,
+ * "Enrichment"). Adding the singular solutions centred at the sphere to the local space is the
+ * enriched moving least squares of the extended finite element methods (Fries & Belytschko,
+ * Int. J. Numer. Meth. Engng 84 (2010) 253, sec. 3: intrinsic enrichment of the MLS basis) and,
+ * with Stokes fundamental solutions as the enrichment, a GMLS / method-of-fundamental-solutions
+ * hybrid; the base method is GMLS of Trask, Perego & Bochev (SIAM J. Sci. Comput. 39 (2017)
+ * A479) and Trask, Maxey & Hu (J. Comput. Phys. 355 (2018) 310, seed §7.1). The fitted field
+ * then contains the exact single-sphere solution and the polynomial part carries only the smooth
+ * correction of the confinement.
+ *
+ * The functions, with r = x - X (min image where periodic) and |r| = r, all divergence free:
+ *  div-free (velocity) space, 9 per centre, k = 0, 1, 2:
+ *    Stokeslet  a (delta_ck / r + r_c r_k / r^3) = a (2 delta_ck (1/r) - d_c d_k r)
+ *    dipole     a^3 (3 r_c r_k / r^5 - delta_ck / r^3) = a^3 d_c d_k (1/r)   (potential, harmonic)
+ *    rotlet     a^2 (e_k x r)_c / r^3 = -a^2 eps_ckl d_l (1/r)               (harmonic)
+ *  scalar and staggered (pressure) spaces, 3 per centre: the Stokeslet pressure
+ *    a^2 r_k / r^3 = -a^2 d_k (1/r)       (harmonic; the Stokeslet above has p = 2 mu r_k / r^3 /
+ * a) scaled by powers of a so that their values on a stencil next to the sphere are O(1). Every
+ * derivative is a sum over the partial pairings of the derivative indices (Wick-type rule): for
+ * n indices of which q pairs are contracted (delta) and the other n - 2q carried as r_i factors,
+ *    d^n (1/r): (-1)^j (2j - 1)!! / r^(2j + 1),   d^n r: (-1)^(j - 1) (2j - 3)!! / r^(2j - 1),
+ * with j = n - q (checked against the explicit forms up to n = 4 in
+ * tests/unit/test_gmls_enrich.c). */
+#include "gmls_impl.h"
+
+#include <math.h>
+
+int gmls_enrich_per_centre(gmls_basis basis) {
+  if (basis == GMLS_BASIS_DIVFREE) return 9;
+  if (basis == GMLS_BASIS_SCALAR || basis == GMLS_BASIS_STAGGERED) return 3;
+  return 0;
+}
+
+/* (2j - 1)!! for j >= 0 ((-1)!! = 1). */
+static double dfact(int k) {
+  double f = 1.0;
+  for (int i = k; i > 1; i -= 2)
+    f *= i;
+  return f;
+}
+
+/* The coefficient of a pairing with q contractions among n indices. kind 0: 1/r, 1: r. */
+static double pair_coef(int kind, int n, int q, double r) {
+  const int j = n - q;
+  if (kind == 0) return ((j & 1) ? -1.0 : 1.0) * dfact(2 * j - 1) / pow(r, 2 * j + 1);
+  if (j == 0) return r;
+  return ((j & 1) ? 1.0 : -1.0) * dfact(2 * j - 3) / pow(r, 2 * j - 1);
+}
+
+/* Sum over the partial pairings of the indices id[0..n) (of ntot in all, q contracted so far). */
+static double pairings(int kind, const int *id, int n, int ntot, int q, const double *x, double r) {
+  if (n == 0) return pair_coef(kind, ntot, q, r);
+  int rest[GMLS_ENRICH_MAXDER] = {0};
+  for (int i = 1; i < n; i++)
+    rest[i - 1] = id[i];
+  double s = x[id[0]] * pairings(kind, rest, n - 1, ntot, q, x, r); /* id[0] as a factor */
+  for (int j = 1; j < n; j++) {                                     /* id[0] paired with id[j] */
+    if (id[j] != id[0]) continue;
+    int m = 0;
+    for (int i = 1; i < n; i++)
+      if (i != j) rest[m++] = id[i];
+    s += pairings(kind, rest, n - 2, ntot, q + 1, x, r);
+  }
+  return s;
+}
+
+/* d_{id[0]} .. d_{id[n-1]} of 1/r (kind 0) or r (kind 1) at x (r = |x|). */
+static double radial_deriv(int kind, const int *id, int n, const double *x, double r) {
+  return pairings(kind, id, n, n, 0, x, r);
+}
+
+double gmls_enrich_eval(gmls_basis basis, int f, int comp, const int e[3], const double x[3],
+                        double a) {
+  const double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+  int id[GMLS_ENRICH_MAXDER], n = 0;
+  for (int k = 0; k < 3; k++)
+    for (int i = 0; i < e[k] && n < GMLS_ENRICH_MAXDER - 2; i++)
+      id[n++] = k;
+  if (basis != GMLS_BASIS_DIVFREE) { /* Stokeslet pressure a^2 r_f / r^3 = -a^2 d_f (1/r) */
+    id[n] = f;
+    return -a * a * radial_deriv(0, id, n + 1, x, r);
+  }
+  const int k = f % 3;
+  if (f < 3) { /* Stokeslet */
+    id[n] = comp;
+    id[n + 1] = k;
+    const double s = -radial_deriv(1, id, n + 2, x, r);
+    return a * (comp == k ? 2.0 * radial_deriv(0, id, n, x, r) + s : s);
+  }
+  if (f < 6) { /* potential dipole */
+    id[n] = comp;
+    id[n + 1] = k;
+    return a * a * a * radial_deriv(0, id, n + 2, x, r);
+  }
+  /* rotlet: -eps_{comp k l} d_l (1/r) */
+  const int l1 = (comp + 1) % 3, l2 = (comp + 2) % 3;
+  if (k == comp) return 0.0;
+  const int l = k == l1 ? l2 : l1;
+  const double sgn = k == l1 ? 1.0 : -1.0; /* eps_{c, c+1, c+2} = 1 */
+  id[n] = l;
+  return -a * a * sgn * radial_deriv(0, id, n + 1, x, r);
+}
+
+int gmls_enrich_select(const gmls_enrich *en, const susp_domain *dom, const double *y,
+                       int *centres) {
+  if (!en) return 0;
+  int nc = 0;
+  for (int c = 0; c < en->n && nc < GMLS_ENRICH_MAXC; c++) {
+    double d[3];
+    gmls_disp(dom, 3, y, en->centre + 3 * (size_t)c, d);
+    const double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (r - en->radius[c] < en->band) centres[nc++] = c;
+  }
+  return nc;
+}

@@ -1,0 +1,239 @@
+/* GMLS enrichment with the Stokes singularities of a sphere (gmls.h gmls_enrich, gmls/enrich.c):
+ * the enriched weights reproduce the singular fields exactly, the same way the polynomial
+ * bases reproduce polynomials (tests/unit/test_gmls_reproduction.c). The reference derivatives
+ * are written out here by hand from the textbook forms (Kim & Karrila 1991, ch. 2 and 4; Pozrikidis
+ * 1992, sec. 2.2), independently of enrich.c's pairing rule:
+ *   Stokeslet  S_ik = delta_ik / r + r_i r_k / r^3, d_j S_ik = (-delta_ik r_j + delta_ij r_k +
+ *              delta_jk r_i) / r^3 - 3 r_i r_j r_k / r^5, lap S_ik = 2 delta_ik / r^3 - 6 r_i r_k /
+ * r^5; dipole     D_ik = 3 r_i r_k / r^5 - delta_ik / r^3, d_j D_ik = 3 (delta_ik r_j + delta_ij
+ * r_k + delta_jk r_i) / r^5 - 15 r_i r_j r_k / r^7, lap D = 0; pressure   p = r_k / r^3, d_j p =
+ * delta_jk / r^3 - 3 r_j r_k / r^5, lap p = 0. Field: a sphere of radius a = 0.3 at X = (0.05,
+ * -0.02, 0.03) in a jittered lattice of spacing 0.1 on [-1, 1]^3 with the points inside r < a +
+ * 0.05 removed; targets all points with r < a + 0.3 (the band). The field u = 0.75 a S e + 0.25 a^3
+ * D e, e = (1, 2, -1) / sqrt 6, is the translating sphere's (Stokes 1851) plus a linear flow, which
+ * the degree-2 basis holds. The tolerance 1e-8 (relative to the largest exact value, the weights'
+ * scale 1/h^2 included) is round-off of local problems of condition ~1e4-1e6; without the
+ * enrichment the same stencils are off by 1e-2 and more, which the test also asserts, so it can
+ * tell the two apart. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gmls.h"
+#include "susp_test.h"
+
+static const double XC[3] = {0.05, -0.02, 0.03};
+static const double A = 0.3;
+
+typedef struct scene {
+  susp_ctx *ctx;
+  gmls_cloud cl;
+  int nt;
+  double *tx; /* [nt][3] */
+} scene;
+
+static double kd(int i, int j) {
+  return i == j ? 1.0 : 0.0;
+}
+
+/* u_i, d_j u_i (g[i][j]) and lap u_i of the test field at x (physical). */
+static void field(const double *x, double u[3], double g[3][3], double lap[3]) {
+  const double s6 = sqrt(6.0), e[3] = {1.0 / s6, 2.0 / s6, -1.0 / s6};
+  const double L[3][3] = {{0.1, 0.2, 0.0}, {-0.3, 0.0, 0.1}, {0.05, 0.4, -0.1}}; /* trace 0 */
+  double r[3];
+  for (int k = 0; k < 3; k++)
+    r[k] = x[k] - XC[k];
+  const double R = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+  const double R3 = R * R * R, R5 = R3 * R * R, R7 = R5 * R * R;
+  const double cs = 0.75 * A, cd = 0.25 * A * A * A;
+  for (int i = 0; i < 3; i++) {
+    u[i] = lap[i] = 0.0;
+    for (int j = 0; j < 3; j++)
+      g[i][j] = L[i][j];
+    for (int j = 0; j < 3; j++)
+      u[i] += L[i][j] * x[j];
+    for (int k = 0; k < 3; k++) {
+      u[i] += e[k] * (cs * (kd(i, k) / R + r[i] * r[k] / R3) +
+                      cd * (3.0 * r[i] * r[k] / R5 - kd(i, k) / R3));
+      lap[i] += e[k] * cs * (2.0 * kd(i, k) / R3 - 6.0 * r[i] * r[k] / R5);
+      for (int j = 0; j < 3; j++)
+        g[i][j] += e[k] * (cs * ((-kd(i, k) * r[j] + kd(i, j) * r[k] + kd(j, k) * r[i]) / R3 -
+                                 3.0 * r[i] * r[j] * r[k] / R5) +
+                           cd * (3.0 * (kd(i, k) * r[j] + kd(i, j) * r[k] + kd(j, k) * r[i]) / R5 -
+                                 15.0 * r[i] * r[j] * r[k] / R7));
+    }
+  }
+}
+
+/* Pressure p = r_0 / r^3 + 0.2 x_1 and its gradient. */
+static double pressure(const double *x, double gp[3]) {
+  double r[3];
+  for (int k = 0; k < 3; k++)
+    r[k] = x[k] - XC[k];
+  const double R = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]), R3 = R * R * R;
+  for (int j = 0; j < 3; j++)
+    gp[j] = kd(j, 0) / R3 - 3.0 * r[j] * r[0] / (R3 * R * R) + (j == 1 ? 0.2 : 0.0);
+  return r[0] / R3 + 0.2 * x[1];
+}
+
+static void scene_make(scene *s) {
+  s->ctx = susp_test_ctx();
+  const int np[3] = {20, 20, 20};
+  const double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
+  gmls_cloud all;
+  assert_int_equal(gmls_cloud_jittered(s->ctx, 3, np, lo, hi, 0.3, 5, &all), 0);
+  memset(&s->cl, 0, sizeof(s->cl));
+  s->cl.dim = 3;
+  s->cl.x = malloc(sizeof(double) * 3 * (size_t)all.n);
+  s->tx = malloc(sizeof(double) * 3 * (size_t)all.n);
+  assert_non_null(s->cl.x);
+  assert_non_null(s->tx);
+  s->nt = 0;
+  for (int i = 0; i < all.n; i++) {
+    const double *x = all.x + 3 * (size_t)i;
+    const double r = sqrt((x[0] - XC[0]) * (x[0] - XC[0]) + (x[1] - XC[1]) * (x[1] - XC[1]) +
+                          (x[2] - XC[2]) * (x[2] - XC[2]));
+    if (r < A + 0.05) continue;
+    memcpy(s->cl.x + 3 * (size_t)s->cl.n++, x, sizeof(double) * 3);
+    if (r < A + 0.3) memcpy(s->tx + 3 * (size_t)s->nt++, x, sizeof(double) * 3);
+  }
+  gmls_cloud_free(&all);
+}
+
+static void scene_free(scene *s) {
+  free(s->tx);
+  free(s->cl.x);
+  s->cl.x = NULL;
+  susp_ctx_destroy(&s->ctx);
+}
+
+static double row_apply(const gmls_csr *a, int row, const double *data) {
+  double v = 0.0;
+  for (int e = a->rowptr[row]; e < a->rowptr[row + 1]; e++)
+    v += a->val[e] * data[a->col[e]];
+  return v;
+}
+
+/* Largest error of grad u and curl curl u = -lap u on the div-free basis, relative to the
+ * largest exact value of each. */
+static void divfree_errors(scene *s, const gmls_enrich *en, double *eg, double *ec) {
+  gmls_params p;
+  assert_int_equal(gmls_params_default(3, GMLS_BASIS_DIVFREE, 2, &p), 0);
+  p.enrich = en;
+  const gmls_op ops[2] = {GMLS_OP_GRAD, GMLS_OP_CURLCURL};
+  gmls_stencils *st = NULL;
+  assert_int_equal(gmls_stencils_compute(s->ctx, &p, &s->cl, s->nt, s->tx, ops, 2, &st), 0);
+  double *u = malloc(sizeof(double) * 3 * (size_t)s->cl.n);
+  assert_non_null(u);
+  for (int i = 0; i < s->cl.n; i++) {
+    double g[3][3], l[3];
+    field(s->cl.x + 3 * (size_t)i, u + 3 * (size_t)i, g, l);
+  }
+  const gmls_csr *G = gmls_stencils_op(st, GMLS_OP_GRAD),
+                 *C = gmls_stencils_op(st, GMLS_OP_CURLCURL);
+  double dg = 0, mg = 0, dc = 0, mc = 0;
+  for (int t = 0; t < s->nt; t++) {
+    double uu[3], g[3][3], l[3];
+    field(s->tx + 3 * (size_t)t, uu, g, l);
+    for (int i = 0; i < 3; i++) {
+      for (int j = 0; j < 3; j++) { /* row o = l * 3 + k: d_k u_l */
+        dg = fmax(dg, fabs(row_apply(G, t * 9 + i * 3 + j, u) - g[i][j]));
+        mg = fmax(mg, fabs(g[i][j]));
+      }
+      dc = fmax(dc, fabs(row_apply(C, t * 3 + i, u) + l[i]));
+      mc = fmax(mc, fabs(l[i]));
+    }
+  }
+  *eg = dg / mg;
+  *ec = dc / mc;
+  printf("  div-free m = 2 %s: max cond %.2e, grad error %.2e, curlcurl error %.2e\n",
+         en ? "enriched" : "plain   ", gmls_stencils_max_cond(st), *eg, *ec);
+  free(u);
+  gmls_stencils_destroy(&st);
+}
+
+static void test_enrich_divfree(void **state) {
+  (void)state;
+  scene s;
+  scene_make(&s);
+  const gmls_enrich en = {1, XC, &A, 0.31};
+  double eg, ec, pg, pc;
+  divfree_errors(&s, &en, &eg, &ec);
+  divfree_errors(&s, NULL, &pg, &pc);
+  assert_true(eg < 1e-8 && ec < 1e-8);
+  assert_true(pg > 1e-2 && pc > 1e-2); /* the plain fits cannot follow the field */
+  scene_free(&s);
+}
+
+/* Scalar gradient and the staggered Laplacian of the Stokeslet pressure (harmonic: lap = 0,
+ * measured against the largest |grad p| / h, the scale of the Laplacian's weights on p). */
+static void test_enrich_pressure(void **state) {
+  (void)state;
+  scene s;
+  scene_make(&s);
+  const gmls_enrich en = {1, XC, &A, 0.31};
+  double *p = malloc(sizeof(double) * (size_t)s.cl.n);
+  assert_non_null(p);
+  double gp[3];
+  for (int i = 0; i < s.cl.n; i++)
+    p[i] = pressure(s.cl.x + 3 * (size_t)i, gp);
+  /* the staggered basis needs targets at source points: the targets are copies of them */
+  for (int pass = 0; pass < 2; pass++) {
+    gmls_params ps, pl;
+    assert_int_equal(gmls_params_default(3, GMLS_BASIS_SCALAR, 2, &ps), 0);
+    assert_int_equal(gmls_params_default(3, GMLS_BASIS_STAGGERED, 2, &pl), 0);
+    ps.enrich = pl.enrich = pass == 0 ? &en : NULL;
+    const gmls_op gr = GMLS_OP_GRAD, sl = GMLS_OP_STAG_LAPLACIAN;
+    gmls_stencils *a = NULL, *b = NULL;
+    assert_int_equal(gmls_stencils_compute(s.ctx, &ps, &s.cl, s.nt, s.tx, &gr, 1, &a), 0);
+    assert_int_equal(gmls_stencils_compute(s.ctx, &pl, &s.cl, s.nt, s.tx, &sl, 1, &b), 0);
+    const gmls_csr *G = gmls_stencils_op(a, GMLS_OP_GRAD), *L = gmls_stencils_op(b, sl);
+    double dg = 0, mg = 0, dl = 0;
+    for (int t = 0; t < s.nt; t++) {
+      pressure(s.tx + 3 * (size_t)t, gp);
+      for (int j = 0; j < 3; j++) {
+        dg = fmax(dg, fabs(row_apply(G, t * 3 + j, p) - gp[j]));
+        mg = fmax(mg, fabs(gp[j]));
+      }
+      dl = fmax(dl, fabs(row_apply(L, t, p)));
+    }
+    dg /= mg;
+    dl /= mg / 0.1;
+    printf("  pressure %s: grad error %.2e, staggered Laplacian %.2e (of max |grad p| / h)\n",
+           pass == 0 ? "enriched" : "plain   ", dg, dl);
+    if (pass == 0)
+      assert_true(dg < 1e-8 && dl < 1e-8);
+    else
+      assert_true(dg > 1e-2 && dl > 1e-2);
+    gmls_stencils_destroy(&a);
+    gmls_stencils_destroy(&b);
+  }
+  free(p);
+  scene_free(&s);
+}
+
+/* A basis without enrichment functions is an input error. */
+static void test_enrich_bad_basis(void **state) {
+  (void)state;
+  scene s;
+  scene_make(&s);
+  const gmls_enrich en = {1, XC, &A, 0.31};
+  gmls_params p;
+  assert_int_equal(gmls_params_default(3, GMLS_BASIS_VECTOR, 2, &p), 0);
+  p.enrich = &en;
+  const gmls_op gr = GMLS_OP_GRAD;
+  gmls_stencils *st = NULL;
+  assert_int_equal(gmls_stencils_compute(s.ctx, &p, &s.cl, s.nt, s.tx, &gr, 1, &st),
+                   SUSP_ERR_INPUT);
+  assert_null(st);
+  scene_free(&s);
+}
+
+int main(int argc, char **argv) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_enrich_divfree),
+      cmocka_unit_test(test_enrich_pressure),
+      cmocka_unit_test(test_enrich_bad_basis),
+  };
+  return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
+}
