@@ -103,16 +103,19 @@ static const susp_backend_doc doc_fcm_channel = {
  * translating in a concentric spherical container (Williams 1915, Haberman & Sayre 1958; Happel &
  * Brenner 1965 sec. 4-21), 6 pi mu a V / F = 1 / K, K = (1 - l^5) / (1 - 9/4 l + 5/2 l^3 - 9/4
  * l^5 + l^6) = 7.2941 at l = 1/2, and of one rotating in a concentric shell (Lamb 1932 art. 334;
- * Happel & Brenner), 8 pi mu a^3 Omega / T = 1 - l^3 = 0.875. The documented accuracy is what
- * the backend gives today (measured 2026-12-17): rotation 0.8975 (+2.6 %, tolerance 5 %). The
- * drag, 0.2814 against 0.1371 (+105 %), is NOT asserted (tol_drag < 0): the known defect of
- * issue 11: the pressure
- * Neumann datum at the body needs one-sided second derivatives and the discrete field does not
- * conserve mass (docs/accuracy_cost_gmls_stokes.md, slow.test_gmls_stokes_exact_container), so
- * the drag converges only with near-body refinement (m = 2: K 2.73 / 4.49 / 5.50 with surface
- * spacing h, h/2, h/3 at N = 12 against 7.29; m = 3: -54.7 / -24.6 / -8.9 / -2.6 % at h ... h/4,
- * docs/accuracy_cost_gmls_stokes.md "Boundary treatments"), minutes per solve: too slow for this
- * row, whose drag therefore stays printed, not asserted. The small-N checks run in the triply
+ * Happel & Brenner), 8 pi mu a^3 Omega / T = 1 - l^3 = 0.875. The single-sphere check runs with
+ * gmls.enrich = stokes (gmls/enrich.c: the stencils within 3 h of the sphere carry the Stokeslet,
+ * potential dipole and rotlet at its centre, the pressure fits the Stokeslet pressure): the exact
+ * concentric-sphere flow is those singularities plus a degree-2 div-free field, so the enriched
+ * solution is exact where the band covers the fluid; measured (2026-12-17) see
+ * docs/accuracy_cost_gmls_stokes.md "Enrichment" (drag and rotation within 1e-6 of the exact
+ * values, asserted at 1e-6 for the drag and 5 % for the rotation). Without the enrichment (the
+ * backend's default) the drag is 0.2814 against 0.1371 (+105 %), the defect of issue 11: the
+ * pressure Neumann datum at the body needs one-sided second derivatives that polynomial fits
+ * cannot give next to a sphere 3 h in radius (docs/accuracy_cost_gmls_stokes.md,
+ * slow.test_gmls_stokes_exact_container); without enrichment only near-body refinement converges
+ * it (m = 3: -54.7 / -24.6 / -8.9 / -2.6 % at surface spacing h ... h/4, minutes per solve).
+ * The small-N checks run (without enrichment) in the triply
  * periodic box (Hasimoto frame) at h = 2a/3; the mobility matrix is not symmetric by construction
  * (GMLS is not a Galerkin method): measured max |M - M^T| / max |M| = 5.8e-2 (force block
  * 1.9e-2), tolerance 0.1. */
@@ -127,11 +130,13 @@ static const susp_backend_doc doc_gmls = {
     0.05,
     0.1,
     "Happel & Brenner 1965 sec. 4-21 (sphere in a spherical container); "
-    "docs/accuracy_cost_gmls_stokes.md: the drag defect of issue 11 (the body pressure Neumann "
-    "datum; mass not conserved)",
-    "gmls.container = sphere; gmls.points_per_side = 16",
+    "docs/accuracy_cost_gmls_stokes.md, \"Enrichment\": with gmls.enrich = stokes the exact "
+    "concentric-sphere flow lies in every enriched local space (the band covers the container "
+    "here), so drag and rotation are exact to round-off (measured 1e-15 at N = 12; without the "
+    "enrichment the drag is off by -51 % at N = 16)",
+    "gmls.container = sphere; gmls.points_per_side = 16; gmls.enrich = stokes",
     "gmls.points_per_side = 12",
-    -1.0};
+    1e-6};
 
 /* toy: free-space Rotne-Prager-Yamakawa (tests/conformance/toy_backend.c), whose self terms
  * are exactly the Stokes drag and rotation. */

@@ -13,13 +13,24 @@
  * correction of the confinement.
  *
  * The functions, with r = x - X (min image where periodic) and |r| = r, all divergence free:
- *  div-free (velocity) space, 9 per centre, k = 0, 1, 2:
+ *  div-free (velocity) space, 9 per centre (19 with gmls_enrich.strain), k = 0, 1, 2 and the 5
+ *  symmetric traceless
+ *  E^(s) = (e_0 e_1 + e_1 e_0) / 2, (e_0 e_2 + ..) / 2, (e_1 e_2 + ..) / 2, e_0 e_0 - e_2 e_2,
+ *  e_1 e_1 - e_2 e_2 (q = r . E r):
  *    Stokeslet  a (delta_ck / r + r_c r_k / r^3) = a (2 delta_ck (1/r) - d_c d_k r)
  *    dipole     a^3 (3 r_c r_k / r^5 - delta_ck / r^3) = a^3 d_c d_k (1/r)   (potential, harmonic)
  *    rotlet     a^2 (e_k x r)_c / r^3 = -a^2 eps_ckl d_l (1/r)               (harmonic)
- *  scalar and staggered (pressure) spaces, 3 per centre: the Stokeslet pressure
- *    a^2 r_k / r^3 = -a^2 d_k (1/r)       (harmonic; the Stokeslet above has p = 2 mu r_k / r^3 /
- * a) scaled by powers of a so that their values on a stencil next to the sphere are O(1). Every
+ *   [strain] stresslet  a^2 r_c q / r^5 = (a^2 / 3) E_jk (d_c d_j d_k r - 2 delta_cj d_k (1/r))
+ *               (from d_c d_j d_k r = 3 r_c r_j r_k / r^5 - (delta_cj r_k + ..) / r^3, E traceless)
+ *   [strain] quadrupole a^4 d_c (q / r^5) = (a^4 / 3) E_jk d_c d_j d_k (1/r)         (potential,
+ * harmonic) so that a sphere held in a linear flow (Batchelor 1967: E x (1 - a^5/r^5) - 5/2 q x
+ * (a^3/r^5
+ *  - a^5/r^7)) is in the space too;
+ *  scalar and staggered (pressure) spaces, 3 per centre (8 with strain): the Stokeslet and
+ *  [strain] stresslet pressures
+ *    a^2 r_k / r^3 = -a^2 d_k (1/r),  a^3 q / r^5 = (a^3 / 3) E_jk d_j d_k (1/r)   (harmonic;
+ *    the Stokeslet above has p = 2 mu r_k / r^3 / a, the stresslet p = 2 mu q / r^5 / a^2);
+ * scaled by powers of a so that their values on a stencil next to the sphere are O(1). Every
  * derivative is a sum over the partial pairings of the derivative indices (Wick-type rule): for
  * n indices of which q pairs are contracted (delta) and the other n - 2q carried as r_i factors,
  *    d^n (1/r): (-1)^j (2j - 1)!! / r^(2j + 1),   d^n r: (-1)^(j - 1) (2j - 3)!! / r^(2j - 1),
@@ -29,10 +40,25 @@
 
 #include <math.h>
 
-int gmls_enrich_per_centre(gmls_basis basis) {
-  if (basis == GMLS_BASIS_DIVFREE) return 9;
-  if (basis == GMLS_BASIS_SCALAR || basis == GMLS_BASIS_STAGGERED) return 3;
+int gmls_enrich_per_centre(gmls_basis basis, int strain) {
+  if (basis == GMLS_BASIS_DIVFREE) return strain ? 19 : 9;
+  if (basis == GMLS_BASIS_SCALAR || basis == GMLS_BASIS_STAGGERED) return strain ? 8 : 3;
   return 0;
+}
+
+/* The symmetric traceless E^(s), s = 0 .. 4, as two (coefficient, j, k) terms. */
+static void strain_terms(int s, double *w, int *j, int *k) {
+  static const int off[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  if (s < 3) { /* E_jk = E_kj = 1/2 */
+    w[0] = w[1] = 0.5;
+    j[0] = k[1] = off[s][0];
+    k[0] = j[1] = off[s][1];
+    return;
+  }
+  w[0] = 1.0; /* e_d e_d - e_2 e_2, d = s - 3 */
+  w[1] = -1.0;
+  j[0] = k[0] = s - 3;
+  j[1] = k[1] = 2;
 }
 
 /* (2j - 1)!! for j >= 0 ((-1)!! = 1). */
@@ -78,11 +104,42 @@ double gmls_enrich_eval(gmls_basis basis, int f, int comp, const int e[3], const
   const double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
   int id[GMLS_ENRICH_MAXDER], n = 0;
   for (int k = 0; k < 3; k++)
-    for (int i = 0; i < e[k] && n < GMLS_ENRICH_MAXDER - 2; i++)
+    for (int i = 0; i < e[k] && n < GMLS_ENRICH_MAXDER - 3; i++)
       id[n++] = k;
-  if (basis != GMLS_BASIS_DIVFREE) { /* Stokeslet pressure a^2 r_f / r^3 = -a^2 d_f (1/r) */
-    id[n] = f;
-    return -a * a * radial_deriv(0, id, n + 1, x, r);
+  double w[2];
+  int jj[2], kk[2];
+  if (basis != GMLS_BASIS_DIVFREE) {
+    if (f < 3) { /* Stokeslet pressure a^2 r_f / r^3 = -a^2 d_f (1/r) */
+      id[n] = f;
+      return -a * a * radial_deriv(0, id, n + 1, x, r);
+    }
+    strain_terms(f - 3, w, jj, kk); /* stresslet pressure a^3 q / r^5 */
+    double v = 0.0;
+    for (int t = 0; t < 2; t++) {
+      id[n] = jj[t];
+      id[n + 1] = kk[t];
+      v += w[t] * radial_deriv(0, id, n + 2, x, r);
+    }
+    return a * a * a * v / 3.0;
+  }
+  if (f >= 9) {
+    strain_terms((f - 9) % 5, w, jj, kk);
+    double v = 0.0;
+    for (int t = 0; t < 2; t++) {
+      id[n] = comp;
+      id[n + 1] = jj[t];
+      id[n + 2] = kk[t];
+      if (f < 14) { /* stresslet: d_c d_j d_k r - 2 delta_cj d_k (1/r) */
+        v += w[t] * radial_deriv(1, id, n + 3, x, r);
+        if (comp == jj[t]) {
+          id[n] = kk[t];
+          v -= 2.0 * w[t] * radial_deriv(0, id, n + 1, x, r);
+        }
+      } else { /* quadrupole: d_c d_j d_k (1/r) */
+        v += w[t] * radial_deriv(0, id, n + 3, x, r);
+      }
+    }
+    return (f < 14 ? a * a : a * a * a * a) * v / 3.0;
   }
   const int k = f % 3;
   if (f < 3) { /* Stokeslet */

@@ -88,14 +88,17 @@ typedef enum gmls_support_kind {
 /* Enrichment of the local spaces with the Stokes singularities of spheres (gmls/enrich.c): a
  * target whose distance to a centre's sphere, |x_t - X_c| - a_c, is below band gets, per such
  * centre (at most 4, the first in order), extra columns in its local problem: on the div-free
- * basis the Stokeslet, potential dipole and rotlet about X_c (9 functions), on the scalar and
- * staggered bases the Stokeslet pressure r_k / r^3 (3); other bases: input error. 3D only.
+ * basis the Stokeslet, potential dipole and rotlet about X_c (9 functions; 19 with strain), on
+ * the scalar and staggered bases the Stokeslet pressure r_k / r^3 (3; 8 with strain); other
+ * bases: input error. 3D only.
  * Borrowed by the parameters; the weights then reproduce these functions exactly. */
 typedef struct gmls_enrich {
   int n;                /* centres */
   const double *centre; /* [n][3] X_c */
   const double *radius; /* [n] a_c: the sphere and the length scale of the functions */
   double band;          /* enrich targets with |x_t - X_c| - a_c < band */
+  int strain;           /* 1: also the stresslet and potential quadrupole (10 more velocity
+                         * functions) and the stresslet pressure (5 more) */
 } gmls_enrich;
 
 typedef struct gmls_params {

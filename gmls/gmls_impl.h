@@ -114,10 +114,10 @@ static inline void gmls_disp(const susp_domain *dom, int dim, const double *xj, 
 }
 
 /* Enrichment (enrich.c): at most GMLS_ENRICH_MAXC centres per target; derivative orders up to
- * GMLS_ENRICH_MAXDER - 2 on top of the functions' own. */
-enum { GMLS_ENRICH_MAXC = 4, GMLS_ENRICH_MAXDER = 6 };
-/* Functions per centre for a basis (0: the basis has no enrichment). */
-int gmls_enrich_per_centre(gmls_basis basis);
+ * GMLS_ENRICH_MAXDER - 3 on top of the functions' own. */
+enum { GMLS_ENRICH_MAXC = 4, GMLS_ENRICH_MAXDER = 8 };
+/* Functions per centre for a basis (0: the basis has no enrichment); strain: gmls_enrich.strain. */
+int gmls_enrich_per_centre(gmls_basis basis, int strain);
 /* d^e (physical coordinates, |e| <= 4) of component comp of enrichment function f (0 ..
  * per_centre - 1) at x = y - X_c, with length scale a. */
 double gmls_enrich_eval(gmls_basis basis, int f, int comp, const int e[3], const double x[3],

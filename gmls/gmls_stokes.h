@@ -212,7 +212,9 @@ typedef void (*gmls_force_fn)(const double x[3], double f[3], double *divf, void
 typedef enum gmls_enrich_mode {
   GMLS_ENRICH_NONE = 0,
   GMLS_ENRICH_VELOCITY = 1,
-  GMLS_ENRICH_STOKES = 2
+  GMLS_ENRICH_STOKES = 2,
+  GMLS_ENRICH_STOKES_STRAIN = 3 /* stokes plus the stresslet, potential quadrupole and the
+                                 * stresslet pressure (gmls_enrich.strain) */
 } gmls_enrich_mode;
 
 typedef struct gmls_stokes_opts {
@@ -235,15 +237,16 @@ typedef struct gmls_stokes_opts {
                             * boundary points (0: degree) */
   int bc_kernel_power;     /* kernel power of that fit and of the boundary Neumann fit (0:
                             * kernel_power) */
-  gmls_enrich_mode enrich; /* singular enrichment near sphere bodies (default stokes) */
+  gmls_enrich_mode enrich; /* singular enrichment near sphere bodies (default none) */
   double enrich_band;      /* stencils whose target lies within enrich_band * h of a sphere's
                             * surface are enriched, h = (box volume / fluid points)^(1/3)
                             * (0: 3; default 3) */
 } gmls_stokes_opts;
 
 /* mu = 1, m = 2, support_scale 1.25 (with 1.0 the coupled m = 3 manufactured test jumped 20x
- * at one cloud, see docs/gmls_stokes.md), power kernel p = 2, no flow, direct solver, Stokes
- * enrichment within 3 h of sphere bodies (docs/accuracy_cost_gmls_stokes.md, "Enrichment"). */
+ * at one cloud, see docs/gmls_stokes.md), power kernel p = 2, no flow, direct solver, no
+ * enrichment (band 3 h when it is switched on; docs/accuracy_cost_gmls_stokes.md,
+ * "Enrichment"). */
 void gmls_stokes_opts_default(gmls_stokes_opts *o);
 
 typedef struct gmls_stokes gmls_stokes;

@@ -133,10 +133,12 @@ static const susp_opt_def gmls_defs[] = {
      "kernel power of the boundary pressure fits (the datum and the Neumann fit; 0: "
      "gmls.kernel_power): 8 halves the drag error of a sphere a = 3 h at m = 3 without "
      "refinement but worsens the sphere-in-shear rotation 4-50x; 16 was erratic"},
-    {"gmls.enrich", SUSP_OPT_CHOICE, "stokes", 0, 0, "none|velocity|stokes", 0,
+    {"gmls.enrich", SUSP_OPT_CHOICE, "none", 0, 0, "none|velocity|stokes|stokes_strain", 0,
      "enrich the stencils near sphere bodies with the Stokes singularities at their centres "
      "(gmls/enrich.c): velocity = Stokeslet, potential dipole and rotlet in the div-free fits; "
-     "stokes = also the Stokeslet pressure in the pressure fits "
+     "stokes = also the Stokeslet pressure in the pressure fits; stokes_strain = also the "
+     "stresslet, "
+     "potential quadrupole and stresslet pressure "
      "(docs/accuracy_cost_gmls_stokes.md, "
      "\"Enrichment\")"},
     {"gmls.enrich_band", SUSP_OPT_REAL, "3", 0.0, 100.0, NULL, 0,

@@ -123,8 +123,8 @@ static int wspace_alloc(susp_ctx *ctx, const job *jb, wspace *w) {
     info = LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, mr, nb, w->a, mr, w->jpvt, w->tau, &q3, -1);
   q1 = fmax(q1, q3);
   if (!info)
-    info = LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'N', mr, nf, nb, w->a, mr, w->tau, w->b, mr,
-                               &q2, -1);
+    info = LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'N', mr, nf, nb < mr ? nb : mr, w->a, mr,
+                               w->tau, w->b, mr, &q2, -1);
   SUSP_CHECK(ctx, info == 0, SUSP_ERR_INTERNAL,
              "LAPACK workspace query failed (info %d) for a %d x %d least-squares problem",
              (int)info, mr, nb);
@@ -429,7 +429,7 @@ static int setup_job(susp_ctx *ctx, job *jb, const gmls_op *ops, int nops) {
   jb->oshift = p->basis == GMLS_BASIS_STAGGERED;
   jb->rank = jb->pivoted ? gmls_basis_size(p->dim, GMLS_BASIS_STAGGERED, p->degree) : jb->sp.nb;
   if (p->enrich && p->enrich->n > 0) {
-    jb->eper = gmls_enrich_per_centre(p->basis);
+    jb->eper = gmls_enrich_per_centre(p->basis, p->enrich->strain);
     SUSP_CHECK(ctx, p->dim == 3 && jb->eper > 0, SUSP_ERR_INPUT,
                "GMLS enrichment: the %s basis in %dD has no Stokes enrichment (div-free, scalar "
                "and staggered bases in 3D)",

@@ -52,7 +52,7 @@ void gmls_stokes_opts_default(gmls_stokes_opts *o) {
   o->kernel = GMLS_KERNEL_POWER;
   o->kernel_power = 2;
   o->solver = GMLS_SOLVER_DIRECT;
-  o->enrich = GMLS_ENRICH_STOKES;
+  o->enrich = GMLS_ENRICH_NONE;
   o->enrich_band = 3.0;
 }
 
@@ -227,7 +227,7 @@ static int params_for(const gmls_stokes *st, gmls_basis basis, gmls_params *p) {
   if (st->o.max_cond > 0.0) p->max_cond = st->o.max_cond;
   const int pressure = basis == GMLS_BASIS_SCALAR || basis == GMLS_BASIS_STAGGERED;
   if (st->enr.n > 0 &&
-      (basis == GMLS_BASIS_DIVFREE || (pressure && st->o.enrich == GMLS_ENRICH_STOKES)))
+      (basis == GMLS_BASIS_DIVFREE || (pressure && st->o.enrich >= GMLS_ENRICH_STOKES)))
     p->enrich = &st->enr;
   return SUSP_OK;
 }
@@ -252,7 +252,8 @@ static int enrich_setup(gmls_stokes *st) {
     vol *= cl->box.hi[k] - cl->box.lo[k];
   const double h = cbrt(vol / cl->nfluid);
   st->enr = (gmls_enrich){n, st->enr_x, st->enr_a,
-                          (st->o.enrich_band > 0.0 ? st->o.enrich_band : 3.0) * h};
+                          (st->o.enrich_band > 0.0 ? st->o.enrich_band : 3.0) * h,
+                          st->o.enrich == GMLS_ENRICH_STOKES_STRAIN};
   return SUSP_OK;
 }
 
@@ -571,7 +572,7 @@ static int pressure_row(gmls_stokes *st, int i, csrbuf *cb, rowbuf *r) {
       ctx, &cl->pts, cl->periodic ? &cl->dom : NULL, st->o.degree + 1, st->o.kernel,
       st->o.bc_kernel_power > 0 ? st->o.bc_kernel_power : st->o.kernel_power, i, idx + ptr[t], cnt,
       eps[t], i >= cl->nfluid + cl->nwall ? 10.0 : 1.0,
-      st->enr.n > 0 && st->o.enrich == GMLS_ENRICH_STOKES ? &st->enr : NULL, alpha, &beta);
+      st->enr.n > 0 && st->o.enrich >= GMLS_ENRICH_STOKES ? &st->enr : NULL, alpha, &beta);
   for (int k = 0; k < cnt && !rc; k++)
     rc = row_add(ctx, r, 4LL * idx[ptr[t] + k] + 3, alpha[k]);
   susp_free(&alpha);
@@ -740,7 +741,7 @@ int gmls_stokes_setup(gmls_stokes *st, const gmls_stokes_cloud *cl, const gmls_b
              "GMLS Stokes: boundary datum degree %d out of range 0..4 (div-free basis)",
              o->bc_degree);
   SUSP_CHECK(ctx,
-             o->enrich >= GMLS_ENRICH_NONE && o->enrich <= GMLS_ENRICH_STOKES &&
+             o->enrich >= GMLS_ENRICH_NONE && o->enrich <= GMLS_ENRICH_STOKES_STRAIN &&
                  o->enrich_band >= 0.0,
              SUSP_ERR_INPUT, "GMLS Stokes: enrichment mode %d / band %g out of range",
              (int)o->enrich, o->enrich_band);

@@ -202,7 +202,9 @@ static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options
   b->sopts.support_scale = susp_options_get_real(opts, "gmls.support_scale");
   b->sopts.bc_degree = (int)susp_options_get_int(opts, "gmls.bc_degree");
   b->sopts.bc_kernel_power = (int)susp_options_get_int(opts, "gmls.bc_kernel_power");
-  b->sopts.enrich = susp_options_choice_is(opts, "gmls.enrich", "stokes")     ? GMLS_ENRICH_STOKES
+  b->sopts.enrich = susp_options_choice_is(opts, "gmls.enrich", "stokes_strain")
+                        ? GMLS_ENRICH_STOKES_STRAIN
+                    : susp_options_choice_is(opts, "gmls.enrich", "stokes")   ? GMLS_ENRICH_STOKES
                     : susp_options_choice_is(opts, "gmls.enrich", "velocity") ? GMLS_ENRICH_VELOCITY
                                                                               : GMLS_ENRICH_NONE;
   b->sopts.enrich_band = susp_options_get_real(opts, "gmls.enrich_band");

@@ -49,7 +49,8 @@ int gmls_stokes_neumann_weights(susp_ctx *ctx, const gmls_cloud *pts, const susp
   const double *xi = pts->x + 3 * (size_t)target, *n = pts->normal + 3 * (size_t)target;
   /* the Stokeslet pressures of the enriching centres as extra columns (gmls/enrich.c) */
   int cen[GMLS_ENRICH_MAXC];
-  const int ne = 3 * gmls_enrich_select(en, dom, xi, cen), np = nb;
+  const int per = en ? gmls_enrich_per_centre(GMLS_BASIS_SCALAR, en->strain) : 0;
+  const int ne = per * gmls_enrich_select(en, dom, xi, cen), np = nb;
   nb += ne;
   SUSP_CHECK(ctx, nrow >= nb, SUSP_ERR_INPUT,
              "GMLS Stokes: boundary point %d has %d neighbours for a Neumann fit of %d functions",
@@ -61,7 +62,7 @@ int gmls_stokes_neumann_weights(susp_ctx *ctx, const gmls_cloud *pts, const susp
   if ((rc = susp_calloc(ctx, (size_t)nb, sizeof(double), &tau))) goto done;
   if ((rc = susp_calloc(ctx, (size_t)nrow, sizeof(double), &v))) goto done;
   double xt[GMLS_ENRICH_MAXC][3]; /* x_i - X_c */
-  for (int q = 0; q < ne / 3; q++)
+  for (int q = 0; per && q < ne / per; q++)
     gmls_disp(dom, 3, xi, en->centre + 3 * (size_t)cen[q], xt[q]);
   const int e0[3] = {0, 0, 0};
   for (int k = 0; k < cnt; k++) {
@@ -80,9 +81,9 @@ int gmls_stokes_neumann_weights(susp_ctx *ctx, const gmls_cloud *pts, const susp
     for (int q = 0; q < ne; q++) { /* physical sample phi(x_j), x_j - X = x_i - X + eps d */
       double xj[3];
       for (int c = 0; c < 3; c++)
-        xj[c] = xt[q / 3][c] + eps * d[c];
+        xj[c] = xt[q / per][c] + eps * d[c];
       a[(size_t)(np + q) * nrow + k] =
-          sw[k] * gmls_enrich_eval(GMLS_BASIS_SCALAR, q % 3, 0, e0, xj, en->radius[cen[q / 3]]);
+          sw[k] * gmls_enrich_eval(GMLS_BASIS_SCALAR, q % per, 0, e0, xj, en->radius[cen[q / per]]);
     }
   }
   /* the Neumann sample: n . grad of x^e at 0 in scaled coordinates (linear monomials only) */
@@ -91,8 +92,8 @@ int gmls_stokes_neumann_weights(susp_ctx *ctx, const gmls_cloud *pts, const susp
     double g = 0.0;
     for (int c = 0; c < 3; c++) {
       const int ec[3] = {c == 0, c == 1, c == 2};
-      g += n[c] *
-           gmls_enrich_eval(GMLS_BASIS_SCALAR, q % 3, 0, ec, xt[q / 3], en->radius[cen[q / 3]]);
+      g += n[c] * gmls_enrich_eval(GMLS_BASIS_SCALAR, q % per, 0, ec, xt[q / per],
+                                   en->radius[cen[q / per]]);
     }
     a[(size_t)(np + q) * nrow + cnt] = eps * g;
     tau[np + q] = 0.0;

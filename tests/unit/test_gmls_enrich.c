@@ -1,20 +1,27 @@
 /* GMLS enrichment with the Stokes singularities of a sphere (gmls.h gmls_enrich, gmls/enrich.c):
- * the enriched weights reproduce the singular fields exactly, the same way the polynomial
- * bases reproduce polynomials (tests/unit/test_gmls_reproduction.c). The reference derivatives
- * are written out here by hand from the textbook forms (Kim & Karrila 1991, ch. 2 and 4; Pozrikidis
- * 1992, sec. 2.2), independently of enrich.c's pairing rule:
- *   Stokeslet  S_ik = delta_ik / r + r_i r_k / r^3, d_j S_ik = (-delta_ik r_j + delta_ij r_k +
- *              delta_jk r_i) / r^3 - 3 r_i r_j r_k / r^5, lap S_ik = 2 delta_ik / r^3 - 6 r_i r_k /
- * r^5; dipole     D_ik = 3 r_i r_k / r^5 - delta_ik / r^3, d_j D_ik = 3 (delta_ik r_j + delta_ij
- * r_k + delta_jk r_i) / r^5 - 15 r_i r_j r_k / r^7, lap D = 0; pressure   p = r_k / r^3, d_j p =
- * delta_jk / r^3 - 3 r_j r_k / r^5, lap p = 0. Field: a sphere of radius a = 0.3 at X = (0.05,
- * -0.02, 0.03) in a jittered lattice of spacing 0.1 on [-1, 1]^3 with the points inside r < a +
- * 0.05 removed; targets all points with r < a + 0.3 (the band). The field u = 0.75 a S e + 0.25 a^3
- * D e, e = (1, 2, -1) / sqrt 6, is the translating sphere's (Stokes 1851) plus a linear flow, which
- * the degree-2 basis holds. The tolerance 1e-8 (relative to the largest exact value, the weights'
- * scale 1/h^2 included) is round-off of local problems of condition ~1e4-1e6; without the
- * enrichment the same stencils are off by 1e-2 and more, which the test also asserts, so it can
- * tell the two apart. */
+ * the enriched weights reproduce the singular fields exactly, the same way the polynomial bases
+ * reproduce polynomials (tests/unit/test_gmls_reproduction.c). The reference derivatives are
+ * written out here by hand from the textbook forms (Kim & Karrila 1991, ch. 2 and 4; Pozrikidis
+ * 1992, sec. 2.2), independently of enrich.c's pairing rule.
+ * - Stokeslet S_ik = delta_ik / r + r_i r_k / r^3; d_j S_ik = (-delta_ik r_j + delta_ij r_k +
+ *   delta_jk r_i) / r^3 - 3 r_i r_j r_k / r^5; lap S_ik = 2 delta_ik / r^3 - 6 r_i r_k / r^5.
+ * - Dipole D_ik = 3 r_i r_k / r^5 - delta_ik / r^3; d_j D_ik = 3 (delta_ik r_j + delta_ij r_k +
+ *   delta_jk r_i) / r^5 - 15 r_i r_j r_k / r^7; lap D = 0.
+ * - Stresslet T_i = r_i q / r^5 with q = r . E r (E symmetric traceless); d_j T_i = delta_ij q /
+ *   r^5 + 2 r_i (E r)_j / r^5 - 5 r_i r_j q / r^7; lap T_i = 2 Q_i (its pressure is 2 mu q / r^5:
+ *   Batchelor 1967's -5/2 a^3 q x / r^5 with p = -5 mu a^3 q / r^5).
+ * - Quadrupole Q_i = d_i (q / r^5) = 2 (E r)_i / r^5 - 5 q r_i / r^7; d_j Q_i = 2 E_ij / r^5 -
+ *   10 ((E r)_i r_j + (E r)_j r_i) / r^7 - 5 q delta_ij / r^7 + 35 q r_i r_j / r^9; lap Q = 0.
+ * - Pressures r_k / r^3 (gradient delta_jk / r^3 - 3 r_j r_k / r^5) and q / r^5 (gradient Q_j),
+ *   both harmonic.
+ * Scene: a sphere of radius a = 0.3 at X = (0.05, -0.02, 0.03) in a jittered lattice of spacing
+ * 0.1 on [-1, 1]^3 with the points inside r < a + 0.05 removed; targets all points with
+ * r < a + 0.3 (the band). The field is u = 0.75 a S e + 0.25 a^3 D e (e = (1, 2, -1) / sqrt 6;
+ * the translating sphere, Stokes 1851) + a linear flow (held by the degree-2 basis) +
+ * 0.5 a^2 T + 0.3 a^4 Q (a sphere in a strain has both, Batchelor 1967). The tolerance 1e-8
+ * (relative to the largest exact value, the weights' scale 1/h^2 included) is round-off of
+ * local problems of condition ~1e5; without the enrichment the same stencils are off by 1e-2
+ * and more, which the test also asserts, so it can tell the two apart. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,6 +31,7 @@
 
 static const double XC[3] = {0.05, -0.02, 0.03};
 static const double A = 0.3;
+static const double E[3][3] = {{0.3, 0.1, -0.2}, {0.1, -0.5, 0.25}, {-0.2, 0.25, 0.2}};
 
 typedef struct scene {
   susp_ctx *ctx;
@@ -63,17 +71,39 @@ static void field(const double *x, double u[3], double g[3][3], double lap[3]) {
                                  15.0 * r[i] * r[j] * r[k] / R7));
     }
   }
+  double Er[3] = {0, 0, 0}, q = 0.0;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      Er[i] += E[i][j] * r[j];
+  for (int i = 0; i < 3; i++)
+    q += r[i] * Er[i];
+  const double R9 = R7 * R * R, ct = 0.5 * A * A, cq = 0.3 * A * A * A * A;
+  for (int i = 0; i < 3; i++) {
+    const double Qi = 2.0 * Er[i] / R5 - 5.0 * q * r[i] / R7;
+    u[i] += ct * r[i] * q / R5 + cq * Qi;
+    lap[i] += ct * 2.0 * Qi;
+    for (int j = 0; j < 3; j++)
+      g[i][j] += ct * (kd(i, j) * q / R5 + 2.0 * r[i] * Er[j] / R5 - 5.0 * r[i] * r[j] * q / R7) +
+                 cq * (2.0 * E[i][j] / R5 - 10.0 * (Er[i] * r[j] + Er[j] * r[i]) / R7 -
+                       5.0 * q * kd(i, j) / R7 + 35.0 * q * r[i] * r[j] / R9);
+  }
 }
 
-/* Pressure p = r_0 / r^3 + 0.2 x_1 and its gradient. */
+/* Pressure p = r_0 / r^3 + 0.02 q / r^5 + 0.2 x_1 and its gradient. */
 static double pressure(const double *x, double gp[3]) {
-  double r[3];
+  double r[3], Er[3] = {0, 0, 0}, q = 0.0;
   for (int k = 0; k < 3; k++)
     r[k] = x[k] - XC[k];
-  const double R = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]), R3 = R * R * R;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      Er[i] += E[i][j] * r[j];
+  for (int i = 0; i < 3; i++)
+    q += r[i] * Er[i];
+  const double R = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]), R3 = R * R * R, R5 = R3 * R * R;
   for (int j = 0; j < 3; j++)
-    gp[j] = kd(j, 0) / R3 - 3.0 * r[j] * r[0] / (R3 * R * R) + (j == 1 ? 0.2 : 0.0);
-  return r[0] / R3 + 0.2 * x[1];
+    gp[j] = kd(j, 0) / R3 - 3.0 * r[j] * r[0] / R5 + (j == 1 ? 0.2 : 0.0) +
+            0.02 * (2.0 * Er[j] / R5 - 5.0 * q * r[j] / (R5 * R * R));
+  return r[0] / R3 + 0.02 * q / R5 + 0.2 * x[1];
 }
 
 static void scene_make(scene *s) {
@@ -156,7 +186,7 @@ static void test_enrich_divfree(void **state) {
   (void)state;
   scene s;
   scene_make(&s);
-  const gmls_enrich en = {1, XC, &A, 0.31};
+  const gmls_enrich en = {1, XC, &A, 0.31, 1};
   double eg, ec, pg, pc;
   divfree_errors(&s, &en, &eg, &ec);
   divfree_errors(&s, NULL, &pg, &pc);
@@ -171,7 +201,7 @@ static void test_enrich_pressure(void **state) {
   (void)state;
   scene s;
   scene_make(&s);
-  const gmls_enrich en = {1, XC, &A, 0.31};
+  const gmls_enrich en = {1, XC, &A, 0.31, 1};
   double *p = malloc(sizeof(double) * (size_t)s.cl.n);
   assert_non_null(p);
   double gp[3];
@@ -217,7 +247,7 @@ static void test_enrich_bad_basis(void **state) {
   (void)state;
   scene s;
   scene_make(&s);
-  const gmls_enrich en = {1, XC, &A, 0.31};
+  const gmls_enrich en = {1, XC, &A, 0.31, 1};
   gmls_params p;
   assert_int_equal(gmls_params_default(3, GMLS_BASIS_VECTOR, 2, &p), 0);
   p.enrich = &en;

@@ -35,7 +35,7 @@ static void enriched_run(double l, double *ek, double *ew) {
   assert_int_equal(gmls_stokes_cloud_build(ctx, &sc.box, &sc.body, 1, &co, &cl), 0);
   gmls_stokes_opts o;
   gmls_stokes_opts_default(&o);
-  assert_int_equal(o.enrich, GMLS_ENRICH_STOKES); /* the default */
+  o.enrich = GMLS_ENRICH_STOKES;
   gmls_stokes *st = NULL;
   assert_int_equal(gmls_stokes_create(ctx, &st), 0);
   assert_int_equal(gmls_stokes_setup(st, &cl, &sc.body, 1, &o), 0);
