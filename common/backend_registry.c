@@ -107,9 +107,10 @@ static const susp_backend_doc doc_fcm_channel = {
  * gmls.enrich = stokes (gmls/enrich.c: the stencils within 3 h of the sphere carry the Stokeslet,
  * potential dipole and rotlet at its centre, the pressure fits the Stokeslet pressure): the exact
  * concentric-sphere flow is those singularities plus a degree-2 div-free field, so the enriched
- * solution is exact where the band covers the fluid; measured (2026-12-17) see
- * docs/accuracy_cost_gmls_stokes.md "Enrichment" (drag and rotation within 1e-6 of the exact
- * values, asserted at 1e-6 for the drag and 5 % for the rotation). Without the enrichment (the
+ * solution is exact where the band covers the fluid (docs/accuracy_cost_gmls_stokes.md,
+ * "Enrichment"); measured (2026-12-17): drag 0.13709677 (rel diff 3.4e-15), rotation 0.875
+ * (1.1e-16), asserted at 1e-6 (drag: exact up to round-off, with room for other BLAS builds)
+ * and 5 % (rotation, tol_single). Without the enrichment (the
  * backend's default) the drag is 0.2814 against 0.1371 (+105 %), the defect of issue 11: the
  * pressure Neumann datum at the body needs one-sided second derivatives that polynomial fits
  * cannot give next to a sphere 3 h in radius (docs/accuracy_cost_gmls_stokes.md,

@@ -87,6 +87,54 @@ static inline double tst_container_k_exact(double l) {
   return (1.0 - pow(l, 5)) / (1.0 - 2.25 * l + 2.5 * pow(l, 3) - 2.25 * pow(l, 5) + pow(l, 6));
 }
 
+/* The enriched container run (gmls.enrich = stokes, band 3 h) of
+ * tests/validation/test_gmls_stokes_enriched.c and tests/slow/test_gmls_stokes_enriched_long.c:
+ * a/R = l, R = 1/2, h = 1/N, degree m, seed 1, force and torque together; returns the relative
+ * errors of K_h and of Omega_z against the exact concentric-sphere values. */
+static inline void tst_container_enriched(double l, int N, int m, double *ek, double *ew) {
+  susp_ctx *ctx = susp_test_ctx();
+  const double R = 0.5, a = l * R;
+  tst_container sc;
+  tst_container_init(ctx, R, a, &sc);
+  gmls_cloud_opts co;
+  gmls_cloud_opts_default(&co);
+  co.h = 1.0 / N;
+  gmls_stokes_cloud cl;
+  assert_int_equal(gmls_stokes_cloud_build(ctx, &sc.box, &sc.body, 1, &co, &cl), 0);
+  gmls_stokes_opts o;
+  gmls_stokes_opts_default(&o);
+  o.enrich = GMLS_ENRICH_STOKES;
+  o.degree = m;
+  gmls_stokes *st = NULL;
+  assert_int_equal(gmls_stokes_create(ctx, &st), 0);
+  assert_int_equal(gmls_stokes_setup(st, &cl, &sc.body, 1, &o), 0);
+  gmls_body_input in;
+  memset(&in, 0, sizeof(in));
+  in.f[0] = 6.0 * M_PI * a;
+  in.t[2] = 8.0 * M_PI * a * a * a;
+  assert_int_equal(gmls_stokes_solve(st, &in), 0);
+  gmls_body_result res;
+  assert_int_equal(gmls_stokes_body(st, 0, &res), 0);
+  gmls_stokes_info info;
+  gmls_stokes_get_info(st, &info);
+  for (int c = 0; c < 3; c++) { /* the free-body rows */
+    assert_true(fabs(res.f[c] + in.f[c]) < 1e-9 * in.f[0]);
+    assert_true(fabs(res.t[c] + in.t[c]) < 1e-9 * in.t[2]);
+  }
+  const double K = tst_container_k_exact(l), wex = 1.0 - l * l * l;
+  *ek = 1.0 / (res.v[0] * K) - 1.0;
+  *ew = res.w[2] / wex - 1.0;
+  printf("enriched container l = %.2f, N = %d, m = %d: K_h = %.6f (exact %.6f, error %+.2e), "
+         "Omega_z = %.6f (exact %.6f, error %+.2e)\n  V = (%.3e, %.1e, %.1e), points %d, max "
+         "cond %.2e, time %.2f s\n",
+         l, N, m, 1.0 / res.v[0], K, *ek, res.w[2], wex, *ew, res.v[0], res.v[1], res.v[2],
+         info.npoints, info.max_cond, info.time.total);
+  assert_true(fabs(res.v[1]) < 1e-2 * res.v[0] && fabs(res.v[2]) < 1e-2 * res.v[0]);
+  gmls_stokes_destroy(&st);
+  gmls_stokes_cloud_free(&cl);
+  susp_ctx_destroy(&ctx);
+}
+
 /* Manufactured-solution study (tests/validation/test_gmls_stokes_mms.c): box [0, 1]^3 with walls
  * on all faces, jittered cloud (jitter 0.3 h, seed 1), default Stokes options at degree m,
  * direct solve; RMS errors over all points (pressure after removing the mean over the points). */

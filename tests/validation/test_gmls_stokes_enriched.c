@@ -23,53 +23,10 @@
  * "Enrichment"). */
 #include "gmls_stokes_testing.h"
 
-static void enriched_run(double l, double *ek, double *ew) {
-  susp_ctx *ctx = susp_test_ctx();
-  const double R = 0.5, a = l * R;
-  tst_container sc;
-  tst_container_init(ctx, R, a, &sc);
-  gmls_cloud_opts co;
-  gmls_cloud_opts_default(&co);
-  co.h = 1.0 / 12;
-  gmls_stokes_cloud cl;
-  assert_int_equal(gmls_stokes_cloud_build(ctx, &sc.box, &sc.body, 1, &co, &cl), 0);
-  gmls_stokes_opts o;
-  gmls_stokes_opts_default(&o);
-  o.enrich = GMLS_ENRICH_STOKES;
-  gmls_stokes *st = NULL;
-  assert_int_equal(gmls_stokes_create(ctx, &st), 0);
-  assert_int_equal(gmls_stokes_setup(st, &cl, &sc.body, 1, &o), 0);
-  gmls_body_input in;
-  memset(&in, 0, sizeof(in));
-  in.f[0] = 6.0 * M_PI * a;
-  in.t[2] = 8.0 * M_PI * a * a * a;
-  assert_int_equal(gmls_stokes_solve(st, &in), 0);
-  gmls_body_result res;
-  assert_int_equal(gmls_stokes_body(st, 0, &res), 0);
-  gmls_stokes_info info;
-  gmls_stokes_get_info(st, &info);
-  for (int c = 0; c < 3; c++) { /* the free-body rows */
-    assert_true(fabs(res.f[c] + in.f[c]) < 1e-9 * in.f[0]);
-    assert_true(fabs(res.t[c] + in.t[c]) < 1e-9 * in.t[2]);
-  }
-  const double K = tst_container_k_exact(l), wex = 1.0 - l * l * l;
-  *ek = 1.0 / (res.v[0] * K) - 1.0;
-  *ew = res.w[2] / wex - 1.0;
-  printf("enriched container l = %.2f, N = 12, m = 2: K_h = %.6f (exact %.6f, error %+.2e), "
-         "Omega_z = %.6f (exact %.6f, error %+.2e)\n  V = (%.3e, %.1e, %.1e), points %d, max "
-         "cond %.2e, time %.2f s\n",
-         l, 1.0 / res.v[0], K, *ek, res.w[2], wex, *ew, res.v[0], res.v[1], res.v[2], info.npoints,
-         info.max_cond, info.time.total);
-  assert_true(fabs(res.v[1]) < 1e-2 * res.v[0] && fabs(res.v[2]) < 1e-2 * res.v[0]);
-  gmls_stokes_destroy(&st);
-  gmls_stokes_cloud_free(&cl);
-  susp_ctx_destroy(&ctx);
-}
-
 static void test_enriched_exact(void **state) {
   (void)state;
   double ek, ew;
-  enriched_run(0.5, &ek, &ew);
+  tst_container_enriched(0.5, 12, 2, &ek, &ew);
   assert_true(fabs(ek) < 1e-9);
   assert_true(fabs(ew) < 1e-9);
 }
@@ -77,7 +34,7 @@ static void test_enriched_exact(void **state) {
 static void test_enriched_small(void **state) {
   (void)state;
   double ek, ew;
-  enriched_run(0.25, &ek, &ew);
+  tst_container_enriched(0.25, 12, 2, &ek, &ew);
   assert_true(fabs(ek) < 0.03);
   assert_true(fabs(ew) < 5e-4);
 }
