@@ -2,12 +2,12 @@
  * (label slow; docs/accuracy_cost_gmls_stokes.md, "Enrichment"; the scene, references and run
  * are those of tests/validation/test_gmls_stokes_enriched.c, tst_container_enriched). At these
  * spacings the band 3 h no longer covers the whole container, so the result is an approximation.
- * Measured (2026-12-17, force only in slow.test_gmls_stokes_exact_container; here force and
- * torque together): K_h error a/R = 0.25: +0.6 % (N = 16, m = 2), +0.3 % (N = 20, m = 2),
- * -0.6 % (N = 16, m = 3); a/R = 0.5, N = 20, m = 2: -1.5 % (without the enrichment -50.8,
+ * Measured (2026-12-17, force and torque together): a/R = 0.25: K_h error +0.57 % / Omega error
+ * -1.3e-3 (N = 16, m = 2), +0.25 % / +7.5e-4 (N = 20, m = 2), -0.58 % / +1.2e-3 (N = 16, m = 3);
+ * a/R = 0.5, N = 20, m = 2: -1.49 % / +6.6e-4 (without the enrichment K_h is off by -50.8,
  * -42.2, -49.1, -43.0 %). Asserted: |K_h / K - 1| < 1 % at a/R = 0.25 and < 2 % at a/R = 0.5,
- * and the rotation within 1e-3 (the measured values with a margin; an accuracy claim at these
- * spacings, not a convergence rate). */
+ * |Omega / Omega_exact - 1| < 3e-3 (the measured values with a margin: an accuracy claim at these
+ * spacings, not a convergence rate; the rotation error does not fall monotonically with N). */
 #include "gmls_stokes_testing.h"
 
 static void test_enriched_rows(void **state) {
