@@ -1,7 +1,7 @@
-/* GMLS Stokes with the Stokes-singularity enrichment (gmls_stokes_opts.enrich = stokes, the
- * default; gmls/enrich.c): a sphere of radius a = l R at the centre of a fixed spherical container
- * R = 1/2 (tst_container), mu = 1, free under F = 6 pi mu a e_x and T = 8 pi mu a^3 e_z
- * together, N = 12 points per unit length (h = 1/12), m = 2, band 3 h, seed 1.
+/* GMLS Stokes with the Stokes-singularity enrichment (gmls_stokes_opts.enrich = stokes, set
+ * here: not the default; gmls/enrich.c): a sphere of radius a = l R at the centre of a fixed
+ * spherical container R = 1/2 (tst_container), mu = 1, free under F = 6 pi mu a e_x and T = 8 pi mu
+ * a^3 e_z together, N = 12 points per unit length (h = 1/12), m = 2, band 3 h, seed 1.
  *
  * References: K = F / (6 pi mu a U) = (1 - l^5) / (1 - 9/4 l + 5/2 l^3 - 9/4 l^5 + l^6)
  * (Haberman & Sayre 1958; Happel & Brenner 1965 sec. 4-21; tst_container_k_exact), K(0.5) =
