@@ -5,16 +5,20 @@
  *    (0.37 h) per step: a free sphere a = 0.25 in the closed unit box (3 moves), an ellipsoid
  *    0.15 x 0.15 x 0.3 turned by 0.1 rad about x per step as it moves (3 moves, with a guard of
  *    h around the body: gmls_point_map_guard), and the sphere in the triply periodic box (the
- *    Hasimoto frame) across the faces x = 0 and z = 1 (2 moves). Each step the cloud of a full
- *    build and the cloud of the local path (the same builder) are compared point by point
+ *    Hasimoto frame) across the faces x = 0 and z = 1 (2 moves), and the sphere of the first
+ *    scene with gmls.enrich = stokes (3 moves), whose stencils near the body depend on its
+ *    centre: the local path must recompute the whole enrichment band (enrich_guard in
+ *    gmls/stokes.c; without it the systems differ by 0.38 relative, measured). Each step the cloud
+ * of a full build and the cloud of the local path (the same builder) are compared point by point
  *    (bit-identical: the jitter of a lattice point is a function of its lattice index), then the
  *    system set up with the previous step's stencils and rows copied where valid is compared
  *    with the one computed whole: same pattern, values and right-hand side equal to 1e-14
  *    relative to the largest entry (measured: 0 in every step), and after the last move V, Omega
  *    of the direct solve equal to 1e-12 (measured 0). Share of stencil targets copied, asserted
  *    as a floor of what was measured (2026-12-17): sphere 54-56 %, ellipsoid 66-68 % (floor
- *    50 %), periodic sphere 33-34 % (floor 25 %): the box is only 8 h wide and the rebuilt band
- *    is about gap h + move + eps (eps ~ 2.9 h) around the old and new surfaces.
+ *    50 %), periodic sphere 33-34 % (floor 25 %), enriched sphere 24-26 % (floor 20 %): the box is
+ * only 8 h wide and the rebuilt band is about gap h + move + eps (eps ~ 2.9 h) around the old and
+ * new surfaces.
  * 2. Backend level: cases/gmls_settling.ini at N = 8, m = 2 through the gmls backend table with
  *    gmls.rebuild = local and = full, the state advanced by the local run's V (dt = 0.04):
  *    body V and Omega equal to 1e-12 over 3 steps (measured 0: both solve the same matrix).
@@ -73,6 +77,7 @@ static void run_system(int kind) {
   co.h = 0.125;
   gmls_stokes_opts so;
   gmls_stokes_opts_default(&so);
+  if (kind == 3) so.enrich = GMLS_ENRICH_STOKES; /* pose-dependent stencils: enrich_guard */
   gmls_body_input in;
   memset(&in, 0, sizeof(in));
   in.f[1] = -6.0 * M_PI * 0.25;
@@ -131,6 +136,7 @@ static void run_system(int kind) {
            "|A_l - A_f| / |A| = %.2e, |dV|, |dOmega| <= %.2e\n",
            kind == 1   ? "ellipsoid"
            : kind == 2 ? "periodic sphere"
+           : kind == 3 ? "enriched sphere"
                        : "sphere",
            step, cll.pts.n, map.nadded, 100.0 * copied, inl.time.stencils, inf.time.stencils, d,
            dv);
@@ -146,7 +152,8 @@ static void run_system(int kind) {
     clp = cll;
     memcpy(prev_c, body.centre, sizeof(prev_c));
   }
-  assert_true(fmin_copied > (kind == 2 ? 0.25 : 0.5)); /* measured 54 / 66 / 33 %: N = 8 */
+  /* measured 54 / 66 / 33 / 24 %: N = 8; the enriched sphere recomputes its whole band */
+  assert_true(fmin_copied > (kind == 3 ? 0.2 : kind == 2 ? 0.25 : 0.5));
   gmls_stokes_destroy(&stp);
   gmls_stokes_cloud_free(&clp);
   susp_shape_release(&sh);
@@ -166,6 +173,11 @@ static void test_system_ellipsoid(void **state) {
 static void test_system_periodic(void **state) {
   (void)state;
   run_system(2);
+}
+
+static void test_system_enriched(void **state) {
+  (void)state;
+  run_system(3);
 }
 
 /* cases/gmls_settling.ini at N = 10, m = 2, with gmls.rebuild set */
@@ -239,9 +251,8 @@ static void test_backend_settling(void **state) {
 
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_system_sphere),
-      cmocka_unit_test(test_system_ellipsoid),
-      cmocka_unit_test(test_system_periodic),
+      cmocka_unit_test(test_system_sphere),    cmocka_unit_test(test_system_ellipsoid),
+      cmocka_unit_test(test_system_periodic),  cmocka_unit_test(test_system_enriched),
       cmocka_unit_test(test_backend_settling),
   };
   return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
