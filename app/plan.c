@@ -508,7 +508,7 @@ int susp_plan_make(susp_ctx *ctx, const susp_scene *s, const susp_options *o, su
              other->name, other->error);
   } else if (F->runnable || G->runnable) {
     plan->choice = F->runnable ? 0 : 1;
-    snprintf(plan->reason, sizeof plan->reason, "auto: only %s can run this scene (%.2g)",
+    snprintf(plan->reason, sizeof plan->reason, "auto: only %s can run this scene (predicted error %.2g)",
              plan->b[plan->choice].name, plan->b[plan->choice].case_error);
   } else {
     snprintf(plan->reason, sizeof plan->reason,
