@@ -62,8 +62,8 @@ static const seed_run RUNS[] = {
 };
 
 typedef struct seed_result {
-  double eps_min, fmax, dy_final, seconds;
-  long rejected;
+  double eps_min, fmax, eps_fit, f_fit, dy_final, t_end, seconds;
+  long rejected, accepted, solves, iterations;
 } seed_result;
 
 static void write_text(const char *path, const char *text) {
@@ -73,11 +73,17 @@ static void write_text(const char *path, const char *text) {
   fclose(f);
 }
 
+static double env_real(const char *name, double dflt) {
+  const char *v = getenv(name);
+  return v && *v ? atof(v) : dflt;
+}
+
 static void run_one(const seed_run *r, double L, double dt, seed_result *res) {
   susp_ctx *ctx = susp_test_ctx();
   char dir[128], path[256], text[2048];
   susp_test_tmpdir_make(dir, sizeof dir, "seed_collision");
-  const double a1 = 1.0, a2 = r->lambda, dz0 = 8.0, dy0 = 0.2, c = 0.5 * L;
+  const double a1 = 1.0, a2 = r->lambda, dz0 = env_real("SUSP_SEED_DZ0", 6.0), dy0 = 0.2,
+               c = 0.5 * L;
   const double rho = (a1 + a2 + (r->rref - 2.0)) / (a1 + a2);
   snprintf(path, sizeof path, "%s/pair.csv", dir);
   snprintf(text, sizeof text,
@@ -91,9 +97,9 @@ static void run_one(const seed_run *r, double L, double dt, seed_result *res) {
            "[flow]\nkind = linear\ngradient = 0, 0, 0, 0, 0, 0, 0, 1, 0\n"
            "[particles]\nsource = csv\nfile = pair.csv\n"
            "[contact]\nmodel = %d\nF_ref = 200\nforce_unit = 6pi_abar2_mu_gammadot\n"
-           "[time]\ndt = %g\nsteps = 0\n"
-           "[fcm]\nfft_planner = estimate\npoints_per_radius = 2\n",
-           L, L, L, r->model, dt);
+           "[time]\ndt = %g\nsteps = 0\nmax_gap_fraction = %g\n"
+           "[fcm]\nfft_planner = estimate\npoints_per_radius = %g\n",
+           L, L, L, r->model, dt, env_real("SUSP_SEED_CAP", 1.0), env_real("SUSP_SEED_PPR", 2.0));
   snprintf(path, sizeof path, "%s/case.ini", dir);
   write_text(path, text);
   const susp_opt_table *tables[32];
@@ -107,26 +113,79 @@ static void run_one(const seed_run *r, double L, double dt, seed_result *res) {
   assert_int_equal(susp_backend_setup(ctx, fcm_backend_periodic(), scene, opts, &b), 0);
   susp_integrator *it = NULL;
   assert_int_equal(susp_integrator_create(ctx, scene, b, &it), 0);
-  const long steps = lround(2.0 * dz0 / dy0 / dt);
+  /* at most gamma t = 4 dz0 / Delta_y(0) (twice the time of a pass at the initial offset) */
+  const long steps = lround(4.0 * dz0 / dy0 / dt);
   const susp_integrator_state *st = susp_integrator_get_state(it);
   res->eps_min = INFINITY;
   res->fmax = 0.0;
   const double t0 = susp_wtime();
-  for (long s = 0; s <= steps; s++) {
+  const int trace = getenv("SUSP_SEED_TRACE") != NULL;
+  long acc0 = 0, rej0 = 0, it0 = 0, sol0 = 0;
+  double w0 = t0, dz_prev = -dz0, dz_unwrapped = -dz0;
+  double g3[3] = {INFINITY, INFINITY, INFINITY}; /* gaps at the minimum's step and either side */
+  long s_min = -1;
+  double gap_prev = INFINITY;
+  long s = 0;
+  for (;; s++) {
     assert_int_equal(susp_integrator_evaluate(it), 0);
     const susp_step_report *rep = susp_integrator_report(it);
     const double *x = st->pos, *f = rep->force;
-    const double d[3] = {x[3] - x[0], x[4] - x[1], x[5] - x[2]};
-    res->eps_min = fmin(res->eps_min, sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - a1 - a2);
-    res->fmax = fmax(res->fmax, sqrt(f[3] * f[3] + f[4] * f[4] + f[5] * f[5]));
+    double d[3]; /* sphere 2 minus sphere 1, minimum image */
+    for (int k = 0; k < 3; k++)
+      d[k] = x[3 + k] - x[k] - L * nearbyint((x[3 + k] - x[k]) / L);
+    const double gap = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - a1 - a2,
+                 fn = sqrt(f[3] * f[3] + f[4] * f[4] + f[5] * f[5]);
+    dz_unwrapped += d[2] - dz_prev - L * nearbyint((d[2] - dz_prev) / L);
+    dz_prev = d[2];
+    gap_prev = gap;
+    if (gap < res->eps_min) {
+      g3[0] = gap_prev;
+      g3[1] = gap;
+      g3[2] = INFINITY;
+      s_min = s;
+    } else if (s == s_min + 1) {
+      g3[2] = gap;
+    }
+    res->eps_min = fmin(res->eps_min, gap);
+    res->fmax = fmax(res->fmax, fn);
     res->dy_final = d[1];
-    if (s % 100 == 0) /* progress: the contact phase is the costly one */
-      print_message("   %s step %ld/%ld: t %.2f, gap %.3e, |F| %.3g, %ld rejected, %.0f s\n",
-                    r->name, s, steps, susp_integrator_time(it),
-                    sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - a1 - a2,
-                    sqrt(f[3] * f[3] + f[4] * f[4] + f[5] * f[5]), st->rejected, susp_wtime() - t0);
-    if (s < steps) assert_int_equal(susp_integrator_step(it), 0);
+    if (trace && gap < 1.0) { /* the profile: per whole step (sub-steps, their solves) */
+      const double w = susp_wtime();
+      print_message("   trace %s step %ld t %.3f gap %.4e |F| %.4g sub %ld rej %ld solves %ld "
+                    "iters %ld last %d %.3f s\n",
+                    r->name, s, susp_integrator_time(it), gap, fn, st->accepted - acc0,
+                    st->rejected - rej0, rep->stats.solves - sol0,
+                    rep->stats.total_iterations - it0, rep->stats.iterations, w - w0);
+    }
+    acc0 = st->accepted;
+    rej0 = st->rejected;
+    it0 = rep->stats.total_iterations;
+    sol0 = rep->stats.solves;
+    w0 = susp_wtime();
+    if (s % 200 == 0) /* progress: the contact phase is the costly one */
+      print_message("   %s step %ld: t %.2f, gap %.3e, Delta_y %.4f, Delta_z %.3f, |F| %.3g, "
+                    "%ld rejected, %.0f s\n",
+                    r->name, s, susp_integrator_time(it), gap, d[1], dz_unwrapped, fn, st->rejected,
+                    susp_wtime() - t0);
+    /* the end: the spheres as far apart on the other side as they started */
+    if (dz_unwrapped >= dz0) break;
+    assert_true(s < steps);
+    assert_int_equal(susp_integrator_step(it), 0);
   }
+  /* The minimum between whole steps: the parabola through the three gaps around the sampled
+   * minimum (the gap is smooth there: the contact lasts ~20 steps), and the largest contact
+   * force as the contact law at that separation (|F| is a decreasing function of r alone,
+   * common/contact.h), so that neither depends on where the steps fall. */
+  res->eps_fit = res->eps_min;
+  const double curv = g3[0] - 2.0 * g3[1] + g3[2];
+  if (isfinite(curv) && curv > 0.0)
+    res->eps_fit = g3[1] - (g3[2] - g3[0]) * (g3[2] - g3[0]) / (8.0 * curv);
+  res->f_fit = susp_contact_pair_magnitude(&scene->contact, res->eps_fit + a1 + a2, a1, a2,
+                                           rho * a1, rho * a2);
+  res->t_end = susp_integrator_time(it);
+  res->accepted = st->accepted;
+  res->solves = susp_integrator_report(it)->stats.solves;
+  res->iterations = susp_integrator_report(it)->stats.total_iterations;
   res->seconds = susp_wtime() - t0;
   res->rejected = st->rejected;
   susp_integrator_destroy(&it);
@@ -155,8 +214,9 @@ static void test_seed_collisions(void **state) {
   const int nb = split_env("SUSP_SEED_BOXES", "16,12", bb, sizeof bb, bn, 4);
   const int nd = split_env("SUSP_SEED_DTS", "0.05,0.1", db, sizeof db, dn, 4);
   print_message("| run | lambda | model | R_ref | box | dt | eps_min / a_l (ours / seed) | "
-                "|F|_max mu a_l^2 gamma (ours / seed) | Delta_y(T) / a_l (ours / seed) | "
-                "rejected | s |\n");
+                "|F|_max mu a_l^2 gamma (ours / seed) | fitted eps_min, |F|_max | Delta_y(T) / a_l "
+                "(ours / seed) | gamma T | "
+                "sub-steps | rejected | solves | GMRES its | s |\n");
   /* spread over the boxes and time steps, relative to the first (box, dt) of each run */
   static const double tol_eps = 0.05, tol_f = 0.05, tol_dy = 0.05;
   for (int q = 0; q < nr; q++) {
@@ -164,18 +224,20 @@ static void test_seed_collisions(void **state) {
     for (size_t k = 0; k < sizeof RUNS / sizeof RUNS[0]; k++)
       if (strcmp(RUNS[k].name, rn[q]) == 0) r = &RUNS[k];
     assert_non_null(r);
-    seed_result first = {0, 0, 0, 0, 0};
+    seed_result first = {0};
     int have_first = 0;
     for (int ib = 0; ib < nb; ib++)
       for (int id = 0; id < nd; id++) {
         if (ib > 0 && id > 0) continue; /* box and dt each changed alone */
         const double L = atof(bn[ib]), dt = atof(dn[id]);
-        seed_result res = {0, 0, 0, 0, 0};
+        seed_result res = {0};
         run_one(r, L, dt, &res);
-        print_message("| %s | %g | %s | %g | %g | %g | %.4g / %.4g | %.4g / %.5g | %.4g / %.4g | "
-                      "%ld | %.0f |\n",
+        print_message("| %s | %g | %s | %g | %g | %g | %.4g / %.4g | %.4g / %.5g | %.4g, %.4g | "
+                      "%.4g / %.4g | "
+                      "%.1f | %ld | %ld | %ld | %ld | %.0f |\n",
                       r->name, r->lambda, r->model == 1 ? "I" : "II", r->rref, L, dt, res.eps_min,
-                      r->eps_s, res.fmax, r->fmax_s, res.dy_final, r->dy_s, res.rejected,
+                      r->eps_s, res.fmax, r->fmax_s, res.eps_fit, res.f_fit, res.dy_final, r->dy_s,
+                      res.t_end, res.accepted, res.rejected, res.solves, res.iterations,
                       res.seconds);
         assert_true(res.fmax > 0.0);
         assert_true(res.eps_min > 0.0 && res.eps_min < r->rref - 2.0);
