@@ -6,28 +6,30 @@
  * The run is driven here through the integrator (common/integrate.h) because `susp run`
  * refuses a linear flow in a periodic box for time stepping (no Lees-Edwards images): the
  * pair's periodic images across y stay where they are instead of being carried by the shear.
- * Over one collision (gamma t = 80, the pair near the box centre) this is an error of the
- * order of the images' effect, (a/L)^3; it is measured below by changing L. A channel is no
- * substitute: its walls turn this pair onto swapping trajectories (docs/
- * lubrication_seed_studies.md, scripts/study_seed_collisions).
+ * Over one collision near the box centre this is an (a/L)^3 effect; it is measured below by
+ * changing L. A channel is no substitute: its walls turn this pair onto swapping trajectories
+ * (docs/lubrication_seed_studies.md, scripts/study_seed_collisions).
  *
  * Set-up (seed: a = 1, gamma = 1, Delta_y(0) = 0.2 a, F_ref = 200, R_ref; ours: the rest):
- * Delta_z(0) = 8 a (the spheres start 4 a either side of the box centre), box L^3 with
- * L = 16 (and 12), dt = 0.05 (and 0.1) with the step controller's defaults, 2 FCM grid points
- * per radius, run to gamma t = 2 Delta_z(0) / Delta_y(0) = 80 (the spheres end about 8 a
- * apart). For lambda = 0.5 (Table 6.1) the small sphere is the upper one and R_ref, given in
- * units of a_l, is read as the contact distance a_l + a_s + (R_ref - 2) a_l.
+ * the pair starts at Delta_z = -dz0 (dz0 = 6 a: half the period of the L = 12 box, where a
+ * sphere is as far from its partner as from the partner's image) and the run stops when the
+ * minimum-image Delta_z has reached +dz0 on the other side (one collision per run; a longer
+ * run meets the partner's periodic image). Box L^3 with L = 16 (and 12), dt = 0.05 (and 0.1),
+ * 2 FCM grid points per (smallest) radius, the step controller with time.max_gap_fraction =
+ * 0.3 (the library default 0.1 binds on the pair's tangential sliding at contact, |dr| <=
+ * 0.1 x 0.01 a per sub-step, and costs 5x more sub-steps for changes below 0.3 % in |F|_max;
+ * 1.0 lets model II's stiff contact oscillate: measured, docs/lubrication_seed_studies.md).
+ * For lambda = 0.5 (Table 6.1) the small sphere is the upper one and R_ref, given in units of
+ * a_l, is read as the contact distance a_l + a_s + (R_ref - 2) a_l.
  *
- * Measured (whole steps): eps_min = min (r - a_1 - a_2) / a_l, |F|_max (units mu a_l^2 gamma),
- * Delta_y(T). Environment: SUSP_SEED_RUNS (default "B"), SUSP_SEED_BOXES ("16,12"),
- * SUSP_SEED_DTS ("0.05,0.1"): scripts/study_seed_collisions sets them to print the tables.
- * Asserted (what does not depend on the open choices): in every run the pair comes into
- * contact (|F|_max > 0) with eps_min inside the contact shell and positive, and leaves with an
- * offset larger than it came with; between the two boxes and the two time steps eps_min,
- * |F|_max and Delta_y(T) agree to 5 % (an a-priori bound: the (a/L)^3 image effect is ~2e-4 at
- * L = 16 and 6e-4 at L = 12, AB3's dt^3 error small at these steps; the spread has NOT been
- * measured yet: one run of this test did not finish in the session that wrote it, see
- * docs/lubrication_seed_studies.md). */
+ * Measured: eps_min = min (r - a_1 - a_2) / a_l and |F|_max (units mu a_l^2 gamma) over whole
+ * steps, and, independent of where the steps fall, eps_min from the parabola through the three
+ * whole-step gaps around the minimum with |F|_max = the contact law at that separation;
+ * Delta_y(T) at the end. Environment: SUSP_SEED_RUNS (default "B"), SUSP_SEED_BOXES ("16,12"),
+ * SUSP_SEED_DTS ("0.05,0.1"), SUSP_SEED_CAP (0.3), SUSP_SEED_PPR (2), SUSP_SEED_DZ0 (6),
+ * SUSP_SEED_TRACE (set: one line per whole step below a gap of 1 a):
+ * scripts/study_seed_collisions --periodic sets them. Asserted: see the tolerances in
+ * test_seed_collisions. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -59,6 +61,10 @@ static const seed_run RUNS[] = {
     {"L2", 1, 0.5, 2.01, 0.00462, NAN, NAN},
     {"L3", 1, 0.5, 2.001, 0.000358, NAN, NAN},
     {"L4", 1, 0.5, 2.0004, 0.0001158, NAN, NAN},
+    /* smooth spheres (no roughness shell, no contact force): the collision is reversible
+       (da Cunha & Hinch 1996, J. Fluid Mech. 309: the pair returns to its initial streamlines),
+       so Delta_y(T) = Delta_y(0) = 0.2 a: a check of the trajectory machinery itself */
+    {"S", 1, 1.0, 2.0, NAN, NAN, 0.2},
 };
 
 typedef struct seed_result {
@@ -99,7 +105,7 @@ static void run_one(const seed_run *r, double L, double dt, seed_result *res) {
            "[contact]\nmodel = %d\nF_ref = 200\nforce_unit = 6pi_abar2_mu_gammadot\n"
            "[time]\ndt = %g\nsteps = 0\nmax_gap_fraction = %g\n"
            "[fcm]\nfft_planner = estimate\npoints_per_radius = %g\n",
-           L, L, L, r->model, dt, env_real("SUSP_SEED_CAP", 1.0), env_real("SUSP_SEED_PPR", 2.0));
+           L, L, L, r->model, dt, env_real("SUSP_SEED_CAP", 0.3), env_real("SUSP_SEED_PPR", 2.0));
   snprintf(path, sizeof path, "%s/case.ini", dir);
   write_text(path, text);
   const susp_opt_table *tables[32];
@@ -217,8 +223,17 @@ static void test_seed_collisions(void **state) {
                 "|F|_max mu a_l^2 gamma (ours / seed) | fitted eps_min, |F|_max | Delta_y(T) / a_l "
                 "(ours / seed) | gamma T | "
                 "sub-steps | rejected | solves | GMRES its | s |\n");
-  /* spread over the boxes and time steps, relative to the first (box, dt) of each run */
-  static const double tol_eps = 0.05, tol_f = 0.05, tol_dy = 0.05;
+  /* Spread over the boxes and time steps, relative to the first (box, dt) of each run, of the
+   * fitted eps_min and |F|_max and of Delta_y(T). Measured on run B (L = 16 / 12, dt = 0.05 /
+   * 0.1): at most 2e-4, 1.7e-3 and 4e-4 (docs/lubrication_seed_studies.md); the tolerances
+   * are ~10x that. tol_seed: our eps_min against the seed's for the shells of 1e-3 a and more
+   * (runs A, B, D, E; measured 0.06-1.0 %): the seed's eps_min and |F|_max agree with its
+   * contact law to 0.3 %, and our open choices (L, dt, grid, step cap) move eps_min by < 0.1 %.
+   * The thinnest shells (C, F), Table 6.1 (whose R_ref for unequal spheres we had to read) and
+   * the final offsets are NOT asserted against the seed: they differ (see the doc). tol_smooth: the
+   * smooth pair's return to its streamline. */
+  static const double tol_eps = 2e-3, tol_f = 1e-2, tol_dy = 5e-3, tol_seed = 2e-2,
+                      tol_smooth = 1e-2;
   for (int q = 0; q < nr; q++) {
     const seed_run *r = NULL;
     for (size_t k = 0; k < sizeof RUNS / sizeof RUNS[0]; k++)
@@ -239,16 +254,29 @@ static void test_seed_collisions(void **state) {
                       r->eps_s, res.fmax, r->fmax_s, res.eps_fit, res.f_fit, res.dy_final, r->dy_s,
                       res.t_end, res.accepted, res.rejected, res.solves, res.iterations,
                       res.seconds);
-        assert_true(res.fmax > 0.0);
-        assert_true(res.eps_min > 0.0 && res.eps_min < r->rref - 2.0);
-        assert_true(fabs(res.dy_final) > 0.2);
+        if (r->rref == 2.0) { /* smooth: no contact, back on the initial streamline */
+          print_message("   smooth pair: Delta_y(T) / Delta_y(0) - 1 = %.2e (tolerance %.0e)\n",
+                        res.dy_final / 0.2 - 1.0, tol_smooth);
+          assert_true(res.fmax == 0.0);
+          assert_true(res.eps_min > 0.0);
+          assert_true(fabs(res.dy_final / 0.2 - 1.0) < tol_smooth);
+        } else {
+          assert_true(res.fmax > 0.0);
+          assert_true(res.eps_min > 0.0 && res.eps_min < r->rref - 2.0);
+          assert_true(res.dy_final > 0.2); /* the roughness moves the pair apart */
+          if (r->lambda == 1.0 && r->rref - 2.0 >= 1e-3 - 1e-12) {
+            const double ds = fabs(res.eps_fit / r->eps_s - 1.0);
+            print_message("   eps_min against the seed's: %.2e (tolerance %.0e)\n", ds, tol_seed);
+            assert_true(ds < tol_seed);
+          }
+        }
         if (!have_first) {
           first = res;
           have_first = 1;
           continue;
         }
-        const double de = fabs(res.eps_min / first.eps_min - 1.0),
-                     df = fabs(res.fmax / first.fmax - 1.0),
+        const double de = fabs(res.eps_fit / first.eps_fit - 1.0),
+                     df = first.f_fit > 0.0 ? fabs(res.f_fit / first.f_fit - 1.0) : 0.0,
                      dd = fabs(res.dy_final / first.dy_final - 1.0);
         print_message("   against box %s, dt %s: eps_min %.2e, |F|_max %.2e, Delta_y(T) %.2e "
                       "(tolerances %.0e, %.0e, %.0e)\n",
