@@ -27,9 +27,9 @@
  * whole-step gaps around the minimum with |F|_max = the contact law at that separation;
  * Delta_y(T) at the end. Environment: SUSP_SEED_RUNS (default "B"), SUSP_SEED_BOXES ("16,12"),
  * SUSP_SEED_DTS ("0.05,0.1"), SUSP_SEED_CAP (0.3), SUSP_SEED_PPR (2), SUSP_SEED_DZ0 (6),
- * SUSP_SEED_TRACE (set: one line per whole step below a gap of 1 a):
- * scripts/study_seed_collisions --periodic sets them. Asserted: see the tolerances in
- * test_seed_collisions. */
+ * SUSP_SEED_LUBTOL (fcm.lubrication_tol, 1e-6), SUSP_SEED_TRACE (set: one line per whole step below
+ * a gap of 1 a): scripts/study_seed_collisions --periodic sets them. Asserted: see the tolerances
+ * in test_seed_collisions. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -69,6 +69,7 @@ static const seed_run RUNS[] = {
 
 typedef struct seed_result {
   double eps_min, fmax, eps_fit, f_fit, dy_final, t_end, seconds;
+  double shell; /* contact shell rho_1 + rho_2 - a_1 - a_2 (units a_l) */
   long rejected, accepted, solves, iterations;
 } seed_result;
 
@@ -90,7 +91,14 @@ static void run_one(const seed_run *r, double L, double dt, seed_result *res) {
   susp_test_tmpdir_make(dir, sizeof dir, "seed_collision");
   const double a1 = 1.0, a2 = r->lambda, dz0 = env_real("SUSP_SEED_DZ0", 6.0), dy0 = 0.2,
                c = 0.5 * L;
-  const double rho = (a1 + a2 + (r->rref - 2.0)) / (a1 + a2);
+  /* contact distance rho (a_1 + a_2): a_1 + a_2 + (R_ref - 2) a_l, or with SUSP_SEED_RREF=abar
+     the other reading of Table 6.1, (R_ref / 2)(a_1 + a_2) = R_ref abar (the same for lambda = 1)
+   */
+  const char *reading = getenv("SUSP_SEED_RREF");
+  const double rho = reading && strcmp(reading, "abar") == 0
+                         ? 0.5 * r->rref
+                         : (a1 + a2 + (r->rref - 2.0)) / (a1 + a2);
+  res->shell = (rho - 1.0) * (a1 + a2);
   snprintf(path, sizeof path, "%s/pair.csv", dir);
   snprintf(text, sizeof text,
            "x,y,z,radius,rho\n%.17g,%.17g,%.17g,%.17g,%.17g\n%.17g,%.17g,%.17g,%.17g,%.17g\n", c,
@@ -104,8 +112,9 @@ static void run_one(const seed_run *r, double L, double dt, seed_result *res) {
            "[particles]\nsource = csv\nfile = pair.csv\n"
            "[contact]\nmodel = %d\nF_ref = 200\nforce_unit = 6pi_abar2_mu_gammadot\n"
            "[time]\ndt = %g\nsteps = 0\nmax_gap_fraction = %g\n"
-           "[fcm]\nfft_planner = estimate\npoints_per_radius = %g\n",
-           L, L, L, r->model, dt, env_real("SUSP_SEED_CAP", 0.3), env_real("SUSP_SEED_PPR", 2.0));
+           "[fcm]\nfft_planner = estimate\npoints_per_radius = %g\nlubrication_tol = %g\n",
+           L, L, L, r->model, dt, env_real("SUSP_SEED_CAP", 0.3), env_real("SUSP_SEED_PPR", 2.0),
+           env_real("SUSP_SEED_LUBTOL", 1e-6));
   snprintf(path, sizeof path, "%s/case.ini", dir);
   write_text(path, text);
   const susp_opt_table *tables[32];
@@ -157,10 +166,10 @@ static void run_one(const seed_run *r, double L, double dt, seed_result *res) {
     res->dy_final = d[1];
     if (trace && gap < 1.0) { /* the profile: per whole step (sub-steps, their solves) */
       const double w = susp_wtime();
-      print_message("   trace %s step %ld t %.3f gap %.4e |F| %.4g sub %ld rej %ld solves %ld "
-                    "iters %ld last %d %.3f s\n",
-                    r->name, s, susp_integrator_time(it), gap, fn, st->accepted - acc0,
-                    st->rejected - rej0, rep->stats.solves - sol0,
+      print_message("   trace %s step %ld t %.3f gap %.4e dy %.5f dz %.5f |F| %.4g sub %ld rej %ld "
+                    "solves %ld iters %ld last %d %.3f s\n",
+                    r->name, s, susp_integrator_time(it), gap, d[1], dz_unwrapped, fn,
+                    st->accepted - acc0, st->rejected - rej0, rep->stats.solves - sol0,
                     rep->stats.total_iterations - it0, rep->stats.iterations, w - w0);
     }
     acc0 = st->accepted;
@@ -262,7 +271,7 @@ static void test_seed_collisions(void **state) {
           assert_true(fabs(res.dy_final / 0.2 - 1.0) < tol_smooth);
         } else {
           assert_true(res.fmax > 0.0);
-          assert_true(res.eps_min > 0.0 && res.eps_min < r->rref - 2.0);
+          assert_true(res.eps_min > 0.0 && res.eps_min < res.shell);
           assert_true(res.dy_final > 0.2); /* the roughness moves the pair apart */
           if (r->lambda == 1.0 && r->rref - 2.0 >= 1e-3 - 1e-12) {
             const double ds = fabs(res.eps_fit / r->eps_s - 1.0);
