@@ -19,8 +19,9 @@
  * 0.3 (the library default 0.1 binds on the pair's tangential sliding at contact, |dr| <=
  * 0.1 x 0.01 a per sub-step, and costs 5x more sub-steps for changes below 0.3 % in |F|_max;
  * 1.0 lets model II's stiff contact oscillate: measured, docs/lubrication_seed_studies.md).
- * For lambda = 0.5 (Table 6.1) the small sphere is the upper one and R_ref, given in units of
- * a_l, is read as the contact distance a_l + a_s + (R_ref - 2) a_l.
+ * For lambda = 0.5 (Table 6.1) the small sphere is the upper one and R_ref is read as the
+ * contact distance R_ref abar, abar = (a_l + a_s) / 2 (the reading a_l + a_s + (R_ref - 2) a_l
+ * is 33 % off the seed's eps_min on run L2; SUSP_SEED_RREF=al selects it).
  *
  * Measured: eps_min = min (r - a_1 - a_2) / a_l and |F|_max (units mu a_l^2 gamma) over whole
  * steps, and, independent of where the steps fall, eps_min from the parabola through the three
@@ -46,7 +47,7 @@
 typedef struct seed_run {
   const char *name;
   int model;
-  double lambda, rref;        /* R_ref in units of a_l */
+  double lambda, rref;        /* R_ref in units of abar */
   double eps_s, fmax_s, dy_s; /* seed Table 2.2 / 6.1 (NAN where it gives none) */
 } seed_run;
 
@@ -91,13 +92,13 @@ static void run_one(const seed_run *r, double L, double dt, seed_result *res) {
   susp_test_tmpdir_make(dir, sizeof dir, "seed_collision");
   const double a1 = 1.0, a2 = r->lambda, dz0 = env_real("SUSP_SEED_DZ0", 6.0), dy0 = 0.2,
                c = 0.5 * L;
-  /* contact distance rho (a_1 + a_2): a_1 + a_2 + (R_ref - 2) a_l, or with SUSP_SEED_RREF=abar
-     the other reading of Table 6.1, (R_ref / 2)(a_1 + a_2) = R_ref abar (the same for lambda = 1)
-   */
+  /* contact distance rho (a_1 + a_2) = R_ref abar, i.e. roughness radii rho_i = (R_ref / 2) a_i
+     (METHOD.md 1e): Table 6.1's R_ref is in units of abar, not a_l (run L2 then gives the
+     seed's eps_min to 0.02 %, and is 33 % off with a_l); SUSP_SEED_RREF=al: the contact
+     distance a_1 + a_2 + (R_ref - 2) a_l instead (the same for lambda = 1) */
   const char *reading = getenv("SUSP_SEED_RREF");
-  const double rho = reading && strcmp(reading, "abar") == 0
-                         ? 0.5 * r->rref
-                         : (a1 + a2 + (r->rref - 2.0)) / (a1 + a2);
+  const double rho = reading && strcmp(reading, "al") == 0 ? (a1 + a2 + (r->rref - 2.0)) / (a1 + a2)
+                                                           : 0.5 * r->rref;
   res->shell = (rho - 1.0) * (a1 + a2);
   snprintf(path, sizeof path, "%s/pair.csv", dir);
   snprintf(text, sizeof text,
@@ -238,7 +239,7 @@ static void test_seed_collisions(void **state) {
    * are ~10x that. tol_seed: our eps_min against the seed's for the shells of 1e-3 a and more
    * (runs A, B, D, E; measured 0.06-1.0 %): the seed's eps_min and |F|_max agree with its
    * contact law to 0.3 %, and our open choices (L, dt, grid, step cap) move eps_min by < 0.1 %.
-   * The thinnest shells (C, F), Table 6.1 (whose R_ref for unequal spheres we had to read) and
+   * The thinnest shells (C, F), Table 6.1 (L1, L3, L4: see the doc) and
    * the final offsets are NOT asserted against the seed: they differ (see the doc). tol_smooth: the
    * smooth pair's return to its streamline. */
   static const double tol_eps = 2e-3, tol_f = 1e-2, tol_dy = 5e-3, tol_seed = 2e-2,
