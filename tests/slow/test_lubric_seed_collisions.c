@@ -28,7 +28,10 @@
  * whole-step gaps around the minimum with |F|_max = the contact law at that separation;
  * Delta_y(T) at the end. Environment: SUSP_SEED_RUNS (default "B"), SUSP_SEED_BOXES ("16,12"),
  * SUSP_SEED_DTS ("0.05,0.1"), SUSP_SEED_CAP (0.3), SUSP_SEED_PPR (2), SUSP_SEED_DZ0 (6),
- * SUSP_SEED_LUBTOL (fcm.lubrication_tol, 1e-6), SUSP_SEED_TRACE (set: one line per whole step below
+ * SUSP_SEED_LUBTOL (fcm.lubrication_tol: 1e-6, the default; 1e-9 for the smooth run S,
+ * whose reversibility at a minimum gap of 6e-5 a needs the tiny normal relative velocity
+ * there resolved: at 1e-6 it ends 12-28 % off, at 1e-9 within 8e-4; rough runs: B identical,
+ * C and F within 1.5 % in Delta_y(T)), SUSP_SEED_TRACE (set: one line per whole step below
  * a gap of 1 a): scripts/study_seed_collisions --periodic sets them. Asserted: see the tolerances
  * in test_seed_collisions. */
 #include <math.h>
@@ -115,7 +118,7 @@ static void run_one(const seed_run *r, double L, double dt, seed_result *res) {
            "[time]\ndt = %g\nsteps = 0\nmax_gap_fraction = %g\n"
            "[fcm]\nfft_planner = estimate\npoints_per_radius = %g\nlubrication_tol = %g\n",
            L, L, L, r->model, dt, env_real("SUSP_SEED_CAP", 0.3), env_real("SUSP_SEED_PPR", 2.0),
-           env_real("SUSP_SEED_LUBTOL", 1e-6));
+           env_real("SUSP_SEED_LUBTOL", r->rref == 2.0 ? 1e-9 : 1e-6));
   snprintf(path, sizeof path, "%s/case.ini", dir);
   write_text(path, text);
   const susp_opt_table *tables[32];
@@ -241,7 +244,7 @@ static void test_seed_collisions(void **state) {
    * contact law to 0.3 %, and our open choices (L, dt, grid, step cap) move eps_min by < 0.1 %.
    * The thinnest shells (C, F), Table 6.1 (L1, L3, L4: see the doc) and
    * the final offsets are NOT asserted against the seed: they differ (see the doc). tol_smooth: the
-   * smooth pair's return to its streamline. */
+   * smooth pair's return to its streamline (measured 7.9e-4 at fcm.lubrication_tol = 1e-9). */
   static const double tol_eps = 2e-3, tol_f = 1e-2, tol_dy = 5e-3, tol_seed = 2e-2,
                       tol_smooth = 1e-2;
   for (int q = 0; q < nr; q++) {
