@@ -240,7 +240,7 @@ static void test_seed_collisions(void **state) {
    * fitted eps_min and |F|_max and of Delta_y(T). Measured on run B (L = 16 / 12, dt = 0.05 /
    * 0.1, cap 0.3): at most 3.7e-4, 3.2e-3 and 6.3e-4 (docs/lubrication_seed_studies.md); the
    * tolerances are 3-8x that. tol_seed: our eps_min against the seed's for the shells of 1e-3 a and
-   * more (runs A, B, D, E; measured 0.06-1.0 %): the seed's eps_min and |F|_max agree with its
+   * more (runs A, B, D, E; measured 0.06-1.05 %): the seed's eps_min and |F|_max agree with its
    * contact law to 0.3 %, and our open choices (L, dt, grid, step cap) move eps_min by < 0.1 %.
    * The thinnest shells (C, F), Table 6.1 (L1, L3, L4: see the doc) and
    * the final offsets are NOT asserted against the seed: they differ (see the doc). tol_smooth: the
