@@ -53,17 +53,16 @@ static json_t *plan_json(const susp_plan *p, const char *case_path, const char *
   return root;
 }
 
+void susp_cmd_plan_help(FILE *f) {
+  fprintf(f, "usage: susp plan CASE [--set key=value ...] [--out DIR]\n"
+             "For each backend that can run the case: the predicted error, memory and seconds "
+             "per step\nat the case's settings and the cheapest settings that meet "
+             "scene.tolerance; the backend\nscene.backend = auto chooses and why. Writes "
+             "DIR/plan.json. docs/cross_validation.md.\n");
+}
+
 int susp_cmd_plan(susp_ctx *ctx, int argc, char **argv) {
-  for (int i = 1; i < argc; i++)
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      if (susp_ctx_rank(ctx) == 0)
-        printf("usage: susp plan CASE [--set key=value ...] [--out DIR]\n"
-               "For each backend that can run the case: the predicted error, memory and seconds "
-               "per step\nat the case's settings and the cheapest settings that meet "
-               "scene.tolerance; the backend\nscene.backend = auto chooses and why. Writes "
-               "DIR/plan.json. docs/cross_validation.md.\n");
-      return 0;
-    }
+  if (susp_app_help_requested(ctx, argc, argv, susp_cmd_plan_help)) return 0;
   susp_app_args args;
   if (susp_app_parse_args(ctx, argc, argv, 0, &args)) return susp_app_fail(ctx);
   susp_app_activate_backend(&args, NULL); /* every backend's keys are read: the plan weighs all */

@@ -743,11 +743,7 @@ static int verify_main(susp_ctx *ctx, int argc, char **argv, verify_state *st) {
 }
 
 int susp_cmd_verify(susp_ctx *ctx, int argc, char **argv) {
-  for (int i = 1; i < argc; i++)
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      if (susp_ctx_rank(ctx) == 0) susp_cmd_verify_help(stdout);
-      return 0;
-    }
+  if (susp_app_help_requested(ctx, argc, argv, susp_cmd_verify_help)) return 0;
   verify_state st;
   memset(&st, 0, sizeof st);
   const int rc = verify_main(ctx, argc, argv, &st);

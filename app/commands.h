@@ -29,9 +29,12 @@ int susp_cmd_plan(susp_ctx *ctx, int argc, char **argv);
 /* The long help of `susp compare` and `susp verify` (also `susp help compare|verify`). */
 void susp_cmd_compare_help(FILE *f);
 void susp_cmd_verify_help(FILE *f);
+void susp_cmd_plan_help(FILE *f);
 
 /* Print the error recorded in ctx (rank 0) and return its exit code. */
 int susp_app_fail(susp_ctx *ctx);
+/* 1 (after help(stdout) on rank 0) if an argument after the command is --help or -h. */
+int susp_app_help_requested(susp_ctx *ctx, int argc, char **argv, void (*help)(FILE *));
 
 /* Most extra active modules a command may name (susp_app_args.active_extra). */
 enum { SUSP_APP_ACTIVE_EXTRA_MAX = 8 };

@@ -48,6 +48,15 @@ int susp_app_fail(susp_ctx *ctx) {
   return susp_error_exit_code(code ? code : SUSP_ERR_INTERNAL);
 }
 
+int susp_app_help_requested(susp_ctx *ctx, int argc, char **argv, void (*help)(FILE *)) {
+  for (int i = 1; i < argc; i++)
+    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+      if (susp_ctx_rank(ctx) == 0) help(stdout);
+      return 1;
+    }
+  return 0;
+}
+
 int main(int argc, char **argv) {
   MPI_Init(&argc, &argv);
   int exit_code = 1;

@@ -131,17 +131,6 @@ static int plan_min_gap(susp_ctx *ctx, const susp_scene *s, double *g, double *r
   return SUSP_OK;
 }
 
-/* MemAvailable of this node (bytes; 0 unknown). */
-static double plan_mem_available(void) {
-  FILE *f = fopen("/proc/meminfo", "r");
-  char line[256];
-  double kb = 0.0;
-  while (f && fgets(line, sizeof line, f))
-    if (sscanf(line, "MemAvailable: %lf kB", &kb) == 1) break;
-  if (f) fclose(f);
-  return kb * 1024.0;
-}
-
 /* The GMLS keys that make a problem only GMLS can pose: bodies that are not spheres, or a
  * curved container. Writes what it is into why. */
 static int plan_needs_gmls(const susp_options *o, char *why, size_t len) {
@@ -254,7 +243,7 @@ static void plan_gmls_at(const susp_scene *s, const susp_options *o, double h, d
   e->predicted = m >= 3 ? plan_model(GMLS_M3, PLAN_NPTS(GMLS_M3), amin / hs, 1)
                         : plan_model(GMLS_M2, PLAN_NPTS(GMLS_M2), amin / hs, 1);
   if (p->n > 0 && e->min_gap < hs) e->predicted = 1.0; /* a gap below the spacing: unresolved */
-  e->available = plan_mem_available();
+  e->available = susp_mem_available();
 }
 
 /* The case's settings: spacing, surface spacing and order. */
@@ -333,7 +322,7 @@ static int plan_fcm(susp_ctx *ctx, const susp_scene *s, const susp_options *o, d
   b->case_error = fmin(1.0, r.predicted + model);
   b->case_seconds = r.seconds_per_step;
   b->case_memory = r.memory;
-  const double avail = plan_mem_available();
+  const double avail = susp_mem_available();
   /* candidates: points per radius (the grid rule of fcm_resolution), the case's tolerances */
   static const double ladder[] = {1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0};
   int best = -1, accurate = -1;
@@ -508,8 +497,9 @@ int susp_plan_make(susp_ctx *ctx, const susp_scene *s, const susp_options *o, su
              other->name, other->error);
   } else if (F->runnable || G->runnable) {
     plan->choice = F->runnable ? 0 : 1;
-    snprintf(plan->reason, sizeof plan->reason, "auto: only %s can run this scene (predicted error %.2g)",
-             plan->b[plan->choice].name, plan->b[plan->choice].case_error);
+    snprintf(plan->reason, sizeof plan->reason,
+             "auto: only %s can run this scene (predicted error %.2g)", plan->b[plan->choice].name,
+             plan->b[plan->choice].case_error);
   } else {
     snprintf(plan->reason, sizeof plan->reason,
              "auto: neither FCM nor GMLS can run this scene, so the free-draining self backend");

@@ -1,8 +1,10 @@
 #include "context_impl.h"
 
 #include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 int susp_ctx_create(MPI_Comm comm, susp_ctx **ctx) {
   *ctx = NULL;
@@ -80,6 +82,18 @@ void susp_log_debug(const susp_ctx *ctx, const char *fmt, ...) {
 
 double susp_wtime(void) {
   return MPI_Wtime();
+}
+
+double susp_mem_available(void) {
+  FILE *f = fopen("/proc/meminfo", "r");
+  char line[256];
+  double kb = 0.0;
+  while (f && fgets(line, sizeof line, f))
+    if (sscanf(line, "MemAvailable: %lf kB", &kb) == 1) break;
+  if (f) fclose(f);
+  if (kb > 0.0) return kb * 1024.0;
+  const long pages = sysconf(_SC_AVPHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+  return pages > 0 && size > 0 ? (double)pages * (double)size : 0.0;
 }
 
 static susp_timer *timer_find(susp_ctx *ctx, const char *phase) {

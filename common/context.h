@@ -60,5 +60,8 @@ void susp_timer_print(const susp_ctx *ctx, FILE *f);
 
 /* Wall clock in seconds (MPI_Wtime). */
 double susp_wtime(void);
+/* Memory available on this node in bytes: MemAvailable from /proc/meminfo, else the free
+ * physical pages (sysconf); 0 if neither is known. */
+double susp_mem_available(void);
 
 #endif

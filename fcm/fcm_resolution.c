@@ -13,7 +13,6 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "channel.h"
 #include "fcm.h"
@@ -72,21 +71,6 @@ static double res_model(const res_point *t, int n, double x, int clamp_hi) {
 }
 
 /* ---- grid (the solvers' rules) ----------------------------------------------------------- */
-
-/* ---- memory available ---------------------------------------------------------------------- */
-
-/* MemAvailable from /proc/meminfo, else free physical pages (sysconf); 0 if neither is known. */
-static double res_mem_available(void) {
-  FILE *f = fopen("/proc/meminfo", "r");
-  char line[256];
-  double kb = 0.0;
-  while (f && fgets(line, sizeof line, f))
-    if (sscanf(line, "MemAvailable: %lf kB", &kb) == 1) break;
-  if (f) fclose(f);
-  if (kb > 0.0) return kb * 1024.0;
-  const long pages = sysconf(_SC_AVPHYS_PAGES), size = sysconf(_SC_PAGESIZE);
-  return pages > 0 && size > 0 ? (double)pages * (double)size : 0.0;
-}
 
 /* ---- the estimate ---------------------------------------------------------------------------- */
 
@@ -171,7 +155,7 @@ static int res_memory_check(susp_ctx *ctx, const susp_options *opts, const fcm_p
     MPI_Comm_size(node, &local);
     MPI_Comm_free(&node);
   }
-  r->available = res_mem_available();
+  r->available = susp_mem_available();
   const double need = r->memory * (double)local / (double)ranks;
   double over = r->available > 0.0 && need > r->available ? need / r->available : 0.0, most = 0.0;
   SUSP_CALL_MPI(ctx, MPI_Allreduce(&over, &most, 1, MPI_DOUBLE, MPI_MAX, susp_ctx_comm(ctx)));

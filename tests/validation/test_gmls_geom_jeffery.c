@@ -14,28 +14,15 @@
  * convergence claim (at N = 10 the case
  * gives t = 3.59, -8.5 %: the confinement, not the resolution, sets the difference;
  * docs/accuracy_cost_gmls_geometry.md). */
+#include "gmls_case_testing.h"
 #include "gmls_stokes_testing.h"
 #include "scene.h"
 
 #include <stdlib.h>
 
 static susp_options *jeffery_options(susp_ctx *ctx) {
-  const susp_opt_table *const *common = NULL;
-  const int nc = susp_scene_option_tables(&common);
-  const susp_opt_table *tables[40];
-  int n = 0;
-  for (int i = 0; i < nc; i++)
-    tables[n++] = common[i];
-  tables[n++] = gmls_option_table();
-  tables[n++] = susp_backend_option_table();
-  susp_options *o = NULL;
-  assert_int_equal(susp_options_create(ctx, tables, n, &o), 0);
-  char path[1024];
-  snprintf(path, sizeof(path), "%s/cases/gmls_spheroid_jeffery.ini", getenv("SUSP_SOURCE_DIR"));
-  assert_int_equal(susp_options_read_file(o, path), 0);
-  assert_int_equal(susp_options_set_override(o, "gmls.points_per_side=8"), 0);
-  assert_int_equal(susp_options_set_override(o, "time.steps=0"), 0);
-  return o;
+  const char *const set[] = {"gmls.points_per_side=8", "time.steps=0", NULL};
+  return tst_case_options(ctx, "gmls_spheroid_jeffery.ini", set);
 }
 
 /* Omega_x of the spheroid at angle phi (axis (0, cos phi, sin phi): a turn about x by

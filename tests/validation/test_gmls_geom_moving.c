@@ -24,6 +24,7 @@
  *    body V and Omega equal to 1e-12 over 3 steps (measured 0: both solve the same matrix).
  * Reference: the full rebuild (the method's own definition of the step); no physical value is
  * asserted here. */
+#include "gmls_case_testing.h"
 #include "gmls_stokes_testing.h"
 #include "scene.h"
 #include "stokes_local_impl.h"
@@ -180,27 +181,12 @@ static void test_system_enriched(void **state) {
   run_system(3);
 }
 
-/* cases/gmls_settling.ini at N = 10, m = 2, with gmls.rebuild set */
+/* cases/gmls_settling.ini at N = 8, m = 2, with gmls.rebuild set */
 static susp_options *settling_options(susp_ctx *ctx, const char *rebuild) {
-  const susp_opt_table *const *common = NULL;
-  const int nc = susp_scene_option_tables(&common);
-  const susp_opt_table *tables[40];
-  int n = 0;
-  for (int i = 0; i < nc; i++)
-    tables[n++] = common[i];
-  tables[n++] = gmls_option_table();
-  tables[n++] = susp_backend_option_table();
-  susp_options *o = NULL;
-  assert_int_equal(susp_options_create(ctx, tables, n, &o), 0);
-  char path[1024];
-  snprintf(path, sizeof(path), "%s/cases/gmls_settling.ini", getenv("SUSP_SOURCE_DIR"));
-  assert_int_equal(susp_options_read_file(o, path), 0);
-  assert_int_equal(susp_options_set_override(o, "gmls.points_per_side=8"), 0);
-  assert_int_equal(susp_options_set_override(o, "gmls.order=2"), 0);
   char kv[64];
   snprintf(kv, sizeof(kv), "gmls.rebuild=%s", rebuild);
-  assert_int_equal(susp_options_set_override(o, kv), 0);
-  return o;
+  const char *const set[] = {"gmls.points_per_side=8", "gmls.order=2", kv, NULL};
+  return tst_case_options(ctx, "gmls_settling.ini", set);
 }
 
 static void test_backend_settling(void **state) {

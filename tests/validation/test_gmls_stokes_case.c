@@ -4,28 +4,15 @@
  * and its jitter are the same relative to the box): V and Omega equal to 1e-9 (the scene's linear
  * flow is u = A (x - box centre), common/flow.c, so the wall data agree too).
  * Bad input: a wall on one face only is SUSP_ERR_INPUT naming gmls.walls. */
+#include "gmls_case_testing.h"
 #include "gmls_stokes_testing.h"
 #include "scene.h"
 
 #include <stdlib.h>
 
 static susp_options *case_options(susp_ctx *ctx) {
-  const susp_opt_table *const *common = NULL;
-  const int nc = susp_scene_option_tables(&common);
-  const susp_opt_table *tables[40];
-  int n = 0;
-  for (int i = 0; i < nc; i++)
-    tables[n++] = common[i];
-  tables[n++] = gmls_option_table();
-  tables[n++] = susp_backend_option_table(); /* scene.backend (the registry) */
-  susp_options *o = NULL;
-  assert_int_equal(susp_options_create(ctx, tables, n, &o), 0);
-  char path[1024];
-  snprintf(path, sizeof(path), "%s/cases/gmls_sphere_shear.ini", getenv("SUSP_SOURCE_DIR"));
-  assert_int_equal(susp_options_read_file(o, path), 0);
-  assert_int_equal(susp_options_set_override(o, "gmls.points_per_side=8"), 0);
-  assert_int_equal(susp_options_set_override(o, "gmls.order=2"), 0);
-  return o;
+  const char *const set[] = {"gmls.points_per_side=8", "gmls.order=2", NULL};
+  return tst_case_options(ctx, "gmls_sphere_shear.ini", set);
 }
 
 static void test_case_backend(void **state) {
