@@ -122,12 +122,15 @@ static int output_stress(susp_run_io *io, const susp_step_report *rep, long step
   const susp_scene *s = io->scene;
   susp_diag_stress ds;
   SUSP_CALL(io->ctx, susp_diag_particle_stress(io->ctx, &s->domain, s->particles->n, rep->stresslet,
-                                               NULL, rep->contact_stress, &ds));
+                                               rep->stresslet_lub, rep->contact_stress, &ds));
   const size_t d33[2] = {3, 3};
   SUSP_CALL(io->ctx, susp_output_tensor(io->out, "particle_stress", "force/area", step, t, 2, d33,
                                         ds.total));
   SUSP_CALL(io->ctx, susp_output_tensor(io->out, "particle_stress_hydrodynamic", "force/area", step,
                                         t, 2, d33, ds.hydro));
+  if (rep->stresslet_lub) /* runs with stresslets and lubrication: the part of hydro it holds */
+    SUSP_CALL(io->ctx, susp_output_tensor(io->out, "particle_stress_lubrication", "force/area",
+                                          step, t, 2, d33, ds.lubrication));
   for (int q = 0; q < 9; q++) {
     io->stress_sum[q] += ds.total[q];
     io->hydro_sum[q] += ds.hydro[q];
@@ -483,11 +486,14 @@ static int summary_fill(susp_run_io *io, const susp_integrator *integ, int exit_
    * relative viscosity is the least-squares fit of sigma_yz = (mu_r - 1) mu gamma over the
    * frames with a shear rate (the plain ratio in steady shear, defined in oscillating shear) */
   susp_diag_stress ds;
-  SUSP_CALL(ctx, susp_diag_particle_stress(ctx, &s->domain, st->n, rep->stresslet, NULL,
-                                           rep->contact_stress, &ds));
+  SUSP_CALL(ctx, susp_diag_particle_stress(ctx, &s->domain, st->n, rep->stresslet,
+                                           rep->stresslet_lub, rep->contact_stress, &ds));
   SUSP_CALL(ctx, susp_summary_set_numbers(sm, "diagnostics.particle_stress", 9, ds.total));
   SUSP_CALL(ctx,
             susp_summary_set_numbers(sm, "diagnostics.particle_stress_hydrodynamic", 9, ds.hydro));
+  if (rep->stresslet_lub)
+    SUSP_CALL(ctx, susp_summary_set_numbers(sm, "diagnostics.particle_stress_lubrication", 9,
+                                            ds.lubrication));
   SUSP_CALL(ctx, susp_summary_set_int(sm, "diagnostics.stress_frames", io->nstress));
   double mean[9], hmean[9];
   for (int q = 0; q < 9; q++) {

@@ -56,6 +56,9 @@ typedef struct susp_motion {
   double *omega;     /* [n][3] angular velocity (zero when rotation is not simulated) */
   double *stresslet; /* [n][5] (S11, S12, S13, S22, S23) or NULL when not asked for */
   susp_solver_stats stats;
+  /* [n][5] the lubrication part of stresslet (seed eq. 2.1.17), or NULL when not asked for;
+   * the caller zeroes it, and a backend without lubrication leaves it so */
+  double *stresslet_lub;
 } susp_motion;
 
 typedef struct susp_backend_ops {

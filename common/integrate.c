@@ -30,6 +30,7 @@ struct susp_integrator {
   double *vel, *omega;           /* [n][3] velocities at the evaluation point */
   double *qdot;                  /* [n][4] dq/dt at the evaluation point */
   double *stresslet;             /* [n][5] or NULL */
+  double *stresslet_lub;         /* [n][5] its lubrication part, or NULL (no lubrication) */
   double *stage_pos;             /* [n][3] RK stage positions */
   double *stage_quat;            /* [n][4] */
   double *k1v, *k2v, *k3v;       /* [n][3] RK stage velocities */
@@ -37,6 +38,7 @@ struct susp_integrator {
   double *new_pos, *new_quat;    /* candidate state of a step */
   double *rep_omega, *rep_force; /* [n][3] copies at the start of the step, for the report */
   double *rep_stresslet;         /* [n][5] or NULL */
+  double *rep_stresslet_lub;     /* [n][5] or NULL */
   double *cap_ext;               /* [n] query extents of the displacement cap */
   double *warm, *warm_try;       /* backend warm start before the evaluation of the current
                                     state / of the candidate; [warm_cap], owned */
@@ -115,7 +117,8 @@ static int integrate_velocities(susp_integrator *it, const double *pos, const do
   SUSP_CALL(it->ctx, integrate_loads(it, pos, t));
   susp_state state = {it->n, t, pos, quat, it->scene->particles->radius};
   susp_loads loads = {it->force, it->rotation ? it->torque : NULL};
-  susp_motion motion = {it->vel, it->omega, it->stresslet, it->stats};
+  susp_motion motion = {it->vel, it->omega, it->stresslet, it->stats, it->stresslet_lub};
+  if (it->stresslet_lub) memset(it->stresslet_lub, 0, 5 * (size_t)it->n * sizeof(double));
   int rc = susp_backend_mobility(it->backend, &state, &loads, &motion);
   it->stats = motion.stats;
   if (rc) return susp_error_trace(it->ctx, rc, __FILE__, __LINE__, __func__, "backend mobility");
@@ -163,10 +166,13 @@ static void integrate_fill_report(susp_integrator *it) {
   memcpy(it->rep_omega, it->omega, n3 * sizeof(double));
   memcpy(it->rep_force, it->force, n3 * sizeof(double));
   if (it->stresslet) memcpy(it->rep_stresslet, it->stresslet, 5 * (size_t)it->n * sizeof(double));
+  if (it->stresslet_lub)
+    memcpy(it->rep_stresslet_lub, it->stresslet_lub, 5 * (size_t)it->n * sizeof(double));
   it->report.vel = it->k1v;
   it->report.omega = it->rep_omega;
   it->report.force = it->rep_force;
   it->report.stresslet = it->rep_stresslet;
+  it->report.stresslet_lub = it->rep_stresslet_lub;
   it->report.stats = it->stats;
 }
 
@@ -491,6 +497,11 @@ int susp_integrator_create(susp_ctx *ctx, const susp_scene *scene, susp_backend 
     rc = susp_calloc(ctx, 5 * m, sizeof(double), &it->stresslet);
   if (!rc && (scene->effects & SUSP_EFFECT_STRESSLET))
     rc = susp_calloc(ctx, 5 * m, sizeof(double), &it->rep_stresslet);
+  const unsigned lub = SUSP_EFFECT_STRESSLET | SUSP_EFFECT_LUBRICATION;
+  if (!rc && (scene->effects & lub) == lub)
+    rc = susp_calloc(ctx, 5 * m, sizeof(double), &it->stresslet_lub);
+  if (!rc && (scene->effects & lub) == lub)
+    rc = susp_calloc(ctx, 5 * m, sizeof(double), &it->rep_stresslet_lub);
   if (!rc) rc = susp_contact_create(ctx, &scene->domain, &scene->contact, &it->contact);
   if (!rc) rc = susp_neighbor_create(ctx, &scene->domain, CAP_SKIN, &it->cap_nb);
   if (!rc) rc = susp_calloc(ctx, m, sizeof(double), &it->cap_ext);
@@ -507,13 +518,35 @@ int susp_integrator_create(susp_ctx *ctx, const susp_scene *scene, susp_backend 
 void susp_integrator_destroy(susp_integrator **integ) {
   if (!integ || !*integ) return;
   susp_integrator *it = *integ;
-  double **all[] = {&it->st.pos,    &it->st.quat,   &it->st.hist_vel,   &it->st.hist_qdot,
-                    &it->force,     &it->torque,    &it->vel,           &it->omega,
-                    &it->qdot,      &it->stresslet, &it->stage_pos,     &it->stage_quat,
-                    &it->k1v,       &it->k2v,       &it->k3v,           &it->k1q,
-                    &it->k2q,       &it->k3q,       &it->new_pos,       &it->new_quat,
-                    &it->rep_omega, &it->rep_force, &it->rep_stresslet, &it->contact_force,
-                    &it->cap_ext,   &it->warm,      &it->warm_try};
+  double **all[] = {&it->st.pos,
+                    &it->st.quat,
+                    &it->st.hist_vel,
+                    &it->st.hist_qdot,
+                    &it->force,
+                    &it->torque,
+                    &it->vel,
+                    &it->omega,
+                    &it->qdot,
+                    &it->stresslet,
+                    &it->stage_pos,
+                    &it->stage_quat,
+                    &it->k1v,
+                    &it->k2v,
+                    &it->k3v,
+                    &it->k1q,
+                    &it->k2q,
+                    &it->k3q,
+                    &it->new_pos,
+                    &it->new_quat,
+                    &it->rep_omega,
+                    &it->rep_force,
+                    &it->rep_stresslet,
+                    &it->contact_force,
+                    &it->cap_ext,
+                    &it->warm,
+                    &it->warm_try,
+                    &it->stresslet_lub,
+                    &it->rep_stresslet_lub};
   for (size_t k = 0; k < sizeof all / sizeof all[0]; k++)
     susp_free(all[k]);
   susp_contact_destroy(&it->contact);

@@ -52,14 +52,15 @@ typedef struct susp_integrator_state {
 /* Loads and velocities at the current state (after susp_integrator_evaluate, or of the state a
  * failed step started from). */
 typedef struct susp_step_report {
-  const double *vel;        /* [n][3] */
-  const double *omega;      /* [n][3] */
-  const double *force;      /* [n][3] non-hydrodynamic force used */
-  const double *stresslet;  /* [n][5] or NULL */
-  double contact_stress[9]; /* seed eq. 2.1.20, [3][3] */
-  double contact_pressure;  /* seed eq. 2.1.21, positive for repulsion */
-  int contacts;             /* pairs in contact (within rho_i + rho_j) */
-  double min_gap;           /* smallest normalised pair gap seen */
+  const double *vel;           /* [n][3] */
+  const double *omega;         /* [n][3] */
+  const double *force;         /* [n][3] non-hydrodynamic force used */
+  const double *stresslet;     /* [n][5] or NULL */
+  const double *stresslet_lub; /* [n][5] the lubrication part of stresslet, or NULL */
+  double contact_stress[9];    /* seed eq. 2.1.20, [3][3] */
+  double contact_pressure;     /* seed eq. 2.1.21, positive for repulsion */
+  int contacts;                /* pairs in contact (within rho_i + rho_j) */
+  double min_gap;              /* smallest normalised pair gap seen */
   susp_solver_stats stats;
 } susp_step_report;
 

@@ -282,7 +282,7 @@ static int lub_mob(void *user, int background, const double *load, double *u, do
     b->par.warm_start = 0;
   }
   const susp_loads ld = {c->v.force, nd == 6 ? c->v.torque : NULL};
-  susp_motion mo = {c->v.vel, c->v.omg, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}};
+  susp_motion mo = {c->v.vel, c->v.omg, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
   const int rc = chan_mobility(b, c->st, &ld, !background, &mo);
   if (!background) {
     b->par.warm_start = save_ws;
@@ -358,6 +358,8 @@ static int lub_mobility(fcm_chan_backend *b, const susp_state *st, const susp_lo
     }
     for (int k = 0; k < 5 && out->stresslet; k++)
       out->stresslet[5 * i + k] = c.v.S[5 * i + k] + c.v.SL[5 * i + k];
+    for (int k = 0; k < 5 && out->stresslet_lub; k++)
+      out->stresslet_lub[5 * i + k] = c.v.SL[5 * i + k];
   }
   b->solved = 1;
   /* iterations: the stresslet CGs' (nested route), the GMRES's (saddle: no CG) */

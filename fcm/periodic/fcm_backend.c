@@ -140,7 +140,7 @@ static int lub_mob(void *user, int background, const double *load, double *u, do
   const double *A = background ? c->grad : NULL, *u0 = background ? c->u0 : NULL;
   const fcm_problem pb = {
       n, c->state->pos, c->state->radius, c->v.force, c->v.torque, A, b->effects, u0};
-  susp_motion mo = {c->v.vel, c->v.omg, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}};
+  susp_motion mo = {c->v.vel, c->v.omg, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
   const int rc = fcm_solver_mobility(s, &pb, &mo);
   if (!background) {
     s->par.warm_start = save_ws;
@@ -235,6 +235,8 @@ static int lub_mobility(fcm_backend_data *b, const susp_state *state, const susp
     }
     for (int k = 0; k < 5 && out->stresslet; k++)
       out->stresslet[5 * i + k] = c.v.S[5 * i + k] + c.v.SL[5 * i + k];
+    for (int k = 0; k < 5 && out->stresslet_lub; k++)
+      out->stresslet_lub[5 * i + k] = c.v.SL[5 * i + k];
   }
   /* iterations: the stresslet CGs' (nested route), the GMRES's (saddle: no CG) */
   st.total_iterations = out->stats.total_iterations + cg + (saddle ? st.iterations : 0);

@@ -10,3 +10,13 @@ if(SUSP_PYTHON)
   set_tests_properties(cli.particle_stress_summary PROPERTIES LABELS validation
                        ENVIRONMENT "${SUSP_TEST_ENV}")
 endif()
+# The lubrication part of the particle stress (seed eq. 2.1.17) on its own, checked on a squeezed
+# pair by the symmetry of the configuration.
+if(SUSP_PYTHON)
+  add_test(NAME cli.lubric_particle_stress_split
+           COMMAND ${SUSP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/particle_stress_lub.py
+                   $<TARGET_FILE:susp> ${CMAKE_CURRENT_SOURCE_DIR}/cases/lubric_stress_pair.ini
+                   ${CMAKE_CURRENT_BINARY_DIR}/lubric_particle_stress_split)
+  set_tests_properties(cli.lubric_particle_stress_split PROPERTIES LABELS validation
+                       ENVIRONMENT "${SUSP_TEST_ENV}")
+endif()

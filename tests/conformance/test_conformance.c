@@ -133,7 +133,7 @@ static void solve(susp_backend *b, const susp_scene *s, const double *F, const d
   }
   const susp_state st = {n, 0.0, s->particles->pos, quat, s->particles->radius};
   const susp_loads ld = {F ? F : zero, T};
-  susp_motion m = {V, W, NULL, {0}};
+  susp_motion m = {V, W, NULL, {0}, NULL};
   if (susp_backend_mobility(b, &st, &ld, &m)) fail_msg("mobility: %s", susp_error_message(b->ctx));
 }
 

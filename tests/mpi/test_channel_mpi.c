@@ -93,7 +93,7 @@ static void backend_solve(susp_ctx *ctx, const susp_scene *sc, const double *F, 
   assert_int_equal(fcm_chan_backend_setup(ctx, sc, opts, &b), 0);
   const susp_state st = {sc->particles->n, 0.0, sc->particles->pos, NULL, sc->particles->radius};
   const susp_loads ld = {F, T};
-  susp_motion out = {V, W, S, {0}};
+  susp_motion out = {V, W, S, {0}, NULL};
   assert_int_equal(fcm_chan_backend_mobility(b, &st, &ld, &out), 0);
   assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
   *iters = out.stats.iterations;

@@ -55,7 +55,7 @@ static void run_mobility(susp_ctx *ctx, const config *c, double *V, double *W, d
   const double A[9] = {0, 0, 0, 0, 0, 0, 0, 1, 0}; /* u_z = y (seed axes: z streamwise) */
   const fcm_problem pb = {
       NP, c->pos, c->rad, c->F, c->T, A, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET, NULL};
-  susp_motion out = {V, W, S, {0}};
+  susp_motion out = {V, W, S, {0}, NULL};
   assert_int_equal(fcm_solver_mobility(s, &pb, &out), 0);
   assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
   *iterations = out.stats.iterations;

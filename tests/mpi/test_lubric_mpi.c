@@ -65,7 +65,7 @@ static void run(susp_ctx *ctx, int channel, const char *route, int n, const doub
   assert_int_equal(ops->setup(ctx, &sc, opts, &data), 0);
   const susp_state st = {n, 0.0, pos, NULL, rad};
   const susp_loads ld = {F, T};
-  susp_motion out = {r->V, r->W, r->S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}};
+  susp_motion out = {r->V, r->W, r->S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
   assert_int_equal(ops->mobility(data, &st, &ld, &out), 0);
   assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
   r->it = out.stats.iterations;

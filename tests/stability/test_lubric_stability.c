@@ -86,7 +86,7 @@ static int solve(rig *g, int n, const double *pos, const double *rad, unsigned l
   }
   const susp_state st = {n, 0.0, pos, NULL, rad};
   const susp_loads ld = {F, T};
-  susp_motion out = {V, W, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}};
+  susp_motion out = {V, W, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
   assert_int_equal(g->ops->mobility(g->data, &st, &ld, &out), 0);
   assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
   for (int k = 0; k < 3 * n; k++)
@@ -197,7 +197,7 @@ static void test_not_converged_front_end(void **state) {
   double V[9], W[9], S[15];
   const susp_state st = {3, 0.0, pos, NULL, rad};
   const susp_loads ld = {F, T};
-  susp_motion out = {V, W, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}};
+  susp_motion out = {V, W, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
   susp_ctx_set_log_level(ctx, SUSP_LOG_QUIET);
   assert_int_equal(susp_backend_mobility(b, &st, &ld, &out), SUSP_ERR_NOT_CONVERGED);
   print_message("front end: %s\n", susp_error_message(ctx));

@@ -48,7 +48,7 @@ static inline void lubric_solve(susp_ctx *ctx, susp_scene *sc, const char *const
   assert_int_equal(ops->setup(ctx, sc, opts, &data), 0);
   const susp_state st = {n, 0.0, pos, NULL, rad};
   const susp_loads ld = {F, T};
-  susp_motion out = {r->vel, r->om, r->S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}};
+  susp_motion out = {r->vel, r->om, r->S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
   const char *timer = channel ? "fcm.channel.solve" : "fcm.solve";
   const long before = lubric_timer_count(ctx, timer);
   assert_int_equal(ops->mobility(data, &st, &ld, &out), 0);

@@ -136,7 +136,7 @@ static void test_backend_mobility_and_effects(void **state) {
   const susp_state st = {2, 0.0, pos, NULL, rad};
   const susp_loads ld = {F, T};
   double V[6], W[6], S[10];
-  susp_motion out = {V, W, S, {0}};
+  susp_motion out = {V, W, S, {0}, NULL};
   assert_int_equal(ops->mobility(data, &st, &ld, &out), 0);
   assert_int_equal(out.stats.reason, SUSP_SOLVER_NOT_RUN);
   for (int k = 0; k < 10; k++)
@@ -227,7 +227,7 @@ static void test_backend_flow_schedule(void **state) {
     assert_true(fabs(sv) > 0.1);
     const susp_state st = {1, t, pos, NULL, rad};
     double V[3], W[3], S[5];
-    susp_motion out = {V, W, S, {0}};
+    susp_motion out = {V, W, S, {0}, NULL};
     assert_int_equal(ops->mobility(data, &st, &ld, &out), 0);
     assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
     assert_close(V[0], 0.0, 1e-8);

@@ -87,7 +87,7 @@ static void test_effects_and_warm_start(void **state) {
   random_loads(F, T, NP);
   const susp_state st = {NP, 0.0, sc.particles->pos, NULL, sc.particles->radius};
   const susp_loads ld = {F, T};
-  susp_motion out = {V, W, S, {0}};
+  susp_motion out = {V, W, S, {0}, NULL};
   assert_int_equal(fcm_chan_backend_mobility(b, &st, &ld, &out), 0);
   assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
   print_message("12 spheres, Couette + random F, T: CG %d iterations, residual %.2e\n",
@@ -95,7 +95,7 @@ static void test_effects_and_warm_start(void **state) {
   assert_true(out.stats.iterations >= 1 && out.stats.residual <= 1e-6);
   /* The same problem again starts from the converged stresslets. */
   double V2[3 * NP];
-  susp_motion out2 = {V2, W, S, out.stats};
+  susp_motion out2 = {V2, W, S, out.stats, NULL};
   assert_int_equal(fcm_chan_backend_mobility(b, &st, &ld, &out2), 0);
   assert_int_equal(out2.stats.iterations, 0);
   assert_int_equal(out2.stats.solves, 2);
@@ -113,7 +113,7 @@ static void test_effects_and_warm_start(void **state) {
   b = make(ctx, &sc, 0u, 0, &opts);
   for (int k = 0; k < 3 * NP; k++)
     W[k] = 1.0;
-  susp_motion out3 = {V, W, S, {0}};
+  susp_motion out3 = {V, W, S, {0}, NULL};
   const susp_state st3 = {NP, 0.0, sc.particles->pos, NULL, sc.particles->radius};
   assert_int_equal(fcm_chan_backend_mobility(b, &st3, &ld, &out3), 0);
   assert_int_equal(out3.stats.reason, SUSP_SOLVER_NOT_RUN);
@@ -252,7 +252,7 @@ static void balance_run(susp_ctx *ctx, int cheb, balance *bl) {
   const double *pos = sc.particles->pos, *rad = sc.particles->radius;
   const susp_state st = {NP, 0.0, pos, NULL, rad};
   const susp_loads ld = {F, T};
-  susp_motion out = {V, W, S, {0}};
+  susp_motion out = {V, W, S, {0}, NULL};
   assert_int_equal(fcm_chan_backend_mobility(b, &st, &ld, &out), 0);
   assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
   bl->iterations = out.stats.iterations;
@@ -327,7 +327,7 @@ static void test_write_fields(void **state) {
   random_loads(F, T, NP);
   const susp_state st = {NP, 0.0, sc.particles->pos, NULL, sc.particles->radius};
   const susp_loads ld = {F, T};
-  susp_motion mo = {V, W, NULL, {0}};
+  susp_motion mo = {V, W, NULL, {0}, NULL};
   assert_int_equal(fcm_chan_backend_mobility(b, &st, &ld, &mo), 0);
   const int stride = 2;
   assert_int_equal(fcm_chan_backend_write_fields(b, out, 0, 0.0, stride), 0);

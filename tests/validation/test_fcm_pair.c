@@ -191,7 +191,7 @@ static void stresslet_part(double L, double rho, int dir, double *d11, double *d
   F[3 + dir] = 1.0;
   const fcm_problem pb = {2,   pos, rad, F, T, NULL, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET,
                           NULL};
-  susp_motion out = {V, W, S, {0}};
+  susp_motion out = {V, W, S, {0}, NULL};
   assert_int_equal(fcm_solver_mobility(s, &pb, &out), 0);
   assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
   assert_int_equal(fcm_solver_apply(s, 2, pos, rad, F, NULL, NULL, V0, NULL, NULL), 0);

@@ -72,7 +72,7 @@ static void solve_in_flow(susp_ctx *ctx, double L, const double A[9], unsigned e
   fcm_solver *s = fcm_test_solver(ctx, Ls, 1.0, 4.0, 1e-14);
   const double pos[3] = {0.31 * L, 0.55 * L, 0.72 * L}, a = 1.0, F[3] = {0, 0, 0};
   const fcm_problem pb = {1, pos, &a, F, F, A, effects, NULL};
-  susp_motion out = {V, W, S, {0}};
+  susp_motion out = {V, W, S, {0}, NULL};
   assert_int_equal(fcm_solver_warm_start_set(s, 0, NULL), 0);
   assert_int_equal(fcm_solver_mobility(s, &pb, &out), 0);
   *st = out.stats;
@@ -174,7 +174,7 @@ static void test_torque_with_constraint(void **state) {
   fcm_ref_matrix(Ls, 1.0, 1.0, 1.0, r0, M);
   const fcm_problem pb = {1,   pos, &a, F, T, NULL, SUSP_EFFECT_STRESSLET | SUSP_EFFECT_ROTATION,
                           NULL};
-  susp_motion out = {V, W, S, {0}};
+  susp_motion out = {V, W, S, {0}, NULL};
   assert_int_equal(fcm_solver_mobility(s, &pb, &out), 0);
   assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
   assert_true(fcm_test_norm(S, 5) < 1e-10);

@@ -176,7 +176,7 @@ static double translation_change(susp_ctx *ctx, double ppr) {
           pos[3 * i + k] += (0.31 + 0.16 * k) * h[k];
     const fcm_problem pb = {n,   pos, rad, F, T, A, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET,
                             NULL};
-    susp_motion out = {V[t], W[t], S[t], {0}};
+    susp_motion out = {V[t], W[t], S[t], {0}, NULL};
     assert_int_equal(fcm_solver_warm_start_set(s, 0, NULL), 0);
     assert_int_equal(fcm_solver_mobility(s, &pb, &out), 0);
     assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);

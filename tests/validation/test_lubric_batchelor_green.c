@@ -165,7 +165,7 @@ static void fcm_vs_exact(susp_ctx *ctx, const susp_res_twin *twin, double lambda
     double vel[6], om[6], S[10];
     const susp_state st = {2, 0.0, pos, NULL, rad};
     const susp_loads ld = {zero, zero};
-    susp_motion out = {vel, om, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}};
+    susp_motion out = {vel, om, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
     assert_int_equal(ops->mobility(data, &st, &ld, &out), 0);
     assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
     /* disturbance relative velocity: vel2 - vel1 minus the background's (0, 0, r d_y) */

@@ -116,7 +116,7 @@ static void fcm_motion(rig *g, double xi, const double d[3], const double *F, fc
   double vel[6], om[6], S[10];
   const susp_state st = {2, 0.0, pos, NULL, rad};
   const susp_loads ld = {force, torque};
-  susp_motion out = {vel, om, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}};
+  susp_motion out = {vel, om, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
   assert_int_equal(g->ops->mobility(g->data, &st, &ld, &out), 0);
   for (int s = 0; s < 2; s++)
     for (int k = 0; k < 3; k++) {

@@ -73,7 +73,7 @@ static void free_stress(susp_ctx *ctx, shear_case *c, int n, const double *pos,
   double vel[6], om[6], S[10], zero[6] = {0, 0, 0, 0, 0, 0};
   const susp_state st = {n, 0.0, pos, NULL, c->sc.particles->radius};
   const susp_loads ld = {zero, zero};
-  susp_motion out = {vel, om, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}};
+  susp_motion out = {vel, om, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
   assert_int_equal(c->ops->mobility(c->data, &st, &ld, &out), 0);
   assert_true(out.stats.reason == SUSP_SOLVER_CONVERGED || out.stats.reason == SUSP_SOLVER_NOT_RUN);
   *its = out.stats.iterations;

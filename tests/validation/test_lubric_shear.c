@@ -87,7 +87,7 @@ static void test_shear_equal(void **state) {
     double vel[6], om[6], S[10];
     const susp_state st = {2, 0.0, pos, NULL, rad};
     const susp_loads ld = {zero, zero};
-    susp_motion out = {vel, om, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}};
+    susp_motion out = {vel, om, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
     assert_int_equal(ops->mobility(data, &st, &ld, &out), 0);
     assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
     /* relative velocity: exact = u2 - u1 + A r (A r = (0, 0, r_y)), FCM = vel2 - vel1 */

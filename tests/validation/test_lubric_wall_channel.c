@@ -76,7 +76,7 @@ static void test_wall_channel(void **state) {
       double vel[3], om[3], S[5];
       const susp_state st = {1, 0.0, pos, NULL, rad};
       const susp_loads ld = {F, F + 3};
-      susp_motion out = {vel, om, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}};
+      susp_motion out = {vel, om, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
       assert_int_equal(ops->mobility(data, &st, &ld, &out), 0);
       assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
       const int k = mode == 0 ? 1 : 0;

@@ -164,7 +164,7 @@ static int solve(rig *g, int n, const double *pos, const double *rad, const doub
                  double *sec) {
   const susp_state state = {n, 0.0, pos, NULL, rad};
   const susp_loads ld = {F, T};
-  susp_motion out = {V, W, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}};
+  susp_motion out = {V, W, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
   MPI_Barrier(susp_ctx_comm(g->ctx));
   const double t0 = susp_wtime();
   SUSP_CALL(g->ctx, g->ops->mobility(g->data, &state, &ld, &out));

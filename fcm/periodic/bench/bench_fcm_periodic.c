@@ -106,7 +106,7 @@ static int run(susp_ctx *ctx, const bench_args *b) {
   const double t_setup = susp_wtime() - t_setup0;
   const double A[9] = {0, 0, 0, 0, 0, 0, 0, 1, 0};
   const fcm_problem pb = {n, pos, rad, F, T, A, b->effects, NULL};
-  susp_motion out = {V, W, S, {0}};
+  susp_motion out = {V, W, S, {0}, NULL};
   const double mem0 = (double)fcm_solver_memory(s);
   SUSP_CALL(ctx, fcm_solver_mobility(s, &pb, &out)); /* warm-up (first-touch, caches) */
   const double per_particle = ((double)fcm_solver_memory(s) - mem0) / n;
