@@ -165,12 +165,20 @@ double gmls_enrich_eval(gmls_basis basis, int f, int comp, const int e[3], const
 int gmls_enrich_select(const gmls_enrich *en, const susp_domain *dom, const double *y,
                        int *centres) {
   if (!en) return 0;
-  int nc = 0;
+  int nc = 0, best = -1;
+  double dbest = 0.0;
   for (int c = 0; c < en->n && nc < GMLS_ENRICH_MAXC; c++) {
     double d[3];
     gmls_disp(dom, 3, y, en->centre + 3 * (size_t)c, d);
-    const double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    if (r - en->radius[c] < en->band) centres[nc++] = c;
+    const double s = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - en->radius[c];
+    if (s >= en->band) continue;
+    if (!en->nearest) {
+      centres[nc++] = c;
+    } else if (best < 0 || s < dbest) { /* strict: a tie keeps the lower index */
+      best = c;
+      dbest = s;
+    }
   }
+  if (en->nearest && best >= 0) centres[nc++] = best;
   return nc;
 }

@@ -241,6 +241,10 @@ typedef struct gmls_stokes_opts {
   double enrich_band;      /* stencils whose target lies within enrich_band * h of a sphere's
                             * surface are enriched, h = (box volume / fluid points)^(1/3)
                             * (0: 3; default 3) */
+  int enrich_nearest;      /* 0 (default): a stencil within the band of several spheres carries
+                            * every such sphere's functions; 1: only its nearest sphere's (surface
+                            * distance, ties by index; docs/accuracy_cost_gmls_stokes.md,
+                            * "Enrichment", "Nearest sphere only") */
 } gmls_stokes_opts;
 
 /* mu = 1, m = 2, support_scale 1.25 (with 1.0 the coupled m = 3 manufactured test jumped 20x

@@ -59,6 +59,7 @@ void gmls_stokes_opts_default(gmls_stokes_opts *o) {
   o->solver = GMLS_SOLVER_DIRECT;
   o->enrich = GMLS_ENRICH_NONE;
   o->enrich_band = 3.0;
+  o->enrich_nearest = 0;
 }
 
 int gmls_stokes_create(susp_ctx *ctx, gmls_stokes **st) {
@@ -242,7 +243,8 @@ static int params_for(const gmls_stokes *st, gmls_basis basis, gmls_params *p) {
   return SUSP_OK;
 }
 
-/* The enrichment centres: every sphere body (its centre and radius), band enrich_band * h. */
+/* The enrichment centres: every sphere body (its centre and radius), band enrich_band * h; with
+ * enrich_nearest a target takes its nearest sphere's functions only. */
 static int enrich_setup(gmls_stokes *st) {
   susp_ctx *ctx = st->ctx;
   const gmls_stokes_cloud *cl = st->cl;
@@ -261,9 +263,12 @@ static int enrich_setup(gmls_stokes *st) {
   for (int k = 0; k < 3; k++)
     vol *= cl->box.hi[k] - cl->box.lo[k];
   const double h = cbrt(vol / cl->nfluid);
-  st->enr = (gmls_enrich){n, st->enr_x, st->enr_a,
+  st->enr = (gmls_enrich){n,
+                          st->enr_x,
+                          st->enr_a,
                           (st->o.enrich_band > 0.0 ? st->o.enrich_band : 3.0) * h,
-                          st->o.enrich == GMLS_ENRICH_STOKES_STRAIN};
+                          st->o.enrich == GMLS_ENRICH_STOKES_STRAIN,
+                          st->o.enrich_nearest};
   return SUSP_OK;
 }
 

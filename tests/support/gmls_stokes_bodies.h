@@ -29,6 +29,9 @@ typedef struct tsb_case {
   double tol;                    /* iterative: relative residual (0: 1e-8, the CLI default) */
   int max_iterations;            /* iterative: 0 for the CLI default 1000 */
   double refine_h, refine_width; /* cloud refinement near the bodies (0: none) */
+  gmls_enrich_mode enrich;       /* gmls_stokes_opts.enrich (0: none, the default) */
+  int enrich_nearest;            /* gmls_stokes_opts.enrich_nearest */
+  unsigned long seed;            /* cloud jitter seed (0: the gmls_cloud_opts default) */
 } tsb_case;
 
 typedef struct tsb_result {
@@ -91,6 +94,7 @@ static inline int tsb_run(susp_ctx *ctx, const tsb_case *c, void *env, tsb_resul
   gmls_cloud_opts co;
   gmls_cloud_opts_default(&co);
   co.h = c->h;
+  if (c->seed) co.seed = c->seed;
   co.refine_h = c->refine_h;
   co.refine_width = c->refine_width;
   gmls_stokes_cloud cl;
@@ -103,6 +107,8 @@ static inline int tsb_run(susp_ctx *ctx, const tsb_case *c, void *env, tsb_resul
   gmls_stokes_opts o;
   gmls_stokes_opts_default(&o);
   o.degree = c->m;
+  o.enrich = c->enrich;
+  o.enrich_nearest = c->enrich_nearest;
   memcpy(o.grad_u, c->grad_u, sizeof(o.grad_u));
   gmls_stokes *st = NULL;
   rc = gmls_stokes_create(ctx, &st);

@@ -34,14 +34,19 @@ typedef struct tsp_out {
   tsb_result r;
 } tsp_out;
 
-/* gap < 0: one sphere at the centre (K1 = K0). */
-static inline void tsp_run(susp_ctx *ctx, double a, double gap, double L, double h, int m,
-                           void *env, tsp_out *o) {
+/* gap < 0: one sphere at the centre (K1 = K0). enrich, nearest: gmls_stokes_opts.enrich,
+ * enrich_nearest; seed: the cloud's jitter seed (0: the default). */
+static inline void tsp_run_enriched(susp_ctx *ctx, double a, double gap, double L, double h, int m,
+                                    gmls_enrich_mode enrich, int nearest, unsigned long seed,
+                                    void *env, tsp_out *o) {
   susp_shape sph;
   assert_int_equal(susp_shape_sphere(ctx, a, &sph), 0);
   tsb_case c;
   tsb_case_init(&c, L, h, m);
   c.iterative = env != NULL;
+  c.enrich = enrich;
+  c.enrich_nearest = nearest;
+  c.seed = seed;
   const double U = 1.0;
   if (gap < 0) {
     tsb_add(&c, &sph, 0.0, 0.0, 0.0, 1);
@@ -59,6 +64,12 @@ static inline void tsp_run(susp_ctx *ctx, double a, double gap, double L, double
   const double f0 = 6.0 * M_PI * a * U;
   o->K0 = -o->r.res[0].f[0] / f0;
   o->K1 = gap < 0 ? o->K0 : o->r.res[1].f[0] / f0;
+}
+
+/* Without enrichment (the default solver). */
+static inline void tsp_run(susp_ctx *ctx, double a, double gap, double L, double h, int m,
+                           void *env, tsp_out *o) {
+  tsp_run_enriched(ctx, a, gap, L, h, m, GMLS_ENRICH_NONE, 0, 0, env, o);
 }
 
 #endif

@@ -186,7 +186,7 @@ static void test_enrich_divfree(void **state) {
   (void)state;
   scene s;
   scene_make(&s);
-  const gmls_enrich en = {1, XC, &A, 0.31, 1};
+  const gmls_enrich en = {1, XC, &A, 0.31, 1, 0};
   double eg, ec, pg, pc;
   divfree_errors(&s, &en, &eg, &ec);
   divfree_errors(&s, NULL, &pg, &pc);
@@ -201,7 +201,7 @@ static void test_enrich_pressure(void **state) {
   (void)state;
   scene s;
   scene_make(&s);
-  const gmls_enrich en = {1, XC, &A, 0.31, 1};
+  const gmls_enrich en = {1, XC, &A, 0.31, 1, 0};
   double *p = malloc(sizeof(double) * (size_t)s.cl.n);
   assert_non_null(p);
   double gp[3];
@@ -247,7 +247,7 @@ static void test_enrich_bad_basis(void **state) {
   (void)state;
   scene s;
   scene_make(&s);
-  const gmls_enrich en = {1, XC, &A, 0.31, 1};
+  const gmls_enrich en = {1, XC, &A, 0.31, 1, 0};
   gmls_params p;
   assert_int_equal(gmls_params_default(3, GMLS_BASIS_VECTOR, 2, &p), 0);
   p.enrich = &en;
