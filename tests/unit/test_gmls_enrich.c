@@ -27,6 +27,7 @@
 #include <string.h>
 
 #include "gmls.h"
+#include "gmls_impl.h" /* gmls_enrich_select: which centres enrich a target */
 #include "susp_test.h"
 
 static const double XC[3] = {0.05, -0.02, 0.03};
@@ -259,11 +260,35 @@ static void test_enrich_bad_basis(void **state) {
   scene_free(&s);
 }
 
+/* gmls_enrich_select on two spheres of radius 0.5 at x = -1 and x = +1, band 1 (open set): the
+ * surface distances |y - X_c| - a_c worked by hand. y = (0.2, 0, 0): 0.7 and 0.3, both in the band:
+ * all centres {0, 1}, nearest {1}; y = 0: 0.5 and 0.5, a tie: nearest {0} (the lower index);
+ * y = (3, 0, 0): 3.5 and 1.5, neither: none in both modes. */
+static void test_enrich_select(void **state) {
+  (void)state;
+  const double X2[6] = {-1, 0, 0, 1, 0, 0}, A2[2] = {0.5, 0.5};
+  gmls_enrich en = {2, X2, A2, 1.0, 0, 0};
+  const double y0[3] = {0.2, 0, 0}, y1[3] = {0, 0, 0}, y2[3] = {3, 0, 0};
+  int c[GMLS_ENRICH_MAXC];
+  assert_int_equal(gmls_enrich_select(&en, NULL, y0, c), 2);
+  assert_int_equal(c[0], 0);
+  assert_int_equal(c[1], 1);
+  assert_int_equal(gmls_enrich_select(&en, NULL, y2, c), 0);
+  en.nearest = 1;
+  assert_int_equal(gmls_enrich_select(&en, NULL, y0, c), 1);
+  assert_int_equal(c[0], 1);
+  assert_int_equal(gmls_enrich_select(&en, NULL, y1, c), 1);
+  assert_int_equal(c[0], 0);
+  assert_int_equal(gmls_enrich_select(&en, NULL, y2, c), 0);
+  assert_int_equal(gmls_enrich_select(NULL, NULL, y0, c), 0);
+}
+
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_enrich_divfree),
       cmocka_unit_test(test_enrich_pressure),
       cmocka_unit_test(test_enrich_bad_basis),
+      cmocka_unit_test(test_enrich_select),
   };
   return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
 }
