@@ -37,18 +37,10 @@ static void run(double l, double refine, double *k, double *w) {
   gmls_stokes_opts o;
   gmls_stokes_opts_default(&o);
   o.degree = 3;
-  gmls_stokes *st = NULL;
-  assert_int_equal(gmls_stokes_create(ctx, &st), 0);
-  assert_int_equal(gmls_stokes_setup(st, &cl, &sc.body, 1, &o), 0);
   gmls_body_input in;
-  memset(&in, 0, sizeof(in));
-  in.f[0] = 6.0 * M_PI * a;
-  in.t[2] = 8.0 * M_PI * a * a * a;
-  assert_int_equal(gmls_stokes_solve(st, &in), 0);
   gmls_body_result r;
-  assert_int_equal(gmls_stokes_body(st, 0, &r), 0);
   gmls_stokes_info info;
-  gmls_stokes_get_info(st, &info);
+  gmls_stokes *st = tst_container_solve(ctx, &sc, &cl, &o, a, &in, &r, &info);
   /* the free-body rows hold */
   assert_true(fabs(r.f[0] + in.f[0]) < 1e-8 * in.f[0]);
   assert_true(fabs(r.t[2] + in.t[2]) < 1e-8 * in.t[2]);

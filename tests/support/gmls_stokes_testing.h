@@ -87,6 +87,26 @@ static inline double tst_container_k_exact(double l) {
   return (1.0 - pow(l, 5)) / (1.0 - 2.25 * l + 2.5 * pow(l, 3) - 2.25 * pow(l, 5) + pow(l, 6));
 }
 
+/* Set up and solve the free sphere of a container scene on the cloud cl under the container
+ * tests' loads, F = 6 pi mu a e_x and T = 8 pi mu a^3 e_z (mu = 1), filling in (the loads), res
+ * and info; returns the system (the caller destroys it). */
+static inline gmls_stokes *tst_container_solve(susp_ctx *ctx, const tst_container *sc,
+                                               const gmls_stokes_cloud *cl,
+                                               const gmls_stokes_opts *o, double a,
+                                               gmls_body_input *in, gmls_body_result *res,
+                                               gmls_stokes_info *info) {
+  gmls_stokes *st = NULL;
+  assert_int_equal(gmls_stokes_create(ctx, &st), 0);
+  assert_int_equal(gmls_stokes_setup(st, cl, &sc->body, 1, o), 0);
+  memset(in, 0, sizeof(*in));
+  in->f[0] = 6.0 * M_PI * a;
+  in->t[2] = 8.0 * M_PI * a * a * a;
+  assert_int_equal(gmls_stokes_solve(st, in), 0);
+  assert_int_equal(gmls_stokes_body(st, 0, res), 0);
+  gmls_stokes_get_info(st, info);
+  return st;
+}
+
 /* The enriched container run (gmls.enrich = stokes, band 3 h) of
  * tests/validation/test_gmls_stokes_enriched.c and tests/slow/test_gmls_stokes_enriched_long.c:
  * a/R = l, R = 1/2, h = 1/N, degree m, seed 1, force and torque together; returns the relative
@@ -105,18 +125,10 @@ static inline void tst_container_enriched(double l, int N, int m, double *ek, do
   gmls_stokes_opts_default(&o);
   o.enrich = GMLS_ENRICH_STOKES;
   o.degree = m;
-  gmls_stokes *st = NULL;
-  assert_int_equal(gmls_stokes_create(ctx, &st), 0);
-  assert_int_equal(gmls_stokes_setup(st, &cl, &sc.body, 1, &o), 0);
   gmls_body_input in;
-  memset(&in, 0, sizeof(in));
-  in.f[0] = 6.0 * M_PI * a;
-  in.t[2] = 8.0 * M_PI * a * a * a;
-  assert_int_equal(gmls_stokes_solve(st, &in), 0);
   gmls_body_result res;
-  assert_int_equal(gmls_stokes_body(st, 0, &res), 0);
   gmls_stokes_info info;
-  gmls_stokes_get_info(st, &info);
+  gmls_stokes *st = tst_container_solve(ctx, &sc, &cl, &o, a, &in, &res, &info);
   for (int c = 0; c < 3; c++) { /* the free-body rows */
     assert_true(fabs(res.f[c] + in.f[c]) < 1e-9 * in.f[0]);
     assert_true(fabs(res.t[c] + in.t[c]) < 1e-9 * in.t[2]);
