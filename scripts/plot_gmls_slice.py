@@ -6,8 +6,8 @@ output.fields = 1 on the gmls backend (docs/output.md), keeps the cloud points w
 half-width `--slab` (default: half the mean spacing) about the plane `--axis = --at`, and draws
 two panels: the pressure (linear interpolation on the Delaunay triangulation of the slab points,
 fluid and boundary points alike, without the triangles inside a body: a body's section is taken
-as the circle of its surface points, exact for spheres) and the in-plane velocity (arrows at the
-slab points, coloured by their length). Body and wall points are marked. One body is assumed.
+as the polygon of its surface points in the slab: convex bodies) and the in-plane velocity (arrows
+at the slab points, coloured by their length). Body and wall points are marked.
 
 Usage: scripts/plot_gmls_slice.py RUN_DIR OUT.png [--axis x|y|z] [--at X] [--frame N]
                                   [--slab W] [--title TEXT]
@@ -56,17 +56,10 @@ def main():
 
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.8), constrained_layout=True)
     tri = mtri.Triangulation(xs[:, i], xs[:, j])
-    # no triangles across a body: each body's cross-section approximated by the circle of its
-    # surface points (centre their mean, radius their mean distance: exact for spheres)
-    body = x[kind == 2]
-    if len(body):
-        c = body.mean(axis=0)
-        R = np.linalg.norm(body - c, axis=1).mean()
-        r2 = R * R - (at - c[k]) ** 2
-        if r2 > 0:
-            cx = xs[tri.triangles, i].mean(axis=1)
-            cy = xs[tri.triangles, j].mean(axis=1)
-            tri.set_mask((cx - c[i]) ** 2 + (cy - c[j]) ** 2 < r2)
+    # no triangles inside a body: a triangle whose three corners are all body surface points
+    # lies inside the body's section (exact for convex sections, any number of bodies; in a
+    # gap narrower than the spacing between two bodies it also hides the gap's few triangles)
+    tri.set_mask(np.all(ks[tri.triangles] == 2, axis=1))
     cs = ax[0].tricontourf(tri, ps, levels=30, cmap="RdBu_r")
     fig.colorbar(cs, ax=ax[0], label="pressure p")
     ax[0].set_title(f"pressure on the slab |{names[k]} - {at:.3g}| <= {slab:.3g}")
