@@ -25,20 +25,19 @@
  * decayed to ~1 %); A + alpha B with alpha = -c_A / c_B has zero flux, so its sphere velocity is
  * U = U_A + alpha U_B and K_h = F0 / (6 pi mu a |U|).
  *
- * This is a study (label slow): it prints the table of K_h against the references for
- * lambda = 0.2 .. 0.5 at N = 12 and lambda = 0.3, 0.5 at N = 16 points across the diameter
- * (m = 3; about 7 minutes on the loaded 2-core machine), and asserts only what
- * must hold whatever the known drag defect of the GMLS translating sphere (issue 11; another
- * branch works on gmls/stokes.c): the free-body rows (force balance to 1e-8) and the flux fit of
- * solve B against its exact value (Poiseuille, c_B = g R^2 / (4 mu) up to the sphere's disturbance:
- * 10 %). The figures are in docs/gmls_domains.md. */
+ * pipe_sphere(N, m, lambda, enrich, &run) builds the pipe cell and cloud (h = 2 R / N), solves A
+ * and B and returns K_h with the pieces; shared by validation.test_gmls_geom_pipe and
+ * slow.test_gmls_geom_pipe_sphere_long. */
+#ifndef SUSP_GMLS_PIPE_SPHERE_H
+#define SUSP_GMLS_PIPE_SPHERE_H
+
 #include "gmls_stokes_testing.h"
 
-static double k_haberman(double l) {
+static inline double k_haberman(double l) {
   return (1.0 - 0.75857 * pow(l, 5)) /
          (1.0 - 2.1050 * l + 2.0865 * pow(l, 3) - 1.7068 * pow(l, 5) + 0.72603 * pow(l, 6));
 }
-static double k_bohlin(double l) {
+static inline double k_bohlin(double l) {
   return 1.0 / (1.0 - 2.10444 * l + 2.08877 * pow(l, 3) - 0.94813 * pow(l, 5) - 1.372 * pow(l, 6) +
                 3.87 * pow(l, 8) - 4.19 * pow(l, 10));
 }
@@ -46,7 +45,7 @@ static double k_bohlin(double l) {
 typedef struct unif {
   double g;
 } unif;
-static void unif_force(const double x[3], double f[3], double *divf, void *user) {
+static inline void unif_force(const double x[3], double f[3], double *divf, void *user) {
   (void)x;
   const unif *u = user;
   f[0] = f[1] = 0.0;
@@ -56,8 +55,8 @@ static void unif_force(const double x[3], double f[3], double *divf, void *user)
 
 /* Least-squares coefficient c of u_z = c (1 - r^2 / R^2) over the fluid points at least R from
  * the sphere centre zc along the axis (min image in the period L). */
-static double flux_fit(const gmls_stokes_cloud *cl, const double *u, double R, double L,
-                       double zc) {
+static inline double flux_fit(const gmls_stokes_cloud *cl, const double *u, double R, double L,
+                              double zc) {
   double num = 0.0, den = 0.0;
   for (int i = 0; i < cl->nfluid; i++) {
     const double *x = cl->pts.x + 3 * i;
@@ -76,7 +75,8 @@ typedef struct pipe_sphere_run {
   int nfluid, nsurf;
 } pipe_sphere_run;
 
-static void pipe_sphere(int N, int m, double lambda, pipe_sphere_run *out) {
+static inline void pipe_sphere(int N, int m, double lambda, gmls_enrich_mode enrich,
+                               pipe_sphere_run *out) {
   susp_ctx *ctx = susp_test_ctx();
   const double R = 0.5, L = 4.0 * R, a = lambda * R, F0 = 6.0 * M_PI * a;
   const double t0 = MPI_Wtime();
@@ -101,6 +101,7 @@ static void pipe_sphere(int N, int m, double lambda, pipe_sphere_run *out) {
     gmls_stokes_opts o;
     gmls_stokes_opts_default(&o);
     o.degree = m;
+    o.enrich = enrich;
     if (s == 1) {
       o.force_fn = unif_force;
       o.user = &g;
@@ -142,28 +143,4 @@ static void pipe_sphere(int N, int m, double lambda, pipe_sphere_run *out) {
   susp_ctx_destroy(&ctx);
 }
 
-static void test_pipe_sphere_table(void **state) {
-  (void)state;
-  const double ls[6] = {0.2, 0.3, 0.4, 0.5, 0.3, 0.5};
-  const int Ns[6] = {12, 12, 12, 12, 16, 16};
-  print_message(
-      "| a/R | N | a/h | fluid pts | surface pts | U_A | U_B | c_A | c_B | K_h | K Haberman-"
-      "Sayre | K Bohlin | K_h / K_HS | F_wall,A / F0 | s |\n|---|---|---|---|---|---|---|---|---|"
-      "---|---|---|---|---|---|\n");
-  for (int i = 0; i < 6; i++) {
-    const int j = i;
-    pipe_sphere_run r;
-    pipe_sphere(Ns[j], 3, ls[i], &r);
-    const double khs = k_haberman(ls[i]);
-    print_message("| %.1f | %d | %.2f | %d | %d | %.4f | %.4f | %.4f | %.4f | %.3f | %.3f | %.3f "
-                  "| %.3f | %.3f | %.0f |\n",
-                  ls[i], Ns[j], ls[i] * 0.5 * Ns[j], r.nfluid, r.nsurf, r.ua, r.ub, r.ca, r.cb,
-                  r.kh, khs, k_bohlin(ls[i]), r.kh / khs, r.wall_a, r.seconds);
-    assert_true(r.balance < 1e-8);
-    assert_true(fabs(r.cb / (0.25 * 0.25) - 1.0) < 0.1); /* g R^2 / (4 mu) = 1/16 */
-  }
-}
-
-static const struct CMUnitTest tests[] = {cmocka_unit_test(test_pipe_sphere_table)};
-
-SUSP_TEST_MAIN(tests)
+#endif
