@@ -107,6 +107,19 @@ int fcm_chan_backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_op
     lp.table_nodes = b->par.lub_table_nodes;
     lp.twin_kmax = b->par.lub_series_terms;
     rc = fcm_lub_create(ctx, &lp, &b->dom, b->mu, &b->lub);
+    /* The sphere-wall correction is the (U, Omega) block only: the strain coupling of a sphere
+     * near a wall in shear (Goldman, Cox & Brenner 1967, part II) is not in it, and in a
+     * sheared channel the block alone over-damps the sliding (docs/cross_validation.md, study
+     * 2: at wall gap 0.5 a the slip is 2.6-2.9x that of FCM without it and of enriched GMLS). */
+    if (!rc && b->flow.kind != SUSP_FLOW_NONE)
+      susp_log_warn(ctx,
+                    "fcm channel: the sphere-wall lubrication correction has no shear coupling "
+                    "(Goldman, Cox & Brenner 1967, part II): in this %s flow it slows spheres "
+                    "within fcm.lubrication_wall_cutoff = %g of a wall too much (at gap 0.5 a "
+                    "about 2.6-2.9x the slip of GMLS; docs/cross_validation.md, study 2); a "
+                    "smaller fcm.lubrication_wall_cutoff confines it to nearer contact",
+                    b->flow.kind == SUSP_FLOW_COUETTE ? "couette" : "poiseuille",
+                    b->par.lub_wall_cutoff);
   }
   if (rc) {
     fcm_chan_backend_destroy(&b);
