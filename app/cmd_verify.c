@@ -14,8 +14,9 @@
  *   fcm:  grid spacing / F (default F = 2), envelope_tol 1e-12, stresslet and lubrication
  *         tolerances x 1e-3 (crossval_refine_sets), the rest as in the run;
  *   gmls: the GMLS backend at the case's gmls.* settings and --set (nothing is refined
- *         automatically: set gmls.points_per_side / gmls.refine_spacing). Its drag is known to
- *         be inaccurate (issue 11, docs/accuracy_cost_gmls_stokes.md): said in the output.
+ *         automatically: set gmls.points_per_side / gmls.refine_spacing / gmls.enrich). Its
+ *         drag is 25-65 % low without gmls.enrich (issue 11, docs/accuracy_cost_gmls_stokes.md);
+ *         the output says which case applies.
  * Before any solve, a GMLS reference whose estimated memory exceeds the memory available is
  * refused (exit 2) with the point count and memory it would need (plan.h's GMLS estimate).
  * A frame without stored velocities is re-solved at the production settings ("replay", said in
@@ -56,7 +57,8 @@ static const char verify_usage[] =
     "  --frame K        the output frame of RUN.h5 (0 = the first; -1 = the last)\n"
     "  --backend B      the reference backend (default: the run's): fcm refines the grid\n"
     "                   spacing by F and the tolerances by 1e-3; gmls uses the case's gmls.*\n"
-    "                   settings and --set (its drag is known to be inaccurate: issue 11)\n"
+    "                   settings and --set (without gmls.enrich its drag is 25-65 % low: issue\n"
+    "                   11)\n"
     "  --refine-factor F  FCM reference grid spacing / F, F in (1, 4] (default 2)\n"
     "  --replay         also re-solve the frame at the production settings (done anyway when\n"
     "                   the frame stores no velocities)\n"
@@ -368,10 +370,15 @@ static int verify_stored_run(susp_ctx *ctx, verify_state *st, crossval_run *r) {
 }
 
 /* Before any work: a GMLS reference whose estimate does not fit in memory is an input error. */
-static int verify_gmls_memory(susp_ctx *ctx, verify_state *st, const susp_app_args *ref_args) {
+/* The GMLS reference's memory estimate (refused before any solve when it exceeds MemAvailable)
+ * and whether its fits are enriched (*enriched = gmls.enrich is not none). */
+static int verify_gmls_memory(susp_ctx *ctx, verify_state *st, const susp_app_args *ref_args,
+                              int *enriched) {
   susp_options *o = NULL;
   susp_scene *s = NULL;
   SUSP_CALL(ctx, susp_app_load_scene(ctx, ref_args, &o, &s));
+  const char *enrich = susp_options_get_choice_word(o, "gmls.enrich");
+  *enriched = enrich && strcmp(enrich, "none") != 0;
   memcpy(s->particles->pos, st->fr.pos, 3 * (size_t)st->fr.n * sizeof(double));
   susp_plan_gmls_estimate est;
   int rc = susp_plan_gmls_estimate_compute(ctx, s, o, &est);
@@ -426,12 +433,22 @@ static int verify_solve(susp_ctx *ctx, verify_state *st) {
     snprintf(bset, sizeof bset, "scene.backend=gmls");
     susp_app_args m = ref_args;
     if (m.nsets < 64) m.sets[m.nsets++] = bset;
-    SUSP_CALL(ctx, verify_gmls_memory(ctx, st, &m));
-    snprintf(st->note, sizeof st->note,
-             "GMLS reference at the case's gmls.* settings and --set: its drag (translational "
-             "velocities under force) is known to be inaccurate today (issue 11: 25-65 %% low at "
-             "affordable spacings, docs/accuracy_cost_gmls_stokes.md), so velocity differences "
-             "of that size are the reference's error, not the production run's");
+    int enriched = 0;
+    SUSP_CALL(ctx, verify_gmls_memory(ctx, st, &m, &enriched));
+    if (enriched)
+      snprintf(st->note, sizeof st->note,
+               "GMLS reference at the case's gmls.* settings and --set, with the Stokes "
+               "enrichment: one sphere's drag within 0.2-5 %% in the measured containers and "
+               "pipe (docs/accuracy_cost_gmls_stokes.md, docs/gmls_domains.md); gaps between "
+               "bodies below the spacing are not resolved, so differences of that size are the "
+               "reference's error, not the production run's");
+    else
+      snprintf(st->note, sizeof st->note,
+               "GMLS reference at the case's gmls.* settings and --set, without enrichment: its "
+               "drag (translational velocities under force) is 25-65 %% low at affordable "
+               "spacings (issue 11, docs/accuracy_cost_gmls_stokes.md; --set gmls.enrich=stokes "
+               "removes most of it for spheres), so velocity differences of that size are the "
+               "reference's error, not the production run's");
     susp_log_warn(ctx, "verify: %s", st->note);
   }
   /* the production velocities: stored, or re-solved at the run's settings */
