@@ -21,7 +21,8 @@
  * reversibility floor of the machinery: Stokes flow is reversible, so D(T/2) = 0 up to the
  * time-stepping and solver errors.
  *
- * Environment: SUSP_THREE_RREFS (default "2.01,2.001,2.0001,0"; "0" is the smooth control),
+ * Environment: SUSP_THREE_RREFS (default "2.01,2.001,2.0001"; add "0" for the smooth control,
+ * left out of the default for its cost at lubrication_tol 1e-9),
  * SUSP_THREE_VARY (the R_ref whose box and dt are varied, default 2.001), SUSP_THREE_BOXES
  * ("16,12"), SUSP_THREE_DTS ("0.05,0.1"), SUSP_THREE_ANGLE (rotation of the triangle in the y-z
  * plane, degrees, default 0: one side along z), SUSP_THREE_SET (";"-separated key=value overrides
@@ -35,6 +36,7 @@
 
 #include "backend.h"
 #include "fcm.h"
+#include "flow.h"
 #include "integrate.h"
 #include "options.h"
 #include "scene.h"
@@ -77,10 +79,42 @@ static double min_image(double a, double b, double L) {
   return d - L * nearbyint(d / L);
 }
 
+/* The case cases/ch2_three_spheres_oscillating.ini with this run's particles (csv), rho_ratio,
+ * box side L, dt, and optionally scene.effects and fcm.lubrication_tol, then SUSP_THREE_SET. */
+static susp_options *open_case(susp_ctx *ctx, const char *csv, double rho_ratio, double L,
+                               double dt, const char *effects, const char *lubtol) {
+  char value[128];
+  const susp_opt_table *tables[32];
+  const int nt = susp_backend_all_option_tables(tables, 32);
+  susp_options *opts = NULL;
+  assert_int_equal(susp_options_create(ctx, tables, nt, &opts), 0);
+  const char *src = getenv("SUSP_SOURCE_DIR");
+  char ini[512];
+  snprintf(ini, sizeof ini, "%s/cases/ch2_three_spheres_oscillating.ini", src ? src : ".");
+  assert_int_equal(susp_options_read_file(opts, ini), 0);
+  set_key(opts, "particles.file", csv);
+  snprintf(value, sizeof value, "%.17g", rho_ratio);
+  set_key(opts, "particles.rho_ratio", value);
+  snprintf(value, sizeof value, "%.17g, %.17g, %.17g", L, L, L);
+  set_key(opts, "domain.length", value);
+  snprintf(value, sizeof value, "%.17g", dt);
+  set_key(opts, "time.dt", value);
+  if (effects) set_key(opts, "scene.effects", effects);
+  if (lubtol) set_key(opts, "fcm.lubrication_tol", lubtol);
+  const char *extra = getenv("SUSP_THREE_SET");
+  if (extra && *extra) {
+    char buf[512];
+    snprintf(buf, sizeof buf, "%s", extra);
+    for (char *tok = strtok(buf, ";"); tok; tok = strtok(NULL, ";"))
+      assert_int_equal(susp_options_set_override(opts, tok), 0);
+  }
+  return opts;
+}
+
 /* rref = 0: the smooth control (the 2.001 a triangle, no contact force, no shell). */
 static void run_three(double rref, double L, double dt, three_result *res) {
   susp_ctx *ctx = susp_test_ctx();
-  char dir[128], path[256], text[1024], value[64];
+  char dir[128], path[256], text[1024];
   susp_test_tmpdir_make(dir, sizeof dir, "seed_three");
   const int smooth = rref == 0.0;
   const double rr = smooth ? 2.001 : rref, side = rr + (rr - 2.0) / 5.0, c = 0.5 * L,
@@ -96,32 +130,9 @@ static void run_three(double rref, double L, double dt, three_result *res) {
   snprintf(path, sizeof path, "%s/three.csv", dir);
   write_text(path, text);
 
-  const susp_opt_table *tables[32];
-  const int nt = susp_backend_all_option_tables(tables, 32);
-  susp_options *opts = NULL;
-  assert_int_equal(susp_options_create(ctx, tables, nt, &opts), 0);
-  const char *src = getenv("SUSP_SOURCE_DIR");
-  char ini[512];
-  snprintf(ini, sizeof ini, "%s/cases/ch2_three_spheres_oscillating.ini", src ? src : ".");
-  assert_int_equal(susp_options_read_file(opts, ini), 0);
-  set_key(opts, "particles.file", path);
-  snprintf(value, sizeof value, "%.17g", smooth ? 1.0 : 0.5 * rref);
-  set_key(opts, "particles.rho_ratio", value);
-  snprintf(value, sizeof value, "%.17g, %.17g, %.17g", L, L, L);
-  set_key(opts, "domain.length", value);
-  snprintf(value, sizeof value, "%.17g", dt);
-  set_key(opts, "time.dt", value);
-  if (smooth) {
-    set_key(opts, "scene.effects", "rotation, stresslet, lubrication");
-    set_key(opts, "fcm.lubrication_tol", "1e-9");
-  }
-  const char *extra = getenv("SUSP_THREE_SET");
-  if (extra && *extra) {
-    char buf[512];
-    snprintf(buf, sizeof buf, "%s", extra);
-    for (char *tok = strtok(buf, ";"); tok; tok = strtok(NULL, ";"))
-      assert_int_equal(susp_options_set_override(opts, tok), 0);
-  }
+  susp_options *opts =
+      open_case(ctx, path, smooth ? 1.0 : 0.5 * rref, L, dt,
+                smooth ? "rotation, stresslet, lubrication" : NULL, smooth ? "1e-9" : NULL);
   const double period = susp_options_get_real(opts, "flow.period");
   susp_scene *scene = NULL;
   assert_int_equal(susp_scene_create(ctx, opts, &scene), 0);
@@ -222,6 +233,70 @@ static void run_three(double rref, double L, double dt, three_result *res) {
   susp_ctx_destroy(&ctx);
 }
 
+/* The case's flow on one sphere (no lubrication, no contact): the periodic backend follows
+ * flow.schedule, so a force-free sphere at y = c + dy moves with the background flow at its
+ * centre (the periodic lattice of its stresslet images adds no velocity there, by symmetry):
+ * z(t) - z(0) = gamma dy S(t), S the schedule's integral (common/flow.h; S(T/2) = T/2 with
+ * normalise_strain), and it returns at t = T. Measured (L = 12, dt = 0.05): see the message. */
+/* One period of the one-sphere run at time step dt: the largest |z - z_expected| over the whole
+ * steps, and z(T/2) - z(0), z(T) - z(0). */
+static void one_sphere(double dt, double *err, double *z_half, double *z_end, double *expect_half) {
+  susp_ctx *ctx = susp_test_ctx();
+  char dir[128], path[256], text[256];
+  susp_test_tmpdir_make(dir, sizeof dir, "seed_three_one");
+  const double L = 12.0, dy = 1.0, c = 0.5 * L; /* |z - c| <= 4 < L / 2 */
+  snprintf(path, sizeof path, "%s/one.csv", dir);
+  snprintf(text, sizeof text, "x,y,z,radius\n%.17g,%.17g,%.17g,1\n", c, c + dy, c);
+  write_text(path, text);
+  susp_options *opts = open_case(ctx, path, 1.0, L, dt, "rotation, stresslet", NULL);
+  susp_scene *scene = NULL;
+  assert_int_equal(susp_scene_create(ctx, opts, &scene), 0);
+  susp_backend *b = NULL;
+  assert_int_equal(susp_backend_setup(ctx, fcm_backend_periodic(), scene, opts, &b), 0);
+  susp_integrator *it = NULL;
+  assert_int_equal(susp_integrator_create(ctx, scene, b, &it), 0);
+  const susp_integrator_state *st = susp_integrator_get_state(it);
+  const long nsteps = lround(scene->flow.period / dt);
+  *err = 0.0;
+  *expect_half = dy * susp_flow_schedule_integral(&scene->flow, 0.5 * scene->flow.period);
+  for (long s = 1; s <= nsteps; s++) {
+    assert_int_equal(susp_integrator_step(it), 0);
+    const double expect = dy * susp_flow_schedule_integral(&scene->flow, susp_integrator_time(it)),
+                 dz = min_image(st->pos[2], c, L);
+    *err = fmax(*err, fabs(dz - expect));
+    if (s == nsteps / 2) *z_half = dz;
+  }
+  *z_end = min_image(st->pos[2], c, L);
+  susp_integrator_destroy(&it);
+  susp_backend_destroy(&b);
+  susp_scene_destroy(&scene);
+  susp_options_destroy(&opts);
+  susp_test_tmpdir_remove(dir);
+  susp_ctx_destroy(&ctx);
+}
+
+/* The case's flow on one sphere (no lubrication, no contact): the periodic backend follows
+ * flow.schedule, so a force-free sphere at y = c + 1 a moves with the background flow at its
+ * centre (its periodic stresslet images add no velocity there, by symmetry): z(t) - z(0) =
+ * gamma S(t), S the schedule's integral (common/flow.h; S(T/2) = T/2 with normalise_strain),
+ * back to z(0) at t = T. The error is AB3's over the smoothed reversals (third order: halving
+ * dt divides it by ~8) plus the solver's tolerance. */
+static void test_scheduled_flow_reverses(void **state) {
+  (void)state;
+  double err[2], zh[2], ze[2], expect = 0.0;
+  const double dts[2] = {0.05, 0.025};
+  for (int k = 0; k < 2; k++) {
+    one_sphere(dts[k], &err[k], &zh[k], &ze[k], &expect);
+    print_message("   one sphere at y = c + 1, dt %g: z(T/2) - z(0) = %.6f (expected %.6f), "
+                  "z(T) - z(0) = %.2e, max |z - z_expected| %.2e\n",
+                  dts[k], zh[k], expect, ze[k], err[k]);
+  }
+  assert_true(fabs(expect - 4.0) < 1e-12); /* gamma T / 2 = 4 strain units per half period */
+  /* the tolerances: measured (see docs/lubrication_seed_studies.md §2.2.2) x 2-3 */
+  assert_true(fabs(zh[0] - expect) < 1e-3 && fabs(ze[0]) < 3e-3 && err[0] < 5e-3);
+  assert_true(err[1] < err[0] / 4.0); /* at least second order: the flow follows s(t) */
+}
+
 /* Comma-separated list from the environment (or dflt) into out[cap] strings. */
 static int split_env(const char *name, const char *dflt, char *buf, size_t len, char **out,
                      int cap) {
@@ -245,17 +320,20 @@ static void print_result(double rref, double L, double dt, const three_result *r
 static void test_seed_three_spheres(void **state) {
   (void)state;
   char rb[128], bb[64], db[64], *rn[8], *bn[4], *dn[4];
-  const int nr = split_env("SUSP_THREE_RREFS", "2.01,2.001,2.0001,0", rb, sizeof rb, rn, 8);
+  const int nr = split_env("SUSP_THREE_RREFS", "2.01,2.001,2.0001", rb, sizeof rb, rn, 8);
   const int nb = split_env("SUSP_THREE_BOXES", "16,12", bb, sizeof bb, bn, 4);
   const int nd = split_env("SUSP_THREE_DTS", "0.05,0.1", db, sizeof db, dn, 4);
   const double vary = env_real("SUSP_THREE_VARY", 2.001), L0 = atof(bn[0]), dt0 = atof(dn[0]);
+  if (strcmp(rn[0], "none") == 0) return; /* SUSP_THREE_RREFS=none: the one-sphere test only */
   print_message("| R_ref | L | dt | r_min 12 / 13 / 23 (fitted) | r(T) 12 / 13 / 23 | |F|_max | "
                 "D(T/2) | D(1), D(2), D(3) | |d_i| 1, 2, 3 | max|dx| | sub-steps (rej) | solves | "
                 "its | s |\n");
-  /* The tolerances, each from the measurements in docs/lubrication_seed_studies.md §2.2.2:
-   * tol_box_dt: relative change of D(T/2) when L (16 -> 12) or dt (0.05 -> 0.1) changes alone;
-   * tol_r: the same, absolute, on each pair's fitted minimum centre distance. */
-  static const double tol_box_dt = 5e-2, tol_r = 2e-4;
+  /* The tolerances, from the measurements at R_ref = 2.001 a (docs/lubrication_seed_studies.md
+   * §2.2.2): tol_box_dt, the relative change of D(T/2) when L (16 -> 12) or dt (0.05 -> 0.1)
+   * changes alone (measured 1.9e-2 for L, < 1e-5 for dt: the step controller's sub-steps, not
+   * dt, resolve the contacts); tol_r, the same, absolute, on each pair's fitted minimum centre
+   * distance (measured 1e-6, for a shell of 1e-3 a). */
+  static const double tol_box_dt = 5e-2, tol_r = 2e-5;
   three_result res[8];
   double rrefs[8];
   for (int q = 0; q < nr; q++) {
@@ -265,7 +343,9 @@ static void test_seed_three_spheres(void **state) {
     const three_result *r = &res[q];
     for (int p = 0; p < NPAIR; p++)
       assert_true(r->rmin[p] > 2.0); /* no overlap */
-    assert_true(r->dx_max < 1e-9);   /* the flow keeps the spheres in their plane x = const */
+    /* the flow keeps the spheres in their plane x = const up to the solver's tolerance (1e-6
+       relative; measured 3e-7 a over the period at R_ref = 2.001 a) */
+    assert_true(r->dx_max < 1e-5);
     if (rrefs[q] > 0.0) {
       /* contact is made, and its deepest point lies inside the shell 2 a < r < R_ref */
       double rm = INFINITY;
@@ -315,6 +395,7 @@ static void test_seed_three_spheres(void **state) {
 }
 
 int main(int argc, char **argv) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(test_seed_three_spheres)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_scheduled_flow_reverses),
+                                     cmocka_unit_test(test_seed_three_spheres)};
   return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
 }
