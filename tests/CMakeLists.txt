@@ -33,6 +33,12 @@ foreach(label unit validation stability slow)
   endforeach()
 endforeach()
 
+# Five periods of three spheres near contact, each ~3-9 min wall on the shared machine (the
+# step controller's sub-steps; docs/lubrication_seed_studies.md §2.2.2): past ctest's 1500 s.
+if(TEST slow.test_lubric_seed_three_spheres)
+  set_tests_properties(slow.test_lubric_seed_three_spheres PROPERTIES TIMEOUT 3600)
+endif()
+
 # The FCM resistance study calls LAPACKE itself (the libraries link it privately).
 if(TARGET test_resistance_fcm_periodic)
   target_link_libraries(test_resistance_fcm_periodic PRIVATE PkgConfig::LAPACKE ${LAPACK_LIBRARIES})
