@@ -330,7 +330,7 @@ static void test_seed_three_spheres(void **state) {
                 "its | s |\n");
   /* The tolerances, from the measurements at R_ref = 2.001 a (docs/lubrication_seed_studies.md
    * §2.2.2): tol_box_dt, the relative change of D(T/2) when L (16 -> 12) or dt (0.05 -> 0.1)
-   * changes alone (measured 1.9e-2 for L, < 1e-5 for dt: the step controller's sub-steps, not
+   * changes alone (measured 1.9e-2 for L, 3e-10 for dt: the step controller's sub-steps, not
    * dt, resolve the contacts); tol_r, the same, absolute, on each pair's fitted minimum centre
    * distance (measured 1e-6, for a shell of 1e-3 a). */
   static const double tol_box_dt = 5e-2, tol_r = 2e-5;
