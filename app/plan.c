@@ -151,8 +151,8 @@ static int plan_needs_gmls(const susp_options *o, char *why, size_t len) {
 
 /* ---- GMLS --------------------------------------------------------------------------------- */
 
-/* [GC] seconds per solve and bytes, direct solver, from the measured points and order: power
- * laws c (n / 1000)^e (docs/cross_validation.md, "GMLS calibration"). */
+/* [GC] CPU seconds on one core per solve and bytes, direct solver, from the measured points
+ * and order: power laws c (n / 1000)^e (docs/cross_validation.md, "GMLS calibration"). */
 typedef struct plan_gmls_cost {
   double t1000, t_exp; /* seconds per solve at 1000 points, exponent */
   double m1000, m_exp; /* bytes at 1000 points, exponent */
@@ -162,9 +162,13 @@ typedef struct plan_gmls_cost {
  * 2026-12-17), with the N = 24 / 32 rows of docs/accuracy_cost_gmls_stokes.md (16609 points,
  * 101 s; about 37000 points, 681 s, 9.4 GB); least-squares fits in log-log: within 1.4x of
  * every point. m = 3: the same case at N = 12 / 16: 11.3 / 26.5 s, 528 / 1275 MB (1.7-1.9x
- * the time and 1.55x the memory of m = 2, exponents taken from m = 2). */
-static const plan_gmls_cost GMLS_COST_M2 = {1.0, 1.73, 1.03e8, 1.245};
-static const plan_gmls_cost GMLS_COST_M3 = {1.8, 1.73, 1.6e8, 1.245};
+ * the time and 1.55x the memory of m = 2, exponents taken from m = 2). Those times are wall
+ * seconds at a load of 7 on 2 cores; the prefactors are CPU seconds (the FCM model's footing,
+ * fcm_resolution.c): `susp mobility cases/gmls_sphere_shear.ini` (m = 3, N = 12) re-measured
+ * 2026-12-18 at a load of 13: 3.64 / 3.46 s CPU (getrusage) against 9.35 s of the wall fit,
+ * so both prefactors times 3.55 / 9.35 (the m = 3 / m = 2 ratio 1.8 kept). */
+static const plan_gmls_cost GMLS_COST_M2 = {0.38, 1.73, 1.03e8, 1.245};
+static const plan_gmls_cost GMLS_COST_M3 = {0.68, 1.73, 1.6e8, 1.245};
 
 /* Points of the refinement shells around nb spheres whose radii sum to sa (and whose squares
  * sum to sa2): the spacing grows linearly from hs at a surface to h at distance w, the
@@ -531,9 +535,9 @@ void susp_plan_print(const susp_plan *p, FILE *f) {
     fprintf(f, "%-10s   %s\n", "", b->detail);
   }
   fprintf(f, "choice     %s -- %s\n", p->choice >= 0 ? p->b[p->choice].name : "self", p->reason);
-  fprintf(f, "note       seconds per step are for one core of the reference machine "
-             "(scripts/bench_plan measures them); errors from the measured tables in "
-             "docs/cross_validation.md \"susp plan\"\n");
+  fprintf(f, "note       seconds per step are CPU seconds on one core (wall time on a shared "
+             "machine: about (load + 1) / cores times more; scripts/bench_plan measures both); "
+             "errors from the measured tables in docs/cross_validation.md \"susp plan\"\n");
 }
 
 int susp_plan_auto(susp_ctx *ctx, const susp_options *o, susp_scene *scene) {

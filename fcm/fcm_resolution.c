@@ -72,6 +72,104 @@ static double res_model(const res_point *t, int n, double x, int clamp_hi) {
 
 /* ---- grid (the solvers' rules) ----------------------------------------------------------- */
 
+/* ---- cost ---------------------------------------------------------------------------------
+ * CPU seconds on one core (docs/cross_validation.md, "FCM cost model"; wall time on a shared
+ * machine is this times about (load + 1) / cores). Constants measured 2026-12-18 on the 2-core
+ * development machine at a load of 13-14 (other sessions' builds): each run's phase timers
+ * (wall) times its CPU / wall ratio (getrusage), on cases/default.ini (60^3 and 40^3 grids,
+ * force only), crossval_verify8.ini (18^3, 36^3; stresslets) and crossval_dense_box.ini (30^3,
+ * 20^3; stresslets, lubrication):
+ *   one Stokes solve (spread, FFT pair, projection, interpolation):
+ *     COST_GRID s per grid point (FFTs and projection: 4.6e-8 .. 9.5e-8 over 8 runs, median
+ *     5.2e-8; 1.0e-7 in a channel, the quiet-machine table [C]) plus
+ *     COST_SUPPORT s per support point of a particle (spread and interpolation together:
+ *     3.2e-9 .. 5.8e-9 where the particles matter); a support is the product over the axes of
+ *     min(n_d, ceil(2 r_c / h_d) + 1) points (fcm_envelope.c), r_c = sigma sqrt(2 ln(1/tol))
+ *     with sigma_M for passes that carry forces, sigma_D for the dipole-only CG passes;
+ *   Stokes solves per mobility solve: 1 (no stresslets); stresslets: one full pass, the CG
+ *     iterations (dipole-only), and a last full pass when the CG iterated; lubrication
+ *     (saddle route): 2 + GMRES iterations cold, 3 + GMRES iterations warm-started;
+ *   CG iterations: cold 0.5 + 1.75 log10(1/tol) ([P]: 4, 7, 11 at 1e-2, 1e-4, 1e-6); warm-started
+ *     (every later solve of a run) 1.25 (log10(1/tol) - 3.8), at least 0 (crossval_verify8
+ *     over 20 steps: 0.3 / 2.6 / 5.3 at 1e-4 / 1e-6 / 1e-8; the dense box without lubrication:
+ *     0.9 at 1e-6);
+ *   lubrication GMRES iterations (the dense box, phi = 0.4, nearest gaps 0.1 a): cold
+ *     3 + 2.5 log10(1/tol), warm-started 1.3 (log10(1/tol) - 4), at least 0 (measured: 18 cold
+ *     and 2.6 warm at tol 1e-6; 13 over a cold and 14 warm solves at 1e-4); per solve
+ *     COST_LUB_PARTICLE s per particle for the pair assembly and the factorisation (0.5 s over
+ *     25 solves of 95 spheres: assembly 0.21 ms and the rest of fcm.lubrication.solve
+ *     0.05 ms per sphere and solve); once per run the twin-multipole functions: COST_TWIN s at
+ *     fcm.lubrication_series_terms = 200 (5.5 / 5.9 / 6.8 s in three runs), 0.165 s at 100,
+ *     so a power law of exponent 5.2 through the two;
+ *   mobility solves: 3 per step for the first two (RK3 start), then 1 (AB3), plus the closing
+ *     evaluation, over time.steps + 1 timed steps (cmd_run.c). */
+#define COST_GRID 5.2e-8
+#define COST_GRID_CHANNEL 1.0e-7
+#define COST_SUPPORT 4.5e-9
+#define COST_LUB_PARTICLE 2.6e-4
+#define COST_TWIN 6.0
+#define COST_TWIN_EXP 5.2
+
+/* Support points of one particle of radius a (what: FCM_MONO or FCM_DIP), grid spacing h on
+ * an n[0] x n[1] x n[2] grid (the envelope rule of fcm_envelope.c; folded at the box size). */
+static double res_support(const fcm_params *p, const long n[3], const double hd[3], double a,
+                          int mono) {
+  const double sigma = mono ? fcm_sigma_monopole(a) : fcm_sigma_dipole(a);
+  const double rc = sigma * sqrt(2.0 * log(1.0 / p->envelope_tol));
+  double pts = 1.0;
+  for (int d = 0; d < 3; d++)
+    pts *= fmin((double)n[d], ceil(2.0 * rc / hd[d]) + 1.0);
+  return pts;
+}
+
+static void res_cost(const fcm_params *p, const susp_scene *scene, double h, fcm_resolution *r) {
+  const int str = (scene->effects & SUSP_EFFECT_STRESSLET) != 0;
+  const int lub = (scene->effects & SUSP_EFFECT_LUBRICATION) != 0 && r->particles > 1;
+  const susp_particles *pt = scene->particles;
+  double hd[3];
+  for (int d = 0; d < 3; d++)
+    hd[d] = r->channel && d == 1 ? h : scene->domain.length[d] / (double)r->n[d];
+  double sup_m = 0.0, sup_d = 0.0; /* support points of all particles */
+  for (int i = 0; i < r->particles; i++) {
+    sup_m += res_support(p, r->n, hd, pt->radius[i], 1);
+    sup_d += res_support(p, r->n, hd, pt->radius[i], 0);
+  }
+  const double grid = (r->channel ? COST_GRID_CHANNEL : COST_GRID) * r->points;
+  const double full = grid + COST_SUPPORT * sup_m, dip = grid + COST_SUPPORT * sup_d;
+  const double lstr = -log10(p->stresslet_tol);
+  double cold, warm; /* seconds of the first and of a later mobility solve */
+  if (lub) {
+    const double llub = fmax(0.0, -log10(p->lub_tol));
+    const double gc = 3.0 + 2.5 * llub, gw = fmax(0.0, 1.3 * (llub - 4.0));
+    const double per = COST_LUB_PARTICLE * (double)r->particles;
+    r->lub_iterations = gw;
+    r->lub_iterations_cold = gc;
+    cold = (2.0 + gc) * full + per;
+    warm = (3.0 + gw) * full + per;
+    r->setup_seconds = COST_TWIN * pow((double)p->lub_series_terms / 200.0, COST_TWIN_EXP);
+  } else if (str) {
+    const double cc = 0.5 + 1.75 * fmax(0.0, lstr);
+    const double cw = p->warm_start ? fmax(0.0, 1.25 * (lstr - 3.8)) : cc;
+    r->cg_iterations = cw;
+    cold = 2.0 * full + cc * dip;
+    warm = (1.0 + fmin(1.0, cw)) * full + cw * dip;
+  } else {
+    cold = warm = full;
+  }
+  const double passes_cold = lub   ? 2.0 + r->lub_iterations_cold
+                             : str ? 2.0 + (0.5 + 1.75 * fmax(0.0, lstr))
+                                   : 1.0;
+  const double passes_warm = lub   ? 3.0 + r->lub_iterations
+                             : str ? 1.0 + fmin(1.0, r->cg_iterations) + r->cg_iterations
+                                   : 1.0;
+  /* mobility solves of the run: 3 per RK3 step (the first two), 1 per AB3 step, 1 closing */
+  const double steps = scene->time.steps > 0 ? (double)scene->time.steps : 0.0;
+  const double mob = 3.0 * fmin(steps, 2.0) + fmax(steps - 2.0, 0.0) + 1.0, timed = steps + 1.0;
+  r->mobility_per_step = mob / timed;
+  r->solves_per_step = (passes_cold + (mob - 1.0) * passes_warm) / timed;
+  r->seconds_per_step = (r->setup_seconds + cold + (mob - 1.0) * warm) / timed;
+}
+
 /* ---- the estimate ---------------------------------------------------------------------------- */
 
 int fcm_resolution_estimate(susp_ctx *ctx, const fcm_params *p, const susp_scene *scene, int cheb,
@@ -125,16 +223,7 @@ int fcm_resolution_estimate(susp_ctx *ctx, const fcm_params *p, const susp_scene
   r->points = (double)r->n[0] * (double)r->n[1] * (double)r->n[2];
   r->memory = (r->channel ? 32.0 : 24.5) * r->points +
               ranks * (4.3e3 * (double)r->particles + 30.0 * 1048576.0);
-  /* cost: Stokes solves per mobility (stresslets: residual + CG iterations + motion, the CG
-   * count fitted to [P]: 4, 7, 11 at tol 1e-2, 1e-4, 1e-6), one mobility per AB3 step; seconds
-   * per Stokes solve on one core of the reference machine ([P] quiet-machine table: 6.3e-8 s
-   * per grid point; [C] quiet table: 1.0e-7), plus 1.1e-9 s per support point of a particle */
-  r->cg_iterations = str ? 0.5 + 1.75 * fmax(0.0, -lstr) : 0.0;
-  r->solves_per_step = str ? 2.0 + r->cg_iterations : 1.0;
-  const double support = 2.0 * sqrt(2.0 * log(1.0 / p->envelope_tol)) * (a / sqrt(M_PI)) / h + 1.0;
-  const double per_solve = (r->channel ? 1.0e-7 : 6.3e-8) * r->points +
-                           1.1e-9 * (double)r->particles * support * support * support;
-  r->seconds_per_step = r->solves_per_step * per_solve;
+  res_cost(p, scene, h, r);
   return SUSP_OK;
 }
 
@@ -224,7 +313,9 @@ void fcm_resolution_print(const fcm_resolution *r, FILE *f) {
           r->predicted, r->err[0], r->err[1], r->err_grid[0], r->err_cheb[0], r->err_env[0],
           r->err_str[0]);
   fprintf(f,
-          "fcm cost   about %.3g s per step on one core of the reference machine (%.3g Stokes "
-          "solves per step; docs/validation.md)\n",
-          r->seconds_per_step, r->solves_per_step);
+          "fcm cost   about %.3g s per step, CPU seconds on one core (%.3g mobility and %.3g "
+          "Stokes solves per step over the case's steps%s; docs/cross_validation.md \"FCM cost "
+          "model\")\n",
+          r->seconds_per_step, r->mobility_per_step, r->solves_per_step,
+          r->setup_seconds > 0.0 ? ", with the one-time lubrication tables" : "");
 }
