@@ -81,7 +81,7 @@ static double res_model(const res_point *t, int n, double x, int clamp_hi) {
  * 20^3; stresslets, lubrication):
  *   one Stokes solve (spread, FFT pair, projection, interpolation):
  *     COST_GRID s per grid point (FFTs and projection: 4.6e-8 .. 9.5e-8 over 8 runs, median
- *     5.2e-8; 1.0e-7 in a channel, the quiet-machine table [C]) plus
+ *     5.2e-8; in a channel 1.7e-7: cases/fcm_channel_couette_sphere.ini, 48 x 59 x 48) plus
  *     COST_SUPPORT s per support point of a particle (spread and interpolation together:
  *     3.2e-9 .. 5.8e-9 where the particles matter); a support is the product over the axes of
  *     min(n_d, ceil(2 r_c / h_d) + 1) points (fcm_envelope.c), r_c = sigma sqrt(2 ln(1/tol))
@@ -89,10 +89,13 @@ static double res_model(const res_point *t, int n, double x, int clamp_hi) {
  *   Stokes solves per mobility solve: 1 (no stresslets); stresslets: one full pass, the CG
  *     iterations (dipole-only), and a last full pass when the CG iterated; lubrication
  *     (saddle route): 2 + GMRES iterations cold, 3 + GMRES iterations warm-started;
- *   CG iterations: cold 0.5 + 1.75 log10(1/tol) ([P]: 4, 7, 11 at 1e-2, 1e-4, 1e-6); warm-started
- *     (every later solve of a run) 1.25 (log10(1/tol) - 3.8), at least 0 (crossval_verify8
- *     over 20 steps: 0.3 / 2.6 / 5.3 at 1e-4 / 1e-6 / 1e-8; the dense box without lubrication:
- *     0.9 at 1e-6);
+ *   CG iterations: cold log10(1/tol) (1 + 2.2 sqrt(phi)) (measured at tol 1e-4 / 1e-6 / 1e-8:
+ *     verify8, phi 0.019: 5 / 8 / 11; the default case with stresslets, phi 0.1: 6 / 10 / 13;
+ *     the dense box without lubrication, phi 0.4: 8 / 13 / 18; [P], phi 0.2: 4 / 7 / 11 at
+ *     1e-2 / 1e-4 / 1e-6), one sphere 1 (the channel sphere); warm-started (every later solve
+ *     of a run) 1.25 (log10(1/tol) - 3.8), at least 0, one sphere 0 (per warm solve, at 1e-4 /
+ *     1e-6 / 1e-8: verify8 0.4 / 2.75 / 5.4; the default case - / 2.3 / 4.9; the dense box
+ *     - / 0.8 / 4.9; the channel sphere 0 at 1e-6);
  *   lubrication GMRES iterations (the dense box, phi = 0.4, nearest gaps 0.1 a): cold
  *     3 + 2.5 log10(1/tol), warm-started 1.3 (log10(1/tol) - 4), at least 0 (measured: 18 cold
  *     and 2.6 warm at tol 1e-6; 13 over a cold and 14 warm solves at 1e-4); per solve
@@ -104,7 +107,7 @@ static double res_model(const res_point *t, int n, double x, int clamp_hi) {
  *   mobility solves: 3 per step for the first two (RK3 start), then 1 (AB3), plus the closing
  *     evaluation, over time.steps + 1 timed steps (cmd_run.c). */
 #define COST_GRID 5.2e-8
-#define COST_GRID_CHANNEL 1.0e-7
+#define COST_GRID_CHANNEL 1.7e-7
 #define COST_SUPPORT 4.5e-9
 #define COST_LUB_PARTICLE 2.6e-4
 #define COST_TWIN 6.0
@@ -129,11 +132,13 @@ static void res_cost(const fcm_params *p, const susp_scene *scene, double h, fcm
   double hd[3];
   for (int d = 0; d < 3; d++)
     hd[d] = r->channel && d == 1 ? h : scene->domain.length[d] / (double)r->n[d];
-  double sup_m = 0.0, sup_d = 0.0; /* support points of all particles */
+  double sup_m = 0.0, sup_d = 0.0, vol = 0.0; /* support points of all particles */
   for (int i = 0; i < r->particles; i++) {
+    vol += 4.0 / 3.0 * M_PI * pow(pt->radius[i], 3.0);
     sup_m += res_support(p, r->n, hd, pt->radius[i], 1);
     sup_d += res_support(p, r->n, hd, pt->radius[i], 0);
   }
+  const double *L = scene->domain.length, phi = vol / (L[0] * L[1] * L[2]);
   const double grid = (r->channel ? COST_GRID_CHANNEL : COST_GRID) * r->points;
   const double full = grid + COST_SUPPORT * sup_m, dip = grid + COST_SUPPORT * sup_d;
   const double lstr = -log10(p->stresslet_tol);
@@ -148,16 +153,18 @@ static void res_cost(const fcm_params *p, const susp_scene *scene, double h, fcm
     warm = (3.0 + gw) * full + per;
     r->setup_seconds = COST_TWIN * pow((double)p->lub_series_terms / 200.0, COST_TWIN_EXP);
   } else if (str) {
-    const double cc = 0.5 + 1.75 * fmax(0.0, lstr);
-    const double cw = p->warm_start ? fmax(0.0, 1.25 * (lstr - 3.8)) : cc;
+    /* one sphere: the block preconditioner is its exact self-mobility up to images and walls */
+    const double cc = r->particles > 1 ? fmax(0.0, lstr) * (1.0 + 2.2 * sqrt(phi)) : 1.0;
+    const double cw = !p->warm_start ? cc : r->particles > 1 ? fmax(0.0, 1.25 * (lstr - 3.8)) : 0.0;
+    r->cg_iterations_cold = cc;
     r->cg_iterations = cw;
-    cold = 2.0 * full + cc * dip;
+    cold = (1.0 + fmin(1.0, cc)) * full + cc * dip;
     warm = (1.0 + fmin(1.0, cw)) * full + cw * dip;
   } else {
     cold = warm = full;
   }
   const double passes_cold = lub   ? 2.0 + r->lub_iterations_cold
-                             : str ? 2.0 + (0.5 + 1.75 * fmax(0.0, lstr))
+                             : str ? 1.0 + fmin(1.0, r->cg_iterations_cold) + r->cg_iterations_cold
                                    : 1.0;
   const double passes_warm = lub   ? 3.0 + r->lub_iterations
                              : str ? 1.0 + fmin(1.0, r->cg_iterations) + r->cg_iterations

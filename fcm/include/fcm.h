@@ -92,6 +92,7 @@ typedef struct fcm_resolution {
   double memory;              /* bytes, all ranks together (estimate) */
   double available;           /* bytes available on this node (MemAvailable; 0 unknown) */
   double cg_iterations;       /* stresslet CG iterations of a warm-started mobility solve (model) */
+  double cg_iterations_cold;  /* ... and of the first solve */
   double lub_iterations;      /* lubrication GMRES iterations of a warm-started solve (model) */
   double lub_iterations_cold; /* ... and of the first solve */
   double mobility_per_step;   /* mobility solves per timed step (RK3 start, closing evaluation) */
