@@ -17,6 +17,7 @@
 #include "channel.h"
 #include "fcm.h"
 #include "kernels_impl.h"
+#include "neighbor.h"
 #include "particles.h"
 
 typedef struct res_point {
@@ -103,15 +104,18 @@ static double res_model(const res_point *t, int n, double x, int clamp_hi) {
  *     25 solves of 95 spheres: assembly 0.21 ms and the rest of fcm.lubrication.solve
  *     0.05 ms per sphere and solve); once per run the twin-multipole functions: COST_TWIN s at
  *     fcm.lubrication_series_terms = 200 (5.5 / 5.9 / 6.8 s in three runs), 0.165 s at 100,
- *     so a power law of exponent 5.2 through the two;
- *   mobility solves: 3 per step for the first two (RK3 start), then 1 (AB3), plus the closing
- *     evaluation, over time.steps + 1 timed steps (cmd_run.c). */
+ *     so a power law of exponent 5.2 through the two; counted when a pair starts within the
+ *     cut-off (else the solves are plain FCM ones); in a channel the wall functions,
+ * COST_WALL_TABLE s per distinct radius (cases/ch2_shear_collision.ini: 2.03 s); mobility solves: 3
+ * per step for the first two (RK3 start), then 1 (AB3), plus the closing evaluation, over
+ * time.steps + 1 timed steps (cmd_run.c). */
 #define COST_GRID 5.2e-8
 #define COST_GRID_CHANNEL 1.7e-7
 #define COST_SUPPORT 4.5e-9
 #define COST_LUB_PARTICLE 2.6e-4
 #define COST_TWIN 6.0
 #define COST_TWIN_EXP 5.2
+#define COST_WALL_TABLE 2.0
 
 /* Support points of one particle of radius a (what: FCM_MONO or FCM_DIP), grid spacing h on
  * an n[0] x n[1] x n[2] grid (the envelope rule of fcm_envelope.c; folded at the box size). */
@@ -125,9 +129,36 @@ static double res_support(const fcm_params *p, const long n[3], const double hd[
   return pts;
 }
 
-static void res_cost(const fcm_params *p, const susp_scene *scene, double h, fcm_resolution *r) {
+/* Whether some pair starts within the lubrication cut-off (the lubrication's own test,
+ * fcm_lub_update: |r| < ext_i + ext_j, ext = (1 + xi_c / 2) a). Without one the solves are the
+ * plain FCM ones and the twin functions are not built (they are built on the first close pair;
+ * pairs that close in later are not foreseen). */
+static int res_lub_active(susp_ctx *ctx, const fcm_params *p, const susp_scene *scene,
+                          int *active) {
+  const susp_particles *pt = scene->particles;
+  *active = 0;
+  if (!pt || pt->n < 2) return SUSP_OK;
+  double *ext = NULL;
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)pt->n, sizeof(double), &ext));
+  for (int i = 0; i < pt->n; i++)
+    ext[i] = (1.0 + 0.5 * p->lub_cutoff) * pt->radius[i];
+  susp_neighbor *nb = NULL;
+  susp_pair_list pl = {0};
+  int rc = susp_neighbor_create(ctx, &scene->domain, 0.0, &nb);
+  if (!rc) rc = susp_neighbor_update(nb, pt->n, pt->pos, ext, NULL);
+  if (!rc) rc = susp_neighbor_pairs(nb, &pl);
+  for (long k = 0; !rc && k < pl.npairs && !*active; k++)
+    *active = pl.dist[k] < ext[pl.i[k]] + ext[pl.j[k]];
+  susp_neighbor_destroy(&nb);
+  susp_free(&ext);
+  return rc;
+}
+
+static int res_cost(susp_ctx *ctx, const fcm_params *p, const susp_scene *scene, double h,
+                    fcm_resolution *r) {
   const int str = (scene->effects & SUSP_EFFECT_STRESSLET) != 0;
-  const int lub = (scene->effects & SUSP_EFFECT_LUBRICATION) != 0 && r->particles > 1;
+  int lub = 0;
+  if (scene->effects & SUSP_EFFECT_LUBRICATION) SUSP_CALL(ctx, res_lub_active(ctx, p, scene, &lub));
   const susp_particles *pt = scene->particles;
   double hd[3];
   for (int d = 0; d < 3; d++)
@@ -143,6 +174,17 @@ static void res_cost(const fcm_params *p, const susp_scene *scene, double h, fcm
   const double full = grid + COST_SUPPORT * sup_m, dip = grid + COST_SUPPORT * sup_d;
   const double lstr = -log10(p->stresslet_tol);
   double cold, warm; /* seconds of the first and of a later mobility solve */
+  if (r->channel && (scene->effects & SUSP_EFFECT_LUBRICATION)) {
+    /* the wall functions, once per distinct radius at set-up (fcm_lub_setup_walls) */
+    int distinct = 0;
+    for (int i = 0; i < r->particles; i++) {
+      int seen = 0;
+      for (int j = 0; j < i && !seen; j++)
+        seen = fabs(pt->radius[j] - pt->radius[i]) <= 1e-12 * pt->radius[i];
+      distinct += !seen;
+    }
+    r->setup_seconds += COST_WALL_TABLE * (double)distinct;
+  }
   if (lub) {
     const double llub = fmax(0.0, -log10(p->lub_tol));
     const double gc = 3.0 + 2.5 * llub, gw = fmax(0.0, 1.3 * (llub - 4.0));
@@ -151,7 +193,7 @@ static void res_cost(const fcm_params *p, const susp_scene *scene, double h, fcm
     r->lub_iterations_cold = gc;
     cold = (2.0 + gc) * full + per;
     warm = (3.0 + gw) * full + per;
-    r->setup_seconds = COST_TWIN * pow((double)p->lub_series_terms / 200.0, COST_TWIN_EXP);
+    r->setup_seconds += COST_TWIN * pow((double)p->lub_series_terms / 200.0, COST_TWIN_EXP);
   } else if (str) {
     /* one sphere: the block preconditioner is its exact self-mobility up to images and walls */
     const double cc = r->particles > 1 ? fmax(0.0, lstr) * (1.0 + 2.2 * sqrt(phi)) : 1.0;
@@ -175,6 +217,7 @@ static void res_cost(const fcm_params *p, const susp_scene *scene, double h, fcm
   r->mobility_per_step = mob / timed;
   r->solves_per_step = (passes_cold + (mob - 1.0) * passes_warm) / timed;
   r->seconds_per_step = (r->setup_seconds + cold + (mob - 1.0) * warm) / timed;
+  return SUSP_OK;
 }
 
 /* ---- the estimate ---------------------------------------------------------------------------- */
@@ -230,7 +273,7 @@ int fcm_resolution_estimate(susp_ctx *ctx, const fcm_params *p, const susp_scene
   r->points = (double)r->n[0] * (double)r->n[1] * (double)r->n[2];
   r->memory = (r->channel ? 32.0 : 24.5) * r->points +
               ranks * (4.3e3 * (double)r->particles + 30.0 * 1048576.0);
-  res_cost(p, scene, h, r);
+  SUSP_CALL(ctx, res_cost(ctx, p, scene, h, r));
   return SUSP_OK;
 }
 

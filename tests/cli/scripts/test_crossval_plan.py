@@ -13,10 +13,15 @@ backend with a reason, and the figures it prints are in plan.json. Asserted:
 - a tighter scene.tolerance cannot lower a predicted error: the settings it picks are at least
   as fine (dense box: points per radius at 1e-4 >= at 1e-2);
 - `susp run` on an auto case (default case, 2 steps) stores the reason and the predicted error,
-  seconds per step and memory of the chosen backend in summary.json, equal to plan.json's.
+  seconds per step and memory of the chosen backend in summary.json, equal to plan.json's (plan
+  given the run's time.steps: the cost averages the RK3 start over the steps);
+- the cost model's solve counts (`susp check`) against the runs': mobility solves per step
+  exact (default, 2 steps: 7 / 3; verify8, 12 steps: 17 / 13), Stokes solves per step exact
+  without stresslets (7 / 3) and within 2x with them (verify8; the CG iterations are a model).
 Usage: test_crossval_plan.py SUSP DEFAULT_CASE DENSE_CASE SPHEROID_CASE PIPE_CASE OUTDIR [nogmls]"""
 import json
 import math
+import os
 import re
 import shutil
 import subprocess
@@ -73,10 +78,51 @@ p = subprocess.run([susp, "run", default, "--out", f"{out}/run", "--set", "time.
 print(p.stderr[-1500:])
 assert p.returncode == 0
 s = json.load(open(f"{out}/run/summary.json"))["scene"]
-d, b = plan(default, "default")
+# the same time.steps as the run: the cost model averages the RK3 start over the case's steps
+d, b = plan(default, "default2", "--set", "time.steps=2")
 assert s["backend"] == "fcm" and s["backend_reason"] == d["reason"], s
 assert s["tolerance"] == 1e-2
 assert s["predicted_error"] == b["fcm"]["case_error"], (s, b["fcm"])
 assert s["predicted_seconds_per_step"] == b["fcm"]["case_seconds_per_step"]
 assert s["predicted_memory_bytes"] == b["fcm"]["case_memory_bytes"]
+
+
+# The cost model's solve counts (fcm/fcm_resolution.c, "cost"; `susp check` prints them) against
+# the run's: mobility solves per timed step = (3 min(S, 2) + max(S - 2, 0) + 1) / (S + 1) (RK3
+# start, AB3, the closing evaluation; exact), and Stokes solves per step (fcm.spread calls):
+# exact without stresslets (one per mobility solve); with stresslets the CG iterations are a
+# model (cold and warm-started counts fitted on crossval_verify8 among others): within 2x,
+# the goal of the benchmark (scripts/bench_plan).
+def model_counts(case, *sets):
+    p = subprocess.run([susp, "check", case, *sets], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr[-1500:]
+    m = re.search(r"fcm cost +about ([0-9.e+-]+) s per step, CPU seconds on one core \(([0-9.e+-]+) "
+                  r"mobility and ([0-9.e+-]+) Stokes solves per step", p.stdout)
+    assert m, p.stdout
+    return float(m.group(2)), float(m.group(3))
+
+
+def run_counts(case, name, *sets):
+    p = subprocess.run([susp, "run", case, "--out", f"{out}/{name}", *sets], capture_output=True,
+                       text=True)
+    assert p.returncode == 0, p.stderr[-1500:]
+    sm = json.load(open(f"{out}/{name}/summary.json"))
+    steps = sm["timers"]["step"]["count"]
+    return sm["solver"]["solves"] / steps, sm["timers"]["fcm.spread"]["count"] / steps
+
+
+mob, stokes = model_counts(default, "--set", "time.steps=2")
+sm = json.load(open(f"{out}/run/summary.json"))
+steps = sm["timers"]["step"]["count"]
+assert steps == 3 and abs(mob - 7 / 3) < 5e-3 and abs(stokes - 7 / 3) < 5e-3, (mob, stokes)
+assert sm["solver"]["solves"] == 7 and sm["timers"]["fcm.spread"]["count"] == 7, sm["timers"]
+verify8 = os.path.join(os.path.dirname(dense), "crossval_verify8.ini")
+sets = ("--set", "time.steps=12", "--set", "time.output_every=0")
+mob, stokes = model_counts(verify8, *sets)
+rmob, rstokes = run_counts(verify8, "verify8", *sets)
+assert abs(mob - 17 / 13) < 5e-3 and abs(rmob - 17 / 13) < 1e-12, (mob, rmob)
+assert 0.5 <= rstokes / stokes <= 2.0, (rstokes, stokes)
+print(f"cost counts: default 7 / 3 mobility and Stokes solves per step as modelled; verify8 "
+      f"{rmob:.4g} mobility (model {mob:.4g}), {rstokes:.3g} Stokes solves per step (model "
+      f"{stokes:.3g})")
 print("plan: backends chosen with reasons")
