@@ -535,9 +535,10 @@ void susp_plan_print(const susp_plan *p, FILE *f) {
     fprintf(f, "%-10s   %s\n", "", b->detail);
   }
   fprintf(f, "choice     %s -- %s\n", p->choice >= 0 ? p->b[p->choice].name : "self", p->reason);
-  fprintf(f, "note       seconds per step are CPU seconds on one core (wall time on a shared "
-             "machine: about (load + 1) / cores times more; scripts/bench_plan measures both); "
-             "errors from the measured tables in docs/cross_validation.md \"susp plan\"\n");
+  fprintf(f, "note       seconds per step are CPU seconds on one core (wall time: about "
+             "CPU / T x max(1, (load + T) / cores) for a backend that keeps T threads busy, FCM "
+             "1, GMLS its OpenMP threads; scripts/bench_plan measures both); errors from the "
+             "measured tables in docs/cross_validation.md \"susp plan\"\n");
 }
 
 int susp_plan_auto(susp_ctx *ctx, const susp_options *o, susp_scene *scene) {
