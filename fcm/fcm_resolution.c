@@ -75,8 +75,8 @@ static double res_model(const res_point *t, int n, double x, int clamp_hi) {
 
 /* ---- cost ---------------------------------------------------------------------------------
  * CPU seconds on one core (docs/cross_validation.md, "FCM cost model"; wall time on a shared
- * machine is this times about (load + 1) / cores). Constants measured 2026-12-18 on the 2-core
- * development machine at a load of 13-14 (other sessions' builds): each run's phase timers
+ * machine is this times about max(1, (load + 1) / cores)). Constants measured 2026-12-18 on the
+ * 2-core development machine at loads of 9-14 (other sessions' builds): each run's phase timers
  * (wall) times its CPU / wall ratio (getrusage), on cases/default.ini (60^3 and 40^3 grids,
  * force only), crossval_verify8.ini (18^3, 36^3; stresslets) and crossval_dense_box.ini (30^3,
  * 20^3; stresslets, lubrication):
@@ -106,9 +106,9 @@ static double res_model(const res_point *t, int n, double x, int clamp_hi) {
  *     fcm.lubrication_series_terms = 200 (5.5 / 5.9 / 6.8 s in three runs), 0.165 s at 100,
  *     so a power law of exponent 5.2 through the two; counted when a pair starts within the
  *     cut-off (else the solves are plain FCM ones); in a channel the wall functions,
- * COST_WALL_TABLE s per distinct radius (cases/ch2_shear_collision.ini: 2.03 s); mobility solves: 3
- * per step for the first two (RK3 start), then 1 (AB3), plus the closing evaluation, over
- * time.steps + 1 timed steps (cmd_run.c). */
+ *     COST_WALL_TABLE s per distinct radius (cases/ch2_shear_collision.ini: 2.03 s);
+ *   mobility solves: 3 per step for the first two (RK3 start), then 1 (AB3), plus the closing
+ *     evaluation, over time.steps + 1 timed steps (cmd_run.c). */
 #define COST_GRID 5.2e-8
 #define COST_GRID_CHANNEL 1.7e-7
 #define COST_SUPPORT 4.5e-9
@@ -176,12 +176,14 @@ static int res_cost(susp_ctx *ctx, const fcm_params *p, const susp_scene *scene,
   double cold, warm; /* seconds of the first and of a later mobility solve */
   if (r->channel && (scene->effects & SUSP_EFFECT_LUBRICATION)) {
     /* the wall functions, once per distinct radius at set-up (fcm_lub_setup_walls) */
+    enum { RES_MAX_RADII = 64 }; /* the lubrication refuses far fewer distinct radii */
+    double radii[RES_MAX_RADII];
     int distinct = 0;
-    for (int i = 0; i < r->particles; i++) {
+    for (int i = 0; i < r->particles && distinct < RES_MAX_RADII; i++) {
       int seen = 0;
-      for (int j = 0; j < i && !seen; j++)
-        seen = fabs(pt->radius[j] - pt->radius[i]) <= 1e-12 * pt->radius[i];
-      distinct += !seen;
+      for (int j = 0; j < distinct && !seen; j++)
+        seen = fabs(radii[j] - pt->radius[i]) <= 1e-12 * pt->radius[i];
+      if (!seen) radii[distinct++] = pt->radius[i];
     }
     r->setup_seconds += COST_WALL_TABLE * (double)distinct;
   }
