@@ -63,3 +63,11 @@ if(TARGET susp_gmls AND SUSP_BENCHMARKS)
   target_compile_options(bench_gmls_moving PRIVATE ${SUSP_WARNINGS})
   target_link_libraries(bench_gmls_moving PRIVATE susp_gmls)
 endif()
+
+# The Krylov solver study on assembled GMLS Stokes systems (docs/gmls_solvers.md, "The enriched
+# systems"): each configuration against the direct solve, as JSON lines.
+if(TARGET susp_gmls AND TARGET susp_trilinos_bridge AND SUSP_BENCHMARKS)
+  add_executable(bench_gmls_solver_study ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_gmls_solver_study.c)
+  target_compile_options(bench_gmls_solver_study PRIVATE ${SUSP_WARNINGS})
+  target_link_libraries(bench_gmls_solver_study PRIVATE susp_gmls)
+endif()

@@ -49,6 +49,11 @@ static const susp_opt_def gmls_defs[] = {
     {"gmls.solver.ilut_drop", SUSP_OPT_REAL, "0", 0.0, 1.0, NULL, 0,
      "ILUT drop tolerance (entries below it are dropped)"},
     {"gmls.solver.riluk_level", SUSP_OPT_INT, "0", 0, 20, NULL, 0, "RILU(k) level of fill k"},
+    {"gmls.solver.ilu_absolute_threshold", SUSP_OPT_REAL, "0", 0.0, 1e6, NULL, 0,
+     "ILUT / RILU(k): alpha of the diagonal perturbation a_ii -> alpha sign(a_ii) + rho a_ii "
+     "applied before factoring (Ifpack2's fact: absolute threshold); 0: none"},
+    {"gmls.solver.ilu_relative_threshold", SUSP_OPT_REAL, "1", 0.0, 1e6, NULL, 0,
+     "ILUT / RILU(k): rho of that perturbation (fact: relative threshold); 1: none"},
     {"gmls.solver.chebyshev_degree", SUSP_OPT_INT, "3", 1, 50, NULL, 0,
      "degree of the Chebyshev polynomial (preconditioner and MueLu smoother)"},
     {"gmls.solver.relax_sweeps", SUSP_OPT_INT, "1", 1, 100, NULL, 0,
@@ -69,6 +74,11 @@ static const susp_opt_def gmls_defs[] = {
      "inverse applied to the pressure block (or its Schur complement) inside Teko"},
     {"gmls.solver.simple_alpha", SUSP_OPT_REAL, "0.9", 1e-3, 1.0, NULL, 0,
      "SIMPLE pressure-update damping alpha"},
+    /* the choice order is gmls_solver_scaling (gmls_stokes_trilinos.h) */
+    {"gmls.solver.scaling", SUSP_OPT_CHOICE, "none", 0, 0, "none|rowcol", 0,
+     "equilibration before the Krylov solve: none, or rowcol (inf-norm row then column scaling "
+     "D_r A D_c by powers of 2, the solution unscaled after; the tolerance then applies to the "
+     "scaled residual; docs/gmls_solvers.md)"},
     /* the Stokes cloud and system (gmls/stokes*.c, gmls_stokes.h) */
     {"gmls.spacing", SUSP_OPT_REAL, "0", 0.0, 1e6, NULL, 0,
      "target point spacing h of the GMLS Stokes cloud (0: from gmls.points_per_side)"},
@@ -199,6 +209,8 @@ static const susp_opt_target gmls_solver_targets[] = {
     GMLS_SOLVER_TARGET("gmls.solver.ilut_fill", ilut_fill),
     GMLS_SOLVER_TARGET("gmls.solver.ilut_drop", ilut_drop),
     GMLS_SOLVER_TARGET("gmls.solver.riluk_level", riluk_level),
+    GMLS_SOLVER_TARGET("gmls.solver.ilu_absolute_threshold", ilu_athresh),
+    GMLS_SOLVER_TARGET("gmls.solver.ilu_relative_threshold", ilu_rthresh),
     GMLS_SOLVER_TARGET("gmls.solver.chebyshev_degree", chebyshev_degree),
     GMLS_SOLVER_TARGET("gmls.solver.relax_sweeps", relax_sweeps),
     GMLS_SOLVER_TARGET("gmls.solver.relax_damping", relax_damping),

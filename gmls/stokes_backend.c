@@ -426,6 +426,9 @@ static int gmls_setup(susp_ctx *ctx, const susp_scene *scene, const susp_options
 #ifdef SUSP_HAVE_TRILINOS
   if (b->sopts.solver == GMLS_SOLVER_ITERATIVE) {
     SUSP_CALL(ctx, gmls_solver_params_from_options(opts, &b->tri.params));
+    b->tri.scaling = susp_options_choice_is(opts, "gmls.solver.scaling", "rowcol")
+                         ? GMLS_SCALING_ROWCOL
+                         : GMLS_SCALING_NONE;
     SUSP_CALL(ctx, susp_tri_env_create(ctx, &b->tri.env));
   }
 #endif

@@ -195,9 +195,13 @@ Teuchos::ParameterList ifpack2_params(const susp_tri_solver_params &p, susp_tri_
   case SUSP_TRI_PREC_ILUT:
     pl.set("fact: ilut level-of-fill", p.ilut_fill);
     pl.set("fact: drop tolerance", p.ilut_drop);
+    pl.set("fact: absolute threshold", p.ilu_athresh);
+    pl.set("fact: relative threshold", p.ilu_rthresh);
     break;
   case SUSP_TRI_PREC_RILUK:
     pl.set("fact: iluk level-of-fill", p.riluk_level);
+    pl.set("fact: absolute threshold", p.ilu_athresh);
+    pl.set("fact: relative threshold", p.ilu_rthresh);
     break;
   default:
     break;

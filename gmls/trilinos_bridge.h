@@ -89,6 +89,10 @@ typedef struct susp_tri_solver_params {
   double ilut_fill;   /* ILUT level of fill (>= 1: nnz per row relative to A's) */
   double ilut_drop;   /* ILUT drop tolerance (absolute) */
   int riluk_level;    /* RILU(k) level of fill k */
+  double ilu_athresh; /* ILUT / RILU(k) diagonal perturbation before factoring (Ifpack2's "fact:
+                       * absolute threshold" alpha and "fact: relative threshold" rho):
+                       * a_ii -> alpha sign(a_ii) + rho a_ii; 0 and 1 leave A as it is */
+  double ilu_rthresh;
   int chebyshev_degree;
   int relax_sweeps;     /* Jacobi / SGS sweeps per application */
   double relax_damping; /* Jacobi / SGS damping factor omega */
@@ -102,7 +106,8 @@ typedef struct susp_tri_solver_params {
 } susp_tri_solver_params;
 
 /* Defaults: those of the gmls.solver.* keys in the option table (gmls/options.c, the one place
- * they are written: GMRES(100) + ILUT fill 2 / drop 0, tol 1e-8, 1000 iterations, RILU(0),
+ * they are written: GMRES(100) + ILUT fill 2 / drop 0, diagonal unperturbed (alpha 0, rho 1),
+ * tol 1e-8, 1000 iterations, RILU(0),
  * Chebyshev degree 3, 1 sweep undamped, MueLu SGS smoother and coarse size 500, Teko block
  * Gauss-Seidel with ILUT per block, SIMPLE alpha 0.9), history kept. Implemented in C. */
 void susp_tri_solver_params_default(susp_tri_solver_params *p);
