@@ -16,6 +16,18 @@ typedef enum gmls_solver_scaling {
                            * factors rounded to powers of 2 (exact in floating point) */
 } gmls_solver_scaling;
 
+/* The ILU relative threshold rho (susp_tri_solver_params.ilu_rthresh: a_ii -> rho a_ii before
+ * ILUT / RILU(k) factor) that the gmls backend uses for enriched systems (gmls.enrich != none)
+ * unless the case sets gmls.solver.ilu_relative_threshold. Why: the pressure block of the GMLS
+ * Stokes system is singular (the constant; the multiplier row fixes it and comes last), so the
+ * last pressure pivot of an incomplete factorisation in the natural order is round-off and
+ * dropping noise; with the enrichment that noise made GMRES + ILUT stagnate at residual 1 (sphere
+ * in shear, N = 8, m = 3) or lose accuracy (sphere 0.05 a from a wall). rho = 1.05 is inside the
+ * measured window 1.02 .. 1.15 where both converge (1.01 and 1.3 did not); unenriched systems
+ * keep rho = 1 (the perturbation cost them 1-2 iterations of 17-19). docs/gmls_solvers.md, "The
+ * enriched systems". */
+#define GMLS_ENRICHED_ILU_RTHRESH 1.05
+
 typedef struct gmls_trilinos_solver {
   susp_tri_env *env;             /* borrowed */
   susp_tri_solver_params params; /* gmls.solver.* */

@@ -53,7 +53,8 @@ static const susp_opt_def gmls_defs[] = {
      "ILUT / RILU(k): alpha of the diagonal perturbation a_ii -> alpha sign(a_ii) + rho a_ii "
      "applied before factoring (Ifpack2's fact: absolute threshold); 0: none"},
     {"gmls.solver.ilu_relative_threshold", SUSP_OPT_REAL, "1", 0.0, 1e6, NULL, 0,
-     "ILUT / RILU(k): rho of that perturbation (fact: relative threshold); 1: none"},
+     "ILUT / RILU(k): rho of that perturbation (fact: relative threshold); 1: none; with "
+     "gmls.enrich != none and this key not set the gmls backend uses 1.05 (docs/gmls_solvers.md)"},
     {"gmls.solver.chebyshev_degree", SUSP_OPT_INT, "3", 1, 50, NULL, 0,
      "degree of the Chebyshev polynomial (preconditioner and MueLu smoother)"},
     {"gmls.solver.relax_sweeps", SUSP_OPT_INT, "1", 1, 100, NULL, 0,

@@ -426,6 +426,11 @@ static int gmls_setup(susp_ctx *ctx, const susp_scene *scene, const susp_options
 #ifdef SUSP_HAVE_TRILINOS
   if (b->sopts.solver == GMLS_SOLVER_ITERATIVE) {
     SUSP_CALL(ctx, gmls_solver_params_from_options(opts, &b->tri.params));
+    /* enriched systems: the ILU diagonal perturbed unless the case says otherwise
+     * (GMLS_ENRICHED_ILU_RTHRESH) */
+    if (b->sopts.enrich != GMLS_ENRICH_NONE &&
+        !susp_options_is_set(opts, "gmls.solver.ilu_relative_threshold"))
+      b->tri.params.ilu_rthresh = GMLS_ENRICHED_ILU_RTHRESH;
     b->tri.scaling = susp_options_choice_is(opts, "gmls.solver.scaling", "rowcol")
                          ? GMLS_SCALING_ROWCOL
                          : GMLS_SCALING_NONE;

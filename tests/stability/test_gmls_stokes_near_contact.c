@@ -95,6 +95,46 @@ static void pair_case(void *env, int iterative) {
   susp_ctx_destroy(&ctx);
 }
 
+/* The wall case with the Stokes-singularity enrichment (gmls_stokes_opts.enrich = stokes), solved
+ * by UMFPACK and by GMRES + ILUT with the enriched systems' diagonal perturbation rho =
+ * GMLS_ENRICHED_ILU_RTHRESH (as the gmls backend). Without it GMRES + ILUT lost accuracy here
+ * (Belos' implicit residual met 1e-8, the true one stayed 3.7e-7, after 70 iterations;
+ * docs/gmls_solvers.md, "The enriched systems"). Measured 2026-12-18: 41 iterations, true
+ * residual 3.9e-9, body unknowns 7.5e-12 from the direct solve (relative). Asserted: converged,
+ * fewer than 60 iterations (the measured 41 with room for other BLAS builds; the unperturbed
+ * solve never converged), true residual below 1e-7 (check_outcome), and V, Omega within 1e-6
+ * relative of the direct solve (the bound of cli.gmls_stokes_iterative: the solver tolerance
+ * 1e-8 on the relative residual times a condition-dependent factor of 100). */
+static void wall_case_enriched(void *env) {
+  susp_ctx *ctx = susp_test_ctx();
+  const double a = 0.25, gap = 0.05 * a;
+  susp_shape sph;
+  assert_int_equal(susp_shape_sphere(ctx, a, &sph), 0);
+  tsb_case c;
+  tsb_case_init(&c, 1.0, 1.0 / 8, 2);
+  c.enrich = GMLS_ENRICH_STOKES;
+  const int b = tsb_add(&c, &sph, 0.0, -0.5 + a + gap, 0.0, 0);
+  c.in[b].f[1] = -6.0 * M_PI * a;
+  tsb_result rd, ri;
+  tsb_run(ctx, &c, NULL, &rd);
+  check_outcome("sphere 0.05 a from a wall, enriched, direct", &c, &rd);
+  assert_int_equal(rd.rc, 0);
+  c.iterative = 1;
+  tsb_run(ctx, &c, env, &ri);
+  check_outcome("sphere 0.05 a from a wall, enriched, iterative", &c, &ri);
+  assert_int_equal(ri.rc, 0);
+  assert_true(ri.info.stats.iterations < 60);
+  double vmax = 0.0, dmax = 0.0;
+  for (int k = 0; k < 3; k++) {
+    vmax = fmax(vmax, fmax(fabs(rd.res[0].v[k]), fabs(rd.res[0].w[k])));
+    dmax = fmax(dmax,
+                fmax(fabs(ri.res[0].v[k] - rd.res[0].v[k]), fabs(ri.res[0].w[k] - rd.res[0].w[k])));
+  }
+  printf("  enriched: iterative - direct: %.2e relative (V_y %.6f)\n", dmax / vmax, rd.res[0].v[1]);
+  assert_true(dmax < 1e-6 * vmax);
+  susp_ctx_destroy(&ctx);
+}
+
 static void test_near_wall_direct(void **state) {
   (void)state;
   wall_case(NULL, 0);
@@ -114,6 +154,7 @@ static void test_iterative(void **state) {
   assert_int_equal(susp_tri_env_create(ctx, &env), 0);
   wall_case(env, 1);
   pair_case(env, 1);
+  wall_case_enriched(env);
   susp_tri_env_destroy(&env);
   susp_ctx_destroy(&ctx);
 #else

@@ -1,7 +1,8 @@
 /* Multi-body GMLS Stokes runs for the validation, stability and MPI tests of
  * docs/gmls_stokes_validation.md: a cubic box [-L/2, L/2]^3 with no-slip walls on every face
  * carrying u = G x, any bodies (free or held, any shape and orientation), the direct (UMFPACK)
- * or the iterative (Trilinos bridge: GMRES + ILUT, the CLI defaults of gmls/options.c) solver.
+ * or the iterative (Trilinos bridge: GMRES + ILUT, the CLI defaults of gmls/options.c, with the
+ * ILU relative threshold GMLS_ENRICHED_ILU_RTHRESH for enriched systems, as the backend) solver.
  * Unlike tst_sphere (gmls_stokes_testing.h) nothing is asserted here: the error code of each
  * stage comes back, so the stability tests can check the failure path too. */
 #ifndef SUSP_GMLS_STOKES_BODIES_H
@@ -124,6 +125,8 @@ static inline int tsb_run(susp_ctx *ctx, const tsb_case *c, void *env, tsb_resul
     tri.params.tol = c->tol > 0 ? c->tol : 1e-8;
     tri.params.max_iterations = c->max_iterations > 0 ? c->max_iterations : 1000;
     tri.params.keep_history = 0;
+    /* enriched systems: the ILU diagonal perturbation the gmls backend applies to them */
+    if (c->enrich != GMLS_ENRICH_NONE) tri.params.ilu_rthresh = GMLS_ENRICHED_ILU_RTHRESH;
     gmls_stokes_set_solver(st, gmls_linsolve_trilinos, &tri);
     o.solver = GMLS_SOLVER_ITERATIVE;
   }
