@@ -9,13 +9,36 @@
 #ifdef SUSP_HAVE_TRILINOS
 #include "trilinos_bridge.h"
 
+/* Equilibration of the system before the Krylov solve (gmls.solver.scaling). */
+typedef enum gmls_solver_scaling {
+  GMLS_SCALING_NONE = 0,  /* the assembled rows as they are */
+  GMLS_SCALING_ROWCOL = 1 /* D_r A D_c, the inf-norm row and column scaling of LAPACK's DGEEQU,
+                           * factors rounded to powers of 2 (exact in floating point) */
+} gmls_solver_scaling;
+
+/* The ILU relative threshold rho (susp_tri_solver_params.ilu_rthresh: a_ii -> rho a_ii before
+ * ILUT / RILU(k) factor) that the gmls backend uses for enriched systems (gmls.enrich != none)
+ * unless the case sets gmls.solver.ilu_relative_threshold. Why: the pressure block of the GMLS
+ * Stokes system is singular (the constant; the multiplier row fixes it and comes last), so the
+ * last pressure pivot of an incomplete factorisation in the natural order is round-off and
+ * dropping noise; with the enrichment that noise made GMRES + ILUT stagnate at residual 1 (sphere
+ * in shear, N = 8, m = 3) or lose accuracy (sphere 0.05 a from a wall). rho = 1.05 is inside the
+ * measured window 1.02 .. 1.15 where both converge (1.01 and 1.3 did not); unenriched systems
+ * keep rho = 1 (the perturbation cost them 1-2 iterations of 17-19). docs/gmls_solvers.md, "The
+ * enriched systems". */
+#define GMLS_ENRICHED_ILU_RTHRESH 1.05
+
 typedef struct gmls_trilinos_solver {
   susp_tri_env *env;             /* borrowed */
   susp_tri_solver_params params; /* gmls.solver.* */
+  gmls_solver_scaling scaling;   /* gmls.solver.scaling (0, none, when zero-initialised) */
 } gmls_trilinos_solver;
 
 /* Solve sys (x: [nlocal], started from 0); user is a gmls_trilinos_solver. The outcome
- * (converged or not, iterations, residual) is in stats; only a failure to run is an error. */
+ * (converged or not, iterations, residual) is in stats; only a failure to run is an error.
+ * With scaling = rowcol the bridge solves A_s y = D_r b, A_s = D_r A D_c, to params.tol (its
+ * residual relative to ||D_r b||) and x = D_c y; stats->residual is then the true relative
+ * residual ||b - A x|| / ||b|| of the unscaled system, computed here. */
 int gmls_linsolve_trilinos(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *user,
                            gmls_solve_stats *stats);
 #endif
