@@ -13,6 +13,16 @@
  *        table (sphere in a spherical container, l = 0.5, a = 3 h at N = 12):
  *        m = 2: 62.5 / 38.5 / 24.8 % at a / h_s = 3 / 6 / 9; m = 3: 54.7 / 24.6 / 8.9 / 2.6 % at
  *        3 / 6 / 9 / 12; below a / h_s = 3 the l = 0.25 row (a = 1.5 h): 57.4 %.
+ *   [GE] GMLS with the Stokes-singularity enrichment (gmls.enrich not none, sphere bodies):
+ *        the drag error against the clearance c / h (c the smallest gap from a body to a wall,
+ *        a container or another body; h the lattice spacing), the envelope of the measured
+ *        errors (2026-12-18): sphere on a pipe axis (docs/gmls_domains.md, m = 3) 4.8 / 3.4 / 1.8 /
+ *        0.6 / 0.8 / 0.1 % at c / h = 3 / 4 / 3.6 / 4.8 / 4.2 / 5.6; sphere in a spherical
+ *        container (a/R = 0.25, m = 2, docs/accuracy_cost_gmls_stokes.md) 2.0 / 0.6 / 0.3 % at
+ *        c / h = 4.5 / 6 / 7.5: 5 % up to c / h = 3, 3.4 % at 4, 2 % at 4.5, 0.6 % at 6, 0.3 %
+ *        from 7.5 on (the floor). Two spheres at c / h = 0.75 .. 4 were within 0.07 .. 2.3 %
+ *        after removing the box's reflection (docs/accuracy_cost_gmls_geometry.md), below the
+ *        envelope's 5 %.
  *   [GC] GMLS cost and memory: measured on this machine (docs/cross_validation.md "susp plan",
  *        GMLS calibration), direct solver (UMFPACK) and m = 2 / 3.
  * Each model is piecewise linear in log10(error) against log10(x) between its points, constant
@@ -48,6 +58,9 @@ static const plan_point FCM_GAP_LUB[] = {{0.01, 1.0e-4}, {0.1, 7.5e-4}, {0.5, 2.
 static const plan_point GMLS_M2[] = {{1.5, 0.574}, {3.0, 0.625}, {6.0, 0.385}, {9.0, 0.248}};
 static const plan_point GMLS_M3[] = {
     {1.5, 0.574}, {3.0, 0.547}, {6.0, 0.246}, {9.0, 0.089}, {12.0, 0.026}};
+/* [GE] enriched drag error against the clearance c / h */
+static const plan_point GMLS_ENRICHED[] = {
+    {3.0, 0.05}, {4.0, 0.034}, {4.5, 0.02}, {6.0, 0.006}, {7.5, 0.003}};
 
 /* log-log interpolation (plan.c header); capped at 1. hold_last: constant past the last point
  * (a measured floor, not an order to extrapolate: the GMLS tables' orders are pre-asymptotic). */
@@ -188,6 +201,29 @@ static double plan_shell_points(int nb, double sa, double sa2, double h, double 
 
 /* The estimate at lattice spacing h, surface spacing hs and order m (everything else from the
  * options): points, memory, cost and predicted error. */
+/* Smallest clearance from a body to the GMLS domain's boundary: a spherical container or pipe
+ * about the domain centre, or the box faces that carry walls (walls[f], faces x-, x+, y-, ...);
+ * INFINITY without any. */
+static double plan_gmls_wall_clearance(const susp_scene *s, const char *container, double R,
+                                       int axis, const int walls[6]) {
+  const susp_particles *p = s->particles;
+  const double *L = s->domain.length;
+  double c = INFINITY;
+  for (int i = 0; i < p->n; i++) {
+    const double *x = p->pos + 3 * i, a = p->radius[i];
+    double d2 = 0.0;
+    for (int k = 0; k < 3; k++)
+      if (strcmp(container, "sphere") == 0 || k != axis)
+        d2 += (x[k] - 0.5 * L[k]) * (x[k] - 0.5 * L[k]);
+    if (strcmp(container, "sphere") == 0 || strcmp(container, "pipe") == 0)
+      c = fmin(c, R - sqrt(d2) - a);
+    else
+      for (int f = 0; f < 6; f++)
+        if (walls[f]) c = fmin(c, (f % 2 ? L[f / 2] - x[f / 2] : x[f / 2]) - a);
+  }
+  return c;
+}
+
 static void plan_gmls_at(const susp_scene *s, const susp_options *o, double h, double hs, int m,
                          double min_gap, susp_plan_gmls_estimate *e) {
   const susp_domain *dom = &s->domain;
@@ -197,7 +233,7 @@ static void plan_gmls_at(const susp_scene *s, const susp_options *o, double h, d
   e->h_surface = hs;
   e->order = m;
   double fluid = L[0] * L[1] * L[2], walls = 0.0; /* volume, wall area */
-  int hasimoto = 0;
+  int hasimoto = 0, wall_face[6] = {0, 0, 0, 0, 0, 0}, axis = -1;
   const char *container = susp_options_get_choice_word(o, "gmls.container");
   double R = susp_options_get_real(o, "gmls.container_radius");
   if (strcmp(container, "sphere") == 0) {
@@ -206,6 +242,7 @@ static void plan_gmls_at(const susp_scene *s, const susp_options *o, double h, d
     walls = 4.0 * M_PI * R * R;
   } else if (strcmp(container, "pipe") == 0) {
     const int ax = susp_options_get_choice(o, "gmls.pipe_axis");
+    axis = ax;
     if (R == 0.0) R = 0.5 * fmin(L[(ax + 1) % 3], L[(ax + 2) % 3]);
     fluid = M_PI * R * R * L[ax];
     walls = 2.0 * M_PI * R * L[ax];
@@ -218,6 +255,7 @@ static void plan_gmls_at(const susp_scene *s, const susp_options *o, double h, d
       if (all || susp_options_list_has(o, "gmls.walls", faces[f]) ||
           (from_dom && !dom->periodic[f / 2])) {
         walls += L[(f / 2 + 1) % 3] * L[(f / 2 + 2) % 3];
+        wall_face[f] = 1;
         nwalls++;
       }
     hasimoto = nwalls == 0;
@@ -244,9 +282,17 @@ static void plan_gmls_at(const susp_scene *s, const susp_options *o, double h, d
   e->seconds_per_step = (two ? 2.0 : 1.0) * c->t1000 * pow(x, c->t_exp);
   e->min_gap = min_gap;
   const double amin = susp_particles_min_radius(p, 1.0);
-  e->predicted = m >= 3 ? plan_model(GMLS_M3, PLAN_NPTS(GMLS_M3), amin / hs, 1)
-                        : plan_model(GMLS_M2, PLAN_NPTS(GMLS_M2), amin / hs, 1);
-  if (p->n > 0 && e->min_gap < hs) e->predicted = 1.0; /* a gap below the spacing: unresolved */
+  e->clearance = 0.0;
+  e->enriched = !susp_options_choice_is(o, "gmls.enrich", "none") &&
+                susp_options_choice_is(o, "gmls.body_shape", "sphere");
+  if (e->enriched) { /* [GE]: the clearance to the nearest wall, container or body */
+    e->clearance = fmin(min_gap, plan_gmls_wall_clearance(s, container, R, axis, wall_face));
+    e->predicted = plan_model(GMLS_ENRICHED, PLAN_NPTS(GMLS_ENRICHED), e->clearance / h, 1);
+  } else {
+    e->predicted = m >= 3 ? plan_model(GMLS_M3, PLAN_NPTS(GMLS_M3), amin / hs, 1)
+                          : plan_model(GMLS_M2, PLAN_NPTS(GMLS_M2), amin / hs, 1);
+    if (p->n > 0 && e->min_gap < hs) e->predicted = 1.0; /* a gap below the spacing */
+  }
   e->available = susp_mem_available();
 }
 
@@ -439,12 +485,18 @@ static void plan_gmls(const susp_scene *s, const susp_options *o, double min_gap
   else
     snprintf(b->settings, sizeof b->settings,
              "gmls.order=3 gmls.points_per_side=%d (about %.3g points)", side, c->points);
-  snprintf(b->detail, sizeof b->detail,
-           "drag error of a sphere at a / h_surface = %.3g (m = 3)%s; at the case's settings "
-           "%.3g points, a / h_surface = %.3g (m = %d)",
-           susp_particles_min_radius(s->particles, 1.0) / c->h_surface,
-           c->min_gap < c->h_surface ? ", the smallest gap is below the spacing" : "", e.points,
-           susp_particles_min_radius(s->particles, 1.0) / hs, m);
+  if (c->enriched)
+    snprintf(b->detail, sizeof b->detail,
+             "enriched drag error (gmls.enrich) at a clearance of %.3g spacings h (the [GE] "
+             "table); at the case's settings %.3g points, h = %.3g",
+             c->clearance / c->h, e.points, e.h);
+  else
+    snprintf(b->detail, sizeof b->detail,
+             "drag error of a sphere at a / h_surface = %.3g (m = 3)%s; at the case's settings "
+             "%.3g points, a / h_surface = %.3g (m = %d)",
+             susp_particles_min_radius(s->particles, 1.0) / c->h_surface,
+             c->min_gap < c->h_surface ? ", the smallest gap is below the spacing" : "", e.points,
+             susp_particles_min_radius(s->particles, 1.0) / hs, m);
 }
 
 int susp_plan_make(susp_ctx *ctx, const susp_scene *s, const susp_options *o, susp_plan *plan) {

@@ -31,6 +31,8 @@ typedef struct susp_plan_gmls_estimate {
   double seconds_per_step;
   double predicted; /* relative error of the velocities (model) */
   double min_gap;   /* smallest surface gap between bodies, images or walls (length) */
+  int enriched;     /* gmls.enrich on sphere bodies: the [GE] error model (plan.c) */
+  double clearance; /* enriched: smallest gap to a wall, container or body (length) */
 } susp_plan_gmls_estimate;
 
 int susp_plan_gmls_estimate_compute(susp_ctx *ctx, const susp_scene *scene,

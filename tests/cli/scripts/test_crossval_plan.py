@@ -8,8 +8,11 @@ backend with a reason, and the figures it prints are in plan.json. Asserted:
   study 3); without lubrication (--set scene.effects) FCM's predicted error is larger and the
   plan says to add lubrication;
 - spheroid (gmls.body_shape = ellipsoid) and pipe (gmls.container = pipe): GMLS, FCM refused
-  with the reason; GMLS's predicted error stays at or above the measured floor 2.6 % (m = 3,
-  a / h_s = 12: docs/accuracy_cost_gmls_stokes.md), so it does NOT meet 1e-2, and says so;
+  with the reason; for the spheroid (not enriched) GMLS's predicted error stays at or above the
+  measured floor 2.6 % (m = 3, a / h_s = 12: docs/accuracy_cost_gmls_stokes.md), so it does NOT
+  meet 1e-2, and says so; the pipe case sets gmls.enrich = stokes, so its error is the enriched
+  model [GE] of app/plan.c (the clearance in spacings): 5 % at the case's c / h = 3, and a finer
+  lattice meets 1e-2;
 - a tighter scene.tolerance cannot lower a predicted error: the settings it picks are at least
   as fine (dense box: points per radius at 1e-4 >= at 1e-2);
 - `susp run` on an auto case (default case, 2 steps) stores the reason and the predicted error,
@@ -69,7 +72,11 @@ if gmls:
         assert d["choice"] == "gmls" and word in d["reason"], d["reason"]
         assert not b["fcm"]["runnable"] and word in b["fcm"]["reason"], b["fcm"]
         g = b["gmls"]
-        assert g["runnable"] and not g["meets_tolerance"] and g["error"] >= 0.026 - 1e-12, g
+        if name == "spheroid":
+            assert g["runnable"] and not g["meets_tolerance"] and g["error"] >= 0.026 - 1e-12, g
+        else:  # enriched: [GE] at c / h = 0.25 / (1/12) = 3 is 5 %; N = 24 gives c / h = 6
+            assert abs(g["case_error"] - 0.05) < 1e-12 and "enriched" in g["detail"], g
+            assert g["runnable"] and g["meets_tolerance"] and g["error"] <= 1e-2, g
         assert g["case_error"] >= g["error"] and g["memory_bytes"] > 0, g
 
 # auto in a run: the reason and predictions reach summary.json
