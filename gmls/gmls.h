@@ -100,7 +100,8 @@ typedef struct gmls_enrich {
   int strain;           /* 1: also the stresslet and potential quadrupole (10 more velocity
                          * functions) and the stresslet pressure (5 more) */
   int nearest;          /* 1: a target within the band of several centres is enriched with the
-                         * one whose sphere surface is nearest only (ties: the lower index);
+                         * one whose sphere surface is nearest only (a tie to round-off: all
+                         * the tied ones);
                          * 0: with every centre within the band (at most GMLS_ENRICH_MAXC) */
 } gmls_enrich;
 

@@ -114,6 +114,10 @@ typedef struct gmls_cloud_opts {
   double refine_h;     /* spacing at the body surfaces (0 or >= h: no refinement) */
   double refine_width; /* spacing grows linearly from refine_h at a surface to h at this
                         * distance from it */
+  int symmetric;       /* 1: the jitter is a function of the cell, symmetric under the rotation
+                        * by pi about the z axis through the box centre (gmls/stokes_cloud.c,
+                        * cell_jitter; with two bodies that the rotation swaps, and their frames
+                        * turned alike, the cloud is symmetric); 0 (default): sequential draws */
 } gmls_cloud_opts;
 
 /* h = 0.1, jitter 0.3, seed 1, gap 0.5, no refinement. */
@@ -243,7 +247,8 @@ typedef struct gmls_stokes_opts {
                             * (0: 3; default 3) */
   int enrich_nearest;      /* 0 (default): a stencil within the band of several spheres carries
                             * every such sphere's functions; 1: only its nearest sphere's (surface
-                            * distance, ties by index; docs/accuracy_cost_gmls_stokes.md,
+                            * distance; a tie to round-off keeps all the tied spheres;
+                            * docs/accuracy_cost_gmls_stokes.md,
                             * "Enrichment", "Nearest sphere only") */
 } gmls_stokes_opts;
 

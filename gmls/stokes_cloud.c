@@ -92,6 +92,23 @@ static int plist_push(susp_ctx *ctx, plist *l, const double x[3], double hl) {
   return SUSP_OK;
 }
 
+/* gmls_cloud_opts.symmetric: the jitter j [3] (in [-1/2, 1/2)) of cell id as a function of the
+ * cell, drawn for the first of the pair (id, id') of cells that the rotation by pi about the z axis
+ * through the box centre, (i, j, l) -> (n0 - 1 - i, n1 - 1 - j, l), swaps, and turned with the
+ * cell: (j_x, j_y) -> (-j_x, -j_y); a cell that is its own image gets j_x = j_y = 0. The lattice
+ * is then invariant under that rotation (for every draw). */
+static void cell_jitter(const gmls_cloud_opts *o, const int np[3], const int id[3], double *jit) {
+  const long long c = ((long long)id[0] * np[1] + id[1]) * np[2] + id[2];
+  const long long c2 =
+      ((long long)(np[0] - 1 - id[0]) * np[1] + (np[1] - 1 - id[1])) * np[2] + id[2];
+  uint64_t st = 0x5eedULL + o->seed + 0x632be59bd9b4e019ULL * (uint64_t)(c < c2 ? c : c2);
+  for (int k = 0; k < 3; k++)
+    jit[k] = rng_uniform(&st) - 0.5;
+  const double sg = c < c2 ? 1.0 : c > c2 ? -1.0 : 0.0;
+  jit[0] *= sg;
+  jit[1] *= sg;
+}
+
 /* Jittered cell-centred lattice of spacing ~s over the box (np_k = round(L_k / s) cells),
  * optionally only where the body distance is below dmax; points closer than gap * local spacing
  * to a surface (or inside) are counted in *removed and dropped. */
@@ -109,9 +126,12 @@ static int lattice(susp_ctx *ctx, const gmls_stokes_cloud *cl, const gmls_body *
     for (int j = 0; j < np[1]; j++)
       for (int l = 0; l < np[2]; l++) {
         const int id[3] = {i, j, l};
-        double x[3];
+        double x[3], jit[3];
         for (int k = 0; k < 3; k++)
-          x[k] = cl->box.lo[k] + (id[k] + 0.5 + o->jitter * (rng_uniform(rng) - 0.5)) * hk[k];
+          jit[k] = rng_uniform(rng) - 0.5;
+        if (o->symmetric) cell_jitter(o, np, id, jit);
+        for (int k = 0; k < 3; k++)
+          x[k] = cl->box.lo[k] + (id[k] + 0.5 + o->jitter * jit[k]) * hk[k];
         const double d = nb ? body_distance(cl, bodies, nb, x) : INFINITY;
         if (d > dmax) continue;
         const double hl = local_h(o, d);

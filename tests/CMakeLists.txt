@@ -33,10 +33,13 @@ foreach(label unit validation stability slow)
   endforeach()
 endforeach()
 
-# The FCM resistance study calls LAPACKE itself (the libraries link it privately).
-if(TARGET test_resistance_fcm_periodic)
-  target_link_libraries(test_resistance_fcm_periodic PRIVATE PkgConfig::LAPACKE ${LAPACK_LIBRARIES})
-endif()
+# The FCM resistance study and the GMLS two-sphere tests (tests/support/gmls_geom_pair.h: the exact
+# pair mobility) call LAPACKE themselves (the libraries link it privately).
+foreach(t test_resistance_fcm_periodic test_gmls_geom_two_spheres test_gmls_geom_two_spheres_long)
+  if(TARGET ${t})
+    target_link_libraries(${t} PRIVATE PkgConfig::LAPACKE ${LAPACK_LIBRARIES})
+  endif()
+endforeach()
 
 file(GLOB mpi_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.c)
 foreach(src ${mpi_srcs})

@@ -262,7 +262,8 @@ static void test_enrich_bad_basis(void **state) {
 
 /* gmls_enrich_select on two spheres of radius 0.5 at x = -1 and x = +1, band 1 (open set): the
  * surface distances |y - X_c| - a_c worked by hand. y = (0.2, 0, 0): 0.7 and 0.3, both in the band:
- * all centres {0, 1}, nearest {1}; y = 0: 0.5 and 0.5, a tie: nearest {0} (the lower index);
+ * all centres {0, 1}, nearest {1}; y = 0: 0.5 and 0.5, a tie: nearest {0, 1} (both, so that a
+ * target on a plane of symmetry is enriched symmetrically);
  * y = (3, 0, 0): 3.5 and 1.5, neither: none in both modes. */
 static void test_enrich_select(void **state) {
   (void)state;
@@ -277,8 +278,9 @@ static void test_enrich_select(void **state) {
   en.nearest = 1;
   assert_int_equal(gmls_enrich_select(&en, NULL, y0, c), 1);
   assert_int_equal(c[0], 1);
-  assert_int_equal(gmls_enrich_select(&en, NULL, y1, c), 1);
+  assert_int_equal(gmls_enrich_select(&en, NULL, y1, c), 2);
   assert_int_equal(c[0], 0);
+  assert_int_equal(c[1], 1);
   assert_int_equal(gmls_enrich_select(&en, NULL, y2, c), 0);
   assert_int_equal(gmls_enrich_select(NULL, NULL, y0, c), 0);
 }

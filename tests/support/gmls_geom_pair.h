@@ -1,0 +1,180 @@
+/* Two equal spheres settling under equal forces, GMLS Stokes (issue 13; the tests
+ * tests/validation/test_gmls_geom_two_spheres.c and tests/slow/test_gmls_geom_two_spheres_long.c,
+ * docs/accuracy_cost_gmls_geometry.md, "Two spheres settling").
+ *
+ * Scene: the walled box [-L/2, L/2]^3 (no-slip on every face, fluid at rest), free spheres of
+ * radius a at x = -+d, d = a + g a / 2 (centre distance r = (2 + g) a), each under the force
+ * F = 6 pi mu a U0 along e_x (along the line of centres) or e_y (side by side), no torque,
+ * mu = U0 = 1. One sphere alone at the centre of the same box gives the box's wall factor.
+ *
+ * Symmetric placement: sphere 1's body frame is sphere 0's turned by pi about z, so that the
+ * rotation by pi about the z axis (x, y, z) -> (-x, -y, z), which maps the box onto itself and
+ * sphere 0 onto sphere 1, maps the surface point sets onto each other too (the Fibonacci points
+ * of common/shape.c have no such symmetry of their own), and the lattice jitter is drawn
+ * symmetric under it (gmls_cloud_opts.symmetric), so the whole cloud is invariant; the scene then
+ * gives the two spheres the same speed by linearity (the rotation reverses both forces).
+ *
+ * Reference: the exact unbounded two-sphere resistance (Jeffrey & Onishi 1984 twin multipoles,
+ * fcm/include/resistance.h: the scalar functions of `susp resistance`, assembled into the grand
+ * resistance by susp_res_matrix, Kim & Karrila 1991 tensor forms) restricted to U and Omega and
+ * solved for the free, torque-free pair: the translation-rotation coupling Y^B is kept (side by
+ * side, the torque-free spheres turn). Along the line this is Stimson & Jeffery (1926); side by
+ * side Goldman, Cox & Brenner (1966). */
+#ifndef SUSP_GMLS_GEOM_PAIR_H
+#define SUSP_GMLS_GEOM_PAIR_H
+
+#include <lapacke.h>
+#include <math.h>
+#include <mpi.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gmls_stokes.h"
+#include "resistance.h"
+#include "susp_test.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* Exact unbounded speed of each sphere of the equal pair over Stokes' single-sphere speed U0,
+ * along the force, for the gap g = (r - 2a) / a: side = 0 along the line of centres, 1 side by
+ * side. Also the angular speed Omega_z of sphere 0 in units of U0 / a (side by side; 0 along). */
+static inline double tgp_exact(susp_ctx *ctx, double g, int side, double *omega) {
+  susp_res_twin *twin = NULL;
+  susp_res_pair *pair = NULL;
+  assert_int_equal(susp_res_twin_create(ctx, 200, &twin), 0);
+  assert_int_equal(susp_res_pair_create(ctx, twin, 1.0, &pair), 0);
+  susp_res_values v;
+  assert_int_equal(susp_res_pair_series(ctx, pair, g, 0, &v), 0);
+  susp_res_pair_destroy(&pair);
+  susp_res_twin_destroy(&twin);
+  const double a = 1.0, d[3] = {1, 0, 0}; /* sphere 1 at -x, sphere 2 at +x: d from 1 to 2 */
+  double *R = malloc(sizeof(double) * SUSP_RES_MAT_N * SUSP_RES_MAT_N);
+  assert_non_null(R);
+  susp_res_matrix(&v, a, a, d, R);
+  /* the (U, Omega) block of both spheres: rows / columns 0..5 and 11..16 (layout of
+   * susp_res_matrix: per sphere U 3, Omega 3, E 5); no imposed strain */
+  double A[12 * 12], b[12] = {0};
+  for (int i = 0; i < 12; i++)
+    for (int j = 0; j < 12; j++)
+      A[12 * i + j] = R[SUSP_RES_MAT_N * (i < 6 ? i : i + 5) + (j < 6 ? j : j + 5)];
+  free(R);
+  const double F = 6.0 * M_PI * a; /* U0 = 1 */
+  b[side ? 1 : 0] = b[6 + (side ? 1 : 0)] = F;
+  lapack_int piv[12];
+  assert_int_equal(LAPACKE_dgesv(LAPACK_ROW_MAJOR, 12, 1, A, 12, piv, b, 1), 0);
+  if (omega) *omega = b[5];
+  return b[side ? 1 : 0];
+}
+
+typedef struct tgp_case {
+  double a, g, L, h; /* radius, gap / a, box side, lattice spacing */
+  int nb;            /* 2: the pair; 1: one sphere at the centre */
+  int side;          /* 0: forces along the line of centres (x), 1: side by side (y) */
+  int m;             /* degree */
+  double jitter;     /* lattice jitter / h (0: the symmetric cloud) */
+  unsigned long seed;
+  int symmetric; /* 1: sphere 1's frame turned by pi about z and the jitter symmetric
+                  * (gmls_cloud_opts.symmetric; see the head) */
+  gmls_enrich_mode enrich;
+  int nearest; /* gmls_stokes_opts.enrich_nearest */
+} tgp_case;
+
+static inline void tgp_case_init(tgp_case *c, double a, double g, double L, double h, int side) {
+  memset(c, 0, sizeof(*c));
+  c->a = a;
+  c->g = g;
+  c->L = L;
+  c->h = h;
+  c->nb = 2;
+  c->side = side;
+  c->m = 2;
+  c->jitter = 0.0;
+  c->seed = 1;
+  c->symmetric = 1;
+  c->enrich = GMLS_ENRICH_STOKES;
+}
+
+typedef struct tgp_out {
+  double u[2]; /* each sphere's speed along the force / U0 */
+  double off;  /* largest other velocity component / U0 */
+  double w[2]; /* Omega_z / (U0 / a) */
+  int npoints; /* all points (fluid, wall, surface) */
+  long long unknowns;
+  double time; /* cloud, stencils, assembly and direct solve, wall s */
+} tgp_out;
+
+/* Direct (UMFPACK) solve of the scene. */
+static inline void tgp_run(susp_ctx *ctx, const tgp_case *c, tgp_out *o) {
+  memset(o, 0, sizeof(*o));
+  const double t0 = MPI_Wtime();
+  susp_shape sph;
+  assert_int_equal(susp_shape_sphere(ctx, c->a, &sph), 0);
+  gmls_box box;
+  memset(&box, 0, sizeof(box));
+  for (int k = 0; k < 3; k++) {
+    box.lo[k] = -0.5 * c->L;
+    box.hi[k] = 0.5 * c->L;
+  }
+  for (int f = 0; f < 6; f++)
+    box.wall[f] = 1;
+  gmls_body body[2];
+  memset(body, 0, sizeof(body));
+  const double dx = c->nb == 2 ? c->a + 0.5 * c->g * c->a : 0.0;
+  for (int b = 0; b < c->nb; b++) {
+    body[b].shape = &sph;
+    body[b].centre[0] = b == 0 ? -dx : dx;
+  }
+  if (c->nb == 2 && c->symmetric) { /* R_z(pi), body to world */
+    const double Rz[9] = {-1, 0, 0, 0, -1, 0, 0, 0, 1};
+    memcpy(body[1].rot, Rz, sizeof(Rz));
+  }
+  gmls_cloud_opts co;
+  gmls_cloud_opts_default(&co);
+  co.h = c->h;
+  co.jitter = c->jitter;
+  co.seed = c->seed;
+  co.symmetric = c->symmetric;
+  gmls_stokes_cloud cl;
+  memset(&cl, 0, sizeof(cl));
+  assert_int_equal(gmls_stokes_cloud_build(ctx, &box, body, c->nb, &co, &cl), 0);
+  gmls_stokes_opts so;
+  gmls_stokes_opts_default(&so);
+  so.degree = c->m;
+  so.enrich = c->enrich;
+  so.enrich_nearest = c->nearest;
+  gmls_stokes *st = NULL;
+  assert_int_equal(gmls_stokes_create(ctx, &st), 0);
+  assert_int_equal(gmls_stokes_setup(st, &cl, body, c->nb, &so), 0);
+  gmls_body_input in[2];
+  memset(in, 0, sizeof(in));
+  const int k = c->side ? 1 : 0;
+  for (int b = 0; b < c->nb; b++)
+    in[b].f[k] = 6.0 * M_PI * c->a; /* mu = U0 = 1 */
+  assert_int_equal(gmls_stokes_solve(st, in), 0);
+  for (int b = 0; b < c->nb; b++) {
+    gmls_body_result r;
+    assert_int_equal(gmls_stokes_body(st, b, &r), 0);
+    for (int q = 0; q < 3; q++) {
+      assert_true(isfinite(r.v[q]) && isfinite(r.w[q]));
+      if (q != k) o->off = fmax(o->off, fabs(r.v[q]));
+    }
+    o->u[b] = r.v[k];
+    o->w[b] = r.w[2] * c->a;
+  }
+  if (c->nb == 1) {
+    o->u[1] = o->u[0];
+    o->w[1] = o->w[0];
+  }
+  gmls_stokes_info info;
+  gmls_stokes_get_info(st, &info);
+  o->npoints = info.npoints;
+  o->unknowns = info.unknowns;
+  gmls_stokes_destroy(&st);
+  gmls_stokes_cloud_free(&cl);
+  o->time = MPI_Wtime() - t0;
+}
+
+#endif
