@@ -25,9 +25,8 @@ static void test_env_case(void **state) {
   tgp_case_init(&c, 0.25, 1.0, 2.0, 1.0 / 8, 0);
   int side, enrich, nearest, nb, sym;
   unsigned long seed;
-  assert_int_equal(sscanf(s, "%lf %lf %lf %d %d %d %lf %d %lu %d", &c.L, &c.h, &c.g, &side, &enrich,
-                          &nearest, &c.jitter, &nb, &seed, &sym),
-                   10);
+  assert_true(sscanf(s, "%lf %lf %lf %d %d %d %lf %d %lu %d %lf", &c.L, &c.h, &c.g, &side, &enrich,
+                     &nearest, &c.jitter, &nb, &seed, &sym, &c.enrich_band) >= 10);
   c.symmetric = sym;
   c.side = side;
   c.enrich = (gmls_enrich_mode)enrich;

@@ -81,10 +81,10 @@ static inline double tgp_exact(susp_ctx *ctx, const susp_res_twin *twin, double 
  *  - symmetry |U_0 / U_1 - 1| on the symmetric cloud: measured 2.1e-5 .. 3.9e-5 (h = 1/6 and 1/8;
  *    not round-off: the wall-face lattice has exact distance ties that the k-nearest search
  *    breaks by index), bound 1e-4 (the plain jittered cloud: 2.5e-3 .. 3.6e-3 at h = 1/8);
- *  - the confinement-corrected speed against the exact unbounded one: measured +0.07 % .. +1.32 %
- *    at h = 1/6, +0.55 % .. +2.28 % at h = 1/8 (the same rows): the N-to-N change (up to 1.0
- *    points) is as large as the error itself, so the bound is the largest measured error plus
- *    that change, rounded up: 2.5 %. */
+ *  - the confinement-corrected speed against the exact unbounded one: measured +0.07 % .. +1.42 %
+ *    at h = 1/6, +0.35 % .. +2.28 % at h = 1/8 (the same rows): the N-to-N change (up to 0.96
+ *    points) is as large as the error itself, so the bound is the largest measured error at
+ *    h = 1/6 plus that change, rounded up: 2.5 %. */
 #define TGP_SYM_BOUND 1e-4
 #define TGP_EST_BOUND 0.025
 
