@@ -166,23 +166,27 @@ int gmls_enrich_select(const gmls_enrich *en, const susp_domain *dom, const doub
                        int *centres) {
   if (!en) return 0;
   int nc = 0;
-  double s[GMLS_ENRICH_MAXC], dbest = INFINITY;
-  int idx[GMLS_ENRICH_MAXC];
-  for (int c = 0; c < en->n && nc < GMLS_ENRICH_MAXC; c++) {
+  double dbest = INFINITY;
+  for (int c = 0; c < en->n && (en->nearest || nc < GMLS_ENRICH_MAXC); c++) {
     double d[3];
     gmls_disp(dom, 3, y, en->centre + 3 * (size_t)c, d);
-    const double sc = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - en->radius[c];
-    if (sc >= en->band) continue;
-    s[nc] = sc;
-    idx[nc++] = c;
-    dbest = fmin(dbest, sc);
+    const double s = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - en->radius[c];
+    if (s >= en->band) continue;
+    if (!en->nearest) {
+      centres[nc++] = c;
+      continue;
+    }
+    /* nearest: the centres at the smallest surface distance; a tie to round-off (a target on a
+     * plane of symmetry between two equal spheres) keeps all of them, so that a symmetric cloud
+     * gets symmetric stencils (docs/accuracy_cost_gmls_geometry.md, "Two spheres settling") */
+    const double tie = 1e-10 * (en->band + fabs(s));
+    if (s < dbest - tie) {
+      dbest = s;
+      nc = 0;
+      centres[nc++] = c;
+    } else if (s <= dbest + tie && nc < GMLS_ENRICH_MAXC) {
+      centres[nc++] = c;
+    }
   }
-  /* nearest: the centres at the smallest surface distance; a tie to round-off (a target on a
-   * plane of symmetry between two equal spheres) keeps both, so that a symmetric cloud gets
-   * symmetric stencils (docs/accuracy_cost_gmls_geometry.md, "Two spheres settling") */
-  const double tie = 1e-10 * (en->band + fabs(dbest));
-  int m = 0;
-  for (int q = 0; q < nc; q++)
-    if (!en->nearest || s[q] <= dbest + tie) centres[m++] = idx[q];
-  return m;
+  return nc;
 }
