@@ -5,7 +5,8 @@
  * Scene: the walled box [-L/2, L/2]^3 (no-slip on every face, fluid at rest), free spheres of
  * radius a at x = -+d, d = a + g a / 2 (centre distance r = (2 + g) a), each under the force
  * F = 6 pi mu a U0 along e_x (along the line of centres) or e_y (side by side), no torque,
- * mu = U0 = 1. One sphere alone at the centre of the same box gives the box's wall factor.
+ * mu = U0 = 1. One sphere alone at x = +d in the same box (nb = 1) gives the box's reflections
+ * (its own, and of its flow at x = -d: tgp_out.refl).
  *
  * Symmetric placement: sphere 1's body frame is sphere 0's turned by pi about z, so that the
  * rotation by pi about the z axis (x, y, z) -> (-x, -y, z), which maps the box onto itself and

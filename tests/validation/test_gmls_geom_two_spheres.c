@@ -15,11 +15,11 @@
  * sphere's (0.51 / 0.57 = 0.90 against the unbounded 1.27). */
 #include "gmls_geom_pair.h"
 
-/* The reference at a large gap against the far-field mobility of two equal spheres (Batchelor
- * 1976, J. Fluid Mech. 74, 1, eq. 3.13: A11 = 1 - 15/(4 s^4), A12 = 3/(2s) - 1/s^3, B11 = 1,
- * B12 = 3/(4s) + 1/(2s^3), each to O(s^-6), s = r/a): along the line U/U0 = A11 + A12, side by
- * side B11 + B12, torque-free. At s = 22 the left-out terms are about 1e-8; asserted 1e-6. Also
- * prints the gap 1 values (the references of the scene test below). */
+/* The reference at a large gap against the far-field mobility functions of two equal spheres
+ * (Batchelor 1976, J. Fluid Mech. 74, 1; lambda = 1: A11 = 1 - 15/(4 s^4), A12 = 3/(2s) - 1/s^3,
+ * B11 = 1, B12 = 3/(4s) + 1/(2s^3), each to O(s^-6), s = r/a): along the line U/U0 = A11 + A12,
+ * side by side B11 + B12, torque-free. At s = 22 the left-out terms are about 1e-8; asserted 1e-6.
+ * Also prints the gap 1 values (the references of the scene test below). */
 static void test_exact_reference(void **state) {
   (void)state;
   susp_ctx *ctx = susp_test_ctx();
