@@ -33,6 +33,7 @@ static void test_env_case(void **state) {
   c.nearest = nearest;
   c.nb = nb;
   c.seed = seed;
+  c.held = getenv("TGP_HELD") != NULL;
   susp_ctx *ctx = susp_test_ctx();
   tgp_out o;
   tgp_run(ctx, &c, &o);

@@ -101,6 +101,9 @@ typedef struct tgp_case {
   gmls_enrich_mode enrich;
   int nearest;        /* gmls_stokes_opts.enrich_nearest */
   double enrich_band; /* gmls_stokes_opts.enrich_band (0: the default 3) */
+  int held;           /* 1 (pair only): the spheres held, approaching along x at +-U0 (the scene
+                       * of validation.test_gmls_stokes_two_spheres); tgp_out.u then holds
+                       * K_0 = -F_0x / (6 pi mu a U0), K_1 = +F_1x / (6 pi mu a U0) */
 } tgp_case;
 
 /* The flow of a sphere of radius a under the force F e_k in unbounded fluid (mu = 1; Stokes 1851),
@@ -159,6 +162,7 @@ static inline void tgp_run(susp_ctx *ctx, const tgp_case *c, tgp_out *o) {
   const double dx = c->a + 0.5 * c->g * c->a;
   for (int b = 0; b < c->nb; b++) {
     body[b].shape = &sph;
+    body[b].held = c->held && c->nb == 2;
     body[b].centre[0] = b == 0 && c->nb == 2 ? -dx : dx;
   }
   if (c->nb == 2 && c->symmetric) { /* R_z(pi), body to world */
@@ -186,8 +190,12 @@ static inline void tgp_run(susp_ctx *ctx, const tgp_case *c, tgp_out *o) {
   gmls_body_input in[2];
   memset(in, 0, sizeof(in));
   const int k = c->side ? 1 : 0;
-  for (int b = 0; b < c->nb; b++)
-    in[b].f[k] = 6.0 * M_PI * c->a; /* mu = U0 = 1 */
+  for (int b = 0; b < c->nb; b++) {
+    if (body[b].held)
+      in[b].v[0] = b == 0 ? 1.0 : -1.0;
+    else
+      in[b].f[k] = 6.0 * M_PI * c->a; /* mu = U0 = 1 */
+  }
   assert_int_equal(gmls_stokes_solve(st, in), 0);
   for (int b = 0; b < c->nb; b++) {
     gmls_body_result r;
@@ -196,7 +204,7 @@ static inline void tgp_run(susp_ctx *ctx, const tgp_case *c, tgp_out *o) {
       assert_true(isfinite(r.v[q]) && isfinite(r.w[q]));
       if (q != k) o->off = fmax(o->off, fabs(r.v[q]));
     }
-    o->u[b] = r.v[k];
+    o->u[b] = body[b].held ? (b == 0 ? -1.0 : 1.0) * r.f[0] / (6.0 * M_PI * c->a) : r.v[k];
     o->w[b] = r.w[2] * c->a;
   }
   if (c->nb == 1) {
