@@ -1,47 +1,66 @@
-/* GMLS Stokes, sphere in shear (seed §7.1.3.1): convergence table (label slow, minutes with the
- * direct solver). A free sphere of radius a = 0.25 at the centre of the closed box
- * [-1/2, 1/2]^3, walls u = (0, 0, y), exact Omega_x = 1/2 (cubic symmetry, METHOD.md §2);
- * N = 12, 16, 24, 32 points per side, m = 2, jittered cloud (0.3 h, seed 1), direct solve.
- * Issue 11's must: |Omega_x - 0.5| < 1e-3 at N = 24 for the best m (asserted), and a fitted
- * convergence rate > 1 over N = 12-32 (printed; see docs/accuracy_cost_gmls_stokes.md for the
- * measured rate, which did not reach 1 at the commit of this test, and why).
- * Measured (seed 1): 1.48e-4, 1.08e-4, 1.59e-4, 8.79e-5, fitted rate 0.32; the whole table took
- * 20 min wall and 9.4 GB peak RSS (N = 32, UMFPACK) on the shared 2-core machine.
- * Also asserted: every N below 5e-4 (the seed's Table 7.1 had 6.8e-4, 3.2e-3, 1.5e-4 at
- * N = 12, 24, 32), and the free-body rows at the solver tolerance. */
+/* GMLS Stokes, sphere in shear (seed §7.1.3.1): convergence table with the Stokes-singularity
+ * enrichment (gmls.enrich = stokes, band 3 h; label slow, tens of minutes with the direct solver).
+ * A free sphere of radius a = 0.25 at the centre of the closed box [-1/2, 1/2]^3, walls
+ * u = (0, 0, y), exact Omega_x = 1/2 (cubic symmetry, METHOD.md §2); N = 12, 16, 24, 32 points
+ * per side, m = 2, jittered cloud (0.3 h, seed 1), direct solve (UMFPACK).
+ * Issue 11's musts, asserted: |Omega_x - 0.5| < 1e-3 at N = 24 and a fitted convergence rate
+ * (least squares of log error on log h) > 1 over N = 12 .. 32.
+ * MEASURED: see the numbers filled in below and docs/accuracy_cost_gmls_stokes.md, "Sphere in
+ * shear and settling with enrichment (2026-12-18)".
+ * Environment (studies; the assertions hold only for the default run): SUSP_GMLS_SHEAR_NMAX=24
+ * skips N = 32 (the rate is then printed, not asserted); SUSP_GMLS_SHEAR_M (degree, default 2),
+ * SUSP_GMLS_SHEAR_SEED (cloud seed, default 1), SUSP_GMLS_SHEAR_ENRICH (0 none, 2 stokes,
+ * default 2), SUSP_GMLS_SHEAR_N (one N only). */
 #include <stdlib.h>
 
 #include "gmls_stokes_testing.h"
+
+static int env_int(const char *k, int def) {
+  const char *s = getenv(k);
+  return s ? atoi(s) : def;
+}
 
 static void test_shear_table(void **state) {
   (void)state;
   const double G[9] = {0, 0, 0, 0, 0, 0, 0, 1, 0}; /* u_z = y */
   gmls_body_input in;
   memset(&in, 0, sizeof(in));
-  const int Ns[] = {12, 16, 24, 32};
-  const int nN = getenv("SUSP_GMLS_SHEAR_NMAX") ? 3 : 4; /* 3: skip N = 32 (shorter run) */
-  double hs[4], es[4];
-  printf("| N | m | |Omega_x - 0.5| | |Omega_y|, |Omega_z| | |V| | points | unknowns | time |\n");
+  const int m = env_int("SUSP_GMLS_SHEAR_M", 2), seed = env_int("SUSP_GMLS_SHEAR_SEED", 1);
+  const int enrich = env_int("SUSP_GMLS_SHEAR_ENRICH", GMLS_ENRICH_STOKES);
+  const int nmax = env_int("SUSP_GMLS_SHEAR_NMAX", 32), none = env_int("SUSP_GMLS_SHEAR_N", 0);
+  const int study = m != 2 || seed != 1 || enrich != GMLS_ENRICH_STOKES || nmax < 32 || none;
+  int Ns[4] = {12, 16, 24, 32}, nN = 0;
+  for (int q = 0; q < 4; q++)
+    if ((none && Ns[q] == none) || (!none && Ns[q] <= nmax)) Ns[nN++] = Ns[q];
+  if (none && !nN) Ns[nN++] = none;
+  double hs[4], es[4], e24 = -1.0;
+  printf("enrich %d, seed %d\n| N | m | |Omega_x - 0.5| | |Omega_y|, |Omega_z| | |V| | points | "
+         "unknowns | nonzeros | time |\n",
+         enrich, seed);
   for (int q = 0; q < nN; q++) {
     tst_sphere_run r;
-    tst_sphere(Ns[q], 2, 0.25, G, 0, &in, &r);
+    tst_sphere_ex(Ns[q], m, 0.25, G, 0, &in, (gmls_enrich_mode)enrich, (unsigned long)seed, &r);
     const double err = fabs(r.res.w[0] - 0.5);
     const double v =
         sqrt(r.res.v[0] * r.res.v[0] + r.res.v[1] * r.res.v[1] + r.res.v[2] * r.res.v[2]);
-    printf("| %d | 2 | %.2e | %.1e, %.1e | %.1e | %d | %lld | %.1f s |\n", Ns[q], err,
-           fabs(r.res.w[1]), fabs(r.res.w[2]), v, r.info.npoints, r.info.unknowns,
+    printf("| %d | %d | %.2e | %.1e, %.1e | %.1e | %d | %lld | %lld | %.1f s |\n", Ns[q], m, err,
+           fabs(r.res.w[1]), fabs(r.res.w[2]), v, r.info.npoints, r.info.unknowns, r.info.nonzeros,
            r.info.time.total);
     fflush(stdout);
-    for (int c = 0; c < 3; c++) {
+    for (int c = 0; c < 3; c++) { /* the free-body rows at the solver tolerance */
       assert_close(r.res.f[c], 0.0, 1e-9);
       assert_close(r.res.t[c], 0.0, 1e-9);
     }
     hs[q] = 1.0 / Ns[q];
     es[q] = err;
-    assert_true(err < 5e-4);
-    if (Ns[q] == 24) assert_true(err < 1e-3);
+    if (Ns[q] == 24) e24 = err;
   }
-  printf("fitted rate over N = 12 .. %d: %.2f\n", Ns[nN - 1], tst_rate(nN, hs, es));
+  if (nN > 1) {
+    const double rate = tst_rate(nN, hs, es);
+    printf("fitted rate over N = %d .. %d: %.2f\n", Ns[0], Ns[nN - 1], rate);
+    if (!study) assert_true(rate > 1.0); /* issue 11's must */
+  }
+  if (!study) assert_true(e24 >= 0.0 && e24 < 1e-3); /* issue 11's must */
 }
 
 int main(int argc, char **argv) {

@@ -234,8 +234,11 @@ typedef struct tst_sphere_run {
   gmls_stokes_info info;
 } tst_sphere_run;
 
-static inline void tst_sphere(int N, int m, double a, const double *grad_u, int held,
-                              const gmls_body_input *in, tst_sphere_run *out) {
+/* tst_sphere with the enrichment mode (gmls_stokes_opts.enrich, band 3 h) and the cloud seed
+ * (gmls_cloud_opts.seed) chosen; tst_sphere is (GMLS_ENRICH_NONE, seed 1). */
+static inline void tst_sphere_ex(int N, int m, double a, const double *grad_u, int held,
+                                 const gmls_body_input *in, gmls_enrich_mode enrich,
+                                 unsigned long seed, tst_sphere_run *out) {
   susp_ctx *ctx = susp_test_ctx();
   gmls_box box;
   tst_box(&box, -0.5, 0.5, 1);
@@ -248,11 +251,13 @@ static inline void tst_sphere(int N, int m, double a, const double *grad_u, int 
   gmls_cloud_opts co;
   gmls_cloud_opts_default(&co);
   co.h = 1.0 / N;
+  co.seed = seed;
   gmls_stokes_cloud cl;
   assert_int_equal(gmls_stokes_cloud_build(ctx, &box, &body, 1, &co, &cl), 0);
   gmls_stokes_opts o;
   gmls_stokes_opts_default(&o);
   o.degree = m;
+  o.enrich = enrich;
   if (grad_u) memcpy(o.grad_u, grad_u, sizeof(o.grad_u));
   gmls_stokes *st = NULL;
   assert_int_equal(gmls_stokes_create(ctx, &st), 0);
@@ -263,6 +268,11 @@ static inline void tst_sphere(int N, int m, double a, const double *grad_u, int 
   gmls_stokes_destroy(&st);
   gmls_stokes_cloud_free(&cl);
   susp_ctx_destroy(&ctx);
+}
+
+static inline void tst_sphere(int N, int m, double a, const double *grad_u, int held,
+                              const gmls_body_input *in, tst_sphere_run *out) {
+  tst_sphere_ex(N, m, a, grad_u, held, in, GMLS_ENRICH_NONE, 1, out);
 }
 
 static inline void tst_print_run(const char *what, int N, int m, const tst_sphere_run *r) {
