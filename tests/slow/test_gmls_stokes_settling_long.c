@@ -34,30 +34,38 @@ static void test_settling(void **state) {
   in.f[1] = -F;
   const int m = env_int("SUSP_GMLS_SETTLE_M", 2), nmax = env_int("SUSP_GMLS_SETTLE_NMAX", 24);
   const int enrich = env_int("SUSP_GMLS_SETTLE_ENRICH", GMLS_ENRICH_STOKES);
-  const int study = m != 2 || enrich != GMLS_ENRICH_STOKES || nmax < 24;
+  /* SUSP_GMLS_SETTLE_BAND: the band as a length (enrich_band = band N, so it covers the same
+   * fluid at every N; 0: the default 3 h) */
+  const char *bs = getenv("SUSP_GMLS_SETTLE_BAND");
+  const double band = bs ? atof(bs) : 0.0;
+  const int none = env_int("SUSP_GMLS_SETTLE_N", 0); /* one N only */
+  const int study = m != 2 || enrich != GMLS_ENRICH_STOKES || nmax < 24 || band > 0.0 || none;
   int Ns[4] = {8, 12, 16, 24}, nN = 0;
   for (int q = 0; q < 4; q++)
-    if (Ns[q] <= nmax) nN++;
+    if ((none && Ns[q] == none) || (!none && Ns[q] <= nmax)) Ns[nN++] = Ns[q];
   double K[4];
-  printf("enrich %d\n| N | m | K = U0/|V_y| | change | wall force y / (6 pi a) | points | unknowns "
-         "| time |\n",
-         enrich);
+  printf("enrich %d, band %g\n| N | m | K = U0/|V_y| | change | wall force y / (6 pi a) | "
+         "|V_x|, |V_z| / |V_y| | points | unknowns | time |\n",
+         enrich, band);
   for (int q = 0; q < nN; q++) {
     tst_sphere_run r;
-    tst_sphere_ex(Ns[q], m, a, NULL, 0, &in, (gmls_enrich_mode)enrich, 1, &r);
+    tst_sphere_ex(Ns[q], m, a, NULL, 0, &in, (gmls_enrich_mode)enrich, band * Ns[q], 1, &r);
     K[q] = 1.0 / fabs(r.res.v[1]);
-    printf("| %d | %d | %.4f | %.2e | %.4f | %d | %lld | %.1f s |\n", Ns[q], m, K[q],
-           q ? fabs(K[q] - K[q - 1]) : 0.0, r.info.wall_force[1] / F, r.info.npoints,
-           r.info.unknowns, r.info.time.total);
+    const double wf = r.info.wall_force[1] / F;
+    printf("| %d | %d | %.4f | %.2e | %.4f | %.1e, %.1e | %d | %lld | %.1f s |\n", Ns[q], m, K[q],
+           q ? K[q] - K[q - 1] : 0.0, wf, fabs(r.res.v[0] / r.res.v[1]),
+           fabs(r.res.v[2] / r.res.v[1]), r.info.npoints, r.info.unknowns, r.info.time.total);
     fflush(stdout);
     for (int c = 0; c < 3; c++) {
       assert_close(r.res.f[c], -in.f[c], 1e-9 * F);
       assert_close(r.res.t[c], 0.0, 1e-9 * F);
     }
     assert_true(r.res.v[1] < 0.0);
+    if (study) continue; /* the bounds below hold for the default run (m = 2, stokes, band 3 h) */
     assert_true(fabs(r.res.v[0]) < 1e-2 * fabs(r.res.v[1]));
     assert_true(fabs(r.res.v[2]) < 1e-2 * fabs(r.res.v[1]));
-    if (!study && Ns[q] >= 12) assert_true(K[q] > 1.0 && K[q] < 7.29);
+    assert_true(K[q] > 1.0 && K[q] < 7.29);
+    assert_true(fabs(wf - 1.0) < 1e-2); /* the fluid's momentum balance */
   }
   if (nN >= 3) {
     /* Richardson on the last three levels (h ratio not constant: solve for the order p of
@@ -80,7 +88,6 @@ static void test_settling(void **state) {
       printf("Richardson: order %.2f, K_inf = %.4f\n", p, K[nN - 1] - C * pow(h3, p));
     }
   }
-  (void)study;
 }
 
 int main(int argc, char **argv) {

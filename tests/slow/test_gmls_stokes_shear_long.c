@@ -39,7 +39,8 @@ static void test_shear_table(void **state) {
          enrich, seed);
   for (int q = 0; q < nN; q++) {
     tst_sphere_run r;
-    tst_sphere_ex(Ns[q], m, 0.25, G, 0, &in, (gmls_enrich_mode)enrich, (unsigned long)seed, &r);
+    tst_sphere_ex(Ns[q], m, 0.25, G, 0, &in, (gmls_enrich_mode)enrich, 0.0, (unsigned long)seed,
+                  &r);
     const double err = fabs(r.res.w[0] - 0.5);
     const double v =
         sqrt(r.res.v[0] * r.res.v[0] + r.res.v[1] * r.res.v[1] + r.res.v[2] * r.res.v[2]);

@@ -234,10 +234,11 @@ typedef struct tst_sphere_run {
   gmls_stokes_info info;
 } tst_sphere_run;
 
-/* tst_sphere with the enrichment mode (gmls_stokes_opts.enrich, band 3 h) and the cloud seed
- * (gmls_cloud_opts.seed) chosen; tst_sphere is (GMLS_ENRICH_NONE, seed 1). */
+/* tst_sphere with the enrichment mode and band (gmls_stokes_opts.enrich, enrich_band; band 0:
+ * the default 3 h) and the cloud seed (gmls_cloud_opts.seed) chosen; tst_sphere is
+ * (GMLS_ENRICH_NONE, 0, seed 1). */
 static inline void tst_sphere_ex(int N, int m, double a, const double *grad_u, int held,
-                                 const gmls_body_input *in, gmls_enrich_mode enrich,
+                                 const gmls_body_input *in, gmls_enrich_mode enrich, double band,
                                  unsigned long seed, tst_sphere_run *out) {
   susp_ctx *ctx = susp_test_ctx();
   gmls_box box;
@@ -258,6 +259,7 @@ static inline void tst_sphere_ex(int N, int m, double a, const double *grad_u, i
   gmls_stokes_opts_default(&o);
   o.degree = m;
   o.enrich = enrich;
+  if (band > 0.0) o.enrich_band = band;
   if (grad_u) memcpy(o.grad_u, grad_u, sizeof(o.grad_u));
   gmls_stokes *st = NULL;
   assert_int_equal(gmls_stokes_create(ctx, &st), 0);
@@ -272,7 +274,7 @@ static inline void tst_sphere_ex(int N, int m, double a, const double *grad_u, i
 
 static inline void tst_sphere(int N, int m, double a, const double *grad_u, int held,
                               const gmls_body_input *in, tst_sphere_run *out) {
-  tst_sphere_ex(N, m, a, grad_u, held, in, GMLS_ENRICH_NONE, 1, out);
+  tst_sphere_ex(N, m, a, grad_u, held, in, GMLS_ENRICH_NONE, 0.0, 1, out);
 }
 
 static inline void tst_print_run(const char *what, int N, int m, const tst_sphere_run *r) {
