@@ -9,17 +9,22 @@
  * |Omega_x - 0.5| < 3e-4, |Omega_y|, |Omega_z| < 1e-3 (symmetry, broken only by the cloud),
  * |V| < 2e-3, and the free-body rows at the solver tolerance. A regression bound for this one
  * cloud: seeds 2, 3, 4 give 4.6e-4, 1.3e-3, 8.5e-4 at N = 12 (docs/accuracy_cost_gmls_stokes.md).
+ * test_shear_n12_enriched: the same cloud with gmls.enrich = stokes (band 3 h), the mode of the
+ * convergence table of slow.test_gmls_stokes_shear_long. Measured (2026-12-18): |Omega_x - 0.5|
+ * = 3.28e-4, |Omega_y|, |Omega_z| = 3.8e-4, 3.8e-7, |V| = 1.1e-3, 8 s on the loaded machine
+ * (seeds 2, 3, 4: 8.6e-6, 5.7e-4, 8.7e-5; docs/accuracy_cost_gmls_stokes.md, "Sphere in shear and
+ * settling with enrichment (2026-12-18)"). Asserted, as a regression bound for this one cloud:
+ * |Omega_x - 0.5| < 5e-4, |Omega_y|, |Omega_z| < 1e-3, |V| < 2e-3, the free-body rows.
  */
 #include "gmls_stokes_testing.h"
 
-static void test_shear_n12(void **state) {
-  (void)state;
+static void shear_n12(gmls_enrich_mode enrich, double bound) {
   const double G[9] = {0, 0, 0, 0, 0, 0, 0, 1, 0}; /* u_z = y */
   gmls_body_input in;
   memset(&in, 0, sizeof(in));
   tst_sphere_run r;
-  tst_sphere(12, 2, 0.25, G, 0, &in, &r);
-  tst_print_run("shear", 12, 2, &r);
+  tst_sphere_ex(12, 2, 0.25, G, 0, &in, enrich, 0.0, 1, &r);
+  tst_print_run(enrich ? "shear (enriched)" : "shear", 12, 2, &r);
   const double err = fabs(r.res.w[0] - 0.5);
   const double v =
       sqrt(r.res.v[0] * r.res.v[0] + r.res.v[1] * r.res.v[1] + r.res.v[2] * r.res.v[2]);
@@ -28,14 +33,25 @@ static void test_shear_n12(void **state) {
     assert_close(r.res.f[c], 0.0, 1e-9);
     assert_close(r.res.t[c], 0.0, 1e-9);
   }
-  assert_true(err < 3e-4);
+  assert_true(err < bound);
   assert_true(fabs(r.res.w[1]) < 1e-3 && fabs(r.res.w[2]) < 1e-3);
   assert_true(v < 2e-3);
+}
+
+static void test_shear_n12(void **state) {
+  (void)state;
+  shear_n12(GMLS_ENRICH_NONE, 3e-4);
+}
+
+static void test_shear_n12_enriched(void **state) {
+  (void)state;
+  shear_n12(GMLS_ENRICH_STOKES, 5e-4);
 }
 
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_shear_n12),
+      cmocka_unit_test(test_shear_n12_enriched),
   };
   return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
 }
