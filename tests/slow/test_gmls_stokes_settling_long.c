@@ -1,22 +1,27 @@
-/* GMLS Stokes, sphere settling in a closed box (seed §7.1.3.2; label slow, minutes): radius
+/* GMLS Stokes, sphere settling in a closed box (seed §7.1.3.2; label slow, about 3 min): radius
  * a = 0.25 at the centre of [-1/2, 1/2]^3 (side 1), F = (0, -6 pi mu a U0, 0), U0 = 1, m = 2,
- * N = 8, 12, 16, 24, direct solve. Printed: the wall-correction factor K = U0 / |V_y|, its
- * change between levels, and the momentum balance of the fluid (the force of the fluid on the
- * walls equals the applied load for the exact solution: wall_force_y = -6 pi a; the body loads
- * come from the control spheres of gmls/stokes.c, the wall force from the one-sided wall
- * traction).
- * No published value for a sphere at the centre of a cube was found for this comparison; the
- * concentric spherical container of radius R = 1/2 (the cube's inscribed sphere, a/R = 0.5) has
- * K = (1 - l^5) / (1 - 9/4 l + 5/2 l^3 - 9/4 l^5 + l^6) = 7.29 at l = a/R (concentric spheres,
- * Cunningham 1910 / Williams 1915, in Happel & Brenner 1965 §4-21), an upper bound for the cube,
- * which holds that sphere and more fluid (the drag decreases as the container grows: Helmholtz
- * minimum dissipation).
- * Measured (commit of this test): K = 0.975, 2.134, 2.622, 3.307 at N = 8, 12, 16, 24 and the
- * wall force 1.25, 0.87, 0.91, 0.95 x 6 pi a: K is NOT converged at N <= 24 (it still grows by
- * 0.5 .. 0.7 per level, from below, as an under-resolved gap between sphere and walls lets the
- * sphere fall too fast; the seed needed N = 48, §7.1.3.2), so no convergence is asserted here.
- * Asserted: free-body rows at the solver tolerance, V along -y (|V_x|, |V_z| < 1e-2 |V_y|),
- * 1 < K < 7.29 for N >= 12, and K growing with N (the approach from below). */
+ * N = 8, 12, 16, 24, direct solve, with the Stokes-singularity enrichment (gmls.enrich = stokes,
+ * band 3 h). Printed: the wall-correction factor K = U0 / |V_y|, its change between levels, a
+ * Richardson estimate from the last three levels where one exists, and the momentum balance of
+ * the fluid (the force of the fluid on the walls equals the applied load for the exact
+ * solution: wall_force_y = -6 pi a; the body loads come from the control spheres of
+ * gmls/stokes.c, the wall force from the one-sided wall traction).
+ * No published value for a sphere at the centre of a cube was found (the seed gives none either:
+ * it reports only that N = 48 was needed); the concentric spherical container of radius R = 1/2
+ * (the cube's inscribed sphere, a/R = 0.5) has K = (1 - l^5) / (1 - 9/4 l + 5/2 l^3 - 9/4 l^5 +
+ * l^6) = 7.29 at l = a/R (concentric spheres, Cunningham 1910 / Williams 1915, in Happel &
+ * Brenner 1965 §4-21), an upper bound for the cube, which holds that sphere and more fluid (the
+ * drag decreases as the container grows: Helmholtz minimum dissipation).
+ * Measured (2026-12-18, loaded 2-core machine): K = 3.822, 3.909, 4.122, 4.440 at N = 8, 12, 16,
+ * 24 (changes 0.087, 0.213, 0.318: growing, so K is NOT converged at N <= 24 and no Richardson
+ * order fits), wall force 1.003, 0.998, 0.999, 0.998 x 6 pi a (unenriched: K = 0.975, 2.134,
+ * 2.622, 3.307 and wall force 1.25 .. 0.87 .. 0.95). No convergence is asserted.
+ * Asserted (default run): free-body rows at the solver tolerance, V along -y (|V_x|, |V_z| <
+ * 1e-2 |V_y|), 1 < K < 7.29 at every N, K growing with N (the approach from below), and the
+ * momentum balance |wall force / (6 pi a) - 1| < 1e-2 at every N.
+ * Environment (studies, printed only): SUSP_GMLS_SETTLE_M (degree), SUSP_GMLS_SETTLE_ENRICH
+ * (0 none, 2 stokes), SUSP_GMLS_SETTLE_NMAX (last N), SUSP_GMLS_SETTLE_N (one N: 8, 12, 16, 24
+ * or 32), SUSP_GMLS_SETTLE_BAND (the band as a length: enrich_band = band N). */
 #include <stdlib.h>
 
 #include "gmls_stokes_testing.h"
@@ -40,10 +45,10 @@ static void test_settling(void **state) {
   const double band = bs ? atof(bs) : 0.0;
   const int none = env_int("SUSP_GMLS_SETTLE_N", 0); /* one N only */
   const int study = m != 2 || enrich != GMLS_ENRICH_STOKES || nmax < 24 || band > 0.0 || none;
-  int Ns[4] = {8, 12, 16, 24}, nN = 0;
-  for (int q = 0; q < 4; q++)
+  int Ns[5] = {8, 12, 16, 24, 32}, nN = 0;
+  for (int q = 0; q < 5; q++)
     if ((none && Ns[q] == none) || (!none && Ns[q] <= nmax)) Ns[nN++] = Ns[q];
-  double K[4];
+  double K[5];
   printf("enrich %d, band %g\n| N | m | K = U0/|V_y| | change | wall force y / (6 pi a) | "
          "|V_x|, |V_z| / |V_y| | points | unknowns | time |\n",
          enrich, band);
@@ -67,15 +72,20 @@ static void test_settling(void **state) {
     assert_true(K[q] > 1.0 && K[q] < 7.29);
     assert_true(fabs(wf - 1.0) < 1e-2); /* the fluid's momentum balance */
   }
+  if (!study)
+    for (int q = 1; q < nN; q++)
+      assert_true(K[q] > K[q - 1]);
   if (nN >= 3) {
-    /* Richardson on the last three levels (h ratio not constant: solve for the order p of
-     * K(h) = K_inf + C h^p from the two successive differences by bisection) */
+    /* Richardson on the last three levels, K(h) = K_inf + C h^p: the ratio of the successive
+     * changes g(p) = (h3^p - h2^p) / (h2^p - h1^p) decreases from ln(h2/h3) / ln(h1/h2) at
+     * p -> 0 to 0; solve g(p) = d2 / d1 by bisection where a p > 0 exists */
     const double h1 = 1.0 / Ns[nN - 3], h2 = 1.0 / Ns[nN - 2], h3 = 1.0 / Ns[nN - 1];
     const double d1 = K[nN - 2] - K[nN - 3], d2 = K[nN - 1] - K[nN - 2];
-    printf("successive changes %.4f, %.4f (ratio %.3f)\n", d1, d2, d2 / d1);
-    if (d1 * d2 > 0.0 && fabs(d2) < fabs(d1)) {
-      /* d2 / d1 = (h3^p - h2^p) / (h2^p - h1^p), decreasing in p */
-      double lo = 0.01, hi = 20.0;
+    const double g0 = log(h2 / h3) / log(h1 / h2);
+    printf("successive changes %.4f, %.4f (ratio %.3f; a Richardson order exists below %.3f)\n", d1,
+           d2, d2 / d1, g0);
+    if (d1 * d2 > 0.0 && d2 / d1 < g0) {
+      double lo = 1e-3, hi = 20.0;
       for (int it = 0; it < 200; it++) {
         const double p = 0.5 * (lo + hi);
         const double g = (pow(h3, p) - pow(h2, p)) / (pow(h2, p) - pow(h1, p));
@@ -86,7 +96,12 @@ static void test_settling(void **state) {
       }
       const double p = 0.5 * (lo + hi), C = d2 / (pow(h3, p) - pow(h2, p));
       printf("Richardson: order %.2f, K_inf = %.4f\n", p, K[nN - 1] - C * pow(h3, p));
+    } else {
+      printf("Richardson: no order p > 0 fits (not in the asymptotic range)\n");
     }
+    /* first-order extrapolation from the last two levels, K_inf = K3 + (K3 - K2) h3 / (h2 - h3) */
+    printf("first-order extrapolation of the last two levels: %.4f\n",
+           K[nN - 1] + d2 * h3 / (h2 - h3));
   }
 }
 
