@@ -1,8 +1,8 @@
 /* GMLS Stokes, sphere settling in a closed box (seed §7.1.3.2; label slow, 12 .. 27 min): radius
  * a = 0.25 at the centre of [-1/2, 1/2]^3 (side 1), F = (0, -6 pi mu a U0, 0), U0 = 1, m = 2,
- * N = 8, 12, 16, 24, 32, direct solve, with the Stokes-singularity enrichment (gmls.enrich = stokes,
- * band 3 h). Printed: the wall-correction factor K = U0 / |V_y|, its change between levels, a
- * Richardson estimate from the last three levels where one exists, and the momentum balance of
+ * N = 8, 12, 16, 24, 32, direct solve, with the Stokes-singularity enrichment (gmls.enrich =
+ * stokes, band 3 h). Printed: the wall-correction factor K = U0 / |V_y|, its change between levels,
+ * a Richardson estimate from the last three levels where one exists, and the momentum balance of
  * the fluid (the force of the fluid on the walls equals the applied load for the exact
  * solution: wall_force_y = -6 pi a; the body loads come from the control spheres of
  * gmls/stokes.c, the wall force from the one-sided wall traction).
