@@ -1,17 +1,17 @@
 /* GMLS Stokes, sphere in shear (seed §7.1.3.1): convergence table with the Stokes-singularity
- * enrichment (gmls.enrich = stokes, band 3 h; label slow, about 15 min with the direct solver).
+ * enrichment (gmls.enrich = stokes, band 3 h; label slow, 3 .. 15 min with the direct solver).
  * A free sphere of radius a = 0.25 at the centre of the closed box [-1/2, 1/2]^3, walls
  * u = (0, 0, y), exact Omega_x = 1/2 (cubic symmetry, METHOD.md §2); N = 12, 16, 24, 32 points
  * per side, m = 2, jittered cloud (0.3 h, seed 1), direct solve (UMFPACK).
- * Measured (2026-12-18, loaded 2-core machine): |Omega_x - 0.5| = 3.28e-4, 3.51e-4, 1.34e-5,
- * 3.32e-5 at N = 12, 16, 24, 32 (8, 23, 156, 553 s; 148699 unknowns and 9.4 GB peak RSS at
- * N = 32), fitted rate 3.17 (unenriched: 1.48e-4, 1.08e-4, 1.59e-4, 8.79e-5, rate 0.32). The
- * rate comes from the drop between N = 16 and 24; N = 12 -> 16 does not improve, and the
- * cloud-to-cloud spread at N = 12 .. 16 is 1e-5 .. 6e-4 (docs/accuracy_cost_gmls_stokes.md,
- * "Sphere in shear and settling with enrichment (2026-12-18)").
- * Asserted (issue 11's musts): a fitted rate (least squares of log error on log h) > 1 over
- * N = 12 .. 32 (measured 3.17) and |Omega_x - 0.5| < 1e-3 at N = 24 (measured 1.34e-5); every
- * N below 5e-4 (measured at most 3.51e-4; the seed's Table 7.1 had 6.8e-4, 3.2e-3, 1.5e-4 at
+ * Measured (2026-12-18): |Omega_x - 0.5| = 3.28e-4, 3.51e-4, 1.34e-5, 3.32e-5 at N = 12, 16,
+ * 24, 32 (2.0, 6.1, 41.7, 138 s on the 2-core machine at load ~3, 3 min 10 s for the test; 8,
+ * 23, 156, 553 s under heavy load; 148699 unknowns and 9.4 GB peak RSS at N = 32), fitted rate 3.17
+ * (unenriched: 1.48e-4, 1.08e-4, 1.59e-4, 8.79e-5, rate 0.32). The rate comes from the drop between
+ * N = 16 and 24; N = 12 -> 16 does not improve, and the cloud-to-cloud spread at N = 12 .. 16 is
+ * 1e-5 .. 6e-4 (docs/accuracy_cost_gmls_stokes.md, "Sphere in shear and settling with enrichment
+ * (2026-12-18)"). Asserted (issue 11's musts): a fitted rate (least squares of log error on log h)
+ * > 1 over N = 12 .. 32 (measured 3.17) and |Omega_x - 0.5| < 1e-3 at N = 24 (measured 1.34e-5);
+ * every N below 5e-4 (measured at most 3.51e-4; the seed's Table 7.1 had 6.8e-4, 3.2e-3, 1.5e-4 at
  * N = 12, 24, 32); the free-body rows at the solver tolerance.
  * Environment (studies; the assertions on the error hold only for the default run):
  * SUSP_GMLS_SHEAR_NMAX=24 skips N = 32 (the rate over 12 .. 24, 4.84, is then printed, not
