@@ -159,6 +159,11 @@ static const susp_opt_def gmls_defs[] = {
     {"gmls.enrich_band", SUSP_OPT_REAL, "3", 0.0, 100.0, NULL, 0,
      "stencils whose point lies within this many spacings h of a sphere's surface are enriched "
      "(gmls.enrich)"},
+    {"gmls.enrich_centres", SUSP_OPT_CHOICE, "all", 0, 0, "all|nearest", 0,
+     "which spheres enrich a stencil within the band of several: all of them, or the nearest "
+     "(by surface distance; ties keep both). all is more accurate for pairs (+0.36 against "
+     "+1.41 % at gap 0.5 a, docs/accuracy_cost_gmls_geometry.md); nearest keeps the local basis "
+     "small in clusters, where all can need more neighbours than the stencil has"},
     {"gmls.stokes_solver", SUSP_OPT_CHOICE, "direct", 0, 0, "direct|iterative", 0,
      "linear solver of the Stokes system: UMFPACK on rank 0 (direct) or the Trilinos bridge"},
     {NULL, SUSP_OPT_BOOL, NULL, 0, 0, NULL, 0, NULL}};

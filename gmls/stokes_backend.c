@@ -220,6 +220,7 @@ static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options
                     : susp_options_choice_is(opts, "gmls.enrich", "velocity") ? GMLS_ENRICH_VELOCITY
                                                                               : GMLS_ENRICH_NONE;
   b->sopts.enrich_band = susp_options_get_real(opts, "gmls.enrich_band");
+  b->sopts.enrich_nearest = susp_options_choice_is(opts, "gmls.enrich_centres", "nearest");
   b->sopts.solver = susp_options_choice_is(opts, "gmls.stokes_solver", "iterative")
                         ? GMLS_SOLVER_ITERATIVE
                         : GMLS_SOLVER_DIRECT;

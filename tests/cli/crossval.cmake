@@ -49,6 +49,10 @@ set_tests_properties(cli.crossval_ranks PROPERTIES LABELS "mpi" PROCESSORS 2 ENV
 susp_crossval_script(crossval_verify validation test_crossval_verify.py
                      ${_cc}/crossval_verify8.ini ${_co}/verify)
 # bad frame, missing or foreign file, no --frame, the GMLS memory refusal: exit 2 before work
+if(TARGET susp_gmls)
+  susp_crossval_script(crossval_verify_gmls validation test_crossval_verify_gmls.py
+                       ${_cc}/crossval_verify8.ini ${_co}/verify_gmls)
+endif()
 susp_crossval_script(crossval_verify_refusals validation test_crossval_verify_refusals.py
                      ${_cc}/crossval_verify8.ini ${_co}/verify_refusals)
 susp_cli_test(NAME crossval_verify_missing EXIT 2 PATTERN "cannot read run file 'no/such/run.h5'"
