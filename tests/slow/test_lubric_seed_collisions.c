@@ -77,23 +77,11 @@ typedef struct seed_result {
   long rejected, accepted, solves, iterations;
 } seed_result;
 
-static void write_text(const char *path, const char *text) {
-  FILE *f = fopen(path, "w");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
-}
-
-static double env_real(const char *name, double dflt) {
-  const char *v = getenv(name);
-  return v && *v ? atof(v) : dflt;
-}
-
 static void run_one(const seed_run *r, double L, double dt, seed_result *res) {
   susp_ctx *ctx = susp_test_ctx();
   char dir[128], path[256], text[2048];
   susp_test_tmpdir_make(dir, sizeof dir, "seed_collision");
-  const double a1 = 1.0, a2 = r->lambda, dz0 = env_real("SUSP_SEED_DZ0", 6.0), dy0 = 0.2,
+  const double a1 = 1.0, a2 = r->lambda, dz0 = susp_test_env_real("SUSP_SEED_DZ0", 6.0), dy0 = 0.2,
                c = 0.5 * L;
   /* contact distance rho (a_1 + a_2) = R_ref abar, i.e. roughness radii rho_i = (R_ref / 2) a_i
      (METHOD.md 1e): Table 6.1's R_ref is in units of abar, not a_l (run L2 then gives the
@@ -108,7 +96,7 @@ static void run_one(const seed_run *r, double L, double dt, seed_result *res) {
            "x,y,z,radius,rho\n%.17g,%.17g,%.17g,%.17g,%.17g\n%.17g,%.17g,%.17g,%.17g,%.17g\n", c,
            c - 0.5 * dy0, c + 0.5 * dz0, a1, rho * a1, c, c + 0.5 * dy0, c - 0.5 * dz0, a2,
            rho * a2);
-  write_text(path, text);
+  susp_test_write_text(path, text);
   snprintf(text, sizeof text,
            "[scene]\nbackend = fcm\neffects = contact, rotation, stresslet, lubrication\n"
            "[domain]\nkind = periodic\nlength = %g, %g, %g\n"
@@ -117,10 +105,11 @@ static void run_one(const seed_run *r, double L, double dt, seed_result *res) {
            "[contact]\nmodel = %d\nF_ref = 200\nforce_unit = 6pi_abar2_mu_gammadot\n"
            "[time]\ndt = %g\nsteps = 0\nmax_gap_fraction = %g\n"
            "[fcm]\nfft_planner = estimate\npoints_per_radius = %g\nlubrication_tol = %g\n",
-           L, L, L, r->model, dt, env_real("SUSP_SEED_CAP", 0.3), env_real("SUSP_SEED_PPR", 2.0),
-           env_real("SUSP_SEED_LUBTOL", r->rref == 2.0 ? 1e-9 : 1e-6));
+           L, L, L, r->model, dt, susp_test_env_real("SUSP_SEED_CAP", 0.3),
+           susp_test_env_real("SUSP_SEED_PPR", 2.0),
+           susp_test_env_real("SUSP_SEED_LUBTOL", r->rref == 2.0 ? 1e-9 : 1e-6));
   snprintf(path, sizeof path, "%s/case.ini", dir);
-  write_text(path, text);
+  susp_test_write_text(path, text);
   const susp_opt_table *tables[32];
   const int nt = susp_backend_all_option_tables(tables, 32);
   susp_options *opts = NULL;

@@ -57,18 +57,6 @@ typedef struct three_result {
   long accepted, rejected, solves, iterations;
 } three_result;
 
-static void write_text(const char *path, const char *text) {
-  FILE *f = fopen(path, "w");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
-}
-
-static double env_real(const char *name, double dflt) {
-  const char *v = getenv(name);
-  return v && *v ? atof(v) : dflt;
-}
-
 static void set_key(susp_options *opts, const char *key, const char *value) {
   assert_int_equal(susp_options_set(opts, key, value, "test_lubric_seed_three_spheres", 0), 0);
 }
@@ -118,7 +106,8 @@ static void run_three(double rref, double L, double dt, three_result *res) {
   susp_test_tmpdir_make(dir, sizeof dir, "seed_three");
   const int smooth = rref == 0.0;
   const double rr = smooth ? 2.001 : rref, side = rr + (rr - 2.0) / 5.0, c = 0.5 * L,
-               h = side * sqrt(3.0) / 2.0, th = env_real("SUSP_THREE_ANGLE", 0.0) * M_PI / 180.0;
+               h = side * sqrt(3.0) / 2.0,
+               th = susp_test_env_real("SUSP_THREE_ANGLE", 0.0) * M_PI / 180.0;
   /* corners (y, z) about the centroid: the base along z, the apex at +y; rotated by th */
   const double yz[NSPH][2] = {
       {-h / 3.0, -0.5 * side}, {-h / 3.0, 0.5 * side}, {2.0 * h / 3.0, 0.0}};
@@ -128,7 +117,7 @@ static void run_three(double rref, double L, double dt, three_result *res) {
                     c + cos(th) * yz[i][0] - sin(th) * yz[i][1],
                     c + sin(th) * yz[i][0] + cos(th) * yz[i][1]);
   snprintf(path, sizeof path, "%s/three.csv", dir);
-  write_text(path, text);
+  susp_test_write_text(path, text);
 
   susp_options *opts =
       open_case(ctx, path, smooth ? 1.0 : 0.5 * rref, L, dt,
@@ -247,7 +236,7 @@ static void one_sphere(double dt, double *err, double *z_half, double *z_end, do
   const double L = 12.0, dy = 1.0, c = 0.5 * L; /* |z - c| <= 4 < L / 2 */
   snprintf(path, sizeof path, "%s/one.csv", dir);
   snprintf(text, sizeof text, "x,y,z,radius\n%.17g,%.17g,%.17g,1\n", c, c + dy, c);
-  write_text(path, text);
+  susp_test_write_text(path, text);
   susp_options *opts = open_case(ctx, path, 1.0, L, dt, "rotation, stresslet", NULL);
   susp_scene *scene = NULL;
   assert_int_equal(susp_scene_create(ctx, opts, &scene), 0);
@@ -323,7 +312,8 @@ static void test_seed_three_spheres(void **state) {
   const int nr = split_env("SUSP_THREE_RREFS", "2.01,2.001,2.0001", rb, sizeof rb, rn, 8);
   const int nb = split_env("SUSP_THREE_BOXES", "16,12", bb, sizeof bb, bn, 4);
   const int nd = split_env("SUSP_THREE_DTS", "0.05,0.1", db, sizeof db, dn, 4);
-  const double vary = env_real("SUSP_THREE_VARY", 2.001), L0 = atof(bn[0]), dt0 = atof(dn[0]);
+  const double vary = susp_test_env_real("SUSP_THREE_VARY", 2.001), L0 = atof(bn[0]),
+               dt0 = atof(dn[0]);
   if (strcmp(rn[0], "none") == 0) return; /* SUSP_THREE_RREFS=none: the one-sphere test only */
   print_message("| R_ref | L | dt | r_min 12 / 13 / 23 (fitted) | r(T) 12 / 13 / 23 | |F|_max | "
                 "D(T/2) | D(1), D(2), D(3) | |d_i| 1, 2, 3 | max|dx| | sub-steps (rej) | solves | "

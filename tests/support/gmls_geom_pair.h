@@ -32,6 +32,7 @@
 #include <string.h>
 
 #include "gmls_stokes.h"
+#include "gmls_stokes_bodies.h"
 #include "resistance.h"
 #include "susp_test.h"
 
@@ -150,13 +151,7 @@ static inline void tgp_run(susp_ctx *ctx, const tgp_case *c, tgp_out *o) {
   susp_shape sph;
   assert_int_equal(susp_shape_sphere(ctx, c->a, &sph), 0);
   gmls_box box;
-  memset(&box, 0, sizeof(box));
-  for (int k = 0; k < 3; k++) {
-    box.lo[k] = -0.5 * c->L;
-    box.hi[k] = 0.5 * c->L;
-  }
-  for (int f = 0; f < 6; f++)
-    box.wall[f] = 1;
+  tsb_walled_cube(c->L, &box);
   gmls_body body[2];
   memset(body, 0, sizeof(body));
   const double dx = c->a + 0.5 * c->g * c->a;

@@ -18,6 +18,17 @@
 
 #define TSB_MAXB 4
 
+/* The cube [-L/2, L/2]^3 with no-slip walls on all six faces. */
+static inline void tsb_walled_cube(double L, gmls_box *box) {
+  memset(box, 0, sizeof(*box));
+  for (int k = 0; k < 3; k++) {
+    box->lo[k] = -0.5 * L;
+    box->hi[k] = 0.5 * L;
+  }
+  for (int f = 0; f < 6; f++)
+    box->wall[f] = 1;
+}
+
 typedef struct tsb_case {
   double L;         /* box side: [-L/2, L/2]^3, walls on all faces */
   double h;         /* lattice spacing */
@@ -85,13 +96,7 @@ static inline int tsb_fail(susp_ctx *ctx, tsb_result *r, int rc) {
 static inline int tsb_run(susp_ctx *ctx, const tsb_case *c, void *env, tsb_result *r) {
   memset(r, 0, sizeof(*r));
   gmls_box box;
-  memset(&box, 0, sizeof(box));
-  for (int k = 0; k < 3; k++) {
-    box.lo[k] = -0.5 * c->L;
-    box.hi[k] = 0.5 * c->L;
-  }
-  for (int f = 0; f < 6; f++)
-    box.wall[f] = 1;
+  tsb_walled_cube(c->L, &box);
   gmls_cloud_opts co;
   gmls_cloud_opts_default(&co);
   co.h = c->h;

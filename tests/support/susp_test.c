@@ -40,3 +40,15 @@ static int tmpdir_remove_entry(const char *p, const struct stat *sb, int flag, s
 void susp_test_tmpdir_remove(const char *path) {
   nftw(path, tmpdir_remove_entry, 8, FTW_DEPTH | FTW_PHYS);
 }
+
+void susp_test_write_text(const char *path, const char *text) {
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fputs(text, f);
+  fclose(f);
+}
+
+double susp_test_env_real(const char *name, double dflt) {
+  const char *v = getenv(name);
+  return v && *v ? atof(v) : dflt;
+}

@@ -25,6 +25,13 @@ int susp_test_run(int argc, char **argv, const char *group, const struct CMUnitT
 void susp_test_tmpdir_make(char *path, size_t cap, const char *tag);
 void susp_test_tmpdir_remove(const char *path);
 
+/* Write text to the file path (replaced), failing the test if it cannot. */
+void susp_test_write_text(const char *path, const char *text);
+
+/* The environment variable name as a real number (atof), or dflt when unset or empty: the knobs
+ * of the slow studies. */
+double susp_test_env_real(const char *name, double dflt);
+
 /* A context on MPI_COMM_WORLD with quiet logging; destroy with susp_ctx_destroy. */
 susp_ctx *susp_test_ctx(void);
 
