@@ -6,7 +6,8 @@ output.fields = 1 on the gmls backend (docs/output.md), keeps the cloud points w
 half-width `--slab` (default: half the mean spacing) about the plane `--axis = --at`, and draws
 two panels: the pressure (linear interpolation on the Delaunay triangulation of the slab points,
 fluid and boundary points alike, without the triangles inside a body: a body's section is taken
-as the polygon of its surface points in the slab: convex bodies) and the in-plane velocity (arrows
+as the polygon of its surface points in the slab, each point given to the nearest particle centre
+of the frame: convex bodies) and the in-plane velocity (arrows
 at the slab points, coloured by their length). Body and wall points are marked.
 
 Usage: scripts/plot_gmls_slice.py RUN_DIR OUT.png [--axis x|y|z] [--at X] [--frame N]
@@ -41,6 +42,8 @@ def main():
         u = g["velocity"][...]
         p = g["pressure"][...].ravel()
         kind = g["point_kind"][...].ravel().astype(int)
+        pf = f"particles/frame_{a.frame:06d}/position"
+        centres = f[pf][...] if pf in f else None
     k = "xyz".index(a.axis)
     i, j = [c for c in range(3) if c != k]
     lo, hi = x.min(axis=0), x.max(axis=0)
@@ -56,10 +59,16 @@ def main():
 
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.8), constrained_layout=True)
     tri = mtri.Triangulation(xs[:, i], xs[:, j])
-    # no triangles inside a body: a triangle whose three corners are all body surface points
-    # lies inside the body's section (exact for convex sections, any number of bodies; in a
-    # gap narrower than the spacing between two bodies it also hides the gap's few triangles)
-    tri.set_mask(np.all(ks[tri.triangles] == 2, axis=1))
+    # no triangles inside a body: a triangle whose three corners are surface points of the same
+    # body lies inside that body's section (exact for convex sections); each surface point
+    # belongs to the nearest particle centre of the frame (one body if run.h5 has no positions)
+    owner = np.zeros(len(xs), dtype=int)
+    if centres is not None and len(centres) > 1:
+        d = np.linalg.norm(xs[:, None, :] - centres[None, :, :], axis=2)
+        owner = np.argmin(d, axis=1)
+    t = tri.triangles
+    same = (owner[t[:, 0]] == owner[t[:, 1]]) & (owner[t[:, 1]] == owner[t[:, 2]])
+    tri.set_mask(np.all(ks[t] == 2, axis=1) & same)
     cs = ax[0].tricontourf(tri, ps, levels=30, cmap="RdBu_r")
     fig.colorbar(cs, ax=ax[0], label="pressure p")
     ax[0].set_title(f"pressure on the slab |{names[k]} - {at:.3g}| <= {slab:.3g}")
