@@ -104,7 +104,9 @@ static void pair_case(void *env, int iterative) {
  * fewer than 60 iterations (the measured 41 with room for other BLAS builds; the unperturbed
  * solve never converged), true residual below 1e-7 (check_outcome), and V, Omega within 1e-6
  * relative of the direct solve (the bound of cli.gmls_stokes_iterative: the solver tolerance
- * 1e-8 on the relative residual times a condition-dependent factor of 100). */
+ * 1e-8 on the relative residual times a condition-dependent factor of 100). Built only with the
+ * Trilinos bridge (its one caller, test_iterative). */
+#ifdef SUSP_HAVE_TRILINOS
 static void wall_case_enriched(void *env) {
   susp_ctx *ctx = susp_test_ctx();
   const double a = 0.25, gap = 0.05 * a;
@@ -134,6 +136,7 @@ static void wall_case_enriched(void *env) {
   assert_true(dmax < 1e-6 * vmax);
   susp_ctx_destroy(&ctx);
 }
+#endif
 
 static void test_near_wall_direct(void **state) {
   (void)state;
