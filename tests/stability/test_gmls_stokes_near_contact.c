@@ -41,17 +41,21 @@ static void check_outcome(const char *what, const tsb_case *c, const tsb_result 
 }
 
 /* Sphere a = 0.25 with its surface 0.05 a from the wall y = -1/2, pushed towards it by
- * F = 6 pi mu a (unit Stokes velocity in unbounded fluid). */
+ * F = 6 pi mu a (unit Stokes velocity in unbounded fluid): the scene of the wall cases. */
+static void wall_scene(susp_ctx *ctx, susp_shape *sph, tsb_case *c) {
+  const double a = 0.25, gap = 0.05 * a;
+  assert_int_equal(susp_shape_sphere(ctx, a, sph), 0);
+  tsb_case_init(c, 1.0, 1.0 / 8, 2);
+  const int b = tsb_add(c, sph, 0.0, -0.5 + a + gap, 0.0, 0);
+  c->in[b].f[1] = -6.0 * M_PI * a;
+}
+
 static void wall_case(void *env, int iterative) {
   susp_ctx *ctx = susp_test_ctx();
-  const double a = 0.25, gap = 0.05 * a;
   susp_shape sph;
-  assert_int_equal(susp_shape_sphere(ctx, a, &sph), 0);
   tsb_case c;
-  tsb_case_init(&c, 1.0, 1.0 / 8, 2);
+  wall_scene(ctx, &sph, &c);
   c.iterative = iterative;
-  const int b = tsb_add(&c, &sph, 0.0, -0.5 + a + gap, 0.0, 0);
-  c.in[b].f[1] = -6.0 * M_PI * a;
   tsb_result r;
   tsb_run(ctx, &c, env, &r);
   check_outcome(iterative ? "sphere 0.05 a from a wall, iterative" : "sphere 0.05 a from a wall",
@@ -109,14 +113,10 @@ static void pair_case(void *env, int iterative) {
 #ifdef SUSP_HAVE_TRILINOS
 static void wall_case_enriched(void *env) {
   susp_ctx *ctx = susp_test_ctx();
-  const double a = 0.25, gap = 0.05 * a;
   susp_shape sph;
-  assert_int_equal(susp_shape_sphere(ctx, a, &sph), 0);
   tsb_case c;
-  tsb_case_init(&c, 1.0, 1.0 / 8, 2);
+  wall_scene(ctx, &sph, &c);
   c.enrich = GMLS_ENRICH_STOKES;
-  const int b = tsb_add(&c, &sph, 0.0, -0.5 + a + gap, 0.0, 0);
-  c.in[b].f[1] = -6.0 * M_PI * a;
   tsb_result rd, ri;
   tsb_run(ctx, &c, NULL, &rd);
   check_outcome("sphere 0.05 a from a wall, enriched, direct", &c, &rd);
