@@ -107,19 +107,13 @@ int fcm_chan_backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_op
     lp.table_nodes = b->par.lub_table_nodes;
     lp.twin_kmax = b->par.lub_series_terms;
     rc = fcm_lub_create(ctx, &lp, &b->dom, b->mu, &b->lub);
-    /* The sphere-wall correction is the (U, Omega) block only: the strain coupling of a sphere
-     * near a wall in shear (Goldman, Cox & Brenner 1967, part II) is not in it, and in a
-     * sheared channel the block alone over-damps the sliding (docs/cross_validation.md, study
-     * 2: at wall gap 0.5 a the slip is 2.6-2.9x that of FCM without it and of enriched GMLS). */
-    if (!rc && b->flow.kind != SUSP_FLOW_NONE)
-      susp_log_warn(ctx,
-                    "fcm channel: the sphere-wall lubrication correction has no shear coupling "
-                    "(Goldman, Cox & Brenner 1967, part II): in this %s flow it slows spheres "
-                    "within fcm.lubrication_wall_cutoff = %g of a wall too much (at gap 0.5 a "
-                    "about 2.6-2.9x the slip of GMLS; docs/cross_validation.md, study 2); a "
-                    "smaller fcm.lubrication_wall_cutoff confines it to nearer contact",
-                    b->flow.kind == SUSP_FLOW_COUETTE ? "couette" : "poiseuille",
-                    b->par.lub_wall_cutoff);
+    /* The sphere-wall correction carries the shear coupling of a sphere near a wall
+     * (Goldman, Cox & Brenner 1967b; fcm_lub_update's gwall: the wall shear rate at time t).
+     * Poiseuille: the coupling is that of the linear shear at the wall rate; the profile's
+     * curvature (O(a / H) of it near the wall) is not in it. */
+    if (!rc && b->flow.kind == SUSP_FLOW_POISEUILLE)
+      susp_log_info(ctx, "fcm channel: the sphere-wall shear coupling uses the wall shear rate of "
+                         "the Poiseuille flow (the profile's curvature is not in it)");
   }
   if (rc) {
     fcm_chan_backend_destroy(&b);
@@ -346,13 +340,23 @@ static int lub_mobility(fcm_chan_backend *b, const susp_state *st, const susp_lo
         dw[3 + k] = w[k];
       }
       dw[2] -= s ? ut : ub;
+      /* the wall's shear vector A n at the wall point below / above the centre, at time t:
+         Couette gamma s(t) e_z (bottom) and -gamma s(t) e_z (top); Poiseuille its wall shear
+         rate (the flow's curvature is not in the coupling) */
+      const double Yw[3] = {st->pos[3 * i], s ? b->dom.length[1] : 0.0, st->pos[3 * i + 2]};
+      double A[9];
+      susp_flow_gradient(&b->flow, &b->dom, st->time, Yw, A);
+      const double ny = s ? -1.0 : 1.0;
+      for (int k = 0; k < 3; k++)
+        c.v.gwall[6 * i + 3 * s + k] = A[3 * k + 1] * ny;
     }
     for (int k = 0; k < 3; k++) {
       c.v.F[(size_t)nd * i + k] = loads->force ? loads->force[3 * i + k] : 0.0;
       if (nd == 6) c.v.F[(size_t)nd * i + 3 + k] = loads->torque ? loads->torque[3 * i + k] : 0.0;
     }
   }
-  SUSP_CALL(ctx, fcm_lub_update(b->lub, n, nd, st->pos, st->radius, c.v.einf, c.v.dwall));
+  SUSP_CALL(ctx,
+            fcm_lub_update(b->lub, n, nd, st->pos, st->radius, c.v.einf, c.v.dwall, c.v.gwall));
   susp_solver_stats ss = out->stats;
   long cg = 0;
   SUSP_CALL(ctx, fcm_stresslet_ws_reserve(ctx, &b->sw, n > 0 ? n : 1));

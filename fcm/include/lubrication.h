@@ -90,10 +90,13 @@ int fcm_lub_setup_walls(fcm_lub *l, fcm_channel *ch, int n, const double *radius
  * their 22 x 22 blocks and, in a channel with walls set up, each particle's wall blocks.
  * einf [n][5] (components, NULL: none): background strain at each centre (a pair uses the
  * mean of its two). dwall [n][6] (NULL: walls at rest): u_inf(Y) - U_wall (and Omega_inf) the
- * wall blocks act on, bottom wall then top wall interleaved as [n][2][6]. Gap <= 0:
- * SUSP_ERR_OVERLAP. */
+ * wall blocks act on, bottom wall then top wall interleaved as [n][2][6]. gwall [n][2][3]
+ * (NULL: no shear coupling): the shear vector A n of each wall (bottom, top; A_ij = du_i/dx_j
+ * of the undisturbed flow at the wall point below / above the centre, n into the fluid), which
+ * scales the sphere-wall shear coupling (Goldman, Cox & Brenner 1967b: exact - FCM, tapered;
+ * susp_wall_shear_correction_side) added to the background loads. Gap <= 0: SUSP_ERR_OVERLAP. */
 int fcm_lub_update(fcm_lub *l, int n, int nd, const double *pos, const double *radius,
-                   const double *einf, const double *dwall);
+                   const double *einf, const double *dwall, const double *gwall);
 
 /* Pairs below the cut-off at the last update, and the smallest gap (pairs and walls). */
 long fcm_lub_npairs(const fcm_lub *l);
@@ -104,7 +107,8 @@ int fcm_lub_active(const fcm_lub *l);
 
 /* f = R^L_UU u ([n][nd]). */
 void fcm_lub_apply(const fcm_lub *l, const double *u, double *f);
-/* f0 [n][nd]: the loads of the background flow (R^L_UE E_inf + wall terms). */
+/* f0 [n][nd]: the loads of the background flow (R^L_UE E_inf + wall terms, the walls' shear
+ * coupling included). */
 void fcm_lub_background(const fcm_lub *l, double *f0);
 /* S^L [n][5] (components): lubrication stresslets R^L_SU u + R^L_SE E_inf (pairs). */
 void fcm_lub_stresslets(const fcm_lub *l, const double *u, double *S);
@@ -114,9 +118,9 @@ void fcm_lub_dense(const fcm_lub *l, double *R);
 /* The per-particle buffers of a backend's lubrication solve, views [cap][.] into one
  * allocation *buf that fcm_lub_buffers_reserve grows to n particles (*cap: particles it holds;
  * with_wall must be the same on every call for one *buf): F, u [6], force, torque, vel, omg [3],
- * S, SL, einf, warm [5], and dwall [12] when with_wall (else NULL). */
+ * S, SL, einf, warm [5], and dwall [12], gwall [6] when with_wall (else NULL). */
 typedef struct fcm_lub_buffers {
-  double *F, *u, *force, *torque, *vel, *omg, *S, *SL, *einf, *warm, *dwall;
+  double *F, *u, *force, *torque, *vel, *omg, *S, *SL, *einf, *warm, *dwall, *gwall;
 } fcm_lub_buffers;
 int fcm_lub_buffers_reserve(susp_ctx *ctx, double **buf, int *cap, int n, int with_wall,
                             fcm_lub_buffers *v);

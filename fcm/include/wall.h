@@ -102,6 +102,24 @@ int susp_wall_table_nodes(const susp_wall_table *t);
 int susp_wall_table_lookup(susp_ctx *ctx, const susp_wall_table *t, double delta,
                            susp_wall_values *out);
 
+/* ---- Sphere held fixed near the wall in a shear flow (fcm/lubrication/wall_shear.c) ----
+ * Goldman, Cox & Brenner (1967b, Chem. Eng. Sci. 22, 653; "GCB II"): the undisturbed flow
+ * u = g d (d the distance from the wall, g the wall's shear vector, tangential), the sphere at
+ * rest, centre at d = h = a (1 + delta). Force and torque of the fluid on the sphere:
+ *   F = 6 pi mu a F^s*(delta) g h,   T = 8 pi mu a^3 T^s*(delta) (1/2) n x g
+ * ((1/2) n x g is the flow's rotation; GCB's T = 4 pi mu a^3 gamma T^s*). F^s*, T^s* -> 1 far
+ * from the wall. Values: GCB II's table (alpha = 3, 2, 1.5, 1, 0.5, 0.3, 0.1, 0.08 and contact,
+ * cosh alpha = h/a; contact: O'Neill 1968, 1.7005 and 0.9440) and the far-field limit 1 at
+ * s = a/h = 0, interpolated by a natural cubic spline in s (LAPACK dgtsv). NOT computed from
+ * the bispherical series here: published values; their leave-one-out interpolation error and
+ * the check against the far field (F^s* = 1 + (9/16) s, GCB II) in docs/lubrication_wall.md. */
+#define SUSP_WALL_SHEAR_NODES 9
+/* The published nodes: alpha [9] (0 = contact), F^s* [9], T^s* [9] (GCB II, table 3). */
+void susp_wall_shear_published(const double **alpha, const double **fs, const double **ts);
+/* F^s*, T^s* at gap delta >= 0 (0: contact). skip >= 0: the spline without published node
+ * `skip` (for the leave-one-out error estimate); -1: all nodes. */
+int susp_wall_shear_exact(susp_ctx *ctx, double delta, int skip, double *fs, double *ts);
+
 /* ---- FCM sphere-wall resistance and the correction (fcm/lubrication/wall_fcm.c) ---- */
 
 typedef struct susp_wall_fcm susp_wall_fcm;
@@ -138,6 +156,26 @@ int susp_wall_correction(susp_ctx *ctx, const susp_wall_table *ex, const susp_wa
  * the same SUSP_ERR_OVERLAP for a gap <= 0 to that wall. */
 int susp_wall_correction_side(susp_ctx *ctx, const susp_wall_table *ex, const susp_wall_fcm *fcm,
                               double y, int top, double *r);
+/* The FCM channel's own response to the same fixed sphere in the shear flow, measured with a
+ * unit Couette flow of the channel ch (u_z = (y - H/2)) in the bottom wall's frame: the free
+ * sphere's motion u_E (rigidity constraint imposed when stresslets) combined with r = R_FCM
+ * (susp_wall_fcm_measure at pos): load = r u_E, the force and torque of the fluid on the sphere
+ * held at rest relative to the bottom wall; phi[0] = load_z / (6 pi mu a h), phi[1] = load_x /
+ * (8 pi mu a^3 / 2) (the F^s*, T^s* of FCM). load [6] may be NULL. Collective. */
+int susp_wall_fcm_measure_shear(susp_ctx *ctx, fcm_channel *ch, double a, const double pos[3],
+                                int stresslets, const double *r, double *load, double phi[2]);
+/* Interpolated FCM shear functions phi [2] at gap 0 <= delta <= delta_c (as the resistance). */
+int susp_wall_fcm_lookup_shear(susp_ctx *ctx, const susp_wall_fcm *t, double delta, double phi[2]);
+/* The shear-coupling part of the correction for one wall (top = 0: y = 0, 1: y = H): g [3] the
+ * wall's shear vector (A n, A_ij = du_i/dx_j of the undisturbed flow at the wall, n into the
+ * fluid; its normal part is dropped), load [6] overwritten with the force and torque of the
+ * fluid on the sphere (mu = 1, as susp_wall_matrix)
+ *   taper(delta) [(F^s* - phi_0) 6 pi a h g_t, (T^s* - phi_1) 8 pi a^3 (1/2) n x g],
+ * the FCM phi of the bottom table for either wall (reflection symmetry). The loads of the
+ * undisturbed flow on a sphere at height y are then -R (u_inf(Y) - U_wall, Omega_inf) from
+ * susp_wall_correction_side plus this. delta <= 0: SUSP_ERR_OVERLAP. */
+int susp_wall_shear_correction_side(susp_ctx *ctx, const susp_wall_fcm *fcm, double y, int top,
+                                    const double g[3], double *load);
 /* Radius and cut-off delta_c of an FCM sphere-wall table. */
 double susp_wall_fcm_radius(const susp_wall_fcm *t);
 double susp_wall_fcm_cutoff(const susp_wall_fcm *t);

@@ -35,6 +35,7 @@ struct fcm_lub {
   double *pe;           /* [pcap][5] pair background strain (basis coordinates) */
   double *wblk;         /* [cap][2][6][6] wall blocks (bottom, top) */
   double *dwall;        /* [cap][2][6] what the wall blocks act on besides u */
+  double *wshear;       /* [cap][2][6] shear-coupling loads of each wall (fluid on sphere) */
   double *einf;         /* [cap][5] background strain at each centre (components) */
   double *radius, *ext; /* [cap] */
   /* solver */

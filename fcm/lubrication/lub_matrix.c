@@ -101,6 +101,7 @@ void fcm_lub_destroy(fcm_lub **lp) {
   susp_free(&l->pe);
   susp_free(&l->wblk);
   susp_free(&l->dwall);
+  susp_free(&l->wshear);
   susp_free(&l->einf);
   susp_free(&l->radius);
   susp_free(&l->ext);
@@ -190,12 +191,14 @@ static int lub_reserve_particles(fcm_lub *l, int n) {
   susp_ctx *ctx = l->ctx;
   susp_free(&l->wblk);
   susp_free(&l->dwall);
+  susp_free(&l->wshear);
   susp_free(&l->einf);
   susp_free(&l->radius);
   susp_free(&l->ext);
   l->cap = 0;
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n * 72, sizeof(double), &l->wblk));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n * 12, sizeof(double), &l->dwall));
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n * 12, sizeof(double), &l->wshear));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n * 5, sizeof(double), &l->einf));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n, sizeof(double), &l->radius));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n, sizeof(double), &l->ext));
@@ -204,7 +207,7 @@ static int lub_reserve_particles(fcm_lub *l, int n) {
 }
 
 int fcm_lub_update(fcm_lub *l, int n, int nd, const double *pos, const double *radius,
-                   const double *einf, const double *dwall) {
+                   const double *einf, const double *dwall, const double *gwall) {
   susp_ctx *ctx = l->ctx;
   SUSP_CHECK(ctx, nd == 3 || nd == 6, SUSP_ERR_INTERNAL, "lubrication with %d unknowns", nd);
   SUSP_CALL(ctx, lub_reserve_particles(l, n > 0 ? n : 1));
@@ -274,6 +277,7 @@ int fcm_lub_update(fcm_lub *l, int n, int nd, const double *pos, const double *r
   }
   l->np = np;
   memset(l->wblk, 0, (size_t)n * 72 * sizeof(double));
+  memset(l->wshear, 0, (size_t)n * 12 * sizeof(double));
   if (l->walls) {
     for (int i = 0; i < n; i++) {
       const susp_wall_fcm *w = lub_wall_table(l, radius[i]);
@@ -287,6 +291,9 @@ int fcm_lub_update(fcm_lub *l, int n, int nd, const double *pos, const double *r
         l->min_gap = fmin(l->min_gap, gap[s]);
         if (gap[s] >= susp_wall_fcm_cutoff(w)) continue;
         SUSP_CALL(ctx, susp_wall_correction_side(ctx, l->wex, w, y, s, l->wblk + 72 * i + 36 * s));
+        if (gwall) /* the shear coupling (GCB II): exact - FCM, tapered */
+          SUSP_CALL(ctx, susp_wall_shear_correction_side(ctx, w, y, s, gwall + 6 * i + 3 * s,
+                                                         l->wshear + 12 * i + 6 * s));
         l->nwall_active++;
       }
     }
@@ -354,9 +361,14 @@ void fcm_lub_background(const fcm_lub *l, double *f0) {
   for (int i = 0; i < l->n && l->walls; i++)
     for (int s = 0; s < 2; s++) {
       const double *W = l->wblk + 72 * i + 36 * s, *dw = l->dwall + 12 * i + 6 * s;
-      for (int c = 0; c < nd; c++)
+      const double *sh = l->wshear + 12 * i + 6 * s;
+      /* the flow's lubrication loads on the fluid: R^L_w (u_inf(Y) - U_wall, Omega_inf) less
+         the shear coupling's load of the fluid on the sphere */
+      for (int c = 0; c < nd; c++) {
         for (int e = 0; e < nd; e++)
           f0[(size_t)i * nd + c] += W[6 * c + e] * dw[e];
+        f0[(size_t)i * nd + c] -= sh[c];
+      }
     }
 }
 

@@ -520,7 +520,7 @@ done:
 
 int fcm_lub_buffers_reserve(susp_ctx *ctx, double **buf, int *cap, int n, int with_wall,
                             fcm_lub_buffers *v) {
-  const int stride = 6 + 6 + 3 + 3 + 3 + 3 + 5 + 5 + 5 + 5 + (with_wall ? 12 : 0);
+  const int stride = 6 + 6 + 3 + 3 + 3 + 3 + 5 + 5 + 5 + 5 + (with_wall ? 18 : 0);
   if (n > *cap) {
     susp_free(buf);
     *cap = 0;
@@ -540,5 +540,6 @@ int fcm_lub_buffers_reserve(susp_ctx *ctx, double **buf, int *cap, int n, int wi
   v->einf = p + 34 * m;
   v->warm = p + 39 * m;
   v->dwall = with_wall ? p + 44 * m : NULL;
+  v->gwall = with_wall ? p + 56 * m : NULL;
   return SUSP_OK;
 }

@@ -212,7 +212,7 @@ static int lub_mobility(fcm_backend_data *b, const susp_state *state, const susp
       if (nd == 6) c.v.F[(size_t)nd * i + 3 + k] = loads->torque ? loads->torque[3 * i + k] : 0.0;
     }
   }
-  SUSP_CALL(ctx, fcm_lub_update(b->lub, n, nd, state->pos, state->radius, c.v.einf, NULL));
+  SUSP_CALL(ctx, fcm_lub_update(b->lub, n, nd, state->pos, state->radius, c.v.einf, NULL, NULL));
   susp_solver_stats st = out->stats;
   long cg = 0;
   int nwarm = 0;
