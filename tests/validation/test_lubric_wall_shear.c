@@ -22,7 +22,10 @@
  *    test_lubric_wall_fcm.c) and the solver tolerances (1e-8, 1e-10): asserted 1e-4 relative,
  *    as test_lubric_wall_channel.c. The same sphere near the top wall moves with the reflected
  *    motion (asserted 1e-6 relative). No drift across (V_y ~ 0 by symmetry). FCM without
- *    lubrication is printed alongside. */
+ *    lubrication is printed alongside.
+ * 3. FCM's own shear functions (susp_wall_fcm_measure_shear) in the same channel at gaps 0.1 ..
+ *    0.8, printed next to GCB II's (docs/lubrication_wall.md); asserted: only F_z and T_x are
+ *    non-zero (the flow's reflection symmetries; the others below 1e-8 of them). */
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -30,6 +33,7 @@
 
 #include "susp_test.h"
 
+#include "channel.h"
 #include "fcm.h"
 #include "flow.h"
 #include "wall.h"
@@ -170,8 +174,41 @@ static void test_free_sphere(void **state) {
   susp_ctx_destroy(&ctx);
 }
 
+/* FCM's own shear functions against GCB II at rows alpha = 1, 1.5 and near the cut-off (the
+ * channel of test_free_sphere, set up as the backend: narrow dipoles, envelope 1e-12). */
+static void test_fcm_shear_functions(void **state) {
+  (void)state;
+  susp_ctx *ctx = susp_test_ctx();
+  const double L[3] = {9.0, 6.0, 9.0};
+  const int n[3] = {27, 33, 27};
+  susp_domain dom;
+  assert_int_equal(susp_domain_init(ctx, SUSP_DOMAIN_CHANNEL, L, &dom), 0);
+  fcm_channel *ch = NULL;
+  assert_int_equal(fcm_channel_create(ctx, &ch), 0);
+  assert_int_equal(fcm_channel_setup(ch, &dom, 1.0, n, 0), 0);
+  assert_int_equal(fcm_channel_set_envelope_tol(ch, 1e-12), 0);
+  fcm_channel_set_narrow_dipoles(ch, 1);
+  const double deltas[4] = {0.1, 0.5, cosh(1.0) - 1.0, 0.8};
+  for (int q = 0; q < 4; q++) {
+    const double pos[3] = {6.37, 1.0 + deltas[q], 2.46};
+    double r[36], load[6], phi[2], f, t;
+    assert_int_equal(susp_wall_fcm_measure(ctx, ch, 1.0, pos, 1, r), 0);
+    assert_int_equal(susp_wall_fcm_measure_shear(ctx, ch, 1.0, pos, 1, r, load, phi), 0);
+    assert_int_equal(susp_wall_shear_exact(ctx, deltas[q], -1, &f, &t), 0);
+    print_message("delta %.4f: FCM F^s* %.5f T^s* %.5f; GCB II %.5f %.5f; other loads %.1e %.1e "
+                  "%.1e %.1e\n",
+                  deltas[q], phi[0], phi[1], f, t, load[0], load[1], load[4], load[5]);
+    /* by the flow's reflection symmetries only F_z and T_x are non-zero */
+    assert_true(fabs(load[0]) + fabs(load[1]) + fabs(load[4]) + fabs(load[5]) <
+                1e-8 * (fabs(load[2]) + fabs(load[3])));
+  }
+  fcm_channel_destroy(&ch);
+  susp_ctx_destroy(&ctx);
+}
+
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_shear_functions),
+                                     cmocka_unit_test(test_fcm_shear_functions),
                                      cmocka_unit_test(test_free_sphere)};
   return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
 }
