@@ -29,6 +29,7 @@
 #include "domain.h"
 #include "options.h"
 #include "particles.h"
+#include "shape.h"
 
 /* contact.model's words "1" and "2" (the seed's models I and II) in this order: a choice's
  * index is its enum value (zero-initialised parameters are model I). */
@@ -121,6 +122,71 @@ typedef struct susp_contact_stats {
 
 typedef struct susp_contact susp_contact;
 
+/* ---- shaped bodies and box walls (issue 13; docs/shapes.md, "Contact of shaped bodies") ------
+ *
+ * A body in the world frame: its shape in the body frame (common/shape.h), centre x_c and
+ * rotation R (body to world, row-major [3][3]), so its signed distance is
+ * phi(x) = phi_body(R^T (x - x_c)).
+ *
+ * Gap of two bodies A, B: delta = min over the surface of A of phi_B, found by a damped Newton
+ * minimisation on A's surface (tangent-plane coordinates, finite-difference gradient and
+ * Hessian of phi_B at the landed points, landing x -= phi_A grad phi_A / |grad phi_A|^2), seeded
+ * by the point of A closest to B's centre. For convex bodies with exact signed distances
+ * (sphere, ellipsoid outside, capsule, mesh of a convex body) it is the exact distance of the
+ * surfaces; delta < 0 means the bodies overlap (a point of A inside B; then delta is an estimate
+ * of the depth, not the depth). Closest points: a on A (the minimiser), b on B (a landed on B);
+ * normal u = -grad phi_B(a) / |grad phi_B(a)| points from A to B. Gap of a body and a plane
+ * {x . m = off} (m the unit normal into the fluid): min over the surface of x . m - off, the same
+ * minimisation (exact for any shape). */
+typedef struct susp_contact_body {
+  const susp_shape *shape; /* borrowed */
+  double centre[3];
+  double rot[9]; /* body to world, row-major */
+} susp_contact_body;
+
+typedef struct susp_contact_gap {
+  double gap;       /* delta (< 0: overlap) */
+  double pa[3];     /* closest point on A (world) */
+  double pb[3];     /* closest point on B, or on the plane (world) */
+  double normal[3]; /* unit, from A towards B (or the plane's m reversed: from the plane into A
+                       is -normal) */
+  int iterations;   /* Newton iterations on A's surface */
+} susp_contact_gap;
+
+/* R of a unit quaternion q = (w, x, y, z) (NULL: identity), row-major body to world:
+ * [[1 - 2(y^2 + z^2), 2(xy - wz), 2(xz + wy)], [2(xy + wz), 1 - 2(x^2 + z^2), 2(yz - wx)],
+ *  [2(xz - wy), 2(yz + wx), 1 - 2(x^2 + y^2)]] (the gmls backend's body_shape uses the same). */
+void susp_contact_body_set(susp_contact_body *b, const susp_shape *shape, const double centre[3],
+                           const double *quat);
+/* World-frame signed distance of a body. */
+double susp_contact_body_sdf(const susp_contact_body *b, const double x[3]);
+/* Gap and closest points of two bodies (method above). */
+void susp_contact_body_gap(const susp_contact_body *A, const susp_contact_body *B,
+                           susp_contact_gap *g);
+/* Gap of a body to the plane x . m = off (m unit, pointing into the fluid); g->pb is the foot of
+ * g->pa on the plane, g->normal = -m. */
+void susp_contact_plane_gap(const susp_contact_body *A, const double m[3], double off,
+                            susp_contact_gap *g);
+
+/* What the contact layer knows beyond the particles: their shapes and the walls of the domain
+ * box (the gmls backend's gmls.walls on a periodic-kind domain). All zero / NULL: spheres of the
+ * particles' radii and only the channel's walls, the layer's sphere path unchanged. */
+typedef struct susp_contact_geometry {
+  int nshapes;              /* 0 or the number of particles */
+  const susp_shape *shapes; /* [nshapes] body-frame shapes (borrowed; the caller keeps them
+                               alive while the evaluator is used), placed by the particles'
+                               positions and quaternions; an entry that is a sphere of the
+                               particle's radius takes the sphere path */
+  int box_wall[6];          /* 1: the face x_k = 0 (index 2k) or x_k = L_k (2k + 1) is a wall;
+                               pairs do not interact through it (no minimum image across) */
+  int box_wall_force;       /* 1: those faces push bodies off with the wall force law
+                               (contact.wall_F_ref); 0: overlap detection only */
+} susp_contact_geometry;
+
+/* Effective radius of shape s for the force law: the equivalent-volume radius (3 V / 4 pi)^(1/3)
+ * (the radius a for a sphere); `fallback` when the volume is not known (an sdf shape). */
+double susp_contact_effective_radius(const susp_shape *s, double fallback);
+
 /* Check the parameters and create the contact evaluator (it owns a neighbour list). */
 int susp_contact_create(susp_ctx *ctx, const susp_domain *dom, const susp_contact_params *par,
                         susp_contact **c);
@@ -130,5 +196,21 @@ void susp_contact_destroy(susp_contact **c);
  * rank. stats may be NULL. Collective over the context's communicator. */
 int susp_contact_compute(susp_contact *c, const susp_particles *p, double *force,
                          susp_contact_stats *stats);
+
+/* Set (or, with NULL, clear) the shapes and box walls; copies g (the shapes stay borrowed).
+ * Shaped pairs and walls use the gap above: the force law is the sphere's in terms of the gap,
+ * |F| = susp_contact_pair_magnitude(a'_i + a'_j + delta, a'_i, a'_j, rho'_i, rho'_j) with a' the
+ * effective radius and rho' = a' rho_i / a_i (the same roughness ratio), along the normal at
+ * the closest points, applied at them (torque (a - x_i) x F_i about each centre); a wall:
+ * susp_contact_wall_magnitude(a' + delta, a', rho'). Statistics use the gap over the mean
+ * effective radius. SUSP_ERR_INPUT: nshapes not 0 or the particle count at compute time. */
+int susp_contact_set_geometry(susp_contact *c, const susp_contact_geometry *g);
+/* 1 when shapes are set (torques can be nonzero). */
+int susp_contact_has_shapes(const susp_contact *c);
+
+/* susp_contact_compute, and the contact torques about the centres: torque [n][3] (may be NULL),
+ * overwritten, complete on every rank (zero for sphere pairs and walls). */
+int susp_contact_compute_torque(susp_contact *c, const susp_particles *p, double *force,
+                                double *torque, susp_contact_stats *stats);
 
 #endif
