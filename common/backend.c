@@ -138,6 +138,14 @@ int susp_backend_warm_start_set(susp_backend *b, int n, const double *values) {
   return SUSP_OK;
 }
 
+int susp_backend_contact_geometry(susp_backend *b, susp_contact_geometry *geo) {
+  *geo = (susp_contact_geometry){0};
+  if (!b || !b->ops || !b->ops->contact_geometry) return SUSP_OK;
+  const int rc = b->ops->contact_geometry(b->data, geo);
+  if (rc) return susp_error_trace(b->ctx, rc, __FILE__, __LINE__, __func__, "contact geometry");
+  return SUSP_OK;
+}
+
 void susp_backend_destroy(susp_backend **b) {
   if (!b || !*b) return;
   if ((*b)->data && (*b)->ops && (*b)->ops->destroy) (*b)->ops->destroy(&(*b)->data);

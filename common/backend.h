@@ -77,6 +77,10 @@ typedef struct susp_backend_ops {
   int (*warm_start_get)(void *data, int *n, const double **values);
   int (*warm_start_set)(void *data, int n, const double *values);
   void (*destroy)(void **data);
+  /* Optional (NULL: spheres of the particles' radii, no box walls): the bodies' shapes and the
+   * walls of the domain box for the contact layer (contact.h); the shapes stay owned by the
+   * backend and valid until destroy. */
+  int (*contact_geometry)(void *data, susp_contact_geometry *geo);
 } susp_backend_ops;
 
 /* The free-draining backend of the shared layer (no hydrodynamic interactions):
@@ -191,6 +195,9 @@ int susp_backend_write_fields(susp_backend *b, susp_output *out, long long step,
 int susp_backend_warm_start_get(susp_backend *b, int *n, const double **values);
 /* Restore it; a backend that keeps no warm start ignores the values (logged). */
 int susp_backend_warm_start_set(susp_backend *b, int n, const double *values);
+
+/* The backend's contact geometry (geo zeroed first: spheres and no box walls when it has none). */
+int susp_backend_contact_geometry(susp_backend *b, susp_contact_geometry *geo);
 
 /* Free the backend's data and the handle (NULL-safe). */
 void susp_backend_destroy(susp_backend **b);

@@ -27,6 +27,7 @@ struct susp_integrator {
   /* work arrays, all owned */
   double *force, *torque;        /* [n][3] loads at the evaluation point */
   double *contact_force;         /* [n][3] contact part of force */
+  double *contact_torque;        /* [n][3] contact part of torque (shaped bodies), or NULL */
   double *vel, *omega;           /* [n][3] velocities at the evaluation point */
   double *qdot;                  /* [n][4] dq/dt at the evaluation point */
   double *stresslet;             /* [n][5] or NULL */
@@ -50,13 +51,16 @@ struct susp_integrator {
 
 /* ---- loads and velocities ------------------------------------------------------------------ */
 
-/* Contact forces at positions pos (overlaps are detected even without the contact effects). */
-static int integrate_contact(susp_integrator *it, const double *pos) {
+/* Contact forces (and, for shaped bodies, torques) at positions pos and orientations quat
+ * (overlaps are detected even without the contact effects). */
+static int integrate_contact(susp_integrator *it, const double *pos, const double *quat) {
   susp_particles view = *it->scene->particles; /* same particles at the stage positions */
   view.pos = (double *)pos;
+  view.quat = (double *)quat;
   susp_contact_stats cs;
   susp_timer_start(it->ctx, "contact");
-  int rc = susp_contact_compute(it->contact, &view, it->contact_force, &cs);
+  int rc =
+      susp_contact_compute_torque(it->contact, &view, it->contact_force, it->contact_torque, &cs);
   susp_timer_stop(it->ctx, "contact");
   if (rc) return susp_error_trace(it->ctx, rc, __FILE__, __LINE__, __func__, "contact forces");
   it->report.contacts = (int)cs.npairs;
@@ -77,11 +81,11 @@ static int integrate_contact(susp_integrator *it, const double *pos) {
   return SUSP_OK;
 }
 
-static int integrate_loads(susp_integrator *it, const double *pos, double t) {
+static int integrate_loads(susp_integrator *it, const double *pos, const double *quat, double t) {
   const susp_particles *p = it->scene->particles;
   const int n = it->n;
   (void)t;
-  SUSP_CALL(it->ctx, integrate_contact(it, pos));
+  SUSP_CALL(it->ctx, integrate_contact(it, pos, quat));
   susp_timer_start(it->ctx, "forces");
   const int external = (it->scene->effects & SUSP_EFFECT_EXTERNAL_FORCE) != 0;
   for (int m = 0; m < 3 * n; m++)
@@ -89,6 +93,9 @@ static int integrate_loads(susp_integrator *it, const double *pos, double t) {
   if (it->rotation)
     for (int m = 0; m < 3 * n; m++)
       it->torque[m] = external ? p->torque_ext[m] : 0.0;
+  if (it->rotation && it->contact_torque) /* shaped bodies: r x F about each centre */
+    for (int m = 0; m < 3 * n; m++)
+      it->torque[m] += it->contact_torque[m];
   susp_timer_stop(it->ctx, "forces");
   return SUSP_OK;
 }
@@ -114,7 +121,7 @@ static int check_finite(susp_ctx *ctx, const double *a, int n, int stride, const
 /* Velocities (vel, omega, qdot) at configuration (pos, quat) and time t. */
 static int integrate_velocities(susp_integrator *it, const double *pos, const double *quat,
                                 double t) {
-  SUSP_CALL(it->ctx, integrate_loads(it, pos, t));
+  SUSP_CALL(it->ctx, integrate_loads(it, pos, quat, t));
   susp_state state = {it->n, t, pos, quat, it->scene->particles->radius};
   susp_loads loads = {it->force, it->rotation ? it->torque : NULL};
   susp_motion motion = {it->vel, it->omega, it->stresslet, it->stats, it->stresslet_lub};
@@ -503,6 +510,13 @@ int susp_integrator_create(susp_ctx *ctx, const susp_scene *scene, susp_backend 
   if (!rc && (scene->effects & lub) == lub)
     rc = susp_calloc(ctx, 5 * m, sizeof(double), &it->rep_stresslet_lub);
   if (!rc) rc = susp_contact_create(ctx, &scene->domain, &scene->contact, &it->contact);
+  if (!rc) { /* the backend's body shapes and box walls (none: spheres, the channel's walls) */
+    susp_contact_geometry geo;
+    rc = susp_backend_contact_geometry(backend, &geo);
+    if (!rc && (geo.nshapes || geo.box_wall[0] || geo.box_wall[2] || geo.box_wall[4]))
+      rc = susp_contact_set_geometry(it->contact, &geo);
+    if (!rc && geo.nshapes) rc = susp_calloc(ctx, 3 * m, sizeof(double), &it->contact_torque);
+  }
   if (!rc) rc = susp_neighbor_create(ctx, &scene->domain, CAP_SKIN, &it->cap_nb);
   if (!rc) rc = susp_calloc(ctx, m, sizeof(double), &it->cap_ext);
   if (rc) {
@@ -542,6 +556,7 @@ void susp_integrator_destroy(susp_integrator **integ) {
                     &it->rep_force,
                     &it->rep_stresslet,
                     &it->contact_force,
+                    &it->contact_torque,
                     &it->cap_ext,
                     &it->warm,
                     &it->warm_try,
@@ -637,6 +652,7 @@ int susp_integrator_verify(susp_integrator *it, const susp_integrator_state *st)
   }
   susp_particles view = *s->particles;
   view.pos = (double *)st->pos;
+  view.quat = (double *)st->quat;
   SUSP_CALL(it->ctx, susp_contact_compute(it->contact, &view, it->contact_force, NULL));
   return SUSP_OK;
 }

@@ -15,6 +15,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "contact.h"
+
 /* gmls.body_shape, in the order of its choice list (gmls/options.c) */
 typedef enum body_kind {
   BODY_SPHERE = 0,
@@ -82,6 +84,17 @@ typedef struct backend {
     long long reused, computed, kept, added;
     int last_local;
   } rebuild;
+  /* contact (issue 13): each particle's body-frame shape ([ncs], owned, released one by one),
+   * handed to the contact layer unless every body is a sphere; and the unresolved-gap report */
+  susp_shape *csh;
+  int ncs;
+  int contact_on; /* the contact effect: the box faces push bodies off too */
+  struct gap_report {
+    double limit;   /* the surface spacing h_s: gaps below it are not resolved */
+    long under;     /* configurations (cloud builds) with a gap below the limit */
+    double min_gap; /* smallest body-body or body-wall gap seen */
+    int warned;
+  } gaps;
 } backend;
 
 typedef struct wall_ctx {
@@ -275,6 +288,7 @@ static int gmls_check(susp_ctx *ctx, const susp_scene *scene, const susp_options
   SUSP_CALL(ctx, options_to(ctx, scene, opts, &b));
   SUSP_CHECK(ctx, b.sopts.degree <= 4, SUSP_ERR_INPUT,
              "gmls.order = %d: the div-free velocity basis has m <= 4", b.sopts.degree);
+  SUSP_CALL(ctx, check_shape_overlaps(ctx, &b, scene));
   return SUSP_OK;
 }
 
@@ -321,6 +335,142 @@ static int body_shape(susp_ctx *ctx, const backend *b, double radius, const doub
                          2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
     memcpy(body->rot, R, sizeof(R));
   }
+  return SUSP_OK;
+}
+
+/* ---- contact geometry (issue 13) ---------------------------------------------------------- */
+
+/* Body-frame shapes of all n particles (a sphere of the radius for gmls.body_shape = sphere),
+ * into sh[n] (release each). */
+static int contact_shapes(susp_ctx *ctx, const backend *b, const susp_particles *p,
+                          susp_shape *sh) {
+  for (int i = 0; i < p->n; i++) {
+    gmls_body tmp;
+    SUSP_CALL(ctx, body_shape(ctx, b, p->radius[i], NULL, &sh[i], &tmp, 0));
+  }
+  return SUSP_OK;
+}
+
+/* Smallest gap of the bodies (shapes sh at pos, quat) to each other and to the box's wall faces:
+ * pairs whose bounding spheres are more than `within` apart, and walls farther than `within`
+ * from the bounding sphere, are skipped (their gap is larger). The first overlapping pair or
+ * wall (gap < 0) goes to *bad_i, *bad_j (j = -1 - f for wall face f), else *bad_i = -1. */
+static double body_gaps(const backend *b, int n, const susp_shape *sh, const double *pos,
+                        const double *quat, double within, int *bad_i, int *bad_j,
+                        double *bad_gap) {
+  double gmin = INFINITY;
+  *bad_i = -1;
+  for (int i = 0; i < n; i++) {
+    susp_contact_body A;
+    susp_contact_body_set(&A, &sh[i], pos + 3 * i, quat ? quat + 4 * i : NULL);
+    const double Ri = susp_shape_bounding_radius(&sh[i]);
+    for (int f = 0; f < 6; f++) {
+      if (!b->box.wall[f]) continue;
+      const int k = f / 2;
+      const double hc = f % 2 ? b->box.hi[k] - pos[3 * i + k] : pos[3 * i + k] - b->box.lo[k];
+      if (hc - Ri > within) continue;
+      double m[3] = {0, 0, 0};
+      m[k] = f % 2 ? -1.0 : 1.0;
+      susp_contact_gap g;
+      susp_contact_plane_gap(&A, m, f % 2 ? -b->box.hi[k] : b->box.lo[k], &g);
+      gmin = fmin(gmin, g.gap);
+      if (g.gap < 0.0 && *bad_i < 0) {
+        *bad_i = i;
+        *bad_j = -1 - f;
+        *bad_gap = g.gap;
+      }
+    }
+    for (int j = i + 1; j < n; j++) {
+      double d = 0.0;
+      for (int k = 0; k < 3; k++)
+        d += (pos[3 * j + k] - pos[3 * i + k]) * (pos[3 * j + k] - pos[3 * i + k]);
+      if (sqrt(d) - Ri - susp_shape_bounding_radius(&sh[j]) > within) continue;
+      susp_contact_body B;
+      susp_contact_body_set(&B, &sh[j], pos + 3 * j, quat ? quat + 4 * j : NULL);
+      susp_contact_gap g;
+      susp_contact_body_gap(&A, &B, &g);
+      gmin = fmin(gmin, g.gap);
+      if (g.gap < 0.0 && *bad_i < 0) {
+        *bad_i = i;
+        *bad_j = j;
+        *bad_gap = g.gap;
+      }
+    }
+  }
+  return gmin;
+}
+
+/* Before any work: shaped bodies (not spheres: the scene's check covers those by their radii)
+ * must not overlap each other or cross a wall face of the box, by the shape gap (exit 2 naming
+ * the particles' file lines). Pairs that the scene's sphere check passes can still overlap when
+ * a body reaches beyond its radius (an elongated body); the periodic images are not checked
+ * (a periodic box's bodies are compared in the box frame). */
+static int check_shape_overlaps(susp_ctx *ctx, const backend *b, const susp_scene *scene) {
+  const susp_particles *p = scene->particles;
+  if (!p || p->n == 0 || b->shape == BODY_SPHERE) return SUSP_OK;
+  susp_shape *sh = NULL;
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)p->n, sizeof(susp_shape), &sh));
+  int rc = contact_shapes(ctx, b, p, sh);
+  int bi = -1, bj = 0;
+  double bg = 0.0;
+  if (!rc) body_gaps(b, p->n, sh, p->pos, p->quat, 0.0, &bi, &bj, &bg);
+  if (!rc && bi >= 0) {
+    char w1[1200], w2[1200];
+    susp_scene_particle_where(scene, bi, w1, sizeof w1);
+    if (bj >= 0) {
+      susp_scene_particle_where(scene, bj, w2, sizeof w2);
+      rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                            "%s overlaps %s: their %s shapes (gmls.body_shape) intersect, shape "
+                            "gap %.6g < 0 (centre distance %.6g; the radii alone would not tell)",
+                            w1, w2, sh[bi].ops->name, bg,
+                            sqrt(pow(p->pos[3 * bj] - p->pos[3 * bi], 2) +
+                                 pow(p->pos[3 * bj + 1] - p->pos[3 * bi + 1], 2) +
+                                 pow(p->pos[3 * bj + 2] - p->pos[3 * bi + 2], 2)));
+    } else {
+      const int f = -1 - bj;
+      rc = susp_error_raise(ctx, SUSP_ERR_INPUT, __FILE__, __LINE__, __func__,
+                            "%s: its %s shape (gmls.body_shape) crosses the wall %c = %g (shape "
+                            "gap %.6g < 0)",
+                            w1, sh[bi].ops->name, "xyz"[f / 2],
+                            f % 2 ? b->box.hi[f / 2] : b->box.lo[f / 2], bg);
+    }
+    susp_error_hint(ctx, "move the bodies apart or turn them (qw, qx, qy, qz columns)");
+  }
+  for (int i = 0; i < p->n; i++)
+    susp_shape_release(&sh[i]);
+  susp_free(&sh);
+  return rc;
+}
+
+/* The unresolved-gap report of a new configuration: the smallest body-body or body-wall gap
+ * against the surface spacing h_s (docs/shapes.md, "Gaps the cloud cannot resolve"). */
+static void report_gaps(backend *b, const susp_state *s) {
+  if (!b->csh || s->n != b->ncs) return;
+  int bi, bj;
+  double bg;
+  const double g = body_gaps(b, s->n, b->csh, s->pos, s->quat, b->gaps.limit, &bi, &bj, &bg);
+  b->gaps.min_gap = fmin(b->gaps.min_gap, g);
+  if (!(g < b->gaps.limit)) return;
+  b->gaps.under++;
+  if (b->gaps.warned) return;
+  b->gaps.warned = 1;
+  susp_log_warn(b->ctx,
+                "gmls: a body-body or body-wall gap of %.4g at t = %g is below the surface "
+                "spacing h_s = %.4g: the cloud cannot resolve the film between the surfaces "
+                "(lubrication-scale gaps need a finer gmls.refine_spacing; warned once, the "
+                "count and the smallest gap are logged at the end)",
+                g, s->time, b->gaps.limit);
+}
+
+static int gmls_contact_geometry(void *data, susp_contact_geometry *geo) {
+  backend *b = data;
+  if (b->shape != BODY_SPHERE && b->csh) {
+    geo->nshapes = b->ncs;
+    geo->shapes = b->csh;
+  }
+  for (int f = 0; f < 6; f++)
+    geo->box_wall[f] = b->box.wall[f];
+  geo->box_wall_force = b->contact_on;
   return SUSP_OK;
 }
 
@@ -424,6 +574,14 @@ static int gmls_setup(susp_ctx *ctx, const susp_scene *scene, const susp_options
   b->dom = scene->domain;
   b->kept.n = -1;
   SUSP_CALL(ctx, options_to(ctx, scene, opts, b));
+  b->contact_on = (scene->effects & SUSP_EFFECT_CONTACT) != 0;
+  b->gaps.limit = b->copts.refine_h > 0.0 ? b->copts.refine_h : b->copts.h;
+  b->gaps.min_gap = INFINITY;
+  if (scene->particles && scene->particles->n > 0) {
+    SUSP_CALL(ctx, susp_calloc(ctx, (size_t)scene->particles->n, sizeof(susp_shape), &b->csh));
+    b->ncs = scene->particles->n;
+    SUSP_CALL(ctx, contact_shapes(ctx, b, scene->particles, b->csh));
+  }
 #ifdef SUSP_HAVE_TRILINOS
   if (b->sopts.solver == GMLS_SOLVER_ITERATIVE) {
     SUSP_CALL(ctx, gmls_solver_params_from_options(opts, &b->tri.params));
@@ -718,6 +876,7 @@ static int gmls_mobility(void *data, const susp_state *s, const susp_loads *l, s
       kept_free(k);
       return rc;
     }
+    report_gaps(b, s);
   }
   for (int i = 0; i < s->n; i++)
     for (int c = 0; c < 3; c++) {
@@ -810,6 +969,14 @@ static void gmls_destroy(void **data) {
                       r->stencils[l] / r->count[l], r->assemble[l] / r->count[l],
                       r->precond[l] / r->count[l], r->krylov[l] / r->count[l],
                       l ? "" : " (the first of a local run is full)");
+    if (b->gaps.under > 0)
+      susp_log_warn(b->ctx,
+                    "gmls: %ld configurations had a body-body or body-wall gap below the surface "
+                    "spacing h_s = %.4g; smallest gap %.4g",
+                    b->gaps.under, b->gaps.limit, b->gaps.min_gap);
+    for (int i = 0; i < b->ncs && b->csh; i++)
+      susp_shape_release(&b->csh[i]);
+    susp_free(&b->csh);
     if (r->count[1] > 0)
       susp_log_info(b->ctx,
                     "gmls local rebuilds: %.1f %% of the points kept, %.1f %% of the stencil "
@@ -833,7 +1000,8 @@ static const susp_backend_ops gmls_ops = {
     .description = "staggered GMLS Stokes with resolved rigid bodies (spheres, ellipsoids, "
                    "superellipsoids, capsules, tori, meshes) in a walled or periodic box, a "
                    "spherical container or a periodic pipe (seed ch. 7)",
-    .supported_effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_EXTERNAL_FORCE,
+    .supported_effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_EXTERNAL_FORCE |
+                         SUSP_EFFECT_CONTACT,
     .check = gmls_check,
     .setup = gmls_setup,
     .mobility = gmls_mobility,
@@ -841,6 +1009,7 @@ static const susp_backend_ops gmls_ops = {
     .warm_start_get = NULL,
     .warm_start_set = NULL,
     .destroy = gmls_destroy,
+    .contact_geometry = gmls_contact_geometry,
 };
 
 const susp_backend_ops *gmls_stokes_backend(void) {

@@ -554,7 +554,8 @@ static const susp_backend_ops fcm_channel_ops = {
     ops_write_fields,
     ops_warm_get,
     ops_warm_set,
-    ops_destroy};
+    ops_destroy,
+    NULL}; /* spheres: no contact geometry */
 
 const susp_backend_ops *fcm_backend_channel(void) {
   return &fcm_channel_ops;

@@ -294,7 +294,8 @@ static const susp_backend_ops fcm_periodic_ops = {
     NULL, /* no velocity fields in a box yet */
     backend_warm_get,
     backend_warm_set,
-    backend_destroy};
+    backend_destroy,
+    NULL}; /* spheres: no contact geometry */
 
 const susp_backend_ops *fcm_backend_periodic(void) {
   return &fcm_periodic_ops;

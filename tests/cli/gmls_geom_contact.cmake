@@ -1,0 +1,11 @@
+# Shape-aware contact of GMLS bodies (issue 13, docs/shapes.md "Contact of shaped bodies"): two
+# tilted ellipsoids that the radius-sphere check passes but whose shapes intersect exit 2 naming
+# both particles' CSV lines and the shape gap; turned so that they are clear, the case passes.
+if(TARGET susp_gmls)
+  set(_c ${CMAKE_CURRENT_SOURCE_DIR}/cases/gmls_geom_contact_overlap.ini)
+  susp_cli_test(NAME gmls_geom_contact_overlap EXIT 2
+                PATTERN "gmls_geom_contact_overlap.csv:2: particle overlaps .*gmls_geom_contact_overlap.csv:3: particle: their ellipsoid shapes .*shape gap -"
+                ARGS check ${_c})
+  susp_cli_test(NAME gmls_geom_contact_clear EXIT 0 PATTERN "gmls cloud +[0-9]+ points"
+                ARGS check ${_c} --set particles.file=cases/gmls_geom_contact_clear.csv)
+endif()

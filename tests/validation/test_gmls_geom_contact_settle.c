@@ -1,0 +1,71 @@
+/* A tilted ellipsoid settles onto the floor of the closed GMLS box and stops there without
+ * overlapping it (issue 13: shape-aware contact with the box faces). One 2:1:1 ellipsoid (radius
+ * 0.1: semi-axes 0.2, 0.1, 0.1) turned 30 degrees about z, its lowest point 0.012 above y = 0,
+ * under F = (0, -1, 0) in [0, 1]^3 with walls on every face, N = 8 (h = 0.125), effects rotation,
+ * external_force, contact (the box faces push with the wall law, contact.h), rho = 1.1 a: contact
+ * range 0.1 a' (a' = 0.126, the equivalent-volume radius). Asserted: the run ends normally (every
+ * accepted step without overlap); the final shape gap to the floor (susp_contact_plane_gap, exact
+ * for any shape) is positive and inside the contact range (the body is resting on the contact
+ * force); the final vertical speed is below a quarter of the first step's (it has stopped falling:
+ * F = 1 is carried by the contact force, whose equilibrium gap 0.061 a' follows from U F_ref q^6 =
+ * 1 with U = 6 pi a', F_ref = 100). The case is tests/cli/cases/gmls_geom_contact_settle.ini, run
+ * in-process through the backend table and the integrator (what `susp run` does, without the
+ * output). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "gmls_case_testing.h"
+#include "integrate.h"
+
+#include "contact.h"
+
+enum { STEPS = 12 };
+
+static void test_settle(void **state) {
+  (void)state;
+  susp_ctx *ctx = susp_test_ctx();
+  susp_options *o = tst_case_options(ctx, "../tests/cli/cases/gmls_geom_contact_settle.ini", NULL);
+  susp_scene *sc = NULL;
+  assert_int_equal(susp_scene_create(ctx, o, &sc), 0);
+  susp_backend *be = NULL;
+  assert_int_equal(susp_backend_setup(ctx, gmls_stokes_backend(), sc, o, &be), 0);
+  susp_integrator *it = NULL;
+  assert_int_equal(susp_integrator_create(ctx, sc, be, &it), 0);
+  const double dt = sc->time.dt;
+  susp_shape sh;
+  assert_int_equal(susp_shape_ellipsoid(ctx, 0.2, 0.1, 0.1, &sh), 0);
+  const double ae = cbrt(0.2 * 0.1 * 0.1), m[3] = {0, 1, 0};
+  double y_prev = sc->particles->pos[1], v_first = 0.0, v_last = 0.0, gap = 0.0;
+  for (int step = 0; step < STEPS; step++) {
+    assert_int_equal(susp_integrator_step(it), 0);
+    const susp_integrator_state *st = susp_integrator_get_state(it);
+    const double v = (st->pos[1] - y_prev) / dt;
+    y_prev = st->pos[1];
+    if (step == 0) v_first = v;
+    v_last = v;
+    susp_contact_body b;
+    susp_contact_body_set(&b, &sh, st->pos, st->quat);
+    susp_contact_gap g;
+    susp_contact_plane_gap(&b, m, 0.0, &g);
+    gap = g.gap;
+    printf("step %2d: y = %.6f, V_y = %+.4f, floor gap %.4e (%.4f a'), q = (%.4f, %.4f, %.4f, "
+           "%.4f), rejected %ld\n",
+           step + 1, st->pos[1], v, gap, gap / ae, st->quat[0], st->quat[1], st->quat[2],
+           st->quat[3], st->rejected);
+    assert_true(gap > 0.0); /* never through the floor */
+  }
+  assert_true(v_first < 0.0);
+  assert_true(gap < 0.1 * ae); /* resting inside the contact range */
+  assert_true(fabs(v_last) < 0.25 * fabs(v_first));
+  susp_integrator_destroy(&it);
+  susp_backend_destroy(&be);
+  susp_scene_destroy(&sc);
+  susp_options_destroy(&o);
+  susp_ctx_destroy(&ctx);
+}
+
+int main(int argc, char **argv) {
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_settle)};
+  return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
+}
