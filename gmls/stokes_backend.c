@@ -282,6 +282,8 @@ static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options
   return SUSP_OK;
 }
 
+static int check_shape_overlaps(susp_ctx *ctx, const backend *b, const susp_scene *scene);
+
 static int gmls_check(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts) {
   backend b;
   memset(&b, 0, sizeof(b));

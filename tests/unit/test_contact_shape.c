@@ -6,6 +6,7 @@
  * ellipsoids on a common axis touch at their tips (gap = centre distance - the two semi-axes
  * along it); the torque of a force F applied at p about x_c is (p - x_c) x F. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -24,7 +25,7 @@ static void quat_axis(const double u[3], double t, double q[4]) {
  * plane x . m = off (the ellipsoid on the side m points to). */
 static double ellipsoid_plane_exact(const double ax[3], const double q[4], const double c[3],
                                     const double m[3], double off, double p[3]) {
-  susp_shape s; /* only for the rotation matrix through susp_contact_body_set */
+  susp_shape s = {0}; /* only for the rotation matrix through susp_contact_body_set */
   susp_contact_body b;
   susp_contact_body_set(&b, &s, c, q);
   double mb[3], v[3]; /* mb = R^T m; v = R D^2 R^T m */
@@ -91,6 +92,12 @@ static void test_ellipsoid_plane(void **state) {
     susp_contact_body_set(&A, &s, c, q);
     susp_contact_gap g;
     susp_contact_plane_gap(&A, m, off, &g);
+    double perr = 0.0;
+    for (int k = 0; k < 3; k++)
+      perr = fmax(perr, fabs(g.pa[k] - pe[k]));
+    printf("ellipsoid-plane %d: gap %.15g (exact %.15g, error %.2e), point error %.2e, %d "
+           "iterations\n",
+           t, g.gap, ge, g.gap - ge, perr, g.iterations);
     assert_true(ge > 0.0);
     assert_close(g.gap, ge, 1e-10);
     for (int k = 0; k < 3; k++)
@@ -123,6 +130,8 @@ static void test_two_ellipsoids(void **state) {
     susp_contact_body_set(&B, &s, cases[t].cb, cases[t].qb);
     susp_contact_gap g;
     susp_contact_body_gap(&A, &B, &g);
+    printf("ellipsoid pair %d: gap error %.2e, %d iterations\n", t, g.gap - cases[t].gap,
+           g.iterations);
     assert_close(g.gap, cases[t].gap, 1e-10);
     /* the same from B's side */
     susp_contact_body_gap(&B, &A, &g);
