@@ -14,6 +14,8 @@
 
 #include "contact.h"
 
+#include <mpi.h>
+
 /* Unit quaternion of a rotation by angle t about the unit axis u. */
 static void quat_axis(const double u[3], double t, double q[4]) {
   q[0] = cos(0.5 * t);
@@ -133,6 +135,12 @@ static void test_two_ellipsoids(void **state) {
     printf("ellipsoid pair %d: gap error %.2e, %d iterations\n", t, g.gap - cases[t].gap,
            g.iterations);
     assert_close(g.gap, cases[t].gap, 1e-10);
+    if (t == 2) { /* cost of one gap (printed, not asserted: a loaded machine) */
+      const double t0 = MPI_Wtime();
+      for (int r = 0; r < 200; r++)
+        susp_contact_body_gap(&A, &B, &g);
+      printf("ellipsoid pair gap: %.1f us per call\n", (MPI_Wtime() - t0) / 200 * 1e6);
+    }
     /* the same from B's side */
     susp_contact_body_gap(&B, &A, &g);
     assert_close(g.gap, cases[t].gap, 1e-10);
