@@ -1,6 +1,7 @@
 # Shape-aware contact of GMLS bodies (issue 13, docs/shapes.md "Contact of shaped bodies"): two
 # tilted ellipsoids that the radius-sphere check passes but whose shapes intersect exit 2 naming
-# both particles' CSV lines and the shape gap; turned so that they are clear, the case passes.
+# both particles' CSV lines and the shape gap; turned so that they are clear, the case passes; a
+# gap below the cloud spacing is reported.
 if(TARGET susp_gmls)
   set(_c ${CMAKE_CURRENT_SOURCE_DIR}/cases/gmls_geom_contact_overlap.ini)
   susp_cli_test(NAME gmls_geom_contact_overlap EXIT 2
@@ -8,4 +9,9 @@ if(TARGET susp_gmls)
                 ARGS check ${_c})
   susp_cli_test(NAME gmls_geom_contact_clear EXIT 0 PATTERN "gmls cloud +[0-9]+ points"
                 ARGS check ${_c} --set particles.file=cases/gmls_geom_contact_clear.csv)
+  # the unresolved-gap report (docs/shapes.md, "Gaps the cloud cannot resolve"): the settling
+  # case's ellipsoid starts 0.05 above the floor, below the surface spacing h_s = h = 0.125
+  susp_cli_test(NAME gmls_geom_contact_gap_warning EXIT 0
+                PATTERN "gap of 0.05 at t = 0 is below the surface spacing h_s = 0.125"
+                ARGS mobility ${CMAKE_CURRENT_SOURCE_DIR}/cases/gmls_geom_contact_settle.ini)
 endif()
