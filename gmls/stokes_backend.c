@@ -290,6 +290,14 @@ static int gmls_check(susp_ctx *ctx, const susp_scene *scene, const susp_options
   SUSP_CALL(ctx, options_to(ctx, scene, opts, &b));
   SUSP_CHECK(ctx, b.sopts.degree <= 4, SUSP_ERR_INPUT,
              "gmls.order = %d: the div-free velocity basis has m <= 4", b.sopts.degree);
+  /* contact forces through the shape gap (issue 13) are for shaped bodies; sphere cases keep
+   * the backend's earlier contract (no contact effect), so `auto` and `susp plan` choose as
+   * before for every sphere scene */
+  if ((scene->effects & SUSP_EFFECT_CONTACT) && b.shape == BODY_SPHERE)
+    return susp_options_error(opts, "scene.effects",
+                              "the gmls backend applies contact forces to shaped bodies only "
+                              "(gmls.body_shape other than sphere): for spheres drop contact "
+                              "from scene.effects or use fcm");
   SUSP_CALL(ctx, check_shape_overlaps(ctx, &b, scene));
   return SUSP_OK;
 }
