@@ -558,6 +558,187 @@ int susp_shape_torus(susp_ctx *ctx, double R, double r, susp_shape *shape) {
   return SUSP_OK;
 }
 
+/* ---- waisted capsule (a closed vessel with a constriction) ------------------------------------
+ * Two hemispherical caps of radius R centred at z = -l/2 and z = l/2, joined by the surface of
+ * revolution of rho(z) = R - (R - w) (1 + cos(2 pi z / l)) / 2, |z| <= l/2: radius w at the waist
+ * z = 0, R with zero slope at the caps (the profile is C1 there, so no band of the sampling sits
+ * on a kink). param = {R, l, w}. The middle piece's arc length and the band integrals are
+ * composite Gauss-Legendre quadratures (WAIST_PANELS panels of 8 points on a smooth integrand:
+ * round-off for the waists used here). */
+enum { WAIST_PANELS = 8, WAIST_SAMPLES = 64 };
+
+static void waist_profile_z(const susp_shape *s, double z, double *rho, double *drho,
+                            double *d2rho) {
+  const double R = s->param[0], l = s->param[1], d = R - s->param[2], k = 2.0 * M_PI / l;
+  *rho = R - 0.5 * d * (1.0 + cos(k * z));
+  if (drho) *drho = 0.5 * d * k * sin(k * z);
+  if (d2rho) *d2rho = 0.5 * d * k * k * cos(k * z);
+}
+
+/* int_z0^z1 rho^p sqrt(1 + rho'^2)^q dz (p, q in {0, 1}) by composite 8-point Gauss-Legendre. */
+static double waist_integral(const susp_shape *s, double z0, double z1, int p, int q) {
+  static const double gx[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
+                               0.9602898564975363};
+  static const double gw[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
+                               0.1012285362903763};
+  double sum = 0.0;
+  const double hp = (z1 - z0) / WAIST_PANELS;
+  for (int pn = 0; pn < WAIST_PANELS; pn++) {
+    const double c = z0 + (pn + 0.5) * hp;
+    for (int g = 0; g < 8; g++) {
+      const double z = c + 0.5 * hp * (g < 4 ? -gx[g] : gx[g - 4]);
+      double rho, dr;
+      waist_profile_z(s, z, &rho, &dr, NULL);
+      sum += 0.5 * hp * gw[g % 4] * (p ? rho : 1.0) * (q ? sqrt(1.0 + dr * dr) : 1.0);
+    }
+  }
+  return sum;
+}
+
+/* z of arc length t along the middle piece from z = -l/2 (Newton on the arc length, |dz/dt| <= 1).
+ */
+static double waist_z_of_arc(const susp_shape *s, double t) {
+  const double hl = 0.5 * s->param[1];
+  double z = -hl + t; /* the arc is at least as long as its z extent */
+  if (z > hl) z = hl;
+  for (int it = 0; it < 50; it++) {
+    double rho, dr;
+    waist_profile_z(s, z, &rho, &dr, NULL);
+    const double dz = (waist_integral(s, -hl, z, 0, 1) - t) / sqrt(1.0 + dr * dr);
+    z = fmax(-hl, fmin(hl, z - dz));
+    if (fabs(dz) < 1e-15 * (1.0 + hl)) break;
+  }
+  return z;
+}
+
+static double waist_middle_length(const susp_shape *s) {
+  return waist_integral(s, -0.5 * s->param[1], 0.5 * s->param[1], 0, 1);
+}
+
+/* Unsigned distance in the meridian half-plane from (rp, zp) to the middle piece: the best of
+ * WAIST_SAMPLES samples refined by Newton on d/dz |P - (rho(z), z)|^2 / 2 = (rho - rp) rho' +
+ * (z - zp), kept inside [-l/2, l/2]. */
+static double waist_middle_distance(const susp_shape *s, double rp, double zp) {
+  const double hl = 0.5 * s->param[1];
+  double best = INFINITY, zb = 0.0;
+  for (int k = 0; k <= WAIST_SAMPLES; k++) {
+    const double z = -hl + 2.0 * hl * k / WAIST_SAMPLES;
+    double rho;
+    waist_profile_z(s, z, &rho, NULL, NULL);
+    const double d2 = (rho - rp) * (rho - rp) + (z - zp) * (z - zp);
+    if (d2 < best) best = d2, zb = z;
+  }
+  double z = zb;
+  for (int it = 0; it < 30; it++) {
+    double rho, dr, d2r;
+    waist_profile_z(s, z, &rho, &dr, &d2r);
+    const double g = (rho - rp) * dr + (z - zp), gp = dr * dr + (rho - rp) * d2r + 1.0;
+    if (!(gp > 0.0)) break; /* not a minimum's basin: keep the sample */
+    const double zn = fmax(-hl, fmin(hl, z - g / gp));
+    if (fabs(zn - z) < 1e-15 * (1.0 + hl)) {
+      z = zn;
+      break;
+    }
+    z = zn;
+  }
+  double rho;
+  waist_profile_z(s, z, &rho, NULL, NULL);
+  return fmin(sqrt(best), sqrt((rho - rp) * (rho - rp) + (z - zp) * (z - zp)));
+}
+
+/* Exact signed distance (to the Newton tolerance): the smallest of the distances to the two caps'
+ * quarter arcs and to the middle piece, negative inside (|z| <= l/2 and rho < rho(z), or within R
+ * of the nearer cap's centre). */
+static double waist_signed_distance(const susp_shape *s, const double x[3]) {
+  const double R = s->param[0], hl = 0.5 * s->param[1];
+  const double rp = sqrt(x[0] * x[0] + x[1] * x[1]), zp = x[2];
+  double d = waist_middle_distance(s, rp, zp);
+  for (int side = -1; side <= 1; side += 2) {
+    const double zc = side * hl, dz = zp - zc;
+    /* beyond the cap's base plane the closest point of its arc is along the ray from its centre,
+     * before it the arc's end (R, zc) */
+    const double dc =
+        side * dz >= 0.0 ? fabs(sqrt(rp * rp + dz * dz) - R) : sqrt((rp - R) * (rp - R) + dz * dz);
+    d = fmin(d, dc);
+  }
+  int inside;
+  if (fabs(zp) <= hl) {
+    double rho;
+    waist_profile_z(s, zp, &rho, NULL, NULL);
+    inside = rp < rho;
+  } else {
+    const double dz = zp - copysign(hl, zp);
+    inside = rp * rp + dz * dz < R * R;
+  }
+  return inside ? -d : d;
+}
+
+/* Meridian from the south pole: the bottom cap (polar angle t / R), the middle piece (arc length
+ * t - pi R / 2), the top cap. */
+static meridian waist_meridian(const susp_shape *s, double t) {
+  const double R = s->param[0], hl = 0.5 * s->param[1], t1 = 0.5 * M_PI * R;
+  const double t2 = t1 + waist_middle_length(s);
+  if (t < t1) {
+    const double th = t / R;
+    return (meridian){R * sin(th), -hl - R * cos(th), sin(th), -cos(th)};
+  }
+  if (t <= t2) {
+    const double z = waist_z_of_arc(s, t - t1);
+    double rho, dr;
+    waist_profile_z(s, z, &rho, &dr, NULL);
+    const double sp = sqrt(1.0 + dr * dr); /* outward normal (1, -rho') / |.| */
+    return (meridian){rho, z, 1.0 / sp, -dr / sp};
+  }
+  const double al = (t - t2) / R;
+  return (meridian){R * cos(al), hl + R * sin(al), cos(al), sin(al)};
+}
+
+/* int rho dt over [t0, t1], piece by piece (the caps exactly, the middle piece by quadrature). */
+static double waist_band(const susp_shape *s, double t0, double t1) {
+  const double R = s->param[0], b1 = 0.5 * M_PI * R, b2 = b1 + waist_middle_length(s);
+  double sum = 0.0, a, b;
+  if ((a = t0) < (b = fmin(t1, b1))) sum += R * R * (cos(a / R) - cos(b / R));
+  if ((a = fmax(t0, b1)) < (b = fmin(t1, b2)))
+    sum += waist_integral(s, waist_z_of_arc(s, a - b1), waist_z_of_arc(s, b - b1), 1, 1);
+  if ((a = fmax(t0, b2)) < (b = t1)) sum += R * R * (sin((b - b2) / R) - sin((a - b2) / R));
+  return sum;
+}
+
+static int waist_sample(const susp_shape *s, int n, double *pts, double *nrm, double *w) {
+  const double R = s->param[0], m = waist_middle_length(s);
+  const double brk[4] = {0.0, 0.5 * M_PI * R, 0.5 * M_PI * R + m, M_PI * R + m};
+  return revolution_sample(s, brk, 3, waist_meridian, waist_band, n, pts, nrm, w);
+}
+
+/* Volume: the two caps 4/3 pi R^3 and pi int rho^2 dz = pi l (R^2 - R d + 3 d^2 / 8), d = R - w
+ * (the mean of (1 + cos)/2 over a period is 1/2, of its square 3/8). */
+static double waist_volume(const susp_shape *s) {
+  const double R = s->param[0], l = s->param[1], d = R - s->param[2];
+  return 4.0 / 3.0 * M_PI * R * R * R + M_PI * l * (R * R - R * d + 0.375 * d * d);
+}
+static double waist_area(const susp_shape *s) {
+  const double R = s->param[0], hl = 0.5 * s->param[1];
+  return 4.0 * M_PI * R * R + 2.0 * M_PI * waist_integral(s, -hl, hl, 1, 1);
+}
+static double waist_bounding_radius(const susp_shape *s) {
+  return s->param[0] + 0.5 * s->param[1];
+}
+
+static const susp_shape_ops waist_ops = {"waisted capsule", waist_signed_distance,
+                                         waist_sample,      waist_volume,
+                                         waist_area,        waist_bounding_radius};
+
+int susp_shape_waisted_capsule(susp_ctx *ctx, double R, double l, double w, susp_shape *shape) {
+  SUSP_CHECK(ctx, R > 0.0 && l > 0.0 && isfinite(R) && isfinite(l), SUSP_ERR_INPUT,
+             "waisted capsule: the radius %g and the length %g must be positive", R, l);
+  SUSP_CHECK(ctx, w > 0.0 && w <= R, SUSP_ERR_INPUT,
+             "waisted capsule: the waist radius %g must be in (0, R = %g]", w, R);
+  shape_zero(ctx, &waist_ops, shape);
+  shape->param[0] = R;
+  shape->param[1] = l;
+  shape->param[2] = w;
+  return SUSP_OK;
+}
 /* ---- user point set ---------------------------------------------------------------------- */
 
 static double points_signed_distance(const susp_shape *s, const double x[3]) {

@@ -67,6 +67,13 @@ int susp_shape_capsule(susp_ctx *ctx, double r, double l, susp_shape *shape);
 /* A ring torus about the z axis: centre-line radius R, tube radius r < R. Signed distance exact;
  * surface: rings along the tube's circle, as the capsule's. */
 int susp_shape_torus(susp_ctx *ctx, double R, double r, susp_shape *shape);
+/* A waisted capsule about the z axis (a closed vessel with a constriction): hemispherical caps of
+ * radius R centred at z = +-l/2 joined by the surface of revolution rho(z) = R - (R - w)
+ * (1 + cos(2 pi z / l)) / 2 (radius w at the waist z = 0, R with zero slope at the caps; w = R:
+ * the capsule). Signed distance exact (closest point on the meridian by sampling and Newton);
+ * surface: the capsule's rings along the meridian, band weights by Gauss-Legendre quadrature;
+ * volume exact, area by the same quadrature. 0 < w <= R, l > 0. */
+int susp_shape_waisted_capsule(susp_ctx *ctx, double R, double l, double w, susp_shape *shape);
 /* A body given by its surface point set (arrays borrowed): sample_surface returns exactly these
  * n points (any other n is an input error); signed distance: |x - q| to the nearest point q,
  * negative when (x - q) . n_q < 0 (accurate to the point spacing near the surface); volume by

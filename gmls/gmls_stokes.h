@@ -77,6 +77,13 @@ typedef struct gmls_box {
    * [lo, hi] must contain the container; no direction is periodic. Borrowed. */
   const susp_shape *container;
   double container_centre[3];
+  /* The container's wall points from this shape's surface sampling instead of the container's
+   * own (NULL: the container's): for a container shape without a sampling, e.g. a user signed
+   * distance (susp_shape_sdf) paired with a point set of its wall (susp_shape_point_set: exactly
+   * its points, in the container's frame, i.e. relative to container_centre, normals out of the
+   * fluid; docs/gmls_domains.md). Its points must lie on the container's zero level set (to
+   * 1e-6 of the container's size: checked). Borrowed. */
+  const susp_shape *container_surface;
   /* A pipe (gmls_box_pipe; NULL: none): the container is then the cylinder of this radius about
    * the line through container_centre along pipe->axis, and that direction is periodic (the
    * others are not); wall points are rings on the cylinder (gmls/stokes_domain_pipe.c).

@@ -93,14 +93,31 @@ static const susp_opt_def gmls_defs[] = {
     {"gmls.walls", SUSP_OPT_LIST, "domain", 0, 0, "domain|all|x-|x+|y-|y+|z-|z+", 0,
      "no-slip walls: faces of the box, `all`, or `domain` (the channel's walls); a direction "
      "without walls is periodic"},
-    {"gmls.container", SUSP_OPT_CHOICE, "none", 0, 0, "none|sphere|pipe", 0,
+    {"gmls.container", SUSP_OPT_CHOICE, "none", 0, 0, "none|sphere|pipe|mesh|constriction", 0,
      "container instead of the box's faces: sphere (radius gmls.container_radius, at the "
-     "centre of the domain box; fluid inside, no-slip wall points on it, no periodic direction) "
-     "or pipe (a circular cylinder wall along gmls.pipe_axis through the centre of the "
-     "cross-section, periodic along the axis; docs/gmls_domains.md)"},
+     "centre of the domain box; fluid inside, no-slip wall points on it, no periodic direction), "
+     "pipe (a circular cylinder wall along gmls.pipe_axis through the centre of the "
+     "cross-section, periodic along the axis), mesh (the inside of the closed triangle mesh "
+     "gmls.container_mesh, its volume centroid at the centre of the domain box) or constriction "
+     "(a closed vessel along z with a waist: gmls.container_radius, gmls.constriction_length, "
+     "gmls.constriction_waist); docs/gmls_domains.md"},
+    {"gmls.container_mesh", SUSP_OPT_STRING, "", 0, 1023, NULL, 0,
+     "closed triangle mesh (STL, OBJ or PLY, relative to the case file's folder) of "
+     "gmls.container = mesh: the fluid is its inside, the wall points sample its triangles"},
+    {"gmls.container_mesh_scale", SUSP_OPT_REAL, "1", 1e-9, 1e9, NULL, 0,
+     "mesh coordinates x this = domain coordinates (gmls.container = mesh; not scaled by a "
+     "particle radius)"},
+    {"gmls.constriction_length", SUSP_OPT_REAL, "0", 0.0, 1e6, NULL, 0,
+     "gmls.container = constriction: distance l between the centres of the vessel's two "
+     "hemispherical end caps (radius gmls.container_radius); the waisted section spans it "
+     "(0: the domain's z length - 2 R)"},
+    {"gmls.constriction_waist", SUSP_OPT_REAL, "0.5", 1e-3, 1.0, NULL, 0,
+     "gmls.container = constriction: radius at the waist (z = centre) over the vessel's radius "
+     "R; the radius is R - (R - w) (1 + cos(2 pi z / l)) / 2 along the waisted section (1: a "
+     "capsule)"},
     {"gmls.container_radius", SUSP_OPT_REAL, "0", 0.0, 1e6, NULL, 0,
-     "radius R of the spherical container or of the pipe (0: half the domain's shortest side, "
-     "for the pipe the shorter side across)"},
+     "radius R of the spherical container, the pipe or the constriction vessel (0: half the "
+     "domain's shortest side, for the pipe and the vessel the shorter side across x, y)"},
     {"gmls.pipe_axis", SUSP_OPT_CHOICE, "z", 0, 0, "x|y|z", 0,
      "axis of gmls.container = pipe (the period is the domain's length along it)"},
     {"gmls.pipe_flux", SUSP_OPT_CHOICE, "zero", 0, 0, "zero|free", 0,

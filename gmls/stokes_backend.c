@@ -9,6 +9,7 @@
  * (gmls.spacing, gmls.walls, ...) are in the gmls option table (gmls/options.c). */
 #include "gmls_stokes.h"
 #include "gmls_stokes_trilinos.h"
+#include "stokes_impl.h"
 #include "stokes_local_impl.h"
 
 #include <math.h>
@@ -260,6 +261,10 @@ static int options_to(susp_ctx *ctx, const susp_scene *scene, const susp_options
   }
   if (susp_options_choice_is(opts, "gmls.container", "pipe"))
     SUSP_CALL(ctx, pipe_options(ctx, scene, opts, b));
+  if (susp_options_choice_is(opts, "gmls.container", "mesh") ||
+      susp_options_choice_is(opts, "gmls.container", "constriction")) /* stokes_domain_shape.c */
+    SUSP_CALL(ctx,
+              gmls_container_from_options(ctx, scene, opts, b->copts.h, &b->box, &b->container));
   /* the triply periodic box: the disturbance of a linear background flow (or none) */
   if (triply_periodic(&b->box) && scene->flow.kind != SUSP_FLOW_NONE &&
       scene->flow.kind != SUSP_FLOW_LINEAR)
@@ -273,6 +278,7 @@ static int gmls_check(susp_ctx *ctx, const susp_scene *scene, const susp_options
   backend b;
   memset(&b, 0, sizeof(b));
   SUSP_CALL(ctx, options_to(ctx, scene, opts, &b));
+  susp_shape_release(&b.container); /* a mesh container owns memory */
   SUSP_CHECK(ctx, b.sopts.degree <= 4, SUSP_ERR_INPUT,
              "gmls.order = %d: the div-free velocity basis has m <= 4", b.sopts.degree);
   return SUSP_OK;
@@ -409,6 +415,7 @@ int gmls_stokes_check_report(susp_ctx *ctx, const susp_scene *scene, const susp_
   gmls_stokes_cloud_free(&cl);
   for (int i = 0; sh && i <= nb; i++)
     susp_shape_release(&sh[i]);
+  susp_shape_release(&b.container); /* a mesh container owns memory */
   susp_free(&sh);
   susp_free(&bodies);
   return rc;
@@ -824,6 +831,7 @@ static void gmls_destroy(void **data) {
     susp_free(&b->plast);
     susp_free(&b->klast);
     kept_free(&b->kept);
+    susp_shape_release(&b->container); /* a mesh container owns memory */
   }
   susp_free(data);
 }

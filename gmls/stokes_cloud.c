@@ -247,17 +247,10 @@ static int check_geometry(susp_ctx *ctx, const gmls_box *box, const gmls_body *b
   }
   if (box->pipe) { /* a pipe: gmls/stokes_domain_pipe.c (checks its container too) */
     SUSP_CALL(ctx, gmls_pipe_check(ctx, box));
-  } else if (box->container) {
+  } else if (box->container) { /* that it fits the box: container_wall_check, on its points */
     for (int f = 0; f < 6; f++)
       SUSP_CHECK(ctx, !box->wall[f], SUSP_ERR_INPUT,
                  "a container replaces the box's walls (face %d has one)", f);
-    const double R = susp_shape_bounding_radius(box->container);
-    for (int k = 0; k < 3; k++)
-      SUSP_CHECK(ctx,
-                 box->container_centre[k] - R >= box->lo[k] - 1e-12 &&
-                     box->container_centre[k] + R <= box->hi[k] + 1e-12,
-                 SUSP_ERR_INPUT, "the container (bounding radius %g at %c = %g) leaves the box", R,
-                 "xyz"[k], box -> container_centre[k]);
   }
   for (int b = 0; b < nb; b++) {
     SUSP_CHECK(ctx, bodies[b].shape, SUSP_ERR_INPUT, "body %d has no shape", b);
@@ -295,6 +288,80 @@ done:
   return rc;
 }
 
+/* The shape whose sampling gives the container's wall points. */
+static const susp_shape *container_wall_shape(const gmls_box *box) {
+  return box->container_surface ? box->container_surface : box->container;
+}
+
+/* Wall points of a container at spacing h: a point set's own count, else about area / h^2 (at
+ * least 12); a shape without a sampling (a bare susp_shape_sdf) is an input error. */
+static int container_wall_count(susp_ctx *ctx, const gmls_box *box, double h, int *n) {
+  *n = 0;
+  if (box->pipe) {
+    *n = gmls_pipe_wall_count(box, h);
+    return SUSP_OK;
+  }
+  if (!box->container) return SUSP_OK;
+  const susp_shape *s = container_wall_shape(box);
+  if (s->npts > 0) {
+    *n = s->npts;
+    return SUSP_OK;
+  }
+  const double area = susp_shape_area(s);
+  SUSP_CHECK(ctx, isfinite(area) && area > 0.0, SUSP_ERR_INPUT,
+             "the container (%s) has no surface sampling: pair its signed distance with a point "
+             "set of its wall (gmls_box.container_surface, docs/gmls_domains.md)",
+             s->ops->name);
+  *n = (int)fmax(12.0, ceil(area / (h * h)));
+  return SUSP_OK;
+}
+
+/* The container's wall points x [n][3] (world frame) must lie in the box (the fluid lattice fills
+ * only the box) and on the container's zero level set (a container_surface that does not belong
+ * to the container would make a wall the fluid points do not see), to 1e-9 of the box and 1e-6
+ * of the container's bounding radius. */
+static int container_wall_check(susp_ctx *ctx, const gmls_box *box, int n, const double *x) {
+  double L = 0.0;
+  for (int k = 0; k < 3; k++)
+    L = fmax(L, box->hi[k] - box->lo[k]);
+  const double tol = 1e-6 * susp_shape_bounding_radius(box->container);
+  for (int i = 0; i < n; i++) {
+    const double *p = x + 3 * (size_t)i;
+    for (int k = 0; k < 3; k++)
+      SUSP_CHECK(ctx, p[k] >= box->lo[k] - 1e-9 * L && p[k] <= box->hi[k] + 1e-9 * L,
+                 SUSP_ERR_INPUT,
+                 "the container (%s at (%g, %g, %g)) leaves the box: its wall point (%g, %g, %g) "
+                 "is outside [%g, %g] in %c",
+                 box->container->ops->name, box->container_centre[0], box->container_centre[1],
+                 box->container_centre[2], p[0], p[1], p[2], box->lo[k], box->hi[k], "xyz"[k]);
+    const double d = -container_depth(box, p);
+    SUSP_CHECK(ctx, fabs(d) <= tol, SUSP_ERR_INPUT,
+               "container wall point %d (%g, %g, %g) is %g from the container's surface (its "
+               "signed distance; at most %g): the wall points do not belong to the container",
+               i, p[0], p[1], p[2], d, tol);
+  }
+  return SUSP_OK;
+}
+
+int gmls_container_check(susp_ctx *ctx, const gmls_box *box, double h) {
+  if (!box->container || box->pipe) return SUSP_OK;
+  int n = 0;
+  SUSP_CALL(ctx, container_wall_count(ctx, box, h, &n));
+  double *x = NULL, *nr = NULL, *w = NULL;
+  int rc = susp_calloc(ctx, 3 * (size_t)n, sizeof(double), &x);
+  if (!rc) rc = susp_calloc(ctx, 3 * (size_t)n, sizeof(double), &nr);
+  if (!rc) rc = susp_calloc(ctx, (size_t)n, sizeof(double), &w);
+  if (!rc) rc = susp_shape_sample_surface(container_wall_shape(box), n, x, nr, w);
+  for (int i = 0; i < n && !rc; i++)
+    for (int k = 0; k < 3; k++)
+      x[3 * i + k] += box->container_centre[k];
+  if (!rc) rc = container_wall_check(ctx, box, n, x);
+  susp_free(&x);
+  susp_free(&nr);
+  susp_free(&w);
+  return rc;
+}
+
 static int surface_count(const gmls_body *b, double hs) {
   if (b->nsurf > 0) return b->nsurf;
   const double a = susp_shape_area(b->shape);
@@ -328,10 +395,8 @@ int gmls_stokes_cloud_build(susp_ctx *ctx, const gmls_box *box, const gmls_body 
   int nwall = 0, nsurf = 0;
   for (int k = 0; k < 3; k++)
     if (box->wall[2 * k]) nwall += 2 * np[(k + 1) % 3] * np[(k + 2) % 3];
-  const int ncont = box->pipe ? gmls_pipe_wall_count(box, o->h)
-                    : box->container
-                        ? (int)fmax(12.0, ceil(susp_shape_area(box->container) / (o->h * o->h)))
-                        : 0;
+  int ncont = 0;
+  if ((rc = container_wall_count(ctx, box, o->h, &ncont))) goto done;
   nwall += ncont;
   const double hs = (o->refine_h > 0.0 && o->refine_h < o->h) ? o->refine_h : o->h;
   for (int b = 0; b < nb; b++)
@@ -370,12 +435,13 @@ int gmls_stokes_cloud_build(susp_ctx *ctx, const gmls_box *box, const gmls_body 
     q += ncont;
   } else if (ncont > 0) { /* the container's wall: its surface points, normals out of the fluid */
     double *x = cl->pts.x + 3 * (size_t)q;
-    if ((rc = susp_shape_sample_surface(box->container, ncont, x, cl->pts.normal + 3 * (size_t)q,
-                                        cl->pts.area + q)))
+    if ((rc = susp_shape_sample_surface(container_wall_shape(box), ncont, x,
+                                        cl->pts.normal + 3 * (size_t)q, cl->pts.area + q)))
       goto done;
     for (int i = 0; i < ncont; i++)
       for (int k = 0; k < 3; k++)
         x[3 * i + k] += box->container_centre[k];
+    if ((rc = container_wall_check(ctx, box, ncont, x))) goto done;
     q += ncont;
   }
   for (int b = 0; b < nb; b++) {

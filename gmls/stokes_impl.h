@@ -21,4 +21,17 @@ int gmls_pipe_wall_count(const gmls_box *box, double h);
 int gmls_pipe_wall_points(susp_ctx *ctx, const gmls_box *box, double h, int n, double *x,
                           double *nrm, double *w);
 
+/* A closed container (gmls_box.container, not a pipe; gmls/stokes_cloud.c): its wall points at
+ * spacing h lie in the box and on the container's surface (SUSP_ERR_INPUT otherwise: the
+ * container leaves the box, or its container_surface is not its wall). For the backend's options
+ * (gmls/stokes_domain_shape.c), before any work. */
+int gmls_container_check(susp_ctx *ctx, const gmls_box *box, double h);
+
+/* gmls.container = mesh | constriction (gmls/stokes_domain_shape.c): fill box (its container,
+ * centred in the domain box) and *container from the case keys; h is the cloud spacing. Bad
+ * input is an error naming the key (susp_options_error). The container shape owns memory for a
+ * mesh: release it with susp_shape_release. */
+int gmls_container_from_options(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts,
+                                double h, gmls_box *box, susp_shape *container);
+
 #endif
