@@ -109,5 +109,24 @@ int gmls_container_from_options(susp_ctx *ctx, const susp_scene *scene, const su
     box->container = NULL;
     return rc;
   }
+  /* every particle's sphere inside, its centre at least its radius from the wall (a body of
+   * another shape is checked again, with its bounding radius, when the cloud is built) */
+  const susp_particles *pa = scene->particles;
+  for (int i = 0; pa && i < pa->n; i++) {
+    double y[3];
+    for (int k = 0; k < 3; k++)
+      y[k] = pa->pos[3 * i + k] - box->container_centre[k];
+    const double depth = -susp_shape_signed_distance(container, y);
+    if (!(depth > pa->radius[i])) {
+      susp_shape_release(container);
+      box->container = NULL;
+      return susp_options_error(
+          opts, susp_options_is_set(opts, "particles.file") ? "particles.file" : "gmls.container",
+          "particle %d (radius %g at (%g, %g, %g)) is not inside the gmls.container = %s: its "
+          "centre is %g inside the wall",
+          i, pa->radius[i], pa->pos[3 * i], pa->pos[3 * i + 1], pa->pos[3 * i + 2],
+          susp_options_get_choice_word(opts, "gmls.container"), depth);
+    }
+  }
   return SUSP_OK;
 }
