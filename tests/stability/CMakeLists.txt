@@ -42,6 +42,8 @@ set(short_gmls_pipe_sphere 0) # issue 13: the pipe domain and a mesh body
 set(shortset_gmls_pipe_sphere gmls.points_per_side=8)
 set(short_gmls_mesh_body 0)
 set(shortset_gmls_mesh_body gmls.points_per_side=8)
+set(short_gmls_constriction 0) # issue 13: a closed vessel with a waist (gmls.container)
+set(shortset_gmls_constriction gmls.points_per_side=8)
 set(short_gmls_spheroid_jeffery 2) # issue 13: a moving body (local rebuilds), 2 steps at N = 8
 set(shortset_gmls_spheroid_jeffery gmls.points_per_side=8)
 # the seed-chapter cases with lubrication (issue 12): one step, with the cheap twin numbers
@@ -56,7 +58,7 @@ set(cases_run couette_channel_contacts cloud_cylinder_oscillating plug_poiseuill
     ch6_bidisperse_channel)
 if(TARGET susp_gmls)
   list(APPEND cases_run gmls_sphere_shear gmls_settling gmls_spheroid_shear gmls_pipe_sphere
-       gmls_spheroid_jeffery)
+       gmls_spheroid_jeffery gmls_constriction)
   if(SUSP_WITH_MESH)
     list(APPEND cases_run gmls_mesh_body)
   endif()
