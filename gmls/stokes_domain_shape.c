@@ -89,6 +89,11 @@ int gmls_container_from_options(susp_ctx *ctx, const susp_scene *scene, const su
                                 "gmls.container = %s replaces the box's walls: leave gmls.walls = "
                                 "domain with a periodic-kind domain",
                                 susp_options_get_choice_word(opts, "gmls.container"));
+  if (scene->flow.kind != SUSP_FLOW_NONE) /* a moving closed wall is not validated here */
+    return susp_options_error(opts, "flow.kind",
+                              "gmls.container = %s has its wall at rest: flow.kind = none (drive "
+                              "the bodies by forces)",
+                              susp_options_get_choice_word(opts, "gmls.container"));
   if (mesh)
     SUSP_CALL(ctx, mesh_container(ctx, opts, container));
   else

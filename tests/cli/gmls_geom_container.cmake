@@ -14,6 +14,9 @@ if(TARGET susp_gmls)
   susp_cli_test(NAME gmls_geom_container_constriction_radius EXIT 2
                 PATTERN "key 'gmls.container_radius': .*does not fit the domain's cross-section"
                 ARGS check ${_con} --set gmls.container_radius=0.6)
+  susp_cli_test(NAME gmls_geom_container_flow EXIT 2
+                PATTERN "key 'flow.kind': .*constriction has its wall at rest"
+                ARGS check ${_con} --set flow.kind=linear)
   susp_cli_test(NAME gmls_geom_container_walls EXIT 2
                 PATTERN "key 'gmls.walls': .*constriction replaces the box's walls"
                 ARGS check ${_con} --set gmls.walls=all)
