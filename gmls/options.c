@@ -35,9 +35,12 @@ static const susp_opt_def gmls_defs[] = {
      * pressure-side block) and muelu (non-finite prolongator damping) failed (docs/gmls_stokes.md)
      */
     {"gmls.solver.preconditioner", SUSP_OPT_CHOICE, "ilut", 0, 0,
-     "none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko", 0,
+     "none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko|schwarz", 0,
      "Ifpack2 relaxation (jacobi, sgs), chebyshev, ilut, riluk; MueLu smoothed aggregation; "
-     "teko: 2x2 velocity-pressure block preconditioner"},
+     "teko: 2x2 velocity-pressure block preconditioner; schwarz: Ifpack2 overlapping additive "
+     "Schwarz, one subdomain per rank grown by schwarz_overlap levels, ILUT (the ilut_* and "
+     "ilu_* keys) or RILU(k) on each (the enriched systems on several ranks need it: "
+     "docs/gmls_solvers.md)"},
     {"gmls.solver.tol", SUSP_OPT_REAL, "1e-8", 1e-15, 0.5, NULL, 0,
      "relative residual ||b - A x|| / ||b - A x0|| at which the Krylov solve stops"},
     {"gmls.solver.max_iterations", SUSP_OPT_INT, "1000", 1, 1000000, NULL, 0,
@@ -75,6 +78,13 @@ static const susp_opt_def gmls_defs[] = {
      "inverse applied to the pressure block (or its Schur complement) inside Teko"},
     {"gmls.solver.simple_alpha", SUSP_OPT_REAL, "0.9", 1e-3, 1.0, NULL, 0,
      "SIMPLE pressure-update damping alpha"},
+    {"gmls.solver.schwarz_overlap", SUSP_OPT_INT, "1", 0, 10, NULL, 0,
+     "schwarz: levels of the matrix graph added to each rank's rows (0: block Jacobi)"},
+    {"gmls.solver.schwarz_inner", SUSP_OPT_CHOICE, "ilut", 0, 0, "ilut|riluk", 0,
+     "schwarz: the incomplete factorisation of each subdomain"},
+    {"gmls.solver.schwarz_combine", SUSP_OPT_CHOICE, "zero", 0, 0, "zero|add", 0,
+     "schwarz: zero (restricted: each rank keeps its own rows of its subdomain solution) or add "
+     "(overlapping parts summed)"},
     /* the choice order is gmls_solver_scaling (gmls_stokes_trilinos.h) */
     {"gmls.solver.scaling", SUSP_OPT_CHOICE, "none", 0, 0, "none|rowcol", 0,
      "equilibration before the Krylov solve: none, or rowcol (inf-norm row then column scaling "
@@ -226,6 +236,9 @@ static const susp_opt_target gmls_solver_targets[] = {
     GMLS_SOLVER_TARGET("gmls.solver.teko_velocity", teko_velocity_inverse),
     GMLS_SOLVER_TARGET("gmls.solver.teko_pressure", teko_pressure_inverse),
     GMLS_SOLVER_TARGET("gmls.solver.simple_alpha", teko_simple_alpha),
+    GMLS_SOLVER_TARGET("gmls.solver.schwarz_overlap", schwarz_overlap),
+    GMLS_SOLVER_TARGET("gmls.solver.schwarz_inner", schwarz_inner),
+    GMLS_SOLVER_TARGET("gmls.solver.schwarz_combine", schwarz_combine),
 };
 #undef GMLS_SOLVER_TARGET
 enum { GMLS_SOLVER_NTARGETS = sizeof gmls_solver_targets / sizeof gmls_solver_targets[0] };
@@ -235,8 +248,11 @@ _Static_assert(SUSP_TRI_GMRES == 0 && SUSP_TRI_BLOCK_GMRES == 1 && SUSP_TRI_CG =
 _Static_assert(
     SUSP_TRI_PREC_NONE == 0 && SUSP_TRI_PREC_JACOBI == 1 && SUSP_TRI_PREC_SGS == 2 &&
         SUSP_TRI_PREC_CHEBYSHEV == 3 && SUSP_TRI_PREC_ILUT == 4 && SUSP_TRI_PREC_RILUK == 5 &&
-        SUSP_TRI_PREC_MUELU == 6 && SUSP_TRI_PREC_TEKO == 7,
-    "gmls.solver.preconditioner choices: none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko");
+        SUSP_TRI_PREC_MUELU == 6 && SUSP_TRI_PREC_TEKO == 7 && SUSP_TRI_PREC_SCHWARZ == 8,
+    "gmls.solver.preconditioner choices: none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko|schwarz");
+_Static_assert(SUSP_TRI_SCHWARZ_ILUT == 0 && SUSP_TRI_SCHWARZ_RILUK == 1 &&
+                   SUSP_TRI_SCHWARZ_ZERO == 0 && SUSP_TRI_SCHWARZ_ADD == 1,
+               "gmls.solver.schwarz_inner / schwarz_combine choices: ilut|riluk, zero|add");
 _Static_assert(SUSP_TRI_SMOOTH_SGS == 0 && SUSP_TRI_SMOOTH_CHEBYSHEV == 1 &&
                    SUSP_TRI_SMOOTH_JACOBI == 2,
                "gmls.solver.muelu_smoother choices: sgs|chebyshev|jacobi");

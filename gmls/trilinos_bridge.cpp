@@ -180,6 +180,8 @@ void fill_values(crs_type &A, const susp_tri_csr *c) {
 
 // ---- preconditioners ----------------------------------------------------------------------
 
+const char *ifpack2_name(susp_tri_precond kind);
+
 Teuchos::ParameterList ifpack2_params(const susp_tri_solver_params &p, susp_tri_precond kind) {
   Teuchos::ParameterList pl;
   switch (kind) {
@@ -203,6 +205,20 @@ Teuchos::ParameterList ifpack2_params(const susp_tri_solver_params &p, susp_tri_
     pl.set("fact: absolute threshold", p.ilu_athresh);
     pl.set("fact: relative threshold", p.ilu_rthresh);
     break;
+  case SUSP_TRI_PREC_SCHWARZ: {
+    // Parameter names as Ifpack2_AdditiveSchwarz_def.hpp (13.2) reads them. The subdomain matrix
+    // of a rank is A on its rows plus schwarz_overlap levels of neighbours in A's graph, cut off
+    // there (zero Dirichlet-like data outside); on one rank there is no overlap and the inner ILU
+    // sees the whole matrix. Reordering (Zoltan2) stays off: the same rows on 1 and 2 ranks.
+    const susp_tri_precond inner =
+        p.schwarz_inner == SUSP_TRI_SCHWARZ_RILUK ? SUSP_TRI_PREC_RILUK : SUSP_TRI_PREC_ILUT;
+    pl.set("schwarz: overlap level", p.schwarz_overlap);
+    pl.set("schwarz: combine mode", p.schwarz_combine == SUSP_TRI_SCHWARZ_ADD ? "ADD" : "ZERO");
+    pl.set("schwarz: use reordering", false);
+    pl.set("schwarz: inner preconditioner name", ifpack2_name(inner));
+    pl.set("schwarz: inner preconditioner parameters", ifpack2_params(p, inner));
+    break;
+  }
   default:
     break;
   }
@@ -220,6 +236,8 @@ const char *ifpack2_name(susp_tri_precond kind) {
     return "ILUT";
   case SUSP_TRI_PREC_RILUK:
     return "RILUK";
+  case SUSP_TRI_PREC_SCHWARZ:
+    return "SCHWARZ";
   default:
     return "";
   }
@@ -357,6 +375,7 @@ int build_precond(susp_tri_solver *s) {
   case SUSP_TRI_PREC_CHEBYSHEV:
   case SUSP_TRI_PREC_ILUT:
   case SUSP_TRI_PREC_RILUK:
+  case SUSP_TRI_PREC_SCHWARZ:
     s->prec = build_ifpack2(s->A->A, s->p, kind);
     break;
   case SUSP_TRI_PREC_MUELU:
@@ -449,9 +468,9 @@ const char *susp_tri_krylov_name(susp_tri_krylov k) {
 }
 
 const char *susp_tri_precond_name(susp_tri_precond p) {
-  static const char *const names[] = {"none", "jacobi", "sgs",   "chebyshev",
-                                      "ilut", "riluk",  "muelu", "teko"};
-  return (int)p >= 0 && (int)p < 8 ? names[p] : "?";
+  static const char *const names[] = {"none",  "jacobi", "sgs",  "chebyshev", "ilut",
+                                      "riluk", "muelu",  "teko", "schwarz"};
+  return (int)p >= 0 && (int)p < 9 ? names[p] : "?";
 }
 
 int susp_tri_precond_is_symmetric(susp_tri_precond p) {
@@ -594,6 +613,14 @@ int susp_tri_solver_create(susp_tri_matrix *A, const susp_tri_solver_params *p, 
              SUSP_ERR_INPUT,
              "CG needs a symmetric preconditioner (none, jacobi, sgs, chebyshev, muelu), not %s",
              susp_tri_precond_name(p->precond));
+  SUSP_CHECK(ctx,
+             p->precond != SUSP_TRI_PREC_SCHWARZ || (p->schwarz_overlap >= 0 &&
+                                                     (p->schwarz_inner == SUSP_TRI_SCHWARZ_ILUT ||
+                                                      p->schwarz_inner == SUSP_TRI_SCHWARZ_RILUK) &&
+                                                     (p->schwarz_combine == SUSP_TRI_SCHWARZ_ZERO ||
+                                                      p->schwarz_combine == SUSP_TRI_SCHWARZ_ADD)),
+             SUSP_ERR_INPUT, "Schwarz: overlap %d (>= 0), inner %d, combine %d (0 or 1)",
+             p->schwarz_overlap, (int)p->schwarz_inner, (int)p->schwarz_combine);
   SUSP_CHECK(ctx, p->precond != SUSP_TRI_PREC_TEKO || block, SUSP_ERR_INPUT,
              "the Teko block preconditioner needs the block partition of the unknowns");
   if (p->precond == SUSP_TRI_PREC_TEKO) {

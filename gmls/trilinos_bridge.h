@@ -58,8 +58,26 @@ typedef enum susp_tri_precond {
   SUSP_TRI_PREC_ILUT = 4,      /* Ifpack2 ILUT (per rank, nonsymmetric: GMRES only) */
   SUSP_TRI_PREC_RILUK = 5,     /* Ifpack2 RILU(k) (per rank, nonsymmetric: GMRES only) */
   SUSP_TRI_PREC_MUELU = 6,     /* MueLu smoothed aggregation AMG */
-  SUSP_TRI_PREC_TEKO = 7       /* Teko 2x2 block preconditioner (needs the block partition) */
+  SUSP_TRI_PREC_TEKO = 7,      /* Teko 2x2 block preconditioner (needs the block partition) */
+  SUSP_TRI_PREC_SCHWARZ = 8    /* Ifpack2 AdditiveSchwarz: overlapping subdomains (one per rank,
+                                * schwarz_overlap levels of the matrix graph), ILUT or RILU(k) on
+                                * each (the ilut_* / riluk_level / ilu_* parameters); one rank:
+                                * the inner ILU on the whole matrix (GMRES only) */
 } susp_tri_precond;
+
+/* The subdomain solver of SUSP_TRI_PREC_SCHWARZ (Ifpack2's "schwarz: inner preconditioner
+ * name"). */
+typedef enum susp_tri_schwarz_inner {
+  SUSP_TRI_SCHWARZ_ILUT = 0, /* "ILUT" with ilut_fill / ilut_drop / ilu_athresh / ilu_rthresh */
+  SUSP_TRI_SCHWARZ_RILUK = 1 /* "RILUK" with riluk_level / ilu_athresh / ilu_rthresh */
+} susp_tri_schwarz_inner;
+
+/* How the overlapping subdomain results are combined ("schwarz: combine mode"). */
+typedef enum susp_tri_schwarz_combine {
+  SUSP_TRI_SCHWARZ_ZERO = 0, /* restricted additive Schwarz: each rank keeps its own rows of its
+                              * subdomain solution, the overlap part is dropped ("ZERO") */
+  SUSP_TRI_SCHWARZ_ADD = 1   /* classical additive Schwarz: overlapping parts summed ("ADD") */
+} susp_tri_schwarz_combine;
 
 typedef enum susp_tri_teko_type {
   SUSP_TRI_TEKO_GAUSS_SEIDEL = 0, /* block lower-triangular [A 0; B S]^-1, S = the (1,1) block */
@@ -102,6 +120,9 @@ typedef struct susp_tri_solver_params {
   susp_tri_block_inverse teko_velocity_inverse; /* block 0 */
   susp_tri_block_inverse teko_pressure_inverse; /* block 1 (or its Schur complement) */
   double teko_simple_alpha;                     /* SIMPLE pressure-update damping in (0, 1] */
+  int schwarz_overlap;                          /* Schwarz: overlap levels (0: block Jacobi) */
+  susp_tri_schwarz_inner schwarz_inner;         /* Schwarz: subdomain ILU */
+  susp_tri_schwarz_combine schwarz_combine;     /* Schwarz: combine mode */
   int keep_history;                             /* 1: record the residual history of each solve */
 } susp_tri_solver_params;
 
@@ -109,11 +130,12 @@ typedef struct susp_tri_solver_params {
  * they are written: GMRES(100) + ILUT fill 2 / drop 0, diagonal unperturbed (alpha 0, rho 1),
  * tol 1e-8, 1000 iterations, RILU(0),
  * Chebyshev degree 3, 1 sweep undamped, MueLu SGS smoother and coarse size 500, Teko block
- * Gauss-Seidel with ILUT per block, SIMPLE alpha 0.9), history kept. Implemented in C. */
+ * Gauss-Seidel with ILUT per block, SIMPLE alpha 0.9, Schwarz overlap 1 with ILUT per subdomain,
+ * restricted combine), history kept. Implemented in C. */
 void susp_tri_solver_params_default(susp_tri_solver_params *p);
 
 /* Names for logs and option parsing ("gmres", "block_gmres", "cg"; "none", "jacobi", "sgs",
- * "chebyshev", "ilut", "riluk", "muelu", "teko"). */
+ * "chebyshev", "ilut", "riluk", "muelu", "teko", "schwarz"). */
 const char *susp_tri_krylov_name(susp_tri_krylov k);
 const char *susp_tri_precond_name(susp_tri_precond p);
 /* 1 if this preconditioner is symmetric for an SPD matrix (may go with CG): none, Jacobi, SGS
@@ -163,7 +185,7 @@ void susp_tri_matrix_destroy(susp_tri_matrix **A);
 /* Build a Belos solver and its preconditioner for A (collective; the preconditioner is built
  * here, once). block: [nrows] 0 (velocity) or 1 (pressure) for this rank's rows, needed only for
  * SUSP_TRI_PREC_TEKO (else may be NULL); copied. CG with a nonsymmetric preconditioner (ILUT,
- * RILUK, Teko) is an input error. The solver holds A (A must outlive it). */
+ * RILUK, Teko, Schwarz) is an input error. The solver holds A (A must outlive it). */
 int susp_tri_solver_create(susp_tri_matrix *A, const susp_tri_solver_params *p, const int *block,
                            susp_tri_solver **solver);
 /* Rebuild the preconditioner from A's current values (after susp_tri_matrix_update). */

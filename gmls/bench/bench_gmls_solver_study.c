@@ -14,12 +14,14 @@
  *        validation.test_gmls_stokes_enriched). Box scenes: h = 1/N (unit box); container h = 1/N.
  * m: degree; ENRICH: none or stokes (gmls_stokes_opts.enrich).
  * CONFIG: comma-separated key=value over the defaults of the gmls.solver.* table
- *   (susp_tri_solver_params_default): prec=none|jacobi|sgs|ilut|riluk|muelu|teko, fill=, drop=,
- *   level= (RILU(k)), athresh=, rthresh= (the ILU diagonal perturbation), restart=, tol=, maxit=,
+ *   (susp_tri_solver_params_default): prec=none|jacobi|sgs|ilut|riluk|muelu|teko|schwarz, fill=,
+ *   drop=, level= (RILU(k)), athresh=, rthresh= (the ILU diagonal perturbation), overlap=,
+ *   inner=ilut|riluk, combine=zero|add (Schwarz), restart=, tol=, maxit=,
  * scale=0|1 (equilibration), hist=1 (print the residual history). Printed per configuration:
  * outcome, iterations, set-up and solve seconds, the true relative residual ||b - A x|| / ||b||,
  * and the largest relative difference to the direct solution of the body unknowns (V, Omega of free
- * bodies: max |x_it - x_d| / max |x_d| over the 6 body rows). */
+ * bodies: max |x_it - x_d| / max |x_d| over the 6 body rows), reduced over the ranks; printed by
+ * rank 0 (the row statistics are rank 0's rows). Run on 2 ranks with mpirun -np 2. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -55,7 +57,7 @@ static int parse_conf(susp_ctx *ctx, const char *s, susp_tri_solver_params *p, i
     const char *k = tok, *v = eq + 1;
     if (!strcmp(k, "prec")) {
       int found = 0;
-      for (int i = 0; i < 8 && !found; i++)
+      for (int i = 0; i <= (int)SUSP_TRI_PREC_SCHWARZ && !found; i++)
         if (!strcmp(v, susp_tri_precond_name((susp_tri_precond)i))) {
           p->precond = (susp_tri_precond)i;
           found = 1;
@@ -71,6 +73,12 @@ static int parse_conf(susp_ctx *ctx, const char *s, susp_tri_solver_params *p, i
       p->ilu_rthresh = atof(v);
     else if (!strcmp(k, "level"))
       p->riluk_level = atoi(v);
+    else if (!strcmp(k, "overlap"))
+      p->schwarz_overlap = atoi(v);
+    else if (!strcmp(k, "inner"))
+      p->schwarz_inner = !strcmp(v, "riluk") ? SUSP_TRI_SCHWARZ_RILUK : SUSP_TRI_SCHWARZ_ILUT;
+    else if (!strcmp(k, "combine"))
+      p->schwarz_combine = !strcmp(v, "add") ? SUSP_TRI_SCHWARZ_ADD : SUSP_TRI_SCHWARZ_ZERO;
     else if (!strcmp(k, "restart"))
       p->restart = atoi(v);
     else if (!strcmp(k, "tol"))
@@ -93,26 +101,37 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
                        gmls_solve_stats *stats) {
   study *S = user;
   SUSP_CALL(ctx, gmls_linsolve_umfpack(ctx, sys, x, NULL, stats));
+  MPI_Comm comm = susp_ctx_comm(ctx);
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  long long nnz_all = sys->nnz_local;
+  MPI_Allreduce(MPI_IN_PLACE, &nnz_all, 1, MPI_LONG_LONG, MPI_SUM, comm);
   const int n = sys->nlocal;
   double *xi = calloc((size_t)n + 1, sizeof(double));
   SUSP_CHECK(ctx, xi, SUSP_ERR_MEMORY, "study: no memory");
   double bmax = 0.0;
   for (int i = 0; i < n; i++)
     if (sys->field[i] == GMLS_FIELD_BODY) bmax = fmax(bmax, fabs(x[i]));
-  printf("{\"scene\": \"%s\", \"N\": %d, \"m\": %d, \"enrich\": %d, \"unknowns\": %lld, "
-         "\"nonzeros\": %lld, \"direct_setup_s\": %.3f, \"direct_solve_s\": %.3f, "
-         "\"direct_residual\": %.2e}\n",
-         S->scene, S->N, S->m, S->enrich, sys->nglobal, sys->nnz_local, stats->t_setup,
-         stats->t_solve, stats->residual);
-  const char *dump = getenv("STUDY_DUMP"); /* one rank: rows "i j a_ij", then "b i field rhs x" */
+  MPI_Allreduce(MPI_IN_PLACE, &bmax, 1, MPI_DOUBLE, MPI_MAX, comm);
+  if (rank == 0)
+    printf("{\"scene\": \"%s\", \"N\": %d, \"m\": %d, \"enrich\": %d, \"unknowns\": %lld, "
+           "\"nonzeros\": %lld, \"direct_setup_s\": %.3f, \"direct_solve_s\": %.3f, "
+           "\"direct_residual\": %.2e}\n",
+           S->scene, S->N, S->m, S->enrich, sys->nglobal, nnz_all, stats->t_setup, stats->t_solve,
+           stats->residual);
+  /* STUDY_DUMP=file: each rank writes file.RANK, rows "i j a_ij" (global i, j), then
+   * "b i field rhs x" */
+  const char *dump = getenv("STUDY_DUMP");
   if (dump) {
-    FILE *f = fopen(dump, "w");
-    SUSP_CHECK(ctx, f, SUSP_ERR_SYSTEM, "cannot write %s", dump);
+    char fname[512];
+    snprintf(fname, sizeof fname, "%s.%d", dump, rank);
+    FILE *f = fopen(fname, "w");
+    SUSP_CHECK(ctx, f, SUSP_ERR_SYSTEM, "cannot write %s", fname);
     for (int i = 0; i < n; i++)
       for (long long k = sys->rowptr[i]; k < sys->rowptr[i + 1]; k++)
-        fprintf(f, "%d %lld %.17g\n", i, sys->col[k], sys->val[k]);
+        fprintf(f, "%lld %lld %.17g\n", sys->row0 + i, sys->col[k], sys->val[k]);
     for (int i = 0; i < n; i++)
-      fprintf(f, "b %d %d %.17g %.17g\n", i, sys->field[i], sys->rhs[i], x[i]);
+      fprintf(f, "b %lld %d %.17g %.17g\n", sys->row0 + i, sys->field[i], sys->rhs[i], x[i]);
     fclose(f);
   }
   { /* the spread of the row inf-norms per field (velocity, pressure, body, multiplier) */
@@ -134,14 +153,17 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
       hi[f] = fmax(hi[f], mx);
       cnt[f]++;
     }
-    printf("  row max |a_ij| per field (rows: min .. max): velocity %d: %.2e .. %.2e, pressure %d: "
-           "%.2e .. %.2e, body %d: %.2e .. %.2e, multiplier %d: %.2e .. %.2e\n",
-           cnt[0], lo[0], hi[0], cnt[1], lo[1], hi[1], cnt[2], lo[2], hi[2], cnt[3], lo[3], hi[3]);
-    printf("  ||b|| per field %.2e %.2e %.2e %.2e (largest |b_i| %.2e at row %d, field %d); zero "
-           "diagonals %d %d %d %d, min |a_ii| %.2e %.2e %.2e %.2e\n",
-           sqrt(bn[0]), sqrt(bn[1]), sqrt(bn[2]), sqrt(bn[3]), fabs(sys->rhs[imax]), imax,
-           sys->field[imax], zdiag[0], zdiag[1], zdiag[2], zdiag[3], dmin[0], dmin[1], dmin[2],
-           dmin[3]);
+    if (rank == 0)
+      printf(
+          "  row max |a_ij| per field (rows: min .. max): velocity %d: %.2e .. %.2e, pressure %d: "
+          "%.2e .. %.2e, body %d: %.2e .. %.2e, multiplier %d: %.2e .. %.2e\n",
+          cnt[0], lo[0], hi[0], cnt[1], lo[1], hi[1], cnt[2], lo[2], hi[2], cnt[3], lo[3], hi[3]);
+    if (rank == 0)
+      printf("  ||b|| per field %.2e %.2e %.2e %.2e (largest |b_i| %.2e at row %d, field %d); zero "
+             "diagonals %d %d %d %d, min |a_ii| %.2e %.2e %.2e %.2e\n",
+             sqrt(bn[0]), sqrt(bn[1]), sqrt(bn[2]), sqrt(bn[3]), fabs(sys->rhs[imax]), imax,
+             sys->field[imax], zdiag[0], zdiag[1], zdiag[2], zdiag[3], dmin[0], dmin[1], dmin[2],
+             dmin[3]);
   }
   const susp_tri_csr csr = {sys->nglobal, sys->row0, sys->nlocal, sys->rowptr, sys->col, sys->val};
   int *block = calloc((size_t)n + 1, sizeof(int));
@@ -159,7 +181,8 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
     memset(&st, 0, sizeof(st));
     int rc = gmls_linsolve_trilinos(ctx, sys, xi, &t, &st);
     if (rc) {
-      printf("{\"config\": \"%s\", \"error\": \"%s\"}\n", S->conf[c], susp_error_message(ctx));
+      if (rank == 0)
+        printf("{\"config\": \"%s\", \"error\": \"%s\"}\n", S->conf[c], susp_error_message(ctx));
       susp_error_clear(ctx);
       fflush(stdout);
       continue;
@@ -167,10 +190,12 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
     double dmax = 0.0;
     for (int i = 0; i < n; i++)
       if (sys->field[i] == GMLS_FIELD_BODY) dmax = fmax(dmax, fabs(xi[i] - x[i]));
-    printf("{\"config\": \"%s\", \"reason\": \"%s\", \"iterations\": %d, \"setup_s\": %.3f, "
-           "\"solve_s\": %.3f, \"true_residual\": %.2e, \"body_rel_diff\": %.2e}\n",
-           S->conf[c], susp_solver_reason_name(st.reason), st.iterations, st.t_setup, st.t_solve,
-           st.residual, bmax > 0 ? dmax / bmax : dmax);
+    MPI_Allreduce(MPI_IN_PLACE, &dmax, 1, MPI_DOUBLE, MPI_MAX, comm);
+    if (rank == 0)
+      printf("{\"config\": \"%s\", \"reason\": \"%s\", \"iterations\": %d, \"setup_s\": %.3f, "
+             "\"solve_s\": %.3f, \"true_residual\": %.2e, \"body_rel_diff\": %.2e}\n",
+             S->conf[c], susp_solver_reason_name(st.reason), st.iterations, st.t_setup, st.t_solve,
+             st.residual, bmax > 0 ? dmax / bmax : dmax);
     if (hist && t.scaling == GMLS_SCALING_NONE) { /* the bridge directly, for its history */
       susp_tri_matrix *A = NULL;
       susp_tri_solver *s = NULL;
@@ -179,7 +204,7 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
       rc = susp_tri_matrix_create(S->env, &csr, &A);
       if (!rc) rc = susp_tri_solver_create(A, &t.params, block, &s);
       if (!rc) rc = susp_tri_solver_solve(s, 1, sys->rhs, xi, &res);
-      if (!rc) {
+      if (!rc && rank == 0) {
         printf("  belos %.2e, message \"%s\", history:", res.achieved_tol, res.message);
         for (int k = 0; k < res.nhistory; k++)
           printf(" %d:%.2e", res.history_iter[k], res.history[k]);
