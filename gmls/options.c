@@ -85,10 +85,6 @@ static const susp_opt_def gmls_defs[] = {
     {"gmls.solver.schwarz_combine", SUSP_OPT_CHOICE, "zero", 0, 0, "zero|add", 0,
      "schwarz: zero (restricted: each rank keeps its own rows of its subdomain solution) or add "
      "(overlapping parts summed)"},
-    {"gmls.solver.deflation", SUSP_OPT_CHOICE, "none", 0, 0, "none|constraints", 0,
-     "constraints: a coarse correction around the preconditioner on the pressure constant and "
-     "the body and multiplier unknowns, solved exactly (minimal residual in span Z); "
-     "docs/gmls_solvers.md"},
     /* the choice order is gmls_solver_scaling (gmls_stokes_trilinos.h) */
     {"gmls.solver.scaling", SUSP_OPT_CHOICE, "none", 0, 0, "none|rowcol", 0,
      "equilibration before the Krylov solve: none, or rowcol (inf-norm row then column scaling "
@@ -243,7 +239,6 @@ static const susp_opt_target gmls_solver_targets[] = {
     GMLS_SOLVER_TARGET("gmls.solver.schwarz_overlap", schwarz_overlap),
     GMLS_SOLVER_TARGET("gmls.solver.schwarz_inner", schwarz_inner),
     GMLS_SOLVER_TARGET("gmls.solver.schwarz_combine", schwarz_combine),
-    GMLS_SOLVER_TARGET("gmls.solver.deflation", deflate),
 };
 #undef GMLS_SOLVER_TARGET
 enum { GMLS_SOLVER_NTARGETS = sizeof gmls_solver_targets / sizeof gmls_solver_targets[0] };

@@ -116,14 +116,12 @@ int gmls_linsolve_trilinos(susp_ctx *ctx, const gmls_linsys *sys, double *x, voi
                             sys->rowptr,  sys->col,  scaled ? val_s : sys->val};
   susp_tri_matrix *A = NULL;
   susp_tri_solver *s = NULL;
-  /* [nlocal] the row classes = GMLS_FIELD_* (0 velocity, 1 pressure, 2 body, 3 multiplier), for
-   * Teko's 2x2 split (velocity | the rest) and the deflation's coarse space */
-  int *block = NULL;
+  int *block = NULL; /* [nlocal] Teko's 2x2 split: velocity (0) | pressure, bodies, multiplier */
   int rc = susp_tri_matrix_create(t->env, &csr, &A);
-  if (!rc && (t->params.precond == SUSP_TRI_PREC_TEKO || t->params.deflate)) {
+  if (!rc && t->params.precond == SUSP_TRI_PREC_TEKO) {
     rc = susp_calloc(ctx, (size_t)(sys->nlocal > 0 ? sys->nlocal : 1), sizeof(int), &block);
     for (int i = 0; i < sys->nlocal && !rc; i++)
-      block[i] = (int)sys->field[i];
+      block[i] = sys->field[i] == GMLS_FIELD_VELOCITY ? 0 : 1;
   }
   if (!rc) rc = susp_tri_solver_create(A, &t->params, block, &s);
   if (!rc) {

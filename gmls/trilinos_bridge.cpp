@@ -32,7 +32,6 @@
 #include <Teko_TpetraHelpers.hpp>
 #include <Teko_Utilities.hpp>
 #include <Teuchos_DefaultMpiComm.hpp>
-#include <Teuchos_LAPACK.hpp>
 #include <Teuchos_ParameterList.hpp>
 #include <Thyra_TpetraLinearOp.hpp>
 #include <Thyra_TpetraVectorSpace.hpp>
@@ -86,8 +85,7 @@ struct susp_tri_solver {
   susp_tri_matrix *A;
   susp_tri_solver_params p;
   std::vector<GO> block_gids[2]; // Teko: this rank's global rows of each block
-  std::vector<int> row_class;    // [nrows] the caller's row classes (deflation), else empty
-  RCP<op_type> prec;             // NULL: none (the deflated wrapper when p.deflate is set)
+  RCP<op_type> prec;             // NULL: none
   double setup_seconds;
   std::vector<int> hist_iter; // history of the last solve
   std::vector<double> hist;
@@ -365,130 +363,6 @@ RCP<op_type> build_teko(susp_tri_solver *s) {
   return M;
 }
 
-// Coarse correction ("deflation") on the constraint unknowns of a saddle-point system
-// (susp_tri_solver_params.deflate): Z = [c_0, ..., c_{P-1}, e_g1, ..., e_gs], c_q = 1 on the
-// rows of class 1 (pressure) owned by rank q (the pressure constant per rank, a Nicolaides-type
-// coarse space), e_g the unit vectors of the rows of class 2 and 3 (bodies, multiplier); AZ formed
-// with k = P + s products at set-up, E = (AZ)^T AZ (k x k, LU-factored by LAPACK), Q = Z E^-1
-// (AZ)^T (the minimal-residual correction in span(Z): I - A Q projects r orthogonally to AZ)
-// and the preconditioner
-//     P^-1 r = Q r + M^-1 (r - A Q r)
-// (M the one-level preconditioner, or the identity): the error component in span(Z) is removed
-// exactly before M sees the residual. Why: the pressure constant (the exact null vector of the
-// pressure rows, fixed only by the one dense multiplier row) and the body rows (zero diagonal,
-// coupled to the surface rows only) are global unknowns that a per-rank ILU cuts apart
-// (docs/gmls_solvers.md, "Overlapping Schwarz and deflation"). Requires E nonsingular (checked).
-class DeflatedPrec : public op_type {
-public:
-  DeflatedPrec(const RCP<const crs_type> &A, const RCP<op_type> &M, const std::vector<int> &cls,
-               const RCP<const Teuchos::Comm<int>> &comm, MPI_Comm mc)
-      : A_(A), M_(M), cls_(cls), comm_(comm) {
-    const LO n = (LO)A->getNodeNumRows();
-    const GO row0 = A->getRowMap()->getMinGlobalIndex();
-    // the special rows (classes 2, 3) over all ranks, in global order
-    std::vector<GO> mine;
-    for (LO i = 0; i < n; i++)
-      if (cls_[i] >= 2) mine.push_back(row0 + i);
-    int nmine = (int)mine.size(), nranks = comm->getSize();
-    std::vector<int> cnt((size_t)nranks), dsp((size_t)nranks, 0);
-    MPI_Allgather(&nmine, 1, MPI_INT, cnt.data(), 1, MPI_INT, mc);
-    for (int q = 1; q < nranks; q++)
-      dsp[(size_t)q] = dsp[(size_t)q - 1] + cnt[(size_t)q - 1];
-    special_.resize((size_t)(dsp[(size_t)nranks - 1] + cnt[(size_t)nranks - 1]));
-    MPI_Allgatherv(mine.data(), nmine, MPI_LONG_LONG, special_.data(), cnt.data(), dsp.data(),
-                   MPI_LONG_LONG, mc);
-    np_ = nranks;
-    me_ = comm->getRank();
-    k_ = np_ + (int)special_.size();
-    // AZ = A Z (k columns) and E = (AZ)^T (AZ): the least-squares (minimal residual) coarse
-    // problem. Why not the Galerkin Z^T A Z: the body rows have no entries in the body columns
-    // (zero diagonal), so that matrix is singular; (AZ)^T (AZ) is SPD for A nonsingular.
-    AZ_ = rcp(new mv_type(A->getRowMap(), (size_t)k_));
-    mv_type z(A->getRowMap(), 1);
-    for (int j = 0; j < k_; j++) {
-      z.putScalar(0.0);
-      set_column(z, j, 1.0);
-      RCP<mv_type> azj = AZ_->subViewNonConst(Teuchos::Range1D(j, j));
-      A->apply(z, *azj);
-    }
-    E_.assign((size_t)k_ * (size_t)k_, 0.0);
-    for (int j = 0; j < k_; j++)
-      for (int i = 0; i < k_; i++)
-        E_[(size_t)j * (size_t)k_ + (size_t)i] =
-            AZ_->getVector((size_t)i)->dot(*AZ_->getVector((size_t)j)); // column-major
-    ipiv_.assign((size_t)k_, 0);
-    int info = 0;
-    Teuchos::LAPACK<int, double> lapack;
-    lapack.GETRF(k_, k_, E_.data(), k_, ipiv_.data(), &info);
-    TEUCHOS_TEST_FOR_EXCEPTION(info != 0, std::runtime_error,
-                               "deflation: the coarse matrix (AZ)^T AZ ("
-                                   << k_ << " x " << k_ << ") is singular (info " << info << ")");
-  }
-  RCP<const map_type> getDomainMap() const override {
-    return A_->getDomainMap();
-  }
-  RCP<const map_type> getRangeMap() const override {
-    return A_->getRangeMap();
-  }
-  void apply(const mv_type &X, mv_type &Y, Teuchos::ETransp mode = Teuchos::NO_TRANS,
-             SC alpha = Teuchos::ScalarTraits<SC>::one(),
-             SC beta = Teuchos::ScalarTraits<SC>::zero()) const override {
-    TEUCHOS_TEST_FOR_EXCEPTION(mode != Teuchos::NO_TRANS, std::logic_error,
-                               "deflation: transposed apply not supported");
-    const size_t nv = X.getNumVectors();
-    mv_type q(X.getMap(), nv), t(X.getMap(), nv), y(X.getMap(), nv);
-    Teuchos::LAPACK<int, double> lapack;
-    for (size_t v = 0; v < nv; v++) { // q = Z E^-1 Z^T x
-      std::vector<double> a((size_t)k_);
-      restrict_az(X, v, a.data());
-      int info = 0;
-      lapack.GETRS('N', k_, 1, E_.data(), k_, ipiv_.data(), a.data(), k_, &info);
-      for (int j = 0; j < k_; j++)
-        set_column(q, j, a[(size_t)j], v);
-    }
-    A_->apply(q, t); // t = x - A q
-    t.update(1.0, X, -1.0);
-    if (M_ != Teuchos::null)
-      M_->apply(t, y);
-    else
-      y.assign(t);
-    y.update(1.0, q, 1.0); // y = q + M^-1 t
-    Y.update(alpha, y, beta);
-  }
-
-private:
-  // out [k] = (AZ)^T (column v of x), reduced over the ranks
-  void restrict_az(const mv_type &x, size_t v, double *out) const {
-    RCP<const Tpetra::Vector<SC, LO, GO, NO>> xv = x.getVector(v);
-    for (int j = 0; j < k_; j++)
-      out[j] = AZ_->getVector((size_t)j)->dot(*xv);
-  }
-  // column v of x += a z_j (z_q = the pressure rows of rank q for q < nranks, then
-  // z_{nranks + l} = e_{special l})
-  void set_column(mv_type &x, int j, double a, size_t v = 0) const {
-    Teuchos::ArrayRCP<SC> d = x.getDataNonConst(v);
-    const LO n = (LO)x.getLocalLength();
-    const GO row0 = x.getMap()->getMinGlobalIndex();
-    if (j < np_) {
-      for (LO i = 0; j == me_ && i < n; i++)
-        if (cls_[(size_t)i] == 1) d[i] += a;
-    } else {
-      const GO g = special_[(size_t)(j - np_)];
-      if (n > 0 && g >= row0 && g < row0 + n) d[g - row0] += a;
-    }
-  }
-  RCP<const crs_type> A_;
-  RCP<op_type> M_;
-  std::vector<int> cls_;
-  RCP<const Teuchos::Comm<int>> comm_;
-  std::vector<GO> special_;
-  int k_ = 1;
-  int np_ = 1, me_ = 0;   // ranks, this rank
-  RCP<mv_type> AZ_;       // [k columns] A Z
-  std::vector<double> E_; // [k * k] LU factors of (AZ)^T (AZ) (column-major)
-  std::vector<int> ipiv_;
-};
-
 int build_precond(susp_tri_solver *s) {
   const susp_tri_precond kind = s->p.precond;
   const double t0 = MPI_Wtime();
@@ -511,9 +385,6 @@ int build_precond(susp_tri_solver *s) {
     s->prec = build_teko(s);
     break;
   }
-  if (s->p.deflate)
-    s->prec = rcp(new DeflatedPrec(s->A->A, s->prec, s->row_class, s->A->env->comm,
-                                   susp_ctx_comm(s->A->env->ctx)));
   s->setup_seconds = MPI_Wtime() - t0;
   return SUSP_OK;
 }
@@ -750,16 +621,16 @@ int susp_tri_solver_create(susp_tri_matrix *A, const susp_tri_solver_params *p, 
                                                       p->schwarz_combine == SUSP_TRI_SCHWARZ_ADD)),
              SUSP_ERR_INPUT, "Schwarz: overlap %d (>= 0), inner %d, combine %d (0 or 1)",
              p->schwarz_overlap, (int)p->schwarz_inner, (int)p->schwarz_combine);
-  SUSP_CHECK(ctx, (p->precond != SUSP_TRI_PREC_TEKO && !p->deflate) || block, SUSP_ERR_INPUT,
-             "the Teko block preconditioner and the deflation need the row classes");
-  if (p->precond == SUSP_TRI_PREC_TEKO || p->deflate) {
+  SUSP_CHECK(ctx, p->precond != SUSP_TRI_PREC_TEKO || block, SUSP_ERR_INPUT,
+             "the Teko block preconditioner needs the block partition of the unknowns");
+  if (p->precond == SUSP_TRI_PREC_TEKO) {
     long long bad = -1, counts[2] = {0, 0}, total[2] = {0, 0};
     for (int i = 0; i < A->nrows && bad < 0; i++)
-      if (block[i] < 0 || block[i] > 3)
+      if (block[i] != 0 && block[i] != 1)
         bad = i;
       else
-        counts[block[i] != 0]++;
-    SUSP_CHECK(ctx, bad < 0, SUSP_ERR_INPUT, "row classes: row %lld has class %d (0 to 3)",
+        counts[block[i]]++;
+    SUSP_CHECK(ctx, bad < 0, SUSP_ERR_INPUT, "block partition: row %lld has block %d (0 or 1)",
                A->row_begin + bad, block[bad]);
     SUSP_CALL_MPI(ctx, MPI_Allreduce(counts, total, 2, MPI_LONG_LONG, MPI_SUM, susp_ctx_comm(ctx)));
     SUSP_CHECK(ctx, total[0] > 0 && total[1] > 0, SUSP_ERR_INPUT,
@@ -772,8 +643,7 @@ int susp_tri_solver_create(susp_tri_matrix *A, const susp_tri_solver_params *p, 
     s->p = *p;
     if (p->precond == SUSP_TRI_PREC_TEKO)
       for (int i = 0; i < A->nrows; i++)
-        s->block_gids[block[i] != 0].push_back(A->row_begin + i);
-    if (p->deflate) s->row_class.assign(block, block + A->nrows);
+        s->block_gids[block[i]].push_back(A->row_begin + i);
     SUSP_CALL(ctx, build_precond(s.get()));
     A->env->live++;
     *solver = s.release();

@@ -123,11 +123,7 @@ typedef struct susp_tri_solver_params {
   int schwarz_overlap;                          /* Schwarz: overlap levels (0: block Jacobi) */
   susp_tri_schwarz_inner schwarz_inner;         /* Schwarz: subdomain ILU */
   susp_tri_schwarz_combine schwarz_combine;     /* Schwarz: combine mode */
-  int deflate;      /* 1: coarse correction on the constraint unknowns around the preconditioner M:
-                     * P^-1 r = Q r + M^-1 (r - A Q r), Q = Z ((AZ)^T AZ)^-1 (AZ)^T, Z = [1 on the
-                     * class-1      rows (pressure constant), unit vectors of the class-2 and 3 rows (bodies,
-                     * multiplier)]; needs the row classes (susp_tri_solver_create) */
-  int keep_history; /* 1: record the residual history of each solve */
+  int keep_history;                             /* 1: record the residual history of each solve */
 } susp_tri_solver_params;
 
 /* Defaults: those of the gmls.solver.* keys in the option table (gmls/options.c, the one place
@@ -187,11 +183,9 @@ long long susp_tri_matrix_nnz(const susp_tri_matrix *A);
 void susp_tri_matrix_destroy(susp_tri_matrix **A);
 
 /* Build a Belos solver and its preconditioner for A (collective; the preconditioner is built
- * here, once). block: [nrows] the class of each of this rank's rows, 0 velocity, 1 pressure, 2
- * body, 3 multiplier (the GMLS_FIELD_* codes), needed only for SUSP_TRI_PREC_TEKO (block 0 =
- * class 0, block 1 = classes 1-3) and for p->deflate (else may be NULL); copied. CG with a
- * nonsymmetric preconditioner (ILUT, RILUK, Teko, Schwarz) is an input error. The solver holds A (A
- * must outlive it). */
+ * here, once). block: [nrows] 0 (velocity) or 1 (pressure) for this rank's rows, needed only for
+ * SUSP_TRI_PREC_TEKO (else may be NULL); copied. CG with a nonsymmetric preconditioner (ILUT,
+ * RILUK, Teko, Schwarz) is an input error. The solver holds A (A must outlive it). */
 int susp_tri_solver_create(susp_tri_matrix *A, const susp_tri_solver_params *p, const int *block,
                            susp_tri_solver **solver);
 /* Rebuild the preconditioner from A's current values (after susp_tri_matrix_update). */

@@ -16,7 +16,7 @@
  * CONFIG: comma-separated key=value over the defaults of the gmls.solver.* table
  *   (susp_tri_solver_params_default): prec=none|jacobi|sgs|ilut|riluk|muelu|teko|schwarz, fill=,
  *   drop=, level= (RILU(k)), athresh=, rthresh= (the ILU diagonal perturbation), overlap=,
- *   inner=ilut|riluk, combine=zero|add (Schwarz), deflate=0|1, restart=, tol=, maxit=,
+ *   inner=ilut|riluk, combine=zero|add (Schwarz), restart=, tol=, maxit=,
  * scale=0|1 (equilibration), hist=1 (print the residual history). Printed per configuration:
  * outcome, iterations, set-up and solve seconds, the true relative residual ||b - A x|| / ||b||,
  * and the largest relative difference to the direct solution of the body unknowns (V, Omega of free
@@ -73,8 +73,6 @@ static int parse_conf(susp_ctx *ctx, const char *s, susp_tri_solver_params *p, i
       p->ilu_rthresh = atof(v);
     else if (!strcmp(k, "level"))
       p->riluk_level = atoi(v);
-    else if (!strcmp(k, "deflate"))
-      p->deflate = atoi(v);
     else if (!strcmp(k, "overlap"))
       p->schwarz_overlap = atoi(v);
     else if (!strcmp(k, "inner"))
@@ -171,7 +169,7 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
   int *block = calloc((size_t)n + 1, sizeof(int));
   SUSP_CHECK(ctx, block, SUSP_ERR_MEMORY, "study: no memory");
   for (int i = 0; i < n; i++)
-    block[i] = (int)sys->field[i]; /* the row classes (Teko, deflation) */
+    block[i] = sys->field[i] == GMLS_FIELD_VELOCITY ? 0 : 1;
   for (int c = 0; c < S->nconf; c++) {
     gmls_trilinos_solver t;
     memset(&t, 0, sizeof(t));
