@@ -80,8 +80,12 @@ static const susp_opt_def gmls_defs[] = {
      "SIMPLE pressure-update damping alpha"},
     {"gmls.solver.schwarz_overlap", SUSP_OPT_INT, "1", 0, 10, NULL, 0,
      "schwarz: levels of the matrix graph added to each rank's rows (0: block Jacobi)"},
-    {"gmls.solver.schwarz_inner", SUSP_OPT_CHOICE, "ilut", 0, 0, "ilut|riluk", 0,
-     "schwarz: the incomplete factorisation of each subdomain"},
+    /* default riluk: with ilut (drop tolerance 0) the overlapped subdomains of every GMLS Stokes
+     * system tried on 2 ranks met a zero pivot, which Ifpack2 13.2 replaces by drop x row norm =
+     * 0: non-finite preconditioner (docs/gmls_solvers.md, "Overlapping Schwarz") */
+    {"gmls.solver.schwarz_inner", SUSP_OPT_CHOICE, "riluk", 0, 0, "ilut|riluk", 0,
+     "schwarz: the incomplete factorisation of each subdomain (riluk: RILU(riluk_level); ilut: "
+     "the ilut_* keys); both take the ilu_* diagonal perturbation"},
     {"gmls.solver.schwarz_combine", SUSP_OPT_CHOICE, "zero", 0, 0, "zero|add", 0,
      "schwarz: zero (restricted: each rank keeps its own rows of its subdomain solution) or add "
      "(overlapping parts summed)"},

@@ -130,8 +130,8 @@ typedef struct susp_tri_solver_params {
  * they are written: GMRES(100) + ILUT fill 2 / drop 0, diagonal unperturbed (alpha 0, rho 1),
  * tol 1e-8, 1000 iterations, RILU(0),
  * Chebyshev degree 3, 1 sweep undamped, MueLu SGS smoother and coarse size 500, Teko block
- * Gauss-Seidel with ILUT per block, SIMPLE alpha 0.9, Schwarz overlap 1 with ILUT per subdomain,
- * restricted combine), history kept. Implemented in C. */
+ * Gauss-Seidel with ILUT per block, SIMPLE alpha 0.9, Schwarz overlap 1 with RILU(k) per
+ * subdomain, restricted combine), history kept. Implemented in C. */
 void susp_tri_solver_params_default(susp_tri_solver_params *p);
 
 /* Names for logs and option parsing ("gmres", "block_gmres", "cg"; "none", "jacobi", "sgs",

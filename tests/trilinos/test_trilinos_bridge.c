@@ -653,18 +653,18 @@ static void test_solver_options(void **state) {
   assert_int_equal(p.teko_pressure_inverse, SUSP_TRI_BLOCK_MUELU);
   assert_close(p.ilut_fill, 3.5, 0);
   assert_int_equal(p.restart, 40);
-  assert_int_equal(p.schwarz_overlap, 1); /* Schwarz defaults: overlap 1, ILUT, restricted */
-  assert_int_equal(p.schwarz_inner, SUSP_TRI_SCHWARZ_ILUT);
+  assert_int_equal(p.schwarz_overlap, 1); /* Schwarz defaults: overlap 1, RILU(k), restricted */
+  assert_int_equal(p.schwarz_inner, SUSP_TRI_SCHWARZ_RILUK);
   assert_int_equal(p.schwarz_combine, SUSP_TRI_SCHWARZ_ZERO);
   assert_int_equal(susp_options_set_override(opts, "gmls.solver.krylov=gmres"), 0);
   assert_int_equal(susp_options_set_override(opts, "gmls.solver.preconditioner=schwarz"), 0);
   assert_int_equal(susp_options_set_override(opts, "gmls.solver.schwarz_overlap=2"), 0);
-  assert_int_equal(susp_options_set_override(opts, "gmls.solver.schwarz_inner=riluk"), 0);
+  assert_int_equal(susp_options_set_override(opts, "gmls.solver.schwarz_inner=ilut"), 0);
   assert_int_equal(susp_options_set_override(opts, "gmls.solver.schwarz_combine=add"), 0);
   assert_int_equal(gmls_solver_params_from_options(opts, &p), 0);
   assert_int_equal(p.precond, SUSP_TRI_PREC_SCHWARZ);
   assert_int_equal(p.schwarz_overlap, 2);
-  assert_int_equal(p.schwarz_inner, SUSP_TRI_SCHWARZ_RILUK);
+  assert_int_equal(p.schwarz_inner, SUSP_TRI_SCHWARZ_ILUT);
   assert_int_equal(p.schwarz_combine, SUSP_TRI_SCHWARZ_ADD);
   assert_int_equal(susp_options_set_override(opts, "gmls.solver.krylov=cg"), 0);
   assert_int_equal(gmls_solver_params_from_options(opts, &p), SUSP_ERR_INPUT); /* not symmetric */
