@@ -38,9 +38,9 @@ static const susp_opt_def gmls_defs[] = {
      "none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko|schwarz", 0,
      "Ifpack2 relaxation (jacobi, sgs), chebyshev, ilut, riluk; MueLu smoothed aggregation; "
      "teko: 2x2 velocity-pressure block preconditioner; schwarz: Ifpack2 overlapping additive "
-     "Schwarz, one subdomain per rank grown by schwarz_overlap levels, ILUT (the ilut_* and "
-     "ilu_* keys) or RILU(k) on each (the enriched systems on several ranks need it: "
-     "docs/gmls_solvers.md)"},
+     "Schwarz, one subdomain per rank grown by schwarz_overlap levels, RILU(k) or ILUT on each "
+     "(schwarz_inner; on one rank the same as riluk / ilut; on 2 ranks it does not make the "
+     "enriched m = 3 systems converge: docs/gmls_solvers.md)"},
     {"gmls.solver.tol", SUSP_OPT_REAL, "1e-8", 1e-15, 0.5, NULL, 0,
      "relative residual ||b - A x|| / ||b - A x0|| at which the Krylov solve stops"},
     {"gmls.solver.max_iterations", SUSP_OPT_INT, "1000", 1, 1000000, NULL, 0,
