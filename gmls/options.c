@@ -35,9 +35,12 @@ static const susp_opt_def gmls_defs[] = {
      * pressure-side block) and muelu (non-finite prolongator damping) failed (docs/gmls_stokes.md)
      */
     {"gmls.solver.preconditioner", SUSP_OPT_CHOICE, "ilut", 0, 0,
-     "none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko", 0,
+     "none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko|schwarz", 0,
      "Ifpack2 relaxation (jacobi, sgs), chebyshev, ilut, riluk; MueLu smoothed aggregation; "
-     "teko: 2x2 velocity-pressure block preconditioner"},
+     "teko: 2x2 velocity-pressure block preconditioner; schwarz: Ifpack2 overlapping additive "
+     "Schwarz, one subdomain per rank grown by schwarz_overlap levels, RILU(k) or ILUT on each "
+     "(schwarz_inner; on one rank the same as riluk / ilut; on 2 ranks it does not make the "
+     "enriched m = 3 systems converge: docs/gmls_solvers.md)"},
     {"gmls.solver.tol", SUSP_OPT_REAL, "1e-8", 1e-15, 0.5, NULL, 0,
      "relative residual ||b - A x|| / ||b - A x0|| at which the Krylov solve stops"},
     {"gmls.solver.max_iterations", SUSP_OPT_INT, "1000", 1, 1000000, NULL, 0,
@@ -75,6 +78,17 @@ static const susp_opt_def gmls_defs[] = {
      "inverse applied to the pressure block (or its Schur complement) inside Teko"},
     {"gmls.solver.simple_alpha", SUSP_OPT_REAL, "0.9", 1e-3, 1.0, NULL, 0,
      "SIMPLE pressure-update damping alpha"},
+    {"gmls.solver.schwarz_overlap", SUSP_OPT_INT, "1", 0, 10, NULL, 0,
+     "schwarz: levels of the matrix graph added to each rank's rows (0: block Jacobi)"},
+    /* default riluk: with ilut (drop tolerance 0) the overlapped subdomains of every GMLS Stokes
+     * system tried on 2 ranks met a zero pivot, which Ifpack2 13.2 replaces by drop x row norm =
+     * 0: non-finite preconditioner (docs/gmls_solvers.md, "Overlapping Schwarz") */
+    {"gmls.solver.schwarz_inner", SUSP_OPT_CHOICE, "riluk", 0, 0, "ilut|riluk", 0,
+     "schwarz: the incomplete factorisation of each subdomain (riluk: RILU(riluk_level); ilut: "
+     "the ilut_* keys); both take the ilu_* diagonal perturbation"},
+    {"gmls.solver.schwarz_combine", SUSP_OPT_CHOICE, "zero", 0, 0, "zero|add", 0,
+     "schwarz: zero (restricted: each rank keeps its own rows of its subdomain solution) or add "
+     "(overlapping parts summed)"},
     /* the choice order is gmls_solver_scaling (gmls_stokes_trilinos.h) */
     {"gmls.solver.scaling", SUSP_OPT_CHOICE, "none", 0, 0, "none|rowcol", 0,
      "equilibration before the Krylov solve: none, or rowcol (inf-norm row then column scaling "
@@ -243,6 +257,9 @@ static const susp_opt_target gmls_solver_targets[] = {
     GMLS_SOLVER_TARGET("gmls.solver.teko_velocity", teko_velocity_inverse),
     GMLS_SOLVER_TARGET("gmls.solver.teko_pressure", teko_pressure_inverse),
     GMLS_SOLVER_TARGET("gmls.solver.simple_alpha", teko_simple_alpha),
+    GMLS_SOLVER_TARGET("gmls.solver.schwarz_overlap", schwarz_overlap),
+    GMLS_SOLVER_TARGET("gmls.solver.schwarz_inner", schwarz_inner),
+    GMLS_SOLVER_TARGET("gmls.solver.schwarz_combine", schwarz_combine),
 };
 #undef GMLS_SOLVER_TARGET
 enum { GMLS_SOLVER_NTARGETS = sizeof gmls_solver_targets / sizeof gmls_solver_targets[0] };
@@ -252,8 +269,11 @@ _Static_assert(SUSP_TRI_GMRES == 0 && SUSP_TRI_BLOCK_GMRES == 1 && SUSP_TRI_CG =
 _Static_assert(
     SUSP_TRI_PREC_NONE == 0 && SUSP_TRI_PREC_JACOBI == 1 && SUSP_TRI_PREC_SGS == 2 &&
         SUSP_TRI_PREC_CHEBYSHEV == 3 && SUSP_TRI_PREC_ILUT == 4 && SUSP_TRI_PREC_RILUK == 5 &&
-        SUSP_TRI_PREC_MUELU == 6 && SUSP_TRI_PREC_TEKO == 7,
-    "gmls.solver.preconditioner choices: none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko");
+        SUSP_TRI_PREC_MUELU == 6 && SUSP_TRI_PREC_TEKO == 7 && SUSP_TRI_PREC_SCHWARZ == 8,
+    "gmls.solver.preconditioner choices: none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko|schwarz");
+_Static_assert(SUSP_TRI_SCHWARZ_ILUT == 0 && SUSP_TRI_SCHWARZ_RILUK == 1 &&
+                   SUSP_TRI_SCHWARZ_ZERO == 0 && SUSP_TRI_SCHWARZ_ADD == 1,
+               "gmls.solver.schwarz_inner / schwarz_combine choices: ilut|riluk, zero|add");
 _Static_assert(SUSP_TRI_SMOOTH_SGS == 0 && SUSP_TRI_SMOOTH_CHEBYSHEV == 1 &&
                    SUSP_TRI_SMOOTH_JACOBI == 2,
                "gmls.solver.muelu_smoother choices: sgs|chebyshev|jacobi");
