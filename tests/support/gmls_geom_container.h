@@ -40,23 +40,11 @@ static inline void tgc_solve(int mesh, double l, int N, int m, tgc_run *out) {
     tgc_mesh_path(path, sizeof path);
     assert_int_equal(susp_shape_mesh(ctx, path, R, &sc.cont), 0);
   }
-  gmls_cloud_opts co;
-  gmls_cloud_opts_default(&co);
-  co.h = 1.0 / N;
   gmls_stokes_cloud cl;
-  assert_int_equal(gmls_stokes_cloud_build(ctx, &sc.box, &sc.body, 1, &co, &cl), 0);
-  gmls_stokes_opts o;
-  gmls_stokes_opts_default(&o);
-  o.enrich = GMLS_ENRICH_STOKES;
-  o.degree = m;
   gmls_body_input in;
   gmls_body_result res;
   gmls_stokes_info info;
-  gmls_stokes *st = tst_container_solve(ctx, &sc, &cl, &o, a, &in, &res, &info);
-  for (int c = 0; c < 3; c++) { /* the free-body rows */
-    assert_true(fabs(res.f[c] + in.f[c]) < 1e-9 * in.f[0]);
-    assert_true(fabs(res.t[c] + in.t[c]) < 1e-9 * in.t[2]);
-  }
+  gmls_stokes *st = tst_container_enriched_solve(ctx, &sc, a, N, m, &cl, &in, &res, &info);
   const double K = tst_container_k_exact(l), wex = 1.0 - l * l * l;
   out->k = 1.0 / res.v[0];
   out->w = res.w[2];

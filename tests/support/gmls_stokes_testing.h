@@ -111,28 +111,39 @@ static inline gmls_stokes *tst_container_solve(susp_ctx *ctx, const tst_containe
  * tests/validation/test_gmls_stokes_enriched.c and tests/slow/test_gmls_stokes_enriched_long.c:
  * a/R = l, R = 1/2, h = 1/N, degree m, seed 1, force and torque together; returns the relative
  * errors of K_h and of Omega_z against the exact concentric-sphere values. */
+/* The enriched solve of a container scene sc with body radius a (its container may be replaced by
+ * the caller, e.g. by a mesh): cloud at h = 1/N, gmls.enrich = stokes, degree m, the free-body
+ * rows checked; the cloud goes to cl, the solver is returned (the caller destroys both). */
+static inline gmls_stokes *tst_container_enriched_solve(susp_ctx *ctx, tst_container *sc, double a,
+                                                        int N, int m, gmls_stokes_cloud *cl,
+                                                        gmls_body_input *in, gmls_body_result *res,
+                                                        gmls_stokes_info *info) {
+  gmls_cloud_opts co;
+  gmls_cloud_opts_default(&co);
+  co.h = 1.0 / N;
+  assert_int_equal(gmls_stokes_cloud_build(ctx, &sc->box, &sc->body, 1, &co, cl), 0);
+  gmls_stokes_opts o;
+  gmls_stokes_opts_default(&o);
+  o.enrich = GMLS_ENRICH_STOKES;
+  o.degree = m;
+  gmls_stokes *st = tst_container_solve(ctx, sc, cl, &o, a, in, res, info);
+  for (int c = 0; c < 3; c++) { /* the free-body rows */
+    assert_true(fabs(res->f[c] + in->f[c]) < 1e-9 * in->f[0]);
+    assert_true(fabs(res->t[c] + in->t[c]) < 1e-9 * in->t[2]);
+  }
+  return st;
+}
+
 static inline void tst_container_enriched(double l, int N, int m, double *ek, double *ew) {
   susp_ctx *ctx = susp_test_ctx();
   const double R = 0.5, a = l * R;
   tst_container sc;
   tst_container_init(ctx, R, a, &sc);
-  gmls_cloud_opts co;
-  gmls_cloud_opts_default(&co);
-  co.h = 1.0 / N;
   gmls_stokes_cloud cl;
-  assert_int_equal(gmls_stokes_cloud_build(ctx, &sc.box, &sc.body, 1, &co, &cl), 0);
-  gmls_stokes_opts o;
-  gmls_stokes_opts_default(&o);
-  o.enrich = GMLS_ENRICH_STOKES;
-  o.degree = m;
   gmls_body_input in;
   gmls_body_result res;
   gmls_stokes_info info;
-  gmls_stokes *st = tst_container_solve(ctx, &sc, &cl, &o, a, &in, &res, &info);
-  for (int c = 0; c < 3; c++) { /* the free-body rows */
-    assert_true(fabs(res.f[c] + in.f[c]) < 1e-9 * in.f[0]);
-    assert_true(fabs(res.t[c] + in.t[c]) < 1e-9 * in.t[2]);
-  }
+  gmls_stokes *st = tst_container_enriched_solve(ctx, &sc, a, N, m, &cl, &in, &res, &info);
   const double K = tst_container_k_exact(l), wex = 1.0 - l * l * l;
   *ek = 1.0 / (res.v[0] * K) - 1.0;
   *ew = res.w[2] / wex - 1.0;

@@ -31,6 +31,7 @@
 #endif
 
 #include "gmls_stokes.h"
+#include "gmls_stokes_testing.h"
 #include "gmls_stokes_trilinos.h"
 #include "susp_test.h"
 
@@ -43,13 +44,7 @@ typedef struct run_out {
 /* The scene above solved by UMFPACK (tri == NULL) or by the given Trilinos solver. */
 static void solve_scene(susp_ctx *ctx, gmls_trilinos_solver *tri, run_out *out) {
   gmls_box box;
-  memset(&box, 0, sizeof(box));
-  for (int k = 0; k < 3; k++) {
-    box.lo[k] = -0.5;
-    box.hi[k] = 0.5;
-  }
-  for (int f = 0; f < 6; f++)
-    box.wall[f] = 1;
+  tst_box(&box, -0.5, 0.5, 1); /* the unit cube, walls on all faces */
   const double a = 0.25;
   susp_shape sph;
   assert_int_equal(susp_shape_sphere(ctx, a, &sph), 0);
