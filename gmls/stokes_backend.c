@@ -188,14 +188,9 @@ static int pipe_options(susp_ctx *ctx, const susp_scene *scene, const susp_optio
   const double *L = scene->domain.length;
   b->pipe.axis = susp_options_get_choice(opts, "gmls.pipe_axis");
   const int ax = b->pipe.axis, a1 = (ax + 1) % 3, a2 = (ax + 2) % 3;
-  const double half = 0.5 * fmin(L[a1], L[a2]);
-  double R = susp_options_get_real(opts, "gmls.container_radius");
-  if (R == 0.0) R = half;
-  if (R > half * (1.0 + 1e-12))
-    return susp_options_error(opts, "gmls.container_radius",
-                              "gmls.container_radius = %g: the pipe does not fit the domain's "
-                              "cross-section (at most half its shorter side, %g)",
-                              R, half);
+  double R;
+  const int rc_radius = gmls_container_radius(opts, 0.5 * fmin(L[a1], L[a2]), "pipe", &R);
+  if (rc_radius) return rc_radius; /* the key is named */
   for (int f = 0; f < 6; f++)
     if (b->box.wall[f])
       return susp_options_error(opts, "gmls.walls",

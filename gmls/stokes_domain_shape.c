@@ -53,19 +53,25 @@ static int mesh_container(susp_ctx *ctx, const susp_options *opts, susp_shape *c
   return SUSP_OK;
 }
 
+int gmls_container_radius(const susp_options *opts, double half, const char *what, double *R) {
+  *R = susp_options_get_real(opts, "gmls.container_radius");
+  if (*R == 0.0) *R = half;
+  if (*R > half * (1.0 + 1e-12))
+    return susp_options_error(opts, "gmls.container_radius",
+                              "gmls.container_radius = %g: the %s does not fit the domain's "
+                              "cross-section (at most half its shorter side across, %g)",
+                              *R, what, half);
+  return SUSP_OK;
+}
+
 /* The vessel along z: radius R (0: half the shorter side across), cap centres l apart (0: the
  * domain's z length - 2 R), waist radius w = fraction x R. */
 static int constriction_container(susp_ctx *ctx, const susp_scene *scene, const susp_options *opts,
                                   susp_shape *container) {
   const double *L = scene->domain.length;
-  const double half = 0.5 * fmin(L[0], L[1]);
-  double R = susp_options_get_real(opts, "gmls.container_radius");
-  if (R == 0.0) R = half;
-  if (R > half * (1.0 + 1e-12))
-    return susp_options_error(opts, "gmls.container_radius",
-                              "gmls.container_radius = %g: the vessel does not fit the domain's "
-                              "cross-section (at most half its shorter side across x, y, %g)",
-                              R, half);
+  double R;
+  const int rc_radius = gmls_container_radius(opts, 0.5 * fmin(L[0], L[1]), "vessel", &R);
+  if (rc_radius) return rc_radius; /* the key is named */
   double l = susp_options_get_real(opts, "gmls.constriction_length");
   if (l == 0.0) l = L[2] - 2.0 * R;
   if (!(l > 0.0) || l + 2.0 * R > L[2] * (1.0 + 1e-12))

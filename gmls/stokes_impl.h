@@ -26,6 +26,9 @@ int gmls_pipe_wall_points(susp_ctx *ctx, const gmls_box *box, double h, int n, d
  * container leaves the box, or its container_surface is not its wall). For the backend's options
  * (gmls/stokes_domain_shape.c), before any work. */
 int gmls_container_check(susp_ctx *ctx, const gmls_box *box, double h);
+/* gmls.container_radius of a pipe or vessel (what) across a cross-section whose half shorter
+ * side is half: 0 gives half; larger is an input error naming the key (stokes_domain_shape.c). */
+int gmls_container_radius(const susp_options *opts, double half, const char *what, double *R);
 
 /* gmls.container = mesh | constriction (gmls/stokes_domain_shape.c): fill box (its container,
  * centred in the domain box) and *container from the case keys; h is the cloud spacing. Bad
