@@ -513,8 +513,10 @@ int susp_integrator_create(susp_ctx *ctx, const susp_scene *scene, susp_backend 
   if (!rc) { /* the backend's body shapes and box walls (none: spheres, the channel's walls) */
     susp_contact_geometry geo;
     rc = susp_backend_contact_geometry(backend, &geo);
-    if (!rc && (geo.nshapes || geo.box_wall[0] || geo.box_wall[2] || geo.box_wall[4]))
-      rc = susp_contact_set_geometry(it->contact, &geo);
+    int walls = 0;
+    for (int f = 0; f < 6; f++)
+      walls |= geo.box_wall[f];
+    if (!rc && (geo.nshapes || walls)) rc = susp_contact_set_geometry(it->contact, &geo);
     if (!rc && geo.nshapes) rc = susp_calloc(ctx, 3 * m, sizeof(double), &it->contact_torque);
   }
   if (!rc) rc = susp_neighbor_create(ctx, &scene->domain, CAP_SKIN, &it->cap_nb);
