@@ -8,6 +8,23 @@
  *        lambda = 0.5 just above it) and -0.25 / -0.075 / -0.010 % at 0.5 / 0.1 / 0.01 below.
  *        Used for the smallest gap to another body, an own periodic image or a wall (the wall
  *        by analogy: no sphere-wall table was measured).
+ *   [X1] FCM in a force-driven periodic suspension: docs/cross_validation.md study 1 (one sphere
+ *        in a periodic cube = the simple cubic array, against Zick & Homsy 1982 Table 2 and the
+ *        Hasimoto / Sangani & Acrivos series): |K error| 3e-5 / 2.3e-4 / 6.4e-4 / 6.4e-4 /
+ *        3.35e-3 / 2.60e-2 / 9.51e-2 / 0.237 at phi = 0.0005 / 0.0042 / 0.0141 / 0.027 / 0.064 /
+ *        0.125 / 0.216 / 0.343 (0.027's measured 5.2e-4 raised to 6.4e-4 to keep the table
+ *        monotone). The envelopes' missing quadrupoles, not the gaps: the array translates
+ *        rigidly, so lubrication does not change it. Used for every force-driven periodic
+ *        scene (the only force-driven suspension measured; a random one by analogy).
+ *   [X4] FCM in a sheared force-free periodic suspension: docs/cross_validation.md study 4 (27
+ *        spheres, gaps 0.2-0.4 a, against the Richardson limit of enriched GMLS at N = 16, 24,
+ *        32; the larger of the two orders' RMS velocity errors): with lubrication 2.2 / 1.6 %,
+ *        without 2.4 / 2.7 % at phi = 0.3 / 0.4 (angular velocities 5.9 / 6.8 % and 6.4 / 7.7 %,
+ *        stresslets 9.6 / 9.3 % and 14.9 / 21.0 %). Measured in situ, it replaces the pair
+ *        table [X3] when the smallest gap is within the study's range (>= 0.2 a); below it the
+ *        larger of the two is taken. Not measured below phi = 0.3 (phi = 0.2 was not
+ *        converged): held at the phi = 0.3 value there, an assumption (the error is taken not to
+ *        grow as the suspension thins), and extrapolated along its last segment above 0.4.
  *   [G]  GMLS drag error of a sphere against the surface resolution a / h_s,
  *        docs/accuracy_cost_gmls_stokes.md, "Boundary treatments" and the container_refined
  *        table (sphere in a spherical container, l = 0.5, a = 3 h at N = 12):
@@ -54,6 +71,16 @@ static const plan_point FCM_GAP_PLAIN[] = {
 static const plan_point FCM_GAP_LUB[] = {{0.01, 1.0e-4}, {0.1, 7.5e-4}, {0.5, 2.5e-3}};
 /* [X3] the worst case just above the cut-off (lambda = 0.5) */
 #define FCM_GAP_LUB_ABOVE 0.03
+/* [X1] FCM's drag error of the simple cubic array against phi (force-driven suspensions) */
+static const plan_point FCM_ARRAY[] = {{0.0005, 3.0e-5}, {0.0042, 2.3e-4}, {0.0141, 6.4e-4},
+                                       {0.027, 6.4e-4},  {0.064, 3.35e-3}, {0.125, 2.60e-2},
+                                       {0.216, 9.51e-2}, {0.343, 0.237}};
+/* [X4] FCM's RMS velocity error in a sheared force-free suspension against phi */
+static const plan_point FCM_SHEAR_LUB[] = {{0.3, 0.022}, {0.4, 0.016}};
+static const plan_point FCM_SHEAR_PLAIN[] = {{0.3, 0.024}, {0.4, 0.027}};
+/* [X4] the smallest gap of study 4's packings, and the fewest bodies taken as a suspension */
+#define FCM_SHEAR_MIN_GAP 0.2
+enum { FCM_SUSPENSION_MIN_BODIES = 8 };
 /* [G] drag error against a / h_s */
 static const plan_point GMLS_M2[] = {{1.5, 0.574}, {3.0, 0.625}, {6.0, 0.385}, {9.0, 0.248}};
 static const plan_point GMLS_M3[] = {
@@ -360,12 +387,49 @@ static double plan_fcm_gap_error(double g, int lubrication, double cutoff) {
   return lubrication && g < 1.0 ? fmax(plain, FCM_GAP_LUB_ABOVE) : plain;
 }
 
+/* FCM's modelling error of the scene (the header's [X1], [X3], [X4]): the pair table at the
+ * smallest gap g, the sheared-suspension table in its place for a sheared force-free periodic
+ * suspension whose gaps are within study 4's range, and the cubic array's error on top (the
+ * larger) for a force-driven periodic scene. `which` names the tables used. */
+static double plan_fcm_model_error(const susp_scene *s, double phi, double g, int lub,
+                                   double cutoff, char *which, size_t len) {
+  const double pair = plan_fcm_gap_error(g, lub, cutoff);
+  const int periodic = s->domain.kind != SUSP_DOMAIN_CHANNEL;
+  const int forced = (s->effects & SUSP_EFFECT_EXTERNAL_FORCE) != 0;
+  const int sheared =
+      s->flow.kind != SUSP_FLOW_NONE && !forced && s->particles->n >= FCM_SUSPENSION_MIN_BODIES;
+  double e = pair;
+  snprintf(which, len, "pair table at the smallest gap %.3g a (%s)", g,
+           lub ? "with lubrication" : "no lubrication");
+  if (periodic && sheared) {
+    const double susp = lub ? plan_model(FCM_SHEAR_LUB, PLAN_NPTS(FCM_SHEAR_LUB), phi, 0)
+                            : plan_model(FCM_SHEAR_PLAIN, PLAN_NPTS(FCM_SHEAR_PLAIN), phi, 0);
+    e = g >= FCM_SHEAR_MIN_GAP ? susp : fmax(susp, pair);
+    snprintf(which, len, "sheared suspension table at phi %.3g (%s)%s", phi,
+             lub ? "with lubrication" : "no lubrication",
+             g >= FCM_SHEAR_MIN_GAP ? "" : " or the pair table at its gap below 0.2 a");
+  }
+  if (periodic && forced) {
+    const double array = plan_model(FCM_ARRAY, PLAN_NPTS(FCM_ARRAY), phi, 0);
+    if (array > e) snprintf(which, len, "cubic-array table at phi %.3g (force-driven)", phi);
+    e = fmax(e, array);
+  }
+  return fmin(1.0, e);
+}
+
 static int plan_fcm(susp_ctx *ctx, const susp_scene *s, const susp_options *o, double g,
                     susp_plan_backend *b, double tol) {
   fcm_params p;
   SUSP_CALL(ctx, fcm_params_from_options(ctx, o, &p));
   const int lub = (s->effects & SUSP_EFFECT_LUBRICATION) != 0;
-  const double model = plan_fcm_gap_error(g, lub, p.lub_cutoff);
+  const double phi = susp_particles_volume(s->particles) / susp_domain_volume(&s->domain);
+  char which[128];
+  const double model = plan_fcm_model_error(s, phi, g, lub, p.lub_cutoff, which, sizeof which);
+  /* lubrication is suggested only where its model would at least halve the error */
+  char unused[128];
+  const int suggest_lub =
+      !lub && model > tol &&
+      plan_fcm_model_error(s, phi, g, 1, p.lub_cutoff, unused, sizeof unused) <= 0.5 * model;
   const long cheb = susp_options_get_int(o, "fcm.chebyshev_points");
   fcm_resolution r;
   SUSP_CALL(ctx, fcm_resolution_estimate(ctx, &p, s, (int)cheb, &r));
@@ -416,12 +480,15 @@ static int plan_fcm(susp_ctx *ctx, const susp_scene *s, const susp_options *o, d
   b->memory = rb.memory;
   snprintf(b->settings, sizeof b->settings, "fcm.points_per_radius=%g (grid %ld x %ld x %ld)%s",
            ladder[k], rb.n[0], rb.n[1], rb.n[2],
-           lub || model <= tol ? "" : "; add lubrication to scene.effects");
+           !suggest_lub ? ""
+           : (s->effects & SUSP_EFFECT_STRESSLET) != 0
+               ? "; add lubrication to scene.effects"
+               : "; add stresslet, lubrication to scene.effects");
   snprintf(b->detail, sizeof b->detail,
            "discretisation %.2g (V %.2g: grid %.2g, envelope %.2g, stresslet CG %.2g; Omega "
-           "%.2g) + model %.2g at the smallest gap %.3g a (%s)",
+           "%.2g) + model %.2g (%s)",
            rb.predicted, rb.err[0], rb.err_grid[0], rb.err_env[0], rb.err_str[0], rb.err[1], model,
-           g, lub ? "with lubrication" : "no lubrication");
+           which);
   return SUSP_OK;
 }
 #endif

@@ -50,7 +50,7 @@ typedef struct susp_plan_backend {
   int meets;           /* the cheapest setting below meets the tolerance */
   char settings[256];  /* that setting, as --set key=value ... */
   double error, seconds, memory;
-  char detail[256]; /* the error's terms */
+  char detail[400]; /* the error's terms */
 } susp_plan_backend;
 
 enum { SUSP_PLAN_MAX_BACKENDS = 2 };

@@ -3,10 +3,11 @@
 box (95 spheres, phi 0.4, lubrication), a spheroid in shear and a sphere in a pipe, plan picks a
 backend with a reason, and the figures it prints are in plan.json. Asserted:
 - default case: FCM (GMLS does not simulate contact forces: skipped with that reason);
-- dense box: FCM, meeting the tolerance 1e-2 at the cheapest grid, whose predicted error is the
-  discretisation model plus the lubricated gap model (app/plan.c, docs/cross_validation.md
-  study 3); without lubrication (--set scene.effects) FCM's predicted error is larger and the
-  plan says to add lubrication;
+- FCM's modelling error follows the scene (app/plan.c [X1], [X3], [X4]): the default case's
+  contact gaps without lubrication are 100 % and the plan says to add lubrication, which cuts it
+  by more than 10x; the dense settling box is held to the cubic array's error (study 1, >= 23.7 %)
+  and meets only a loose tolerance; the same box sheared with force-free spheres gets study 4's
+  sheared-suspension error (1.6-2.7 %), which lubrication does not halve;
 - spheroid (gmls.body_shape = ellipsoid) and pipe (gmls.container = pipe): GMLS, FCM refused
   with the reason; for the spheroid (not enriched) GMLS's predicted error stays at or above the
   measured floor 2.6 % (m = 3, a / h_s = 12: docs/accuracy_cost_gmls_stokes.md), so it does NOT
@@ -52,19 +53,57 @@ assert b["fcm"]["runnable"] and math.isfinite(b["fcm"]["case_seconds_per_step"])
 if gmls:
     assert not b["gmls"]["runnable"] and "contact" in b["gmls"]["reason"], b["gmls"]
 
+# FCM's modelling error of a scene (app/plan.c [X1], [X3], [X4]; docs/cross_validation.md "susp
+# plan"). Default case (force-driven, phi 0.1, contact gaps 0.07 a, no lubrication): the pair
+# table at 0.07 a is 100 %; lubrication would cut it to the cubic array's error at phi 0.1 (study
+# 1: 0.34 % at phi 0.064, 2.6 % at 0.125), so the plan says to add it, and with it the predicted
+# error is more than 10x smaller.
+d, b = plan(default, "default_lub0")
+f0 = b["fcm"]
+assert f0["case_error"] == 1.0 and "lubrication to scene.effects" in f0["settings"], f0
+d, b = plan(default, "default_lub", "--set",
+              "scene.effects=external_force,contact,stresslet,lubrication")
+f1 = b["fcm"]
+assert f1["case_error"] < f0["case_error"] / 10 and "cubic-array" in f1["detail"], f1
+assert 0.0034 <= f1["case_error"] <= 0.026 + 1e-3, f1
+
+# Dense box (force-driven, phi 0.40, lubrication): the cubic array's error (study 1: 23.7 % at
+# phi 0.343 against Zick & Homsy 1982, larger above) dominates the lubricated pair table, so no
+# grid meets 1e-2; at a tolerance of 0.5 the cheapest grid meets it.
 d, b = plan(dense, "dense")
 f = b["fcm"]
-assert d["choice"] == "fcm" and f["meets_tolerance"] and f["error"] <= 1e-2, f
-assert 0 < f["case_error"] <= 1e-2 and "with lubrication" in f["detail"], f
+assert d["choice"] == "fcm" and not f["meets_tolerance"] and f["case_error"] >= 0.237, f
+assert "cubic-array" in f["detail"] and "add lubrication" not in f["settings"], f
+d, b = plan(dense, "dense_loose", "--set", "scene.tolerance=0.5")
+f = b["fcm"]
+assert f["meets_tolerance"] and f["error"] <= 0.5, f
 ppr = float(re.search(r"points_per_radius=([0-9.]+)", f["settings"]).group(1))
 d2, b2 = plan(dense, "dense_plain", "--set", "scene.effects=rotation,stresslet,external_force")
 f2 = b2["fcm"]
-assert f2["case_error"] > 10 * f["case_error"], (f2["case_error"], f["case_error"])
-assert "no lubrication" in f2["detail"] and "add lubrication" in f2["settings"], f2
+assert f2["case_error"] >= b["fcm"]["case_error"], (f2["case_error"], b["fcm"]["case_error"])
+assert "cubic-array" in f2["detail"] or "no lubrication" in f2["detail"], f2
 assert d2["choice"] in ("fcm", "gmls")
 d3, b3 = plan(dense, "dense_tight", "--set", "scene.tolerance=1e-4")
 ppr3 = float(re.search(r"points_per_radius=([0-9.]+)", b3["fcm"]["settings"]).group(1))
-assert ppr3 >= ppr and b3["fcm"]["error"] <= b["fcm"]["error"] + 1e-15, (ppr, ppr3)
+assert ppr3 >= ppr and b3["fcm"]["error"] <= f["error"] + 1e-15, (ppr, ppr3)
+
+# The same box sheared (u_z = y) with force-free spheres, smallest gap 0.27 a: study 4's table
+# (27 spheres at phi 0.3 / 0.4, gaps 0.2-0.4 a, against the Richardson limit of enriched GMLS):
+# with lubrication 2.2 / 1.6 %, without 2.4 / 2.7 % (RMS velocities), so neither meets 1e-2, the
+# lubricated one meets 3e-2, and lubrication is not suggested (it would not halve the error).
+shear = ("--set", "flow.kind=linear", "--set", "flow.gradient=0,0,0,0,0,0,0,1,0", "--set",
+         "particles.force=0,0,0", "--set", "time.steps=0")
+d, b = plan(dense, "sheared", *shear, "--set", "scene.effects=rotation,stresslet,lubrication")
+f = b["fcm"]
+assert not f["meets_tolerance"] and 0.016 <= f["case_error"] <= 0.022 + 1e-6, f
+assert "sheared suspension" in f["detail"], f
+d, b = plan(dense, "sheared_loose", *shear, "--set", "scene.effects=rotation,stresslet,lubrication",
+            "--set", "scene.tolerance=3e-2")
+assert b["fcm"]["meets_tolerance"], b["fcm"]
+d, b = plan(dense, "sheared_plain", *shear, "--set", "scene.effects=rotation,stresslet")
+fp = b["fcm"]
+assert 0.024 <= fp["case_error"] <= 0.027 + 1e-6 and fp["case_error"] > f["case_error"], fp
+assert "add lubrication" not in fp["settings"], fp
 
 if gmls:
     for case, name, word in ((spheroid, "spheroid", "ellipsoid"), (pipe, "pipe", "pipe")):
