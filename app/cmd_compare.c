@@ -1,8 +1,9 @@
 /* susp compare CASE [--backends B1,B2,...] [--run-set K:key=value ...] [--refine]
- *                   [--refine-factor F] [--set key=value ...] [--out DIR] [--strict]
+ *                   [--refine-factor F] [--steps K] [--set key=value ...] [--out DIR] [--strict]
  *
  * Cross-validation of backends (issue 14): the case's mobility problem at its initial
- * configuration (what `susp mobility` solves) is solved by every listed backend that can run
+ * configuration (what `susp mobility` solves), or with --steps K a short run of K time steps
+ * from it (displacements compared too), is solved by every listed backend that can run
  * the scene, and, with --refine, once more by each at a refined "reference" setting. A backend
  * that cannot run the scene (not built, a domain it does not serve, an effect or shape it does
  * not support: the front end's input checks) is skipped with the reason. Per body it records
@@ -61,12 +62,15 @@ typedef struct cmp_args {
   const char *run_set[64]; /* key=value for item run_set_item[k] */
   int refine;
   double refine_factor;
-  susp_app_args app; /* case, --set, --out, --strict */
+  long steps;         /* --steps K: a short run of K time steps per backend (0: none) */
+  char steps_set[32]; /* "time.steps=K", added to every run's settings */
+  susp_app_args app;  /* case, --set, --out, --strict */
 } cmp_args;
 
 static const char cmp_usage[] =
     "usage: susp compare CASE [--backends B1,B2,...] [--run-set K:key=value ...] [--refine]\n"
-    "                    [--refine-factor F] [--set key=value ...] [--out DIR] [--strict]\n"
+    "                    [--refine-factor F] [--steps K] [--set key=value ...] [--out DIR]\n"
+    "                    [--strict]\n"
     "Solve the case's mobility problem (as `susp mobility` does) with each listed backend that\n"
     "can run the scene and compare the per-body velocity, angular velocity and stresslet.\n"
     "  --backends LIST  comma-separated registry names (default fcm,gmls); a name may repeat\n"
@@ -77,6 +81,10 @@ static const char cmp_usage[] =
     "                   fcm: grid spacing / F, envelope_tol 1e-12, stresslet and lubrication\n"
     "                   tolerances / 100; gmls: spacing / F, solver tolerance / 100\n"
     "  --refine-factor F  refinement factor F in (1, 4] (default 1.5; implies --refine)\n"
+    "  --steps K        a short run instead of one solve: each run takes K time steps of\n"
+    "                   time.dt (as `susp run`, with the case's effects and contact) and\n"
+    "                   the per-body displacements are compared too, with the velocities\n"
+    "                   at the final configuration\n"
     "  --set, --out, --strict, --log as for `susp run`; --set applies to every run\n"
     "A backend that cannot run the scene is skipped with the reason. Writes DIR/compare.json\n"
     "(runs, skipped runs with reasons, per body the gap to the nearest neighbour or wall, per\n"
@@ -158,6 +166,13 @@ static int cmp_parse(susp_ctx *ctx, int argc, char **argv, cmp_args *a) {
       SUSP_CALL(ctx, cmp_parse_run_set(ctx, argv[++i], a));
     } else if (strcmp(arg, "--refine") == 0) {
       a->refine = 1;
+    } else if (strcmp(arg, "--steps") == 0) {
+      SUSP_CHECK(ctx, has_value, SUSP_ERR_INPUT, "--steps needs a whole number in [1, 100000]");
+      char *end = NULL;
+      const char *v = argv[++i];
+      a->steps = strtol(v, &end, 10);
+      SUSP_CHECK(ctx, end != v && *end == '\0' && a->steps >= 1 && a->steps <= 100000,
+                 SUSP_ERR_INPUT, "--steps %s: expected a whole number in [1, 100000]", v);
     } else if (strcmp(arg, "--refine-factor") == 0) {
       SUSP_CHECK(ctx, has_value, SUSP_ERR_INPUT, "--refine-factor needs a number in (1, 4]");
       char *end = NULL;
@@ -173,6 +188,7 @@ static int cmp_parse(susp_ctx *ctx, int argc, char **argv, cmp_args *a) {
   }
   SUSP_CALL(ctx, susp_app_parse_args(ctx, nrest, rest, 0, &a->app));
   SUSP_CALL(ctx, cmp_parse_backends(ctx, backends, a));
+  snprintf(a->steps_set, sizeof a->steps_set, "time.steps=%ld", a->steps);
   for (int k = 0; k < a->nrun_sets; k++)
     SUSP_CHECK(ctx, a->run_set_item[k] >= 1 && a->run_set_item[k] <= a->nitems, SUSP_ERR_INPUT,
                "--run-set %d:%s: K must be between 1 and %d (the backends listed)",
@@ -218,6 +234,12 @@ static int cmp_make_runs(susp_ctx *ctx, cmp_state *st) {
       snprintf(r->label, sizeof r->label, "%s#%d", r->backend, i + 1);
     else
       snprintf(r->label, sizeof r->label, "%s", r->backend);
+    /* the case's time.steps is set to K so that the scene's checks on stepping apply (e.g.
+     * a linear flow in a periodic box cannot be time-stepped) */
+    if (a->steps > 0) {
+      r->steps = a->steps;
+      snprintf(r->sets[r->nsets++], CROSSVAL_SET_LEN, "%s", a->steps_set);
+    }
     for (int k = 0; k < a->nrun_sets; k++)
       if (a->run_set_item[k] == i + 1) {
         SUSP_CHECK(ctx, r->nsets < CROSSVAL_MAX_RUN_SETS, SUSP_ERR_INPUT,
@@ -291,8 +313,9 @@ static int cmp_write(susp_ctx *ctx, const cmp_state *st, const char *path) {
       json_object_set_new(o, "same_problem", json_boolean(same));
       char name[2 * CROSSVAL_LABEL_LEN + 8];
       snprintf(name, sizeof name, "%s vs %s", A->label, B->label);
-      for (int q = 0; q < CROSSVAL_NQ; q++) {
+      for (int q = 0; q < CROSSVAL_NQ_STEPPED; q++) {
         if (!crossval_quantity(A, q) || !crossval_quantity(B, q)) {
+          if (q == 3) continue; /* runs without steps have no displacement */
           json_object_set_new(o, crossval_quantity_name(q), json_null());
           continue;
         }
@@ -339,7 +362,7 @@ static int cmp_main(susp_ctx *ctx, int argc, char **argv, cmp_state *st) {
       crossval_run *ref = &st->runs[st->nruns];
       memset(ref, 0, sizeof *ref);
       *ref = *base;
-      ref->vel = ref->omega = ref->stresslet = NULL;
+      ref->vel = ref->omega = ref->stresslet = ref->disp = NULL;
       ref->status = CROSSVAL_RUN_SKIPPED;
       ref->reference = 1;
       ref->shifted = 0;

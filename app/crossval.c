@@ -14,14 +14,16 @@ const char *crossval_status_name(crossval_status s) {
 }
 
 void crossval_run_free(crossval_run *r) {
+  susp_free(&r->disp);
   susp_free(&r->vel);
   susp_free(&r->omega);
   susp_free(&r->stresslet);
 }
 
 const char *crossval_quantity_name(int q) {
-  static const char *const names[CROSSVAL_NQ] = {"velocity", "angular_velocity", "stresslet"};
-  return q >= 0 && q < CROSSVAL_NQ ? names[q] : "?";
+  static const char *const names[CROSSVAL_NQ_STEPPED] = {"velocity", "angular_velocity",
+                                                         "stresslet", "displacement"};
+  return q >= 0 && q < CROSSVAL_NQ_STEPPED ? names[q] : "?";
 }
 
 int crossval_json_write(susp_ctx *ctx, json_t *root, const char *path) {
@@ -199,6 +201,35 @@ static int crossval_frame_clock(susp_ctx *ctx, const crossval_frame *fr, const s
   return rc;
 }
 
+/* Take r->steps time steps from the evaluated initial state and store each body's
+ * displacement (minimum image in periodic directions: a step moves a body far less than half a
+ * period) and the clock; the integrator's report is then that of the final state. */
+static int crossval_steps(susp_ctx *ctx, const susp_scene *scene, susp_integrator *integ,
+                          crossval_run *r) {
+  const int n = scene->particles->n;
+  double *start = NULL;
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n * 3 + 1, sizeof(double), &start));
+  memcpy(start, susp_integrator_get_state(integ)->pos, (size_t)n * 3 * sizeof(double));
+  int rc = SUSP_OK;
+  for (long k = 0; !rc && k < r->steps; k++)
+    rc = susp_integrator_step(integ);
+  if (!rc) rc = susp_integrator_evaluate(integ);
+  if (!rc) rc = susp_calloc(ctx, (size_t)n * 3 + 1, sizeof(double), &r->disp);
+  if (!rc) {
+    const double *pos = susp_integrator_get_state(integ)->pos;
+    for (int i = 0; i < n; i++)
+      for (int c = 0; c < 3; c++) {
+        double d = pos[3 * i + c] - start[3 * i + c];
+        const double L = scene->domain.length[c];
+        if (scene->domain.periodic[c] && L > 0) d -= L * round(d / L);
+        r->disp[3 * i + c] = d;
+      }
+    r->t_end = susp_integrator_time(integ);
+  }
+  susp_free(&start);
+  return rc;
+}
+
 int crossval_solve(susp_ctx *ctx, const susp_app_args *app, const crossval_frame *frame,
                    crossval_run *r, susp_options **keep_opts) {
   char backend_set[64];
@@ -235,6 +266,7 @@ int crossval_solve(susp_ctx *ctx, const susp_app_args *app, const crossval_frame
   if (!srun) srun = susp_integrator_create(ctx, scene, backend, &integ);
   if (!srun && frame) srun = crossval_frame_clock(ctx, frame, scene, integ);
   if (!srun) srun = susp_integrator_evaluate(integ);
+  if (!srun && r->steps > 0) srun = crossval_steps(ctx, scene, integ, r);
   r->setup_s = crossval_timer(ctx, "backend.setup");
   r->mobility_s = crossval_timer(ctx, "backend.mobility");
   if (srun) {
@@ -280,6 +312,19 @@ void crossval_frame_shift(const susp_scene *scene, const susp_options *opts, cro
   for (int i = 0; i < n; i++)
     for (int c = 0; c < 3; c++)
       r->vel[3 * i + c] -= r->frame_shift[c];
+  /* the displacement is a linear combination of the steps' velocities, each in the same frame
+   * (the bodies' volumes do not change): its shift is the same sum over the displacements */
+  if (r->disp) {
+    double dshift[3] = {0, 0, 0};
+    for (int i = 0; i < n; i++) {
+      const double v = crossval_body_volume(scene, opts, r, i) / box;
+      for (int c = 0; c < 3; c++)
+        dshift[c] += v * r->disp[3 * i + c];
+    }
+    for (int i = 0; i < n; i++)
+      for (int c = 0; c < 3; c++)
+        r->disp[3 * i + c] -= dshift[c];
+  }
   r->shifted = 1;
 }
 
@@ -324,13 +369,14 @@ void crossval_gaps(const susp_scene *s, crossval_body *b) {
 /* Norm of quantity q of body i: |v| for vectors, the Frobenius norm of the symmetric traceless
  * stresslet (S33 = -S11 - S22, off-diagonals twice). */
 static double crossval_norm(int q, const double *x) {
-  if (q < 2) return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+  if (q != 2) return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
   const double s33 = -x[0] - x[3];
   return sqrt(x[0] * x[0] + x[3] * x[3] + s33 * s33 +
               2 * (x[1] * x[1] + x[2] * x[2] + x[4] * x[4]));
 }
 
 const double *crossval_quantity(const crossval_run *r, int q) {
+  if (q == 3) return r->disp;
   return q == 0 ? r->vel : q == 1 ? (r->has_omega ? r->omega : NULL) : r->stresslet;
 }
 
@@ -403,6 +449,11 @@ json_t *crossval_run_json(const crossval_run *r, int n) {
                       r->has_omega ? susp_app_json_rows(r->omega, n, 3) : json_null());
   json_object_set_new(o, "stresslet",
                       r->stresslet ? susp_app_json_rows(r->stresslet, n, 5) : json_null());
+  if (r->disp) {
+    json_object_set_new(o, "steps", json_integer(r->steps));
+    json_object_set_new(o, "time_end", json_real(r->t_end));
+    json_object_set_new(o, "displacement", susp_app_json_rows(r->disp, n, 3));
+  }
   json_object_set_new(o, "seconds",
                       json_pack("{s:f,s:f}", "setup", r->setup_s, "mobility", r->mobility_s));
   json_object_set_new(o, "solver",

@@ -17,6 +17,7 @@ enum {
   CROSSVAL_MAX_RUN_SETS = 16, /* settings of one run (--run-set and refinement) */
   CROSSVAL_SET_LEN = 256,     /* one key=value */
   CROSSVAL_NQ = 3,            /* compared quantities: velocity, angular velocity, stresslet */
+  CROSSVAL_NQ_STEPPED = 4,    /* and the displacement (q = 3) of runs with steps (compare) */
   CROSSVAL_REASON_LEN = 1024, /* why a run was skipped or failed */
   CROSSVAL_LABEL_LEN = 48,    /* run label */
   CROSSVAL_PROBLEM_LEN = 160  /* what the run solves ("periodic box", ...) */
@@ -50,6 +51,9 @@ typedef struct crossval_run {
   double *omega;         /* [n][3], owned (zero when rotation is not simulated) */
   double *stresslet;     /* [n][5] (S11, S12, S13, S22, S23), owned, or NULL */
   int has_omega;         /* the rotation effect was on */
+  long steps;            /* time steps to take before the velocities are read (0: none) */
+  double *disp;          /* [n][3] displacement over the steps (minimum image), owned, or NULL */
+  double t_end;          /* the clock after the steps */
   double setup_s, mobility_s;
   susp_solver_stats stats;
 } crossval_run;
@@ -84,7 +88,10 @@ int crossval_refine_sets(susp_ctx *ctx, const susp_options *o, double f, double 
                          crossval_run *r, int *none);
 
 /* Solve run r: the case of app (file or app->case_text), then r's settings, then
- * scene.backend = r->backend; at frame (NULL: the case's initial configuration). Input problems
+ * scene.backend = r->backend; at frame (NULL: the case's initial configuration). With
+ * r->steps > 0 the run first takes that many time steps of time.dt (the shared integrator, as
+ * `susp run` does) and records each body's displacement; its velocities are then those of the
+ * final configuration. Input problems
  * in r's own settings (and unused keys with --strict) are returned (exit 2); a backend that
  * cannot run the scene marks r skipped; a failure while solving marks it failed. A GMLS run in
  * a triply periodic box is shifted to FCM's zero-mean-box frame (crossval_frame_shift).

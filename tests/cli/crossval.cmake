@@ -17,6 +17,16 @@ susp_crossval_script(crossval_skip unit test_crossval_skip.py ${_cc}/crossval_lu
 # study 3 at xi = 0.1: FCM without / with lubrication against the exact two-sphere functions
 susp_crossval_script(crossval_two_spheres_fcm_exact validation test_crossval_two_spheres.py
                      ${CMAKE_SOURCE_DIR}/cases/crossval_two_spheres.ini ${_co}/two_spheres)
+# --steps K: a short run per backend, displacements compared; a linear flow in a periodic box
+# cannot be stepped (exit 2, naming time.steps)
+susp_crossval_script(crossval_steps unit test_crossval_steps.py
+                     ${CMAKE_SOURCE_DIR}/cases/crossval_two_spheres.ini ${_co}/steps)
+susp_cli_test(NAME crossval_steps_linear_flow EXIT 2
+              PATTERN "time.steps.*linear background flow in a periodic box"
+              ARGS compare ${CMAKE_SOURCE_DIR}/cases/ch2_three_spheres_oscillating.ini
+                   --backends fcm,fcm --steps 2 --out ${_co}/steps_linear)
+susp_cli_test(NAME crossval_steps_bad EXIT 2 PATTERN "--steps 0: expected a whole number"
+              ARGS compare ${_cc}/single_sphere.ini --steps 0)
 if(TARGET susp_gmls)
   # the GMLS Hasimoto frame shifted into FCM's (N = 8: about 1 s)
   susp_crossval_script(crossval_gmls_frame unit test_crossval_gmls_frame.py
