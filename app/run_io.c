@@ -461,6 +461,7 @@ static int summary_fill(susp_run_io *io, const susp_integrator *integ, int exit_
   SUSP_CALL(ctx, susp_summary_set_number(sm, "run.dt_last", susp_integrator_dt(integ)));
   SUSP_CALL(ctx, susp_summary_set_int(sm, "run.steps_accepted", st->accepted));
   SUSP_CALL(ctx, susp_summary_set_int(sm, "run.steps_rejected", st->rejected));
+  SUSP_CALL(ctx, susp_backend_summary(io->backend, sm));
   SUSP_CALL(ctx, susp_summary_set_int(sm, "solver.solves", rep->stats.solves));
   SUSP_CALL(ctx, susp_summary_set_int(sm, "solver.total_iterations", rep->stats.total_iterations));
   SUSP_CALL(ctx, susp_summary_set_int(sm, "solver.last_iterations", rep->stats.iterations));

@@ -146,6 +146,13 @@ int susp_backend_contact_geometry(susp_backend *b, susp_contact_geometry *geo) {
   return SUSP_OK;
 }
 
+int susp_backend_summary(susp_backend *b, susp_summary *sm) {
+  if (!b || !b->ops || !b->ops->summary) return SUSP_OK;
+  const int rc = b->ops->summary(b->data, sm);
+  if (rc) return susp_error_trace(b->ctx, rc, __FILE__, __LINE__, __func__, "backend summary");
+  return SUSP_OK;
+}
+
 void susp_backend_destroy(susp_backend **b) {
   if (!b || !*b) return;
   if ((*b)->data && (*b)->ops && (*b)->ops->destroy) (*b)->ops->destroy(&(*b)->data);

@@ -81,6 +81,10 @@ typedef struct susp_backend_ops {
    * walls of the domain box for the contact layer (contact.h); the shapes stay owned by the
    * backend and valid until destroy. */
   int (*contact_geometry)(void *data, susp_contact_geometry *geo);
+  /* Optional (NULL if none): the backend's own entries of summary.json, under the keys
+   * "backend.<name>." (what it computed and what it cost beyond the shared timers, e.g. the GMLS
+   * rebuilds and the gaps its cloud could not resolve). Called once, at the end of a run. */
+  int (*summary)(void *data, susp_summary *sm);
 } susp_backend_ops;
 
 /* The free-draining backend of the shared layer (no hydrodynamic interactions):
@@ -198,6 +202,8 @@ int susp_backend_warm_start_set(susp_backend *b, int n, const double *values);
 
 /* The backend's contact geometry (geo zeroed first: spheres and no box walls when it has none). */
 int susp_backend_contact_geometry(susp_backend *b, susp_contact_geometry *geo);
+/* The backend's summary.json entries (its ops' summary; nothing when it has none). */
+int susp_backend_summary(susp_backend *b, susp_summary *sm);
 
 /* Free the backend's data and the handle (NULL-safe). */
 void susp_backend_destroy(susp_backend **b);

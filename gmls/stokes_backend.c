@@ -1008,6 +1008,38 @@ static void gmls_destroy(void **data) {
   susp_free(data);
 }
 
+/* summary.json (backend.gmls.*): the rebuilds of the run, full and local, with their seconds
+ * per phase on this rank, and the gaps the cloud could not resolve (report_gaps): how many
+ * configurations had a body-body or body-wall gap below the surface spacing, the smallest gap
+ * seen and that spacing (docs/shapes.md, "Gaps the cloud cannot resolve"). */
+static int gmls_summary(void *data, susp_summary *sm) {
+  backend *b = data;
+  susp_ctx *ctx = b->ctx;
+  const struct rebuild_stats *r = &b->rebuild;
+  static const char *const kind[2] = {"full", "local"};
+  for (int l = 0; l < 2; l++) {
+    char key[96];
+    snprintf(key, sizeof key, "backend.gmls.rebuilds_%s", kind[l]);
+    SUSP_CALL(ctx, susp_summary_set_int(sm, key, r->count[l]));
+    if (r->count[l] == 0) continue;
+    const double per[5] = {r->cloud[l] / r->count[l], r->stencils[l] / r->count[l],
+                           r->assemble[l] / r->count[l], r->precond[l] / r->count[l],
+                           r->krylov[l] / r->count[l]};
+    snprintf(key, sizeof key, "backend.gmls.rebuild_%s_seconds", kind[l]);
+    SUSP_CALL(ctx, susp_summary_set_numbers(sm, key, 5, per));
+  }
+  SUSP_CALL(ctx, susp_summary_set_string(sm, "backend.gmls.rebuild_seconds_order",
+                                         "cloud, stencils, assembly, preconditioner, Krylov"));
+  SUSP_CALL(ctx, susp_summary_set_number(sm, "backend.gmls.gap_limit", b->gaps.limit));
+  SUSP_CALL(ctx,
+            susp_summary_set_int(sm, "backend.gmls.unresolved_gap_configurations", b->gaps.under));
+  if (isfinite(b->gaps.min_gap))
+    SUSP_CALL(ctx, susp_summary_set_number(sm, "backend.gmls.smallest_gap", b->gaps.min_gap));
+  else
+    SUSP_CALL(ctx, susp_summary_set_null(sm, "backend.gmls.smallest_gap"));
+  return SUSP_OK;
+}
+
 static const susp_backend_ops gmls_ops = {
     .name = "gmls",
     .description = "staggered GMLS Stokes with resolved rigid bodies (spheres, ellipsoids, "
@@ -1023,6 +1055,7 @@ static const susp_backend_ops gmls_ops = {
     .warm_start_set = NULL,
     .destroy = gmls_destroy,
     .contact_geometry = gmls_contact_geometry,
+    .summary = gmls_summary,
 };
 
 const susp_backend_ops *gmls_stokes_backend(void) {

@@ -559,7 +559,8 @@ static const susp_backend_ops fcm_channel_ops = {
     ops_warm_get,
     ops_warm_set,
     ops_destroy,
-    NULL}; /* spheres: no contact geometry */
+    NULL,  /* spheres: no contact geometry */
+    NULL}; /* no summary entries of its own (the shared timers and solver counts) */
 
 const susp_backend_ops *fcm_backend_channel(void) {
   return &fcm_channel_ops;

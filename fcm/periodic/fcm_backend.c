@@ -295,7 +295,8 @@ static const susp_backend_ops fcm_periodic_ops = {
     backend_warm_get,
     backend_warm_set,
     backend_destroy,
-    NULL}; /* spheres: no contact geometry */
+    NULL,  /* spheres: no contact geometry */
+    NULL}; /* no summary entries of its own (the shared timers and solver counts) */
 
 const susp_backend_ops *fcm_backend_periodic(void) {
   return &fcm_periodic_ops;

@@ -14,4 +14,11 @@ if(TARGET susp_gmls)
   susp_cli_test(NAME gmls_geom_contact_gap_warning EXIT 0
                 PATTERN "gap of 0.05 at t = 0 is below the surface spacing h_s = 0.125"
                 ARGS mobility ${CMAKE_CURRENT_SOURCE_DIR}/cases/gmls_geom_contact_settle.ini)
+  # ... and counted in summary.json (backend.gmls.*) with the rebuild costs
+  add_test(NAME cli.gmls_geom_gap_summary
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_gmls_geom_gap_summary.py
+                   $<TARGET_FILE:susp> ${CMAKE_CURRENT_SOURCE_DIR}/cases/gmls_geom_contact_settle.ini
+                   ${CMAKE_CURRENT_BINARY_DIR}/gmls_geom_gap_summary)
+  set_tests_properties(cli.gmls_geom_gap_summary PROPERTIES LABELS "validation"
+                       ENVIRONMENT "${SUSP_TEST_ENV}")
 endif()
