@@ -27,10 +27,11 @@ struct susp_contact {
   susp_neighbor *nb;
   double *row; /* [cap][CONTACT_ROW] gather buffer, owned */
   int cap;
-  susp_contact_geometry geo; /* shapes borrowed; nshapes 0: spheres */
-  int face_wall[6];          /* 1: face 2k / 2k + 1 (x_k = 0 / L_k) is a wall (channel or box) */
-  int face_force[6];         /* 1: that wall pushes (wall_contact / box_wall_force) */
-  int box_axis[3];           /* 1: a box wall on axis k (no minimum image across it) */
+  susp_contact_geometry geo;   /* shapes borrowed; nshapes 0: spheres */
+  int face_wall[6];            /* 1: face 2k / 2k + 1 (x_k = 0 / L_k) is a wall (channel or box) */
+  int face_force[6];           /* 1: that wall pushes (wall_contact / box_wall_force) */
+  int box_axis[3];             /* 1: a box wall on axis k (no minimum image across it) */
+  susp_contact_body container; /* the geometry's container placed (geo.container not NULL) */
   /* shaped runs only ([shape_cap], owned): 1 for a non-sphere entry, effective radius a',
    * rho' = a' rho / a, neighbour extent (bounding radius + rho' - a'), world-frame bodies */
   int shape_cap;
@@ -227,10 +228,11 @@ static void body_land(const susp_contact_body *b, double size, double x[3]) {
 typedef struct surface_obj {
   const susp_contact_body *other; /* NULL: the plane */
   double m[3], off;
+  double sign; /* other: +1 a body (phi_B), -1 a container (-phi_C, the distance to its wall) */
 } surface_obj;
 
 static double obj_value(const surface_obj *o, const double x[3]) {
-  if (o->other) return susp_contact_body_sdf(o->other, x);
+  if (o->other) return o->sign * susp_contact_body_sdf(o->other, x);
   return x[0] * o->m[0] + x[1] * o->m[1] + x[2] * o->m[2] - o->off;
 }
 
@@ -333,7 +335,7 @@ static double surface_min(const susp_contact_body *A, const surface_obj *o, doub
 
 void susp_contact_body_gap(const susp_contact_body *A, const susp_contact_body *B,
                            susp_contact_gap *g) {
-  surface_obj o = {B, {0, 0, 0}, 0.0};
+  surface_obj o = {B, {0, 0, 0}, 0.0, 1.0};
   double a[3] = {B->centre[0], B->centre[1], B->centre[2]}; /* seed: A's point nearest B's centre */
   g->gap = surface_min(A, &o, a, &g->iterations);
   double gr[3];
@@ -348,7 +350,7 @@ void susp_contact_body_gap(const susp_contact_body *A, const susp_contact_body *
 
 void susp_contact_plane_gap(const susp_contact_body *A, const double m[3], double off,
                             susp_contact_gap *g) {
-  surface_obj o = {NULL, {m[0], m[1], m[2]}, off};
+  surface_obj o = {NULL, {m[0], m[1], m[2]}, off, 0.0};
   const double size = body_size(A);
   double a[3]; /* seed: far behind the centre towards the plane, landed on A */
   for (int k = 0; k < 3; k++)
@@ -359,6 +361,26 @@ void susp_contact_plane_gap(const susp_contact_body *A, const double m[3], doubl
     g->pb[k] = a[k] - g->gap * m[k];
     g->normal[k] = -m[k];
   }
+}
+
+void susp_contact_container_gap(const susp_contact_body *A, const susp_contact_body *C,
+                                susp_contact_gap *g) {
+  surface_obj o = {C, {0, 0, 0}, 0.0, -1.0};
+  const double size = body_size(A);
+  double n[3], a[3]; /* seed: beyond A's centre towards C's nearest wall, landed on A */
+  body_grad(C, A->centre, body_size(C), n);
+  const double nn = norm3(n);
+  for (int k = 0; k < 3; k++)
+    a[k] = A->centre[k] + 2.0 * size * (nn > 0.0 ? n[k] / nn : (k == 0));
+  g->gap = surface_min(A, &o, a, &g->iterations);
+  double gr[3];
+  body_grad(C, a, body_size(C), gr);
+  const double gn = norm3(gr);
+  for (int k = 0; k < 3; k++) {
+    g->pa[k] = g->pb[k] = a[k];
+    g->normal[k] = gn > 0.0 ? gr[k] / gn : 0.0;
+  }
+  body_land(C, body_size(C), g->pb);
 }
 
 double susp_contact_effective_radius(const susp_shape *s, double fallback) {
@@ -384,6 +406,7 @@ int susp_contact_set_geometry(susp_contact *c, const susp_contact_geometry *g) {
   SUSP_CHECK(c->ctx, g->nshapes >= 0 && (g->nshapes == 0 || g->shapes), SUSP_ERR_INPUT,
              "contact geometry: %d shapes without an array", g->nshapes);
   c->geo = *g;
+  if (g->container) susp_contact_body_set(&c->container, g->container, g->container_centre, NULL);
   susp_neighbor_invalidate(c->nb); /* the extents change */
   return SUSP_OK;
 }
@@ -457,7 +480,9 @@ static int check_particles(susp_contact *c, const susp_particles *p) {
 }
 
 /* Per-rank accumulation of statistics; overlap_key encodes the first offending contact:
- * i (n + 6) + j for a pair, j = n + f for the wall face f (2k: x_k = 0, 2k + 1: x_k = L_k). */
+ * i (n + WALLS) + j for a pair, j = n + f for the wall face f (2k: x_k = 0, 2k + 1: x_k = L_k)
+ * or the container (f = CONTAINER_WALL). */
+enum { CONTAINER_WALL = 6, WALLS = 7 };
 typedef struct local_stats {
   long npairs, nwall;
   double min_gap, min_wall_gap, max_force;
@@ -498,7 +523,7 @@ static void shape_pair(const susp_contact *c, const susp_particles *p, int i, in
   shape_pair_gap(c, i, j, r, &g);
   const double delta = g.gap;
   if (!(delta >= 0.0)) {
-    note_overlap(ls, (long long)i * (p->n + 6) + j);
+    note_overlap(ls, (long long)i * (p->n + WALLS) + j);
     return;
   }
   const int A = i < j ? i : j, B = i < j ? j : i;
@@ -550,7 +575,7 @@ static void pair_row(const susp_contact *c, const susp_particles *p, const susp_
     }
     const double touch = p->radius[i] + p->radius[j];
     if (dist < touch) {
-      note_overlap(ls, (long long)i * (n + 6) + j);
+      note_overlap(ls, (long long)i * (n + WALLS) + j);
       continue;
     }
     if (j > i) ls->min_gap = fmin(ls->min_gap, (dist - touch) / (0.5 * touch));
@@ -579,11 +604,69 @@ static void face_plane(const susp_contact *c, int f, double m[3], double *off) {
   *off = f % 2 ? -c->dom.length[k] : 0.0;
 }
 
+/* The container wall on owned particle i (geo.container): a sphere by the container's signed
+ * distance at its centre (gap -phi_C - a, exact for an exact distance function; force along
+ * -grad phi_C), a shaped body by the container gap (closest points, force at its point on the
+ * body, and its torque about the centre); cut-offs as for the box faces. */
+static void container_row(const susp_contact *c, const susp_particles *p, int i, int shaped,
+                          double *row, local_stats *ls) {
+  const susp_contact_body *C = &c->container;
+  const double *x = p->pos + 3 * i;
+  const double phi = susp_contact_body_sdf(C, x); /* < 0 inside: -phi is the centre's distance */
+  const double a = shaped ? c->a_eff[i] : p->radius[i];
+  const double margin = (shaped ? c->rho_eff[i] : p->rho[i]) - a;
+  const double reach = shaped ? susp_shape_bounding_radius(c->body[i].shape) : a;
+  if (-phi - reach >= margin) return; /* too far from the wall */
+  const long long key = (long long)i * (p->n + WALLS) + p->n + CONTAINER_WALL;
+  susp_contact_gap g;
+  if (shaped) {
+    susp_contact_container_gap(&c->body[i], C, &g);
+  } else {
+    g.gap = -phi - a;
+    double n[3];
+    const double hs = 1e-6 * fmax(a, 1.0);
+    for (int k = 0; k < 3; k++) { /* grad phi_C by central differences, as body_grad */
+      double xp[3] = {x[0], x[1], x[2]}, xm[3] = {x[0], x[1], x[2]};
+      xp[k] += hs;
+      xm[k] -= hs;
+      n[k] = (susp_contact_body_sdf(C, xp) - susp_contact_body_sdf(C, xm)) / (2 * hs);
+    }
+    const double nn = norm3(n);
+    for (int k = 0; k < 3; k++) {
+      g.normal[k] = nn > 0.0 ? n[k] / nn : 0.0;
+      g.pa[k] = x[k] + a * g.normal[k];
+    }
+  }
+  if (!(g.gap >= 0.0)) {
+    note_overlap(ls, key);
+    return;
+  }
+  if (!(g.gap < margin)) return;
+  ls->min_wall_gap = fmin(ls->min_wall_gap, g.gap / a);
+  if (!c->geo.box_wall_force) return;
+  const double mag = susp_contact_wall_magnitude(&c->par, a + g.gap, a, a + margin);
+  double F[3], arm[3], tq[3];
+  for (int q = 0; q < 3; q++) {
+    F[q] = -mag * g.normal[q];
+    arm[q] = g.pa[q] - x[q];
+    row[q] += F[q];
+  }
+  if (shaped) {
+    cross3(arm, F, tq);
+    for (int q = 0; q < 3; q++)
+      row[9 + q] += tq[q];
+  }
+  ls->nwall++;
+  ls->max_force = fmax(ls->max_force, mag);
+}
+
 /* Wall forces on owned particle i: spheres by the centre's distance h (cut-off rho_i,
- * abar = a_i), shaped bodies by the plane gap (cut-off rho' - a', applied at the closest point). */
+ * abar = a_i), shaped bodies by the plane gap (cut-off rho' - a', applied at the closest point);
+ * then the container's (container_row). */
 static void wall_row(const susp_contact *c, const susp_particles *p, int i, double *row,
                      local_stats *ls) {
   const int shaped = c->geo.nshapes && c->shaped[i];
+  if (c->geo.container) container_row(c, p, i, shaped, row, ls);
   for (int f = 0; f < 6; f++) {
     if (!c->face_wall[f]) continue;
     const int k = f / 2;
@@ -597,7 +680,7 @@ static void wall_row(const susp_contact *c, const susp_particles *p, int i, doub
       susp_contact_gap g;
       susp_contact_plane_gap(&c->body[i], m, off, &g);
       if (!(g.gap >= 0.0)) {
-        note_overlap(ls, (long long)i * (p->n + 6) + p->n + f);
+        note_overlap(ls, (long long)i * (p->n + WALLS) + p->n + f);
         continue;
       }
       if (!(g.gap < margin)) continue;
@@ -620,7 +703,7 @@ static void wall_row(const susp_contact *c, const susp_particles *p, int i, doub
     const double y = p->pos[3 * i + k], a = p->radius[i];
     const double h = f % 2 ? c->dom.length[k] - y : y;
     if (h < a) {
-      note_overlap(ls, (long long)i * (p->n + 6) + p->n + f);
+      note_overlap(ls, (long long)i * (p->n + WALLS) + p->n + f);
       continue;
     }
     if (!c->face_force[f] || !(h < p->rho[i])) continue;
@@ -646,9 +729,26 @@ static int check_overlap(susp_contact *c, const susp_particles *p, long long key
   SUSP_CALL_MPI(c->ctx,
                 MPI_Allreduce(&key, &first, 1, MPI_LONG_LONG, MPI_MIN, susp_ctx_comm(c->ctx)));
   if (first == LLONG_MAX) return SUSP_OK;
-  const long long n2 = p->n + 6;
+  const long long n2 = p->n + WALLS;
   const int i = (int)(first / n2), j = (int)(first % n2);
   const int shaped_i = c->geo.nshapes && c->shaped[i];
+  if (j == p->n + CONTAINER_WALL) {
+    const double depth = -susp_contact_body_sdf(&c->container, p->pos + 3 * i);
+    susp_contact_gap g = {.gap = depth - p->radius[i]};
+    if (shaped_i) susp_contact_container_gap(&c->body[i], &c->container, &g);
+    const int rc = susp_error_raise(
+        c->ctx, SUSP_ERR_OVERLAP, __FILE__, __LINE__, __func__,
+        "%s %d%s%s%s crosses the container wall (gmls.container): gap %.6g (the centre %.6g "
+        "inside the wall)",
+        shaped_i ? "body" : "particle", i, shaped_i ? " (" : "",
+        shaped_i ? c->body[i].shape->ops->name : "", shaped_i ? ")" : "", g.gap, depth);
+    if (c->geo.box_wall_force)
+      susp_error_hint(c->ctx, "%s", OVERLAP_HINT);
+    else
+      susp_error_hint(c->ctx, "nothing keeps bodies off the container: add contact to "
+                              "scene.effects (it pushes off the container's wall too)");
+    return rc;
+  }
   if (j >= p->n) {
     const int f = j - p->n, k = f / 2;
     const double x = p->pos[3 * i + k], h = f % 2 ? c->dom.length[k] - x : x;
@@ -751,7 +851,7 @@ int susp_contact_compute_torque(susp_contact *c, const susp_particles *p, double
   susp_row_list rl;
   SUSP_CALL(ctx, susp_neighbor_rows(c->nb, lo, hi, &rl));
   local_stats ls = {0, 0, INFINITY, INFINITY, 0.0, LLONG_MAX};
-  int walls = 0;
+  int walls = c->geo.container != NULL;
   for (int f = 0; f < 6; f++)
     walls |= c->face_wall[f];
   for (int i = lo; i < hi; i++) {

@@ -167,20 +167,30 @@ void susp_contact_body_gap(const susp_contact_body *A, const susp_contact_body *
  * g->pa on the plane, g->normal = -m. */
 void susp_contact_plane_gap(const susp_contact_body *A, const double m[3], double off,
                             susp_contact_gap *g);
+/* Gap of body A inside the container C (its fluid is where C's signed distance is negative):
+ * the minimum over A's surface of -phi_C (the same Newton method, seeded from A's centre
+ * towards C's nearest wall); g->pb is the closest point's foot on C's surface and g->normal the
+ * outward normal of C there (the wall pushes A along -normal). */
+void susp_contact_container_gap(const susp_contact_body *A, const susp_contact_body *C,
+                                susp_contact_gap *g);
 
 /* What the contact layer knows beyond the particles: their shapes and the walls of the domain
  * box (the gmls backend's gmls.walls on a periodic-kind domain). All zero / NULL: spheres of the
  * particles' radii and only the channel's walls, the layer's sphere path unchanged. */
 typedef struct susp_contact_geometry {
-  int nshapes;              /* 0 or the number of particles */
-  const susp_shape *shapes; /* [nshapes] body-frame shapes (borrowed; the caller keeps them
-                               alive while the evaluator is used), placed by the particles'
-                               positions and quaternions; an entry that is a sphere of the
-                               particle's radius takes the sphere path */
-  int box_wall[6];          /* 1: the face x_k = 0 (index 2k) or x_k = L_k (2k + 1) is a wall;
-                               pairs do not interact through it (no minimum image across) */
-  int box_wall_force;       /* 1: those faces push bodies off with the wall force law
-                               (contact.wall_F_ref); 0: overlap detection only */
+  int nshapes;                 /* 0 or the number of particles */
+  const susp_shape *shapes;    /* [nshapes] body-frame shapes (borrowed; the caller keeps them
+                                  alive while the evaluator is used), placed by the particles'
+                                  positions and quaternions; an entry that is a sphere of the
+                                  particle's radius takes the sphere path */
+  int box_wall[6];             /* 1: the face x_k = 0 (index 2k) or x_k = L_k (2k + 1) is a wall;
+                                  pairs do not interact through it (no minimum image across) */
+  int box_wall_force;          /* 1: those faces, and the container, push bodies off with the
+                                  wall force law (contact.wall_F_ref); 0: overlap detection only */
+  const susp_shape *container; /* NULL, or a closed container whose inside (signed distance
+                                  < 0) is the fluid, placed at container_centre unrotated
+                                  (borrowed): a wall like the box faces, by the shape gap */
+  double container_centre[3];
 } susp_contact_geometry;
 
 /* Effective radius of shape s for the force law: the equivalent-volume radius (3 V / 4 pi)^(1/3)

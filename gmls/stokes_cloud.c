@@ -254,7 +254,11 @@ static int check_geometry(susp_ctx *ctx, const gmls_box *box, const gmls_body *b
   }
   for (int b = 0; b < nb; b++) {
     SUSP_CHECK(ctx, bodies[b].shape, SUSP_ERR_INPUT, "body %d has no shape", b);
-    const double r = susp_shape_bounding_radius(bodies[b].shape);
+    /* a sphere by its radius (exact); any other shape by its centre here and by its surface
+     * points once sampled (surface_inside): its bounding sphere may cross a wall that the body
+     * itself clears (an elongated body resting against a wall) */
+    const int sphere = bodies[b].shape->ops && strcmp(bodies[b].shape->ops->name, "sphere") == 0;
+    const double r = sphere ? susp_shape_bounding_radius(bodies[b].shape) : 0.0;
     SUSP_CHECK(ctx, !box->container || container_depth(box, bodies[b].centre) > r, SUSP_ERR_INPUT,
                "body %d (bounding radius %g) is not inside the container", b, r);
     for (int k = 0; k < 3; k++)
@@ -263,6 +267,22 @@ static int check_geometry(susp_ctx *ctx, const gmls_box *box, const gmls_body *b
                    bodies[b].centre[k] - r > box->lo[k] && bodies[b].centre[k] + r < box->hi[k],
                    SUSP_ERR_INPUT, "body %d (bounding radius %g at %c = %g) crosses a wall", b, r,
                    "xyz"[k], bodies[b].centre[k]);
+  }
+  return SUSP_OK;
+}
+
+/* The m surface points x of body b (world frame) must lie inside the container and strictly
+ * between the box's walls (a shaped body's check; spheres are checked by their radius). */
+static int surface_inside(susp_ctx *ctx, const gmls_box *box, int b, int m, const double *x) {
+  for (int i = 0; i < m; i++) {
+    const double *y = x + 3 * i;
+    SUSP_CHECK(ctx, container_depth(box, y) > 0.0, SUSP_ERR_INPUT,
+               "body %d reaches outside the container: its surface point (%g, %g, %g) is %g "
+               "beyond the wall",
+               b, y[0], y[1], y[2], -container_depth(box, y));
+    for (int k = 0; k < 3; k++)
+      SUSP_CHECK(ctx, !box->wall[2 * k] || (y[k] > box->lo[k] && y[k] < box->hi[k]), SUSP_ERR_INPUT,
+                 "body %d crosses a wall: its surface point has %c = %g", b, "xyz"[k], y[k]);
   }
   return SUSP_OK;
 }
@@ -464,6 +484,7 @@ int gmls_stokes_cloud_build(susp_ctx *ctx, const gmls_box *box, const gmls_body 
       memcpy(x + 3 * i, y, sizeof(y));
       memcpy(nr + 3 * i, g, sizeof(g));
     }
+    if ((rc = surface_inside(ctx, box, b, m, x))) goto done;
     q += m;
   }
   cl->body_ptr[nb] = q;

@@ -14,6 +14,23 @@ if(TARGET susp_gmls)
   susp_cli_test(NAME gmls_geom_contact_gap_warning EXIT 0
                 PATTERN "gap of 0.05 at t = 0 is below the surface spacing h_s = 0.125"
                 ARGS mobility ${CMAKE_CURRENT_SOURCE_DIR}/cases/gmls_geom_contact_settle.ini)
+  # the container's wall (gmls.container = sphere) pushes bodies off by the shape gap; without
+  # contact the body reaches it and the run stops with exit 3 (the step rejected down to the
+  # floor); a body crossing it at the start is refused before any work (exit 2)
+  set(_cc ${CMAKE_CURRENT_SOURCE_DIR}/cases/gmls_geom_contact_container.ini)
+  add_test(NAME cli.gmls_geom_contact_container
+           COMMAND /usr/bin/python3
+                   ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_gmls_geom_contact_container.py
+                   $<TARGET_FILE:susp> ${_cc} ${CMAKE_CURRENT_BINARY_DIR}/gmls_geom_contact_container)
+  set_tests_properties(cli.gmls_geom_contact_container PROPERTIES LABELS "validation"
+                       ENVIRONMENT "${SUSP_TEST_ENV}")
+  susp_cli_test(NAME gmls_geom_contact_container_nocontact EXIT 3
+                PATTERN "crosses the container wall .gmls.container.: gap"
+                ARGS run ${_cc} --set scene.effects=rotation,external_force
+                     --set time.max_halvings=3 --out ${CMAKE_CURRENT_BINARY_DIR}/gmls_container_nc)
+  susp_cli_test(NAME gmls_geom_contact_container_cross EXIT 2
+                PATTERN "gmls_geom_contact_container_cross.csv:2: particle: its ellipsoid shape .*crosses the container's wall"
+                ARGS check ${_cc} --set particles.file=cases/gmls_geom_contact_container_cross.csv)
   # ... and counted in summary.json (backend.gmls.*) with the rebuild costs
   add_test(NAME cli.gmls_geom_gap_summary
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_gmls_geom_gap_summary.py

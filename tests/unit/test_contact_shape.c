@@ -205,6 +205,161 @@ static void test_ellipsoid_wall_torque(void **state) {
   susp_ctx_destroy(&ctx);
 }
 
+/* The largest distance of the ellipsoid (semi-axes ax, rotation q, centre c) from the point o,
+ * by sampling its surface on an n x n grid of (theta, phi) and refining around the best sample
+ * on a grid 40x finer (the reference of the container gap; resolution ~ (pi / n / 40)^2 ~ 1e-9
+ * of the axes for n = 400: the distance is stationary at the maximum, so the error is second
+ * order in the sample spacing). */
+static double ellipsoid_farthest(const double ax[3], const double q[4], const double c[3],
+                                 const double o[3]) {
+  susp_shape s = {0};
+  susp_contact_body b;
+  susp_contact_body_set(&b, &s, c, q);
+  const int n = 400;
+  double best = -1.0, bt = 0.0, bp = 0.0, span_t = M_PI, span_p = 2 * M_PI, t0 = 0.0, p0 = 0.0;
+  for (int pass = 0; pass < 2; pass++) {
+    const double dt = span_t / n, dp = span_p / n;
+    for (int i = 0; i <= n; i++)
+      for (int j = 0; j <= n; j++) {
+        const double t = t0 + i * dt, ph = p0 + j * dp;
+        const double y[3] = {ax[0] * sin(t) * cos(ph), ax[1] * sin(t) * sin(ph), ax[2] * cos(t)};
+        double d2 = 0.0;
+        for (int k = 0; k < 3; k++) {
+          const double x =
+              c[k] + b.rot[3 * k] * y[0] + b.rot[3 * k + 1] * y[1] + b.rot[3 * k + 2] * y[2] - o[k];
+          d2 += x * x;
+        }
+        if (d2 > best) {
+          best = d2;
+          bt = t;
+          bp = ph;
+        }
+      }
+    span_t = 2 * dt; /* the second pass: +-1 sample around the best, 40 x finer in total */
+    span_p = 2 * dp;
+    t0 = bt - dt;
+    p0 = bp - dp;
+  }
+  return sqrt(best);
+}
+
+/* The container wall (contact.h, susp_contact_container_gap): a 2:1:1 ellipsoid (semi-axes 1,
+ * 0.5, 0.5) inside a spherical container of radius R = 3 (fluid inside). Exact: centred and
+ * turned any way, gap R - 1 (its farthest point from the centre is a tip); off-centre and
+ * tilted, R minus its farthest distance from the container's centre (ellipsoid_farthest). */
+static void test_ellipsoid_container_gap(void **state) {
+  (void)state;
+  susp_ctx *ctx = susp_test_ctx();
+  susp_shape s, cont;
+  assert_int_equal(susp_shape_ellipsoid(ctx, 1.0, 0.5, 0.5, &s), 0);
+  assert_int_equal(susp_shape_sphere(ctx, 3.0, &cont), 0);
+  const double oc[3] = {0, 0, 0}, u[3] = {0.48, 0.6, 0.64}, ax[3] = {1.0, 0.5, 0.5};
+  double q[4];
+  quat_axis(u, 0.7, q);
+  susp_contact_body C;
+  susp_contact_body_set(&C, &cont, oc, NULL);
+  const double centres[3][3] = {{0, 0, 0}, {1.2, -0.4, 0.3}, {0.2, 1.5, -0.9}};
+  for (int t = 0; t < 3; t++) {
+    susp_contact_body A;
+    susp_contact_body_set(&A, &s, centres[t], q);
+    susp_contact_gap g;
+    susp_contact_container_gap(&A, &C, &g);
+    const double ge = t == 0 ? 2.0 : 3.0 - ellipsoid_farthest(ax, q, centres[t], oc);
+    const double rp = sqrt(g.pb[0] * g.pb[0] + g.pb[1] * g.pb[1] + g.pb[2] * g.pb[2]);
+    printf("ellipsoid in a sphere container %d: gap %.15g (reference %.15g, error %.2e), "
+           "%d iterations, |pb| %.15g\n",
+           t, g.gap, ge, g.gap - ge, g.iterations, rp);
+    assert_close(g.gap, ge, 1e-8);
+    assert_close(rp, 3.0, 1e-10); /* the foot is on the container's wall */
+    for (int k = 0; k < 3; k++)   /* the sphere's outward normal there is radial */
+      assert_close(g.normal[k], g.pb[k] / rp, 1e-6);
+  }
+  susp_ctx_destroy(&ctx);
+}
+
+/* The container's push (contact.c container_row): the tilted ellipsoid of the test above, its
+ * farthest point delta = 0.02 a' inside the container wall, in a periodic box of side 10 with the
+ * container (R = 3) at its centre. Force -|F| n at the closest point, |F| the wall law of the gap
+ * (as for the box faces), torque (p - x_c) x F; and a sphere (the sphere path: gap R - |x - X| -
+ * a, force radial, no torque). */
+static void test_container_push(void **state) {
+  (void)state;
+  susp_ctx *ctx = susp_test_ctx();
+  susp_domain dom;
+  const double len[3] = {10, 10, 10};
+  assert_int_equal(susp_domain_init(ctx, SUSP_DOMAIN_PERIODIC, len, &dom), 0);
+  susp_contact_params par;
+  assert_int_equal(susp_contact_params_default(ctx, &par), 0);
+  const double ax[3] = {1.0, 0.5, 0.5}, a = 0.5, u[3] = {0.48, 0.6, 0.64};
+  const double X[3] = {5, 5, 5};
+  susp_shape sh[2], cont;
+  assert_int_equal(susp_shape_ellipsoid(ctx, ax[0], ax[1], ax[2], &sh[0]), 0);
+  assert_int_equal(susp_shape_sphere(ctx, a, &sh[1]), 0);
+  assert_int_equal(susp_shape_sphere(ctx, 3.0, &cont), 0);
+  for (int t = 0; t < 2; t++) {
+    susp_contact *c = NULL;
+    assert_int_equal(susp_contact_create(ctx, &dom, &par, &c), 0);
+    susp_contact_geometry geo = {.nshapes = 1,
+                                 .shapes = &sh[t],
+                                 .box_wall_force = 1,
+                                 .container = &cont,
+                                 .container_centre = {X[0], X[1], X[2]}};
+    assert_int_equal(susp_contact_set_geometry(c, &geo), 0);
+    susp_particles *p = NULL;
+    assert_int_equal(susp_particles_create(ctx, 1, &p), 0);
+    p->radius[0] = a;
+    p->rho[0] = 1.05 * a;
+    quat_axis(u, 0.7, p->quat);
+    const double ae = t == 0 ? cbrt(ax[0] * ax[1] * ax[2]) : a, delta = 0.02 * ae;
+    /* the centre along the direction d from X so that the farthest point is R - delta away */
+    const double d[3] = {0.6, 0.0, 0.8};
+    double lo = 0.0, hi = 3.0; /* bisection on the offset s: farthest(s) = R - delta */
+    for (int it = 0; it < 60; it++) {
+      const double sm = 0.5 * (lo + hi), cm[3] = {X[0] + sm * d[0], X[1], X[2] + sm * d[2]};
+      const double far = t == 0 ? ellipsoid_farthest(ax, p->quat, cm, X) : sm + a;
+      if (far < 3.0 - delta)
+        lo = sm;
+      else
+        hi = sm;
+    }
+    const double sc = 0.5 * (lo + hi);
+    for (int k = 0; k < 3; k++)
+      p->pos[k] = X[k] + sc * d[k];
+    double F[3], T[3];
+    susp_contact_stats st;
+    assert_int_equal(susp_contact_compute_torque(c, p, F, T, &st), 0);
+    const double mag = susp_contact_wall_magnitude(&par, ae + delta, ae, 1.05 * ae);
+    const double fn = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
+    printf("container push %s: |F| %.12g (wall law %.12g), F (%.6g %.6g %.6g), T (%.6g %.6g "
+           "%.6g)\n",
+           t ? "sphere" : "ellipsoid", fn, mag, F[0], F[1], F[2], T[0], T[1], T[2]);
+    assert_true(mag > 0.0);
+    assert_int_equal(st.nwall, 1);
+    assert_close(fn, mag, 1e-5 * mag); /* gap error ~1e-9 amplified by d log|F| / d delta */
+    susp_contact_body A, Cb;
+    susp_contact_body_set(&A, &sh[t], p->pos, p->quat);
+    susp_contact_body_set(&Cb, &cont, X, NULL);
+    susp_contact_gap g;
+    susp_contact_container_gap(&A, &Cb, &g);
+    double rn = 0.0, arm[3];
+    for (int k = 0; k < 3; k++)
+      rn += (g.pb[k] - X[k]) * (g.pb[k] - X[k]);
+    rn = sqrt(rn);
+    for (int k = 0; k < 3; k++) { /* inward along the wall's normal at the contact */
+      assert_close(F[k], -mag * (g.pb[k] - X[k]) / rn, 1e-5 * mag);
+      arm[k] = g.pa[k] - p->pos[k];
+    }
+    const double Te[3] = {arm[1] * F[2] - arm[2] * F[1], arm[2] * F[0] - arm[0] * F[2],
+                          arm[0] * F[1] - arm[1] * F[0]};
+    for (int k = 0; k < 3; k++)
+      assert_close(T[k], t ? 0.0 : Te[k], 1e-5 * mag * ax[0]);
+    if (t == 0) assert_true(fabs(Te[0]) + fabs(Te[1]) + fabs(Te[2]) > 0.01 * mag * ax[0]);
+    susp_particles_destroy(&p);
+    susp_contact_destroy(&c);
+  }
+  susp_ctx_destroy(&ctx);
+}
+
 /* Two ellipsoids (semi-axes 3, 1, 1 x radius 0.1) with centres 0.25 apart along x, both turned
  * 30 degrees about z the same way: their radius spheres (0.1 each) are 0.05 apart, but the long
  * axes reach 0.3 along their direction, so the bodies overlap: SUSP_ERR_OVERLAP naming the shape
@@ -264,6 +419,8 @@ int main(int argc, char **argv) {
       cmocka_unit_test(test_two_ellipsoids),
       cmocka_unit_test(test_ellipsoid_wall_torque),
       cmocka_unit_test(test_tilted_ellipsoids_overlap),
+      cmocka_unit_test(test_ellipsoid_container_gap),
+      cmocka_unit_test(test_container_push),
   };
   return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
 }
