@@ -39,6 +39,10 @@ static const susp_opt_def fcm_defs[] = {
     {"fcm.lubrication_route", SUSP_OPT_CHOICE, "saddle", 0, 0, "nested|saddle", 0,
      "lubrication, gmres solver: saddle (one GMRES over velocities and stresslets together, one "
      "Stokes solve per iteration) or nested (GMRES whose every iteration holds a stresslet CG)"},
+    {"fcm.lubrication_warm_start", SUSP_OPT_CHOICE, "lean", 0, 0, "previous|extrapolate|lean", 0,
+     "lubrication, saddle route: previous (start from the previous solve), extrapolate (from the "
+     "last solves extrapolated in time), lean (extrapolate, and the |b| and physical passes only "
+     "on periodic check solves)"},
     {"fcm.lubrication_table_nodes", SUSP_OPT_INT, "400", 16, 100000, NULL, 0,
      "lubrication: nodes of each size ratio's resistance table (uniform in ln xi on [1e-6, 4])"},
     {"fcm.lubrication_series_terms", SUSP_OPT_INT, "200", 12, 600, NULL, 0,
@@ -68,6 +72,7 @@ static const susp_opt_target fcm_targets[] = {
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_max_iterations", lub_max_iterations),
     SUSP_OPT_TARGET_IS(fcm_params, "fcm.lubrication_solver", lub_dense, "dense"),
     SUSP_OPT_TARGET_IS(fcm_params, "fcm.lubrication_route", lub_saddle, "saddle"),
+    SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_warm_start", lub_warm),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_table_nodes", lub_table_nodes),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_series_terms", lub_series_terms)};
 enum { FCM_NTARGETS = sizeof fcm_targets / sizeof fcm_targets[0] };

@@ -104,6 +104,8 @@ int fcm_chan_backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_op
     lp.max_iterations = b->par.lub_max_iterations;
     lp.dense = b->par.lub_dense;
     lp.saddle = b->par.lub_saddle;
+    lp.warm_start = b->par.lub_warm;
+    lp.final_pass = scene->fields_stride > 0; /* the fields are read from the last pass's grid */
     lp.table_nodes = b->par.lub_table_nodes;
     lp.twin_kmax = b->par.lub_series_terms;
     rc = fcm_lub_create(ctx, &lp, &b->dom, b->mu, &b->lub);
@@ -360,8 +362,9 @@ static int lub_mobility(fcm_chan_backend *b, const susp_state *st, const susp_lo
   susp_solver_stats ss = out->stats;
   long cg = 0;
   SUSP_CALL(ctx, fcm_stresslet_ws_reserve(ctx, &b->sw, n > 0 ? n : 1));
-  const fcm_lub_fcm fl = {lub_mob, lub_pass, &c,
-                          b->par.warm_start && b->sw.nwarm == n ? b->sw.warm : NULL};
+  const fcm_lub_fcm fl = {lub_mob,  lub_pass,
+                          &c,       b->par.warm_start && b->sw.nwarm == n ? b->sw.warm : NULL,
+                          st->time, st->pos};
   SUSP_CALL(ctx, fcm_lub_solve(b->lub, &fl, c.v.F, c.v.u, c.v.S, c.v.SL, &ss, &cg, NULL));
   /* the saddle route leaves the warm start alone: the next solve starts from these */
   const int saddle = fcm_lub_active(b->lub) && b->par.lub_saddle && !b->par.lub_dense;

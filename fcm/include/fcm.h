@@ -47,6 +47,7 @@ typedef struct fcm_params {
   int lub_dense;          /* 1: dense direct reference solve (small n) */
   int lub_saddle;         /* 1: one GMRES over (U, Omega, S) (saddle); 0: GMRES over stresslet
                              CGs (nested) */
+  int lub_warm;           /* saddle route's start and passes: FCM_LUB_WARM_* (lubrication.h) */
   int lub_table_nodes;    /* nodes of each size ratio's resistance table */
   int lub_series_terms;   /* twin-multipole order of the exact functions */
 } fcm_params;

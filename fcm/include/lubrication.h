@@ -46,7 +46,19 @@ typedef struct fcm_lub_params {
   int restart;         /* GMRES restart length */
   int dense;           /* 1: the dense direct reference path instead of GMRES */
   int saddle;          /* 1: the one-level saddle-point GMRES (fcm_lub_solve); 0: nested */
+  /* saddle route's start and fixed passes (fcm_lub_solve; docs/lubrication.md): */
+  int warm_start;  /* FCM_LUB_WARM_PREVIOUS, _EXTRAPOLATE or _LEAN */
+  int check_every; /* lean: a check solve (|b| and true-residual passes) at least every this many */
+  int final_pass;  /* 1: every solve ends with the physical pass (a backend reading its grid) */
 } fcm_lub_params;
+
+/* fcm.lubrication_warm_start (the order of its choices). PREVIOUS: x0 = the previous solve's
+ * (u, S); passes |b| + r0 + GMRES + physical. EXTRAPOLATE: x0 = the Lagrange polynomial through
+ * the last (up to 3) solves in their solve times; the same passes. LEAN: that x0, and the |b|
+ * and physical passes only on check solves (every check_every-th, and when the history or the
+ * drive changed): otherwise GMRES stops at |r| <= tol |b_ref| (|b| of the last check) and the
+ * motion is the iterate u. */
+enum { FCM_LUB_WARM_PREVIOUS = 0, FCM_LUB_WARM_EXTRAPOLATE = 1, FCM_LUB_WARM_LEAN = 2 };
 
 void fcm_lub_params_default(fcm_lub_params *p);
 
@@ -76,6 +88,8 @@ typedef struct fcm_lub_fcm {
   fcm_lub_pass_fn pass;
   void *user;
   const double *S_warm;
+  double time;       /* the state's time (the saddle route's extrapolation in time) */
+  const double *pos; /* [n][3] positions (NULL: no extrapolation, the previous solve's x0) */
 } fcm_lub_fcm;
 
 int fcm_lub_create(susp_ctx *ctx, const fcm_lub_params *p, const susp_domain *dom, double mu,
@@ -134,7 +148,9 @@ int fcm_lub_buffers_reserve(susp_ctx *ctx, double **buf, int *cap, int n, int wi
  * solve; cg_iterations (may be NULL): stresslet CG iterations of all the FCM solves.
  * Saddle route (par.saddle = 1 and fcm->pass): one GMRES over (u, S) together, each iteration
  * one Stokes solve (lub_solve.c); residual = the true relative residual of that system from the
- * last pass; cg_iterations: 0 (no CG). passes (may be NULL): Stokes solves made (both routes:
+ * last pass (par.warm_start = LEAN, on the solves that skip that pass: GMRES's own residual,
+ * relative to |b_ref|, and u = the iterate instead of the pass's velocities); cg_iterations: 0
+ * (no CG). passes (may be NULL): Stokes solves made (both routes:
  * the nested route's are counted from the CG iterations, 2 + iterations per CG that iterates).
  * Not converging is reported in st. */
 int fcm_lub_solve(fcm_lub *l, const fcm_lub_fcm *fcm, const double *F, double *u, double *S,

@@ -10,6 +10,7 @@
 #include "wall.h"
 
 #define FCM_LUB_MAX_TABLES 64
+#define FCM_LUB_HIST 4 /* saddle warm-start history entries (up to 3 distinct solve times) */
 
 struct fcm_lub {
   susp_ctx *ctx;
@@ -42,10 +43,19 @@ struct fcm_lub {
   cholmod_common cc;
   int cc_started;
   cholmod_factor *L;
-  double *work;            /* GMRES / dense workspace */
-  double *uw;              /* [uw_cap][6] saddle route: the last solve's u, its warm start */
-  int uw_cap, uw_n, uw_nd; /* particles uw holds, and n, nd of the last solve (uw_n = 0: none) */
+  double *work; /* GMRES / dense workspace */
   size_t work_cap;
+  /* saddle route warm start (lub_solve.c): the last FCM_LUB_HIST solutions x = (u, s) in solve
+     order (oldest first), their solve times, and the positions of the most recent one */
+  double *hx;              /* [FCM_LUB_HIST][hcap][11]: x of entry k at hx + k hcap 11 */
+  double *hpos;            /* [hcap][3] */
+  double ht[FCM_LUB_HIST]; /* solve times of the entries */
+  int hn, hcap, h_n, h_nd; /* entries held, particles per entry, n and nd they belong to */
+  /* lean passes (fcm.lubrication_warm_start = lean): the stopping reference |b| measured at the
+     last check solve and what drove it there (loads, background strain, wall terms) */
+  double bref;     /* 0: none measured */
+  double *dref;    /* [hcap][nd + 5 + 12]: load, einf, dwall of that solve */
+  int since_check; /* solves since the last check solve */
 };
 
 double fcm_lub_self_resistance(const fcm_lub *l, int i, int c);

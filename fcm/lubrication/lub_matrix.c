@@ -59,6 +59,9 @@ void fcm_lub_params_default(fcm_lub_params *p) {
   p->restart = 40;
   p->dense = 0;
   p->saddle = 0;
+  p->warm_start = FCM_LUB_WARM_PREVIOUS;
+  p->check_every = 8;
+  p->final_pass = 0;
 }
 
 int fcm_lub_create(susp_ctx *ctx, const fcm_lub_params *p, const susp_domain *dom, double mu,

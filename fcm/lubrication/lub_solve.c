@@ -33,8 +33,11 @@ void fcm_lub_solver_free(fcm_lub *l) {
   }
   susp_free(&l->work);
   l->work_cap = 0;
-  susp_free(&l->uw);
-  l->uw_cap = l->uw_n = 0;
+  susp_free(&l->hx);
+  susp_free(&l->hpos);
+  susp_free(&l->dref);
+  l->hcap = l->hn = 0;
+  l->bref = 0.0;
 }
 
 static int lub_work(fcm_lub *l, size_t m) {
@@ -351,16 +354,166 @@ static int lub_saddle_residual(fcm_lub *l, lub_call *c, const double *load, cons
   return SUSP_OK;
 }
 
-/* The saddle solve from x0 = (u_warm, S_warm) (S_warm NULL: x0 = 0; u_warm: the previous
- * saddle solve's u when it had the same n and nd, else 0): |b| from the pass with the loads
- * alone, r0 from the pass at x0 (the same pass when x0 = 0), GMRES on A d = r0 to
- * |r| <= tol |b|, x = x0 + d, and the last physical pass at x: the motion returned (u = V, as
- * the nested route's last solve) and the true residual. u [m_u], S [n][5] components. */
-static int lub_saddle_solve(fcm_lub *l, lub_call *c, const double *load, const double *S_warm,
+/* ---- the saddle route's start (fcm.lubrication_warm_start) -------------------------------
+ * The history holds the last FCM_LUB_HIST solutions x = (u, s) with their solve times. The
+ * start x0 of a solve at time t is the Lagrange polynomial through the most recent entries of
+ * distinct times (up to 3; of two entries at one time the later: an RK3 stage and the candidate
+ * at the same time), evaluated at t: RK3 stages (t + dt/2, t + dt) and AB3 steps (equally spaced)
+ * alike, x0 = 3 x_n - 3 x_(n-1) + x_(n-2) for AB3. The order falls (to the last entry at worst)
+ * when t lies further outside the nodes than their span, or the weights' sum |l_j| exceeds 10
+ * (an extrapolation that amplifies the nodes' solver error more than 10x). The history is used
+ * only while it belongs to this system: same n and nd, the solver's warm-start stresslets equal
+ * to the last entry's (a warm start set from outside, e.g. a checkpoint, restarts it), and no
+ * particle moved by more than half its radius since the last entry (another configuration);
+ * otherwise x0 = (u of the last entry, S_warm), the previous-solve start. */
+
+/* Room for the history at n particles (the entries are kept when it already fits). */
+static int lub_hist_reserve(fcm_lub *l, int n) {
+  if (n <= l->hcap) return SUSP_OK;
+  susp_free(&l->hx);
+  susp_free(&l->hpos);
+  susp_free(&l->dref);
+  l->hcap = l->hn = 0;
+  l->bref = 0.0;
+  SUSP_CALL(l->ctx, susp_calloc(l->ctx, (size_t)FCM_LUB_HIST * n * 11, sizeof(double), &l->hx));
+  SUSP_CALL(l->ctx, susp_calloc(l->ctx, (size_t)n * 3, sizeof(double), &l->hpos));
+  SUSP_CALL(l->ctx, susp_calloc(l->ctx, (size_t)n * (6 + 5 + 12), sizeof(double), &l->dref));
+  l->hcap = n;
+  return SUSP_OK;
+}
+
+static double *lub_hist_x(const fcm_lub *l, int k) {
+  return l->hx + (size_t)k * l->hcap * 11;
+}
+
+/* 1 when the history belongs to this solve's system (the comment above); x_s = the warm start
+ * in basis coordinates [5n]. */
+static int lub_hist_usable(const fcm_lub *l, const double *x_s, const double *pos) {
+  const int n = l->n;
+  const size_t m = (size_t)n * l->nd;
+  if (l->hn == 0 || l->h_n != n || l->h_nd != l->nd || !pos) return 0;
+  const double *last = lub_hist_x(l, l->hn - 1) + m;
+  double d = 0.0, s = 0.0;
+  for (size_t k = 0; k < 5 * (size_t)n; k++) {
+    d = fmax(d, fabs(x_s[k] - last[k]));
+    s = fmax(s, fabs(last[k]));
+  }
+  if (d > 1e-10 * s) return 0; /* round-off of the basis <-> component conversion: ~1e-16 */
+  for (int i = 0; i < n; i++) {
+    double r2 = 0.0;
+    for (int k = 0; k < 3; k++) {
+      double dk = pos[3 * i + k] - l->hpos[3 * i + k];
+      if (l->dom.periodic[k]) dk -= l->dom.length[k] * nearbyint(dk / l->dom.length[k]);
+      r2 += dk * dk;
+    }
+    if (r2 > 0.25 * l->radius[i] * l->radius[i]) return 0;
+  }
+  return 1;
+}
+
+/* x0 [mt] at time t from the usable history (the comment above); *order: nodes used. */
+static void lub_hist_extrapolate(const fcm_lub *l, double t, size_t mt, double *x0, int *order) {
+  int idx[3], q = 0;
+  const double eps = 1e-12 * fmax(1.0, fabs(t));
+  for (int k = l->hn - 1; k >= 0 && q < 3; k--) {
+    int dup = 0;
+    for (int j = 0; j < q; j++)
+      dup |= fabs(l->ht[k] - l->ht[idx[j]]) <= eps;
+    if (!dup) idx[q++] = k;
+  }
+  double w[3] = {1.0, 0.0, 0.0};
+  for (; q > 1; q--) { /* the highest order whose extrapolation stays tame */
+    double lo = INFINITY, hi = -INFINITY, wsum = 0.0;
+    for (int j = 0; j < q; j++) {
+      lo = fmin(lo, l->ht[idx[j]]);
+      hi = fmax(hi, l->ht[idx[j]]);
+    }
+    const double out = fmax(0.0, fmax(lo - t, t - hi));
+    for (int j = 0; j < q; j++) {
+      w[j] = 1.0;
+      for (int i = 0; i < q; i++)
+        if (i != j) w[j] *= (t - l->ht[idx[i]]) / (l->ht[idx[j]] - l->ht[idx[i]]);
+      wsum += fabs(w[j]);
+    }
+    if (out <= hi - lo && wsum <= 10.0) break;
+    w[0] = 1.0;
+  }
+  if (q == 1) w[0] = 1.0;
+  memset(x0, 0, mt * sizeof(double));
+  for (int j = 0; j < q; j++) {
+    const double *xj = lub_hist_x(l, idx[j]);
+    for (size_t k = 0; k < mt; k++)
+      x0[k] += w[j] * xj[k];
+  }
+  *order = q;
+}
+
+/* Append x [mt] solved at time t, positions pos (NULL: none; the history then restarts with
+ * it and is not extrapolated from). */
+static void lub_hist_push(fcm_lub *l, const double *x, size_t mt, double t, const double *pos,
+                          int usable) {
+  if (!usable || l->h_n != l->n || l->h_nd != l->nd) l->hn = 0;
+  if (l->hn == FCM_LUB_HIST) { /* drop the oldest */
+    memmove(l->hx, lub_hist_x(l, 1), (size_t)(FCM_LUB_HIST - 1) * l->hcap * 11 * sizeof(double));
+    memmove(l->ht, l->ht + 1, (FCM_LUB_HIST - 1) * sizeof(double));
+    l->hn--;
+  }
+  memcpy(lub_hist_x(l, l->hn), x, mt * sizeof(double));
+  l->ht[l->hn++] = t;
+  l->h_n = l->n;
+  l->h_nd = l->nd;
+  if (pos) memcpy(l->hpos, pos, 3 * (size_t)l->n * sizeof(double));
+}
+
+/* The drive of b (what b is linear in, besides the operator): the loads load - f0 [m], the
+ * background strain [5n] and the wall terms [12n]; *changed = 1 when a block moved by more than
+ * 10 % of its norm at the last check solve (or one of them is zero there and not now). */
+static void lub_drive_compare(const fcm_lub *l, const double *load, int *changed) {
+  const int n = l->n;
+  const size_t m = (size_t)n * l->nd;
+  const double *blk[3] = {load, l->einf, l->dwall};
+  const size_t len[3] = {m, 5 * (size_t)n, l->walls ? 12 * (size_t)n : 0};
+  const double *ref = l->dref;
+  *changed = 0;
+  for (int b = 0; b < 3; b++) {
+    double dd = 0.0, rr = 0.0;
+    for (size_t k = 0; k < len[b]; k++) {
+      dd += (blk[b][k] - ref[k]) * (blk[b][k] - ref[k]);
+      rr += ref[k] * ref[k];
+    }
+    if (dd > 0.01 * rr) *changed = 1;
+    ref += len[b];
+  }
+}
+
+static void lub_drive_store(fcm_lub *l, const double *load) {
+  const int n = l->n;
+  const size_t m = (size_t)n * l->nd;
+  memcpy(l->dref, load, m * sizeof(double));
+  memcpy(l->dref + m, l->einf, 5 * (size_t)n * sizeof(double));
+  if (l->walls) memcpy(l->dref + m + 5 * (size_t)n, l->dwall, 12 * (size_t)n * sizeof(double));
+}
+
+/* The saddle solve from x0 (S_warm NULL: x0 = 0; else the start of fcm.lubrication_warm_start,
+ * the comment above) at time t, positions pos. Passes:
+ *  - |b|: the pass with the loads alone (x = 0); skipped by LEAN on all but check solves, which
+ *    then stop at |r| <= tol |b_ref|, b_ref the |b| of the last check solve. A check solve is
+ *    the first of a history, every par.check_every-th, and one whose drive (loads, background
+ *    strain, wall terms: what b is linear in) moved by more than 10 % since the last check, or
+ *    whose last solve did not converge;
+ *  - r0 = b - A x0 (the same pass as |b| when x0 = 0);
+ *  - GMRES on A d = r0, x = x0 + d;
+ *  - the physical pass at x: the motion returned (u = V, as the nested route's last solve) and
+ *    the true residual, which must be within 10x the tolerance; LEAN: only on check solves
+ *    (and always with par.final_pass), else u = the iterate x_u.
+ * u [m_u], S [n][5] components. */
+static int lub_saddle_solve(fcm_lub *l, lub_call *c, const fcm_lub_fcm *fcm, const double *load,
                             double *u, double *S, susp_solver_stats *gs) {
   susp_ctx *ctx = l->ctx;
-  const int n = l->n;
+  const int n = l->n, mode = l->par.warm_start;
+  const double *S_warm = fcm->S_warm;
   const size_t m = (size_t)n * l->nd, mt = m + 5 * (size_t)n;
+  SUSP_CALL(ctx, lub_hist_reserve(l, n > 0 ? n : 1));
   double *buf = NULL; /* x, r, d [mt]; ld, Vo [m]; Sc, Eo [5n] */
   SUSP_CALL(ctx, susp_calloc(ctx, 3 * mt + 2 * m + 10 * (size_t)n, sizeof(double), &buf));
   double *x = buf, *r = x + mt, *d = r + mt;
@@ -368,14 +521,26 @@ static int lub_saddle_solve(fcm_lub *l, lub_call *c, const double *load, const d
   c->Vo = c->ld + m;
   c->Sc = c->Vo + m;
   c->Eo = c->Sc + 5 * (size_t)n;
-  int rc = lub_saddle_residual(l, c, load, x, r); /* x = 0: r = b */
-  if (rc) goto out;
-  const double bn = sqrt(lub_dot(r, r, mt));
-  const int warm_u = S_warm && l->uw_n == n && l->uw_nd == l->nd;
-  if (S_warm) {
-    if (warm_u) memcpy(x, l->uw, m * sizeof(double));
+  int rc = SUSP_OK, usable = 0, order = 0, changed = 1;
+  if (S_warm) { /* the previous-solve start: (u of the last solve, S_warm) */
+    if (l->hn > 0 && l->h_n == n && l->h_nd == l->nd)
+      memcpy(x, lub_hist_x(l, l->hn - 1), m * sizeof(double));
     for (int i = 0; i < n; i++)
       fcm_sym_to_basis(S_warm + 5 * i, x + m + 5 * (size_t)i);
+    usable = mode != FCM_LUB_WARM_PREVIOUS && lub_hist_usable(l, x + m, fcm->pos);
+    if (usable) lub_hist_extrapolate(l, fcm->time, mt, x, &order);
+  }
+  if (mode == FCM_LUB_WARM_LEAN && usable && l->bref > 0.0) lub_drive_compare(l, load, &changed);
+  const int check = mode != FCM_LUB_WARM_LEAN || !S_warm || !usable || changed ||
+                    !(l->bref > 0.0) || l->since_check + 1 >= l->par.check_every;
+  double bn = l->bref;
+  if (check || !S_warm) { /* |b| (and r0 = b when cold) */
+    memset(d, 0, mt * sizeof(double));
+    rc = lub_saddle_residual(l, c, load, d, r);
+    if (rc) goto out;
+    bn = sqrt(lub_dot(r, r, mt));
+  }
+  if (S_warm) {
     rc = lub_saddle_residual(l, c, load, x, r);
     if (rc) goto out;
   }
@@ -384,27 +549,32 @@ static int lub_saddle_solve(fcm_lub *l, lub_call *c, const double *load, const d
   if (rc) goto out;
   for (size_t k = 0; k < mt; k++)
     x[k] += d[k];
-  rc = lub_saddle_residual(l, c, load, x, r);
-  if (rc) goto out;
-  memcpy(u, c->Vo, m * sizeof(double));
-  if (n > l->uw_cap) {
-    susp_free(&l->uw);
-    l->uw_cap = l->uw_n = 0;
-    rc = susp_calloc(ctx, (size_t)n * 6, sizeof(double), &l->uw);
+  if (check || l->par.final_pass) {
+    rc = lub_saddle_residual(l, c, load, x, r);
     if (rc) goto out;
-    l->uw_cap = n;
+    memcpy(u, c->Vo, m * sizeof(double));
+    gs->residual = bn > 0.0 ? sqrt(lub_dot(r, r, mt)) / bn : 0.0;
+    if (gs->reason == SUSP_SOLVER_CONVERGED && !(gs->residual <= 10.0 * l->par.tol)) {
+      /* the recurrence converged but the true residual did not follow (loss of orthogonality):
+         reported, not hidden */
+      gs->reason = SUSP_SOLVER_MAX_ITERATIONS;
+    }
+  } else {
+    memcpy(u, x, m * sizeof(double)); /* gs->residual: GMRES's, relative to b_ref */
   }
-  memcpy(l->uw, x, m * sizeof(double)); /* the next solve's warm start */
-  l->uw_n = n;
-  l->uw_nd = l->nd;
+  if (check) {
+    l->bref = bn;
+    lub_drive_store(l, load);
+    l->since_check = 0;
+  } else {
+    l->since_check++;
+  }
+  if (gs->reason != SUSP_SOLVER_CONVERGED) l->bref = 0.0; /* the next solve checks */
+  lub_hist_push(l, x, mt, fcm->time, fcm->pos, usable || l->hn == 0);
   for (int i = 0; i < n && S; i++)
     fcm_basis_to_sym(x + m + 5 * (size_t)i, S + 5 * i);
-  gs->residual = bn > 0.0 ? sqrt(lub_dot(r, r, mt)) / bn : 0.0;
-  if (gs->reason == SUSP_SOLVER_CONVERGED && !(gs->residual <= 10.0 * l->par.tol)) {
-    /* the recurrence converged but the true residual did not follow (loss of orthogonality):
-       reported, not hidden */
-    gs->reason = SUSP_SOLVER_MAX_ITERATIONS;
-  }
+  susp_log_debug(ctx, "lubrication saddle: start order %d, %s solve, %d GMRES iterations", order,
+                 check ? "check" : "lean", gs->iterations);
 out:
   c->ld = c->Vo = c->Sc = c->Eo = NULL;
   susp_free(&buf);
@@ -478,7 +648,7 @@ int fcm_lub_solve(fcm_lub *l, const fcm_lub_fcm *fcm, const double *F, double *u
       susp_log_warn(ctx, "lubrication: M_self^-1 + R^L is not positive definite (CHOLMOD)");
       gs.reason = SUSP_SOLVER_BREAKDOWN;
     } else if (!rc && saddle) {
-      rc = lub_saddle_solve(l, &c, load, fcm->S_warm, u, S, &gs);
+      rc = lub_saddle_solve(l, &c, fcm, load, u, S, &gs);
     } else if (!rc) {
       const lub_krylov kp = {m, lub_op, lub_precond};
       rc = lub_gmres(l, &c, &kp, b, 0.0, u, &gs);

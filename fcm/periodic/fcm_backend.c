@@ -82,6 +82,7 @@ static int backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_opti
     lp.max_iterations = p.lub_max_iterations;
     lp.dense = p.lub_dense;
     lp.saddle = p.lub_saddle;
+    lp.warm_start = p.lub_warm;
     lp.table_nodes = p.lub_table_nodes;
     lp.twin_kmax = p.lub_series_terms;
     rc = fcm_lub_create(ctx, &lp, &scene->domain, scene->viscosity, &b->lub);
@@ -219,7 +220,8 @@ static int lub_mobility(fcm_backend_data *b, const susp_state *state, const susp
   const double *warm = NULL;
   SUSP_CALL(ctx, fcm_solver_warm_start_get(b->solver, &nwarm, &warm));
   const fcm_solver *s = b->solver;
-  const fcm_lub_fcm fl = {lub_mob, lub_pass, &c, s->par.warm_start && nwarm == n ? warm : NULL};
+  const fcm_lub_fcm fl = {lub_mob,     lub_pass,  &c, s->par.warm_start && nwarm == n ? warm : NULL,
+                          state->time, state->pos};
   SUSP_CALL(ctx, fcm_lub_solve(b->lub, &fl, c.v.F, c.v.u, c.v.S, c.v.SL, &st, &cg, NULL));
   /* the saddle route leaves the solver's warm start alone: the next solve starts from these */
   const int saddle = fcm_lub_active(b->lub) && s->par.lub_saddle && !s->par.lub_dense;

@@ -22,13 +22,17 @@
  *          a periodic box of the volume that gives phi; random forces and torques: GMRES
  *          iterations, pairs, the smallest gap, times; with compare=1 also the same solve with
  *          the lubrication effect off (same grid), for the cost ratio.
- *   routes the packing's lubricated solve by both routes of fcm.lubrication_route (nested,
- *          saddle), each on its own backend: one cold solve (stresslets from zero) and then
- *          steps=3 solves as in AB3 time stepping (each one at the positions moved by
- *          dt V, dt such that the fastest sphere moves 1e-4 a, with the warm start the stepping
- *          has: the previous solve's stresslets); per route one JSON line with the GMRES
- *          iterations, Stokes solves (count of the solver's timer fcm.solve) and seconds of the
- *          cold solve (less the one-off table set-up it holds) and per step (mean).
+ *   routes the packing's lubricated solve by the saddle route with each start of
+ *          fcm.lubrication_warm_start (previous, extrapolate, lean; with compare=1 the nested
+ *          route first), each on its own backend: one cold solve (stresslets from zero) and then
+ *          steps=3 solves as in AB3 time stepping (Euler steps x += dt V at a fixed dt such
+ *          that the fastest sphere of the cold solve moves 1e-4 a, at times k dt, with the warm
+ *          start the stepping has); the saddle/previous run makes the trajectory and the others
+ *          replay it. Per variant one JSON line with the GMRES iterations, Stokes solves (count
+ *          of the solver's timer fcm.solve) and seconds of the cold solve (less the one-off
+ *          table set-up it holds) and per step (mean; and the Stokes solves of each step), and
+ *          the largest difference of V, Omega, S from the reference over all solves
+ *          (max |d| / max |ref| per solve).
  * Options given as fcm.key=value go to the backend's option table (docs/lubrication.md).
  * Times: wall seconds per mobility solve after one untimed warm-up solve (which builds the
  * correction tables); setup_s is the backend set-up plus that warm-up. Prints on rank 0. */
@@ -159,10 +163,10 @@ static void rig_close(rig *g) {
 }
 
 /* One mobility solve: loads F, T [n][3] -> V, W [n][3] (S [n][5] scratch); seconds in *sec. */
-static int solve(rig *g, int n, const double *pos, const double *rad, const double *F,
-                 const double *T, double *V, double *W, double *S, susp_solver_stats *st,
-                 double *sec) {
-  const susp_state state = {n, 0.0, pos, NULL, rad};
+static int solve_at(rig *g, double time, int n, const double *pos, const double *rad,
+                    const double *F, const double *T, double *V, double *W, double *S,
+                    susp_solver_stats *st, double *sec) {
+  const susp_state state = {n, time, pos, NULL, rad};
   const susp_loads ld = {F, T};
   susp_motion out = {V, W, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
   MPI_Barrier(susp_ctx_comm(g->ctx));
@@ -172,6 +176,12 @@ static int solve(rig *g, int n, const double *pos, const double *rad, const doub
   *sec = susp_wtime() - t0;
   *st = out.stats;
   return SUSP_OK;
+}
+
+static int solve(rig *g, int n, const double *pos, const double *rad, const double *F,
+                 const double *T, double *V, double *W, double *S, susp_solver_stats *st,
+                 double *sec) {
+  return solve_at(g, 0.0, n, pos, rad, F, T, V, W, S, st, sec);
 }
 
 static void unit(double *v) {
@@ -535,40 +545,70 @@ static double timer_seconds(const susp_ctx *ctx, const char *name) {
   return 0.0;
 }
 
+/* max_k |a_k - b_k| / max_k |b_k| over m values */
+static double max_rel(const double *a, const double *b, size_t m) {
+  double d = 0.0, r = 0.0;
+  for (size_t k = 0; k < m; k++) {
+    d = fmax(d, fabs(a[k] - b[k]));
+    r = fmax(r, fabs(b[k]));
+  }
+  return r > 0.0 ? d / r : d;
+}
+
+/* The variants: the saddle route with each fcm.lubrication_warm_start (previous: the start and
+ * passes before 2026-12-18, the reference), and with nested=1 the nested route first. The
+ * reference's trajectory (Euler steps x += dt V at fixed dt, dt from the cold solve: the fastest
+ * sphere moves 1e-4 a; times t_k = k dt) is replayed by the other variants, so that every
+ * variant solves the same configurations at the same times and their outputs can be compared. */
 static int run_routes(susp_ctx *ctx, const study_args *a) {
-  static const char *routes[2] = {"nested", "saddle"};
+  static const char *route[4] = {"nested", "saddle", "saddle", "saddle"};
+  static const char *warm[4] = {"previous", "previous", "extrapolate", "lean"};
   double L[3];
   susp_particles *p = NULL;
   susp_packing_stats ps;
   SUSP_CALL(ctx, study_packing(ctx, a, L, &p, &ps));
   const double box = L[0];
-  const int n = p->n;
-  double *buf = NULL; /* F, T, V, W [n][3], S [n][5], pos [n][3] */
-  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n * 20, sizeof(double), &buf));
+  const int n = p->n, ns = a->steps + 1;
+  double *buf =
+      NULL; /* F, T, V, W [n][3], S [n][5]; per solve k: pos, V, W [ns][n][3], S [ns][n][5] */
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n * 17 + (size_t)ns * n * 14, sizeof(double), &buf));
   double *F = buf, *T = buf + 3 * (size_t)n, *V = buf + 6 * (size_t)n, *W = buf + 9 * (size_t)n;
-  double *S = buf + 12 * (size_t)n, *pos = buf + 17 * (size_t)n;
+  double *S = buf + 12 * (size_t)n, *tp = buf + 17 * (size_t)n, *tv = tp + (size_t)ns * n * 3;
+  double *tw = tv + (size_t)ns * n * 3, *tS = tw + (size_t)ns * n * 3;
   loads(n, 9, F, T);
   study_args b = *a;
-  SUSP_CHECK(ctx, b.nopt < MAX_OPTS, SUSP_ERR_INPUT, "too many options");
+  SUSP_CHECK(ctx, b.nopt + 2 <= MAX_OPTS, SUSP_ERR_INPUT, "too many options");
   b.keys[b.nopt++] = "fcm.lubrication_route";
-  for (int r = 0; r < 2; r++) {
-    b.vals[b.nopt - 1] = routes[r];
-    memcpy(pos, p->pos, 3 * (size_t)n * sizeof(double));
+  b.keys[b.nopt++] = "fcm.lubrication_warm_start";
+  double dt = 0.0;
+  static const int order[4] = {1, 0, 2, 3}; /* the reference first: it makes the trajectory */
+  for (int o = 0; o < 4; o++) {
+    const int r = order[o], ref = r == 1;
+    if (r == 0 && !a->compare) continue;
+    b.vals[b.nopt - 2] = route[r];
+    b.vals[b.nopt - 1] = warm[r];
     rig g;
     SUSP_CALL(ctx,
               rig_open(ctx, &b, box, n, p->radius,
                        SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_LUBRICATION, &g));
+    if (ref) memcpy(tp, p->pos, 3 * (size_t)n * sizeof(double));
     susp_solver_stats st;
-    double sec = 0.0, cold_s = 0.0, step_s = 0.0;
+    double sec = 0.0, cold_s = 0.0, step_s = 0.0, dv = 0.0, dw = 0.0, dS = 0.0;
     /* the one-off set-up inside the first solve (twin-multipole numbers, the pair table) */
     const double setup0 =
         timer_seconds(ctx, "fcm.lubrication.twin") + timer_seconds(ctx, "fcm.lubrication.table");
     long n0 = timer_count(ctx, "fcm.solve"), cold_stokes = 0, step_stokes = 0;
-    int cold_it = 0;
+    int cold_it = 0, worst = 0;
     long step_it = 0;
-    int worst = 0;
-    for (int k = 0; k <= a->steps; k++) {
-      SUSP_CALL(ctx, solve(&g, n, pos, p->radius, F, T, V, W, S, &st, &sec));
+    char per[1024] = "";
+    for (int k = 0; k < ns; k++) {
+      double *pk = tp + (size_t)k * n * 3;
+      if (ref && k > 0)
+        for (int i = 0; i < 3 * n; i++) {
+          pk[i] = pk[i - 3 * n] + dt * tv[(size_t)(k - 1) * n * 3 + i];
+          pk[i] -= box * floor(pk[i] / box);
+        }
+      SUSP_CALL(ctx, solve_at(&g, k * dt, n, pk, p->radius, F, T, V, W, S, &st, &sec));
       const long n1 = timer_count(ctx, "fcm.solve");
       worst |= st.reason != SUSP_SOLVER_CONVERGED;
       if (k == 0) {
@@ -580,26 +620,36 @@ static int run_routes(susp_ctx *ctx, const study_args *a) {
         step_it += st.iterations;
         step_stokes += n1 - n0;
         step_s += sec;
+        const size_t len = strlen(per);
+        snprintf(per + len, sizeof per - len, "%s%ld", k > 1 ? ", " : "", n1 - n0);
       }
       n0 = n1;
-      double vmax = 0.0;
-      for (int i = 0; i < 3 * n; i++)
-        vmax = fmax(vmax, fabs(V[i]));
-      const double dt = vmax > 0.0 ? 1e-4 / vmax : 0.0; /* radius 1 */
-      for (int i = 0; i < 3 * n; i++) {
-        pos[i] += dt * V[i];
-        pos[i] -= box * floor(pos[i] / box);
+      if (ref) {
+        memcpy(tv + (size_t)k * n * 3, V, 3 * (size_t)n * sizeof(double));
+        memcpy(tw + (size_t)k * n * 3, W, 3 * (size_t)n * sizeof(double));
+        memcpy(tS + (size_t)k * n * 5, S, 5 * (size_t)n * sizeof(double));
+      } else {
+        dv = fmax(dv, max_rel(V, tv + (size_t)k * n * 3, 3 * (size_t)n));
+        dw = fmax(dw, max_rel(W, tw + (size_t)k * n * 3, 3 * (size_t)n));
+        dS = fmax(dS, max_rel(S, tS + (size_t)k * n * 5, 5 * (size_t)n));
+      }
+      if (ref && k == 0) {
+        double vmax = 0.0;
+        for (int i = 0; i < 3 * n; i++)
+          vmax = fmax(vmax, fabs(V[i]));
+        dt = vmax > 0.0 ? 1e-4 / vmax : 0.0; /* radius 1 */
       }
     }
-    const int ns = a->steps > 0 ? a->steps : 1;
+    const int nst = a->steps > 0 ? a->steps : 1;
     if (susp_ctx_rank(ctx) == 0)
-      printf("{\"case\": \"routes\", \"route\": \"%s\", \"n\": %d, \"phi\": %.4f, "
-             "\"min_gap\": %.3e, \"cold_gmres\": %d, \"cold_stokes\": %ld, \"cold_s\": %.3f, "
-             "\"steps\": %d, \"step_gmres\": %.2f, \"step_stokes\": %.2f, \"step_s\": %.3f, "
-             "\"converged\": %s, \"ranks\": %d}\n",
-             routes[r], n, ps.phi, ps.min_gap, cold_it, cold_stokes, cold_s, a->steps,
-             (double)step_it / ns, (double)step_stokes / ns, step_s / ns, worst ? "false" : "true",
-             susp_ctx_size(ctx));
+      printf("{\"case\": \"routes\", \"route\": \"%s\", \"warm_start\": \"%s\", \"n\": %d, "
+             "\"phi\": %.4f, \"min_gap\": %.3e, \"cold_gmres\": %d, \"cold_stokes\": %ld, "
+             "\"cold_s\": %.3f, \"steps\": %d, \"step_gmres\": %.2f, \"step_stokes\": %.2f, "
+             "\"step_s\": %.3f, \"per_step_stokes\": [%s], \"dV\": %.2e, \"dOmega\": %.2e, "
+             "\"dS\": %.2e, \"converged\": %s, \"ranks\": %d}\n",
+             route[r], warm[r], n, ps.phi, ps.min_gap, cold_it, cold_stokes, cold_s, a->steps,
+             (double)step_it / nst, (double)step_stokes / nst, step_s / nst, per, dv, dw, dS,
+             worst ? "false" : "true", susp_ctx_size(ctx));
     fflush(stdout);
     rig_close(&g);
   }
