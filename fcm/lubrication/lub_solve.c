@@ -360,8 +360,8 @@ static int lub_saddle_residual(fcm_lub *l, lub_call *c, const double *load, cons
  * distinct times (up to 3; of two entries at one time the later: an RK3 stage and the candidate
  * at the same time), evaluated at t: RK3 stages (t + dt/2, t + dt) and AB3 steps (equally spaced)
  * alike, x0 = 3 x_n - 3 x_(n-1) + x_(n-2) for AB3. The order falls (to the last entry at worst)
- * when t lies further outside the nodes than their span, or the weights' sum |l_j| exceeds 10
- * (an extrapolation that amplifies the nodes' solver error more than 10x). The history is used
+ * when t lies further outside the nodes than twice their span, or the weights' sum |l_j|
+ * exceeds 20 (an extrapolation that amplifies the nodes' solver error more than 20x). The history is used
  * only while it belongs to this system: same n and nd, the solver's warm-start stresslets equal
  * to the last entry's (a warm start set from outside, e.g. a checkpoint, restarts it), and no
  * particle moved by more than half its radius since the last entry (another configuration);
@@ -435,7 +435,7 @@ static void lub_hist_extrapolate(const fcm_lub *l, double t, size_t mt, double *
         if (i != j) w[j] *= (t - l->ht[idx[i]]) / (l->ht[idx[j]] - l->ht[idx[i]]);
       wsum += fabs(w[j]);
     }
-    if (out <= hi - lo && wsum <= 10.0) break;
+    if (out <= 2.0 * (hi - lo) && wsum <= 20.0) break;
     w[0] = 1.0;
   }
   if (q == 1) w[0] = 1.0;
@@ -573,8 +573,10 @@ static int lub_saddle_solve(fcm_lub *l, lub_call *c, const fcm_lub_fcm *fcm, con
   lub_hist_push(l, x, mt, fcm->time, fcm->pos, usable || l->hn == 0);
   for (int i = 0; i < n && S; i++)
     fcm_basis_to_sym(x + m + 5 * (size_t)i, S + 5 * i);
-  susp_log_debug(ctx, "lubrication saddle: start order %d, %s solve, %d GMRES iterations", order,
-                 check ? "check" : "lean", gs->iterations);
+  susp_log_debug(ctx,
+                 "lubrication saddle: start order %d, %s solve, %d GMRES iterations, %ld Stokes "
+                 "solves",
+                 order, check ? "check" : "lean", gs->iterations, c->passes);
 out:
   c->ld = c->Vo = c->Sc = c->Eo = NULL;
   susp_free(&buf);

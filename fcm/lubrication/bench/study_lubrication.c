@@ -26,16 +26,17 @@
  *          fcm.lubrication_warm_start (previous, extrapolate, lean; with compare=1 the nested
  *          route first), each on its own backend: one cold solve (stresslets from zero) and then
  *          steps=3 solves as in AB3 time stepping (Euler steps x += dt V at a fixed dt such
- *          that the fastest sphere of the cold solve moves 1e-4 a, at times k dt, with the warm
- *          start the stepping has); the saddle/previous run makes the trajectory and the others
- *          replay it. Per variant one JSON line with the GMRES iterations, Stokes solves (count
- *          of the solver's timer fcm.solve) and seconds of the cold solve (less the one-off
- *          table set-up it holds) and per step (mean; and the Stokes solves of each step), and
- *          the largest difference of V, Omega, S from the reference over all solves
- *          (max |d| / max |ref| per solve).
- * Options given as fcm.key=value go to the backend's option table (docs/lubrication.md).
- * Times: wall seconds per mobility solve after one untimed warm-up solve (which builds the
- * correction tables); setup_s is the backend set-up plus that warm-up. Prints on rank 0. */
+ *          that the fastest sphere of the cold solve moves move=1e-4 a, at times k dt, with the
+ * warm start the stepping has); the saddle/previous run makes the trajectory and the others replay
+ * it. Per variant one JSON line with the GMRES iterations, Stokes solves (count of the solver's
+ * timer fcm.solve) and seconds of the cold solve (less the one-off table set-up it holds) and per
+ * step (mean; and the Stokes solves of each step), and the largest difference of V, Omega, S from
+ * the reference over all solves (max |d| / max |ref| per solve: dV, dOmega, dS) and from the same
+ * trajectory solved to 1e-10 (the saddle route, previous start, GMRES and stresslet tolerances
+ * 1e-10: eV, eOmega, eS; for that row itself the difference is 0). Options given as fcm.key=value
+ * go to the backend's option table (docs/lubrication.md). Times: wall seconds per mobility solve
+ * after one untimed warm-up solve (which builds the correction tables); setup_s is the backend
+ * set-up plus that warm-up. Prints on rank 0. */
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -53,7 +54,7 @@ typedef struct study_args {
   const char *mode;
   int nopt;
   const char *keys[MAX_OPTS], *vals[MAX_OPTS]; /* fcm.* options, in order */
-  double box, gap1, gap2, phi, min_gap, lambdas[4];
+  double box, gap1, gap2, phi, min_gap, lambdas[4], move;
   int nlambda, n, ref_terms, compare, repeats, steps;
   unsigned long long seed;
 } study_args;
@@ -76,6 +77,7 @@ static int parse(int argc, char **argv, study_args *a) {
   a->ref_terms = 200;
   a->repeats = 1;
   a->steps = 3;
+  a->move = 1e-4;
   a->seed = 3;
   a->nlambda = 2;
   a->lambdas[0] = 1.0;
@@ -107,6 +109,8 @@ static int parse(int argc, char **argv, study_args *a) {
       a->compare = atoi(v);
     } else if (strcmp(k, "steps") == 0) {
       a->steps = atoi(v);
+    } else if (strcmp(k, "move") == 0) {
+      a->move = atof(v);
     } else if (strcmp(k, "repeats") == 0) {
       a->repeats = atoi(v);
     } else if (strcmp(k, "seed") == 0) {
@@ -556,56 +560,71 @@ static double max_rel(const double *a, const double *b, size_t m) {
 }
 
 /* The variants: the saddle route with each fcm.lubrication_warm_start (previous: the start and
- * passes before 2026-12-18, the reference), and with nested=1 the nested route first. The
+ * passes before 2026-12-18, the reference), the reference again with fcm.lubrication_tol =
+ * fcm.stresslet_tol = 1e-10 (the converged answer), and with compare=1 the nested route. The
  * reference's trajectory (Euler steps x += dt V at fixed dt, dt from the cold solve: the fastest
- * sphere moves 1e-4 a; times t_k = k dt) is replayed by the other variants, so that every
- * variant solves the same configurations at the same times and their outputs can be compared. */
+ * sphere moves a->move radii; times t_k = k dt) is replayed by the other variants, so that every
+ * variant solves the same configurations at the same times and their outputs can be compared:
+ * d = against the reference, e = against the converged answer (max over the solves of
+ * max |x - x_ref| / max |x_ref|). */
+enum { ROUTE_VARIANTS = 5 };
 static int run_routes(susp_ctx *ctx, const study_args *a) {
-  static const char *route[4] = {"nested", "saddle", "saddle", "saddle"};
-  static const char *warm[4] = {"previous", "previous", "extrapolate", "lean"};
+  static const char *route[ROUTE_VARIANTS] = {"nested", "saddle", "saddle", "saddle", "saddle"};
+  static const char *warm[ROUTE_VARIANTS] = {"previous", "previous", "extrapolate", "lean",
+                                             "previous"};
+  static const int order[ROUTE_VARIANTS] = {1, 4, 0, 2, 3}; /* the references first */
   double L[3];
   susp_particles *p = NULL;
   susp_packing_stats ps;
   SUSP_CALL(ctx, study_packing(ctx, a, L, &p, &ps));
   const double box = L[0];
   const int n = p->n, ns = a->steps + 1;
-  double *buf =
-      NULL; /* F, T, V, W [n][3], S [n][5]; per solve k: pos, V, W [ns][n][3], S [ns][n][5] */
-  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n * 17 + (size_t)ns * n * 14, sizeof(double), &buf));
-  double *F = buf, *T = buf + 3 * (size_t)n, *V = buf + 6 * (size_t)n, *W = buf + 9 * (size_t)n;
-  double *S = buf + 12 * (size_t)n, *tp = buf + 17 * (size_t)n, *tv = tp + (size_t)ns * n * 3;
-  double *tw = tv + (size_t)ns * n * 3, *tS = tw + (size_t)ns * n * 3;
+  const size_t per = (size_t)ns * n * 11; /* one variant's V, W [ns][n][3], S [ns][n][5] */
+  double *buf = NULL; /* F, T [n][3]; trajectory pos [ns][n][3]; reference, converged, current */
+  SUSP_CALL(ctx,
+            susp_calloc(ctx, (size_t)n * 6 + (size_t)ns * n * 3 + 3 * per, sizeof(double), &buf));
+  double *F = buf, *T = buf + 3 * (size_t)n, *tp = buf + 6 * (size_t)n;
+  double *ref = tp + (size_t)ns * n * 3, *conv = ref + per, *cur = conv + per;
   loads(n, 9, F, T);
   study_args b = *a;
-  SUSP_CHECK(ctx, b.nopt + 2 <= MAX_OPTS, SUSP_ERR_INPUT, "too many options");
+  SUSP_CHECK(ctx, b.nopt + 4 <= MAX_OPTS, SUSP_ERR_INPUT, "too many options");
   b.keys[b.nopt++] = "fcm.lubrication_route";
   b.keys[b.nopt++] = "fcm.lubrication_warm_start";
-  double dt = 0.0;
-  static const int order[4] = {1, 0, 2, 3}; /* the reference first: it makes the trajectory */
-  for (int o = 0; o < 4; o++) {
-    const int r = order[o], ref = r == 1;
+  double dt = 0.0, d[ROUTE_VARIANTS][3] = {{0}}, e[ROUTE_VARIANTS][3] = {{0}};
+  char line[ROUTE_VARIANTS][2048] = {{0}};
+  for (int o = 0; o < ROUTE_VARIANTS; o++) {
+    const int r = order[o], is_ref = r == 1, tight = r == 4;
     if (r == 0 && !a->compare) continue;
-    b.vals[b.nopt - 2] = route[r];
-    b.vals[b.nopt - 1] = warm[r];
+    study_args bb = b;
+    bb.vals[b.nopt - 2] = route[r];
+    bb.vals[b.nopt - 1] = warm[r];
+    if (tight) {
+      bb.keys[bb.nopt] = "fcm.lubrication_tol";
+      bb.vals[bb.nopt++] = "1e-10";
+      bb.keys[bb.nopt] = "fcm.stresslet_tol";
+      bb.vals[bb.nopt++] = "1e-10";
+    }
     rig g;
     SUSP_CALL(ctx,
-              rig_open(ctx, &b, box, n, p->radius,
+              rig_open(ctx, &bb, box, n, p->radius,
                        SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_LUBRICATION, &g));
-    if (ref) memcpy(tp, p->pos, 3 * (size_t)n * sizeof(double));
+    if (is_ref) memcpy(tp, p->pos, 3 * (size_t)n * sizeof(double));
+    double *out = is_ref ? ref : tight ? conv : cur;
     susp_solver_stats st;
-    double sec = 0.0, cold_s = 0.0, step_s = 0.0, dv = 0.0, dw = 0.0, dS = 0.0;
+    double sec = 0.0, cold_s = 0.0, step_s = 0.0;
     /* the one-off set-up inside the first solve (twin-multipole numbers, the pair table) */
     const double setup0 =
         timer_seconds(ctx, "fcm.lubrication.twin") + timer_seconds(ctx, "fcm.lubrication.table");
     long n0 = timer_count(ctx, "fcm.solve"), cold_stokes = 0, step_stokes = 0;
     int cold_it = 0, worst = 0;
     long step_it = 0;
-    char per[1024] = "";
+    char each[1024] = "";
     for (int k = 0; k < ns; k++) {
-      double *pk = tp + (size_t)k * n * 3;
-      if (ref && k > 0)
+      double *pk = tp + (size_t)k * n * 3, *V = out + (size_t)k * n * 11, *W = V + 3 * (size_t)n;
+      double *S = W + 3 * (size_t)n;
+      if (is_ref && k > 0)
         for (int i = 0; i < 3 * n; i++) {
-          pk[i] = pk[i - 3 * n] + dt * tv[(size_t)(k - 1) * n * 3 + i];
+          pk[i] = pk[i - 3 * n] + dt * ref[(size_t)(k - 1) * n * 11 + i];
           pk[i] -= box * floor(pk[i] / box);
         }
       SUSP_CALL(ctx, solve_at(&g, k * dt, n, pk, p->radius, F, T, V, W, S, &st, &sec));
@@ -620,39 +639,45 @@ static int run_routes(susp_ctx *ctx, const study_args *a) {
         step_it += st.iterations;
         step_stokes += n1 - n0;
         step_s += sec;
-        const size_t len = strlen(per);
-        snprintf(per + len, sizeof per - len, "%s%ld", k > 1 ? ", " : "", n1 - n0);
+        const size_t len = strlen(each);
+        snprintf(each + len, sizeof each - len, "%s%ld", k > 1 ? ", " : "", n1 - n0);
       }
       n0 = n1;
-      if (ref) {
-        memcpy(tv + (size_t)k * n * 3, V, 3 * (size_t)n * sizeof(double));
-        memcpy(tw + (size_t)k * n * 3, W, 3 * (size_t)n * sizeof(double));
-        memcpy(tS + (size_t)k * n * 5, S, 5 * (size_t)n * sizeof(double));
-      } else {
-        dv = fmax(dv, max_rel(V, tv + (size_t)k * n * 3, 3 * (size_t)n));
-        dw = fmax(dw, max_rel(W, tw + (size_t)k * n * 3, 3 * (size_t)n));
-        dS = fmax(dS, max_rel(S, tS + (size_t)k * n * 5, 5 * (size_t)n));
-      }
-      if (ref && k == 0) {
+      if (is_ref && k == 0) {
         double vmax = 0.0;
         for (int i = 0; i < 3 * n; i++)
           vmax = fmax(vmax, fabs(V[i]));
-        dt = vmax > 0.0 ? 1e-4 / vmax : 0.0; /* radius 1 */
+        dt = vmax > 0.0 ? a->move / vmax : 0.0; /* radius 1 */
+      }
+      const size_t off[3] = {0, 3 * (size_t)n, 6 * (size_t)n}, len[3] = {3, 3, 5};
+      for (int q = 0; q < 3; q++) {
+        const double *x = out + (size_t)k * n * 11 + off[q];
+        const double *xr = ref + (size_t)k * n * 11 + off[q];
+        const double *xc = conv + (size_t)k * n * 11 + off[q];
+        if (!is_ref) d[r][q] = fmax(d[r][q], max_rel(x, xr, len[q] * (size_t)n));
+        if (tight) e[1][q] = fmax(e[1][q], max_rel(xr, x, len[q] * (size_t)n));
+        if (!is_ref && !tight) e[r][q] = fmax(e[r][q], max_rel(x, xc, len[q] * (size_t)n));
       }
     }
     const int nst = a->steps > 0 ? a->steps : 1;
-    if (susp_ctx_rank(ctx) == 0)
-      printf("{\"case\": \"routes\", \"route\": \"%s\", \"warm_start\": \"%s\", \"n\": %d, "
-             "\"phi\": %.4f, \"min_gap\": %.3e, \"cold_gmres\": %d, \"cold_stokes\": %ld, "
-             "\"cold_s\": %.3f, \"steps\": %d, \"step_gmres\": %.2f, \"step_stokes\": %.2f, "
-             "\"step_s\": %.3f, \"per_step_stokes\": [%s], \"dV\": %.2e, \"dOmega\": %.2e, "
-             "\"dS\": %.2e, \"converged\": %s, \"ranks\": %d}\n",
-             route[r], warm[r], n, ps.phi, ps.min_gap, cold_it, cold_stokes, cold_s, a->steps,
-             (double)step_it / nst, (double)step_stokes / nst, step_s / nst, per, dv, dw, dS,
-             worst ? "false" : "true", susp_ctx_size(ctx));
-    fflush(stdout);
+    snprintf(line[r], sizeof line[r],
+             "{\"case\": \"routes\", \"route\": \"%s\", \"warm_start\": \"%s\", \"tol\": %s, "
+             "\"n\": %d, \"phi\": %.4f, \"min_gap\": %.3e, \"cold_gmres\": %d, \"cold_stokes\": "
+             "%ld, \"cold_s\": %.3f, \"steps\": %d, \"step_gmres\": %.2f, \"step_stokes\": %.2f, "
+             "\"step_s\": %.3f, \"per_step_stokes\": [%s], \"converged\": %s, \"ranks\": %d",
+             route[r], warm[r], tight ? "1e-10" : "\"default\"", n, ps.phi, ps.min_gap, cold_it,
+             cold_stokes, cold_s, a->steps, (double)step_it / nst, (double)step_stokes / nst,
+             step_s / nst, each, worst ? "false" : "true", susp_ctx_size(ctx));
     rig_close(&g);
   }
+  for (int o = 0; o < ROUTE_VARIANTS && susp_ctx_rank(ctx) == 0; o++) {
+    const int r = order[o];
+    if (!line[r][0]) continue;
+    printf("%s, \"dV\": %.2e, \"dOmega\": %.2e, \"dS\": %.2e, \"eV\": %.2e, \"eOmega\": %.2e, "
+           "\"eS\": %.2e}\n",
+           line[r], d[r][0], d[r][1], d[r][2], e[r][0], e[r][1], e[r][2]);
+  }
+  fflush(stdout);
   susp_free(&buf);
   susp_particles_destroy(&p);
   return SUSP_OK;
