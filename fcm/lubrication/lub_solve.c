@@ -361,9 +361,10 @@ static int lub_saddle_residual(fcm_lub *l, lub_call *c, const double *load, cons
  * at the same time), evaluated at t: RK3 stages (t + dt/2, t + dt) and AB3 steps (equally spaced)
  * alike, x0 = 3 x_n - 3 x_(n-1) + x_(n-2) for AB3. The order falls (to the last entry at worst)
  * when t lies further outside the nodes than twice their span, or the weights' sum |l_j|
- * exceeds 20 (an extrapolation that amplifies the nodes' solver error more than 20x). The history is used
- * only while it belongs to this system: same n and nd, the solver's warm-start stresslets equal
- * to the last entry's (a warm start set from outside, e.g. a checkpoint, restarts it), and no
+ * exceeds 20 (an extrapolation that amplifies the nodes' solver error more than 20x; the first
+ * AB3 step after the RK3 start, nodes t + dt, t + dt/2, t, has 17). The history is used only
+ * while it belongs to this system: same n and nd, the solver's warm-start stresslets equal to
+ * the last entry's (a warm start set from outside, e.g. a checkpoint, restarts it), and no
  * particle moved by more than half its radius since the last entry (another configuration);
  * otherwise x0 = (u of the last entry, S_warm), the previous-solve start. */
 
