@@ -12,9 +12,9 @@
  *   conditioning, ~1/xi_min for a pair at gap xi_min (tests/validation/test_lubric_saddle.c: 1e-10
  *   gives 1e-7 at xi = 1e-3); two runs differ by twice that, and positions integrated over the
  *   time T by at most T 2 kappa tol max|U|: asserted max |x_lean - x_previous| <= 2 T tol
- *   max|U| / xi_min, with tol = fcm.lubrication_tol = 1e-8 (its default 1e-6 would leave the
- *   difference near round-off of the positions' printout only in the last digits; a tighter
- *   tolerance makes the bound the solver's, not the test's);
+ *   max|U| / xi_min, with tol = fcm.lubrication_tol = fcm.stresslet_tol = 1e-8 (measured:
+ *   1.5e-11 against the bound 2.9e-8; the margin is the conditioning estimate's, which bounds
+ *   the worst direction, not the typical one);
  * - the lean run makes fewer Stokes solves (the count of the periodic solver's timer fcm.solve)
  *   per AB3 step than the previous one, summed over the AB3 steps: a count, not a time;
  * - a run restarted after the sixth step (a new backend and integrator given the state and the
