@@ -47,7 +47,7 @@ typedef struct fcm_lub_params {
   int dense;           /* 1: the dense direct reference path instead of GMRES */
   int saddle;          /* 1: the one-level saddle-point GMRES (fcm_lub_solve); 0: nested */
   /* saddle route's start and fixed passes (fcm_lub_solve; docs/lubrication.md): */
-  int warm_start;  /* FCM_LUB_WARM_PREVIOUS, _EXTRAPOLATE or _LEAN */
+  int warm_start;  /* FCM_LUB_WARM_* (fcm_lub_params_default: PREVIOUS; the option: LEAN) */
   int check_every; /* lean: a check solve (|b| and true-residual passes) at least every this many */
   int final_pass;  /* 1: every solve ends with the physical pass (a backend reading its grid) */
 } fcm_lub_params;
