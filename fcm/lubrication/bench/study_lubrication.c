@@ -22,16 +22,21 @@
  *          a periodic box of the volume that gives phi; random forces and torques: GMRES
  *          iterations, pairs, the smallest gap, times; with compare=1 also the same solve with
  *          the lubrication effect off (same grid), for the cost ratio.
- *   routes the packing's lubricated solve by both routes of fcm.lubrication_route (nested,
- *          saddle), each on its own backend: one cold solve (stresslets from zero) and then
- *          steps=3 solves as in AB3 time stepping (each one at the positions moved by
- *          dt V, dt such that the fastest sphere moves 1e-4 a, with the warm start the stepping
- *          has: the previous solve's stresslets); per route one JSON line with the GMRES
- *          iterations, Stokes solves (count of the solver's timer fcm.solve) and seconds of the
- *          cold solve (less the one-off table set-up it holds) and per step (mean).
- * Options given as fcm.key=value go to the backend's option table (docs/lubrication.md).
- * Times: wall seconds per mobility solve after one untimed warm-up solve (which builds the
- * correction tables); setup_s is the backend set-up plus that warm-up. Prints on rank 0. */
+ *   routes the packing's lubricated solve by the saddle route with each start of
+ *          fcm.lubrication_warm_start (previous, extrapolate, lean; with compare=1 the nested
+ *          route first), each on its own backend: one cold solve (stresslets from zero) and then
+ *          steps=3 solves as in AB3 time stepping (Euler steps x += dt V at a fixed dt such
+ *          that the fastest sphere of the cold solve moves move=1e-4 a, at times k dt, with the
+ * warm start the stepping has); the saddle/previous run makes the trajectory and the others replay
+ * it. Per variant one JSON line with the GMRES iterations, Stokes solves (count of the solver's
+ * timer fcm.solve) and seconds of the cold solve (less the one-off table set-up it holds) and per
+ * step (mean; and the Stokes solves of each step), and the largest difference of V, Omega, S from
+ * the reference over all solves (max |d| / max |ref| per solve: dV, dOmega, dS) and from the same
+ * trajectory solved to 1e-10 (the saddle route, previous start, GMRES and stresslet tolerances
+ * 1e-10: eV, eOmega, eS; for that row itself the difference is 0). Options given as fcm.key=value
+ * go to the backend's option table (docs/lubrication.md). Times: wall seconds per mobility solve
+ * after one untimed warm-up solve (which builds the correction tables); setup_s is the backend
+ * set-up plus that warm-up. Prints on rank 0. */
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -49,7 +54,7 @@ typedef struct study_args {
   const char *mode;
   int nopt;
   const char *keys[MAX_OPTS], *vals[MAX_OPTS]; /* fcm.* options, in order */
-  double box, gap1, gap2, phi, min_gap, lambdas[4];
+  double box, gap1, gap2, phi, min_gap, lambdas[4], move;
   int nlambda, n, ref_terms, compare, repeats, steps;
   unsigned long long seed;
 } study_args;
@@ -72,6 +77,7 @@ static int parse(int argc, char **argv, study_args *a) {
   a->ref_terms = 200;
   a->repeats = 1;
   a->steps = 3;
+  a->move = 1e-4;
   a->seed = 3;
   a->nlambda = 2;
   a->lambdas[0] = 1.0;
@@ -103,6 +109,8 @@ static int parse(int argc, char **argv, study_args *a) {
       a->compare = atoi(v);
     } else if (strcmp(k, "steps") == 0) {
       a->steps = atoi(v);
+    } else if (strcmp(k, "move") == 0) {
+      a->move = atof(v);
     } else if (strcmp(k, "repeats") == 0) {
       a->repeats = atoi(v);
     } else if (strcmp(k, "seed") == 0) {
@@ -159,10 +167,10 @@ static void rig_close(rig *g) {
 }
 
 /* One mobility solve: loads F, T [n][3] -> V, W [n][3] (S [n][5] scratch); seconds in *sec. */
-static int solve(rig *g, int n, const double *pos, const double *rad, const double *F,
-                 const double *T, double *V, double *W, double *S, susp_solver_stats *st,
-                 double *sec) {
-  const susp_state state = {n, 0.0, pos, NULL, rad};
+static int solve_at(rig *g, double time, int n, const double *pos, const double *rad,
+                    const double *F, const double *T, double *V, double *W, double *S,
+                    susp_solver_stats *st, double *sec) {
+  const susp_state state = {n, time, pos, NULL, rad};
   const susp_loads ld = {F, T};
   susp_motion out = {V, W, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
   MPI_Barrier(susp_ctx_comm(g->ctx));
@@ -172,6 +180,12 @@ static int solve(rig *g, int n, const double *pos, const double *rad, const doub
   *sec = susp_wtime() - t0;
   *st = out.stats;
   return SUSP_OK;
+}
+
+static int solve(rig *g, int n, const double *pos, const double *rad, const double *F,
+                 const double *T, double *V, double *W, double *S, susp_solver_stats *st,
+                 double *sec) {
+  return solve_at(g, 0.0, n, pos, rad, F, T, V, W, S, st, sec);
 }
 
 static void unit(double *v) {
@@ -535,40 +549,85 @@ static double timer_seconds(const susp_ctx *ctx, const char *name) {
   return 0.0;
 }
 
+/* max_k |a_k - b_k| / max_k |b_k| over m values */
+static double max_rel(const double *a, const double *b, size_t m) {
+  double d = 0.0, r = 0.0;
+  for (size_t k = 0; k < m; k++) {
+    d = fmax(d, fabs(a[k] - b[k]));
+    r = fmax(r, fabs(b[k]));
+  }
+  return r > 0.0 ? d / r : d;
+}
+
+/* The variants: the saddle route with each fcm.lubrication_warm_start (previous: the start and
+ * passes before 2026-12-18, the reference), the reference again with fcm.lubrication_tol =
+ * fcm.stresslet_tol = 1e-10 (the converged answer), and with compare=1 the nested route. The
+ * reference's trajectory (Euler steps x += dt V at fixed dt, dt from the cold solve: the fastest
+ * sphere moves a->move radii; times t_k = k dt) is replayed by the other variants, so that every
+ * variant solves the same configurations at the same times and their outputs can be compared:
+ * d = against the reference, e = against the converged answer (max over the solves of
+ * max |x - x_ref| / max |x_ref|). */
+enum { ROUTE_VARIANTS = 5 };
 static int run_routes(susp_ctx *ctx, const study_args *a) {
-  static const char *routes[2] = {"nested", "saddle"};
+  static const char *route[ROUTE_VARIANTS] = {"nested", "saddle", "saddle", "saddle", "saddle"};
+  static const char *warm[ROUTE_VARIANTS] = {"previous", "previous", "extrapolate", "lean",
+                                             "previous"};
+  static const int order[ROUTE_VARIANTS] = {1, 4, 0, 2, 3}; /* the references first */
   double L[3];
   susp_particles *p = NULL;
   susp_packing_stats ps;
   SUSP_CALL(ctx, study_packing(ctx, a, L, &p, &ps));
   const double box = L[0];
-  const int n = p->n;
-  double *buf = NULL; /* F, T, V, W [n][3], S [n][5], pos [n][3] */
-  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n * 20, sizeof(double), &buf));
-  double *F = buf, *T = buf + 3 * (size_t)n, *V = buf + 6 * (size_t)n, *W = buf + 9 * (size_t)n;
-  double *S = buf + 12 * (size_t)n, *pos = buf + 17 * (size_t)n;
+  const int n = p->n, ns = a->steps + 1;
+  const size_t per = (size_t)ns * n * 11; /* one variant's V, W [ns][n][3], S [ns][n][5] */
+  double *buf = NULL; /* F, T [n][3]; trajectory pos [ns][n][3]; reference, converged, current */
+  SUSP_CALL(ctx,
+            susp_calloc(ctx, (size_t)n * 6 + (size_t)ns * n * 3 + 3 * per, sizeof(double), &buf));
+  double *F = buf, *T = buf + 3 * (size_t)n, *tp = buf + 6 * (size_t)n;
+  double *ref = tp + (size_t)ns * n * 3, *conv = ref + per, *cur = conv + per;
   loads(n, 9, F, T);
   study_args b = *a;
-  SUSP_CHECK(ctx, b.nopt < MAX_OPTS, SUSP_ERR_INPUT, "too many options");
+  SUSP_CHECK(ctx, b.nopt + 4 <= MAX_OPTS, SUSP_ERR_INPUT, "too many options");
   b.keys[b.nopt++] = "fcm.lubrication_route";
-  for (int r = 0; r < 2; r++) {
-    b.vals[b.nopt - 1] = routes[r];
-    memcpy(pos, p->pos, 3 * (size_t)n * sizeof(double));
+  b.keys[b.nopt++] = "fcm.lubrication_warm_start";
+  double dt = 0.0, d[ROUTE_VARIANTS][3] = {{0}}, e[ROUTE_VARIANTS][3] = {{0}};
+  char line[ROUTE_VARIANTS][2048] = {{0}};
+  for (int o = 0; o < ROUTE_VARIANTS; o++) {
+    const int r = order[o], is_ref = r == 1, tight = r == 4;
+    if (r == 0 && !a->compare) continue;
+    study_args bb = b;
+    bb.vals[b.nopt - 2] = route[r];
+    bb.vals[b.nopt - 1] = warm[r];
+    if (tight) {
+      bb.keys[bb.nopt] = "fcm.lubrication_tol";
+      bb.vals[bb.nopt++] = "1e-10";
+      bb.keys[bb.nopt] = "fcm.stresslet_tol";
+      bb.vals[bb.nopt++] = "1e-10";
+    }
     rig g;
     SUSP_CALL(ctx,
-              rig_open(ctx, &b, box, n, p->radius,
+              rig_open(ctx, &bb, box, n, p->radius,
                        SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_LUBRICATION, &g));
+    if (is_ref) memcpy(tp, p->pos, 3 * (size_t)n * sizeof(double));
+    double *out = is_ref ? ref : tight ? conv : cur;
     susp_solver_stats st;
     double sec = 0.0, cold_s = 0.0, step_s = 0.0;
     /* the one-off set-up inside the first solve (twin-multipole numbers, the pair table) */
     const double setup0 =
         timer_seconds(ctx, "fcm.lubrication.twin") + timer_seconds(ctx, "fcm.lubrication.table");
     long n0 = timer_count(ctx, "fcm.solve"), cold_stokes = 0, step_stokes = 0;
-    int cold_it = 0;
+    int cold_it = 0, worst = 0;
     long step_it = 0;
-    int worst = 0;
-    for (int k = 0; k <= a->steps; k++) {
-      SUSP_CALL(ctx, solve(&g, n, pos, p->radius, F, T, V, W, S, &st, &sec));
+    char each[1024] = "";
+    for (int k = 0; k < ns; k++) {
+      double *pk = tp + (size_t)k * n * 3, *V = out + (size_t)k * n * 11, *W = V + 3 * (size_t)n;
+      double *S = W + 3 * (size_t)n;
+      if (is_ref && k > 0)
+        for (int i = 0; i < 3 * n; i++) {
+          pk[i] = pk[i - 3 * n] + dt * ref[(size_t)(k - 1) * n * 11 + i];
+          pk[i] -= box * floor(pk[i] / box);
+        }
+      SUSP_CALL(ctx, solve_at(&g, k * dt, n, pk, p->radius, F, T, V, W, S, &st, &sec));
       const long n1 = timer_count(ctx, "fcm.solve");
       worst |= st.reason != SUSP_SOLVER_CONVERGED;
       if (k == 0) {
@@ -580,29 +639,45 @@ static int run_routes(susp_ctx *ctx, const study_args *a) {
         step_it += st.iterations;
         step_stokes += n1 - n0;
         step_s += sec;
+        const size_t len = strlen(each);
+        snprintf(each + len, sizeof each - len, "%s%ld", k > 1 ? ", " : "", n1 - n0);
       }
       n0 = n1;
-      double vmax = 0.0;
-      for (int i = 0; i < 3 * n; i++)
-        vmax = fmax(vmax, fabs(V[i]));
-      const double dt = vmax > 0.0 ? 1e-4 / vmax : 0.0; /* radius 1 */
-      for (int i = 0; i < 3 * n; i++) {
-        pos[i] += dt * V[i];
-        pos[i] -= box * floor(pos[i] / box);
+      if (is_ref && k == 0) {
+        double vmax = 0.0;
+        for (int i = 0; i < 3 * n; i++)
+          vmax = fmax(vmax, fabs(V[i]));
+        dt = vmax > 0.0 ? a->move / vmax : 0.0; /* radius 1 */
+      }
+      const size_t off[3] = {0, 3 * (size_t)n, 6 * (size_t)n}, len[3] = {3, 3, 5};
+      for (int q = 0; q < 3; q++) {
+        const double *x = out + (size_t)k * n * 11 + off[q];
+        const double *xr = ref + (size_t)k * n * 11 + off[q];
+        const double *xc = conv + (size_t)k * n * 11 + off[q];
+        if (!is_ref) d[r][q] = fmax(d[r][q], max_rel(x, xr, len[q] * (size_t)n));
+        if (tight) e[1][q] = fmax(e[1][q], max_rel(xr, x, len[q] * (size_t)n));
+        if (!is_ref && !tight) e[r][q] = fmax(e[r][q], max_rel(x, xc, len[q] * (size_t)n));
       }
     }
-    const int ns = a->steps > 0 ? a->steps : 1;
-    if (susp_ctx_rank(ctx) == 0)
-      printf("{\"case\": \"routes\", \"route\": \"%s\", \"n\": %d, \"phi\": %.4f, "
-             "\"min_gap\": %.3e, \"cold_gmres\": %d, \"cold_stokes\": %ld, \"cold_s\": %.3f, "
-             "\"steps\": %d, \"step_gmres\": %.2f, \"step_stokes\": %.2f, \"step_s\": %.3f, "
-             "\"converged\": %s, \"ranks\": %d}\n",
-             routes[r], n, ps.phi, ps.min_gap, cold_it, cold_stokes, cold_s, a->steps,
-             (double)step_it / ns, (double)step_stokes / ns, step_s / ns, worst ? "false" : "true",
-             susp_ctx_size(ctx));
-    fflush(stdout);
+    const int nst = a->steps > 0 ? a->steps : 1;
+    snprintf(line[r], sizeof line[r],
+             "{\"case\": \"routes\", \"route\": \"%s\", \"warm_start\": \"%s\", \"tol\": %s, "
+             "\"n\": %d, \"phi\": %.4f, \"min_gap\": %.3e, \"cold_gmres\": %d, \"cold_stokes\": "
+             "%ld, \"cold_s\": %.3f, \"steps\": %d, \"step_gmres\": %.2f, \"step_stokes\": %.2f, "
+             "\"step_s\": %.3f, \"per_step_stokes\": [%s], \"converged\": %s, \"ranks\": %d",
+             route[r], warm[r], tight ? "1e-10" : "\"default\"", n, ps.phi, ps.min_gap, cold_it,
+             cold_stokes, cold_s, a->steps, (double)step_it / nst, (double)step_stokes / nst,
+             step_s / nst, each, worst ? "false" : "true", susp_ctx_size(ctx));
     rig_close(&g);
   }
+  for (int o = 0; o < ROUTE_VARIANTS && susp_ctx_rank(ctx) == 0; o++) {
+    const int r = order[o];
+    if (!line[r][0]) continue;
+    printf("%s, \"dV\": %.2e, \"dOmega\": %.2e, \"dS\": %.2e, \"eV\": %.2e, \"eOmega\": %.2e, "
+           "\"eS\": %.2e}\n",
+           line[r], d[r][0], d[r][1], d[r][2], e[r][0], e[r][1], e[r][2]);
+  }
+  fflush(stdout);
   susp_free(&buf);
   susp_particles_destroy(&p);
   return SUSP_OK;
