@@ -35,12 +35,15 @@ static const susp_opt_def gmls_defs[] = {
      * pressure-side block) and muelu (non-finite prolongator damping) failed (docs/gmls_stokes.md)
      */
     {"gmls.solver.preconditioner", SUSP_OPT_CHOICE, "ilut", 0, 0,
-     "none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko|schwarz", 0,
+     "none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko|schwarz|schur", 0,
      "Ifpack2 relaxation (jacobi, sgs), chebyshev, ilut, riluk; MueLu smoothed aggregation; "
      "teko: 2x2 velocity-pressure block preconditioner; schwarz: Ifpack2 overlapping additive "
      "Schwarz, one subdomain per rank grown by schwarz_overlap levels, RILU(k) or ILUT on each "
      "(schwarz_inner; on one rank the same as riluk / ilut; on 2 ranks it does not make the "
-     "enriched m = 3 systems converge: docs/gmls_solvers.md)"},
+     "enriched m = 3 systems converge: docs/gmls_solvers.md); schur: block factorisation with "
+     "the body and multiplier unknowns g kept apart, M_A ~ A^-1 on the velocity-pressure rows "
+     "(schur_inner) and the dense Schur complement S = G - C M_A B on g, LU-factored on every "
+     "rank (docs/gmls_solvers.md, \"Schur complement on the global unknowns\")"},
     {"gmls.solver.tol", SUSP_OPT_REAL, "1e-8", 1e-15, 0.5, NULL, 0,
      "relative residual ||b - A x|| / ||b - A x0|| at which the Krylov solve stops"},
     {"gmls.solver.max_iterations", SUSP_OPT_INT, "1000", 1, 1000000, NULL, 0,
@@ -83,12 +86,15 @@ static const susp_opt_def gmls_defs[] = {
     /* default riluk: with ilut (drop tolerance 0) the overlapped subdomains of every GMLS Stokes
      * system tried on 2 ranks met a zero pivot, which Ifpack2 13.2 replaces by drop x row norm =
      * 0: non-finite preconditioner (docs/gmls_solvers.md, "Overlapping Schwarz") */
-    {"gmls.solver.schwarz_inner", SUSP_OPT_CHOICE, "riluk", 0, 0, "ilut|riluk", 0,
-     "schwarz: the incomplete factorisation of each subdomain (riluk: RILU(riluk_level); ilut: "
-     "the ilut_* keys); both take the ilu_* diagonal perturbation"},
+    {"gmls.solver.schwarz_inner", SUSP_OPT_CHOICE, "riluk", 0, 0, "ilut|riluk|klu2", 0,
+     "schwarz: the factorisation of each subdomain (riluk: RILU(riluk_level); ilut: the ilut_* "
+     "keys; both take the ilu_* diagonal perturbation; klu2: Amesos2 KLU2, the exact sparse LU)"},
     {"gmls.solver.schwarz_combine", SUSP_OPT_CHOICE, "zero", 0, 0, "zero|add", 0,
      "schwarz: zero (restricted: each rank keeps its own rows of its subdomain solution) or add "
      "(overlapping parts summed)"},
+    {"gmls.solver.schur_inner", SUSP_OPT_CHOICE, "ilut", 0, 0, "ilut|riluk|schwarz", 0,
+     "schur: M_A ~ A^-1 on the velocity-pressure block: ilut (the ilut_* keys), riluk "
+     "(riluk_level) or schwarz (the schwarz_* keys), each with the ilu_* diagonal perturbation"},
     /* the choice order is gmls_solver_scaling (gmls_stokes_trilinos.h) */
     {"gmls.solver.scaling", SUSP_OPT_CHOICE, "none", 0, 0, "none|rowcol", 0,
      "equilibration before the Krylov solve: none, or rowcol (inf-norm row then column scaling "
@@ -260,20 +266,26 @@ static const susp_opt_target gmls_solver_targets[] = {
     GMLS_SOLVER_TARGET("gmls.solver.schwarz_overlap", schwarz_overlap),
     GMLS_SOLVER_TARGET("gmls.solver.schwarz_inner", schwarz_inner),
     GMLS_SOLVER_TARGET("gmls.solver.schwarz_combine", schwarz_combine),
+    GMLS_SOLVER_TARGET("gmls.solver.schur_inner", schur_inner),
 };
 #undef GMLS_SOLVER_TARGET
 enum { GMLS_SOLVER_NTARGETS = sizeof gmls_solver_targets / sizeof gmls_solver_targets[0] };
 /* the choice words' order above = the enums' values */
 _Static_assert(SUSP_TRI_GMRES == 0 && SUSP_TRI_BLOCK_GMRES == 1 && SUSP_TRI_CG == 2,
                "gmls.solver.krylov choices: gmres|block_gmres|cg");
-_Static_assert(
-    SUSP_TRI_PREC_NONE == 0 && SUSP_TRI_PREC_JACOBI == 1 && SUSP_TRI_PREC_SGS == 2 &&
-        SUSP_TRI_PREC_CHEBYSHEV == 3 && SUSP_TRI_PREC_ILUT == 4 && SUSP_TRI_PREC_RILUK == 5 &&
-        SUSP_TRI_PREC_MUELU == 6 && SUSP_TRI_PREC_TEKO == 7 && SUSP_TRI_PREC_SCHWARZ == 8,
-    "gmls.solver.preconditioner choices: none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko|schwarz");
+_Static_assert(SUSP_TRI_PREC_NONE == 0 && SUSP_TRI_PREC_JACOBI == 1 && SUSP_TRI_PREC_SGS == 2 &&
+                   SUSP_TRI_PREC_CHEBYSHEV == 3 && SUSP_TRI_PREC_ILUT == 4 &&
+                   SUSP_TRI_PREC_RILUK == 5 && SUSP_TRI_PREC_MUELU == 6 &&
+                   SUSP_TRI_PREC_TEKO == 7 && SUSP_TRI_PREC_SCHWARZ == 8 &&
+                   SUSP_TRI_PREC_SCHUR == 9,
+               "gmls.solver.preconditioner choices: "
+               "none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko|schwarz|schur");
+_Static_assert(SUSP_TRI_SCHUR_ILUT == 0 && SUSP_TRI_SCHUR_RILUK == 1 && SUSP_TRI_SCHUR_SCHWARZ == 2,
+               "gmls.solver.schur_inner choices: ilut|riluk|schwarz");
 _Static_assert(SUSP_TRI_SCHWARZ_ILUT == 0 && SUSP_TRI_SCHWARZ_RILUK == 1 &&
-                   SUSP_TRI_SCHWARZ_ZERO == 0 && SUSP_TRI_SCHWARZ_ADD == 1,
-               "gmls.solver.schwarz_inner / schwarz_combine choices: ilut|riluk, zero|add");
+                   SUSP_TRI_SCHWARZ_KLU2 == 2 && SUSP_TRI_SCHWARZ_ZERO == 0 &&
+                   SUSP_TRI_SCHWARZ_ADD == 1,
+               "gmls.solver.schwarz_inner / schwarz_combine choices: ilut|riluk|klu2, zero|add");
 _Static_assert(SUSP_TRI_SMOOTH_SGS == 0 && SUSP_TRI_SMOOTH_CHEBYSHEV == 1 &&
                    SUSP_TRI_SMOOTH_JACOBI == 2,
                "gmls.solver.muelu_smoother choices: sgs|chebyshev|jacobi");

@@ -88,6 +88,12 @@ static int true_residual(susp_ctx *ctx, const gmls_linsys *sys, const double *x,
   return SUSP_OK;
 }
 
+int gmls_schur_global_unknown(const gmls_linsys *sys, int i, int pin) {
+  if (sys->field[i] == GMLS_FIELD_BODY || sys->field[i] == GMLS_FIELD_MULTIPLIER) return 1;
+  /* the pressure of point 0 (global row 3, a fluid point: the cloud lists them first) */
+  return pin && sys->field[i] == GMLS_FIELD_PRESSURE && sys->row0 + i == 3;
+}
+
 int gmls_linsolve_trilinos(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *user,
                            gmls_solve_stats *stats) {
   const gmls_trilinos_solver *t = user;
@@ -116,13 +122,18 @@ int gmls_linsolve_trilinos(susp_ctx *ctx, const gmls_linsys *sys, double *x, voi
                             sys->rowptr,  sys->col,  scaled ? val_s : sys->val};
   susp_tri_matrix *A = NULL;
   susp_tri_solver *s = NULL;
-  int *block = NULL; /* [nlocal] Teko's 2x2 split: velocity (0) | pressure, bodies, multiplier */
+  /* [nlocal] Teko's 2x2 split: velocity (0) | pressure, bodies, multiplier; or the Schur split:
+   * velocity and pressure (0) | the global unknowns (1) */
+  int *block = NULL;
   int rc = susp_tri_matrix_create(t->env, &csr, &A);
-  if (!rc && t->params.precond == SUSP_TRI_PREC_TEKO) {
+  if (!rc && (t->params.precond == SUSP_TRI_PREC_TEKO || t->params.precond == SUSP_TRI_PREC_SCHUR))
     rc = susp_calloc(ctx, (size_t)(sys->nlocal > 0 ? sys->nlocal : 1), sizeof(int), &block);
-    for (int i = 0; i < sys->nlocal && !rc; i++)
+  if (!rc && t->params.precond == SUSP_TRI_PREC_TEKO)
+    for (int i = 0; i < sys->nlocal; i++)
       block[i] = sys->field[i] == GMLS_FIELD_VELOCITY ? 0 : 1;
-  }
+  if (!rc && t->params.precond == SUSP_TRI_PREC_SCHUR)
+    for (int i = 0; i < sys->nlocal; i++)
+      block[i] = gmls_schur_global_unknown(sys, i, t->schur_pin);
   if (!rc) rc = susp_tri_solver_create(A, &t->params, block, &s);
   if (!rc) {
     memset(x, 0, (size_t)sys->nlocal * sizeof(double));

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <BelosBlockGmresSolMgr.hpp>
@@ -32,6 +33,7 @@
 #include <Teko_TpetraHelpers.hpp>
 #include <Teko_Utilities.hpp>
 #include <Teuchos_DefaultMpiComm.hpp>
+#include <Teuchos_LAPACK.hpp>
 #include <Teuchos_ParameterList.hpp>
 #include <Thyra_TpetraLinearOp.hpp>
 #include <Thyra_TpetraVectorSpace.hpp>
@@ -215,8 +217,18 @@ Teuchos::ParameterList ifpack2_params(const susp_tri_solver_params &p, susp_tri_
     pl.set("schwarz: overlap level", p.schwarz_overlap);
     pl.set("schwarz: combine mode", p.schwarz_combine == SUSP_TRI_SCHWARZ_ADD ? "ADD" : "ZERO");
     pl.set("schwarz: use reordering", false);
-    pl.set("schwarz: inner preconditioner name", ifpack2_name(inner));
-    pl.set("schwarz: inner preconditioner parameters", ifpack2_params(p, inner));
+    if (p.schwarz_inner == SUSP_TRI_SCHWARZ_KLU2) {
+      // Ifpack2::Details::Amesos2Wrapper (13.2) takes the solver name beside a sublist that must
+      // be called "Amesos2" (Ifpack2_Details_Amesos2Wrapper_def.hpp, setParameters)
+      Teuchos::ParameterList ip;
+      ip.set("Amesos2 solver name", "KLU2");
+      ip.sublist("Amesos2");
+      pl.set("schwarz: inner preconditioner name", "AMESOS2");
+      pl.set("schwarz: inner preconditioner parameters", ip);
+    } else {
+      pl.set("schwarz: inner preconditioner name", ifpack2_name(inner));
+      pl.set("schwarz: inner preconditioner parameters", ifpack2_params(p, inner));
+    }
     break;
   }
   default:
@@ -363,6 +375,231 @@ RCP<op_type> build_teko(susp_tri_solver *s) {
   return M;
 }
 
+// ---- Schur complement on the global unknowns (SUSP_TRI_PREC_SCHUR) ------------------------
+//
+// K = [A B; C G] with f = the unknowns marked 0 in the block partition (many, local: the
+// velocity-pressure rows of a GMLS Stokes system) and g = those marked 1 (few, global: body
+// V, Omega, the pressure-constant multiplier). With M_A ~ A^-1 (Ifpack2 on A alone, whose graph
+// no longer contains the dense multiplier row and column), W = M_A B (one M_A application per
+// g column, at set-up) and S = G - C W (ng x ng, dense, the same on every rank, LAPACK LU), the
+// preconditioner is the exact inverse of [M_A^-1 B; C G]:
+//   y = M_A r_f,  z = S^-1 (r_g - C y),  x_f = y - W z,  x_g = z
+// (x_f = M_A (r_f - B z) = y - M_A B z: one M_A application per apply). Why: block-Jacobi ILU
+// across ranks and overlapping Schwarz put the zero-diagonal body and multiplier rows in the
+// middle of each rank's factorisation (docs/gmls_solvers.md, "Overlapping Schwarz"); here they
+// are never factored incompletely, and on one and on two ranks S couples them exactly.
+class SchurOperator : public op_type {
+public:
+  SchurOperator(const RCP<const crs_type> &K, const std::vector<GO> &f_gids,
+                const std::vector<GO> &g_gids, const susp_tri_solver_params &p, MPI_Comm comm)
+      : map_(K->getRowMap()), comm_(comm) {
+    const RCP<const Teuchos::Comm<int>> tcomm = map_->getComm();
+    const Tpetra::global_size_t inv = Teuchos::OrdinalTraits<Tpetra::global_size_t>::invalid();
+    // every rank's g unknowns, in rank order: the rows and columns of the dense S
+    int nmine = (int)g_gids.size(), size = tcomm->getSize();
+    std::vector<int> cnt((size_t)size), dsp((size_t)size + 1, 0);
+    mpi_ok(MPI_Allgather(&nmine, 1, MPI_INT, cnt.data(), 1, MPI_INT, comm_));
+    for (int q = 0; q < size; q++)
+      dsp[q + 1] = dsp[q] + cnt[q];
+    ng_ = dsp[size];
+    g_all_.resize((size_t)ng_);
+    mpi_ok(MPI_Allgatherv(g_gids.data(), nmine, MPI_LONG_LONG, g_all_.data(), cnt.data(),
+                          dsp.data(), MPI_LONG_LONG, comm_));
+    for (int c = 0; c < ng_; c++)
+      gpos_[g_all_[c]] = c;
+    const int me = tcomm->getRank();
+    for (size_t j = 0; j < f_gids.size(); j++)
+      f_lid_.push_back(map_->getLocalElement(f_gids[j]));
+    for (size_t j = 0; j < g_gids.size(); j++) {
+      g_lid_.push_back(map_->getLocalElement(g_gids[j]));
+      g_pos_.push_back(dsp[me] + (int)j);
+    }
+    mapf_ = rcp(new map_type(inv, Teuchos::ArrayView<const GO>(f_gids.data(), f_gids.size()), (GO)0,
+                             tcomm));
+    mapg_ = rcp(new map_type(inv, Teuchos::ArrayView<const GO>(g_gids.data(), g_gids.size()), (GO)0,
+                             tcomm));
+    // Split this rank's rows of K into A (f rows, f columns), B (f rows, g columns: a
+    // MultiVector with ng columns), C (g rows, f columns) and G (dense, this rank's g rows).
+    const RCP<const map_type> colmap = K->getColMap();
+    std::vector<double> G((size_t)ng_ * ng_, 0.0); // column-major ng x ng
+    RCP<mv_type> B = rcp(new mv_type(mapf_, (size_t)ng_));
+    std::vector<size_t> cnt_f(f_lid_.size()), cnt_g(g_lid_.size());
+    std::vector<std::vector<GO>> colsf(f_lid_.size()), colsg(g_lid_.size());
+    std::vector<std::vector<SC>> valsf(f_lid_.size()), valsg(g_lid_.size());
+    {
+      auto hb = B->getLocalViewHost(Tpetra::Access::ReadWrite);
+      for (int pass = 0; pass < 2; pass++) {
+        const std::vector<LO> &lids = pass ? g_lid_ : f_lid_;
+        for (size_t j = 0; j < lids.size(); j++) {
+          typename crs_type::local_inds_host_view_type ind;
+          typename crs_type::values_host_view_type val;
+          K->getLocalRowView(lids[j], ind, val);
+          for (size_t k = 0; k < ind.extent(0); k++) {
+            const GO col = colmap->getGlobalElement(ind(k));
+            auto it = gpos_.find(col);
+            if (it == gpos_.end()) {
+              (pass ? colsg : colsf)[j].push_back(col);
+              (pass ? valsg : valsf)[j].push_back(val(k));
+            } else if (pass) {
+              G[(size_t)g_pos_[j] + (size_t)ng_ * it->second] += val(k);
+            } else {
+              hb(j, it->second) += val(k);
+            }
+          }
+        }
+      }
+    }
+    for (size_t j = 0; j < f_lid_.size(); j++)
+      cnt_f[j] = std::max<size_t>(colsf[j].size(), 1);
+    for (size_t j = 0; j < g_lid_.size(); j++)
+      cnt_g[j] = std::max<size_t>(colsg[j].size(), 1);
+    RCP<crs_type> A = rcp(new crs_type(mapf_, Teuchos::ArrayView<const size_t>(cnt_f)));
+    for (size_t j = 0; j < f_lid_.size(); j++)
+      if (!colsf[j].empty())
+        A->insertGlobalValues(f_gids[j], Teuchos::ArrayView<const GO>(colsf[j]),
+                              Teuchos::ArrayView<const SC>(valsf[j]));
+    A->fillComplete(mapf_, mapf_);
+    C_ = rcp(new crs_type(mapg_, Teuchos::ArrayView<const size_t>(cnt_g)));
+    for (size_t j = 0; j < g_lid_.size(); j++)
+      if (!colsg[j].empty())
+        C_->insertGlobalValues(g_gids[j], Teuchos::ArrayView<const GO>(colsg[j]),
+                               Teuchos::ArrayView<const SC>(valsg[j]));
+    C_->fillComplete(mapf_, mapg_);
+    nnz_A_ = (long long)A->getGlobalNumEntries();
+    const susp_tri_precond inner = p.schur_inner == SUSP_TRI_SCHUR_RILUK     ? SUSP_TRI_PREC_RILUK
+                                   : p.schur_inner == SUSP_TRI_SCHUR_SCHWARZ ? SUSP_TRI_PREC_SCHWARZ
+                                                                             : SUSP_TRI_PREC_ILUT;
+    MA_ = build_ifpack2(A, p, inner);
+    // W = M_A B, S = G - C W
+    W_ = rcp(new mv_type(mapf_, (size_t)ng_));
+    MA_->apply(*B, *W_);
+    mv_type CW(mapg_, (size_t)ng_);
+    C_->apply(*W_, CW);
+    std::vector<double> cw = to_dense(CW);
+    S_.resize((size_t)ng_ * ng_);
+    for (size_t k = 0; k < S_.size(); k++)
+      S_[k] = G[k] - cw[k];
+    mpi_ok(MPI_Allreduce(MPI_IN_PLACE, S_.data(), (int)S_.size(), MPI_DOUBLE, MPI_SUM, comm_));
+    for (size_t k = 0; k < S_.size(); k++)
+      TEUCHOS_TEST_FOR_EXCEPTION(!std::isfinite(S_[k]), std::runtime_error,
+                                 "susp Schur preconditioner: S = G - C M_A B is not finite "
+                                 "(M_A failed on A)");
+    piv_.resize((size_t)ng_);
+    int info = 0;
+    Teuchos::LAPACK<int, SC> lapack;
+    lapack.GETRF(ng_, ng_, S_.data(), ng_, piv_.data(), &info);
+    TEUCHOS_TEST_FOR_EXCEPTION(info != 0, std::runtime_error,
+                               "susp Schur preconditioner: the " << ng_ << " x " << ng_
+                                                                 << " Schur complement is "
+                                                                    "singular (LAPACK dgetrf "
+                                                                    "info "
+                                                                 << info << ")");
+  }
+
+  RCP<const map_type> getDomainMap() const override {
+    return map_;
+  }
+  RCP<const map_type> getRangeMap() const override {
+    return map_;
+  }
+  bool hasTransposeApply() const override {
+    return false;
+  }
+
+  // Y = alpha P^-1 X + beta Y
+  void apply(const mv_type &X, mv_type &Y, Teuchos::ETransp mode = Teuchos::NO_TRANS,
+             SC alpha = Teuchos::ScalarTraits<SC>::one(),
+             SC beta = Teuchos::ScalarTraits<SC>::zero()) const override {
+    TEUCHOS_TEST_FOR_EXCEPTION(mode != Teuchos::NO_TRANS, std::logic_error,
+                               "susp Schur preconditioner: no transpose apply");
+    const size_t nv = X.getNumVectors();
+    mv_type rf(mapf_, nv), yf(mapf_, nv), t(mapg_, nv), out(map_, nv);
+    std::vector<double> z((size_t)ng_ * nv, 0.0); // column-major ng x nv
+    {
+      auto hx = X.getLocalViewHost(Tpetra::Access::ReadOnly);
+      auto hr = rf.getLocalViewHost(Tpetra::Access::OverwriteAll);
+      for (size_t k = 0; k < nv; k++) {
+        for (size_t j = 0; j < f_lid_.size(); j++)
+          hr(j, k) = hx(f_lid_[j], k);
+        for (size_t j = 0; j < g_lid_.size(); j++)
+          z[(size_t)g_pos_[j] + ng_ * k] = hx(g_lid_[j], k);
+      }
+    }
+    MA_->apply(rf, yf); // y = M_A r_f
+    C_->apply(yf, t);   // C y on the g rows
+    {
+      auto ht = t.getLocalViewHost(Tpetra::Access::ReadOnly);
+      for (size_t k = 0; k < nv; k++)
+        for (size_t j = 0; j < g_lid_.size(); j++)
+          z[(size_t)g_pos_[j] + ng_ * k] -= ht(j, k);
+    }
+    mpi_ok(MPI_Allreduce(MPI_IN_PLACE, z.data(), (int)z.size(), MPI_DOUBLE, MPI_SUM, comm_));
+    int info = 0;
+    Teuchos::LAPACK<int, SC> lapack;
+    lapack.GETRS('N', ng_, (int)nv, S_.data(), ng_, piv_.data(), z.data(), ng_, &info);
+    TEUCHOS_TEST_FOR_EXCEPTION(info != 0, std::runtime_error,
+                               "susp Schur preconditioner: dgetrs info " << info);
+    {
+      auto hy = yf.getLocalViewHost(Tpetra::Access::ReadOnly);
+      auto hw = W_->getLocalViewHost(Tpetra::Access::ReadOnly);
+      auto ho = out.getLocalViewHost(Tpetra::Access::OverwriteAll);
+      for (size_t k = 0; k < nv; k++) {
+        for (size_t j = 0; j < f_lid_.size(); j++) {
+          double v = hy(j, k);
+          for (int c = 0; c < ng_; c++)
+            v -= hw(j, c) * z[(size_t)c + ng_ * k];
+          ho(f_lid_[j], k) = v;
+        }
+        for (size_t j = 0; j < g_lid_.size(); j++)
+          ho(g_lid_[j], k) = z[(size_t)g_pos_[j] + ng_ * k];
+      }
+    }
+    Y.update(alpha, out, beta);
+  }
+
+  int nglobal_unknowns() const {
+    return ng_;
+  }
+  long long nnz_A() const {
+    return nnz_A_;
+  }
+
+private:
+  static void mpi_ok(int rc) {
+    TEUCHOS_TEST_FOR_EXCEPTION(rc != MPI_SUCCESS, std::runtime_error,
+                               "susp Schur preconditioner: MPI error " << rc);
+  }
+  // A MultiVector on mapg_ with ng columns -> the dense ng x ng (column-major) rows of this
+  // rank, zero elsewhere (summed over the ranks by the caller).
+  std::vector<double> to_dense(const mv_type &V) const {
+    std::vector<double> d((size_t)ng_ * ng_, 0.0);
+    auto h = V.getLocalViewHost(Tpetra::Access::ReadOnly);
+    for (int c = 0; c < ng_; c++)
+      for (size_t j = 0; j < g_lid_.size(); j++)
+        d[(size_t)g_pos_[j] + (size_t)ng_ * c] = h(j, c);
+    return d;
+  }
+
+  RCP<const map_type> map_, mapf_, mapg_;
+  MPI_Comm comm_;
+  int ng_ = 0;
+  std::vector<GO> g_all_;            // [ng] the g unknowns of all ranks, rank order
+  std::unordered_map<GO, int> gpos_; // g unknown -> its position in g_all_
+  std::vector<LO> f_lid_, g_lid_;    // this rank's f and g rows (local ids in K's map)
+  std::vector<int> g_pos_;           // [g_lid_.size()] position in g_all_
+  RCP<crs_type> C_;                  // g rows x f columns
+  RCP<op_type> MA_;                  // ~ A^-1
+  RCP<mv_type> W_;                   // M_A B, [nf_local] x ng
+  std::vector<double> S_;            // LU factors of S, ng x ng column-major
+  std::vector<int> piv_;             // [ng]
+  long long nnz_A_ = 0;
+};
+
+RCP<op_type> build_schur(susp_tri_solver *s) {
+  return rcp(new SchurOperator(s->A->A, s->block_gids[0], s->block_gids[1], s->p,
+                               susp_ctx_comm(s->A->env->ctx)));
+}
+
 int build_precond(susp_tri_solver *s) {
   const susp_tri_precond kind = s->p.precond;
   const double t0 = MPI_Wtime();
@@ -383,6 +620,9 @@ int build_precond(susp_tri_solver *s) {
     break;
   case SUSP_TRI_PREC_TEKO:
     s->prec = build_teko(s);
+    break;
+  case SUSP_TRI_PREC_SCHUR:
+    s->prec = build_schur(s);
     break;
   }
   s->setup_seconds = MPI_Wtime() - t0;
@@ -469,8 +709,8 @@ const char *susp_tri_krylov_name(susp_tri_krylov k) {
 
 const char *susp_tri_precond_name(susp_tri_precond p) {
   static const char *const names[] = {"none",  "jacobi", "sgs",  "chebyshev", "ilut",
-                                      "riluk", "muelu",  "teko", "schwarz"};
-  return (int)p >= 0 && (int)p < 9 ? names[p] : "?";
+                                      "riluk", "muelu",  "teko", "schwarz",   "schur"};
+  return (int)p >= 0 && (int)p < 10 ? names[p] : "?";
 }
 
 int susp_tri_precond_is_symmetric(susp_tri_precond p) {
@@ -616,14 +856,22 @@ int susp_tri_solver_create(susp_tri_matrix *A, const susp_tri_solver_params *p, 
   SUSP_CHECK(ctx,
              p->precond != SUSP_TRI_PREC_SCHWARZ || (p->schwarz_overlap >= 0 &&
                                                      (p->schwarz_inner == SUSP_TRI_SCHWARZ_ILUT ||
-                                                      p->schwarz_inner == SUSP_TRI_SCHWARZ_RILUK) &&
+                                                      p->schwarz_inner == SUSP_TRI_SCHWARZ_RILUK ||
+                                                      p->schwarz_inner == SUSP_TRI_SCHWARZ_KLU2) &&
                                                      (p->schwarz_combine == SUSP_TRI_SCHWARZ_ZERO ||
                                                       p->schwarz_combine == SUSP_TRI_SCHWARZ_ADD)),
-             SUSP_ERR_INPUT, "Schwarz: overlap %d (>= 0), inner %d, combine %d (0 or 1)",
+             SUSP_ERR_INPUT, "Schwarz: overlap %d (>= 0), inner %d (0 .. 2), combine %d (0 or 1)",
              p->schwarz_overlap, (int)p->schwarz_inner, (int)p->schwarz_combine);
-  SUSP_CHECK(ctx, p->precond != SUSP_TRI_PREC_TEKO || block, SUSP_ERR_INPUT,
-             "the Teko block preconditioner needs the block partition of the unknowns");
-  if (p->precond == SUSP_TRI_PREC_TEKO) {
+  SUSP_CHECK(ctx,
+             p->precond != SUSP_TRI_PREC_SCHUR ||
+                 (p->schur_inner == SUSP_TRI_SCHUR_ILUT || p->schur_inner == SUSP_TRI_SCHUR_RILUK ||
+                  p->schur_inner == SUSP_TRI_SCHUR_SCHWARZ),
+             SUSP_ERR_INPUT, "Schur: inner %d (0, 1 or 2)", (int)p->schur_inner);
+  const int blocked = p->precond == SUSP_TRI_PREC_TEKO || p->precond == SUSP_TRI_PREC_SCHUR;
+  SUSP_CHECK(ctx, !blocked || block, SUSP_ERR_INPUT,
+             "the %s preconditioner needs the block partition of the unknowns",
+             susp_tri_precond_name(p->precond));
+  if (blocked) {
     long long bad = -1, counts[2] = {0, 0}, total[2] = {0, 0};
     for (int i = 0; i < A->nrows && bad < 0; i++)
       if (block[i] != 0 && block[i] != 1)
@@ -634,14 +882,17 @@ int susp_tri_solver_create(susp_tri_matrix *A, const susp_tri_solver_params *p, 
                A->row_begin + bad, block[bad]);
     SUSP_CALL_MPI(ctx, MPI_Allreduce(counts, total, 2, MPI_LONG_LONG, MPI_SUM, susp_ctx_comm(ctx)));
     SUSP_CHECK(ctx, total[0] > 0 && total[1] > 0, SUSP_ERR_INPUT,
-               "block partition: %lld velocity and %lld pressure rows (both must be > 0)", total[0],
-               total[1]);
+               "block partition: %lld rows in block 0 and %lld in block 1 (both must be > 0)",
+               total[0], total[1]);
+    SUSP_CHECK(ctx, p->precond != SUSP_TRI_PREC_SCHUR || total[1] <= SUSP_TRI_SCHUR_MAX_GLOBAL,
+               SUSP_ERR_INPUT, "Schur: %lld global unknowns (block 1), at most %d", total[1],
+               (int)SUSP_TRI_SCHUR_MAX_GLOBAL);
   }
   return guarded(ctx, __func__, [&]() -> int {
     std::unique_ptr<susp_tri_solver> s(new susp_tri_solver());
     s->A = A;
     s->p = *p;
-    if (p->precond == SUSP_TRI_PREC_TEKO)
+    if (blocked)
       for (int i = 0; i < A->nrows; i++)
         s->block_gids[block[i]].push_back(A->row_begin + i);
     SUSP_CALL(ctx, build_precond(s.get()));

@@ -59,17 +59,32 @@ typedef enum susp_tri_precond {
   SUSP_TRI_PREC_RILUK = 5,     /* Ifpack2 RILU(k) (per rank, nonsymmetric: GMRES only) */
   SUSP_TRI_PREC_MUELU = 6,     /* MueLu smoothed aggregation AMG */
   SUSP_TRI_PREC_TEKO = 7,      /* Teko 2x2 block preconditioner (needs the block partition) */
-  SUSP_TRI_PREC_SCHWARZ = 8    /* Ifpack2 AdditiveSchwarz: overlapping subdomains (one per rank,
+  SUSP_TRI_PREC_SCHWARZ = 8,   /* Ifpack2 AdditiveSchwarz: overlapping subdomains (one per rank,
                                 * schwarz_overlap levels of the matrix graph), ILUT or RILU(k) on
                                 * each (the ilut_* / riluk_level / ilu_* parameters); one rank:
                                 * the inner ILU on the whole matrix (GMRES only) */
+  SUSP_TRI_PREC_SCHUR = 9      /* block factorisation on a split into many local unknowns f and a
+                                * few global ones g (the block partition: 1 = g, e.g. the body
+                                * and multiplier unknowns), K = [A B; C G]: M_A ~ A^-1 from
+                                * schur_inner on A alone, the dense S = G - C M_A B replicated on
+                                * every rank and LU-factored (LAPACK); applied as y = M_A r_f,
+                                * z = S^-1 (r_g - C y), x_f = y - (M_A B) z (GMRES only) */
 } susp_tri_precond;
+
+/* M_A of SUSP_TRI_PREC_SCHUR: what approximates A^-1 on the f block. */
+typedef enum susp_tri_schur_inner {
+  SUSP_TRI_SCHUR_ILUT = 0,   /* Ifpack2 ILUT per rank (block Jacobi between ranks) */
+  SUSP_TRI_SCHUR_RILUK = 1,  /* Ifpack2 RILU(k) per rank */
+  SUSP_TRI_SCHUR_SCHWARZ = 2 /* Ifpack2 AdditiveSchwarz on A (schwarz_* keys) */
+} susp_tri_schur_inner;
 
 /* The subdomain solver of SUSP_TRI_PREC_SCHWARZ (Ifpack2's "schwarz: inner preconditioner
  * name"). */
 typedef enum susp_tri_schwarz_inner {
-  SUSP_TRI_SCHWARZ_ILUT = 0, /* "ILUT" with ilut_fill / ilut_drop / ilu_athresh / ilu_rthresh */
-  SUSP_TRI_SCHWARZ_RILUK = 1 /* "RILUK" with riluk_level / ilu_athresh / ilu_rthresh */
+  SUSP_TRI_SCHWARZ_ILUT = 0,  /* "ILUT" with ilut_fill / ilut_drop / ilu_athresh / ilu_rthresh */
+  SUSP_TRI_SCHWARZ_RILUK = 1, /* "RILUK" with riluk_level / ilu_athresh / ilu_rthresh */
+  SUSP_TRI_SCHWARZ_KLU2 = 2   /* "AMESOS2" with KLU2: the exact sparse LU of each subdomain
+                               * (overlap 0: block Jacobi with exact local solves) */
 } susp_tri_schwarz_inner;
 
 /* How the overlapping subdomain results are combined ("schwarz: combine mode"). */
@@ -123,6 +138,8 @@ typedef struct susp_tri_solver_params {
   int schwarz_overlap;                          /* Schwarz: overlap levels (0: block Jacobi) */
   susp_tri_schwarz_inner schwarz_inner;         /* Schwarz: subdomain ILU */
   susp_tri_schwarz_combine schwarz_combine;     /* Schwarz: combine mode */
+  susp_tri_schur_inner schur_inner;             /* Schur: M_A ~ A^-1 (with the ilut_* / riluk_level
+                                                 * / ilu_* / schwarz_* parameters) */
   int keep_history;                             /* 1: record the residual history of each solve */
 } susp_tri_solver_params;
 
@@ -131,11 +148,11 @@ typedef struct susp_tri_solver_params {
  * tol 1e-8, 1000 iterations, RILU(0),
  * Chebyshev degree 3, 1 sweep undamped, MueLu SGS smoother and coarse size 500, Teko block
  * Gauss-Seidel with ILUT per block, SIMPLE alpha 0.9, Schwarz overlap 1 with RILU(k) per
- * subdomain, restricted combine), history kept. Implemented in C. */
+ * subdomain, restricted combine, Schur with ILUT on A), history kept. Implemented in C. */
 void susp_tri_solver_params_default(susp_tri_solver_params *p);
 
 /* Names for logs and option parsing ("gmres", "block_gmres", "cg"; "none", "jacobi", "sgs",
- * "chebyshev", "ilut", "riluk", "muelu", "teko", "schwarz"). */
+ * "chebyshev", "ilut", "riluk", "muelu", "teko", "schwarz", "schur"). */
 const char *susp_tri_krylov_name(susp_tri_krylov k);
 const char *susp_tri_precond_name(susp_tri_precond p);
 /* 1 if this preconditioner is symmetric for an SPD matrix (may go with CG): none, Jacobi, SGS
@@ -182,10 +199,15 @@ int susp_tri_matrix_apply(susp_tri_matrix *A, int nvec, const double *x, double 
 long long susp_tri_matrix_nnz(const susp_tri_matrix *A);
 void susp_tri_matrix_destroy(susp_tri_matrix **A);
 
+/* The most global unknowns SUSP_TRI_PREC_SCHUR takes (S is dense, ng x ng on every rank). */
+enum { SUSP_TRI_SCHUR_MAX_GLOBAL = 4096 };
+
 /* Build a Belos solver and its preconditioner for A (collective; the preconditioner is built
- * here, once). block: [nrows] 0 (velocity) or 1 (pressure) for this rank's rows, needed only for
- * SUSP_TRI_PREC_TEKO (else may be NULL); copied. CG with a nonsymmetric preconditioner (ILUT,
- * RILUK, Teko, Schwarz) is an input error. The solver holds A (A must outlive it). */
+ * here, once). block: [nrows] 0 or 1 for this rank's rows, needed only for SUSP_TRI_PREC_TEKO
+ * (0 velocity, 1 pressure) and SUSP_TRI_PREC_SCHUR (0 the f block, 1 the global unknowns g,
+ * 1 .. SUSP_TRI_SCHUR_MAX_GLOBAL of them over all ranks, on any rank); else may be NULL; copied.
+ * CG with a nonsymmetric preconditioner (ILUT, RILUK, Teko, Schwarz, Schur) is an input error.
+ * The solver holds A (A must outlive it). */
 int susp_tri_solver_create(susp_tri_matrix *A, const susp_tri_solver_params *p, const int *block,
                            susp_tri_solver **solver);
 /* Rebuild the preconditioner from A's current values (after susp_tri_matrix_update). */

@@ -16,12 +16,13 @@
  * CONFIG: comma-separated key=value over the defaults of the gmls.solver.* table
  *   (susp_tri_solver_params_default): prec=none|jacobi|sgs|ilut|riluk|muelu|teko|schwarz, fill=,
  *   drop=, level= (RILU(k)), athresh=, rthresh= (the ILU diagonal perturbation), overlap=,
- *   inner=ilut|riluk, combine=zero|add (Schwarz), restart=, tol=, maxit=,
- * scale=0|1 (equilibration), hist=1 (print the residual history). Printed per configuration:
- * outcome, iterations, set-up and solve seconds, the true relative residual ||b - A x|| / ||b||,
- * and the largest relative difference to the direct solution of the body unknowns (V, Omega of free
- * bodies: max |x_it - x_d| / max |x_d| over the 6 body rows), reduced over the ranks; printed by
- * rank 0 (the row statistics are rank 0's rows). Run on 2 ranks with mpirun -np 2. */
+ *   inner=ilut|riluk|klu2, combine=zero|add (Schwarz), prec=schur with sinner=ilut|riluk|schwarz
+ * (M_A) and pin=0|1 (the pressure of point 0 moved into g), restart=, tol=, maxit=, scale=0|1
+ * (equilibration), hist=1 (print the residual history). Printed per configuration: outcome,
+ * iterations, set-up and solve seconds, the true relative residual ||b - A x|| / ||b||, and the
+ * largest relative difference to the direct solution of the body unknowns (V, Omega of free bodies:
+ * max |x_it - x_d| / max |x_d| over the 6 body rows), reduced over the ranks; printed by rank 0
+ * (the row statistics are rank 0's rows). Run on 2 ranks with mpirun -np 2. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -43,11 +44,12 @@ typedef struct study {
 } study;
 
 static int parse_conf(susp_ctx *ctx, const char *s, susp_tri_solver_params *p, int *hist,
-                      gmls_solver_scaling *scale) {
+                      gmls_solver_scaling *scale, int *pin) {
   susp_tri_solver_params_default(p);
   p->keep_history = 1;
   *hist = 0;
   *scale = GMLS_SCALING_NONE;
+  *pin = 0;
   char buf[512];
   snprintf(buf, sizeof buf, "%s", s);
   for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
@@ -57,7 +59,7 @@ static int parse_conf(susp_ctx *ctx, const char *s, susp_tri_solver_params *p, i
     const char *k = tok, *v = eq + 1;
     if (!strcmp(k, "prec")) {
       int found = 0;
-      for (int i = 0; i <= (int)SUSP_TRI_PREC_SCHWARZ && !found; i++)
+      for (int i = 0; i <= (int)SUSP_TRI_PREC_SCHUR && !found; i++)
         if (!strcmp(v, susp_tri_precond_name((susp_tri_precond)i))) {
           p->precond = (susp_tri_precond)i;
           found = 1;
@@ -76,9 +78,17 @@ static int parse_conf(susp_ctx *ctx, const char *s, susp_tri_solver_params *p, i
     else if (!strcmp(k, "overlap"))
       p->schwarz_overlap = atoi(v);
     else if (!strcmp(k, "inner"))
-      p->schwarz_inner = !strcmp(v, "riluk") ? SUSP_TRI_SCHWARZ_RILUK : SUSP_TRI_SCHWARZ_ILUT;
+      p->schwarz_inner = !strcmp(v, "riluk")  ? SUSP_TRI_SCHWARZ_RILUK
+                         : !strcmp(v, "klu2") ? SUSP_TRI_SCHWARZ_KLU2
+                                              : SUSP_TRI_SCHWARZ_ILUT;
     else if (!strcmp(k, "combine"))
       p->schwarz_combine = !strcmp(v, "add") ? SUSP_TRI_SCHWARZ_ADD : SUSP_TRI_SCHWARZ_ZERO;
+    else if (!strcmp(k, "sinner"))
+      p->schur_inner = !strcmp(v, "riluk")     ? SUSP_TRI_SCHUR_RILUK
+                       : !strcmp(v, "schwarz") ? SUSP_TRI_SCHUR_SCHWARZ
+                                               : SUSP_TRI_SCHUR_ILUT;
+    else if (!strcmp(k, "pin"))
+      *pin = atoi(v);
     else if (!strcmp(k, "restart"))
       p->restart = atoi(v);
     else if (!strcmp(k, "tol"))
@@ -168,14 +178,18 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
   const susp_tri_csr csr = {sys->nglobal, sys->row0, sys->nlocal, sys->rowptr, sys->col, sys->val};
   int *block = calloc((size_t)n + 1, sizeof(int));
   SUSP_CHECK(ctx, block, SUSP_ERR_MEMORY, "study: no memory");
-  for (int i = 0; i < n; i++)
-    block[i] = sys->field[i] == GMLS_FIELD_VELOCITY ? 0 : 1;
   for (int c = 0; c < S->nconf; c++) {
     gmls_trilinos_solver t;
     memset(&t, 0, sizeof(t));
     t.env = S->env;
     int hist = 0;
-    SUSP_CALL(ctx, parse_conf(ctx, S->conf[c], &t.params, &hist, &t.scaling));
+    SUSP_CALL(ctx, parse_conf(ctx, S->conf[c], &t.params, &hist, &t.scaling, &t.schur_pin));
+    if (t.params.precond == SUSP_TRI_PREC_SCHUR) /* the Schur split for the history solve */
+      for (int i = 0; i < n; i++)
+        block[i] = gmls_schur_global_unknown(sys, i, t.schur_pin);
+    else
+      for (int i = 0; i < n; i++)
+        block[i] = sys->field[i] == GMLS_FIELD_VELOCITY ? 0 : 1;
     memset(xi, 0, (size_t)n * sizeof(double));
     gmls_solve_stats st;
     memset(&st, 0, sizeof(st));
