@@ -32,13 +32,15 @@ typedef struct gmls_trilinos_solver {
   susp_tri_env *env;             /* borrowed */
   susp_tri_solver_params params; /* gmls.solver.* */
   gmls_solver_scaling scaling;   /* gmls.solver.scaling (0, none, when zero-initialised) */
-  int schur_pin; /* preconditioner schur: 1 moves the pressure of point 0 into the global block g
-                  * (A without it has no constant-pressure null vector); 0 (zero-initialised)
-                  * leaves A singular and relies on the ILU diagonal perturbation */
+  int schur_keep_constant; /* preconditioner schur: 0 (zero-initialised, the gmls backend) moves
+                            * the pressure of point 0 into the global block g, so that A has no
+                            * constant-pressure null vector (needed by exact subdomain solves);
+                            * 1 leaves it in A, singular, for the ILU diagonal perturbation alone
+                            * (the study program's pin=0) */
 } gmls_trilinos_solver;
 
 /* The Schur split of SUSP_TRI_PREC_SCHUR for local row i of sys: 1 (global block g) for the body
- * and multiplier rows (and with pin the pressure row of point 0, global row 3), 0 otherwise. */
+ * and multiplier rows and, with pin, the pressure row of point 0 (global row 3); 0 otherwise. */
 int gmls_schur_global_unknown(const gmls_linsys *sys, int i, int pin);
 
 /* Solve sys (x: [nlocal], started from 0); user is a gmls_trilinos_solver. The outcome

@@ -133,7 +133,7 @@ int gmls_linsolve_trilinos(susp_ctx *ctx, const gmls_linsys *sys, double *x, voi
       block[i] = sys->field[i] == GMLS_FIELD_VELOCITY ? 0 : 1;
   if (!rc && t->params.precond == SUSP_TRI_PREC_SCHUR)
     for (int i = 0; i < sys->nlocal; i++)
-      block[i] = gmls_schur_global_unknown(sys, i, t->schur_pin);
+      block[i] = gmls_schur_global_unknown(sys, i, !t->schur_keep_constant);
   if (!rc) rc = susp_tri_solver_create(A, &t->params, block, &s);
   if (!rc) {
     memset(x, 0, (size_t)sys->nlocal * sizeof(double));

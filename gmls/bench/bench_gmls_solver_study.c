@@ -17,12 +17,12 @@
  *   (susp_tri_solver_params_default): prec=none|jacobi|sgs|ilut|riluk|muelu|teko|schwarz, fill=,
  *   drop=, level= (RILU(k)), athresh=, rthresh= (the ILU diagonal perturbation), overlap=,
  *   inner=ilut|riluk|klu2, combine=zero|add (Schwarz), prec=schur with sinner=ilut|riluk|schwarz
- * (M_A) and pin=0|1 (the pressure of point 0 moved into g), restart=, tol=, maxit=, scale=0|1
- * (equilibration), hist=1 (print the residual history). Printed per configuration: outcome,
- * iterations, set-up and solve seconds, the true relative residual ||b - A x|| / ||b||, and the
- * largest relative difference to the direct solution of the body unknowns (V, Omega of free bodies:
- * max |x_it - x_d| / max |x_d| over the 6 body rows), reduced over the ranks; printed by rank 0
- * (the row statistics are rank 0's rows). Run on 2 ranks with mpirun -np 2. */
+ * (M_A) and pin=1|0 (the pressure of point 0 moved into g, default, or left in A), restart=, tol=,
+ * maxit=, scale=0|1 (equilibration), hist=1 (print the residual history). Printed per
+ * configuration: outcome, iterations, set-up and solve seconds, the true relative residual ||b - A
+ * x|| / ||b||, and the largest relative difference to the direct solution of the body unknowns (V,
+ * Omega of free bodies: max |x_it - x_d| / max |x_d| over the 6 body rows), reduced over the ranks;
+ * printed by rank 0 (the row statistics are rank 0's rows). Run on 2 ranks with mpirun -np 2. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -49,7 +49,7 @@ static int parse_conf(susp_ctx *ctx, const char *s, susp_tri_solver_params *p, i
   p->keep_history = 1;
   *hist = 0;
   *scale = GMLS_SCALING_NONE;
-  *pin = 0;
+  *pin = 1; /* as the gmls backend */
   char buf[512];
   snprintf(buf, sizeof buf, "%s", s);
   for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
@@ -182,11 +182,12 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
     gmls_trilinos_solver t;
     memset(&t, 0, sizeof(t));
     t.env = S->env;
-    int hist = 0;
-    SUSP_CALL(ctx, parse_conf(ctx, S->conf[c], &t.params, &hist, &t.scaling, &t.schur_pin));
+    int hist = 0, pin = 1;
+    SUSP_CALL(ctx, parse_conf(ctx, S->conf[c], &t.params, &hist, &t.scaling, &pin));
+    t.schur_keep_constant = !pin;
     if (t.params.precond == SUSP_TRI_PREC_SCHUR) /* the Schur split for the history solve */
       for (int i = 0; i < n; i++)
-        block[i] = gmls_schur_global_unknown(sys, i, t.schur_pin);
+        block[i] = gmls_schur_global_unknown(sys, i, pin);
     else
       for (int i = 0; i < n; i++)
         block[i] = sys->field[i] == GMLS_FIELD_VELOCITY ? 0 : 1;
