@@ -11,23 +11,27 @@
  *    m = 3. On 2 ranks plain ILUT, overlapping Schwarz, and schur with ILUT, RILU(0) or block-
  *    Jacobi KLU2 for M_A do not converge (residual 0.999 after 300 iterations); schur with M_A =
  *    Schwarz, overlap 1, exact KLU2 LU per subdomain does: that is what is asserted here, with the
- *    tolerance 1e-10 (at 1e-8 Belos stops after 2 iterations with the true residual 2.9e-8 above
- *    the implicit one: loss of accuracy).
+ *    tolerance 1e-7: the true residual this preconditioner attains is ~3e-8 on 2 ranks (2.6e-10 on
+ *    one), the round-off of the subdomain LU solves (the velocity-pressure block's condition
+ *    number is ~1e8 here), so at 1e-8 or 1e-10 Belos stops after 2 iterations with the implicit
+ *    residual at the tolerance and the true one above it (loss of accuracy, measured), while V
+ *    and Omega already agree with UMFPACK to 4e-13.
  *  - wall: the sphere 0.05 a from the wall y = -1/2 of stability.test_gmls_stokes_near_contact,
  *    pushed towards it by 6 pi mu a, m = 2, schur with its default M_A (ILUT, rho =
  *    GMLS_ENRICHED_ILU_RTHRESH), tolerance 1e-8.
  * Asserted on each run (np = 1 and 2), against UMFPACK on the same assembled rows (the direct
  * solve is the same on 1 and 2 ranks to 1e-10: mpi.test_gmls_stokes_mpi, test_ranks_agree):
  *  - the solve converges (reason CONVERGED) within CLI_MAX_IT / WALL_MAX_IT iterations;
- *  - its true relative residual ||b - A x|| / ||b|| is below 1e-7 (the tolerance 1e-8 with a
- *    factor 10 for the difference between Belos' implicit and the true residual, as the other GMLS
- *    iterative tests);
+ *  - its true relative residual ||b - A x|| / ||b|| is below 1e-7 (wall: the tolerance 1e-8 with
+ *    a factor 10 for the difference between Belos' implicit and the true residual, as the other
+ *    GMLS iterative tests; CLI: the tolerance itself);
  *  - V and Omega agree with the direct solve to 1e-6 relative to max |V, Omega| (the bound of
  *    cli.gmls_stokes_iterative and stability.test_gmls_stokes_near_contact).
  * And the operator's algebra on a small saddle-point matrix (test_schur_algebra, below). */
 #include <math.h>
 #include <mpi.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #ifndef M_PI
@@ -39,11 +43,20 @@
 #include "gmls_stokes_trilinos.h"
 #include "susp_test.h"
 
-/* Iteration bounds (measured 2026-12-18, docs/gmls_solvers.md): CLI scene, Schwarz(1) + KLU2,
- * CLI_NP1 on one rank (M_A is then the exact LU of A) and CLI_NP2 on two; wall scene, ILUT,
- * WALL_NP1 / WALL_NP2. The bounds leave room over the larger count. */
+/* Iteration bounds (measured 2026-12-18, docs/gmls_solvers.md): CLI scene, Schwarz(1) + KLU2:
+ * 2 iterations on one rank (M_A is then the exact LU of A) and 2 on two (true residual 2.6e-10 /
+ * 2.9e-8, V and Omega within 5.6e-14 / 4.1e-13 of UMFPACK); wall scene, ILUT: 38 / 178
+ * (5.1e-9 / 9.0e-9; 1.2e-11 / 2.5e-11). The bounds leave room over the larger count (plain
+ * ILUT on the wall scene: 41 / 190, the same block-Jacobi split). */
 #define CLI_MAX_IT 10
-#define WALL_MAX_IT 300
+#define WALL_MAX_IT 250
+
+/* One context and one Trilinos environment for all the tests (Kokkos initialises once per
+ * process). */
+typedef struct fixture {
+  susp_ctx *ctx;
+  susp_tri_env *env;
+} fixture;
 
 typedef struct run_out {
   gmls_body_result r;
@@ -115,13 +128,12 @@ static void solver_params(gmls_trilinos_solver *t, susp_tri_env *env, susp_tri_p
 
 /* One scene, direct then schur with inner (SUSP_TRI_SCHUR_*; with SCHWARZ: overlap 1 and KLU2
  * per subdomain), asserted as in the header with at most max_it iterations. */
-static void check_scene(int wall, susp_tri_schur_inner inner, int max_it) {
-  susp_ctx *ctx = susp_test_ctx();
+static void check_scene(const fixture *fx, int wall, susp_tri_schur_inner inner, int max_it) {
+  susp_ctx *ctx = fx->ctx;
+  susp_tri_env *env = fx->env;
   int size = 1, rank = 0;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  susp_tri_env *env = NULL;
-  assert_int_equal(susp_tri_env_create(ctx, &env), 0);
   run_out d, s;
   solve_scene(ctx, wall, NULL, &d);
   gmls_trilinos_solver t;
@@ -131,7 +143,7 @@ static void check_scene(int wall, susp_tri_schur_inner inner, int max_it) {
   if (inner == SUSP_TRI_SCHUR_SCHWARZ) {
     t.params.schwarz_overlap = 1;
     t.params.schwarz_inner = SUSP_TRI_SCHWARZ_KLU2;
-    t.params.tol = 1e-10; /* see the header: at 1e-8 a loss of accuracy after 2 iterations */
+    t.params.tol = 1e-7; /* see the header: the attainable true residual is ~3e-8 */
   }
   solve_scene(ctx, wall, &t, &s);
   const double diff = body_rel_diff(&s.r, &d.r);
@@ -146,18 +158,14 @@ static void check_scene(int wall, susp_tri_schur_inner inner, int max_it) {
   assert_true(s.stats.iterations > 0 && s.stats.iterations <= max_it);
   assert_true(s.stats.residual < 1e-7);
   assert_true(diff < 1e-6);
-  susp_tri_env_destroy(&env);
-  susp_ctx_destroy(&ctx);
 }
 
 static void test_cli_scene_schur_schwarz_klu2(void **state) {
-  (void)state;
-  check_scene(0, SUSP_TRI_SCHUR_SCHWARZ, CLI_MAX_IT);
+  check_scene(*state, 0, SUSP_TRI_SCHUR_SCHWARZ, CLI_MAX_IT);
 }
 
 static void test_wall_scene_schur_ilut(void **state) {
-  (void)state;
-  check_scene(1, SUSP_TRI_SCHUR_ILUT, WALL_MAX_IT);
+  check_scene(*state, 1, SUSP_TRI_SCHUR_ILUT, WALL_MAX_IT);
 }
 
 /* The algebra of the operator on K = [L e; e^T 0]: L the 1D Dirichlet Laplacian tridiag(-1, 2,
@@ -171,14 +179,13 @@ static void test_wall_scene_schur_ilut(void **state) {
  *    pi^2 < 1e3 here); on two ranks M_A is block Jacobi and it converges in more (asserted: at
  *    most 40, the same error bound). */
 static void test_schur_algebra(void **state) {
-  (void)state;
-  susp_ctx *ctx = susp_test_ctx();
+  const fixture *fx = *state;
+  susp_ctx *ctx = fx->ctx;
+  susp_tri_env *env = fx->env;
   int size = 1, rank = 0;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (size > 4) skip(); /* the arrays below hold the multiplier row of up to 4 ranks */
-  susp_tri_env *env = NULL;
-  assert_int_equal(susp_tri_env_create(ctx, &env), 0);
   enum { NL = 16 };
   const int last = rank == size - 1, nl = NL + last;
   const long long nf = (long long)NL * size, n = nf + 1, r0 = (long long)NL * rank;
@@ -249,8 +256,23 @@ static void test_schur_algebra(void **state) {
   assert_true(err < 1e-8 * xmax);
   susp_tri_solver_destroy(&s);
   susp_tri_matrix_destroy(&A);
-  susp_tri_env_destroy(&env);
-  susp_ctx_destroy(&ctx);
+}
+
+static int group_setup(void **state) {
+  fixture *fx = calloc(1, sizeof *fx);
+  if (!fx) return -1;
+  fx->ctx = susp_test_ctx();
+  if (susp_tri_env_create(fx->ctx, &fx->env)) return -1;
+  *state = fx;
+  return 0;
+}
+
+static int group_teardown(void **state) {
+  fixture *fx = *state;
+  susp_tri_env_destroy(&fx->env); /* Tpetra::finalize, before MPI_Finalize */
+  susp_ctx_destroy(&fx->ctx);
+  free(fx);
+  return 0;
 }
 
 int main(int argc, char **argv) {
@@ -259,5 +281,12 @@ int main(int argc, char **argv) {
       cmocka_unit_test(test_cli_scene_schur_schwarz_klu2),
       cmocka_unit_test(test_wall_scene_schur_ilut),
   };
-  return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
+  MPI_Init(&argc, &argv);
+  int failures =
+      _cmocka_run_group_tests("test_trilinos_gmls_stokes_schur", tests,
+                              sizeof tests / sizeof tests[0], group_setup, group_teardown);
+  int total = 0;
+  MPI_Allreduce(&failures, &total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return total ? 1 : 0;
 }
