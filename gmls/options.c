@@ -43,7 +43,9 @@ static const susp_opt_def gmls_defs[] = {
      "enriched m = 3 systems converge: docs/gmls_solvers.md); schur: block factorisation with "
      "the body and multiplier unknowns g kept apart, M_A ~ A^-1 on the velocity-pressure rows "
      "(schur_inner) and the dense Schur complement S = G - C M_A B on g, LU-factored on every "
-     "rank (docs/gmls_solvers.md, \"Schur complement on the global unknowns\")"},
+     "rank; on 2 ranks the enriched m = 3 systems converge with it only with schur_inner = "
+     "schwarz and schwarz_inner = klu2, a near-direct solve dearer than UMFPACK "
+     "(docs/gmls_solvers.md, \"Schur complement on the global unknowns\")"},
     {"gmls.solver.tol", SUSP_OPT_REAL, "1e-8", 1e-15, 0.5, NULL, 0,
      "relative residual ||b - A x|| / ||b - A x0|| at which the Krylov solve stops"},
     {"gmls.solver.max_iterations", SUSP_OPT_INT, "1000", 1, 1000000, NULL, 0,
@@ -93,8 +95,9 @@ static const susp_opt_def gmls_defs[] = {
      "schwarz: zero (restricted: each rank keeps its own rows of its subdomain solution) or add "
      "(overlapping parts summed)"},
     {"gmls.solver.schur_inner", SUSP_OPT_CHOICE, "ilut", 0, 0, "ilut|riluk|schwarz", 0,
-     "schur: M_A ~ A^-1 on the velocity-pressure block: ilut (the ilut_* keys), riluk "
-     "(riluk_level) or schwarz (the schwarz_* keys), each with the ilu_* diagonal perturbation"},
+     "schur: M_A ~ A^-1 on the velocity-pressure block (the pressure of point 0 moved into g, "
+     "so A has no constant null vector): ilut (the ilut_* keys), riluk (riluk_level) or schwarz "
+     "(the schwarz_* keys), with the ilu_* diagonal perturbation"},
     /* the choice order is gmls_solver_scaling (gmls_stokes_trilinos.h) */
     {"gmls.solver.scaling", SUSP_OPT_CHOICE, "none", 0, 0, "none|rowcol", 0,
      "equilibration before the Krylov solve: none, or rowcol (inf-norm row then column scaling "

@@ -43,11 +43,11 @@
 #include "gmls_stokes_trilinos.h"
 #include "susp_test.h"
 
-/* Iteration bounds (measured 2026-12-18, docs/gmls_solvers.md): CLI scene, Schwarz(1) + KLU2:
- * 2 iterations on one rank (M_A is then the exact LU of A) and 2 on two (true residual 2.6e-10 /
- * 2.9e-8, V and Omega within 5.6e-14 / 4.1e-13 of UMFPACK); wall scene, ILUT: 38 / 178
- * (5.1e-9 / 9.0e-9; 1.2e-11 / 2.5e-11). The bounds leave room over the larger count (plain
- * ILUT on the wall scene: 41 / 190, the same block-Jacobi split). */
+/* Iteration bounds (measured 2026-12-18, docs/gmls_solvers.md): CLI scene, Schwarz(1) + KLU2,
+ * tolerance 1e-7: 1 iteration on one rank (M_A is then the exact LU of A) and 1 on two (true
+ * residual 1.2e-9 / 1.6e-8, V and Omega within 2.8e-13 / 5.2e-13 of UMFPACK); wall scene, ILUT:
+ * 38 / 178 iterations (5.1e-9 / 9.0e-9; 1.2e-11 / 2.5e-11). The bounds leave room over the larger
+ * count (plain ILUT on the wall scene: 41 / 190, the same block-Jacobi split). */
 #define CLI_MAX_IT 10
 #define WALL_MAX_IT 250
 
