@@ -35,10 +35,36 @@
  * n indices of which q pairs are contracted (delta) and the other n - 2q carried as r_i factors,
  *    d^n (1/r): (-1)^j (2j - 1)!! / r^(2j + 1),   d^n r: (-1)^(j - 1) (2j - 3)!! / r^(2j - 1),
  * with j = n - q (checked against the explicit forms up to n = 4 in
- * tests/unit/test_gmls_enrich.c). */
+ * tests/unit/test_gmls_enrich.c).
+ *
+ * Prolate spheroids (line centres, gmls_enrich.focal[c] = c_f > 0; semi-axes a > b = b, focal
+ * half-length c_f = sqrt(a^2 - b^2), axis e): Chwang & Wu (J. Fluid Mech. 67 (1975) 787) write
+ * the exact flows about a prolate spheroid as the point singularities above spread over the
+ * focal segment X + xi e, |xi| <= c_f: translation (their sec. 3) by Stokeslets of uniform
+ * density and potential dipoles of density (c_f^2 - xi^2), rotation (sec. 4) by rotlets of
+ * density (c_f^2 - xi^2), with stresslets of the same density for a transverse axis of rotation,
+ * and a linear straining flow (sec. 5) by stresslets (c_f^2 - xi^2) and potential quadrupoles
+ * (c_f^2 - xi^2)^2. The line function of each point function g_f is then
+ *    G_f(x) = int_{-c_f}^{c_f} rho_f(xi) g_f(x - xi e) dxi / int rho_f,
+ *    rho_f = 1 (Stokeslet and its pressure), (c_f^2 - xi^2) (dipole, rotlet, stresslet and its
+ *    pressure), (c_f^2 - xi^2)^2 (quadrupole),
+ * with g_f of length scale b (so G_f -> g_f of the sphere of radius a = b as c_f -> 0, and the
+ * values next to the body stay O(1)); the densities' amplitudes (Chwang & Wu's alpha, beta,
+ * gamma, ...) are left to the fit, so one set serves every motion and the 3 (5) directions of
+ * each kind span any orientation of the motion. By xi = c_f t the normalised weights are
+ * w_i (1 - t_i^2)^k / N_k, N_k = int_{-1}^{1} (1 - t^2)^k dt = 2, 4/3, 16/15 (k = 0, 1, 2), on
+ * the Gauss-Legendre rule gmls_enrich.quad: each G_f is an exact sum of point singularities, so
+ * it is divergence free and satisfies the Stokes equations with its pressure to round-off for any
+ * nquad; nquad only sets how close G_f is to the line integral. The derivatives are those of the
+ * sum. The GL nodes crowd towards the segment's ends as sqrt(c_f^2 - xi^2), as the spheroid's
+ * surface does (its radius at xi is (b / a) sqrt(a^2 - xi^2)), so the node spacing over the
+ * distance to the surface is about pi (a / b) / nquad everywhere: the rule needs nquad
+ * proportional to the aspect ratio (tests/unit/test_gmls_enrich.c measures it). */
 #include "gmls_impl.h"
 
+#include <lapacke.h>
 #include <math.h>
+#include <stdlib.h>
 
 int gmls_enrich_per_centre(gmls_basis basis, int strain) {
   if (basis == GMLS_BASIS_DIVFREE) return strain ? 19 : 9;
@@ -162,6 +188,84 @@ double gmls_enrich_eval(gmls_basis basis, int f, int comp, const int e[3], const
   return -a * a * sgn * radial_deriv(0, id, n + 1, x, r);
 }
 
+int gmls_enrich_line_rule(susp_ctx *ctx, int n, double *tw) {
+  SUSP_CHECK(ctx, n >= 1 && n <= 256 && tw, SUSP_ERR_INPUT,
+             "GMLS enrichment: %d Gauss-Legendre nodes out of 1..256", n);
+  double *d = NULL, *e = NULL, *z = NULL;
+  int rc = susp_calloc(ctx, (size_t)n, sizeof(double), &d);
+  if (!rc) rc = susp_calloc(ctx, (size_t)n, sizeof(double), &e);
+  if (!rc) rc = susp_calloc(ctx, (size_t)n * n, sizeof(double), &z);
+  if (rc) goto done;
+  /* Jacobi matrix of the Legendre polynomials: zero diagonal, off-diagonal k / sqrt(4k^2 - 1) */
+  for (int k = 1; k < n; k++)
+    e[k - 1] = k / sqrt(4.0 * k * k - 1.0);
+  const lapack_int info = LAPACKE_dstev(LAPACK_COL_MAJOR, 'V', n, d, e, z, n);
+  if (info != 0) {
+    rc = susp_error_raise(ctx, SUSP_ERR_INTERNAL, __FILE__, __LINE__, __func__,
+                          "LAPACK dstev failed (info %d) for the %d-point Gauss-Legendre rule",
+                          (int)info, n);
+    goto done;
+  }
+  for (int i = 0; i < n; i++) { /* eigenvalues ascending; weight 2 (first eigenvector entry)^2 */
+    tw[2 * i] = d[i];
+    tw[2 * i + 1] = 2.0 * z[(size_t)i * n] * z[(size_t)i * n];
+  }
+  if (n % 2) tw[2 * (n / 2)] = 0.0; /* the middle node of an odd rule, exactly */
+done:
+  susp_free(&d);
+  susp_free(&e);
+  susp_free(&z);
+  return rc;
+}
+
+/* The node spacing over the distance to the surface is about pi (a / b) / n (see the header
+ * comment); KAPPA n = KAPPA a / b is the measured count at which the enriched values on the
+ * surface converge (tests/unit/test_gmls_enrich.c, test_line_quadrature). */
+int gmls_enrich_line_nodes(double a, double cf) {
+  enum { KAPPA = 16 };
+  const double b = sqrt(a * a - cf * cf);
+  return (int)fmin(256.0, fmax(16.0, ceil(KAPPA * a / b)));
+}
+
+/* The density exponent k of function f: rho_f = (c_f^2 - xi^2)^k (see the header comment). */
+static int line_power(gmls_basis basis, int f) {
+  if (basis != GMLS_BASIS_DIVFREE) return f < 3 ? 0 : 1;
+  return f < 3 ? 0 : f < 14 ? 1 : 2;
+}
+
+double gmls_enrich_eval_centre(const gmls_enrich *en, int c, gmls_basis basis, int f, int comp,
+                               const int e[3], const double x[3]) {
+  const double cf = en->focal ? en->focal[c] : 0.0;
+  if (!(cf > 0.0)) return gmls_enrich_eval(basis, f, comp, e, x, en->radius[c]);
+  const double a = en->radius[c], b = sqrt(a * a - cf * cf), *ax = en->axis + 3 * (size_t)c;
+  static const double norm[3] = {2.0, 4.0 / 3.0, 16.0 / 15.0};
+  const int k = line_power(basis, f);
+  double v = 0.0;
+  for (int i = 0; i < en->nquad; i++) {
+    const double t = en->quad[2 * i], s = 1.0 - t * t;
+    const double w = en->quad[2 * i + 1] * (k == 0 ? 1.0 : k == 1 ? s : s * s) / norm[k];
+    const double xi[3] = {x[0] - cf * t * ax[0], x[1] - cf * t * ax[1], x[2] - cf * t * ax[2]};
+    v += w * gmls_enrich_eval(basis, f, comp, e, xi, b);
+  }
+  return v;
+}
+
+/* Distance of x (relative to the centre) to centre c's body: |x| - a for a sphere; for a
+ * prolate spheroid the first-order estimate (F - 1) / |grad F| of F = sqrt(z^2 / a^2 +
+ * rho^2 / b^2) (z along the axis, rho across it): exact on the axis and in the equatorial
+ * plane, positive outside, and only the band test (a distance of a few h) reads it. */
+static double body_distance(const gmls_enrich *en, int c, const double *x) {
+  const double cf = en->focal ? en->focal[c] : 0.0, a = en->radius[c];
+  if (!(cf > 0.0)) return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) - a;
+  const double *ax = en->axis + 3 * (size_t)c, b2 = a * a - cf * cf;
+  const double z = x[0] * ax[0] + x[1] * ax[1] + x[2] * ax[2];
+  const double r2 = fmax(0.0, x[0] * x[0] + x[1] * x[1] + x[2] * x[2] - z * z);
+  const double F = sqrt(z * z / (a * a) + r2 / b2);
+  if (F == 0.0) return -sqrt(b2);
+  const double g = sqrt(z * z / (a * a * a * a) + r2 / (b2 * b2)) / F;
+  return (F - 1.0) / g;
+}
+
 int gmls_enrich_select(const gmls_enrich *en, const susp_domain *dom, const double *y,
                        int *centres) {
   if (!en) return 0;
@@ -170,7 +274,7 @@ int gmls_enrich_select(const gmls_enrich *en, const susp_domain *dom, const doub
   for (int c = 0; c < en->n && (en->nearest || nc < GMLS_ENRICH_MAXC); c++) {
     double d[3];
     gmls_disp(dom, 3, y, en->centre + 3 * (size_t)c, d);
-    const double s = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - en->radius[c];
+    const double s = body_distance(en, c, d);
     if (s >= en->band) continue;
     if (!en->nearest) {
       centres[nc++] = c;

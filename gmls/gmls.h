@@ -85,25 +85,44 @@ typedef enum gmls_support_kind {
                             * other source; all sources with |x_j - x_i| < eps_i */
 } gmls_support_kind;
 
-/* Enrichment of the local spaces with the Stokes singularities of spheres (gmls/enrich.c): a
- * target whose distance to a centre's sphere, |x_t - X_c| - a_c, is below band gets, per such
- * centre (at most 4, the first in order), extra columns in its local problem: on the div-free
- * basis the Stokeslet, potential dipole and rotlet about X_c (9 functions; 19 with strain), on
- * the scalar and staggered bases the Stokeslet pressure r_k / r^3 (3; 8 with strain); other
- * bases: input error. 3D only.
+/* Enrichment of the local spaces with the Stokes singularities of spheres and prolate spheroids
+ * (gmls/enrich.c): a target whose distance to a centre's body (|x_t - X_c| - a_c for a sphere)
+ * is below band gets, per such centre (at most 4, the first in order), extra columns in its
+ * local problem: on the div-free basis the Stokeslet, potential dipole and rotlet about X_c (9
+ * functions; 19 with strain), on the scalar and staggered bases the Stokeslet pressure
+ * r_k / r^3 (3; 8 with strain); other bases: input error. 3D only. A line centre (focal != NULL,
+ * focal[c] > 0: a prolate spheroid of semi-major axis a_c along axis[c], semi-minor
+ * b_c = sqrt(a_c^2 - focal[c]^2)) has the same functions integrated along its focal segment
+ * X_c + xi e_c, |xi| <= focal[c], with the densities of Chwang & Wu (1975) by the nquad-point
+ * Gauss-Legendre rule quad (gmls_enrich_line_rule); focal[c] = 0 is the sphere's point centre.
  * Borrowed by the parameters; the weights then reproduce these functions exactly. */
 typedef struct gmls_enrich {
   int n;                /* centres */
   const double *centre; /* [n][3] X_c */
-  const double *radius; /* [n] a_c: the sphere and the length scale of the functions */
-  double band;          /* enrich targets with |x_t - X_c| - a_c < band */
+  const double *radius; /* [n] a_c: the sphere's radius and the length scale of its functions; a
+                         * line centre: the spheroid's semi-major axis (length scale b_c) */
+  double band;          /* enrich targets with |x_t - X_c| - a_c < band (a line centre: the
+                         * first-order distance to its spheroid, gmls/enrich.c) */
   int strain;           /* 1: also the stresslet and potential quadrupole (10 more velocity
                          * functions) and the stresslet pressure (5 more) */
   int nearest;          /* 1: a target within the band of several centres is enriched with the
                          * one whose sphere surface is nearest only (a tie to round-off: all
                          * the tied ones);
                          * 0: with every centre within the band (at most GMLS_ENRICH_MAXC) */
+  /* line centres (prolate spheroids); focal == NULL: every centre is a point (a sphere) */
+  const double *axis;  /* [n][3] unit axis e_c of centre c (read where focal[c] > 0) */
+  const double *focal; /* [n] half-length c of the focal segment, sqrt(a^2 - b^2); 0: a point */
+  int nquad;           /* Gauss-Legendre nodes along a segment (needed where any focal > 0) */
+  const double *quad;  /* [nquad][2] nodes t_i in (-1, 1) and weights w_i (xi_i = c t_i) */
 } gmls_enrich;
+
+/* The n-point Gauss-Legendre rule on [-1, 1] (Golub & Welsch, Math. Comp. 23 (1969) 221: the
+ * eigenvalues of the Jacobi matrix of the Legendre polynomials by LAPACK dstev, the weights
+ * 2 v_0^2 from their eigenvectors) into tw [n][2] = (t_i, w_i), ascending; 1 <= n <= 256. */
+int gmls_enrich_line_rule(susp_ctx *ctx, int n, double *tw);
+/* The Gauss-Legendre node count for a prolate spheroid of semi-major axis a and focal
+ * half-length cf (gmls/enrich.c): proportional to the aspect ratio a / b, in 16 .. 256. */
+int gmls_enrich_line_nodes(double a, double cf);
 
 typedef struct gmls_params {
   int dim; /* 2 or 3 */

@@ -122,6 +122,10 @@ int gmls_enrich_per_centre(gmls_basis basis, int strain);
  * per_centre - 1) at x = y - X_c, with length scale a. */
 double gmls_enrich_eval(gmls_basis basis, int f, int comp, const int e[3], const double x[3],
                         double a);
+/* gmls_enrich_eval for centre c of en: the point functions of length scale radius[c] where
+ * focal[c] = 0 (the same call, bit for bit), the line functions of a prolate spheroid else. */
+double gmls_enrich_eval_centre(const gmls_enrich *en, int c, gmls_basis basis, int f, int comp,
+                               const int e[3], const double x[3]);
 /* The centres (indices into en, at most GMLS_ENRICH_MAXC) that enrich a target at y; returns
  * their number (0 for en == NULL). */
 int gmls_enrich_select(const gmls_enrich *en, const susp_domain *dom, const double *y,

@@ -164,10 +164,9 @@ static void assemble_enrich(const job *jb, int t, int nrow, wspace *w) {
   const int e0[3] = {0, 0, 0};
   for (int q = 0; q < w->ne; q++) {
     const int c = w->cen[q / jb->eper], f = q % jb->eper, col = nb + q;
-    const double a = en->radius[c];
     double xt[3];
     gmls_disp(jb->p->domain, 3, y, en->centre + 3 * (size_t)c, xt);
-    const double ft = first ? gmls_enrich_eval(jb->p->basis, f, 0, e0, xt, a) : 0.0;
+    const double ft = first ? gmls_enrich_eval_centre(en, c, jb->p->basis, f, 0, e0, xt) : 0.0;
     for (int k = first; k < cnt; k++) {
       double d[3], xj[3];
       const double *pj = jb->src->x + (size_t)s->nbr_idx[k0 + k] * 3;
@@ -179,13 +178,13 @@ static void assemble_enrich(const job *jb, int t, int nrow, wspace *w) {
       if (first) rs *= eps / sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       for (int cc = 0; cc < nc; cc++)
         w->a[(size_t)col * nrow + row0 + cc] =
-            rs * (gmls_enrich_eval(jb->p->basis, f, cc, e0, xj, a) - ft);
+            rs * (gmls_enrich_eval_centre(en, c, jb->p->basis, f, cc, e0, xj) - ft);
     }
     for (int fi = 0; fi < nf; fi++) {
       double v = 0.0;
       for (int i = 0; i < jb->fn.natom[fi]; i++) {
         const gmls_atom *at = &jb->fn.atom[fi][i];
-        v += at->coef * gmls_enrich_eval(jb->p->basis, f, at->comp, at->e, xt, a);
+        v += at->coef * gmls_enrich_eval_centre(en, c, jb->p->basis, f, at->comp, at->e, xt);
       }
       w->lam[(size_t)fi * nbt + col] = v * pow(eps, jb->fn.order[fi]);
     }
@@ -436,10 +435,19 @@ static int setup_job(susp_ctx *ctx, job *jb, const gmls_op *ops, int nops) {
                gmls_basis_name(p->basis), p->dim);
     SUSP_CHECK(ctx, p->enrich->centre && p->enrich->radius, SUSP_ERR_INPUT,
                "GMLS enrichment: %d centres without positions or radii", p->enrich->n);
-    for (int c = 0; c < p->enrich->n; c++)
+    for (int c = 0; c < p->enrich->n; c++) {
       SUSP_CHECK(ctx, p->enrich->radius[c] > 0.0, SUSP_ERR_INPUT,
                  "GMLS enrichment: centre %d has radius %g (must be positive)", c,
                  p->enrich->radius[c]);
+      const double cf = p->enrich->focal ? p->enrich->focal[c] : 0.0;
+      SUSP_CHECK(ctx,
+                 cf == 0.0 || (cf > 0.0 && cf < p->enrich->radius[c] && p->enrich->axis &&
+                               p->enrich->quad && p->enrich->nquad > 0),
+                 SUSP_ERR_INPUT,
+                 "GMLS enrichment: line centre %d has focal half-length %g (semi-major axis %g) "
+                 "or no axis / quadrature rule",
+                 c, cf, p->enrich->radius[c]);
+    }
     jb->maxe = jb->eper * GMLS_ENRICH_MAXC;
   }
   return SUSP_OK;

@@ -41,7 +41,9 @@ struct gmls_stokes {
   void *iterative_user;
   gmls_umfpack_cache *lu; /* the direct solver's factors, kept between solves of this matrix */
   gmls_enrich enr;        /* the sphere bodies as enrichment centres (enrich_setup) */
-  double *enr_x, *enr_a;  /* [enr.n][3] centres, [enr.n] radii */
+  double *enr_x, *enr_a;  /* [enr.n][3] centres, [enr.n] radii (spheroids: semi-major axes) */
+  double *enr_e, *enr_c;  /* [enr.n][3] axes, [enr.n] focal half-lengths (0: a sphere) */
+  double *enr_q;          /* [enr.nquad][2] the Gauss-Legendre rule of the line centres */
   gmls_stokes_info info;
   /* gmls.rebuild = local (gmls/stokes_local.c): the system of the old cloud whose still-valid
    * stencils the next setup copies, and the old <-> new point map (both borrowed; NULL: none) */
@@ -111,6 +113,9 @@ void gmls_stokes_destroy(gmls_stokes **st) {
   gmls_umfpack_cache_destroy(&s->lu);
   susp_free(&s->enr_x);
   susp_free(&s->enr_a);
+  susp_free(&s->enr_e);
+  susp_free(&s->enr_c);
+  susp_free(&s->enr_q);
   susp_free(st);
 }
 
@@ -243,8 +248,32 @@ static int params_for(const gmls_stokes *st, gmls_basis basis, gmls_params *p) {
   return SUSP_OK;
 }
 
-/* The enrichment centres: every sphere body (its centre and radius), band enrich_band * h; with
- * enrich_nearest a target takes its nearest sphere's functions only. */
+/* The prolate spheroid of an ellipsoid body (two equal minor semi-axes below the third, to
+ * 1e-12 relative): 1 with its semi-major axis *a, focal half-length *cf = sqrt(a^2 - b^2) and
+ * world axis ax (the body axis of a turned by rot); 0 for other ellipsoids (oblate, triaxial). */
+static int prolate_axis(const gmls_body *bd, double *a, double *cf, double ax[3]) {
+  const double *p = bd->shape->param;
+  for (int k = 0; k < 3; k++) {
+    const double b = p[(k + 1) % 3], b2 = p[(k + 2) % 3];
+    if (!(p[k] > b) || fabs(b - b2) > 1e-12 * p[k]) continue;
+    *a = p[k];
+    *cf = sqrt(p[k] * p[k] - b * b);
+    int any = 0;
+    for (int q = 0; q < 9; q++)
+      any |= bd->rot[q] != 0.0;
+    for (int q = 0; q < 3; q++) /* column k of the row-major body-to-world rotation */
+      ax[q] = any ? bd->rot[3 * q + k] : (double)(q == k);
+    return 1;
+  }
+  return 0;
+}
+
+/* The enrichment centres: every sphere body (its centre and radius) and every prolate spheroid
+ * (an ellipsoid body with two equal minor semi-axes: a line centre on its focal segment,
+ * gmls/enrich.c), band enrich_band * h; with enrich_nearest a target takes its nearest body's
+ * functions only. Other shapes (oblate or triaxial ellipsoids, capsules, superellipsoids, tori,
+ * meshes, point sets, sdf bodies) have no enrichment: their fits are polynomial (noted in the
+ * log at the first set-up). */
 static int enrich_setup(gmls_stokes *st) {
   susp_ctx *ctx = st->ctx;
   const gmls_stokes_cloud *cl = st->cl;
@@ -252,12 +281,37 @@ static int enrich_setup(gmls_stokes *st) {
   if (st->o.enrich == GMLS_ENRICH_NONE || st->nb == 0 || cl->nfluid == 0) return SUSP_OK;
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)st->nb * 3, sizeof(double), &st->enr_x));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)st->nb, sizeof(double), &st->enr_a));
-  int n = 0;
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)st->nb * 3, sizeof(double), &st->enr_e));
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)st->nb, sizeof(double), &st->enr_c));
+  int n = 0, lines = 0, nq = 0, skipped = 0;
   for (int b = 0; b < st->nb; b++) {
     const susp_shape *sh = st->bodies[b].shape;
-    if (!sh || !sh->ops || strcmp(sh->ops->name, "sphere") != 0) continue;
+    const char *name = sh && sh->ops ? sh->ops->name : "";
+    double a = 0.0, cf = 0.0, ax[3] = {0, 0, 1};
+    if (strcmp(name, "sphere") == 0) {
+      a = sh->param[0];
+    } else if (strcmp(name, "ellipsoid") != 0 || !prolate_axis(&st->bodies[b], &a, &cf, ax)) {
+      skipped++;
+      continue;
+    }
     memcpy(st->enr_x + 3 * (size_t)n, st->bodies[b].centre, sizeof(double) * 3);
-    st->enr_a[n++] = sh->param[0];
+    memcpy(st->enr_e + 3 * (size_t)n, ax, sizeof(double) * 3);
+    st->enr_a[n] = a;
+    st->enr_c[n++] = cf;
+    if (cf > 0.0) {
+      lines++;
+      nq = (int)fmax(nq, gmls_enrich_line_nodes(a, cf));
+    }
+  }
+  if (skipped && !st->reuse_prev)
+    susp_log_info(ctx,
+                  "GMLS enrichment: %d of %d bodies are neither spheres nor prolate spheroids "
+                  "and keep polynomial fits (no Stokes-singularity enrichment; their drag "
+                  "converges with the spacing only, docs/accuracy_cost_gmls_geometry.md)",
+                  skipped, st->nb);
+  if (lines) {
+    SUSP_CALL(ctx, susp_calloc(ctx, 2 * (size_t)nq, sizeof(double), &st->enr_q));
+    SUSP_CALL(ctx, gmls_enrich_line_rule(ctx, nq, st->enr_q));
   }
   double vol = 1.0;
   for (int k = 0; k < 3; k++)
@@ -268,7 +322,11 @@ static int enrich_setup(gmls_stokes *st) {
                           st->enr_a,
                           (st->o.enrich_band > 0.0 ? st->o.enrich_band : 3.0) * h,
                           st->o.enrich == GMLS_ENRICH_STOKES_STRAIN,
-                          st->o.enrich_nearest};
+                          st->o.enrich_nearest,
+                          lines ? st->enr_e : NULL,
+                          lines ? st->enr_c : NULL,
+                          lines ? nq : 0,
+                          lines ? st->enr_q : NULL};
   return SUSP_OK;
 }
 
@@ -284,8 +342,34 @@ static int enrich_guard(gmls_stokes *st) {
              "GMLS local rebuild: %d enrichment centres before the move, %d after", pr->enr.n,
              st->enr.n);
   const double reach = 1.01 * fmax(pr->enr.band, st->enr.band);
-  return gmls_point_map_guard(st->ctx, st->reuse_map, pr->enr.centre, st->enr.centre,
-                              st->enr.radius, st->enr.n, reach);
+  /* a line centre's functions depend on its axis too: a spheroid turned in place (its centre
+   * unchanged) counts as moved, by the guard's test (centres compared bit for bit) on a copy of
+   * the old centres with that one nudged by an ulp (the guard balls, of radius a + reach about
+   * the old and new centres, are the same to round-off) */
+  int turned = 0;
+  for (int c = 0; c < st->enr.n; c++)
+    turned |= (pr->enr.focal || st->enr.focal) &&
+              (!pr->enr.focal || !st->enr.focal || pr->enr.focal[c] != st->enr.focal[c] ||
+               memcmp(pr->enr.axis + 3 * (size_t)c, st->enr.axis + 3 * (size_t)c,
+                      3 * sizeof(double)) != 0);
+  if (!turned)
+    return gmls_point_map_guard(st->ctx, st->reuse_map, pr->enr.centre, st->enr.centre,
+                                st->enr.radius, st->enr.n, reach);
+  double *old = NULL;
+  SUSP_CALL(st->ctx, susp_calloc(st->ctx, 3 * (size_t)st->enr.n, sizeof(double), &old));
+  memcpy(old, pr->enr.centre, 3 * (size_t)st->enr.n * sizeof(double));
+  for (int c = 0; c < st->enr.n; c++) {
+    const int same =
+        pr->enr.focal && st->enr.focal && pr->enr.focal[c] == st->enr.focal[c] &&
+        memcmp(pr->enr.axis + 3 * (size_t)c, st->enr.axis + 3 * (size_t)c, 3 * sizeof(double)) == 0;
+    if (!same &&
+        memcmp(old + 3 * (size_t)c, st->enr.centre + 3 * (size_t)c, 3 * sizeof(double)) == 0)
+      old[3 * (size_t)c] = nextafter(old[3 * (size_t)c], INFINITY);
+  }
+  const int rc = gmls_point_map_guard(st->ctx, st->reuse_map, old, st->enr.centre, st->enr.radius,
+                                      st->enr.n, reach);
+  susp_free(&old);
+  return rc;
 }
 
 /* The stencils of op at the cloud points [first, first + nt): computed, or with a previous system

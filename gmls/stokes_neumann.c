@@ -83,7 +83,7 @@ int gmls_stokes_neumann_weights(susp_ctx *ctx, const gmls_cloud *pts, const susp
       for (int c = 0; c < 3; c++)
         xj[c] = xt[q / per][c] + eps * d[c];
       a[(size_t)(np + q) * nrow + k] =
-          sw[k] * gmls_enrich_eval(GMLS_BASIS_SCALAR, q % per, 0, e0, xj, en->radius[cen[q / per]]);
+          sw[k] * gmls_enrich_eval_centre(en, cen[q / per], GMLS_BASIS_SCALAR, q % per, 0, e0, xj);
     }
   }
   /* the Neumann sample: n . grad of x^e at 0 in scaled coordinates (linear monomials only) */
@@ -92,8 +92,8 @@ int gmls_stokes_neumann_weights(susp_ctx *ctx, const gmls_cloud *pts, const susp
     double g = 0.0;
     for (int c = 0; c < 3; c++) {
       const int ec[3] = {c == 0, c == 1, c == 2};
-      g += n[c] * gmls_enrich_eval(GMLS_BASIS_SCALAR, q % per, 0, ec, xt[q / per],
-                                   en->radius[cen[q / per]]);
+      g += n[c] * gmls_enrich_eval_centre(en, cen[q / per], GMLS_BASIS_SCALAR, q % per, 0, ec,
+                                          xt[q / per]);
     }
     a[(size_t)(np + q) * nrow + cnt] = eps * g;
     tau[np + q] = 0.0;

@@ -187,7 +187,7 @@ static void test_enrich_divfree(void **state) {
   (void)state;
   scene s;
   scene_make(&s);
-  const gmls_enrich en = {1, XC, &A, 0.31, 1, 0};
+  const gmls_enrich en = {1, XC, &A, 0.31, 1, 0, NULL, NULL, 0, NULL};
   double eg, ec, pg, pc;
   divfree_errors(&s, &en, &eg, &ec);
   divfree_errors(&s, NULL, &pg, &pc);
@@ -202,7 +202,7 @@ static void test_enrich_pressure(void **state) {
   (void)state;
   scene s;
   scene_make(&s);
-  const gmls_enrich en = {1, XC, &A, 0.31, 1, 0};
+  const gmls_enrich en = {1, XC, &A, 0.31, 1, 0, NULL, NULL, 0, NULL};
   double *p = malloc(sizeof(double) * (size_t)s.cl.n);
   assert_non_null(p);
   double gp[3];
@@ -248,7 +248,7 @@ static void test_enrich_bad_basis(void **state) {
   (void)state;
   scene s;
   scene_make(&s);
-  const gmls_enrich en = {1, XC, &A, 0.31, 1, 0};
+  const gmls_enrich en = {1, XC, &A, 0.31, 1, 0, NULL, NULL, 0, NULL};
   gmls_params p;
   assert_int_equal(gmls_params_default(3, GMLS_BASIS_VECTOR, 2, &p), 0);
   p.enrich = &en;
@@ -268,7 +268,7 @@ static void test_enrich_bad_basis(void **state) {
 static void test_enrich_select(void **state) {
   (void)state;
   const double X2[6] = {-1, 0, 0, 1, 0, 0}, A2[2] = {0.5, 0.5};
-  gmls_enrich en = {2, X2, A2, 1.0, 0, 0};
+  gmls_enrich en = {2, X2, A2, 1.0, 0, 0, NULL, NULL, 0, NULL};
   const double y0[3] = {0.2, 0, 0}, y1[3] = {0, 0, 0}, y2[3] = {3, 0, 0};
   int c[GMLS_ENRICH_MAXC];
   assert_int_equal(gmls_enrich_select(&en, NULL, y0, c), 2);
@@ -285,12 +285,274 @@ static void test_enrich_select(void **state) {
   assert_int_equal(gmls_enrich_select(NULL, NULL, y0, c), 0);
 }
 
+/* ---- line centres (prolate spheroids, gmls/enrich.c) ---------------------------------------
+ * A spheroid of semi-axes a = 2 b (b = 0.5) about XL, axis AX (not along a coordinate axis). */
+static const double XL[3] = {0.1, -0.2, 0.05};
+
+static void unit_axis(double ax[3]) {
+  const double v[3] = {0.3, -0.5, 0.8}, n = sqrt(0.09 + 0.25 + 0.64);
+  for (int k = 0; k < 3; k++)
+    ax[k] = v[k] / n;
+}
+
+typedef struct line_centre {
+  double a, cf, ax[3], *tw;
+  gmls_enrich en;
+} line_centre;
+
+static void line_make(susp_ctx *ctx, line_centre *l, double a, double b, int nq) {
+  l->a = a;
+  l->cf = sqrt(a * a - b * b);
+  unit_axis(l->ax);
+  l->tw = malloc(sizeof(double) * 2 * (size_t)nq);
+  assert_non_null(l->tw);
+  assert_int_equal(gmls_enrich_line_rule(ctx, nq, l->tw), 0);
+  l->en = (gmls_enrich){1, XL, &l->a, 1.0, 1, 0, l->ax, &l->cf, nq, l->tw};
+}
+
+/* A point at distance d outside the spheroid (a, b) along the normal at the surface point of
+ * axial coordinate z = s a (|s| <= 1) and azimuth phi, relative to the centre: the surface point
+ * (z, rho) with rho = b sqrt(1 - s^2), the normal (z / a^2, rho / b^2) normalised. */
+static void near_surface(const line_centre *l, double s, double phi, double d, double x[3]) {
+  const double a = l->a, b = sqrt(a * a - l->cf * l->cf), z = s * a, rho = b * sqrt(1 - s * s);
+  double nz = z / (a * a), nr = rho / (b * b);
+  const double nn = sqrt(nz * nz + nr * nr);
+  nz /= nn;
+  nr /= nn;
+  /* two unit vectors across the axis */
+  const double *e = l->ax;
+  double u[3] = {e[1], -e[0], 0.0};
+  const double un = sqrt(u[0] * u[0] + u[1] * u[1]);
+  for (int k = 0; k < 3; k++)
+    u[k] /= un;
+  const double v[3] = {e[1] * u[2] - e[2] * u[1], e[2] * u[0] - e[0] * u[2],
+                       e[0] * u[1] - e[1] * u[0]};
+  for (int k = 0; k < 3; k++)
+    x[k] = (z + d * nz) * e[k] + (rho + d * nr) * (cos(phi) * u[k] + sin(phi) * v[k]);
+}
+
+/* The Gauss-Legendre rule integrates t^k exactly for k <= 2n - 1 (int t^k = 2 / (k + 1), k even).
+ */
+static void test_line_rule(void **state) {
+  (void)state;
+  susp_ctx *ctx = susp_test_ctx();
+  for (int n = 1; n <= 40; n += 13) {
+    double tw[2 * 40];
+    assert_int_equal(gmls_enrich_line_rule(ctx, n, tw), 0);
+    for (int k = 0; k <= 2 * n - 1; k++) {
+      double q = 0.0;
+      for (int i = 0; i < n; i++)
+        q += tw[2 * i + 1] * pow(tw[2 * i], k);
+      assert_true(fabs(q - (k % 2 ? 0.0 : 2.0 / (k + 1))) < 1e-13);
+    }
+    for (int i = 1; i < n; i++)
+      assert_true(tw[2 * i] > tw[2 * i - 2]);
+  }
+  double tw[2];
+  assert_int_equal(gmls_enrich_line_rule(ctx, 0, tw), SUSP_ERR_INPUT);
+  susp_ctx_destroy(&ctx);
+}
+
+/* d^e of component c of function f of the line centre (shorthand). */
+static double lval(const line_centre *l, gmls_basis basis, int f, int c, int e0, int e1, int e2,
+                   const double *x) {
+  const int e[3] = {e0, e1, e2};
+  return gmls_enrich_eval_centre(&l->en, 0, basis, f, c, e, x);
+}
+
+/* The line functions (a / b = 2 and 4) are Stokes flows: div G_f = 0 for all 19; the harmonic
+ * ones (dipole, rotlet, quadrupole) have lap G_f = 0; the Stokeslet and stresslet satisfy
+ * mu lap G_f = grad P_f with P_f the pressure function of the same index times 2 mu / b (the
+ * point relation p = 2 mu r_k / r^3 / a, gmls/enrich.c, with a -> b), checked at points 0.02 b
+ * to 0.5 b off the surface, tips included (round-off: 1e-9 of the largest term). And the first
+ * and second derivatives equal central differences of the values (step 1e-5 b: truncation O(1e-8)).
+ */
+static void test_line_stokes(void **state) {
+  (void)state;
+  susp_ctx *ctx = susp_test_ctx();
+  const double b = 0.5;
+  for (int ar = 2; ar <= 4; ar += 2) {
+    line_centre l;
+    line_make(ctx, &l, ar * b, b, gmls_enrich_line_nodes(ar * b, sqrt(ar * ar - 1.0) * b));
+    double worst_div = 0.0, worst_st = 0.0, worst_fd = 0.0;
+    const double ss[4] = {0.999, 0.9, 0.3, -0.95}, dd[3] = {0.02, 0.1, 0.5};
+    for (int is = 0; is < 4; is++)
+      for (int id = 0; id < 3; id++) {
+        double x[3];
+        near_surface(&l, ss[is], 0.7 * is + 0.3, dd[id] * b, x);
+        for (int f = 0; f < 19; f++) {
+          double div = 0.0, scale = 0.0;
+          for (int c = 0; c < 3; c++) {
+            const int e[3] = {c == 0, c == 1, c == 2};
+            const double dc = lval(&l, GMLS_BASIS_DIVFREE, f, c, e[0], e[1], e[2], x);
+            div += dc;
+            scale = fmax(scale, fabs(dc));
+          }
+          worst_div = fmax(worst_div, fabs(div) / scale);
+          for (int c = 0; c < 3; c++) {
+            double lap = 0.0, sl = 0.0;
+            for (int k = 0; k < 3; k++) {
+              const double t =
+                  lval(&l, GMLS_BASIS_DIVFREE, f, c, 2 * (k == 0), 2 * (k == 1), 2 * (k == 2), x);
+              lap += t;
+              sl = fmax(sl, fabs(t));
+            }
+            double gp = 0.0; /* the pressure's gradient: Stokeslet f < 3, stresslet 9 .. 13 */
+            if (f < 3 || (f >= 9 && f < 14))
+              gp = 2.0 / b *
+                   lval(&l, GMLS_BASIS_SCALAR, f < 3 ? f : f - 6, 0, c == 0, c == 1, c == 2, x);
+            worst_st = fmax(worst_st, fabs(lap - gp) / fmax(sl, fabs(gp)));
+            /* derivatives against central differences */
+            const double hfd = 1e-5 * b;
+            for (int k = 0; k < 3; k++) {
+              double xp[3], xm[3];
+              memcpy(xp, x, sizeof xp);
+              memcpy(xm, x, sizeof xm);
+              xp[k] += hfd;
+              xm[k] -= hfd;
+              const int ek[3] = {k == 0, k == 1, k == 2};
+              const double d1 = lval(&l, GMLS_BASIS_DIVFREE, f, c, ek[0], ek[1], ek[2], x);
+              const double fd1 = (lval(&l, GMLS_BASIS_DIVFREE, f, c, 0, 0, 0, xp) -
+                                  lval(&l, GMLS_BASIS_DIVFREE, f, c, 0, 0, 0, xm)) /
+                                 (2 * hfd);
+              const int e2[3] = {ek[0] + (k != 0), ek[1] + (k == 0), ek[2]}; /* d_k d_(k?0:1) */
+              const int j = k == 0 ? 1 : 0;
+              const double d2 = lval(&l, GMLS_BASIS_DIVFREE, f, c, e2[0], e2[1], e2[2], x);
+              const int ej[3] = {j == 0, j == 1, j == 2};
+              const double fd2 = (lval(&l, GMLS_BASIS_DIVFREE, f, c, ej[0], ej[1], ej[2], xp) -
+                                  lval(&l, GMLS_BASIS_DIVFREE, f, c, ej[0], ej[1], ej[2], xm)) /
+                                 (2 * hfd);
+              worst_fd = fmax(worst_fd, fabs(d1 - fd1) / fmax(1.0, fabs(d1)) +
+                                            fabs(d2 - fd2) / fmax(1.0 / b, fabs(d2)));
+            }
+          }
+        }
+      }
+    printf("  a/b = %d (n = %d): |div| %.2e, Stokes residual %.2e, derivative vs FD %.2e\n", ar,
+           l.en.nquad, worst_div, worst_st, worst_fd);
+    assert_true(worst_div < 1e-9);
+    assert_true(worst_st < 1e-9);
+    assert_true(worst_fd < 1e-6);
+    free(l.tw);
+  }
+  susp_ctx_destroy(&ctx);
+}
+
+/* c -> 0: the line functions (b = a sqrt(1 - 1e-16)) equal the point functions of the sphere of
+ * radius a, values and derivatives, velocity and pressure (relative 1e-12: the segment,
+ * 1e-8 a long, moves the values by O(1e-16)). */
+static void test_line_point_limit(void **state) {
+  (void)state;
+  susp_ctx *ctx = susp_test_ctx();
+  line_centre l;
+  const double a = 0.7;
+  line_make(ctx, &l, a, a * sqrt(1.0 - 1e-16), 8);
+  const double x[3] = {0.4, -0.9, 0.55};
+  double worst = 0.0;
+  for (int basis = 0; basis < 2; basis++) {
+    const gmls_basis bs = basis ? GMLS_BASIS_SCALAR : GMLS_BASIS_DIVFREE;
+    const int nf = basis ? 8 : 19, nc = basis ? 1 : 3;
+    for (int f = 0; f < nf; f++)
+      for (int c = 0; c < nc; c++)
+        for (int k = 0; k < 4; k++) {
+          const int e[3] = {k == 1, 2 * (k == 2), k == 3};
+          const double vl = gmls_enrich_eval_centre(&l.en, 0, bs, f, c, e, x);
+          const double vp = gmls_enrich_eval(bs, f, c, e, x, a);
+          worst = fmax(worst, fabs(vl - vp) / fmax(1e-3, fabs(vp)));
+        }
+  }
+  printf("  c -> 0: largest relative difference line - point %.2e\n", worst);
+  assert_true(worst < 1e-12);
+  /* a zero focal length takes the point path itself */
+  l.cf = 0.0;
+  const int e0[3] = {0, 0, 0};
+  for (int f = 0; f < 19; f++)
+    assert_true(gmls_enrich_eval_centre(&l.en, 0, GMLS_BASIS_DIVFREE, f, 1, e0, x) ==
+                gmls_enrich_eval(GMLS_BASIS_DIVFREE, f, 1, e0, x, a));
+  free(l.tw);
+  susp_ctx_destroy(&ctx);
+}
+
+/* Convergence of the line functions in the node count on the body surface (the surface points
+ * are samples of the fits, the nearest to the segment's ends at the tips) and 0.25 b off it, for
+ * a / b = 2 and 4: the largest difference over the 19 + 8 functions, their components and first
+ * derivatives against n = 256, relative to each function's largest value there. Asserted: the
+ * count gmls_enrich_line_nodes gives is converged to 1e-9 (the local fits' round-off is
+ * 1e-8 at condition 1e5, test_enrich_divfree). */
+static void test_line_quadrature(void **state) {
+  (void)state;
+  susp_ctx *ctx = susp_test_ctx();
+  const double b = 0.5;
+  const int counts[] = {16, 24, 32, 48, 64, 96};
+  for (int ar = 2; ar <= 4; ar += 2) {
+    line_centre ref, l;
+    const double a = ar * b, cf = sqrt(a * a - b * b);
+    line_make(ctx, &ref, a, b, 256);
+    const int nsel = gmls_enrich_line_nodes(a, cf);
+    double wsel = 1.0;
+    printf("  a/b = %d (gmls_enrich_line_nodes: %d):", ar, nsel);
+    for (int ic = -1; ic < (int)(sizeof counts / sizeof counts[0]); ic++) {
+      const int n = ic < 0 ? nsel : counts[ic];
+      line_make(ctx, &l, a, b, n);
+      double worst = 0.0;
+      for (int basis = 0; basis < 2; basis++) {
+        const gmls_basis bs = basis ? GMLS_BASIS_SCALAR : GMLS_BASIS_DIVFREE;
+        const int nf = basis ? 8 : 19, nc = basis ? 1 : 3;
+        for (int f = 0; f < nf; f++) {
+          double scale = 0.0, diff = 0.0;
+          for (int is = 0; is <= 20; is++)
+            for (int id = 0; id < 2; id++) {
+              double x[3];
+              const double s = 1.0 - 0.1 * is; /* tip to tip, the tips included */
+              near_surface(&l, s, 0.4, id * 0.25 * b, x);
+              for (int c = 0; c < nc; c++)
+                for (int k = 0; k < 4; k++) {
+                  const int e[3] = {k == 1, k == 2, k == 3};
+                  const double vr =
+                      gmls_enrich_eval_centre(&ref.en, 0, bs, f, c, e, x) * (k ? b : 1.0);
+                  const double v =
+                      gmls_enrich_eval_centre(&l.en, 0, bs, f, c, e, x) * (k ? b : 1.0);
+                  scale = fmax(scale, fabs(vr));
+                  diff = fmax(diff, fabs(v - vr));
+                }
+            }
+          worst = fmax(worst, diff / scale);
+        }
+      }
+      printf(" n = %d: %.1e;", n, worst);
+      if (ic < 0) wsel = worst;
+      free(l.tw);
+    }
+    printf("\n");
+    assert_true(wsel < 1e-9);
+    free(ref.tw);
+  }
+  susp_ctx_destroy(&ctx);
+}
+
+/* gmls_enrich_select with a line centre: the distance is to the spheroid (a = 1, b = 0.5 along
+ * z here), not to the sphere of radius a: y on the equator 0.2 outside (0.7 from the centre, in
+ * a band 0.3), y beyond the tip 0.2 (z = 1.2, in), y 0.45 from the equator (out), y at
+ * (0, 0, 1.45) (out: 0.45 from the tip). */
+static void test_line_select(void **state) {
+  (void)state;
+  const double X[3] = {0, 0, 0}, A1 = 1.0, ax[3] = {0, 0, 1}, cf = sqrt(0.75), tw[2] = {0, 2};
+  const gmls_enrich en = {1, X, &A1, 0.3, 0, 0, ax, &cf, 1, tw};
+  const double y0[3] = {0.7, 0, 0}, y1[3] = {0, 0, 1.2}, y2[3] = {0, 0.95, 0}, y3[3] = {0, 0, 1.45};
+  int c[GMLS_ENRICH_MAXC];
+  assert_int_equal(gmls_enrich_select(&en, NULL, y0, c), 1);
+  assert_int_equal(gmls_enrich_select(&en, NULL, y1, c), 1);
+  assert_int_equal(gmls_enrich_select(&en, NULL, y2, c), 0);
+  assert_int_equal(gmls_enrich_select(&en, NULL, y3, c), 0);
+}
+
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_enrich_divfree),
-      cmocka_unit_test(test_enrich_pressure),
-      cmocka_unit_test(test_enrich_bad_basis),
-      cmocka_unit_test(test_enrich_select),
+      cmocka_unit_test(test_enrich_divfree),   cmocka_unit_test(test_enrich_pressure),
+      cmocka_unit_test(test_enrich_bad_basis), cmocka_unit_test(test_enrich_select),
+      cmocka_unit_test(test_line_rule),        cmocka_unit_test(test_line_stokes),
+      cmocka_unit_test(test_line_point_limit), cmocka_unit_test(test_line_quadrature),
+      cmocka_unit_test(test_line_select),
   };
   return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
 }
