@@ -219,7 +219,8 @@ typedef void (*gmls_force_fn)(const double x[3], double f[3], double *divf, void
  * (gmls/enrich.c, gmls.h gmls_enrich): none; velocity: the div-free fits (momentum rows, the
  * Neumann datum, the traction) get the Stokeslet, potential dipole and rotlet of the body;
  * stokes: also the pressure fits (grad p, the staggered Laplacian, the Neumann fit, the control
- * spheres' pressure) the Stokeslet pressure. Only sphere bodies are enriched. */
+ * spheres' pressure) the Stokeslet pressure. Sphere and prolate-spheroid bodies are enriched
+ * (gmls/enrich.c: point and line centres); other shapes keep polynomial fits. */
 typedef enum gmls_enrich_mode {
   GMLS_ENRICH_NONE = 0,
   GMLS_ENRICH_VELOCITY = 1,
@@ -248,7 +249,7 @@ typedef struct gmls_stokes_opts {
                             * boundary points (0: degree) */
   int bc_kernel_power;     /* kernel power of that fit and of the boundary Neumann fit (0:
                             * kernel_power) */
-  gmls_enrich_mode enrich; /* singular enrichment near sphere bodies (default none) */
+  gmls_enrich_mode enrich; /* singular enrichment near sphere / prolate bodies (default none) */
   double enrich_band;      /* stencils whose target lies within enrich_band * h of a sphere's
                             * surface are enriched, h = (box volume / fluid points)^(1/3)
                             * (0: 3; default 3) */
