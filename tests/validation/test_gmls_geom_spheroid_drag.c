@@ -5,8 +5,20 @@
  * correction and the floor it leaves, about phi). One free solve per run with F along the axis
  * (x), F across it (y) and a torque about z, the body centred (so that the three decouple by
  * symmetry, up to the cloud's jitter).
- * Scene: aspect ratio r = a / b = 2, a = 0.24, b = 0.12 (phi = 0.0145) in the unit box, N = 16
- * (b = 1.9 h), m = 2. MEASURED here (2026-12-18, see the printout): FILLED IN BELOW. */
+ * Scene: aspect ratio r = a / b = 2, a = 0.24, b = 0.12 (phi = 0.0145) in the unit box, N = 12
+ * (b = 1.44 h), m = 2, seed 1, direct solver. Measured (2026-12-18; errors of the resistances):
+ *   N    mode       along     across    rotation  s (loaded machine)
+ *   12   enriched   -3.39 %   -2.11 %   +2.38 %   26
+ *   12   plain     -46.96 %  -51.63 %  -58.87 %    8
+ *   16   enriched   -3.28 %   -2.10 %   +2.3 %    60
+ *   16   plain     -37.29 %  -45.14 %  -45 %      51
+ * The enriched errors hardly move from N = 12 to 16: they are the box's O(phi) remainder (for a
+ * sphere it is -phi = -1.45 % in these estimates, tests/support/gmls_spheroid.h) and not the
+ * discretisation's; the plain ones are issue 11's near-body defect. Asserted (N = 12): the
+ * enriched errors below 5 % (the measured 2.1-3.4 % and a margin for the floor, whose shape
+ * coefficient is not known), and each below 0.15 of the plain error at the same spacing (measured
+ * 0.04-0.07). Aspect ratio 4 is not run here (b = 0.06 would need N = 24 for b = 1.44 h: minutes
+ * and > 4 GB with the direct solver); its line functions are checked in unit.test_gmls_enrich. */
 #include "gmls_spheroid.h"
 
 static void drag_errors(gmls_enrich_mode mode, int N, double a, double b, double err[3]) {
@@ -43,8 +55,10 @@ static void test_spheroid_drag(void **state) {
   drag_errors(GMLS_ENRICH_STOKES_STRAIN, 12, 0.24 * f, 0.12 * f, ee);
   if (getenv("SUSP_SPHEROID_ENRICHED_ONLY")) return;
   drag_errors(GMLS_ENRICH_NONE, 12, 0.24 * f, 0.12 * f, ep);
-  for (int k = 0; k < 3; k++)
-    assert_true(fabs(ee[k]) < fabs(ep[k]));
+  for (int k = 0; k < 3; k++) {
+    assert_true(fabs(ee[k]) < 0.05);
+    assert_true(fabs(ee[k]) < 0.15 * fabs(ep[k]));
+  }
 }
 
 int main(int argc, char **argv) {

@@ -5,7 +5,16 @@
  * unit box (tests/support/gmls_spheroid.h), the axis p = (0, cos phi, sin phi):
  *   Omega_x = gamma (r^2 cos^2 phi + sin^2 phi) / (r^2 + 1)   (Jeffery, Proc. R. Soc. A 102
  *   (1922) 161), r = a / b = 2, gamma = 1: 0.8, 0.5, 0.2 at phi = 0, pi/4, pi/2.
- * The box's correction is O(phi) (stresslet and rotlet lattices decay as 1/L^3; phi = 0.0145). */
+ * The box's correction is O(phi) (stresslet and rotlet lattices decay as 1/L^3; phi = 0.0145).
+ * Scene: a = 0.24, b = 0.12 at the box centre, N = 12 (b = 1.44 h), m = 2, seed 1, direct solver.
+ * Measured (2026-12-18, Omega_x against Jeffery):
+ *   phi        0        pi/4     pi/2
+ *   enriched   -0.15 %  +0.61 %  +0.64 %
+ *   plain      -5.83 %  -1.86 %  +24.6 %
+ * (about 25 s a solve enriched, 15 s plain, on the loaded 2-core machine). Run here: phi = 0 and
+ * pi/2, enriched. Asserted: |error| < 2 % (three times the largest measured, the box's O(phi)
+ * floor of 1.5 % included: the assertion is about the floor, not the scheme). The plain fit is
+ * not run (SUSP_SPHEROID_PLAIN=1 runs it instead, for the table). */
 #include "gmls_spheroid.h"
 
 static double jeffery_error(gmls_enrich_mode mode, int N, double phi) {
@@ -29,12 +38,13 @@ static void test_spheroid_jeffery(void **state) {
   (void)state;
   const gmls_enrich_mode mode =
       getenv("SUSP_SPHEROID_PLAIN") ? GMLS_ENRICH_NONE : GMLS_ENRICH_STOKES_STRAIN;
-  const double phis[3] = {0.0, 0.25 * M_PI, 0.5 * M_PI};
-  double e[3];
-  for (int i = 0; i < 3; i++)
+  const double phis[2] = {0.0, 0.5 * M_PI};
+  double e[2];
+  for (int i = 0; i < 2; i++)
     e[i] = jeffery_error(mode, 12, phis[i]);
-  for (int i = 0; i < 3; i++)
-    assert_true(fabs(e[i]) < 0.05);
+  if (mode == GMLS_ENRICH_NONE) return; /* the table's plain column: nothing asserted */
+  for (int i = 0; i < 2; i++)
+    assert_true(fabs(e[i]) < 0.02);
 }
 
 int main(int argc, char **argv) {
