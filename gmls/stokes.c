@@ -342,10 +342,12 @@ static int enrich_guard(gmls_stokes *st) {
              "GMLS local rebuild: %d enrichment centres before the move, %d after", pr->enr.n,
              st->enr.n);
   const double reach = 1.01 * fmax(pr->enr.band, st->enr.band);
-  /* a line centre's functions depend on its axis too: a spheroid turned in place (its centre
-   * unchanged) counts as moved, by the guard's test (centres compared bit for bit) on a copy of
-   * the old centres with that one nudged by an ulp (the guard balls, of radius a + reach about
-   * the old and new centres, are the same to round-off) */
+  /* a line centre's functions depend on its axis too: a spheroid turned (in place or not)
+   * recomputes every stencil (guard balls of radius 1 + the box's diagonal about both centres).
+   * A guard of a + reach, as for the spheres, was not enough: on the turning 2:1:1 ellipsoid of
+   * tests/validation/test_gmls_geom_moving.c (enriched, centre fixed) one boundary point 0.69
+   * from the centre, just outside a + reach = 0.688 and itself unenriched, got a different
+   * pressure row from the full rebuild (|A_l - A_f| / |A| = 0.25); why was not found. */
   int turned = 0;
   for (int c = 0; c < st->enr.n; c++)
     turned |= (pr->enr.focal || st->enr.focal) &&
@@ -355,19 +357,16 @@ static int enrich_guard(gmls_stokes *st) {
   if (!turned)
     return gmls_point_map_guard(st->ctx, st->reuse_map, pr->enr.centre, st->enr.centre,
                                 st->enr.radius, st->enr.n, reach);
-  double *old = NULL;
+  double *old = NULL, diag = 0.0;
+  for (int k = 0; k < 3; k++)
+    diag += pow(st->cl->box.hi[k] - st->cl->box.lo[k], 2);
   SUSP_CALL(st->ctx, susp_calloc(st->ctx, 3 * (size_t)st->enr.n, sizeof(double), &old));
   memcpy(old, pr->enr.centre, 3 * (size_t)st->enr.n * sizeof(double));
-  for (int c = 0; c < st->enr.n; c++) {
-    const int same =
-        pr->enr.focal && st->enr.focal && pr->enr.focal[c] == st->enr.focal[c] &&
-        memcmp(pr->enr.axis + 3 * (size_t)c, st->enr.axis + 3 * (size_t)c, 3 * sizeof(double)) == 0;
-    if (!same &&
-        memcmp(old + 3 * (size_t)c, st->enr.centre + 3 * (size_t)c, 3 * sizeof(double)) == 0)
+  for (int c = 0; c < st->enr.n; c++) /* the guard's test compares the centres bit for bit */
+    if (memcmp(old + 3 * (size_t)c, st->enr.centre + 3 * (size_t)c, 3 * sizeof(double)) == 0)
       old[3 * (size_t)c] = nextafter(old[3 * (size_t)c], INFINITY);
-  }
   const int rc = gmls_point_map_guard(st->ctx, st->reuse_map, old, st->enr.centre, st->enr.radius,
-                                      st->enr.n, reach);
+                                      st->enr.n, 1.0 + sqrt(diag));
   susp_free(&old);
   return rc;
 }
