@@ -21,7 +21,12 @@
  * 0.5 a^2 T + 0.3 a^4 Q (a sphere in a strain has both, Batchelor 1967). The tolerance 1e-8
  * (relative to the largest exact value, the weights' scale 1/h^2 included) is round-off of
  * local problems of condition ~1e5; without the enrichment the same stencils are off by 1e-2
- * and more, which the test also asserts, so it can tell the two apart. */
+ * and more, which the test also asserts, so it can tell the two apart.
+ * Line centres (prolate spheroids, the line singularities of Chwang & Wu 1975 in gmls/enrich.c):
+ * test_line_* check the Gauss-Legendre rule, that every line function is a Stokes flow with its
+ * pressure (divergence, Laplacian = pressure gradient), the c -> 0 limit (the point functions),
+ * the derivatives against central differences, the node count against 256 nodes on the surface
+ * (a / b = 2 and 4), and the band test's distance to the spheroid. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
