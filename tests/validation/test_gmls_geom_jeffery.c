@@ -1,7 +1,7 @@
 /* The start of a Jeffery orbit with moving-body local rebuilds (cases/gmls_spheroid_jeffery.ini at
- * N = 8, m = 2, direct solver, gmls.enrich = stokes_strain as the case sets it): a free prolate
- * spheroid r = 2 (semi-axes 0.15, 0.15, 0.3) at the centre of the closed unit box whose walls
- * carry u_z = y - 1/2 (gamma = 1), its axis p = (0, cos phi, sin phi) turning about x from
+ * N = 8, m = 2, direct solver, gmls.enrich = stokes_strain, the case's accurate setting): a free
+ * prolate spheroid r = 2 (semi-axes 0.15, 0.15, 0.3) at the centre of the closed unit box whose
+ * walls carry u_z = y - 1/2 (gamma = 1), its axis p = (0, cos phi, sin phi) turning about x from
  * phi = 0 (along the gradient). By symmetry the body only turns about x, dphi/dt = Omega_x,
  * integrated here by Heun's rule (2 solves a step, dt = 0.5, to t = 1). The spheroid turns in
  * place, so every enriched stencil is recomputed at each rebuild (gmls/stokes.c, enrich_guard).
@@ -9,7 +9,7 @@
  * 0.7019, Omega_x(0) = r^2 / (r^2 + 1) = 0.8. The box confines the body (walls 0.35 from its
  * tips at phi = 0, 0.2 when it lies along z), which the reference lacks: early in the orbit it is
  * small. Measured (2026-12-18, enriched): Omega_x(0) = 0.8255 (+3.2 %), phi(0.5) = 0.3884
- * (Jeffery 0.3852), phi(1) = 0.7024 (+0.07 %); unenriched (the case's earlier setting) 0.7462
+ * (Jeffery 0.3852), phi(1) = 0.7024 (+0.07 %); unenriched (the case file's default) 0.7462
  * (-6.7 %) and phi(1) = 0.6677 (-4.9 %). Asserted: Omega_x(0) within 5 % and phi(1) within 2 % of
  * Jeffery (the enriched error in the periodic box, where the confinement is O(phi) = 1.5 %, is
  * below 0.7 %: validation.test_gmls_geom_spheroid_jeffery; the rest is the walls').
@@ -24,7 +24,8 @@
 #include <stdlib.h>
 
 static susp_options *jeffery_options(susp_ctx *ctx) {
-  const char *const set[] = {"gmls.points_per_side=8", "time.steps=0", NULL};
+  const char *const set[] = {"gmls.points_per_side=8", "time.steps=0", "gmls.enrich=stokes_strain",
+                             NULL};
   return tst_case_options(ctx, "gmls_spheroid_jeffery.ini", set);
 }
 
