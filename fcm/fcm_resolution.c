@@ -17,6 +17,7 @@
 #include "channel.h"
 #include "fcm.h"
 #include "kernels_impl.h"
+#include "lubrication.h"
 #include "neighbor.h"
 #include "particles.h"
 
@@ -89,7 +90,11 @@ static double res_model(const res_point *t, int n, double x, int clamp_hi) {
  *     with sigma_M for passes that carry forces, sigma_D for the dipole-only CG passes;
  *   Stokes solves per mobility solve: 1 (no stresslets); stresslets: one full pass, the CG
  *     iterations (dipole-only), and a last full pass when the CG iterated; lubrication
- *     (saddle route): 2 + GMRES iterations cold, 3 + GMRES iterations warm-started;
+ *     (saddle route): 2 + GMRES iterations cold, 3 + GMRES iterations warm-started with
+ *     fcm.lubrication_warm_start = previous, 1 + 2 / FCM_LUB_CHECK_EVERY + GMRES with lean (the
+ *     default since 2026-12-18: r0 and GMRES, the |b| and physical passes on 1 solve in 8;
+ *     GMRES x COST_LUB_LEAN_GMRES from the extrapolated start; the dense box over 8 steps:
+ *     measured 9.22 / 5.67 Stokes solves per step previous / lean, modelled 9.69 / 5.62);
  *   CG iterations: cold log10(1/tol) (1 + 2.2 sqrt(phi)) (measured at tol 1e-4 / 1e-6 / 1e-8:
  *     verify8, phi 0.019: 5 / 8 / 11; the default case with stresslets, phi 0.1: 6 / 10 / 13;
  *     the dense box without lubrication, phi 0.4: 8 / 13 / 18; [P], phi 0.2: 4 / 7 / 11 at
@@ -113,6 +118,13 @@ static double res_model(const res_point *t, int n, double x, int clamp_hi) {
 #define COST_GRID_CHANNEL 1.7e-7
 #define COST_SUPPORT 4.5e-9
 #define COST_LUB_PARTICLE 2.6e-4
+/* The lean warm start's warm GMRES count against the previous-solve start's: 35 against 45
+ * GMRES iterations over 13 solves of 8 steps of the dense box (tests/cli/cases/
+ * crossval_dense_box.ini, lubrication tolerance 1e-6; 18-20 of them the cold solve's), i.e.
+ * about half per warm solve; the stepcost study measured 0.26-0.33 on 100 spheres and the
+ * channel (docs/accuracy_cost_fcm_lubrication.md section 10): the dense box's 0.5 is kept, the
+ * cautious one. */
+#define COST_LUB_LEAN_GMRES 0.5
 #define COST_TWIN 6.0
 #define COST_TWIN_EXP 5.2
 #define COST_WALL_TABLE 2.0
@@ -191,10 +203,17 @@ static int res_cost(susp_ctx *ctx, const fcm_params *p, const susp_scene *scene,
     const double llub = fmax(0.0, -log10(p->lub_tol));
     const double gc = 3.0 + 2.5 * llub, gw = fmax(0.0, 1.3 * (llub - 4.0));
     const double per = COST_LUB_PARTICLE * (double)r->particles;
-    r->lub_iterations = gw;
+    /* fcm.lubrication_warm_start = lean (saddle route): the extrapolated start halves the warm
+     * GMRES count and a warm solve is r0 + GMRES, the |b| and physical passes only on the check
+     * solves (1 in FCM_LUB_CHECK_EVERY): lean_fixed passes instead of 3 */
+    const int lean = p->lub_saddle && p->lub_warm == FCM_LUB_WARM_LEAN;
+    const double gwl = lean ? COST_LUB_LEAN_GMRES * gw : gw;
+    const double fixed = lean ? 1.0 + 2.0 / FCM_LUB_CHECK_EVERY : 3.0;
+    r->lub_iterations = gwl;
     r->lub_iterations_cold = gc;
+    r->lub_warm_fixed_passes = fixed;
     cold = (2.0 + gc) * full + per;
-    warm = (3.0 + gw) * full + per;
+    warm = (fixed + gwl) * full + per;
     r->setup_seconds += COST_TWIN * pow((double)p->lub_series_terms / 200.0, COST_TWIN_EXP);
   } else if (str) {
     /* one sphere: the block preconditioner is its exact self-mobility up to images and walls */
@@ -210,7 +229,7 @@ static int res_cost(susp_ctx *ctx, const fcm_params *p, const susp_scene *scene,
   const double passes_cold = lub   ? 2.0 + r->lub_iterations_cold
                              : str ? 1.0 + fmin(1.0, r->cg_iterations_cold) + r->cg_iterations_cold
                                    : 1.0;
-  const double passes_warm = lub   ? 3.0 + r->lub_iterations
+  const double passes_warm = lub   ? r->lub_warm_fixed_passes + r->lub_iterations
                              : str ? 1.0 + fmin(1.0, r->cg_iterations) + r->cg_iterations
                                    : 1.0;
   /* mobility solves of the run: 3 per RK3 step (the first two), 1 per AB3 step, 1 closing */

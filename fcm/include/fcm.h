@@ -88,18 +88,19 @@ typedef struct fcm_resolution {
   double a_over_hy; /* channel: smallest radius / Chebyshev spacing at the centre */
   double err_grid[2], err_cheb[2], err_env[2], err_str[2]; /* model terms */
   double err[2];                                           /* their sums (capped at 1) */
-  double predicted;           /* err[0], or max(err) with rotation: compared with
-                                 fcm.max_predicted_error */
-  double memory;              /* bytes, all ranks together (estimate) */
-  double available;           /* bytes available on this node (MemAvailable; 0 unknown) */
-  double cg_iterations;       /* stresslet CG iterations of a warm-started mobility solve (model) */
-  double cg_iterations_cold;  /* ... and of the first solve */
-  double lub_iterations;      /* lubrication GMRES iterations of a warm-started solve (model) */
-  double lub_iterations_cold; /* ... and of the first solve */
-  double mobility_per_step;   /* mobility solves per timed step (RK3 start, closing evaluation) */
-  double solves_per_step;     /* Stokes solves (spread, FFTs, interpolation) per timed step */
-  double setup_seconds;       /* one-time work inside the first step (lubrication tables) */
-  double seconds_per_step;    /* CPU seconds on one core, averaged over the case's time.steps */
+  double predicted;          /* err[0], or max(err) with rotation: compared with
+                                fcm.max_predicted_error */
+  double memory;             /* bytes, all ranks together (estimate) */
+  double available;          /* bytes available on this node (MemAvailable; 0 unknown) */
+  double cg_iterations;      /* stresslet CG iterations of a warm-started mobility solve (model) */
+  double cg_iterations_cold; /* ... and of the first solve */
+  double lub_iterations;     /* lubrication GMRES iterations of a warm-started solve (model) */
+  double lub_warm_fixed_passes; /* its Stokes solves besides GMRES (3; lean: 1 + 2 / check) */
+  double lub_iterations_cold;   /* ... and of the first solve */
+  double mobility_per_step;     /* mobility solves per timed step (RK3 start, closing evaluation) */
+  double solves_per_step;       /* Stokes solves (spread, FFTs, interpolation) per timed step */
+  double setup_seconds;         /* one-time work inside the first step (lubrication tables) */
+  double seconds_per_step;      /* CPU seconds on one core, averaged over the case's time.steps */
 } fcm_resolution;
 
 /* The estimate for parameters p and fcm.chebyshev_points = cheb (0: default rule). Not

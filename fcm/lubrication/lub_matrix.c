@@ -60,7 +60,7 @@ void fcm_lub_params_default(fcm_lub_params *p) {
   p->dense = 0;
   p->saddle = 0;
   p->warm_start = FCM_LUB_WARM_PREVIOUS;
-  p->check_every = 8;
+  p->check_every = FCM_LUB_CHECK_EVERY;
   p->final_pass = 0;
 }
 

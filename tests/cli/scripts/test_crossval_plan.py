@@ -21,7 +21,8 @@ backend with a reason, and the figures it prints are in plan.json. Asserted:
   given the run's time.steps: the cost averages the RK3 start over the steps);
 - the cost model's solve counts (`susp check`) against the runs': mobility solves per step
   exact (default, 2 steps: 7 / 3; verify8, 12 steps: 17 / 13), Stokes solves per step exact
-  without stresslets (7 / 3) and within 2x with them (verify8; the CG iterations are a model).
+  without stresslets (7 / 3) and within 2x with them (verify8; the CG iterations are a model),
+  and within 2x for the lubricated dense box with the lean warm start (8 steps).
 Usage: test_crossval_plan.py SUSP DEFAULT_CASE DENSE_CASE SPHEROID_CASE PIPE_CASE OUTDIR [nogmls]"""
 import json
 import math
@@ -168,6 +169,13 @@ mob, stokes = model_counts(verify8, *sets)
 rmob, rstokes = run_counts(verify8, "verify8", *sets)
 assert abs(mob - 17 / 13) < 5e-3 and abs(rmob - 17 / 13) < 1e-12, (mob, rmob)
 assert 0.5 <= rstokes / stokes <= 2.0, (rstokes, stokes)
+# the lubricated dense box with the lean warm start (the default; fcm_resolution.c: warm solves
+# 1 + 2/8 + GMRES/2): Stokes solves per step within 2x (measured 5.67 against 5.62 modelled)
+sets8 = ("--set", "time.steps=8", "--set", "time.output_every=0")
+_, lstokes = model_counts(dense, *sets8)
+_, lrstokes = run_counts(dense, "dense8", *sets8)
+assert 0.5 <= lrstokes / lstokes <= 2.0, (lrstokes, lstokes)
+print(f"dense box, lean lubrication: {lrstokes:.3g} Stokes solves per step (model {lstokes:.3g})")
 print(f"cost counts: default 7 / 3 mobility and Stokes solves per step as modelled; verify8 "
       f"{rmob:.4g} mobility (model {mob:.4g}), {rstokes:.3g} Stokes solves per step (model "
       f"{stokes:.3g})")
