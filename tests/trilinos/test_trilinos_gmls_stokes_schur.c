@@ -43,6 +43,8 @@
 #include "gmls_stokes_trilinos.h"
 #include "susp_test.h"
 
+#include "gmls_trilinos_scene.h"
+
 /* Iteration bounds (measured 2026-12-18, docs/gmls_solvers.md): CLI scene, Schwarz(1) + KLU2,
  * tolerance 1e-7: 1 iteration on one rank (M_A is then the exact LU of A) and 1 on two (true
  * residual 1.2e-9 / 1.6e-8, V and Omega within 2.8e-13 / 5.2e-13 of UMFPACK); wall scene, ILUT:
@@ -58,74 +60,6 @@ typedef struct fixture {
   susp_tri_env *env;
 } fixture;
 
-typedef struct run_out {
-  gmls_body_result r;
-  gmls_solve_stats stats;
-  long long unknowns;
-} run_out;
-
-/* The CLI scene (wall == 0) or the wall scene (wall == 1) solved by UMFPACK (tri == NULL) or by
- * the given Trilinos solver. */
-static void solve_scene(susp_ctx *ctx, int wall, gmls_trilinos_solver *tri, run_out *out) {
-  gmls_box box;
-  tst_box(&box, -0.5, 0.5, 1); /* the unit cube, walls on all faces */
-  const double a = 0.25;
-  susp_shape sph;
-  assert_int_equal(susp_shape_sphere(ctx, a, &sph), 0);
-  gmls_body b;
-  memset(&b, 0, sizeof(b));
-  b.shape = &sph;
-  if (wall) b.centre[1] = -0.5 + a + 0.05 * a; /* surface 0.05 a from the wall y = -1/2 */
-  gmls_cloud_opts co;
-  gmls_cloud_opts_default(&co);
-  co.h = 1.0 / 8;
-  gmls_stokes_cloud cl;
-  assert_int_equal(gmls_stokes_cloud_build(ctx, &box, &b, 1, &co, &cl), 0);
-  gmls_stokes_opts o;
-  gmls_stokes_opts_default(&o);
-  o.degree = wall ? 2 : 3;
-  o.enrich = GMLS_ENRICH_STOKES;
-  if (!wall) o.grad_u[7] = 1.0; /* u_z = y on the walls */
-  gmls_stokes *st = NULL;
-  assert_int_equal(gmls_stokes_create(ctx, &st), 0);
-  if (tri) {
-    gmls_stokes_set_solver(st, gmls_linsolve_trilinos, tri);
-    o.solver = GMLS_SOLVER_ITERATIVE;
-  }
-  assert_int_equal(gmls_stokes_setup(st, &cl, &b, 1, &o), 0);
-  gmls_body_input in;
-  memset(&in, 0, sizeof(in));          /* CLI scene: force- and torque-free */
-  if (wall) in.f[1] = -6.0 * M_PI * a; /* towards the wall */
-  assert_int_equal(gmls_stokes_solve(st, &in), 0);
-  assert_int_equal(gmls_stokes_body(st, 0, &out->r), 0);
-  gmls_stokes_info info;
-  gmls_stokes_get_info(st, &info);
-  out->stats = info.stats;
-  out->unknowns = info.unknowns;
-  gmls_stokes_destroy(&st);
-  gmls_stokes_cloud_free(&cl);
-}
-
-/* max |V, Omega difference| / max |V, Omega| of the direct solve */
-static double body_rel_diff(const gmls_body_result *it, const gmls_body_result *d) {
-  double dmax = 0.0, vmax = 0.0;
-  for (int k = 0; k < 3; k++) {
-    dmax = fmax(dmax, fmax(fabs(it->v[k] - d->v[k]), fabs(it->w[k] - d->w[k])));
-    vmax = fmax(vmax, fmax(fabs(d->v[k]), fabs(d->w[k])));
-  }
-  return vmax > 0.0 ? dmax / vmax : dmax;
-}
-
-static void solver_params(gmls_trilinos_solver *t, susp_tri_env *env, susp_tri_precond prec) {
-  memset(t, 0, sizeof(*t));
-  t->env = env;
-  susp_tri_solver_params_default(&t->params); /* GMRES(100), ILUT fill 2, tol 1e-8, 1000 it */
-  t->params.precond = prec;
-  t->params.ilu_rthresh = GMLS_ENRICHED_ILU_RTHRESH; /* as the gmls backend for enriched systems */
-  t->params.max_iterations = 400;
-  t->params.keep_history = 0;
-}
-
 /* One scene, direct then schur with inner (SUSP_TRI_SCHUR_*; with SCHWARZ: overlap 1 and KLU2
  * per subdomain), asserted as in the header with at most max_it iterations. */
 static void check_scene(const fixture *fx, int wall, susp_tri_schur_inner inner, int max_it) {
@@ -134,10 +68,10 @@ static void check_scene(const fixture *fx, int wall, susp_tri_schur_inner inner,
   int size = 1, rank = 0;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  run_out d, s;
-  solve_scene(ctx, wall, NULL, &d);
+  tri_run_out d, s;
+  tri_solve_scene(ctx, wall, NULL, &d);
   gmls_trilinos_solver t;
-  solver_params(&t, env, SUSP_TRI_PREC_SCHUR);
+  tri_solver_params(&t, env, SUSP_TRI_PREC_SCHUR);
   assert_int_equal(t.params.schur_inner, SUSP_TRI_SCHUR_ILUT); /* the gmls.solver.* default */
   t.params.schur_inner = inner;
   if (inner == SUSP_TRI_SCHUR_SCHWARZ) {
@@ -145,8 +79,8 @@ static void check_scene(const fixture *fx, int wall, susp_tri_schur_inner inner,
     t.params.schwarz_inner = SUSP_TRI_SCHWARZ_KLU2;
     t.params.tol = 1e-7; /* see the header: the attainable true residual is ~3e-8 */
   }
-  solve_scene(ctx, wall, &t, &s);
-  const double diff = body_rel_diff(&s.r, &d.r);
+  tri_solve_scene(ctx, wall, &t, &s);
+  const double diff = tri_body_rel_diff(&s.r, &d.r);
   if (rank == 0)
     printf("np %d, %s scene, %lld unknowns: schur + %s: %s, %d iterations, true residual %.2e, "
            "set-up %.2f s, solve %.2f s; V, Omega vs direct %.2e relative\n",

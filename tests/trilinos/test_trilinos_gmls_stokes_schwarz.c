@@ -35,71 +35,7 @@
 #include "gmls_stokes_trilinos.h"
 #include "susp_test.h"
 
-typedef struct run_out {
-  gmls_body_result r;
-  gmls_solve_stats stats;
-  long long unknowns;
-} run_out;
-
-/* The scene above solved by UMFPACK (tri == NULL) or by the given Trilinos solver. */
-static void solve_scene(susp_ctx *ctx, gmls_trilinos_solver *tri, run_out *out) {
-  gmls_box box;
-  tst_box(&box, -0.5, 0.5, 1); /* the unit cube, walls on all faces */
-  const double a = 0.25;
-  susp_shape sph;
-  assert_int_equal(susp_shape_sphere(ctx, a, &sph), 0);
-  gmls_body b;
-  memset(&b, 0, sizeof(b));
-  b.shape = &sph;
-  b.centre[1] = -0.5 + a + 0.05 * a; /* surface 0.05 a from the wall y = -1/2 */
-  gmls_cloud_opts co;
-  gmls_cloud_opts_default(&co);
-  co.h = 1.0 / 8;
-  gmls_stokes_cloud cl;
-  assert_int_equal(gmls_stokes_cloud_build(ctx, &box, &b, 1, &co, &cl), 0);
-  gmls_stokes_opts o;
-  gmls_stokes_opts_default(&o);
-  o.degree = 2;
-  o.enrich = GMLS_ENRICH_STOKES;
-  gmls_stokes *st = NULL;
-  assert_int_equal(gmls_stokes_create(ctx, &st), 0);
-  if (tri) {
-    gmls_stokes_set_solver(st, gmls_linsolve_trilinos, tri);
-    o.solver = GMLS_SOLVER_ITERATIVE;
-  }
-  assert_int_equal(gmls_stokes_setup(st, &cl, &b, 1, &o), 0);
-  gmls_body_input in;
-  memset(&in, 0, sizeof(in));
-  in.f[1] = -6.0 * M_PI * a; /* towards the wall */
-  assert_int_equal(gmls_stokes_solve(st, &in), 0);
-  assert_int_equal(gmls_stokes_body(st, 0, &out->r), 0);
-  gmls_stokes_info info;
-  gmls_stokes_get_info(st, &info);
-  out->stats = info.stats;
-  out->unknowns = info.unknowns;
-  gmls_stokes_destroy(&st);
-  gmls_stokes_cloud_free(&cl);
-}
-
-/* max |V, Omega difference| / max |V, Omega| of the direct solve */
-static double body_rel_diff(const gmls_body_result *it, const gmls_body_result *d) {
-  double dmax = 0.0, vmax = 0.0;
-  for (int k = 0; k < 3; k++) {
-    dmax = fmax(dmax, fmax(fabs(it->v[k] - d->v[k]), fabs(it->w[k] - d->w[k])));
-    vmax = fmax(vmax, fmax(fabs(d->v[k]), fabs(d->w[k])));
-  }
-  return vmax > 0.0 ? dmax / vmax : dmax;
-}
-
-static void solver_params(gmls_trilinos_solver *t, susp_tri_env *env, susp_tri_precond prec) {
-  memset(t, 0, sizeof(*t));
-  t->env = env;
-  susp_tri_solver_params_default(&t->params); /* GMRES(100), ILUT fill 2, tol 1e-8, 1000 it */
-  t->params.precond = prec;
-  t->params.ilu_rthresh = GMLS_ENRICHED_ILU_RTHRESH; /* as the gmls backend for enriched systems */
-  t->params.max_iterations = 400;
-  t->params.keep_history = 0;
-}
+#include "gmls_trilinos_scene.h"
 
 static void test_enriched_schwarz_matches_direct(void **state) {
   (void)state;
@@ -109,15 +45,15 @@ static void test_enriched_schwarz_matches_direct(void **state) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   susp_tri_env *env = NULL;
   assert_int_equal(susp_tri_env_create(ctx, &env), 0);
-  run_out d, s;
-  solve_scene(ctx, NULL, &d);
+  tri_run_out d, s;
+  tri_solve_scene(ctx, 1, NULL, &d);
   gmls_trilinos_solver t;
-  solver_params(&t, env, SUSP_TRI_PREC_SCHWARZ);
+  tri_solver_params(&t, env, SUSP_TRI_PREC_SCHWARZ);
   assert_int_equal(t.params.schwarz_overlap, 1); /* the gmls.solver.* defaults */
   assert_int_equal(t.params.schwarz_inner, SUSP_TRI_SCHWARZ_RILUK);
   assert_int_equal(t.params.schwarz_combine, SUSP_TRI_SCHWARZ_ZERO);
-  solve_scene(ctx, &t, &s);
-  const double diff = body_rel_diff(&s.r, &d.r);
+  tri_solve_scene(ctx, 1, &t, &s);
+  const double diff = tri_body_rel_diff(&s.r, &d.r);
   if (rank == 0)
     printf("np %d, %lld unknowns: Schwarz(1) + RILU(0): %s, %d iterations, true residual %.2e, "
            "set-up %.2f s, solve %.2f s; V_y %.10f (direct %.10f), V, Omega vs direct %.2e "
@@ -129,13 +65,13 @@ static void test_enriched_schwarz_matches_direct(void **state) {
   assert_true(s.stats.residual < 1e-7);
   assert_true(diff < 1e-6);
   if (size > 1) { /* plain ILUT (block Jacobi between the ranks), for the record */
-    run_out b;
-    solver_params(&t, env, SUSP_TRI_PREC_ILUT);
-    solve_scene(ctx, &t, &b);
+    tri_run_out b;
+    tri_solver_params(&t, env, SUSP_TRI_PREC_ILUT);
+    tri_solve_scene(ctx, 1, &t, &b);
     if (rank == 0)
       printf("np %d: plain ILUT: %s, %d iterations, true residual %.2e, V, Omega vs direct %.2e\n",
              size, susp_solver_reason_name(b.stats.reason), b.stats.iterations, b.stats.residual,
-             body_rel_diff(&b.r, &d.r));
+             tri_body_rel_diff(&b.r, &d.r));
   }
   susp_tri_env_destroy(&env);
   susp_ctx_destroy(&ctx);
