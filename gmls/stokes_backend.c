@@ -901,45 +901,11 @@ static void body_stresslet(const backend *b, const susp_state *s, int i, const d
     out[k] = rs[k] + e[k];
 }
 
-/* A configuration of the run whose bodies reach through a box wall, the container's wall or each
- * other (by the shape gap, body_gaps) cannot be meshed: a step too large for the motion, so
- * SUSP_ERR_OVERLAP (the integrator retries with a smaller step, then stops with exit 3 and the
- * last good state) rather than the cloud builder's input error. The initial configuration is
- * checked before any work (check_shape_overlaps, exit 2). */
-static int check_escape(backend *b, const susp_state *s) {
-  if (!b->csh || s->n != b->ncs) return SUSP_OK;
-  int bi = -1, bj = 0;
-  double bg = 0.0;
-  body_gaps(b, s->n, b->csh, s->pos, s->quat, 0.0, &bi, &bj, &bg);
-  if (bi < 0) return SUSP_OK;
-  char what[64];
-  if (bj >= 0)
-    snprintf(what, sizeof what, "body %d", bj);
-  else if (bj == -7)
-    snprintf(what, sizeof what, "the container's wall (gmls.container)");
-  else
-    snprintf(what, sizeof what, "the wall %c = %g", "xyz"[(-1 - bj) / 2],
-             (-1 - bj) % 2 ? b->box.hi[(-1 - bj) / 2] : b->box.lo[(-1 - bj) / 2]);
-  const int rc = susp_error_raise(b->ctx, SUSP_ERR_OVERLAP, __FILE__, __LINE__, __func__,
-                                  "gmls: at t = %g body %d reaches through %s (shape gap %.6g): "
-                                  "the cloud cannot be built",
-                                  s->time, bi, what, bg);
-  susp_error_hint(b->ctx, "%s",
-                  b->contact_on
-                      ? "the step is too large for the motion: reduce time.dt, or stiffen "
-                        "the contact (contact.F_ref, wall_F_ref)"
-                      : "nothing keeps bodies apart or off the walls: add contact to "
-                        "scene.effects (it pushes off the box faces and the container "
-                        "too), or reduce time.dt");
-  return rc;
-}
-
 static int gmls_mobility(void *data, const susp_state *s, const susp_loads *l, susp_motion *out) {
   backend *b = data;
   susp_ctx *ctx = b->ctx;
   struct kept *k = &b->kept;
   if (!kept_matches(k, s)) {
-    SUSP_CALL(ctx, check_escape(b, s));
     const int rc = kept_build(b, s);
     if (rc) {
       kept_free(k);

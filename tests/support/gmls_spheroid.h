@@ -95,14 +95,7 @@ static inline void spheroid_solve(int N, int m, gmls_enrich_mode enrich, double 
   gmls_stokes_opts_default(&o);
   o.degree = m;
   o.enrich = enrich;
-  if (G)
-    for (int i = 0; i < 3; i++) {
-      o.u0[i] = 0.0;
-      for (int j = 0; j < 3; j++) {
-        o.grad_u[3 * i + j] = G[3 * i + j];
-        o.u0[i] -= 0.5 * G[3 * i + j];
-      }
-    }
+  if (G) tst_unit_box_background(&o, G);
   gmls_stokes *st = NULL;
   assert_int_equal(gmls_stokes_create(ctx, &st), 0);
   assert_int_equal(gmls_stokes_setup(st, &cl, &body, 1, &o), 0);

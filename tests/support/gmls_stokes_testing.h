@@ -53,6 +53,18 @@ static inline double tst_rate(int n, const double *h, const double *e) {
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+/* The linear background u = G (x - c) of the unit box [0, 1]^3 about its centre c = 1/2:
+ * grad_u = G, u0 = -G c (the sheared periodic scenes of the GMLS tests). */
+static inline void tst_unit_box_background(gmls_stokes_opts *o, const double G[9]) {
+  for (int i = 0; i < 3; i++) {
+    o->u0[i] = 0.0;
+    for (int j = 0; j < 3; j++) {
+      o->grad_u[3 * i + j] = G[3 * i + j];
+      o->u0[i] -= 0.5 * G[3 * i + j];
+    }
+  }
+}
+
 static inline void tst_box(gmls_box *b, double lo, double hi, int walls) {
   memset(b, 0, sizeof(*b));
   for (int k = 0; k < 3; k++) {

@@ -53,14 +53,7 @@ static void per_sphere_flow(int N, int m, double a, const double centre[3], cons
   gmls_stokes_opts o;
   gmls_stokes_opts_default(&o);
   o.degree = m;
-  if (grad) /* u_background = A (x - centre of the box) */
-    for (int i = 0; i < 3; i++) {
-      o.u0[i] = 0.0;
-      for (int j = 0; j < 3; j++) {
-        o.grad_u[3 * i + j] = grad[3 * i + j];
-        o.u0[i] -= 0.5 * grad[3 * i + j];
-      }
-    }
+  if (grad) tst_unit_box_background(&o, grad); /* u_background = A (x - centre of the box) */
   gmls_stokes *st = NULL;
   assert_int_equal(gmls_stokes_create(ctx, &st), 0);
   assert_int_equal(gmls_stokes_setup(st, &cl, &body, 1, &o), 0);
