@@ -39,6 +39,11 @@ struct fcm_lub {
   double *wshear;       /* [cap][2][6] shear-coupling loads of each wall (fluid on sphere) */
   double *einf;         /* [cap][5] background strain at each centre (components) */
   double *radius, *ext; /* [cap] */
+  /* every-image pair list (lub_image_pairs), used when the pair cut-off reaches half a period */
+  long icap;
+  int *ii, *ij;  /* [icap] members, ii <= ij */
+  double *ir;    /* [icap][3] x_j + n L - x_i for the image shift n */
+  double *idist; /* [icap] |ir| */
   /* solver */
   cholmod_common cc;
   int cc_started;

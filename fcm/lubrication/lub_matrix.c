@@ -108,6 +108,10 @@ void fcm_lub_destroy(fcm_lub **lp) {
   susp_free(&l->einf);
   susp_free(&l->radius);
   susp_free(&l->ext);
+  susp_free(&l->ii);
+  susp_free(&l->ij);
+  susp_free(&l->ir);
+  susp_free(&l->idist);
   fcm_lub_solver_free(l);
   susp_free(lp);
 }
@@ -209,6 +213,84 @@ static int lub_reserve_particles(fcm_lub *l, int n) {
   return SUSP_OK;
 }
 
+/* 1 when the pair cut-off cut reaches half a period somewhere: the minimum image (the
+ * neighbour list's one image per pair) then misses pairs, so every image is listed. */
+static int lub_needs_images(const fcm_lub *l, double cut) {
+  for (int d = 0; d < 3; d++)
+    if (l->dom.periodic[d] && cut >= 0.5 * l->dom.length[d]) return 1;
+  return 0;
+}
+
+static int lub_reserve_images(fcm_lub *l, long np) {
+  if (np <= l->icap) return SUSP_OK;
+  susp_ctx *ctx = l->ctx;
+  long cap = l->icap > 0 ? 2 * l->icap : 64;
+  while (cap < np)
+    cap *= 2;
+  SUSP_CALL(ctx, susp_realloc(ctx, (size_t)cap, sizeof(int), &l->ii));
+  SUSP_CALL(ctx, susp_realloc(ctx, (size_t)cap, sizeof(int), &l->ij));
+  SUSP_CALL(ctx, susp_realloc(ctx, (size_t)cap * 3, sizeof(double), &l->ir));
+  SUSP_CALL(ctx, susp_realloc(ctx, (size_t)cap, sizeof(double), &l->idist));
+  l->icap = cap;
+  return SUSP_OK;
+}
+
+/* 1 when the image shift s [3] is the first of the pair {s, -s}: its first nonzero component
+ * is positive. A sphere and its own image at +s L form the same pair as the sphere at -s L
+ * and the sphere itself, so a self pair is listed once, for the positive shift. */
+static int shift_positive(const int s[3]) {
+  for (int d = 0; d < 3; d++)
+    if (s[d] != 0) return s[d] > 0;
+  return 0;
+}
+
+/* Every pair (i <= j, image shift s) with |x_j + s L - x_i| < ext_i + ext_j, the shifts
+ * s_d in [-m_d, m_d] (m_d = ceil(cut / L_d + 1/2) in a periodic direction, 0 otherwise) added
+ * to the minimum image; i = j with s = 0 excluded and self pairs once (shift_positive). A
+ * brute-force O(n^2 (2 m + 1)^3) search: it is only needed for boxes below 2 cut-offs across,
+ * which hold few spheres (an 8-sphere box at phi = 0.3 has L = 4.8 a against 2.8 a). The
+ * order (i, j, then the shifts lexicographically) is the same on every rank. */
+static int lub_image_pairs(fcm_lub *l, int n, const double *pos, susp_pair_list *pl) {
+  int m[3];
+  double cutmax = 0.0;
+  for (int i = 0; i < n; i++) {
+    SUSP_CHECK(l->ctx, isfinite(pos[3 * i]) && isfinite(pos[3 * i + 1]) && isfinite(pos[3 * i + 2]),
+               SUSP_ERR_NONFINITE, "lubrication: particle %d has a non-finite position", i);
+    cutmax = fmax(cutmax, 2.0 * l->ext[i]);
+  }
+  for (int d = 0; d < 3; d++)
+    m[d] = l->dom.periodic[d] ? (int)ceil(cutmax / l->dom.length[d] + 0.5) : 0;
+  long np = 0;
+  for (int i = 0; i < n; i++)
+    for (int j = i; j < n; j++) {
+      double r0[3];
+      for (int k = 0; k < 3; k++)
+        r0[k] = pos[3 * j + k] - pos[3 * i + k];
+      susp_domain_min_image(&l->dom, r0);
+      const double cut = l->ext[i] + l->ext[j];
+      int s[3];
+      for (s[0] = -m[0]; s[0] <= m[0]; s[0]++)
+        for (s[1] = -m[1]; s[1] <= m[1]; s[1]++)
+          for (s[2] = -m[2]; s[2] <= m[2]; s[2]++) {
+            if (i == j && !shift_positive(s)) continue;
+            double r[3], r2 = 0.0;
+            for (int k = 0; k < 3; k++) {
+              r[k] = r0[k] + s[k] * l->dom.length[k];
+              r2 += r[k] * r[k];
+            }
+            if (r2 >= cut * cut) continue;
+            SUSP_CALL(l->ctx, lub_reserve_images(l, np + 1));
+            l->ii[np] = i;
+            l->ij[np] = j;
+            memcpy(l->ir + 3 * np, r, sizeof r);
+            l->idist[np] = sqrt(r2);
+            np++;
+          }
+    }
+  *pl = (susp_pair_list){.npairs = np, .i = l->ii, .j = l->ij, .r = l->ir, .dist = l->idist};
+  return SUSP_OK;
+}
+
 int fcm_lub_update(fcm_lub *l, int n, int nd, const double *pos, const double *radius,
                    const double *einf, const double *dwall, const double *gwall) {
   susp_ctx *ctx = l->ctx;
@@ -229,16 +311,17 @@ int fcm_lub_update(fcm_lub *l, int n, int nd, const double *pos, const double *r
     for (int k = 0; k < 12; k++)
       l->dwall[12 * i + k] = dwall ? dwall[12 * i + k] : 0.0;
   }
-  for (int d = 0; d < 3; d++)
-    SUSP_CHECK(ctx, !l->dom.periodic[d] || 2.0 * (1.0 + 0.5 * xc) * amax < 0.5 * l->dom.length[d],
-               SUSP_ERR_INPUT,
-               "lubrication: the pair cut-off 2 (1 + xi_c/2) a_max = %g must stay below half "
-               "the period %g along %c (minimum image)",
-               2.0 * (1.0 + 0.5 * xc) * amax, l->dom.length[d], "xyz"[d]);
   susp_timer_start(ctx, "fcm.lubrication.assemble");
-  SUSP_CALL(ctx, susp_neighbor_update(l->nb, n, pos, l->ext, NULL));
   susp_pair_list pl;
-  SUSP_CALL(ctx, susp_neighbor_pairs(l->nb, &pl));
+  int rc = SUSP_OK;
+  if (lub_needs_images(l, 2.0 * (1.0 + 0.5 * xc) * amax)) {
+    rc = lub_image_pairs(l, n, pos, &pl);
+  } else {
+    rc = susp_neighbor_update(l->nb, n, pos, l->ext, NULL);
+    if (!rc) rc = susp_neighbor_pairs(l->nb, &pl);
+  }
+  if (rc) susp_timer_stop(ctx, "fcm.lubrication.assemble");
+  SUSP_CALL(ctx, rc);
   SUSP_CALL(ctx, lub_reserve_pairs(l, pl.npairs > 0 ? pl.npairs : 1));
   long np = 0;
   for (long q = 0; q < pl.npairs; q++) {
