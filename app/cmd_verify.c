@@ -363,7 +363,9 @@ static int verify_stored_run(susp_ctx *ctx, verify_state *st, crossval_run *r) {
   susp_effects_format(st->prod_scene->effects, r->effects, sizeof r->effects);
   int hasimoto = 0;
   crossval_problem(st->prod_scene, st->prod_opts, r, &hasimoto);
-  if (hasimoto) crossval_frame_shift(st->prod_scene, st->prod_opts, r);
+  if (hasimoto)
+    crossval_frame_shift(st->prod_scene, st->prod_opts, st->prod_scene->particles->pos, fr->time,
+                         r);
   snprintf(r->reason, sizeof r->reason, "stored in %s, frame %d", st->args.run_path, fr->index);
   r->status = CROSSVAL_RUN_OK;
   return SUSP_OK;

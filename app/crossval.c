@@ -287,7 +287,9 @@ int crossval_solve(susp_ctx *ctx, const susp_app_args *app, const crossval_frame
   r->has_omega = (scene->effects & SUSP_EFFECT_ROTATION) != 0;
   r->stats = rep->stats;
   r->status = CROSSVAL_RUN_OK;
-  if (hasimoto) crossval_frame_shift(scene, opts, r);
+  if (hasimoto)
+    crossval_frame_shift(scene, opts, susp_integrator_get_state(integ)->pos,
+                         susp_integrator_time(integ), r);
 done:
   susp_integrator_destroy(&integ);
   susp_backend_destroy(&backend);
@@ -299,15 +301,22 @@ done:
   return rc;
 }
 
-void crossval_frame_shift(const susp_scene *scene, const susp_options *opts, crossval_run *r) {
-  /* zero mean over the fluid -> zero mean over the box: subtract sum_j vol_j V_j / L^3 */
+void crossval_frame_shift(const susp_scene *scene, const susp_options *opts, const double *pos,
+                          double t, crossval_run *r) {
+  /* zero mean over the fluid -> zero mean over the box: subtract the box mean of the
+   * disturbance, sum_j vol_j (V_j - u_inf(x_j, t)) / L^3 (inside a rigid body the disturbance
+   * is V_j - u_inf(x_j) plus terms linear in x - x_j, whose mean over a centred body is zero;
+   * before 2026-12-18 the background u_inf(x_j) was left in, wrong in a linear flow by
+   * phi times the bodies' mean background velocity) */
   const int n = scene->particles->n;
   const double box = scene->domain.length[0] * scene->domain.length[1] * scene->domain.length[2];
   memset(r->frame_shift, 0, sizeof r->frame_shift);
   for (int i = 0; i < n; i++) {
     const double v = crossval_body_volume(scene, opts, r, i) / box;
+    double u[3];
+    susp_flow_velocity(&scene->flow, &scene->domain, t, pos + 3 * i, u);
     for (int c = 0; c < 3; c++)
-      r->frame_shift[c] += v * r->vel[3 * i + c];
+      r->frame_shift[c] += v * (r->vel[3 * i + c] - u[c]);
   }
   for (int i = 0; i < n; i++)
     for (int c = 0; c < 3; c++)

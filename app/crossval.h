@@ -104,8 +104,11 @@ int crossval_solve(susp_ctx *ctx, const susp_app_args *app, const crossval_frame
 void crossval_problem(const susp_scene *s, const susp_options *o, crossval_run *r, int *hasimoto);
 
 /* Shift the velocities of r (a GMLS run in a triply periodic box) from the zero-mean-fluid
- * frame to the zero-mean-box frame: subtract sum_j vol_j V_j / L^3 (stored in frame_shift). */
-void crossval_frame_shift(const susp_scene *s, const susp_options *o, crossval_run *r);
+ * frame to the zero-mean-box frame: subtract the box mean of the disturbance,
+ * sum_j vol_j (V_j - u_inf(x_j, t)) / L^3 (stored in frame_shift), with the bodies at pos [n][3]
+ * and the background flow of s at time t. */
+void crossval_frame_shift(const susp_scene *s, const susp_options *o, const double *pos, double t,
+                          crossval_run *r);
 
 /* Gap of every body of s to its nearest neighbour (minimum image), own image or wall. b: [n]. */
 void crossval_gaps(const susp_scene *s, crossval_body *b);
