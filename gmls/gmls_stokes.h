@@ -178,6 +178,14 @@ typedef struct gmls_linsys {
   double *val;       /* [rowptr[nlocal]] */
   double *rhs;       /* [nlocal] */
   int *field;        /* [nlocal] GMLS_FIELD_* */
+  /* The geometry behind the numbering, for the iterative solver's coordinate partition
+   * (gmls.solver.partition; borrowed from the cloud, the same on every rank; xyz NULL: not
+   * given): unknowns 4 i .. 4 i + 3 are point i's (i < npoints), 4 npoints + 6 b .. + 5 body b's,
+   * the rest (the multiplier, the Hasimoto frame) global. */
+  int npoints;
+  const double *xyz; /* [npoints][3] point positions */
+  int nbodies;
+  const int *body_ptr; /* [nbodies + 1] body b's surface points [body_ptr[b], body_ptr[b+1]) */
 } gmls_linsys;
 
 typedef struct gmls_solve_stats {

@@ -16,6 +16,17 @@ typedef enum gmls_solver_scaling {
                            * factors rounded to powers of 2 (exact in floating point) */
 } gmls_solver_scaling;
 
+/* How the rows are split over the ranks for the Krylov solve (gmls.solver.partition). */
+typedef enum gmls_solver_partition {
+  GMLS_PARTITION_INDEX = 0,      /* as assembled: rank r owns the points [n r / P, n (r+1) / P)
+                                  * (fluid first, then walls, then body surfaces), the last rank
+                                  * every body, multiplier and Hasimoto row */
+  GMLS_PARTITION_COORDINATES = 1 /* the rows moved, for the solve, to a recursive coordinate
+                                  * bisection of the points (each point's 4 rows together; each
+                                  * body's 6 with most of its surface points; the global rows on
+                                  * the last rank); the solution moved back. One rank: a no-op */
+} gmls_solver_partition;
+
 /* The ILU relative threshold rho (susp_tri_solver_params.ilu_rthresh: a_ii -> rho a_ii before
  * ILUT / RILU(k) factor) that the gmls backend uses for enriched systems (gmls.enrich != none)
  * unless the case sets gmls.solver.ilu_relative_threshold. Why: the pressure block of the GMLS
@@ -37,11 +48,19 @@ typedef struct gmls_trilinos_solver {
                             * constant-pressure null vector (needed by exact subdomain solves);
                             * 1 leaves it in A, singular, for the ILU diagonal perturbation alone
                             * (the study program's pin=0) */
+  gmls_solver_partition partition; /* gmls.solver.partition (0, index, when zero-initialised) */
 } gmls_trilinos_solver;
 
 /* The Schur split of SUSP_TRI_PREC_SCHUR for local row i of sys: 1 (global block g) for the body
  * and multiplier rows and, with pin, the pressure row of point 0 (global row 3); 0 otherwise. */
 int gmls_schur_global_unknown(const gmls_linsys *sys, int i, int pin);
+
+/* The rank of each point under recursive coordinate bisection onto size ranks: the points
+ * xyz [n][3] are cut by a plane normal to the longest side of their bounding box into two sets
+ * of n lo / size and n (size - lo) / size points (lo = size / 2 ranks on the low side), each cut
+ * again the same way until one rank is left; ties along the axis are broken by the point index,
+ * so every rank computes the same owner [n] without communication. 0 or SUSP_ERR_MEMORY. */
+int gmls_partition_rcb(susp_ctx *ctx, int n, const double *xyz, int size, int *owner);
 
 /* Solve sys (x: [nlocal], started from 0); user is a gmls_trilinos_solver. The outcome
  * (converged or not, iterations, residual) is in stats; only a failure to run is an error.

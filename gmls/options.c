@@ -103,6 +103,11 @@ static const susp_opt_def gmls_defs[] = {
      "equilibration before the Krylov solve: none, or rowcol (inf-norm row then column scaling "
      "D_r A D_c by powers of 2, the solution unscaled after; the tolerance then applies to the "
      "scaled residual; docs/gmls_solvers.md)"},
+    /* the choice order is gmls_solver_partition (gmls_stokes_trilinos.h) */
+    {"gmls.solver.partition", SUSP_OPT_CHOICE, "index", 0, 0, "index|coordinates", 0,
+     "rows per rank in the Krylov solve: index (as assembled: consecutive points, the bodies on "
+     "the last rank) or coordinates (moved to a recursive coordinate bisection of the points, "
+     "each body with most of its surface; one rank: no change; docs/gmls_solvers.md)"},
     /* the Stokes cloud and system (gmls/stokes*.c, gmls_stokes.h) */
     {"gmls.spacing", SUSP_OPT_REAL, "0", 0.0, 1e6, NULL, 0,
      "target point spacing h of the GMLS Stokes cloud (0: from gmls.points_per_side)"},

@@ -833,6 +833,10 @@ static int assemble(gmls_stokes *st) {
   s->nglobal = 4LL * cl->pts.n + 6LL * st->nb + 1 + 3 * st->hasimoto;
   s->row0 = 4LL * st->i0;
   s->nlocal = 4 * (st->i1 - st->i0) + (st->last ? 6 * st->nb + 1 + 3 * st->hasimoto : 0);
+  s->npoints = cl->pts.n;
+  s->xyz = cl->pts.dim == 3 ? cl->pts.x : NULL;
+  s->nbodies = st->nb;
+  s->body_ptr = cl->body_ptr;
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)s->nlocal + 1, sizeof(long long), &s->rowptr));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)s->nlocal + 1, sizeof(double), &s->rhs));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)s->nlocal + 1, sizeof(int), &s->field));

@@ -628,6 +628,9 @@ static int gmls_setup(susp_ctx *ctx, const susp_scene *scene, const susp_options
     b->tri.scaling = susp_options_choice_is(opts, "gmls.solver.scaling", "rowcol")
                          ? GMLS_SCALING_ROWCOL
                          : GMLS_SCALING_NONE;
+    b->tri.partition = susp_options_choice_is(opts, "gmls.solver.partition", "coordinates")
+                           ? GMLS_PARTITION_COORDINATES
+                           : GMLS_PARTITION_INDEX;
     SUSP_CALL(ctx, susp_tri_env_create(ctx, &b->tri.env));
   }
 #endif

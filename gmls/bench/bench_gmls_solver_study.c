@@ -18,7 +18,8 @@
  *   drop=, level= (RILU(k)), athresh=, rthresh= (the ILU diagonal perturbation), overlap=,
  *   inner=ilut|riluk|klu2, combine=zero|add (Schwarz), prec=schur with sinner=ilut|riluk|schwarz
  * (M_A) and pin=1|0 (the pressure of point 0 moved into g, default, or left in A), restart=, tol=,
- * maxit=, scale=0|1 (equilibration), hist=1 (print the residual history). Printed per
+ * maxit=, scale=0|1 (equilibration), part=index|coord (gmls.solver.partition), hist=1 (print
+ * the residual history; index partition only). Printed per
  * configuration: outcome, iterations, set-up and solve seconds, the true relative residual ||b - A
  * x|| / ||b||, and the largest relative difference to the direct solution of the body unknowns (V,
  * Omega of free bodies: max |x_it - x_d| / max |x_d| over the 6 body rows), reduced over the ranks;
@@ -44,12 +45,13 @@ typedef struct study {
 } study;
 
 static int parse_conf(susp_ctx *ctx, const char *s, susp_tri_solver_params *p, int *hist,
-                      gmls_solver_scaling *scale, int *pin) {
+                      gmls_solver_scaling *scale, int *pin, gmls_solver_partition *part) {
   susp_tri_solver_params_default(p);
   p->keep_history = 1;
   *hist = 0;
   *scale = GMLS_SCALING_NONE;
   *pin = 1; /* as the gmls backend */
+  *part = GMLS_PARTITION_INDEX;
   char buf[512];
   snprintf(buf, sizeof buf, "%s", s);
   for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
@@ -97,6 +99,9 @@ static int parse_conf(susp_ctx *ctx, const char *s, susp_tri_solver_params *p, i
       p->max_iterations = atoi(v);
     else if (!strcmp(k, "scale"))
       *scale = atoi(v) ? GMLS_SCALING_ROWCOL : GMLS_SCALING_NONE;
+    else if (!strcmp(k, "part"))
+      *part = !strcmp(v, "coord") || !strcmp(v, "coordinates") ? GMLS_PARTITION_COORDINATES
+                                                               : GMLS_PARTITION_INDEX;
     else if (!strcmp(k, "hist"))
       *hist = atoi(v);
     else
@@ -183,7 +188,7 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
     memset(&t, 0, sizeof(t));
     t.env = S->env;
     int hist = 0, pin = 1;
-    SUSP_CALL(ctx, parse_conf(ctx, S->conf[c], &t.params, &hist, &t.scaling, &pin));
+    SUSP_CALL(ctx, parse_conf(ctx, S->conf[c], &t.params, &hist, &t.scaling, &pin, &t.partition));
     t.schur_keep_constant = !pin;
     if (t.params.precond == SUSP_TRI_PREC_SCHUR) /* the Schur split for the history solve */
       for (int i = 0; i < n; i++)
@@ -211,7 +216,8 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
              "\"solve_s\": %.3f, \"true_residual\": %.2e, \"body_rel_diff\": %.2e}\n",
              S->conf[c], susp_solver_reason_name(st.reason), st.iterations, st.t_setup, st.t_solve,
              st.residual, bmax > 0 ? dmax / bmax : dmax);
-    if (hist && t.scaling == GMLS_SCALING_NONE) { /* the bridge directly, for its history */
+    if (hist && t.scaling == GMLS_SCALING_NONE &&
+        t.partition == GMLS_PARTITION_INDEX) { /* the bridge directly, for its history */
       susp_tri_matrix *A = NULL;
       susp_tri_solver *s = NULL;
       susp_tri_result res;
