@@ -103,8 +103,11 @@ static const susp_opt_def gmls_defs[] = {
      "equilibration before the Krylov solve: none, or rowcol (inf-norm row then column scaling "
      "D_r A D_c by powers of 2, the solution unscaled after; the tolerance then applies to the "
      "scaled residual; docs/gmls_solvers.md)"},
-    /* the choice order is gmls_solver_partition (gmls_stokes_trilinos.h) */
-    {"gmls.solver.partition", SUSP_OPT_CHOICE, "index", 0, 0, "index|coordinates", 0,
+    /* the choice order is gmls_solver_partition (gmls_stokes_trilinos.h); default coordinates:
+     * on 2 ranks GMRES + ILUT took 1.4-2.2x the one-rank iterations with it against 4-7x with
+     * index, and the enriched m = 3 CLI scene converged (99 iterations) where index did not
+     * (docs/gmls_solvers.md, "Spatial partitions"); on one rank it changes nothing */
+    {"gmls.solver.partition", SUSP_OPT_CHOICE, "coordinates", 0, 0, "index|coordinates", 0,
      "rows per rank in the Krylov solve: index (as assembled: consecutive points, the bodies on "
      "the last rank) or coordinates (moved to a recursive coordinate bisection of the points, "
      "each body with most of its surface; one rank: no change; docs/gmls_solvers.md)"},

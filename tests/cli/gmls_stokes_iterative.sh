@@ -7,9 +7,12 @@
 # stagnated at residual 1 (1000 iterations) until the backend perturbed the ILU diagonal of
 # enriched systems (rho = 1.05, GMLS_ENRICHED_ILU_RTHRESH; docs/gmls_solvers.md, "The enriched
 # systems"); measured 2026-12-18 on one rank: 71 iterations (true residual 5.1e-9), bound 150.
-# One rank only: on 2 ranks the per-rank ILUT (block Jacobi between the ranks) still does not
-# converge on this enriched system (residual 0.999 after 1000 iterations at m = 3; m = 2 takes
-# 151), a known gap (docs/gmls_solvers.md).
+# And on 2 ranks with the default gmls.solver.partition = coordinates (the rows moved to a
+# recursive coordinate bisection of the points for the Krylov solve): measured 2026-12-18: 99
+# iterations (true residual 5.7e-9), bound 150 as on one rank (~2x the one-rank count, the goal
+# of issue 11 for 2 ranks); with the index partition (the rows as assembled) the per-rank ILUT
+# does not converge on this system (residual 0.999 after 1000 iterations; docs/gmls_solvers.md,
+# "Spatial partitions for the iterative solve").
 set -euo pipefail
 susp=$1 case=$2
 cd "$(mktemp -d)"
@@ -23,10 +26,12 @@ enr=(--set gmls.enrich=stokes)
 "$susp" mobility "$case" "${common[@]}" "${enr[@]}" > direct_enr.json 2>/dev/null
 "$susp" mobility "$case" "${common[@]}" "${enr[@]}" --set gmls.stokes_solver=iterative \
   --set gmls.solver.tol=1e-8 > iter1_enr.json 2>/dev/null
+mpiexec -n 2 "$susp" mobility "$case" "${common[@]}" "${enr[@]}" --set gmls.stokes_solver=iterative \
+  --set gmls.solver.tol=1e-8 > iter2_enr.json 2>/dev/null
 /usr/bin/python3 - <<'PY'
 import json
 for ref, name in (("direct.json", "iter1.json"), ("direct.json", "iter2.json"),
-                  ("direct_enr.json", "iter1_enr.json")):
+                  ("direct_enr.json", "iter1_enr.json"), ("direct_enr.json", "iter2_enr.json")):
     d = json.load(open(ref))
     it = json.load(open(name))
     diff = max(abs(a - b) for key in ("velocity", "angular_velocity")
