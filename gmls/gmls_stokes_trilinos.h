@@ -62,6 +62,12 @@ int gmls_schur_global_unknown(const gmls_linsys *sys, int i, int pin);
  * so every rank computes the same owner [n] without communication. 0 or SUSP_ERR_MEMORY. */
 int gmls_partition_rcb(susp_ctx *ctx, int n, const double *xyz, int size, int *owner);
 
+/* The rank that solves each row of sys under the coordinate partition on size ranks, rown
+ * [nglobal]: point i's 4 rows on its gmls_partition_rcb rank, body b's 6 on the rank holding most
+ * of its surface points (the lowest such rank on a tie), the global rows (multiplier, Hasimoto
+ * frame) on the last rank. Needs sys->xyz (else SUSP_ERR_INPUT); no communication. */
+int gmls_partition_row_owner(susp_ctx *ctx, const gmls_linsys *sys, int size, int *rown);
+
 /* Solve sys (x: [nlocal], started from 0); user is a gmls_trilinos_solver. The outcome
  * (converged or not, iterations, residual) is in stats; only a failure to run is an error.
  * With scaling = rowcol the bridge solves A_s y = D_r b, A_s = D_r A D_c, to params.tol (its

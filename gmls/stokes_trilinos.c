@@ -180,39 +180,46 @@ static void part_free(part_sys *p) {
   susp_free(&p->block);
 }
 
-/* rown and newid: point i's rows to owner[i] (RCB), body b's 6 to the rank that holds most of its
- * surface points (the lowest such rank on a tie), the global rows to the last rank; newid numbers
- * rank 0's rows first, each rank's in the assembled order. */
-static int part_number(susp_ctx *ctx, const gmls_linsys *sys, part_sys *p) {
-  const int n = sys->npoints, nb = sys->nbodies, size = p->size;
+int gmls_partition_row_owner(susp_ctx *ctx, const gmls_linsys *sys, int size, int *rown) {
+  SUSP_CHECK(ctx, sys->xyz && sys->npoints > 0, SUSP_ERR_INPUT,
+             "gmls.solver.partition = coordinates needs the point coordinates of the system "
+             "(gmls_linsys.xyz)");
+  const int n = sys->npoints, nb = sys->nbodies;
   int *owner = NULL, *bown = NULL, *votes = NULL;
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)n + 1, sizeof(int), &owner));
   int rc = susp_calloc(ctx, (size_t)nb + 1, sizeof(int), &bown);
   if (!rc) rc = susp_calloc(ctx, (size_t)size, sizeof(int), &votes);
   if (!rc) rc = gmls_partition_rcb(ctx, n, sys->xyz, size, owner);
-  for (int b = 0; b < nb && !rc; b++) {
+  for (int b = 0; b < nb && !rc; b++) { /* the rank with most of body b's surface points */
     memset(votes, 0, (size_t)size * sizeof(int));
     for (int q = sys->body_ptr[b]; q < sys->body_ptr[b + 1]; q++)
       votes[owner[q]]++;
     for (int r = 1; r < size; r++)
       if (votes[r] > votes[bown[b]]) bown[b] = r;
   }
-  if (!rc) {
-    const long long np4 = 4LL * n, nbody = np4 + 6LL * nb;
-    for (long long g = 0; g < sys->nglobal; g++)
-      p->rown[g] = g < np4 ? owner[g / 4] : g < nbody ? bown[(g - np4) / 6] : size - 1;
-    for (long long g = 0; g < sys->nglobal; g++)
-      p->cnt[p->rown[g]]++;
-    for (int r = 1; r < size; r++)
-      p->start[r] = p->start[r - 1] + p->cnt[r - 1];
-    memset(votes, 0, (size_t)size * sizeof(int)); /* rows numbered so far per rank */
-    for (long long g = 0; g < sys->nglobal; g++)
-      p->newid[g] = p->start[p->rown[g]] + votes[p->rown[g]]++;
-  }
+  const long long np4 = 4LL * n, nbody = np4 + 6LL * nb;
+  for (long long g = 0; g < sys->nglobal && !rc; g++)
+    rown[g] = g < np4 ? owner[g / 4] : g < nbody ? bown[(g - np4) / 6] : size - 1;
   susp_free(&owner);
   susp_free(&bown);
   susp_free(&votes);
   return rc;
+}
+
+/* rown (gmls_partition_row_owner) and newid: rank 0's rows first, each rank's in the assembled
+ * order. */
+static int part_number(susp_ctx *ctx, const gmls_linsys *sys, part_sys *p) {
+  SUSP_CALL(ctx, gmls_partition_row_owner(ctx, sys, p->size, p->rown));
+  int *seen = NULL; /* [size] rows numbered so far per rank */
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)p->size, sizeof(int), &seen));
+  for (long long g = 0; g < sys->nglobal; g++)
+    p->cnt[p->rown[g]]++;
+  for (int r = 1; r < p->size; r++)
+    p->start[r] = p->start[r - 1] + p->cnt[r - 1];
+  for (long long g = 0; g < sys->nglobal; g++)
+    p->newid[g] = p->start[p->rown[g]] + seen[p->rown[g]]++;
+  susp_free(&seen);
+  return SUSP_OK;
 }
 
 /* Per destination rank: the long long items (per row: new row, nnz, field, block, then its new
@@ -369,9 +376,6 @@ static int part_move_rows(susp_ctx *ctx, const gmls_linsys *sys, const int *bloc
 /* Set up p for sys on size ranks: the numbering and this rank's moved rows. */
 static int part_create(susp_ctx *ctx, const gmls_linsys *sys, const int *block, int size,
                        part_sys *p) {
-  SUSP_CHECK(ctx, sys->xyz && sys->npoints > 0, SUSP_ERR_INPUT,
-             "gmls.solver.partition = coordinates needs the point coordinates of the system "
-             "(gmls_linsys.xyz)");
   SUSP_CHECK(ctx, sys->nglobal < INT_MAX, SUSP_ERR_INPUT,
              "gmls.solver.partition = coordinates: %lld unknowns exceed one MPI gather",
              sys->nglobal);

@@ -110,6 +110,55 @@ static int parse_conf(susp_ctx *ctx, const char *s, susp_tri_solver_params *p, i
   return SUSP_OK;
 }
 
+/* For the index and the coordinate partition (gmls.solver.partition) on this many ranks: rows
+ * per rank (min .. max) and the nonzeros a_ij whose row i and column j are solved on different
+ * ranks (the couplings block Jacobi drops), summed over the ranks; printed by rank 0. */
+static int print_partitions(susp_ctx *ctx, const gmls_linsys *sys) {
+  MPI_Comm comm = susp_ctx_comm(ctx);
+  int size = 1, rank = 0;
+  MPI_Comm_size(comm, &size);
+  MPI_Comm_rank(comm, &rank);
+  if (size == 1) return SUSP_OK;
+  int *rown = calloc((size_t)sys->nglobal + 1, sizeof(int)),
+      *rows = calloc((size_t)size, sizeof(int));
+  SUSP_CHECK(ctx, rown && rows, SUSP_ERR_MEMORY, "study: no memory");
+  for (int part = 0; part < 2; part++) {
+    if (part == 0) { /* as assembled: points [n r / P, n (r+1) / P), the rest on the last rank */
+      for (long long g = 0; g < sys->nglobal; g++) {
+        const long long i = g / 4;
+        int r = 0;
+        while (g < 4LL * sys->npoints && r < size - 1 &&
+               i >= (long long)sys->npoints * (r + 1) / size)
+          r++;
+        rown[g] = g < 4LL * sys->npoints ? r : size - 1;
+      }
+    } else {
+      SUSP_CALL(ctx, gmls_partition_row_owner(ctx, sys, size, rown));
+    }
+    memset(rows, 0, (size_t)size * sizeof(int));
+    for (long long g = 0; g < sys->nglobal; g++)
+      rows[rown[g]]++;
+    long long cut[2] = {0, sys->nnz_local}; /* off-rank nonzeros, all nonzeros */
+    for (int i = 0; i < sys->nlocal; i++)
+      for (long long k = sys->rowptr[i]; k < sys->rowptr[i + 1]; k++)
+        cut[0] += rown[sys->col[k]] != rown[sys->row0 + i];
+    MPI_Allreduce(MPI_IN_PLACE, cut, 2, MPI_LONG_LONG, MPI_SUM, comm);
+    int lo = rows[0], hi = rows[0];
+    for (int r = 1; r < size; r++) {
+      lo = rows[r] < lo ? rows[r] : lo;
+      hi = rows[r] > hi ? rows[r] : hi;
+    }
+    if (rank == 0)
+      printf("  partition %s on %d ranks: rows per rank %d .. %d, off-rank nonzeros %lld of %lld "
+             "(%.1f %%)\n",
+             part ? "coordinates" : "index", size, lo, hi, cut[0], cut[1],
+             100.0 * (double)cut[0] / (double)cut[1]);
+  }
+  free(rown);
+  free(rows);
+  return SUSP_OK;
+}
+
 /* The gmls_linsolve_fn of the study: UMFPACK first (its solution is returned), then every
  * configuration on the same rows. */
 static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *user,
@@ -180,6 +229,7 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
              sys->field[imax], zdiag[0], zdiag[1], zdiag[2], zdiag[3], dmin[0], dmin[1], dmin[2],
              dmin[3]);
   }
+  SUSP_CALL(ctx, print_partitions(ctx, sys));
   const susp_tri_csr csr = {sys->nglobal, sys->row0, sys->nlocal, sys->rowptr, sys->col, sys->val};
   int *block = calloc((size_t)n + 1, sizeof(int));
   SUSP_CHECK(ctx, block, SUSP_ERR_MEMORY, "study: no memory");
