@@ -31,6 +31,12 @@ if(TARGET susp_trilinos_bridge)
                    ${CMAKE_SOURCE_DIR}/cases/gmls_sphere_shear.ini)
   set_tests_properties(cli.gmls_stokes_iterative PROPERTIES LABELS "validation;mpi"
                        ENVIRONMENT "${SUSP_TEST_ENV}")
+  # the coordinate partition in the Hasimoto frame (triply periodic), 2 ranks against UMFPACK
+  add_test(NAME cli.gmls_stokes_partition_periodic
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gmls_stokes_partition_periodic.sh
+                   $<TARGET_FILE:susp> ${CMAKE_SOURCE_DIR}/cases/crossval_periodic_sphere.ini)
+  set_tests_properties(cli.gmls_stokes_partition_periodic PROPERTIES LABELS "validation;mpi"
+                       PROCESSORS 2 ENVIRONMENT "${SUSP_TEST_ENV}")
 endif()
 
 # Checkpoint on 1 rank, continue on 2: the 1-rank run's state to round-off (FCM with rotation,
