@@ -99,10 +99,12 @@ int gmls_schur_global_unknown(const gmls_linsys *sys, int i, int pin) {
  * Why: the assembly splits the rows by point index, and the cloud lists the fluid points first,
  * then the walls, then the body surfaces, so the interface between the ranks cuts through the
  * fluid in a non-compact way and one rank holds every body row; block-Jacobi ILUT on 2 ranks took
- * 4-6.6x the one-rank iterations (docs/gmls_solvers.md). Here the assembled rows are moved, for
- * the solve only, to a spatially compact split: a renumbering in which rank r owns a contiguous
- * range of the new row numbers (what the bridge takes), each rank's rows kept in their assembled
- * relative order (point rows, then body rows, then the global rows last). */
+ * 4.5-7x the one-rank iterations and the enriched m = 3 CLI scene did not converge; with this
+ * split 1.15-2.3x, and it converges (docs/gmls_solvers.md, "Spatial partitions"). Here the
+ * assembled rows are moved, for the solve only, to a spatially compact split: a renumbering in
+ * which rank r owns a contiguous range of the new row numbers (what the bridge takes), each rank's
+ * rows kept in their assembled relative order (point rows, then body rows, then the global rows
+ * last). */
 
 typedef struct rcb_key {
   double v; /* the coordinate along the cut axis */
