@@ -18,7 +18,8 @@
  *   drop=, level= (RILU(k)), athresh=, rthresh= (the ILU diagonal perturbation), overlap=,
  *   inner=ilut|riluk|klu2, combine=zero|add (Schwarz), prec=schur with sinner=ilut|riluk|schwarz
  * (M_A) and pin=1|0 (the pressure of point 0 moved into g, default, or left in A), restart=, tol=,
- * maxit=, scale=0|1 (equilibration), hist=1 (print the residual history). Printed per
+ * maxit=, scale=0|1 (equilibration), part=index|coord (gmls.solver.partition), hist=1 (print
+ * the residual history; index partition only). Printed per
  * configuration: outcome, iterations, set-up and solve seconds, the true relative residual ||b - A
  * x|| / ||b||, and the largest relative difference to the direct solution of the body unknowns (V,
  * Omega of free bodies: max |x_it - x_d| / max |x_d| over the 6 body rows), reduced over the ranks;
@@ -44,12 +45,13 @@ typedef struct study {
 } study;
 
 static int parse_conf(susp_ctx *ctx, const char *s, susp_tri_solver_params *p, int *hist,
-                      gmls_solver_scaling *scale, int *pin) {
+                      gmls_solver_scaling *scale, int *pin, gmls_solver_partition *part) {
   susp_tri_solver_params_default(p);
   p->keep_history = 1;
   *hist = 0;
   *scale = GMLS_SCALING_NONE;
   *pin = 1; /* as the gmls backend */
+  *part = GMLS_PARTITION_INDEX;
   char buf[512];
   snprintf(buf, sizeof buf, "%s", s);
   for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
@@ -97,11 +99,63 @@ static int parse_conf(susp_ctx *ctx, const char *s, susp_tri_solver_params *p, i
       p->max_iterations = atoi(v);
     else if (!strcmp(k, "scale"))
       *scale = atoi(v) ? GMLS_SCALING_ROWCOL : GMLS_SCALING_NONE;
+    else if (!strcmp(k, "part"))
+      *part = !strcmp(v, "coord") || !strcmp(v, "coordinates") ? GMLS_PARTITION_COORDINATES
+                                                               : GMLS_PARTITION_INDEX;
     else if (!strcmp(k, "hist"))
       *hist = atoi(v);
     else
       SUSP_CHECK(ctx, 0, SUSP_ERR_INPUT, "unknown config key %s", k);
   }
+  return SUSP_OK;
+}
+
+/* For the index and the coordinate partition (gmls.solver.partition) on this many ranks: rows
+ * per rank (min .. max) and the nonzeros a_ij whose row i and column j are solved on different
+ * ranks (the couplings block Jacobi drops), summed over the ranks; printed by rank 0. */
+static int print_partitions(susp_ctx *ctx, const gmls_linsys *sys) {
+  MPI_Comm comm = susp_ctx_comm(ctx);
+  int size = 1, rank = 0;
+  MPI_Comm_size(comm, &size);
+  MPI_Comm_rank(comm, &rank);
+  if (size == 1) return SUSP_OK;
+  int *rown = calloc((size_t)sys->nglobal + 1, sizeof(int)),
+      *rows = calloc((size_t)size, sizeof(int));
+  SUSP_CHECK(ctx, rown && rows, SUSP_ERR_MEMORY, "study: no memory");
+  for (int part = 0; part < 2; part++) {
+    if (part == 0) { /* as assembled: points [n r / P, n (r+1) / P), the rest on the last rank */
+      for (long long g = 0; g < sys->nglobal; g++) {
+        const long long i = g / 4;
+        int r = 0;
+        while (g < 4LL * sys->npoints && r < size - 1 &&
+               i >= (long long)sys->npoints * (r + 1) / size)
+          r++;
+        rown[g] = g < 4LL * sys->npoints ? r : size - 1;
+      }
+    } else {
+      SUSP_CALL(ctx, gmls_partition_row_owner(ctx, sys, size, rown));
+    }
+    memset(rows, 0, (size_t)size * sizeof(int));
+    for (long long g = 0; g < sys->nglobal; g++)
+      rows[rown[g]]++;
+    long long cut[2] = {0, sys->nnz_local}; /* off-rank nonzeros, all nonzeros */
+    for (int i = 0; i < sys->nlocal; i++)
+      for (long long k = sys->rowptr[i]; k < sys->rowptr[i + 1]; k++)
+        cut[0] += rown[sys->col[k]] != rown[sys->row0 + i];
+    MPI_Allreduce(MPI_IN_PLACE, cut, 2, MPI_LONG_LONG, MPI_SUM, comm);
+    int lo = rows[0], hi = rows[0];
+    for (int r = 1; r < size; r++) {
+      lo = rows[r] < lo ? rows[r] : lo;
+      hi = rows[r] > hi ? rows[r] : hi;
+    }
+    if (rank == 0)
+      printf("  partition %s on %d ranks: rows per rank %d .. %d, off-rank nonzeros %lld of %lld "
+             "(%.1f %%)\n",
+             part ? "coordinates" : "index", size, lo, hi, cut[0], cut[1],
+             100.0 * (double)cut[0] / (double)cut[1]);
+  }
+  free(rown);
+  free(rows);
   return SUSP_OK;
 }
 
@@ -175,6 +229,7 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
              sys->field[imax], zdiag[0], zdiag[1], zdiag[2], zdiag[3], dmin[0], dmin[1], dmin[2],
              dmin[3]);
   }
+  SUSP_CALL(ctx, print_partitions(ctx, sys));
   const susp_tri_csr csr = {sys->nglobal, sys->row0, sys->nlocal, sys->rowptr, sys->col, sys->val};
   int *block = calloc((size_t)n + 1, sizeof(int));
   SUSP_CHECK(ctx, block, SUSP_ERR_MEMORY, "study: no memory");
@@ -183,7 +238,7 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
     memset(&t, 0, sizeof(t));
     t.env = S->env;
     int hist = 0, pin = 1;
-    SUSP_CALL(ctx, parse_conf(ctx, S->conf[c], &t.params, &hist, &t.scaling, &pin));
+    SUSP_CALL(ctx, parse_conf(ctx, S->conf[c], &t.params, &hist, &t.scaling, &pin, &t.partition));
     t.schur_keep_constant = !pin;
     if (t.params.precond == SUSP_TRI_PREC_SCHUR) /* the Schur split for the history solve */
       for (int i = 0; i < n; i++)
@@ -211,7 +266,8 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
              "\"solve_s\": %.3f, \"true_residual\": %.2e, \"body_rel_diff\": %.2e}\n",
              S->conf[c], susp_solver_reason_name(st.reason), st.iterations, st.t_setup, st.t_solve,
              st.residual, bmax > 0 ? dmax / bmax : dmax);
-    if (hist && t.scaling == GMLS_SCALING_NONE) { /* the bridge directly, for its history */
+    if (hist && t.scaling == GMLS_SCALING_NONE &&
+        t.partition == GMLS_PARTITION_INDEX) { /* the bridge directly, for its history */
       susp_tri_matrix *A = NULL;
       susp_tri_solver *s = NULL;
       susp_tri_result res;
