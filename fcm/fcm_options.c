@@ -43,6 +43,25 @@ static const susp_opt_def fcm_defs[] = {
      "lubrication, saddle route: previous (start from the previous solve), extrapolate (from the "
      "last solves extrapolated in time), lean (extrapolate, and the |b| and physical passes only "
      "on periodic check solves)"},
+    {"fcm.lubrication_check_b", SUSP_OPT_CHOICE, "always", 0, 0, "always|moved", 0,
+     "lubrication, saddle route, lean: the |b| pass on every check solve (always), or only when "
+     "the drive changed or a particle moved by 0.1 radius since |b| was measured (moved)"},
+    {"fcm.lubrication_history_correct", SUSP_OPT_BOOL, "false", 0, 0, NULL, 0,
+     "lubrication, saddle route, extrapolate and lean: the start's history holds each solve "
+     "corrected by one preconditioned step on its final residual (no Stokes solve)"},
+    {"fcm.lubrication_history_force", SUSP_OPT_BOOL, "false", 0, 0, NULL, 0,
+     "lubrication, saddle route, extrapolate and lean: extrapolate the near-field loads "
+     "(M_self^-1 + R^L) u of the history and start from the velocities they give in the new "
+     "configuration (no Stokes solve)"},
+    {"fcm.lubrication_history_nodes", SUSP_OPT_INT, "3", 1, 6, NULL, 0,
+     "lubrication, saddle route, extrapolate and lean: the start is fitted to the last this many "
+     "solves (distinct solve times)"},
+    {"fcm.lubrication_history_degree", SUSP_OPT_INT, "2", 0, 5, NULL, 0,
+     "lubrication, saddle route, extrapolate and lean: degree of the least-squares polynomial in "
+     "time fitted to those solves (at least nodes - 1: the interpolating polynomial)"},
+    {"fcm.lubrication_check_every", SUSP_OPT_INT, "8", 1, 1000000, NULL, 0,
+     "lubrication, saddle route, lean: a check solve (the |b| and physical passes) at least "
+     "every this many solves"},
     {"fcm.lubrication_table_nodes", SUSP_OPT_INT, "400", 16, 100000, NULL, 0,
      "lubrication: nodes of each size ratio's resistance table (uniform in ln xi on [1e-6, 4])"},
     {"fcm.lubrication_series_terms", SUSP_OPT_INT, "200", 12, 600, NULL, 0,
@@ -73,6 +92,12 @@ static const susp_opt_target fcm_targets[] = {
     SUSP_OPT_TARGET_IS(fcm_params, "fcm.lubrication_solver", lub_dense, "dense"),
     SUSP_OPT_TARGET_IS(fcm_params, "fcm.lubrication_route", lub_saddle, "saddle"),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_warm_start", lub_warm),
+    SUSP_OPT_TARGET_IS(fcm_params, "fcm.lubrication_check_b", lub_check_b, "always"),
+    SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_history_correct", lub_hist_correct),
+    SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_history_force", lub_hist_force),
+    SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_history_nodes", lub_hist_nodes),
+    SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_history_degree", lub_hist_degree),
+    SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_check_every", lub_check_every),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_table_nodes", lub_table_nodes),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_series_terms", lub_series_terms)};
 enum { FCM_NTARGETS = sizeof fcm_targets / sizeof fcm_targets[0] };

@@ -105,6 +105,12 @@ int fcm_chan_backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_op
     lp.dense = b->par.lub_dense;
     lp.saddle = b->par.lub_saddle;
     lp.warm_start = b->par.lub_warm;
+    lp.hist_nodes = b->par.lub_hist_nodes;
+    lp.hist_degree = b->par.lub_hist_degree;
+    lp.check_every = b->par.lub_check_every;
+    lp.check_b = b->par.lub_check_b;
+    lp.hist_correct = b->par.lub_hist_correct;
+    lp.hist_force = b->par.lub_hist_force;
     lp.final_pass = scene->fields_stride > 0; /* the fields are read from the last pass's grid */
     lp.table_nodes = b->par.lub_table_nodes;
     lp.twin_kmax = b->par.lub_series_terms;

@@ -48,6 +48,12 @@ typedef struct fcm_params {
   int lub_saddle;         /* 1: one GMRES over (U, Omega, S) (saddle); 0: GMRES over stresslet
                              CGs (nested) */
   int lub_warm;           /* saddle route's start and passes: FCM_LUB_WARM_* (lubrication.h) */
+  int lub_hist_correct;   /* its start: the history corrected by P^-1 r (hist_correct) */
+  int lub_hist_force;     /* its start: extrapolated in K u (hist_force) */
+  int lub_hist_nodes;     /* its start: solves fitted (fcm_lub_params.hist_nodes) */
+  int lub_hist_degree;    /* its start: polynomial degree of the fit */
+  int lub_check_every;    /* lean: a check solve at least every this many */
+  int lub_check_b;        /* lean: 1: |b| on every check solve (fcm_lub_params.check_b) */
   int lub_table_nodes;    /* nodes of each size ratio's resistance table */
   int lub_series_terms;   /* twin-multipole order of the exact functions */
 } fcm_params;

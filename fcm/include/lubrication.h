@@ -49,7 +49,14 @@ typedef struct fcm_lub_params {
   /* saddle route's start and fixed passes (fcm_lub_solve; docs/lubrication.md): */
   int warm_start;  /* FCM_LUB_WARM_* (fcm_lub_params_default: PREVIOUS; the option: LEAN) */
   int check_every; /* lean: a check solve (|b| and true-residual passes) at least every this many */
-  int final_pass;  /* 1: every solve ends with the physical pass (a backend reading its grid) */
+  int check_b;     /* lean: 1: |b| re-measured on every check solve; 0: only when the drive
+                      changed or a particle moved by 0.1 radius since (docs/lubrication.md) */
+  int hist_correct; /* 1: the history holds x + P^-1 r (r the residual GMRES stopped at) */
+  int hist_force;   /* 1: the history holds K u (K = M_self^-1 + R^L of its configuration) and
+                       the start is u0 = K^-1 y0 in the new one (y0 the extrapolated K u) */
+  int hist_nodes;   /* extrapolate, lean: distinct solve times the start is fitted to (3) */
+  int hist_degree;  /* its least-squares polynomial degree (2; nodes - 1 or more: interpolation) */
+  int final_pass;   /* 1: every solve ends with the physical pass (a backend reading its grid) */
 } fcm_lub_params;
 
 /* fcm.lubrication_warm_start (the order of its choices). PREVIOUS: x0 = the previous solve's

@@ -10,7 +10,8 @@
 #include "wall.h"
 
 #define FCM_LUB_MAX_TABLES 64
-#define FCM_LUB_HIST 4 /* saddle warm-start history entries (up to 3 distinct solve times) */
+#define FCM_LUB_B_MOVE 0.1 /* check_b = 0: |b| re-measured after a move of this many radii */
+#define FCM_LUB_HIST 7     /* saddle warm-start history entries (up to 6 distinct solve times) */
 
 struct fcm_lub {
   susp_ctx *ctx;
@@ -49,12 +50,15 @@ struct fcm_lub {
      order (oldest first), their solve times, and the positions of the most recent one */
   double *hx;              /* [FCM_LUB_HIST][hcap][11]: x of entry k at hx + k hcap 11 */
   double *hpos;            /* [hcap][3] */
+  double *hslast;          /* [hcap][5]: the last solve's stresslets as returned (basis) */
   double ht[FCM_LUB_HIST]; /* solve times of the entries */
   int hn, hcap, h_n, h_nd; /* entries held, particles per entry, n and nd they belong to */
   /* lean passes (fcm.lubrication_warm_start = lean): the stopping reference |b| measured at the
      last check solve and what drove it there (loads, background strain, wall terms) */
   double bref;     /* 0: none measured */
   double *dref;    /* [hcap][nd + 5 + 12]: load, einf, dwall of that solve */
+  double *bpos;    /* [hcap][3]: the positions there (par.check_b = 0: |b| re-measured after a
+                      particle moved by more than FCM_LUB_B_MOVE of its radius) */
   int since_check; /* solves since the last check solve */
 };
 

@@ -61,6 +61,11 @@ void fcm_lub_params_default(fcm_lub_params *p) {
   p->saddle = 0;
   p->warm_start = FCM_LUB_WARM_PREVIOUS;
   p->check_every = FCM_LUB_CHECK_EVERY;
+  p->check_b = 1;
+  p->hist_correct = 0;
+  p->hist_force = 0;
+  p->hist_nodes = 3;
+  p->hist_degree = 2;
   p->final_pass = 0;
 }
 
@@ -72,6 +77,11 @@ int fcm_lub_create(susp_ctx *ctx, const fcm_lub_params *p, const susp_domain *do
   SUSP_CHECK(ctx, p->tol > 0.0 && p->max_iterations >= 1 && p->restart >= 1, SUSP_ERR_INPUT,
              "lubrication solver tolerance %g, iterations %d, restart %d", p->tol,
              p->max_iterations, p->restart);
+  SUSP_CHECK(ctx,
+             p->check_every >= 1 && p->hist_nodes >= 1 && p->hist_nodes < FCM_LUB_HIST &&
+                 p->hist_degree >= 0 && p->hist_degree <= 5,
+             SUSP_ERR_INPUT, "lubrication check_every %d, history nodes %d, degree %d",
+             p->check_every, p->hist_nodes, p->hist_degree);
   fcm_lub *l = NULL;
   SUSP_CALL(ctx, susp_calloc(ctx, 1, sizeof *l, &l));
   l->ctx = ctx;

@@ -36,6 +36,8 @@ void fcm_lub_solver_free(fcm_lub *l) {
   susp_free(&l->hx);
   susp_free(&l->hpos);
   susp_free(&l->dref);
+  susp_free(&l->bpos);
+  susp_free(&l->hslast);
   l->hcap = l->hn = 0;
   l->bref = 0.0;
 }
@@ -172,10 +174,29 @@ typedef struct lub_krylov {
   int (*prec)(fcm_lub *l, const double *x, double *y);
 } lub_krylov;
 
+/* The GMRES residual b - A x of the cycle that converged, from its Arnoldi basis V [j+1][m]:
+ * with Q = G_(j-1) .. G_0 the Givens rotations, Q (beta e_0 - Hbar y) = g_j e_j, so the residual
+ * is g_j V Q^T e_j (no operator application). res [m]. */
+static void lub_gmres_residual(const double *V, size_t m, int j, const double *cs, const double *sn,
+                               double gj, double *res) {
+  double q[512] = {0};
+  q[j] = 1.0;
+  for (int i = j - 1; i >= 0; i--) { /* q = G_i^T q on entries i, i + 1 */
+    const double a = q[i], bb = q[i + 1];
+    q[i] = cs[i] * a - sn[i] * bb;
+    q[i + 1] = sn[i] * a + cs[i] * bb;
+  }
+  memset(res, 0, m * sizeof(double));
+  for (int i = 0; i <= j; i++)
+    for (size_t k = 0; k < m; k++)
+      res[k] += gj * q[i] * V[(size_t)i * m + k];
+}
+
 /* Restarted right-preconditioned GMRES from x = 0 (modified Gram-Schmidt, Givens); stops at
- * |b - A x| <= tol |b| (bnorm > 0: that |b| instead of b's own norm). */
+ * |b - A x| <= tol |b| (bnorm > 0: that |b| instead of b's own norm). res (NULL: not wanted)
+ * [m]: on convergence the residual b - A x (the recurrence's; the true one after a restart). */
 static int lub_gmres(fcm_lub *l, lub_call *c, const lub_krylov *kp, const double *b, double bnorm,
-                     double *x, susp_solver_stats *st) {
+                     double *x, susp_solver_stats *st, double *res) {
   susp_ctx *ctx = l->ctx;
   const size_t m = kp->m;
   const int kr = l->par.restart;
@@ -187,6 +208,7 @@ static int lub_gmres(fcm_lub *l, lub_call *c, const lub_krylov *kp, const double
   st->iterations = 0;
   st->reason = SUSP_SOLVER_CONVERGED;
   st->residual = 0.0;
+  if (res) memcpy(res, b, m * sizeof(double)); /* the residual of x = 0 */
   if (rn0 == 0.0) return SUSP_OK;
   const double target = l->par.tol * bn;
   double rn = rn0;
@@ -257,6 +279,7 @@ static int lub_gmres(fcm_lub *l, lub_call *c, const lub_krylov *kp, const double
     st->residual = rn / bn;
     if (rn <= target) {
       st->reason = SUSP_SOLVER_CONVERGED;
+      if (res) lub_gmres_residual(V, m, j, cs_, sn_, g[j], res);
       return SUSP_OK;
     }
     if (st->iterations >= l->par.max_iterations) break;
@@ -268,6 +291,7 @@ static int lub_gmres(fcm_lub *l, lub_call *c, const lub_krylov *kp, const double
     st->residual = rn / bn;
     if (rn <= target) {
       st->reason = SUSP_SOLVER_CONVERGED;
+      if (res) memcpy(res, w, m * sizeof(double));
       return SUSP_OK;
     }
   }
@@ -374,11 +398,15 @@ static int lub_hist_reserve(fcm_lub *l, int n) {
   susp_free(&l->hx);
   susp_free(&l->hpos);
   susp_free(&l->dref);
+  susp_free(&l->bpos);
+  susp_free(&l->hslast);
   l->hcap = l->hn = 0;
   l->bref = 0.0;
   SUSP_CALL(l->ctx, susp_calloc(l->ctx, (size_t)FCM_LUB_HIST * n * 11, sizeof(double), &l->hx));
   SUSP_CALL(l->ctx, susp_calloc(l->ctx, (size_t)n * 3, sizeof(double), &l->hpos));
   SUSP_CALL(l->ctx, susp_calloc(l->ctx, (size_t)n * (6 + 5 + 12), sizeof(double), &l->dref));
+  SUSP_CALL(l->ctx, susp_calloc(l->ctx, (size_t)n * 3, sizeof(double), &l->bpos));
+  SUSP_CALL(l->ctx, susp_calloc(l->ctx, (size_t)n * 5, sizeof(double), &l->hslast));
   l->hcap = n;
   return SUSP_OK;
 }
@@ -387,59 +415,110 @@ static double *lub_hist_x(const fcm_lub *l, int k) {
   return l->hx + (size_t)k * l->hcap * 11;
 }
 
+/* 1 when some particle is further than f radii from ref [n][3] (periodic: nearest image). */
+static int lub_moved(const fcm_lub *l, const double *pos, const double *ref, double f) {
+  for (int i = 0; i < l->n; i++) {
+    double r2 = 0.0;
+    for (int k = 0; k < 3; k++) {
+      double dk = pos[3 * i + k] - ref[3 * i + k];
+      if (l->dom.periodic[k]) dk -= l->dom.length[k] * nearbyint(dk / l->dom.length[k]);
+      r2 += dk * dk;
+    }
+    if (r2 > f * f * l->radius[i] * l->radius[i]) return 1;
+  }
+  return 0;
+}
+
 /* 1 when the history belongs to this solve's system (the comment above); x_s = the warm start
  * in basis coordinates [5n]. */
 static int lub_hist_usable(const fcm_lub *l, const double *x_s, const double *pos) {
   const int n = l->n;
-  const size_t m = (size_t)n * l->nd;
   if (l->hn == 0 || l->h_n != n || l->h_nd != l->nd || !pos) return 0;
-  const double *last = lub_hist_x(l, l->hn - 1) + m;
+  const double *last = l->hslast; /* the last solve's stresslets as returned */
   double d = 0.0, s = 0.0;
   for (size_t k = 0; k < 5 * (size_t)n; k++) {
     d = fmax(d, fabs(x_s[k] - last[k]));
     s = fmax(s, fabs(last[k]));
   }
   if (d > 1e-10 * s) return 0; /* round-off of the basis <-> component conversion: ~1e-16 */
-  for (int i = 0; i < n; i++) {
-    double r2 = 0.0;
-    for (int k = 0; k < 3; k++) {
-      double dk = pos[3 * i + k] - l->hpos[3 * i + k];
-      if (l->dom.periodic[k]) dk -= l->dom.length[k] * nearbyint(dk / l->dom.length[k]);
-      r2 += dk * dk;
+  return !lub_moved(l, pos, l->hpos, 0.5);
+}
+
+/* Weights w [q] of the least-squares polynomial of degree p (< q) through the nodes tn [q],
+ * evaluated at t: x0 = sum_j w_j x_j. In s = (t_j - t) / h the fit is c = (V^T V)^-1 V^T x,
+ * V_jk = s_j^k, and x0 = c_0, so w = V z with (V^T V) z = e_0 (Cholesky; p <= 5). p = q - 1 is
+ * the Lagrange interpolant. 0 when the normal equations are singular (coincident nodes). */
+static int lub_fit_weights(const double *tn, int q, int p, double t, double *w) {
+  double h = 0.0, s[FCM_LUB_HIST], G[6][6] = {{0}}, z[6] = {1.0, 0, 0, 0, 0, 0};
+  for (int j = 0; j < q; j++)
+    h = fmax(h, fabs(tn[j] - t));
+  if (!(h > 0.0)) return 0;
+  for (int j = 0; j < q; j++)
+    s[j] = (tn[j] - t) / h;
+  for (int a = 0; a <= p; a++) /* G = V^T V */
+    for (int b = 0; b <= p; b++)
+      for (int j = 0; j < q; j++)
+        G[a][b] += pow(s[j], a + b);
+  for (int a = 0; a <= p; a++) { /* G = L L^T, in place (lower) */
+    for (int b = 0; b < a; b++) {
+      for (int k = 0; k < b; k++)
+        G[a][b] -= G[a][k] * G[b][k];
+      G[a][b] /= G[b][b];
     }
-    if (r2 > 0.25 * l->radius[i] * l->radius[i]) return 0;
+    for (int k = 0; k < a; k++)
+      G[a][a] -= G[a][k] * G[a][k];
+    if (!(G[a][a] > 1e-14)) return 0;
+    G[a][a] = sqrt(G[a][a]);
+  }
+  for (int a = 0; a <= p; a++) { /* L y = e_0 */
+    for (int k = 0; k < a; k++)
+      z[a] -= G[a][k] * z[k];
+    z[a] /= G[a][a];
+  }
+  for (int a = p; a >= 0; a--) { /* L^T z = y */
+    for (int k = a + 1; k <= p; k++)
+      z[a] -= G[k][a] * z[k];
+    z[a] /= G[a][a];
+  }
+  for (int j = 0; j < q; j++) {
+    w[j] = 0.0;
+    for (int a = 0; a <= p; a++)
+      w[j] += z[a] * pow(s[j], a);
   }
   return 1;
 }
 
 /* x0 [mt] at time t from the usable history (the comment above); *order: nodes used. */
 static void lub_hist_extrapolate(const fcm_lub *l, double t, size_t mt, double *x0, int *order) {
-  int idx[3], q = 0;
+  int idx[FCM_LUB_HIST], q = 0;
+  const int qmax = l->par.hist_nodes < FCM_LUB_HIST ? l->par.hist_nodes : FCM_LUB_HIST - 1;
   const double eps = 1e-12 * fmax(1.0, fabs(t));
-  for (int k = l->hn - 1; k >= 0 && q < 3; k--) {
+  for (int k = l->hn - 1; k >= 0 && q < qmax; k--) {
     int dup = 0;
     for (int j = 0; j < q; j++)
       dup |= fabs(l->ht[k] - l->ht[idx[j]]) <= eps;
     if (!dup) idx[q++] = k;
   }
-  double w[3] = {1.0, 0.0, 0.0};
-  for (; q > 1; q--) { /* the highest order whose extrapolation stays tame */
+  double w[FCM_LUB_HIST] = {1.0}, tn[FCM_LUB_HIST];
+  for (int j = 0; j < q; j++)
+    tn[j] = l->ht[idx[j]];
+  for (; q > 1; q--) { /* the most nodes whose extrapolation stays tame */
     double lo = INFINITY, hi = -INFINITY, wsum = 0.0;
     for (int j = 0; j < q; j++) {
-      lo = fmin(lo, l->ht[idx[j]]);
-      hi = fmax(hi, l->ht[idx[j]]);
+      lo = fmin(lo, tn[j]);
+      hi = fmax(hi, tn[j]);
     }
     const double out = fmax(0.0, fmax(lo - t, t - hi));
-    for (int j = 0; j < q; j++) {
-      w[j] = 1.0;
-      for (int i = 0; i < q; i++)
-        if (i != j) w[j] *= (t - l->ht[idx[i]]) / (l->ht[idx[j]] - l->ht[idx[i]]);
+    const int p = l->par.hist_degree < q - 1 ? l->par.hist_degree : q - 1;
+    if (!lub_fit_weights(tn, q, p, t, w)) continue;
+    for (int j = 0; j < q; j++)
       wsum += fabs(w[j]);
-    }
     if (out <= 2.0 * (hi - lo) && wsum <= 20.0) break;
+  }
+  if (q <= 1) {
+    q = q < 1 ? q : 1;
     w[0] = 1.0;
   }
-  if (q == 1) w[0] = 1.0;
   memset(x0, 0, mt * sizeof(double));
   for (int j = 0; j < q; j++) {
     const double *xj = lub_hist_x(l, idx[j]);
@@ -515,14 +594,15 @@ static int lub_saddle_solve(fcm_lub *l, lub_call *c, const fcm_lub_fcm *fcm, con
   const double *S_warm = fcm->S_warm;
   const size_t m = (size_t)n * l->nd, mt = m + 5 * (size_t)n;
   SUSP_CALL(ctx, lub_hist_reserve(l, n > 0 ? n : 1));
-  double *buf = NULL; /* x, r, d [mt]; ld, Vo [m]; Sc, Eo [5n] */
-  SUSP_CALL(ctx, susp_calloc(ctx, 3 * mt + 2 * m + 10 * (size_t)n, sizeof(double), &buf));
-  double *x = buf, *r = x + mt, *d = r + mt;
-  c->ld = d + mt;
+  double *buf = NULL; /* x, r, d, res, xh [mt]; ld, Vo [m]; Sc, Eo [5n] */
+  SUSP_CALL(ctx, susp_calloc(ctx, 5 * mt + 2 * m + 10 * (size_t)n, sizeof(double), &buf));
+  double *x = buf, *r = x + mt, *d = r + mt, *res = d + mt, *xh = res + mt;
+  c->ld = xh + mt;
   c->Vo = c->ld + m;
   c->Sc = c->Vo + m;
   c->Eo = c->Sc + 5 * (size_t)n;
   int rc = SUSP_OK, usable = 0, order = 0, changed = 1;
+  const int hforce = l->par.hist_force && mode != FCM_LUB_WARM_PREVIOUS;
   if (S_warm) { /* the previous-solve start: (u of the last solve, S_warm) */
     if (l->hn > 0 && l->h_n == n && l->h_nd == l->nd)
       memcpy(x, lub_hist_x(l, l->hn - 1), m * sizeof(double));
@@ -530,12 +610,25 @@ static int lub_saddle_solve(fcm_lub *l, lub_call *c, const fcm_lub_fcm *fcm, con
       fcm_sym_to_basis(S_warm + 5 * i, x + m + 5 * (size_t)i);
     usable = mode != FCM_LUB_WARM_PREVIOUS && lub_hist_usable(l, x + m, fcm->pos);
     if (usable) lub_hist_extrapolate(l, fcm->time, mt, x, &order);
+    if (hforce && l->hn > 0 && l->h_n == n && l->h_nd == l->nd) { /* u0 = K^-1 y0 */
+      for (size_t k = 0; k < m; k++)
+        x[k] /= fcm_lub_self_resistance(l, (int)(k / l->nd), (int)(k % l->nd));
+      rc = lub_precond(l, x, x);
+      if (rc) goto out;
+    }
   }
   if (mode == FCM_LUB_WARM_LEAN && usable && l->bref > 0.0) lub_drive_compare(l, load, &changed);
-  const int check = mode != FCM_LUB_WARM_LEAN || !S_warm || !usable || changed ||
-                    !(l->bref > 0.0) || l->since_check + 1 >= l->par.check_every;
+  /* b_ref is re-measured (the |b| pass) when it may be stale: a new history, a changed drive, a
+   * solve that did not converge; with check_b = 0 the periodic check solve keeps it unless a
+   * particle moved by FCM_LUB_B_MOVE radii since it was measured (b is the unlubricated FCM
+   * mobility of the drive, smooth in the positions on the scale of a radius) */
+  const int stale = mode != FCM_LUB_WARM_LEAN || !S_warm || !usable || changed ||
+                    !(l->bref > 0.0) || !fcm->pos ||
+                    lub_moved(l, fcm->pos, l->bpos, FCM_LUB_B_MOVE);
+  const int check = stale || l->since_check + 1 >= l->par.check_every;
+  const int measure_b = check && (stale || l->par.check_b);
   double bn = l->bref;
-  if (check || !S_warm) { /* |b| (and r0 = b when cold) */
+  if (measure_b || !S_warm) { /* |b| (and r0 = b when cold) */
     memset(d, 0, mt * sizeof(double));
     rc = lub_saddle_residual(l, c, load, d, r);
     if (rc) goto out;
@@ -545,14 +638,16 @@ static int lub_saddle_solve(fcm_lub *l, lub_call *c, const fcm_lub_fcm *fcm, con
     rc = lub_saddle_residual(l, c, load, x, r);
     if (rc) goto out;
   }
+  const double r0n = sqrt(lub_dot(r, r, mt)); /* for the log: the start's residual */
   const lub_krylov kp = {mt, lub_saddle_op, lub_saddle_precond};
-  rc = lub_gmres(l, c, &kp, r, bn, d, gs);
+  rc = lub_gmres(l, c, &kp, r, bn, d, gs, res);
   if (rc) goto out;
   for (size_t k = 0; k < mt; k++)
     x[k] += d[k];
   if (check || l->par.final_pass) {
     rc = lub_saddle_residual(l, c, load, x, r);
     if (rc) goto out;
+    memcpy(res, r, mt * sizeof(double)); /* the true residual, for the history's correction */
     memcpy(u, c->Vo, m * sizeof(double));
     gs->residual = bn > 0.0 ? sqrt(lub_dot(r, r, mt)) / bn : 0.0;
     if (gs->reason == SUSP_SOLVER_CONVERGED && !(gs->residual <= 10.0 * l->par.tol)) {
@@ -563,21 +658,41 @@ static int lub_saddle_solve(fcm_lub *l, lub_call *c, const fcm_lub_fcm *fcm, con
   } else {
     memcpy(u, x, m * sizeof(double)); /* gs->residual: GMRES's, relative to b_ref */
   }
-  if (check) {
+  if (measure_b) {
     l->bref = bn;
     lub_drive_store(l, load);
+    if (fcm->pos) memcpy(l->bpos, fcm->pos, 3 * (size_t)n * sizeof(double));
+  }
+  if (check) {
     l->since_check = 0;
   } else {
     l->since_check++;
   }
   if (gs->reason != SUSP_SOLVER_CONVERGED) l->bref = 0.0; /* the next solve checks */
-  lub_hist_push(l, x, mt, fcm->time, fcm->pos, usable || l->hn == 0);
+  /* the history's entry: x, or with hist_correct x + P^-1 (b - A x), one preconditioned
+   * Richardson step on the residual GMRES stopped at (no Stokes solve; the returned motion and
+   * stresslets stay x's, whose residual is the one verified) */
+  memcpy(xh, x, mt * sizeof(double));
+  if (l->par.hist_correct && gs->reason == SUSP_SOLVER_CONVERGED && mode != FCM_LUB_WARM_PREVIOUS) {
+    rc = lub_saddle_precond(l, res, d);
+    if (rc) goto out;
+    for (size_t k = 0; k < mt; k++)
+      xh[k] += d[k];
+  }
+  if (hforce) { /* the entry's velocity block as y = K u = M_self^-1 u + R^L u (loads [m]) */
+    fcm_lub_apply(l, xh, c->ld);
+    for (size_t k = 0; k < m; k++)
+      xh[k] = c->ld[k] + fcm_lub_self_resistance(l, (int)(k / l->nd), (int)(k % l->nd)) * xh[k];
+  }
+  lub_hist_push(l, xh, mt, fcm->time, fcm->pos, usable || l->hn == 0);
+  memcpy(l->hslast, x + m, 5 * (size_t)n * sizeof(double));
   for (int i = 0; i < n && S; i++)
     fcm_basis_to_sym(x + m + 5 * (size_t)i, S + 5 * i);
   susp_log_debug(ctx,
-                 "lubrication saddle: start order %d, %s solve, %d GMRES iterations, %ld Stokes "
-                 "solves",
-                 order, check ? "check" : "lean", gs->iterations, c->passes);
+                 "lubrication saddle: start order %d, |r0| / (tol |b|) %.3g, %s solve, %d GMRES "
+                 "iterations, %ld Stokes solves",
+                 order, bn > 0.0 ? r0n / (l->par.tol * bn) : 0.0, check ? "check" : "lean",
+                 gs->iterations, c->passes);
 out:
   c->ld = c->Vo = c->Sc = c->Eo = NULL;
   susp_free(&buf);
@@ -654,7 +769,7 @@ int fcm_lub_solve(fcm_lub *l, const fcm_lub_fcm *fcm, const double *F, double *u
       rc = lub_saddle_solve(l, &c, fcm, load, u, S, &gs);
     } else if (!rc) {
       const lub_krylov kp = {m, lub_op, lub_precond};
-      rc = lub_gmres(l, &c, &kp, b, 0.0, u, &gs);
+      rc = lub_gmres(l, &c, &kp, b, 0.0, u, &gs, NULL);
     }
   }
   susp_timer_stop(ctx, "fcm.lubrication.solve");

@@ -83,6 +83,12 @@ static int backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_opti
     lp.dense = p.lub_dense;
     lp.saddle = p.lub_saddle;
     lp.warm_start = p.lub_warm;
+    lp.hist_nodes = p.lub_hist_nodes;
+    lp.hist_degree = p.lub_hist_degree;
+    lp.check_every = p.lub_check_every;
+    lp.check_b = p.lub_check_b;
+    lp.hist_correct = p.lub_hist_correct;
+    lp.hist_force = p.lub_hist_force;
     lp.table_nodes = p.lub_table_nodes;
     lp.twin_kmax = p.lub_series_terms;
     rc = fcm_lub_create(ctx, &lp, &scene->domain, scene->viscosity, &b->lub);
