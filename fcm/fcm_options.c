@@ -43,13 +43,13 @@ static const susp_opt_def fcm_defs[] = {
      "lubrication, saddle route: previous (start from the previous solve), extrapolate (from the "
      "last solves extrapolated in time), lean (extrapolate, and the |b| and physical passes only "
      "on periodic check solves)"},
-    {"fcm.lubrication_check_b", SUSP_OPT_CHOICE, "always", 0, 0, "always|moved", 0,
+    {"fcm.lubrication_check_b", SUSP_OPT_CHOICE, "moved", 0, 0, "always|moved", 0,
      "lubrication, saddle route, lean: the |b| pass on every check solve (always), or only when "
      "the drive changed or a particle moved by 0.1 radius since |b| was measured (moved)"},
-    {"fcm.lubrication_history_correct", SUSP_OPT_BOOL, "false", 0, 0, NULL, 0,
+    {"fcm.lubrication_history_correct", SUSP_OPT_BOOL, "true", 0, 0, NULL, 0,
      "lubrication, saddle route, extrapolate and lean: the start's history holds each solve "
      "corrected by one preconditioned step on its final residual (no Stokes solve)"},
-    {"fcm.lubrication_history_force", SUSP_OPT_BOOL, "false", 0, 0, NULL, 0,
+    {"fcm.lubrication_history_force", SUSP_OPT_BOOL, "true", 0, 0, NULL, 0,
      "lubrication, saddle route, extrapolate and lean: extrapolate the near-field loads "
      "(M_self^-1 + R^L) u of the history and start from the velocities they give in the new "
      "configuration (no Stokes solve)"},
@@ -59,7 +59,7 @@ static const susp_opt_def fcm_defs[] = {
     {"fcm.lubrication_history_degree", SUSP_OPT_INT, "2", 0, 5, NULL, 0,
      "lubrication, saddle route, extrapolate and lean: degree of the least-squares polynomial in "
      "time fitted to those solves (at least nodes - 1: the interpolating polynomial)"},
-    {"fcm.lubrication_check_every", SUSP_OPT_INT, "8", 1, 1000000, NULL, 0,
+    {"fcm.lubrication_check_every", SUSP_OPT_INT, "16", 1, 1000000, NULL, 0,
      "lubrication, saddle route, lean: a check solve (the |b| and physical passes) at least "
      "every this many solves"},
     {"fcm.lubrication_table_nodes", SUSP_OPT_INT, "400", 16, 100000, NULL, 0,

@@ -91,10 +91,12 @@ static double res_model(const res_point *t, int n, double x, int clamp_hi) {
  *   Stokes solves per mobility solve: 1 (no stresslets); stresslets: one full pass, the CG
  *     iterations (dipole-only), and a last full pass when the CG iterated; lubrication
  *     (saddle route): 2 + GMRES iterations cold, 3 + GMRES iterations warm-started with
- *     fcm.lubrication_warm_start = previous, 1 + 2 / FCM_LUB_CHECK_EVERY + GMRES with lean (the
- *     default since 2026-12-18: r0 and GMRES, the |b| and physical passes on 1 solve in 8;
- *     GMRES x COST_LUB_LEAN_GMRES from the extrapolated start; the dense box over 8 steps:
- *     measured 9.22 / 5.67 Stokes solves per step previous / lean, modelled 9.69 / 5.62);
+ *     fcm.lubrication_warm_start = previous, 1 + 1 / fcm.lubrication_check_every + GMRES with
+ *     lean (the default since 2026-12-18: r0 and GMRES, the physical pass on 1 solve in 16, the
+ *     |b| pass there too with fcm.lubrication_check_b = always: 1 + 2 / every; GMRES x
+ *     COST_LUB_LEAN_GMRES from the extrapolated start; the dense box over 8 steps: measured
+ *     9.22 / 5.67 / 4.78 Stokes solves per step previous / lean of section 10 / lean of
+ *     section 11, modelled 9.69 / 5.62 (at 0.5) / 5.03);
  *   CG iterations: cold log10(1/tol) (1 + 2.2 sqrt(phi)) (measured at tol 1e-4 / 1e-6 / 1e-8:
  *     verify8, phi 0.019: 5 / 8 / 11; the default case with stresslets, phi 0.1: 6 / 10 / 13;
  *     the dense box without lubrication, phi 0.4: 8 / 13 / 18; [P], phi 0.2: 4 / 7 / 11 at
@@ -118,13 +120,14 @@ static double res_model(const res_point *t, int n, double x, int clamp_hi) {
 #define COST_GRID_CHANNEL 1.7e-7
 #define COST_SUPPORT 4.5e-9
 #define COST_LUB_PARTICLE 2.6e-4
-/* The lean warm start's warm GMRES count against the previous-solve start's: 35 against 45
+/* The lean warm start's warm GMRES count against the previous-solve start's: 29 against 45
  * GMRES iterations over 13 solves of 8 steps of the dense box (tests/cli/cases/
  * crossval_dense_box.ini, lubrication tolerance 1e-6; 18-20 of them the cold solve's), i.e.
- * about half per warm solve; the stepcost study measured 0.26-0.33 on 100 spheres and the
- * channel (docs/accuracy_cost_fcm_lubrication.md section 10): the dense box's 0.5 is kept, the
- * cautious one. */
-#define COST_LUB_LEAN_GMRES 0.5
+ * 0.33-0.44 per warm solve with the start of docs/accuracy_cost_fcm_lubrication.md section 11
+ * (the residual-corrected history extrapolated in near-field loads; 35 with section 10's start,
+ * for which 0.5 was kept); sections 10-11 measured less on 100 spheres and the channel: the
+ * dense box's 0.4 is kept, the cautious one. */
+#define COST_LUB_LEAN_GMRES 0.4
 #define COST_TWIN 6.0
 #define COST_TWIN_EXP 5.2
 #define COST_WALL_TABLE 2.0
@@ -205,10 +208,12 @@ static int res_cost(susp_ctx *ctx, const fcm_params *p, const susp_scene *scene,
     const double per = COST_LUB_PARTICLE * (double)r->particles;
     /* fcm.lubrication_warm_start = lean (saddle route): the extrapolated start halves the warm
      * GMRES count and a warm solve is r0 + GMRES, the |b| and physical passes only on the check
-     * solves (1 in FCM_LUB_CHECK_EVERY): lean_fixed passes instead of 3 */
+     * solves (1 in fcm.lubrication_check_every; the |b| pass there only with check_b = always):
+     * lean_fixed passes instead of 3 */
     const int lean = p->lub_saddle && p->lub_warm == FCM_LUB_WARM_LEAN;
     const double gwl = lean ? COST_LUB_LEAN_GMRES * gw : gw;
-    const double fixed = lean ? 1.0 + 2.0 / FCM_LUB_CHECK_EVERY : 3.0;
+    const double every = p->lub_check_every > 0 ? (double)p->lub_check_every : 1.0;
+    const double fixed = lean ? 1.0 + (p->lub_check_b ? 2.0 : 1.0) / every : 3.0;
     r->lub_iterations = gwl;
     r->lub_iterations_cold = gc;
     r->lub_warm_fixed_passes = fixed;

@@ -67,7 +67,7 @@ typedef struct fcm_lub_params {
  * motion is the iterate u. */
 enum { FCM_LUB_WARM_PREVIOUS = 0, FCM_LUB_WARM_EXTRAPOLATE = 1, FCM_LUB_WARM_LEAN = 2 };
 /* lean: the default check_every (fcm_lub_params_default; the cost model of fcm_resolution.c) */
-enum { FCM_LUB_CHECK_EVERY = 8 };
+enum { FCM_LUB_CHECK_EVERY = 16 };
 
 void fcm_lub_params_default(fcm_lub_params *p);
 

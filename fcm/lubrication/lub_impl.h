@@ -11,6 +11,7 @@
 
 #define FCM_LUB_MAX_TABLES 64
 #define FCM_LUB_B_MOVE 0.1 /* check_b = 0: |b| re-measured after a move of this many radii */
+#define FCM_LUB_HSTRIDE 17 /* history entry per particle: x = (u [6], s [5]), then y = K u [6] */
 #define FCM_LUB_HIST 7     /* saddle warm-start history entries (up to 6 distinct solve times) */
 
 struct fcm_lub {
@@ -48,8 +49,8 @@ struct fcm_lub {
   size_t work_cap;
   /* saddle route warm start (lub_solve.c): the last FCM_LUB_HIST solutions x = (u, s) in solve
      order (oldest first), their solve times, and the positions of the most recent one */
-  double *hx;              /* [FCM_LUB_HIST][hcap][11]: x of entry k at hx + k hcap 11 */
-  double *hpos;            /* [hcap][3] */
+  double *hx;   /* [FCM_LUB_HIST][hcap * 17]: entry k at hx + k hcap 17: x [m + 5n], y = K u [m] */
+  double *hpos; /* [hcap][3] */
   double *hslast;          /* [hcap][5]: the last solve's stresslets as returned (basis) */
   double ht[FCM_LUB_HIST]; /* solve times of the entries */
   int hn, hcap, h_n, h_nd; /* entries held, particles per entry, n and nd they belong to */

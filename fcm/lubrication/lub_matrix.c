@@ -61,9 +61,9 @@ void fcm_lub_params_default(fcm_lub_params *p) {
   p->saddle = 0;
   p->warm_start = FCM_LUB_WARM_PREVIOUS;
   p->check_every = FCM_LUB_CHECK_EVERY;
-  p->check_b = 1;
-  p->hist_correct = 0;
-  p->hist_force = 0;
+  p->check_b = 0;
+  p->hist_correct = 1;
+  p->hist_force = 1;
   p->hist_nodes = 3;
   p->hist_degree = 2;
   p->final_pass = 0;

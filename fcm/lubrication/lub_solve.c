@@ -402,7 +402,8 @@ static int lub_hist_reserve(fcm_lub *l, int n) {
   susp_free(&l->hslast);
   l->hcap = l->hn = 0;
   l->bref = 0.0;
-  SUSP_CALL(l->ctx, susp_calloc(l->ctx, (size_t)FCM_LUB_HIST * n * 11, sizeof(double), &l->hx));
+  SUSP_CALL(l->ctx, susp_calloc(l->ctx, (size_t)FCM_LUB_HIST * n * FCM_LUB_HSTRIDE, sizeof(double),
+                                &l->hx));
   SUSP_CALL(l->ctx, susp_calloc(l->ctx, (size_t)n * 3, sizeof(double), &l->hpos));
   SUSP_CALL(l->ctx, susp_calloc(l->ctx, (size_t)n * (6 + 5 + 12), sizeof(double), &l->dref));
   SUSP_CALL(l->ctx, susp_calloc(l->ctx, (size_t)n * 3, sizeof(double), &l->bpos));
@@ -412,7 +413,7 @@ static int lub_hist_reserve(fcm_lub *l, int n) {
 }
 
 static double *lub_hist_x(const fcm_lub *l, int k) {
-  return l->hx + (size_t)k * l->hcap * 11;
+  return l->hx + (size_t)k * l->hcap * FCM_LUB_HSTRIDE;
 }
 
 /* 1 when some particle is further than f radii from ref [n][3] (periodic: nearest image). */
@@ -488,10 +489,12 @@ static int lub_fit_weights(const double *tn, int q, int p, double t, double *w) 
   return 1;
 }
 
-/* x0 [mt] at time t from the usable history (the comment above); *order: nodes used. */
-static void lub_hist_extrapolate(const fcm_lub *l, double t, size_t mt, double *x0, int *order) {
+/* x0 [len] at time t from the usable history (the comment above), fitted to up to nodes solves
+ * with degree deg; *order: nodes used. */
+static void lub_hist_extrapolate(const fcm_lub *l, double t, size_t len, int nodes, int deg,
+                                 double *x0, int *order) {
   int idx[FCM_LUB_HIST], q = 0;
-  const int qmax = l->par.hist_nodes < FCM_LUB_HIST ? l->par.hist_nodes : FCM_LUB_HIST - 1;
+  const int qmax = nodes < FCM_LUB_HIST ? nodes : FCM_LUB_HIST - 1;
   const double eps = 1e-12 * fmax(1.0, fabs(t));
   for (int k = l->hn - 1; k >= 0 && q < qmax; k--) {
     int dup = 0;
@@ -509,7 +512,7 @@ static void lub_hist_extrapolate(const fcm_lub *l, double t, size_t mt, double *
       hi = fmax(hi, tn[j]);
     }
     const double out = fmax(0.0, fmax(lo - t, t - hi));
-    const int p = l->par.hist_degree < q - 1 ? l->par.hist_degree : q - 1;
+    const int p = deg < q - 1 ? deg : q - 1;
     if (!lub_fit_weights(tn, q, p, t, w)) continue;
     for (int j = 0; j < q; j++)
       wsum += fabs(w[j]);
@@ -519,10 +522,10 @@ static void lub_hist_extrapolate(const fcm_lub *l, double t, size_t mt, double *
     q = q < 1 ? q : 1;
     w[0] = 1.0;
   }
-  memset(x0, 0, mt * sizeof(double));
+  memset(x0, 0, len * sizeof(double));
   for (int j = 0; j < q; j++) {
     const double *xj = lub_hist_x(l, idx[j]);
-    for (size_t k = 0; k < mt; k++)
+    for (size_t k = 0; k < len; k++)
       x0[k] += w[j] * xj[k];
   }
   *order = q;
@@ -534,7 +537,8 @@ static void lub_hist_push(fcm_lub *l, const double *x, size_t mt, double t, cons
                           int usable) {
   if (!usable || l->h_n != l->n || l->h_nd != l->nd) l->hn = 0;
   if (l->hn == FCM_LUB_HIST) { /* drop the oldest */
-    memmove(l->hx, lub_hist_x(l, 1), (size_t)(FCM_LUB_HIST - 1) * l->hcap * 11 * sizeof(double));
+    memmove(l->hx, lub_hist_x(l, 1),
+            (size_t)(FCM_LUB_HIST - 1) * l->hcap * FCM_LUB_HSTRIDE * sizeof(double));
     memmove(l->ht, l->ht + 1, (FCM_LUB_HIST - 1) * sizeof(double));
     l->hn--;
   }
@@ -574,6 +578,21 @@ static void lub_drive_store(fcm_lub *l, const double *load) {
   if (l->walls) memcpy(l->dref + m + 5 * (size_t)n, l->dwall, 12 * (size_t)n * sizeof(double));
 }
 
+/* The start fitted to the history (nodes, degree deg) at time t: x0 [my] = the fit of the
+ * entries, and with force its velocity block replaced by u0 = K^-1 y0 (y0 the fit of the
+ * entries' near-field loads y = K u, K = M_self^-1 + R^L of this configuration: a pair's load
+ * changes smoothly where its gap, and so its relative velocity, changes fast). */
+static int lub_start_fit(const fcm_lub *l, double t, int nodes, int deg, int force,
+                         const double *f0, double *x0, int *order) {
+  const size_t m = (size_t)l->n * l->nd, mt = m + 5 * (size_t)l->n;
+  lub_hist_extrapolate(l, t, mt + m, nodes, deg, x0, order);
+  if (!force) return SUSP_OK;
+  for (size_t k = 0; k < m; k++) /* K^-1 (y - f0) = P^-1 (M_self (y - f0)) */
+    x0[k] = (x0[mt + k] - f0[k]) / fcm_lub_self_resistance(l, (int)(k / l->nd), (int)(k % l->nd));
+  SUSP_CALL(l->ctx, lub_precond((fcm_lub *)l, x0, x0));
+  return SUSP_OK;
+}
+
 /* The saddle solve from x0 (S_warm NULL: x0 = 0; else the start of fcm.lubrication_warm_start,
  * the comment above) at time t, positions pos. Passes:
  *  - |b|: the pass with the loads alone (x = 0); skipped by LEAN on all but check solves, which
@@ -594,36 +613,36 @@ static int lub_saddle_solve(fcm_lub *l, lub_call *c, const fcm_lub_fcm *fcm, con
   const double *S_warm = fcm->S_warm;
   const size_t m = (size_t)n * l->nd, mt = m + 5 * (size_t)n;
   SUSP_CALL(ctx, lub_hist_reserve(l, n > 0 ? n : 1));
-  double *buf = NULL; /* x, r, d, res, xh [mt]; ld, Vo [m]; Sc, Eo [5n] */
-  SUSP_CALL(ctx, susp_calloc(ctx, 5 * mt + 2 * m + 10 * (size_t)n, sizeof(double), &buf));
-  double *x = buf, *r = x + mt, *d = r + mt, *res = d + mt, *xh = res + mt;
-  c->ld = xh + mt;
+  const size_t my = mt + m; /* a history entry: x, then y = K u */
+  double *buf = NULL;       /* x, r, d, res [mt]; xh, xs [my]; ld, Vo [m]; Sc, Eo [5n] */
+  SUSP_CALL(ctx, susp_calloc(ctx, 4 * mt + 2 * my + 2 * m + 10 * (size_t)n, sizeof(double), &buf));
+  double *x = buf, *r = x + mt, *d = r + mt, *res = d + mt, *xh = res + mt, *xs = xh + my;
+  c->ld = xs + my;
   c->Vo = c->ld + m;
   c->Sc = c->Vo + m;
   c->Eo = c->Sc + 5 * (size_t)n;
   int rc = SUSP_OK, usable = 0, order = 0, changed = 1;
-  const int hforce = l->par.hist_force && mode != FCM_LUB_WARM_PREVIOUS;
+  const int lean = mode == FCM_LUB_WARM_LEAN;
   if (S_warm) { /* the previous-solve start: (u of the last solve, S_warm) */
     if (l->hn > 0 && l->h_n == n && l->h_nd == l->nd)
       memcpy(x, lub_hist_x(l, l->hn - 1), m * sizeof(double));
     for (int i = 0; i < n; i++)
       fcm_sym_to_basis(S_warm + 5 * i, x + m + 5 * (size_t)i);
     usable = mode != FCM_LUB_WARM_PREVIOUS && lub_hist_usable(l, x + m, fcm->pos);
-    if (usable) lub_hist_extrapolate(l, fcm->time, mt, x, &order);
-    if (hforce && l->hn > 0 && l->h_n == n && l->h_nd == l->nd) { /* u0 = K^-1 y0 */
-      for (size_t k = 0; k < m; k++)
-        x[k] /= fcm_lub_self_resistance(l, (int)(k / l->nd), (int)(k % l->nd));
-      rc = lub_precond(l, x, x);
-      if (rc) goto out;
-    }
   }
-  if (mode == FCM_LUB_WARM_LEAN && usable && l->bref > 0.0) lub_drive_compare(l, load, &changed);
+  if (usable) {
+    fcm_lub_background(l, c->ld); /* f0 of this configuration */
+    rc = lub_start_fit(l, fcm->time, l->par.hist_nodes, l->par.hist_degree, l->par.hist_force,
+                       c->ld, xs, &order);
+    if (rc) goto out;
+    memcpy(x, xs, mt * sizeof(double));
+  }
+  if (lean && usable && l->bref > 0.0) lub_drive_compare(l, load, &changed);
   /* b_ref is re-measured (the |b| pass) when it may be stale: a new history, a changed drive, a
    * solve that did not converge; with check_b = 0 the periodic check solve keeps it unless a
    * particle moved by FCM_LUB_B_MOVE radii since it was measured (b is the unlubricated FCM
    * mobility of the drive, smooth in the positions on the scale of a radius) */
-  const int stale = mode != FCM_LUB_WARM_LEAN || !S_warm || !usable || changed ||
-                    !(l->bref > 0.0) || !fcm->pos ||
+  const int stale = !lean || !S_warm || !usable || changed || !(l->bref > 0.0) || !fcm->pos ||
                     lub_moved(l, fcm->pos, l->bpos, FCM_LUB_B_MOVE);
   const int check = stale || l->since_check + 1 >= l->par.check_every;
   const int measure_b = check && (stale || l->par.check_b);
@@ -669,9 +688,10 @@ static int lub_saddle_solve(fcm_lub *l, lub_call *c, const fcm_lub_fcm *fcm, con
     l->since_check++;
   }
   if (gs->reason != SUSP_SOLVER_CONVERGED) l->bref = 0.0; /* the next solve checks */
-  /* the history's entry: x, or with hist_correct x + P^-1 (b - A x), one preconditioned
-   * Richardson step on the residual GMRES stopped at (no Stokes solve; the returned motion and
-   * stresslets stay x's, whose residual is the one verified) */
+  /* the history's entry: x, or with hist_correct x + P^-1 (b - A x), one
+   * preconditioned Richardson step on the residual GMRES stopped at (no Stokes solve; the
+   * returned motion and stresslets stay x's, whose residual is the one verified); then
+   * y = K u = M_self^-1 u + R^L u of it, the near-field loads */
   memcpy(xh, x, mt * sizeof(double));
   if (l->par.hist_correct && gs->reason == SUSP_SOLVER_CONVERGED && mode != FCM_LUB_WARM_PREVIOUS) {
     rc = lub_saddle_precond(l, res, d);
@@ -679,12 +699,11 @@ static int lub_saddle_solve(fcm_lub *l, lub_call *c, const fcm_lub_fcm *fcm, con
     for (size_t k = 0; k < mt; k++)
       xh[k] += d[k];
   }
-  if (hforce) { /* the entry's velocity block as y = K u = M_self^-1 u + R^L u (loads [m]) */
-    fcm_lub_apply(l, xh, c->ld);
-    for (size_t k = 0; k < m; k++)
-      xh[k] = c->ld[k] + fcm_lub_self_resistance(l, (int)(k / l->nd), (int)(k % l->nd)) * xh[k];
-  }
-  lub_hist_push(l, xh, mt, fcm->time, fcm->pos, usable || l->hn == 0);
+  fcm_lub_apply(l, xh, xh + mt);
+  fcm_lub_background(l, c->ld);
+  for (size_t k = 0; k < m; k++)
+    xh[mt + k] += c->ld[k] + fcm_lub_self_resistance(l, (int)(k / l->nd), (int)(k % l->nd)) * xh[k];
+  lub_hist_push(l, xh, my, fcm->time, fcm->pos, usable || l->hn == 0);
   memcpy(l->hslast, x + m, 5 * (size_t)n * sizeof(double));
   for (int i = 0; i < n && S; i++)
     fcm_basis_to_sym(x + m + 5 * (size_t)i, S + 5 * i);

@@ -23,8 +23,8 @@
  *          iterations, pairs, the smallest gap, times; with compare=1 also the same solve with
  *          the lubrication effect off (same grid), for the cost ratio.
  *   routes the packing's lubricated solve by the saddle route with each start of
- *          fcm.lubrication_warm_start (previous, extrapolate, lean; with compare=1 the nested
- *          route first), each on its own backend: one cold solve (stresslets from zero) and then
+ *          fcm.lubrication_warm_start (previous, extrapolate, lean; with compare=1 the
+ * nested route first), each on its own backend: one cold solve (stresslets from zero) and then
  *          steps=3 solves as in AB3 time stepping (Euler steps x += dt V at a fixed dt such
  *          that the fastest sphere of the cold solve moves move=1e-4 a, at times k dt, with the
  * warm start the stepping has); the saddle/previous run makes the trajectory and the others replay
@@ -55,7 +55,7 @@ typedef struct study_args {
   int nopt;
   const char *keys[MAX_OPTS], *vals[MAX_OPTS]; /* fcm.* options, in order */
   double box, gap1, gap2, phi, min_gap, lambdas[4], move;
-  int nlambda, n, ref_terms, compare, repeats, steps;
+  int nlambda, n, ref_terms, compare, repeats, steps, debug;
   unsigned long long seed;
 } study_args;
 
@@ -107,6 +107,8 @@ static int parse(int argc, char **argv, study_args *a) {
       a->ref_terms = atoi(v);
     } else if (strcmp(k, "compare") == 0) {
       a->compare = atoi(v);
+    } else if (strcmp(k, "debug") == 0) {
+      a->debug = atoi(v);
     } else if (strcmp(k, "steps") == 0) {
       a->steps = atoi(v);
     } else if (strcmp(k, "move") == 0) {
@@ -567,12 +569,13 @@ static double max_rel(const double *a, const double *b, size_t m) {
  * variant solves the same configurations at the same times and their outputs can be compared:
  * d = against the reference, e = against the converged answer (max over the solves of
  * max |x - x_ref| / max |x_ref|). */
-enum { ROUTE_VARIANTS = 5 };
+enum { ROUTE_VARIANTS = 6 };
 static int run_routes(susp_ctx *ctx, const study_args *a) {
-  static const char *route[ROUTE_VARIANTS] = {"nested", "saddle", "saddle", "saddle", "saddle"};
-  static const char *warm[ROUTE_VARIANTS] = {"previous", "previous", "extrapolate", "lean",
-                                             "previous"};
-  static const int order[ROUTE_VARIANTS] = {1, 4, 0, 2, 3}; /* the references first */
+  static const char *route[ROUTE_VARIANTS] = {"nested", "saddle", "saddle",
+                                              "saddle", "saddle", "saddle"};
+  static const char *warm[ROUTE_VARIANTS] = {"previous", "previous", "extrapolate",
+                                             "lean",     "previous", "lean"};
+  static const int order[ROUTE_VARIANTS] = {1, 4, 0, 2, 3, 5}; /* the references first */
   double L[3];
   susp_particles *p = NULL;
   susp_packing_stats ps;
@@ -598,6 +601,18 @@ static int run_routes(susp_ctx *ctx, const study_args *a) {
     study_args bb = b;
     bb.vals[b.nopt - 2] = route[r];
     bb.vals[b.nopt - 1] = warm[r];
+    if (r == 5) { /* lean with the start of section 10 (the default before 2026-12-18 11:00) */
+      static const char *k10[6] = {
+          "fcm.lubrication_history_nodes",   "fcm.lubrication_history_degree",
+          "fcm.lubrication_history_correct", "fcm.lubrication_history_force",
+          "fcm.lubrication_check_b",         "fcm.lubrication_check_every"};
+      static const char *v10[6] = {"3", "2", "false", "false", "always", "8"};
+      SUSP_CHECK(ctx, bb.nopt + 6 <= MAX_OPTS, SUSP_ERR_INPUT, "too many options");
+      for (int q = 0; q < 6; q++) {
+        bb.keys[bb.nopt] = k10[q];
+        bb.vals[bb.nopt++] = v10[q];
+      }
+    }
     if (tight) {
       bb.keys[bb.nopt] = "fcm.lubrication_tol";
       bb.vals[bb.nopt++] = "1e-10";
@@ -665,9 +680,10 @@ static int run_routes(susp_ctx *ctx, const study_args *a) {
              "\"n\": %d, \"phi\": %.4f, \"min_gap\": %.3e, \"cold_gmres\": %d, \"cold_stokes\": "
              "%ld, \"cold_s\": %.3f, \"steps\": %d, \"step_gmres\": %.2f, \"step_stokes\": %.2f, "
              "\"step_s\": %.3f, \"per_step_stokes\": [%s], \"converged\": %s, \"ranks\": %d",
-             route[r], warm[r], tight ? "1e-10" : "\"default\"", n, ps.phi, ps.min_gap, cold_it,
-             cold_stokes, cold_s, a->steps, (double)step_it / nst, (double)step_stokes / nst,
-             step_s / nst, each, worst ? "false" : "true", susp_ctx_size(ctx));
+             route[r], r == 5 ? "lean10" : warm[r], tight ? "1e-10" : "\"default\"", n, ps.phi,
+             ps.min_gap, cold_it, cold_stokes, cold_s, a->steps, (double)step_it / nst,
+             (double)step_stokes / nst, step_s / nst, each, worst ? "false" : "true",
+             susp_ctx_size(ctx));
     rig_close(&g);
   }
   for (int o = 0; o < ROUTE_VARIANTS && susp_ctx_rank(ctx) == 0; o++) {
@@ -697,7 +713,7 @@ int main(int argc, char **argv) {
   susp_ctx *ctx = NULL;
   rc = susp_ctx_create(MPI_COMM_WORLD, &ctx);
   if (!rc) {
-    susp_ctx_set_log_level(ctx, SUSP_LOG_WARN);
+    susp_ctx_set_log_level(ctx, a.debug ? SUSP_LOG_DEBUG : SUSP_LOG_WARN);
     if (strcmp(a.mode, "pair") == 0)
       rc = run_pair(ctx, &a);
     else if (strcmp(a.mode, "three") == 0)

@@ -170,7 +170,7 @@ rmob, rstokes = run_counts(verify8, "verify8", *sets)
 assert abs(mob - 17 / 13) < 5e-3 and abs(rmob - 17 / 13) < 1e-12, (mob, rmob)
 assert 0.5 <= rstokes / stokes <= 2.0, (rstokes, stokes)
 # the lubricated dense box with the lean warm start (the default; fcm_resolution.c: warm solves
-# 1 + 2/8 + GMRES/2): Stokes solves per step within 2x (measured 5.67 against 5.62 modelled)
+# 1 + 1/16 + 0.4 GMRES): Stokes solves per step within 2x (measured 4.78 against 5.03 modelled)
 sets8 = ("--set", "time.steps=8", "--set", "time.output_every=0")
 _, lstokes = model_counts(dense, *sets8)
 _, lrstokes = run_counts(dense, "dense8", *sets8)
