@@ -23,12 +23,14 @@
  *          iterations, pairs, the smallest gap, times; with compare=1 also the same solve with
  *          the lubrication effect off (same grid), for the cost ratio.
  *   routes the packing's lubricated solve by the saddle route with each start of
- *          fcm.lubrication_warm_start (previous, extrapolate, lean; with compare=1 the
- * nested route first), each on its own backend: one cold solve (stresslets from zero) and then
+ *          fcm.lubrication_warm_start (previous, extrapolate, lean, and lean10: lean with the
+ *          start of docs/accuracy_cost_fcm_lubrication.md section 10; with compare=1 the nested
+ *          route first), each on its own backend: one cold solve (stresslets from zero) and then
  *          steps=3 solves as in AB3 time stepping (Euler steps x += dt V at a fixed dt such
  *          that the fastest sphere of the cold solve moves move=1e-4 a, at times k dt, with the
- * warm start the stepping has); the saddle/previous run makes the trajectory and the others replay
- * it. Per variant one JSON line with the GMRES iterations, Stokes solves (count of the solver's
+ *          warm start the stepping has); the saddle/previous run makes the trajectory and the
+ *          others replay it; debug=1 logs each solve. Per variant one JSON line with the GMRES
+ * iterations, Stokes solves (count of the solver's
  * timer fcm.solve) and seconds of the cold solve (less the one-off table set-up it holds) and per
  * step (mean; and the Stokes solves of each step), and the largest difference of V, Omega, S from
  * the reference over all solves (max |d| / max |ref| per solve: dV, dOmega, dS) and from the same
