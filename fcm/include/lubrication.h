@@ -60,11 +60,12 @@ typedef struct fcm_lub_params {
 } fcm_lub_params;
 
 /* fcm.lubrication_warm_start (the order of its choices). PREVIOUS: x0 = the previous solve's
- * (u, S); passes |b| + r0 + GMRES + physical. EXTRAPOLATE: x0 = the Lagrange polynomial through
- * the last (up to 3) solves in their solve times; the same passes. LEAN: that x0, and the |b|
- * and physical passes only on check solves (every check_every-th, and when the history or the
- * drive changed): otherwise GMRES stops at |r| <= tol |b_ref| (|b| of the last check) and the
- * motion is the iterate u. */
+ * (u, S); passes |b| + r0 + GMRES + physical. EXTRAPOLATE: x0 = the fit in time of the last
+ * (hist_nodes) solves (lub_solve.c: degree hist_degree, the history corrected with hist_correct,
+ * extrapolated in near-field loads with hist_force); the same passes. LEAN: that x0, and the
+ * physical pass only on check solves (every check_every-th, and when the history or the drive
+ * changed), the |b| pass there only when b_ref may be stale (check_b = 0) or on every check
+ * (check_b = 1): otherwise GMRES stops at |r| <= tol |b_ref| and the motion is the iterate u. */
 enum { FCM_LUB_WARM_PREVIOUS = 0, FCM_LUB_WARM_EXTRAPOLATE = 1, FCM_LUB_WARM_LEAN = 2 };
 /* lean: the default check_every (fcm_lub_params_default; the cost model of fcm_resolution.c) */
 enum { FCM_LUB_CHECK_EVERY = 16 };

@@ -379,16 +379,22 @@ static int lub_saddle_residual(fcm_lub *l, lub_call *c, const double *load, cons
 }
 
 /* ---- the saddle route's start (fcm.lubrication_warm_start) -------------------------------
- * The history holds the last FCM_LUB_HIST solutions x = (u, s) with their solve times. The
- * start x0 of a solve at time t is the Lagrange polynomial through the most recent entries of
- * distinct times (up to 3; of two entries at one time the later: an RK3 stage and the candidate
- * at the same time), evaluated at t: RK3 stages (t + dt/2, t + dt) and AB3 steps (equally spaced)
- * alike, x0 = 3 x_n - 3 x_(n-1) + x_(n-2) for AB3. The order falls (to the last entry at worst)
- * when t lies further outside the nodes than twice their span, or the weights' sum |l_j|
- * exceeds 20 (an extrapolation that amplifies the nodes' solver error more than 20x; the first
- * AB3 step after the RK3 start, nodes t + dt, t + dt/2, t, has 17). The history is used only
- * while it belongs to this system: same n and nd, the solver's warm-start stresslets equal to
- * the last entry's (a warm start set from outside, e.g. a checkpoint, restarts it), and no
+ * The history holds the last FCM_LUB_HIST solutions x = (u, s) with their solve times, each with
+ * its near-field load y = K u + f0 (K = M_self^-1 + R^L_UU and f0 of the configuration it was
+ * solved in) and, with par.hist_correct, x replaced by x + P^-1 r (r the residual the solve
+ * stopped at: one preconditioned Richardson step, no Stokes solve; the solver error of the
+ * entries, which the extrapolation amplifies, is what limits the start at small steps). The
+ * start x0 of a solve at time t is the least-squares polynomial of degree par.hist_degree in
+ * time through the most recent entries of distinct times (up to par.hist_nodes; of two entries
+ * at one time the later: an RK3 stage and the candidate at the same time), evaluated at t; with
+ * degree nodes - 1 (the defaults 3 and 2) the Lagrange interpolant, x0 = 3 x_n - 3 x_(n-1) +
+ * x_(n-2) for AB3. With par.hist_force the velocity block is instead u0 = K^-1 (y0 - f0) in the
+ * new configuration, y0 the same fit of the loads. The number of nodes falls (to the last entry
+ * at worst) when t lies further outside the nodes than twice their span, or the weights' sum
+ * |w_j| exceeds 20 (an extrapolation that amplifies the nodes' solver error more than 20x; the
+ * first AB3 step after the RK3 start, nodes t + dt, t + dt/2, t, has 17). The history is used
+ * only while it belongs to this system: same n and nd, the solver's warm-start stresslets equal
+ * to the last solve's (a warm start set from outside, e.g. a checkpoint, restarts it), and no
  * particle moved by more than half its radius since the last entry (another configuration);
  * otherwise x0 = (u of the last entry, S_warm), the previous-solve start. */
 
@@ -582,14 +588,14 @@ static void lub_drive_store(fcm_lub *l, const double *load) {
  * entries, and with force its velocity block replaced by u0 = K^-1 y0 (y0 the fit of the
  * entries' near-field loads y = K u, K = M_self^-1 + R^L of this configuration: a pair's load
  * changes smoothly where its gap, and so its relative velocity, changes fast). */
-static int lub_start_fit(const fcm_lub *l, double t, int nodes, int deg, int force,
-                         const double *f0, double *x0, int *order) {
+static int lub_start_fit(fcm_lub *l, double t, int nodes, int deg, int force, const double *f0,
+                         double *x0, int *order) {
   const size_t m = (size_t)l->n * l->nd, mt = m + 5 * (size_t)l->n;
   lub_hist_extrapolate(l, t, mt + m, nodes, deg, x0, order);
   if (!force) return SUSP_OK;
   for (size_t k = 0; k < m; k++) /* K^-1 (y - f0) = P^-1 (M_self (y - f0)) */
     x0[k] = (x0[mt + k] - f0[k]) / fcm_lub_self_resistance(l, (int)(k / l->nd), (int)(k % l->nd));
-  SUSP_CALL(l->ctx, lub_precond((fcm_lub *)l, x0, x0));
+  SUSP_CALL(l->ctx, lub_precond(l, x0, x0));
   return SUSP_OK;
 }
 
