@@ -49,18 +49,26 @@ typedef struct fcm_lub_params {
   /* saddle route's start and fixed passes (fcm_lub_solve; docs/lubrication.md): */
   int warm_start;  /* FCM_LUB_WARM_* (fcm_lub_params_default: PREVIOUS; the option: LEAN) */
   int check_every; /* lean: a check solve (|b| and true-residual passes) at least every this many */
-  int final_pass;  /* 1: every solve ends with the physical pass (a backend reading its grid) */
+  int check_b;     /* lean: 1: |b| re-measured on every check solve; 0: only when the drive
+                      changed or a particle moved by 0.1 radius since (docs/lubrication.md) */
+  int hist_correct; /* 1: the history holds x + P^-1 r (r the residual GMRES stopped at) */
+  int hist_force;   /* 1: the history holds K u (K = M_self^-1 + R^L of its configuration) and
+                       the start is u0 = K^-1 y0 in the new one (y0 the extrapolated K u) */
+  int hist_nodes;   /* extrapolate, lean: distinct solve times the start is fitted to (3) */
+  int hist_degree;  /* its least-squares polynomial degree (2; nodes - 1 or more: interpolation) */
+  int final_pass;   /* 1: every solve ends with the physical pass (a backend reading its grid) */
 } fcm_lub_params;
 
 /* fcm.lubrication_warm_start (the order of its choices). PREVIOUS: x0 = the previous solve's
- * (u, S); passes |b| + r0 + GMRES + physical. EXTRAPOLATE: x0 = the Lagrange polynomial through
- * the last (up to 3) solves in their solve times; the same passes. LEAN: that x0, and the |b|
- * and physical passes only on check solves (every check_every-th, and when the history or the
- * drive changed): otherwise GMRES stops at |r| <= tol |b_ref| (|b| of the last check) and the
- * motion is the iterate u. */
+ * (u, S); passes |b| + r0 + GMRES + physical. EXTRAPOLATE: x0 = the fit in time of the last
+ * (hist_nodes) solves (lub_solve.c: degree hist_degree, the history corrected with hist_correct,
+ * extrapolated in near-field loads with hist_force); the same passes. LEAN: that x0, and the
+ * physical pass only on check solves (every check_every-th, and when the history or the drive
+ * changed), the |b| pass there only when b_ref may be stale (check_b = 0) or on every check
+ * (check_b = 1): otherwise GMRES stops at |r| <= tol |b_ref| and the motion is the iterate u. */
 enum { FCM_LUB_WARM_PREVIOUS = 0, FCM_LUB_WARM_EXTRAPOLATE = 1, FCM_LUB_WARM_LEAN = 2 };
 /* lean: the default check_every (fcm_lub_params_default; the cost model of fcm_resolution.c) */
-enum { FCM_LUB_CHECK_EVERY = 8 };
+enum { FCM_LUB_CHECK_EVERY = 16 };
 
 void fcm_lub_params_default(fcm_lub_params *p);
 
