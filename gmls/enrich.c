@@ -250,20 +250,30 @@ double gmls_enrich_eval_centre(const gmls_enrich *en, int c, gmls_basis basis, i
   return v;
 }
 
-/* Distance of x (relative to the centre) to centre c's body: |x| - a for a sphere; for a
- * prolate spheroid the first-order estimate (F - 1) / |grad F| of F = sqrt(z^2 / a^2 +
- * rho^2 / b^2) (z along the axis, rho across it): exact on the axis and in the equatorial
- * plane, positive outside, and only the band test (a distance of a few h) reads it. */
-static double body_distance(const gmls_enrich *en, int c, const double *x) {
-  const double cf = en->focal ? en->focal[c] : 0.0, a = en->radius[c];
+/* Distance of x (relative to the centre) to the body of a centre of length a, focal half-length
+ * cf and axis ax: |x| - a for a sphere (cf = 0); for a prolate spheroid the first-order estimate
+ * (F - 1) / |grad F| of F = sqrt(z^2 / a^2 + rho^2 / b^2) (z along the axis, rho across it):
+ * exact on the axis and in the equatorial plane, positive outside, and only the band test (a
+ * distance of a few h) reads it. It can be well below |x| - a off the axis (|grad F| > F / |x|
+ * there): on the 2:1 spheroid a = 0.3 it is 0.35 at |x| = 0.69, 15-20 degrees off the axis, so
+ * the set it enriches is not inside the ball of radius a + band (the local rebuild's guard reads
+ * this same function: gmls_point_map_guard_enrich). */
+double gmls_enrich_pose_distance(double a, double cf, const double ax[3], const double x[3]) {
   if (!(cf > 0.0)) return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) - a;
-  const double *ax = en->axis + 3 * (size_t)c, b2 = a * a - cf * cf;
+  const double b2 = a * a - cf * cf;
   const double z = x[0] * ax[0] + x[1] * ax[1] + x[2] * ax[2];
   const double r2 = fmax(0.0, x[0] * x[0] + x[1] * x[1] + x[2] * x[2] - z * z);
   const double F = sqrt(z * z / (a * a) + r2 / b2);
   if (F == 0.0) return -sqrt(b2);
   const double g = sqrt(z * z / (a * a * a * a) + r2 / (b2 * b2)) / F;
   return (F - 1.0) / g;
+}
+
+/* The band test's distance of x (relative to the centre) to centre c's body. */
+static double body_distance(const gmls_enrich *en, int c, const double *x) {
+  const double cf = en->focal ? en->focal[c] : 0.0;
+  return gmls_enrich_pose_distance(en->radius[c], cf, cf > 0.0 ? en->axis + 3 * (size_t)c : NULL,
+                                   x);
 }
 
 int gmls_enrich_select(const gmls_enrich *en, const susp_domain *dom, const double *y,

@@ -126,6 +126,10 @@ double gmls_enrich_eval(gmls_basis basis, int f, int comp, const int e[3], const
  * focal[c] = 0 (the same call, bit for bit), the line functions of a prolate spheroid else. */
 double gmls_enrich_eval_centre(const gmls_enrich *en, int c, gmls_basis basis, int f, int comp,
                                const int e[3], const double x[3]);
+/* The distance that gmls_enrich_select compares with the band, of x (relative to the centre) to
+ * the body of a centre of length scale a (the sphere's radius, the spheroid's semi-major axis),
+ * focal half-length cf (0: a sphere, ax unread) and unit axis ax. */
+double gmls_enrich_pose_distance(double a, double cf, const double ax[3], const double x[3]);
 /* The centres (indices into en, at most GMLS_ENRICH_MAXC) that enrich a target at y; returns
  * their number (0 for en == NULL). */
 int gmls_enrich_select(const gmls_enrich *en, const susp_domain *dom, const double *y,

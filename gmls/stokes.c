@@ -331,44 +331,21 @@ static int enrich_setup(gmls_stokes *st) {
 }
 
 /* A local rebuild (gmls_stokes_set_reuse) copies the stencils that depend on the points only;
- * the enriched ones depend on the sphere centres too, so every target within the enrichment
- * band of a moved sphere, before or after the move, is recomputed (gmls_point_map_guard). The
- * band is h times enrich_band with h from the fluid point count, which changes slightly with
- * the move: the larger of the two bands, with a margin, is the guard's reach. */
+ * the enriched ones depend on the enrichment centres too: a target reads the centres whose band
+ * test picks it (gmls_enrich_select) and their functions, which follow the centre and, for a
+ * prolate spheroid's line centre, its axis. So every target in the band of a moved or turned
+ * centre, about its old or new pose, is recomputed, and for the centres that stayed, the shell
+ * where the band itself moved (band = enrich_band h, h from the fluid point count, which the move
+ * changes slightly); margin 1.01 on the bands (gmls_point_map_guard_enrich). The band is measured
+ * by the selection's own distance: a ball of radius a + 1.01 band about a spheroid's centre, the
+ * earlier guard, missed targets that its first-order distance estimate picks (0.35 at 0.69 from
+ * the centre of the 2:1 spheroid a = 0.3, band 0.385): on the turning enriched ellipsoid of
+ * tests/validation/test_gmls_geom_moving_turn.c a wall point 0.69 from the centre kept the old
+ * pose's enrichment in its pressure row (|A_l - A_f| / |A| = 0.25). */
 static int enrich_guard(gmls_stokes *st) {
   const gmls_stokes *pr = st->reuse_prev;
   if (!pr || (st->enr.n == 0 && pr->enr.n == 0)) return SUSP_OK;
-  SUSP_CHECK(st->ctx, pr->enr.n == st->enr.n, SUSP_ERR_INTERNAL,
-             "GMLS local rebuild: %d enrichment centres before the move, %d after", pr->enr.n,
-             st->enr.n);
-  const double reach = 1.01 * fmax(pr->enr.band, st->enr.band);
-  /* a line centre's functions depend on its axis too: a spheroid turned (in place or not)
-   * recomputes every stencil (guard balls of radius 1 + the box's diagonal about both centres).
-   * A guard of a + reach, as for the spheres, was not enough: on the turning 2:1:1 ellipsoid of
-   * tests/validation/test_gmls_geom_moving.c (enriched, centre fixed) one boundary point 0.69
-   * from the centre, just outside a + reach = 0.688 and itself unenriched, got a different
-   * pressure row from the full rebuild (|A_l - A_f| / |A| = 0.25); why was not found. */
-  int turned = 0;
-  for (int c = 0; c < st->enr.n; c++)
-    turned |= (pr->enr.focal || st->enr.focal) &&
-              (!pr->enr.focal || !st->enr.focal || pr->enr.focal[c] != st->enr.focal[c] ||
-               memcmp(pr->enr.axis + 3 * (size_t)c, st->enr.axis + 3 * (size_t)c,
-                      3 * sizeof(double)) != 0);
-  if (!turned)
-    return gmls_point_map_guard(st->ctx, st->reuse_map, pr->enr.centre, st->enr.centre,
-                                st->enr.radius, st->enr.n, reach);
-  double *old = NULL, diag = 0.0;
-  for (int k = 0; k < 3; k++)
-    diag += pow(st->cl->box.hi[k] - st->cl->box.lo[k], 2);
-  SUSP_CALL(st->ctx, susp_calloc(st->ctx, 3 * (size_t)st->enr.n, sizeof(double), &old));
-  memcpy(old, pr->enr.centre, 3 * (size_t)st->enr.n * sizeof(double));
-  for (int c = 0; c < st->enr.n; c++) /* the guard's test compares the centres bit for bit */
-    if (memcmp(old + 3 * (size_t)c, st->enr.centre + 3 * (size_t)c, 3 * sizeof(double)) == 0)
-      old[3 * (size_t)c] = nextafter(old[3 * (size_t)c], INFINITY);
-  const int rc = gmls_point_map_guard(st->ctx, st->reuse_map, old, st->enr.centre, st->enr.radius,
-                                      st->enr.n, 1.0 + sqrt(diag));
-  susp_free(&old);
-  return rc;
+  return gmls_point_map_guard_enrich(st->ctx, st->reuse_map, &pr->enr, &st->enr, 1.01);
 }
 
 /* The stencils of op at the cloud points [first, first + nt): computed, or with a previous system

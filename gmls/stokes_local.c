@@ -161,35 +161,80 @@ void gmls_point_map_free(gmls_point_map *m) {
   susp_free(&m->start);
   susp_free(&m->sorted);
   susp_free(&m->fresh);
-  susp_free(&m->guard_c);
-  susp_free(&m->guard_r);
+  susp_free(&m->guard);
   memset(m, 0, sizeof(*m));
+}
+
+/* Room for add more guards (the array grows; the entries kept). */
+static int guard_grow(susp_ctx *ctx, gmls_point_map *m, int add) {
+  gmls_guard *g = realloc(m->guard, sizeof(gmls_guard) * (size_t)(m->nguard + add + 1));
+  SUSP_CHECK(ctx, g, SUSP_ERR_MEMORY, "local rebuild: out of memory for %d guards",
+             m->nguard + add);
+  m->guard = g;
+  return SUSP_OK;
 }
 
 int gmls_point_map_guard(susp_ctx *ctx, gmls_point_map *m, const double *old_c, const double *new_c,
                          const double *radius, int nb, double reach) {
-  susp_free(&m->guard_c);
-  susp_free(&m->guard_r);
+  susp_free(&m->guard);
   m->nguard = 0;
-  SUSP_CALL(ctx, susp_calloc(ctx, 6 * (size_t)nb + 1, sizeof(double), &m->guard_c));
-  SUSP_CALL(ctx, susp_calloc(ctx, 2 * (size_t)nb + 1, sizeof(double), &m->guard_r));
+  SUSP_CALL(ctx, guard_grow(ctx, m, 2 * nb));
   for (int b = 0; b < nb; b++) {
     if (memcmp(old_c + 3 * b, new_c + 3 * b, 3 * sizeof(double)) == 0) continue;
     for (int side = 0; side < 2; side++) {
-      memcpy(m->guard_c + 3 * (size_t)m->nguard, (side ? new_c : old_c) + 3 * b,
-             3 * sizeof(double));
-      m->guard_r[m->nguard++] = radius[b] + reach;
+      gmls_guard *g = m->guard + m->nguard++;
+      *g = (gmls_guard){.a = radius[b], .cf = 0.0, .lo = -INFINITY, .hi = reach};
+      memcpy(g->c, (side ? new_c : old_c) + 3 * b, sizeof(g->c));
     }
   }
   return SUSP_OK;
 }
 
-/* 1 if y is inside a guard sphere (gmls_point_map_guard). */
+/* The pose of centre c of en as a guard with distances [lo, hi). */
+static gmls_guard enrich_pose(const gmls_enrich *en, int c, double lo, double hi) {
+  gmls_guard g = {.a = en->radius[c], .cf = en->focal ? en->focal[c] : 0.0, .lo = lo, .hi = hi};
+  memcpy(g.c, en->centre + 3 * (size_t)c, sizeof(g.c));
+  if (g.cf > 0.0) memcpy(g.e, en->axis + 3 * (size_t)c, sizeof(g.e));
+  return g;
+}
+
+/* 1 if centre c has the same pose and functions in both enrichments (bit for bit). */
+static int same_pose(const gmls_enrich *p, const gmls_enrich *q, int c) {
+  const gmls_guard a = enrich_pose(p, c, 0.0, 0.0), b = enrich_pose(q, c, 0.0, 0.0);
+  return memcmp(a.c, b.c, sizeof(a.c)) == 0 && a.a == b.a && a.cf == b.cf &&
+         (a.cf == 0.0 || memcmp(a.e, b.e, sizeof(a.e)) == 0);
+}
+
+int gmls_point_map_guard_enrich(susp_ctx *ctx, gmls_point_map *m, const gmls_enrich *en_old,
+                                const gmls_enrich *en_new, double margin) {
+  SUSP_CHECK(ctx, en_old->n == en_new->n && margin >= 1.0, SUSP_ERR_INTERNAL,
+             "local rebuild: %d enrichment centres before the move, %d after (margin %g)",
+             en_old->n, en_new->n, margin);
+  SUSP_CALL(ctx, guard_grow(ctx, m, 2 * en_new->n));
+  const double bo = en_old->band, bn = en_new->band;
+  for (int c = 0; c < en_new->n; c++) {
+    if (!same_pose(en_old, en_new, c)) { /* every target in either band */
+      m->guard[m->nguard++] = enrich_pose(en_old, c, -INFINITY, margin * bo);
+      m->guard[m->nguard++] = enrich_pose(en_new, c, -INFINITY, margin * bn);
+    } else if (bo != bn) { /* the targets whose band test (s < band) may flip */
+      m->guard[m->nguard++] = enrich_pose(en_new, c, fmin(bo, bn) / margin, margin * fmax(bo, bn));
+    }
+  }
+  return SUSP_OK;
+}
+
+/* 1 if y is inside a guard (gmls_point_map_guard, gmls_point_map_guard_enrich). */
 static int guarded(const gmls_point_map *m, const double y[3]) {
-  for (int g = 0; g < m->nguard; g++) {
+  for (int q = 0; q < m->nguard; q++) {
+    const gmls_guard *g = m->guard + q;
     double d[3];
-    gmls_disp(&m->dom, 3, m->guard_c + 3 * (size_t)g, y, d);
-    if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < m->guard_r[g] * m->guard_r[g]) return 1;
+    gmls_disp(&m->dom, 3, y, g->c, d);        /* y - c, as gmls_enrich_select forms it */
+    if (g->cf == 0.0 && g->lo == -INFINITY) { /* a ball of radius a + hi */
+      if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < (g->a + g->hi) * (g->a + g->hi)) return 1;
+      continue;
+    }
+    const double s = gmls_enrich_pose_distance(g->a, g->cf, g->e, d);
+    if (s >= g->lo && s < g->hi) return 1;
   }
   return 0;
 }

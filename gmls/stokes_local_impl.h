@@ -18,6 +18,14 @@
 #include "gmls_impl.h"
 #include "gmls_stokes.h"
 
+/* A guard region: the targets y whose distance s to a body in a pose lies in [lo, hi) are
+ * recomputed, s = gmls_enrich_pose_distance(a, cf, e, y - c) (|y - c| - a for cf = 0). */
+typedef struct gmls_guard {
+  double c[3], e[3]; /* the pose's centre and unit axis (read where cf > 0) */
+  double a, cf;      /* radius or semi-major axis; focal half-length (0: a ball) */
+  double lo, hi;     /* the distances recomputed; lo = -INFINITY: the whole ball or band */
+} gmls_guard;
+
 /* Old <-> new point correspondence of two clouds of the same box. */
 typedef struct gmls_point_map {
   int n_old, n_new;
@@ -35,9 +43,10 @@ typedef struct gmls_point_map {
   const double *xnew;   /* [n_new][3] the new cloud's positions (borrowed) */
   unsigned char *fresh; /* [n_new] 1: a stencil at this point was computed (not copied), so its
                          * rows are assembled again; 0: its rows may be copied */
-  /* guard (gmls_point_map_guard): targets closer than guard_r[g] to guard_c[g] are recomputed */
+  /* guards (gmls_point_map_guard, gmls_point_map_guard_enrich): the targets inside any of them
+   * are recomputed */
   int nguard;
-  double *guard_c, *guard_r; /* [nguard][3], [nguard] */
+  struct gmls_guard *guard; /* [nguard] */
   /* counters over the stencil sets built through this map */
   long long reused, computed;
 } gmls_point_map;
@@ -55,6 +64,18 @@ void gmls_point_map_free(gmls_point_map *m);
  * stokes.c depend on the points only and need no guard. */
 int gmls_point_map_guard(susp_ctx *ctx, gmls_point_map *m, const double *old_c, const double *new_c,
                          const double *radius, int nb, double reach);
+
+/* The guard of the enriched stencils (gmls/enrich.c): a target's stencils read the enrichment
+ * centres that gmls_enrich_select picks for it (band test on gmls_enrich_pose_distance) and their
+ * functions, so they change exactly where a centre's pick or functions change. This appends, for
+ * each centre of en_old / en_new (the enrichments before and after the move, the same centres)
+ * that moved or turned (centre, axis, focal half-length or radius not bit-identical), its band
+ * about the old and about the new pose, and for a centre that did not, where the band changed
+ * (it scales with h from the fluid point count), the shell between the two bands; distances
+ * measured with the selection's own function, the bands widened by the factor margin >= 1
+ * (targets near a band's edge are recomputed rather than trusted to round-off). */
+int gmls_point_map_guard_enrich(susp_ctx *ctx, gmls_point_map *m, const gmls_enrich *en_old,
+                                const gmls_enrich *en_new, double margin);
 
 /* Append the local rows [r0, r0 + nr) of prev (the system of the old cloud) to the CSR being
  * assembled in sys (*nnz entries and *nrow rows so far, *cap allocated: gmls/stokes.c's row
