@@ -291,6 +291,7 @@ typedef struct gmls_body_result {
 
 typedef struct gmls_stokes_timing {
   double stencils, assemble, solver_setup, solve, total;
+  double control; /* of stencils: the control spheres' stencils (control_setup) */
 } gmls_stokes_timing;
 
 typedef struct gmls_stokes_info {

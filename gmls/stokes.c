@@ -895,6 +895,7 @@ int gmls_stokes_setup(gmls_stokes *st, const gmls_stokes_cloud *cl, const gmls_b
   SUSP_CALL(ctx, enrich_setup(st));
   SUSP_CALL(ctx, enrich_guard(st));
   SUSP_CALL(ctx, compute_stencils(st));
+  const double tc = susp_wtime();
   if (st->last)
     SUSP_CALL(ctx, control_setup(st));
   else
@@ -914,6 +915,7 @@ int gmls_stokes_setup(gmls_stokes *st, const gmls_stokes_cloud *cl, const gmls_b
   in->nsurface = cl->pts.n - cl->nfluid - cl->nwall;
   in->unknowns = ng;
   in->time.stencils = t1 - t0;
+  in->time.control = t1 - tc;
   in->time.assemble = t2 - t1;
   return SUSP_OK;
 }

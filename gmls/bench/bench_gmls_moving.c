@@ -1,7 +1,7 @@
 /* Cost of a moving-body step, local against full rebuild (scripts/bench_gmls_moving;
  * docs/accuracy_cost_gmls_geometry.md, "Moving bodies").
  *
- *   bench_gmls_moving N [m] [solver] [a] [steps] [box]
+ *   bench_gmls_moving N [m] [solver] [a] [steps] [box] [body] [enrich]
  *
  * A free sphere of radius a (default 0.25) settling in the closed unit box (six no-slip walls,
  * F = -6 pi a e_y), N = 1/h lattice points per side, jitter 0.3 (seed 1), degree m (default 2),
@@ -18,7 +18,12 @@
  * the share of stencil targets copied, and the largest |V_local - V_full|, |Omega_local -
  * Omega_full|. On a shared machine the wall times move with the load; the process CPU time of each
  * path (cloud, set-up = stencils + assembly, solve = preconditioner + Krylov) is printed beside
- * them (with OMP_NUM_THREADS = 1 it is the work done, whatever the load). */
+ * them (with OMP_NUM_THREADS = 1 it is the work done, whatever the load).
+ * body "sphere" (default) or "spheroid": the prolate spheroid of semi-axes a / 2, a / 2, a (axis
+ * along z turned by 0.3 rad about x), turned by a further 0.1 rad about x per step as it moves;
+ * enrich "none" (default), "stokes" or "stokes_strain" (gmls.enrich: the sphere's point or the
+ * spheroid's line singularities; docs/accuracy_cost_gmls_geometry.md, "Moving bodies: a turning
+ * enriched spheroid"). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,7 +34,7 @@
 #include "gmls_stokes_trilinos.h"
 #include "stokes_local_impl.h"
 
-enum { PH_CLOUD, PH_STENCILS, PH_ASSEMBLY, PH_PRECOND, PH_KRYLOV, PH_COUNT };
+enum { PH_CLOUD, PH_STENCILS, PH_ASSEMBLY, PH_PRECOND, PH_KRYLOV, PH_CONTROL, PH_COUNT };
 
 static double cpu_now(void) {
   struct timespec ts;
@@ -45,9 +50,9 @@ static int die(susp_ctx *ctx) {
 int main(int argc, char **argv) {
   MPI_Init(&argc, &argv);
   if (argc < 2) {
-    fprintf(
-        stderr,
-        "usage: bench_gmls_moving N [m] [iterative|direct|none] [a] [steps] [closed|periodic]\n");
+    fprintf(stderr,
+            "usage: bench_gmls_moving N [m] [iterative|direct|none] [a] [steps] [closed|periodic] "
+            "[sphere|spheroid] [none|stokes|stokes_strain]\n");
     MPI_Finalize();
     return 2;
   }
@@ -57,6 +62,11 @@ int main(int argc, char **argv) {
   const double a = argc > 4 ? atof(argv[4]) : 0.25;
   const int nsteps = argc > 5 ? atoi(argv[5]) : 3;
   const int periodic = argc > 6 && strcmp(argv[6], "periodic") == 0;
+  const int spheroid = argc > 7 && strcmp(argv[7], "spheroid") == 0;
+  const gmls_enrich_mode enrich = argc > 8 && strcmp(argv[8], "stokes") == 0 ? GMLS_ENRICH_STOKES
+                                  : argc > 8 && strcmp(argv[8], "stokes_strain") == 0
+                                      ? GMLS_ENRICH_STOKES_STRAIN
+                                      : GMLS_ENRICH_NONE;
   susp_ctx *ctx = NULL;
   if (susp_ctx_create(MPI_COMM_WORLD, &ctx)) {
     MPI_Finalize();
@@ -91,13 +101,16 @@ int main(int argc, char **argv) {
   for (int f = 0; f < 6; f++)
     box.wall[f] = !periodic;
   susp_shape sph;
-  if (susp_shape_sphere(ctx, a, &sph)) return die(ctx);
+  if (spheroid ? susp_shape_ellipsoid(ctx, 0.5 * a, 0.5 * a, a, &sph)
+               : susp_shape_sphere(ctx, a, &sph))
+    return die(ctx);
   gmls_cloud_opts co;
   gmls_cloud_opts_default(&co);
   co.h = 1.0 / N;
   gmls_stokes_opts o;
   gmls_stokes_opts_default(&o);
   o.degree = m;
+  o.enrich = enrich;
   gmls_body_input in;
   memset(&in, 0, sizeof(in));
   in.f[1] = -6.0 * M_PI * a;
@@ -117,6 +130,11 @@ int main(int argc, char **argv) {
     const double x0[3] = {0.45, 0.55, 0.48}, dx[3] = {0.3, -0.5, 0.2};
     for (int k = 0; k < 3; k++)
       body.centre[k] = x0[k] + step * dx[k] * co.h;
+    if (spheroid) { /* about x by 0.3 + 0.1 step rad (row-major body-to-world) */
+      const double th = 0.3 + 0.1 * step, c = cos(th), sn = sin(th);
+      const double rx[9] = {1, 0, 0, 0, c, -sn, 0, sn, c};
+      memcpy(body.rot, rx, sizeof(rx));
+    }
     gmls_body_result r[2];
     gmls_stokes *keep = NULL;
     gmls_stokes_cloud keepcl;
@@ -150,8 +168,12 @@ int main(int argc, char **argv) {
       gmls_stokes_info info;
       gmls_stokes_get_info(st, &info);
       if (step > 0) {
-        double ph[PH_COUNT] = {t1 - t0, info.time.stencils, info.time.assemble,
-                               info.time.solver_setup, info.time.solve},
+        double ph[PH_COUNT] = {t1 - t0,
+                               info.time.stencils,
+                               info.time.assemble,
+                               info.time.solver_setup,
+                               info.time.solve,
+                               info.time.control},
                phm[PH_COUNT];
         MPI_Allreduce(ph, phm, PH_COUNT, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
         for (int q = 0; q < PH_COUNT; q++)
@@ -190,13 +212,14 @@ int main(int argc, char **argv) {
   }
   copied = (double)nreused / (double)(nreused + ncomputed);
   if (rank == 0) {
-    static const char *names[PH_COUNT] = {"cloud", "stencils", "assembly", "preconditioner",
-                                          "krylov"};
-    printf("{\"case\": \"sphere_settling_%s_box\", \"N\": %d, \"m\": %d, \"a\": %g, "
+    static const char *names[PH_COUNT] = {
+        "cloud", "stencils", "assembly", "preconditioner", "krylov", "of_stencils_control_spheres"};
+    printf("{\"case\": \"%s_settling_%s_box\", \"enrich\": %d, \"N\": %d, \"m\": %d, \"a\": %g, "
            "\"ranks\": %d, \"solver\": \"%s\", \"steps\": %d, \"points\": %d, \"unknowns\": %lld,\n"
            " \"new_points_per_step\": %.1f, \"stencil_targets_copied\": %.4f, "
            "\"iterations_full\": %d, \"iterations_local\": %d, \"max_dV_dOmega\": %.3e,\n",
-           periodic ? "periodic" : "closed", N, m, a, size,
+           spheroid ? "turning_spheroid" : "sphere", periodic ? "periodic" : "closed", (int)enrich,
+           N, m, a, size,
            nosolve     ? "none"
            : iterative ? "gmres_ilut"
                        : "umfpack",
@@ -206,14 +229,14 @@ int main(int argc, char **argv) {
       double tot = 0.0;
       for (int q = 0; q < PH_COUNT; q++) {
         printf("\"%s\": %.4f, ", names[q], t[l][q] / nsteps);
-        tot += t[l][q] / nsteps;
+        if (q != PH_CONTROL) tot += t[l][q] / nsteps; /* control: a part of stencils */
       }
       printf("\"total\": %.4f}%s\n", tot, l ? "," : ",");
     }
     const double rf = t[0][PH_CLOUD] + t[0][PH_STENCILS] + t[0][PH_ASSEMBLY];
     const double rl = t[1][PH_CLOUD] + t[1][PH_STENCILS] + t[1][PH_ASSEMBLY];
     double sf = 0.0, sl = 0.0;
-    for (int q = 0; q < PH_COUNT; q++) {
+    for (int q = 0; q < PH_CONTROL; q++) {
       sf += t[0][q];
       sl += t[1][q];
     }
