@@ -219,10 +219,14 @@ done:
 }
 
 /* The node spacing over the distance to the surface is about pi (a / b) / n (see the header
- * comment); KAPPA n = KAPPA a / b is the measured count at which the enriched values on the
- * surface converge (tests/unit/test_gmls_enrich.c, test_line_quadrature). */
+ * comment), so n = KAPPA a / b. KAPPA = 16 converges the enriched values on the surface to 1e-10
+ * (tests/unit/test_gmls_enrich.c, test_line_quadrature); KAPPA = 8 leaves 2.0e-4 (a / b = 2, 16
+ * nodes) and 3.1e-4 (a / b = 4, 33 nodes), which moved the drag and torque of the a / b = 2
+ * spheroid of validation.test_gmls_geom_spheroid_drag by at most 5.4e-6 relative, for 0.77 of the
+ * test's CPU time (2026-12-18, docs/accuracy_cost_gmls_geometry.md, "Enriched prolate
+ * spheroid"): the cheaper rule is the default. */
 int gmls_enrich_line_nodes(double a, double cf) {
-  enum { KAPPA = 16 };
+  enum { KAPPA = 8 };
   const double b = sqrt(a * a - cf * cf);
   return (int)fmin(256.0, fmax(16.0, ceil(KAPPA * a / b)));
 }

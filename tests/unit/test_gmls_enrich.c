@@ -482,8 +482,12 @@ static void test_line_point_limit(void **state) {
  * are samples of the fits, the nearest to the segment's ends at the tips) and 0.25 b off it, for
  * a / b = 2 and 4: the largest difference over the 19 + 8 functions, their components and first
  * derivatives against n = 256, relative to each function's largest value there. Asserted: the
- * count gmls_enrich_line_nodes gives is converged to 1e-9 (the local fits' round-off is
- * 1e-8 at condition 1e5, test_enrich_divfree). */
+ * count gmls_enrich_line_nodes gives (8 a / b, at least 16, since 2026-12-18; 16 a / b before,
+ * converged to 1e-9) is within 1e-3 of the converged functions: measured 2.0e-4 (a / b = 2, 16
+ * nodes) and 3.1e-4 (a / b = 4, 33 nodes); the bound 1e-3 because at a / b = 2 the 2.0e-4 of 16
+ * nodes moved the spheroid's resistances by at most 5.4e-6 relative against 32 nodes
+ * (validation.test_gmls_geom_spheroid_drag's scene, docs/accuracy_cost_gmls_geometry.md,
+ * "Enriched prolate spheroid"), far below the 1e-3 the cheaper rule was to be held to. */
 static void test_line_quadrature(void **state) {
   (void)state;
   susp_ctx *ctx = susp_test_ctx();
@@ -529,7 +533,7 @@ static void test_line_quadrature(void **state) {
       free(l.tw);
     }
     printf("\n");
-    assert_true(wsel < 1e-9);
+    assert_true(wsel < 1e-3);
     free(ref.tw);
   }
   susp_ctx_destroy(&ctx);

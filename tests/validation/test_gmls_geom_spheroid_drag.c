@@ -41,7 +41,7 @@ static void drag_errors(gmls_enrich_mode mode, int N, double a, double b, double
   err[2] = rr / Rr - 1.0;
   N = spheroid_n(N);
   printf("%s a/b = %.0f, N = %d: R_axial %+.2f %%, R_trans %+.2f %%, R_rot %+.2f %% (phi = %.4f); "
-         "V = (%.4f, %.4f, %.1e), Omega = (%.1e, %.1e, %.4f); points %d, max cond %.2e, %.1f s\n",
+         "V = (%.6f, %.6f, %.1e), Omega = (%.1e, %.1e, %.6f); points %d, max cond %.2e, %.1f s\n",
          mode == GMLS_ENRICH_NONE ? "plain   " : "enriched", a / b, N, 100 * err[0], 100 * err[1],
          100 * err[2], phi, run.res.v[0], run.res.v[1], run.res.v[2], run.res.w[0], run.res.w[1],
          run.res.w[2], run.info.npoints, run.info.max_cond, run.info.time.total);
