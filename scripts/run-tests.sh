@@ -8,7 +8,9 @@
 # 2026-12-17, docs/developing.md). They run unsanitized above; their code paths (lubrication,
 # the channel, GMLS pairs, restarts) are also reached by shorter sanitized tests. Since
 # 2026-12-18 also the enriched spheroid tests (40-90 s each unsanitized, so several minutes
-# sanitized; their line functions run sanitized in unit.test_gmls_enrich).
+# sanitized; their line functions run sanitized in unit.test_gmls_enrich), and
+# validation.test_gmls_geom_moving_turn (28 s unsanitized; the enrichment guard it checks runs
+# sanitized in mpi.test_gmls_geom_moving_mpi's spheroid scene).
 # SUSP_SKIP_FORMAT=1 skips the clang-format check.
 # SUSP_CI_FUZZ=1 then also fuzzes the case-file parser and the CSV reader for a bounded time
 # (SUSP_CI_FUZZ_SECONDS per target, default 30: 60 s in all; skipped with a note without clang).
@@ -34,7 +36,7 @@ if [ "${SUSP_CI_SANITIZE:-0}" = 1 ]; then
   SANITIZE_SKIP='test_lubric_(pair|dense|shear|stability|mpi|batchelor_green)|lubric_step_rejection'
   SANITIZE_SKIP+='|test_channel_sphere|test_fcm_pair|test_resistance_(exact|pd)|test_shape_mesh'
   SANITIZE_SKIP+='|restart_exact_fcm|restart_other_ranks|conformance\.(fcm\.channel|gmls)'
-  SANITIZE_SKIP+='|case_ch[24]_|test_gmls_stokes_two_spheres|test_gmls_geom_(spheroid|jeffery)'
+  SANITIZE_SKIP+='|case_ch[24]_|test_gmls_stokes_two_spheres|test_gmls_geom_(spheroid|jeffery|moving_turn)'
   ctest --test-dir build-asan --output-on-failure -j 2 -E "$SANITIZE_SKIP" "$@"
   echo "run-tests: ASan + UBSan build and suite took $(($(date +%s) - start)) s"
 fi
