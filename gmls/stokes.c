@@ -340,8 +340,9 @@ static int enrich_setup(gmls_stokes *st) {
  * by the selection's own distance: a ball of radius a + 1.01 band about a spheroid's centre, the
  * earlier guard, missed targets that its first-order distance estimate picks (0.35 at 0.69 from
  * the centre of the 2:1 spheroid a = 0.3, band 0.385): on the turning enriched ellipsoid of
- * tests/validation/test_gmls_geom_moving_turn.c a wall point 0.69 from the centre kept the old
- * pose's enrichment in its pressure row (|A_l - A_f| / |A| = 0.25). */
+ * tests/validation/test_gmls_geom_moving_turn.c the pressure row of the wall point
+ * (0.5625, 0.0625, 1), 0.722 from the centre (ball 0.688), picked after the turn (distance 0.379)
+ * and not before (0.390), was copied from the old pose (|A_l - A_f| / |A| = 0.44). */
 static int enrich_guard(gmls_stokes *st) {
   const gmls_stokes *pr = st->reuse_prev;
   if (!pr || (st->enr.n == 0 && pr->enr.n == 0)) return SUSP_OK;

@@ -4,20 +4,24 @@
  * target takes them where the body-distance estimate of gmls/enrich.c is below the band: the
  * local path must recompute exactly the targets whose selection or functions changed
  * (enrich_guard in gmls/stokes.c: the band about the old and the new pose, measured with the
- * selection's own distance, not a ball of radius a + band, which missed a wall point 0.69 from
- * the centre whose pressure row then kept the old pose's enrichment).
+ * selection's own distance, not a ball of radius a + band: with that ball restored, the
+ * pressure row of the wall point (0.5625, 0.0625, 1), 0.722 from the centre, outside the ball
+ * (0.688) but picked after the turn, kept the old pose's row: |A_l - A_f| / |A| = 0.44 at N = 8
+ * turned in place, 0.46 and |dV| = 1.75e-3 moved without turning, 8.5e-3 at N = 12 turned in
+ * place, measured).
  *
- * Scenes (closed unit box, m = 2, ellipsoid 0.15 x 0.15 x 0.3 from (0.45, 0.55, 0.48), turned by
- * 0.1 rad about x per step from 0.3 rad, 2 steps): N = 8 turned in place (the scene that showed
- * the stale row), N = 8 turned and moved by (0.02, -0.04, 0.01), and N = 12 turned in place.
+ * Scenes (closed unit box, m = 2, ellipsoid 0.15 x 0.15 x 0.3 from (0.45, 0.55, 0.48), axis
+ * turned by 0.3 rad about x, one step): N = 8 turned in place by 0.1 rad about x (the scene that
+ * showed the stale row), N = 8 moved by (0.02, -0.04, 0.01) without turning, N = 12 turned and
+ * moved.
  * Each step: the cloud of the local path equals the full build's bit for bit, the system set up
  * with the previous step's stencils and rows has the full rebuild's pattern and its values and
  * right-hand side within 1e-14 of the largest entry, and after the last step V, Omega of the
  * direct solve agree to 1e-12 (both bounds those of tests/validation/test_gmls_geom_moving.c; the
  * systems are the same matrix, so the difference is 0 when the fix is right). The share of
  * stencil targets recomputed is asserted below a bound set from what was measured (the numbers
- * are in the asserts' comments); with the guard over the whole box (the workaround this test
- * replaced) it is 1.
+ * are in the scenes' comments); with the guard over the whole box (the workaround this test
+ * replaced) it was 1 for the turned scenes.
  * Reference: the full rebuild (the method's own definition of the step); no physical value is
  * asserted here. */
 #include "gmls_stokes_testing.h"
@@ -174,7 +178,9 @@ static void test_turn_in_place(void **state) {
   run_turn(&sc);
 }
 
-/* translated without turning: the ball guard of radius a + 1.01 band was the same for it */
+/* translated without turning: it had the same ball guard (its local system differed by 0.46
+ * before the fix); measured 61.6 % recomputed, bound 0.7 (the band covers most of the box, as
+ * above) */
 static void test_move(void **state) {
   (void)state;
   const turn_scene sc = {"moved, N = 8", 8, 1, {0.02, -0.04, 0.01}, 0.0, 0.7};
