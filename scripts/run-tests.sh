@@ -9,7 +9,7 @@
 # the channel, GMLS pairs, restarts) are also reached by shorter sanitized tests. Since
 # 2026-12-18 also the enriched spheroid tests (40-90 s each unsanitized, so several minutes
 # sanitized; their line functions run sanitized in unit.test_gmls_enrich), and
-# validation.test_gmls_geom_moving_turn (28 s unsanitized; the enrichment guard it checks runs
+# validation.test_gmls_geom_moving_turn (32 s unsanitized; the enrichment guard it checks runs
 # sanitized in mpi.test_gmls_geom_moving_mpi's spheroid scene).
 # SUSP_SKIP_FORMAT=1 skips the clang-format check.
 # SUSP_CI_FUZZ=1 then also fuzzes the case-file parser and the CSV reader for a bounded time
