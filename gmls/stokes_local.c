@@ -165,7 +165,7 @@ void gmls_point_map_free(gmls_point_map *m) {
   memset(m, 0, sizeof(*m));
 }
 
-/* Room for add more guards (the array grows; the entries kept). */
+/* Room for `add` more guards (the array grows, its entries kept). */
 static int guard_grow(susp_ctx *ctx, gmls_point_map *m, int add) {
   gmls_guard *g = realloc(m->guard, sizeof(gmls_guard) * (size_t)(m->nguard + add + 1));
   SUSP_CHECK(ctx, g, SUSP_ERR_MEMORY, "local rebuild: out of memory for %d guards",
