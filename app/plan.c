@@ -16,15 +16,17 @@
  *        monotone). The envelopes' missing quadrupoles, not the gaps: the array translates
  *        rigidly, so lubrication does not change it. Used for every force-driven periodic
  *        scene (the only force-driven suspension measured; a random one by analogy).
- *   [X4] FCM in a sheared force-free periodic suspension: docs/cross_validation.md study 4 (27
- *        spheres, gaps 0.2-0.4 a, against the Richardson limit of enriched GMLS at N = 16, 24,
- *        32; the larger of the two orders' RMS velocity errors): with lubrication 2.2 / 1.6 %,
- *        without 2.4 / 2.7 % at phi = 0.3 / 0.4 (angular velocities 5.9 / 6.8 % and 6.4 / 7.7 %,
- *        stresslets 9.6 / 9.3 % and 14.9 / 21.0 %). Measured in situ, it replaces the pair
- *        table [X3] when the smallest gap is within the study's range (>= 0.2 a); below it the
- *        larger of the two is taken. Not measured below phi = 0.3 (phi = 0.2 was not
- *        converged): held at the phi = 0.3 value there, an assumption (the error is taken not to
- *        grow as the suspension thins), and extrapolated along its last segment above 0.4.
+ *   [X4] FCM in a sheared force-free periodic suspension: docs/cross_validation.md study 4,
+ *        the 8-sphere boxes (gaps 0.29-0.39 a, against the Richardson limit of enriched GMLS at
+ *        N = 24, 32, converged to <= 0.15 % in the velocities; the larger of the two orders' RMS
+ *        velocity errors): with lubrication 0.73 / 0.52 / 1.12 %, without 1.14 / 1.35 / 1.55 %
+ *        at phi = 0.2 / 0.3 / 0.4 (angular velocities 1.35 / 3.8 / 2.6 % and 1.9 / 4.75 /
+ *        3.3 %, stresslets 2.0 / 2.2 / 5.0 % and 7.6 / 17 / 24 %). (The 27-sphere boxes' figures
+ *        used before 2026-12-18 carried compare's frame-shift error, 1.6 % at phi 0.3.)
+ *        Measured in situ, it replaces the pair table [X3] when the smallest gap is within the
+ *        study's range (>= 0.2 a); below it the larger of the two is taken. Held at the
+ *        phi = 0.2 value below 0.2 (an assumption: the error is taken not to grow as the
+ *        suspension thins) and extrapolated along its last segment above 0.4.
  *   [G]  GMLS drag error of a sphere against the surface resolution a / h_s,
  *        docs/accuracy_cost_gmls_stokes.md, "Boundary treatments" and the container_refined
  *        table (sphere in a spherical container, l = 0.5, a = 3 h at N = 12):
@@ -76,8 +78,8 @@ static const plan_point FCM_ARRAY[] = {{0.0005, 3.0e-5}, {0.0042, 2.3e-4}, {0.01
                                        {0.027, 6.4e-4},  {0.064, 3.35e-3}, {0.125, 2.60e-2},
                                        {0.216, 9.51e-2}, {0.343, 0.237}};
 /* [X4] FCM's RMS velocity error in a sheared force-free suspension against phi */
-static const plan_point FCM_SHEAR_LUB[] = {{0.3, 0.022}, {0.4, 0.016}};
-static const plan_point FCM_SHEAR_PLAIN[] = {{0.3, 0.024}, {0.4, 0.027}};
+static const plan_point FCM_SHEAR_LUB[] = {{0.2, 0.0073}, {0.3, 0.0052}, {0.4, 0.0112}};
+static const plan_point FCM_SHEAR_PLAIN[] = {{0.2, 0.0114}, {0.3, 0.0135}, {0.4, 0.0155}};
 /* [X4] the smallest gap of study 4's packings, and the fewest bodies taken as a suspension */
 #define FCM_SHEAR_MIN_GAP 0.2
 enum { FCM_SUSPENSION_MIN_BODIES = 8 };

@@ -7,7 +7,8 @@ backend with a reason, and the figures it prints are in plan.json. Asserted:
   contact gaps without lubrication are 100 % and the plan says to add lubrication, which cuts it
   by more than 10x; the dense settling box is held to the cubic array's error (study 1, >= 23.7 %)
   and meets only a loose tolerance; the same box sheared with force-free spheres gets study 4's
-  sheared-suspension error (1.6-2.7 %), which lubrication does not halve;
+  sheared-suspension error (1.1 % with lubrication, 1.55 % without), which lubrication does not
+  halve;
 - spheroid (gmls.body_shape = ellipsoid) and pipe (gmls.container = pipe): GMLS, FCM refused
   with the reason; for the spheroid (not enriched) GMLS's predicted error stays at or above the
   measured floor 2.6 % (m = 3, a / h_s = 12: docs/accuracy_cost_gmls_stokes.md), so it does NOT
@@ -88,22 +89,22 @@ d3, b3 = plan(dense, "dense_tight", "--set", "scene.tolerance=1e-4")
 ppr3 = float(re.search(r"points_per_radius=([0-9.]+)", b3["fcm"]["settings"]).group(1))
 assert ppr3 >= ppr and b3["fcm"]["error"] <= f["error"] + 1e-15, (ppr, ppr3)
 
-# The same box sheared (u_z = y) with force-free spheres, smallest gap 0.27 a: study 4's table
-# (27 spheres at phi 0.3 / 0.4, gaps 0.2-0.4 a, against the Richardson limit of enriched GMLS):
-# with lubrication 2.2 / 1.6 %, without 2.4 / 2.7 % (RMS velocities), so neither meets 1e-2, the
+# The same box sheared (u_z = y) with force-free spheres, smallest gap 0.27 a, phi 0.4: study 4's
+# table (app/plan.c [X4]: 8 spheres, gaps 0.29-0.39 a, against the Richardson limit of enriched
+# GMLS): with lubrication 1.12 %, without 1.55 % (RMS velocities), so neither meets 1e-2, the
 # lubricated one meets 3e-2, and lubrication is not suggested (it would not halve the error).
 shear = ("--set", "flow.kind=linear", "--set", "flow.gradient=0,0,0,0,0,0,0,1,0", "--set",
          "particles.force=0,0,0", "--set", "time.steps=0")
 d, b = plan(dense, "sheared", *shear, "--set", "scene.effects=rotation,stresslet,lubrication")
 f = b["fcm"]
-assert not f["meets_tolerance"] and 0.016 <= f["case_error"] <= 0.022 + 1e-6, f
+assert not f["meets_tolerance"] and 0.0105 <= f["case_error"] <= 0.0115, f
 assert "sheared suspension" in f["detail"], f
 d, b = plan(dense, "sheared_loose", *shear, "--set", "scene.effects=rotation,stresslet,lubrication",
             "--set", "scene.tolerance=3e-2")
 assert b["fcm"]["meets_tolerance"], b["fcm"]
 d, b = plan(dense, "sheared_plain", *shear, "--set", "scene.effects=rotation,stresslet")
 fp = b["fcm"]
-assert 0.024 <= fp["case_error"] <= 0.027 + 1e-6 and fp["case_error"] > f["case_error"], fp
+assert 0.0150 <= fp["case_error"] <= 0.0160 and fp["case_error"] > f["case_error"], fp
 assert "add lubrication" not in fp["settings"], fp
 
 if gmls:
