@@ -456,40 +456,22 @@ static int lub_hist_usable(const fcm_lub *l, const double *x_s, const double *po
  * V_jk = s_j^k, and x0 = c_0, so w = V z with (V^T V) z = e_0 (Cholesky; p <= 5). p = q - 1 is
  * the Lagrange interpolant. 0 when the normal equations are singular (coincident nodes). */
 static int lub_fit_weights(const double *tn, int q, int p, double t, double *w) {
-  double h = 0.0, s[FCM_LUB_HIST], G[6][6] = {{0}}, z[6] = {1.0, 0, 0, 0, 0, 0};
+  double h = 0.0, s[FCM_LUB_HIST], G[36] = {0}, z[6] = {1.0, 0, 0, 0, 0, 0};
   for (int j = 0; j < q; j++)
     h = fmax(h, fabs(tn[j] - t));
   if (!(h > 0.0)) return 0;
   for (int j = 0; j < q; j++)
     s[j] = (tn[j] - t) / h;
-  for (int a = 0; a <= p; a++) /* G = V^T V */
-    for (int b = 0; b <= p; b++)
+  const int np = p + 1;
+  for (int a = 0; a < np; a++) /* G = V^T V, [np][np] row-major */
+    for (int b = 0; b < np; b++)
       for (int j = 0; j < q; j++)
-        G[a][b] += pow(s[j], a + b);
-  for (int a = 0; a <= p; a++) { /* G = L L^T, in place (lower) */
-    for (int b = 0; b < a; b++) {
-      for (int k = 0; k < b; k++)
-        G[a][b] -= G[a][k] * G[b][k];
-      G[a][b] /= G[b][b];
-    }
-    for (int k = 0; k < a; k++)
-      G[a][a] -= G[a][k] * G[a][k];
-    if (!(G[a][a] > 1e-14)) return 0;
-    G[a][a] = sqrt(G[a][a]);
-  }
-  for (int a = 0; a <= p; a++) { /* L y = e_0 */
-    for (int k = 0; k < a; k++)
-      z[a] -= G[a][k] * z[k];
-    z[a] /= G[a][a];
-  }
-  for (int a = p; a >= 0; a--) { /* L^T z = y */
-    for (int k = a + 1; k <= p; k++)
-      z[a] -= G[k][a] * z[k];
-    z[a] /= G[a][a];
-  }
+        G[np * a + b] += pow(s[j], a + b);
+  /* G z = e_0 by Cholesky (LAPACK); not positive definite: coincident nodes */
+  if (LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', np, 1, G, np, z, 1) != 0) return 0;
   for (int j = 0; j < q; j++) {
     w[j] = 0.0;
-    for (int a = 0; a <= p; a++)
+    for (int a = 0; a < np; a++)
       w[j] += z[a] * pow(s[j], a);
   }
   return 1;
