@@ -62,6 +62,9 @@ static const susp_opt_def fcm_defs[] = {
     {"fcm.lubrication_check_every", SUSP_OPT_INT, "16", 1, 1000000, NULL, 0,
      "lubrication, saddle route, lean: a check solve (the |b| and physical passes) at least "
      "every this many solves"},
+    {"fcm.lubrication_factor_reuse", SUSP_OPT_BOOL, "true", 0, 0, NULL, 0,
+     "lubrication: keep the CHOLMOD symbolic analysis of M_self^-1 + R^L while the pair list is "
+     "unchanged and redo only the numeric factorisation (the same factor)"},
     {"fcm.lubrication_table_nodes", SUSP_OPT_INT, "400", 16, 100000, NULL, 0,
      "lubrication: nodes of each size ratio's resistance table (uniform in ln xi on [1e-6, 4])"},
     {"fcm.lubrication_series_terms", SUSP_OPT_INT, "200", 12, 600, NULL, 0,
@@ -98,6 +101,7 @@ static const susp_opt_target fcm_targets[] = {
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_history_nodes", lub_hist_nodes),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_history_degree", lub_hist_degree),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_check_every", lub_check_every),
+    SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_factor_reuse", lub_factor_reuse),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_table_nodes", lub_table_nodes),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_series_terms", lub_series_terms)};
 enum { FCM_NTARGETS = sizeof fcm_targets / sizeof fcm_targets[0] };

@@ -108,6 +108,7 @@ int fcm_chan_backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_op
     lp.hist_nodes = b->par.lub_hist_nodes;
     lp.hist_degree = b->par.lub_hist_degree;
     lp.check_every = b->par.lub_check_every;
+    lp.factor_reuse = b->par.lub_factor_reuse;
     lp.check_b = b->par.lub_check_b;
     lp.hist_correct = b->par.lub_hist_correct;
     lp.hist_force = b->par.lub_hist_force;

@@ -53,6 +53,7 @@ typedef struct fcm_params {
   int lub_hist_nodes;     /* its start: solves fitted (fcm_lub_params.hist_nodes) */
   int lub_hist_degree;    /* its start: polynomial degree of the fit */
   int lub_check_every;    /* lean: a check solve at least every this many */
+  int lub_factor_reuse;   /* keep K's CHOLMOD analysis while the pair list is unchanged */
   int lub_check_b;        /* lean: 1: |b| on every check solve (fcm_lub_params.check_b) */
   int lub_table_nodes;    /* nodes of each size ratio's resistance table */
   int lub_series_terms;   /* twin-multipole order of the exact functions */

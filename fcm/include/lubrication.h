@@ -57,6 +57,8 @@ typedef struct fcm_lub_params {
   int hist_nodes;   /* extrapolate, lean: distinct solve times the start is fitted to (3) */
   int hist_degree;  /* its least-squares polynomial degree (2; nodes - 1 or more: interpolation) */
   int final_pass;   /* 1: every solve ends with the physical pass (a backend reading its grid) */
+  int factor_reuse; /* 1: K's symbolic analysis is kept while its sparsity pattern (the pair list)
+                       is unchanged; only the numeric factorisation is redone (the same factor) */
 } fcm_lub_params;
 
 /* fcm.lubrication_warm_start (the order of its choices). PREVIOUS: x0 = the previous solve's

@@ -50,6 +50,11 @@ struct fcm_lub {
   cholmod_common cc;
   int cc_started;
   cholmod_factor *L;
+  /* the sparsity pattern L's symbolic analysis was made for (par.factor_reuse): n, nd, walls and
+     the sorted pair keys min(i, j) n + max(i, j) */
+  long *fkey;         /* [fkey_cap] */
+  long fkey_cap, fnp; /* keys held, pairs of that pattern (-1: none analysed) */
+  int fn, fnd, fwalls;
   double *work; /* GMRES / dense workspace */
   size_t work_cap;
   /* saddle route warm start (lub_solve.c): the last FCM_LUB_HIST solutions x = (u, s) in solve

@@ -67,6 +67,7 @@ void fcm_lub_params_default(fcm_lub_params *p) {
   p->hist_nodes = 3;
   p->hist_degree = 2;
   p->final_pass = 0;
+  p->factor_reuse = 1;
 }
 
 int fcm_lub_create(susp_ctx *ctx, const fcm_lub_params *p, const susp_domain *dom, double mu,
@@ -158,7 +159,12 @@ int fcm_lub_setup_walls(fcm_lub *l, fcm_channel *ch, int n, const double *radius
   susp_ctx *ctx = l->ctx;
   SUSP_CHECK(ctx, l->dom.kind == SUSP_DOMAIN_CHANNEL, SUSP_ERR_INTERNAL,
              "wall lubrication outside a channel");
-  if (!l->wex) SUSP_CALL(ctx, susp_wall_table_create(ctx, 0, &l->wex));
+  if (!l->wex) { /* the exact sphere-wall table: one-off set-up, timed with the FCM ones */
+    susp_timer_start(ctx, "fcm.lubrication.wall_table");
+    const int rc = susp_wall_table_create(ctx, 0, &l->wex);
+    susp_timer_stop(ctx, "fcm.lubrication.wall_table");
+    SUSP_CALL(ctx, rc);
+  }
   const double xz[2] = {0.31 * l->dom.length[0], 0.53 * l->dom.length[2]};
   for (int i = 0; i < n; i++) {
     int have = 0;
@@ -414,6 +420,7 @@ static int lub_slot(int s, int c) {
 }
 
 void fcm_lub_apply(const fcm_lub *l, const double *u, double *f) {
+  susp_timer_start(l->ctx, "fcm.lubrication.blocks");
   const int nd = l->nd;
   memset(f, 0, (size_t)l->n * nd * sizeof(double));
   for (long q = 0; q < l->np; q++) {
@@ -436,9 +443,11 @@ void fcm_lub_apply(const fcm_lub *l, const double *u, double *f) {
         for (int e = 0; e < nd; e++)
           f[(size_t)i * nd + c] += W[6 * c + e] * u[(size_t)i * nd + e];
     }
+  susp_timer_stop(l->ctx, "fcm.lubrication.blocks");
 }
 
 void fcm_lub_background(const fcm_lub *l, double *f0) {
+  susp_timer_start(l->ctx, "fcm.lubrication.blocks");
   const int nd = l->nd;
   memset(f0, 0, (size_t)l->n * nd * sizeof(double));
   for (long q = 0; q < l->np; q++) {
@@ -466,6 +475,7 @@ void fcm_lub_background(const fcm_lub *l, double *f0) {
         f0[(size_t)i * nd + c] -= sh[c];
       }
     }
+  susp_timer_stop(l->ctx, "fcm.lubrication.blocks");
 }
 
 void fcm_lub_stresslets(const fcm_lub *l, const double *u, double *S) {

@@ -19,6 +19,7 @@
  * step's (u, S). */
 #include <lapacke.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "error.h"
@@ -33,6 +34,8 @@ void fcm_lub_solver_free(fcm_lub *l) {
   }
   susp_free(&l->work);
   l->work_cap = 0;
+  susp_free(&l->fkey);
+  l->fkey_cap = l->fnp = 0;
   susp_free(&l->hx);
   susp_free(&l->hpos);
   susp_free(&l->dref);
@@ -51,18 +54,46 @@ static int lub_work(fcm_lub *l, size_t m) {
   return SUSP_OK;
 }
 
-/* Factor K = M_self^-1 + R^L_UU (upper triangle, symmetrised blocks). 1 in *ok on success,
- * 0 when CHOLMOD finds it not positive definite. */
-static int lub_factor(fcm_lub *l, int *ok) {
+static int lub_key_cmp(const void *a, const void *b) {
+  const long x = *(const long *)a, y = *(const long *)b;
+  return (x > y) - (x < y);
+}
+
+/* 1 in *same when K's sparsity pattern is the one l->L was analysed for: the pattern is fixed by
+ * n, nd, the walls (a full diagonal block per particle) and the set of pairs (lub_factor's
+ * entries), so the sorted keys min(i, j) n + max(i, j) are compared; the new pattern is stored
+ * (O(np log np), against CHOLMOD's ordering and symbolic factorisation of the m x m matrix). */
+static int lub_pattern_same(fcm_lub *l, int *same) {
+  susp_ctx *ctx = l->ctx;
+  const long np = l->np;
+  long *key = NULL; /* [np] */
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)(np > 0 ? np : 1), sizeof(long), &key));
+  for (long q = 0; q < np; q++) {
+    const long i = l->pi[q], j = l->pj[q];
+    key[q] = (i < j ? i : j) * l->n + (i < j ? j : i);
+  }
+  qsort(key, (size_t)np, sizeof(long), lub_key_cmp);
+  *same = l->L && l->fn == l->n && l->fnd == l->nd && l->fwalls == l->walls && l->fnp == np &&
+          (np == 0 || memcmp(key, l->fkey, (size_t)np * sizeof(long)) == 0);
+  if (!*same) {
+    susp_free(&l->fkey);
+    l->fkey = key;
+    l->fkey_cap = np;
+    l->fnp = np;
+    l->fn = l->n;
+    l->fnd = l->nd;
+    l->fwalls = l->walls;
+  } else {
+    susp_free(&key);
+  }
+  return SUSP_OK;
+}
+
+/* K (upper triangle, symmetrised blocks) in CHOLMOD's compressed-column form, *A. */
+static int lub_assemble_k(fcm_lub *l, cholmod_sparse **A) {
   susp_ctx *ctx = l->ctx;
   const int nd = l->nd, n = l->n, LB = SUSP_RES_MAT_N, LH = LB / 2;
   const size_t m = (size_t)n * nd;
-  if (!l->cc_started) {
-    cholmod_start(&l->cc);
-    l->cc.print = 0;
-    l->cc_started = 1;
-  }
-  if (l->L) cholmod_free_factor(&l->L, &l->cc);
   const size_t nnz = m + (size_t)l->np * (2 * nd) * (2 * nd) + (size_t)n * nd * nd * 2;
   cholmod_triplet *T = cholmod_allocate_triplet(m, m, nnz, 1, CHOLMOD_REAL, &l->cc);
   SUSP_CHECK(ctx, T, SUSP_ERR_MEMORY, "CHOLMOD triplet of %zu entries", nnz);
@@ -102,14 +133,44 @@ static int lub_factor(fcm_lub *l, int *ok) {
     }
 #undef LUB_ADD
   T->nnz = k;
-  cholmod_sparse *A = cholmod_triplet_to_sparse(T, k, &l->cc);
+  *A = cholmod_triplet_to_sparse(T, k, &l->cc);
   cholmod_free_triplet(&T, &l->cc);
-  SUSP_CHECK(ctx, A, SUSP_ERR_MEMORY, "CHOLMOD sparse matrix");
-  l->L = cholmod_analyze(A, &l->cc);
-  if (l->L) cholmod_factorize(A, l->L, &l->cc);
-  cholmod_free_sparse(&A, &l->cc);
+  SUSP_CHECK(ctx, *A, SUSP_ERR_MEMORY, "CHOLMOD sparse matrix");
+  return SUSP_OK;
+}
+
+/* Factor K = M_self^-1 + R^L_UU. 1 in *ok on success, 0 when CHOLMOD finds it not positive
+ * definite. With par.factor_reuse the symbolic analysis (fill-reducing ordering, elimination
+ * tree, supernodes: functions of the pattern alone) is kept while the pattern is unchanged
+ * (lub_pattern_same) and only the numeric factorisation is redone: the same ordering and the
+ * same arithmetic as a fresh analysis, so the factor is the same to the bit
+ * (tests/validation/test_lubric_factor_reuse.c). */
+static int lub_factor(fcm_lub *l, int *ok) {
+  susp_ctx *ctx = l->ctx;
+  const size_t m = (size_t)l->n * l->nd;
+  if (!l->cc_started) {
+    cholmod_start(&l->cc);
+    l->cc.print = 0;
+    l->cc_started = 1;
+  }
+  susp_timer_start(ctx, "fcm.lubrication.factor");
+  int same = 0, rc = SUSP_OK;
+  if (l->par.factor_reuse) rc = lub_pattern_same(l, &same);
+  cholmod_sparse *A = NULL;
+  if (!rc) rc = lub_assemble_k(l, &A);
+  if (!rc && !same) {
+    if (l->L) cholmod_free_factor(&l->L, &l->cc);
+    susp_timer_start(ctx, "fcm.lubrication.analyze");
+    l->L = cholmod_analyze(A, &l->cc);
+    susp_timer_stop(ctx, "fcm.lubrication.analyze");
+  }
+  if (!rc && l->L) cholmod_factorize(A, l->L, &l->cc);
+  if (A) cholmod_free_sparse(&A, &l->cc);
+  susp_timer_stop(ctx, "fcm.lubrication.factor");
+  SUSP_CALL(ctx, rc);
   SUSP_CHECK(ctx, l->L, SUSP_ERR_MEMORY, "CHOLMOD analysis failed (status %d)", l->cc.status);
   *ok = l->cc.status == CHOLMOD_OK && l->L->minor == (size_t)m;
+  if (!*ok) l->fnp = -1; /* a failed factor is analysed afresh next time */
   return SUSP_OK;
 }
 
@@ -122,7 +183,9 @@ static int lub_precond(fcm_lub *l, const double *x, double *y) {
   double *bx = B->x;
   for (size_t r = 0; r < m; r++)
     bx[r] = x[r] * fcm_lub_self_resistance(l, (int)(r / nd), (int)(r % nd));
+  susp_timer_start(l->ctx, "fcm.lubrication.precond");
   cholmod_dense *X = cholmod_solve(CHOLMOD_A, l->L, B, &l->cc);
+  susp_timer_stop(l->ctx, "fcm.lubrication.precond");
   cholmod_free_dense(&B, &l->cc);
   SUSP_CHECK(l->ctx, X, SUSP_ERR_MEMORY, "CHOLMOD solve failed (status %d)", l->cc.status);
   memcpy(y, X->x, m * sizeof(double));

@@ -80,18 +80,57 @@ static double rm_m(double xm, double ym, double zm, const double *d, int i, int 
   return xm * d0 + ym * d1 + zm * d2;
 }
 
+/* The strain-basis contractions of the pair's tensors, which depend on the line of centres d
+ * alone (not on the scalar functions): G~[f][al][k] = t_al : G_f(d)[., ., k] (f = 0: the X^G
+ * tensor, 1: the Y^G one), H~[al][k] = t_al : H(d)[., ., k] / Y^H, M~[f][al][be] = t_al : d_f :
+ * t_be (f = 0, 1, 2: X^M, Y^M, Z^M). G is odd in d (so G~ flips sign for the second particle's
+ * d_p = -d, exactly), H and M even (the same for both). Computed once per pair, instead of
+ * once per member with the member's functions inside the sums: 4x fewer of the 81-term
+ * contractions (susp_res_matrix was the largest part of fcm_lub_update; docs/accuracy_cost_fcm_
+ * lubrication.md sec. 12). */
+typedef struct rm_contract {
+  double g[2][5][3], h[5][3], m[3][5][5];
+} rm_contract;
+
+static void rm_contractions(const double d[3], const double t[5][3][3], rm_contract *c) {
+  memset(c, 0, sizeof *c);
+  for (int al = 0; al < 5; al++) {
+    for (int k = 0; k < 3; k++)
+      for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+          c->g[0][al][k] += t[al][i][j] * rm_g(1.0, 0.0, d, i, j, k);
+          c->g[1][al][k] += t[al][i][j] * rm_g(0.0, 1.0, d, i, j, k);
+          c->h[al][k] += t[al][i][j] * rm_h(1.0, d, i, j, k);
+        }
+    for (int be = 0; be < 5; be++)
+      for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+          for (int k = 0; k < 3; k++)
+            for (int l = 0; l < 3; l++) {
+              const double tt = t[al][i][j] * t[be][k][l];
+              if (tt == 0.0) continue;
+              c->m[0][al][be] += tt * rm_m(1.0, 0.0, 0.0, d, i, j, k, l);
+              c->m[1][al][be] += tt * rm_m(0.0, 1.0, 0.0, d, i, j, k, l);
+              c->m[2][al][be] += tt * rm_m(0.0, 0.0, 1.0, d, i, j, k, l);
+            }
+  }
+}
+
 void susp_res_matrix(const susp_res_values *v, double a1, double a2, const double d[3], double *r) {
   static const int mem[2][2] = {{SUSP_RES_11, SUSP_RES_12}, {SUSP_RES_21, SUSP_RES_22}};
   const double a[2] = {a1, a2}, pi = M_PI;
   double t[5][3][3];
   for (int b = 0; b < 5; b++)
     res_strain_basis(b, t[b]);
+  rm_contract ct;
+  rm_contractions(d, (const double(*)[3][3])t, &ct);
   memset(r, 0, sizeof(double) * RM_N * RM_N);
 #define RM(i, j) r[(size_t)(i)*RM_N + (size_t)(j)]
   for (int p = 0; p < 2; p++)
     for (int q = 0; q < 2; q++) {
       int m = mem[p][q], rp = p * RM_P, cq = q * RM_P, rq = q * RM_P, cp = p * RM_P;
       double sp = a[p] + a[q], s2 = sp * sp, s3 = s2 * sp, dp[3];
+      const double sg = p == 0 ? 1.0 : -1.0; /* d_p = sg d; G odd in d */
       for (int i = 0; i < 3; i++)
         dp[i] = p == 0 ? d[i] : -d[i];
       double xa = v->v[SUSP_RES_XA][m], ya = v->v[SUSP_RES_YA][m], yb = v->v[SUSP_RES_YB][m],
@@ -110,24 +149,15 @@ void susp_res_matrix(const susp_res_values *v, double a1, double a2, const doubl
         }
       for (int al = 0; al < 5; al++) {
         for (int k = 0; k < 3; k++) {
-          double g = 0.0, h = 0.0;
-          for (int i = 0; i < 3; i++)
-            for (int j = 0; j < 3; j++) {
-              g += t[al][i][j] * rm_g(xg, yg, dp, i, j, k);
-              h += t[al][i][j] * rm_h(yh, dp, i, j, k);
-            }
+          const double g = sg * (xg * ct.g[0][al][k] + yg * ct.g[1][al][k]);
+          const double h = yh * ct.h[al][k];
           RM(rp + 6 + al, cq + k) = -pi * s2 * g;     /* S_p from U_q */
           RM(rq + k, cp + 6 + al) = -pi * s2 * g;     /* F_q from E_p */
           RM(rp + 6 + al, cq + 3 + k) = -pi * s3 * h; /* S_p from Om_q */
           RM(rq + 3 + k, cp + 6 + al) = -pi * s3 * h; /* T_q from E_p */
         }
         for (int be = 0; be < 5; be++) {
-          double s = 0.0;
-          for (int i = 0; i < 3; i++)
-            for (int j = 0; j < 3; j++)
-              for (int k = 0; k < 3; k++)
-                for (int l = 0; l < 3; l++)
-                  s += t[al][i][j] * rm_m(xm, ym, zm, dp, i, j, k, l) * t[be][k][l];
+          const double s = xm * ct.m[0][al][be] + ym * ct.m[1][al][be] + zm * ct.m[2][al][be];
           RM(rp + 6 + al, cq + 6 + be) = 5.0 / 6.0 * pi * s3 * s;
         }
       }

@@ -86,6 +86,7 @@ static int backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_opti
     lp.hist_nodes = p.lub_hist_nodes;
     lp.hist_degree = p.lub_hist_degree;
     lp.check_every = p.lub_check_every;
+    lp.factor_reuse = p.lub_factor_reuse;
     lp.check_b = p.lub_check_b;
     lp.hist_correct = p.lub_hist_correct;
     lp.hist_force = p.lub_hist_force;
