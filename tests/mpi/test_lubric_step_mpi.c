@@ -13,21 +13,9 @@
 #include <math.h>
 #include <string.h>
 
-#include "susp_test.h"
+#include "lubric_mpi_scene.h"
 
-#include "fcm.h"
-#include "flow.h"
-
-enum { NP = 5, STEPS = 8 };
-
-static double max_rel(const double *a, const double *b, int m) {
-  double d = 0.0, r = 0.0;
-  for (int k = 0; k < m; k++) {
-    d = fmax(d, fabs(a[k] - b[k]));
-    r = fmax(r, fabs(b[k]));
-  }
-  return d / r;
-}
+enum { NP = LUBRIC_MPI_NP, STEPS = 8 };
 
 /* One run: the motion of each solve [STEPS + 1] and the trajectory (recorded when record = 1,
  * else replayed). */
@@ -41,36 +29,8 @@ typedef struct trajectory {
 } trajectory;
 
 static void run(susp_ctx *ctx, int channel, int n, trajectory *tr, int record, result *r) {
-  const susp_opt_table *tables[1] = {fcm_option_table()};
-  susp_options *opts = NULL;
-  assert_int_equal(susp_options_create(ctx, tables, 1, &opts), 0);
-  /* a solver test, not an accuracy one: 60 twin-multipole terms (set-up 1/100 of the default's) */
-  assert_int_equal(susp_options_set(opts, "fcm.lubrication_series_terms", "60", NULL, 0), 0);
-  susp_scene sc;
-  memset(&sc, 0, sizeof sc);
-  snprintf(sc.backend, sizeof sc.backend, "fcm");
-  const double Lp[3] = {6.0, 6.0, 14.0}, Lc[3] = {6.0, 4.0, 7.0};
-  assert_int_equal(susp_domain_init(ctx, channel ? SUSP_DOMAIN_CHANNEL : SUSP_DOMAIN_PERIODIC,
-                                    channel ? Lc : Lp, &sc.domain),
-                   0);
-  sc.viscosity = 1.0;
-  sc.flow.kind = channel ? SUSP_FLOW_COUETTE : SUSP_FLOW_NONE;
-  sc.flow.viscosity = 1.0;
-  sc.flow.shear_rate = 0.5;
-  sc.effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_LUBRICATION;
-  assert_int_equal(susp_particles_create(ctx, n, &sc.particles), 0);
-  double rad[NP], F[3 * NP], T[3 * NP];
-  for (int i = 0; i < n; i++) {
-    rad[i] = 1.0;
-    sc.particles->radius[i] = 1.0;
-    for (int k = 0; k < 3; k++) {
-      F[3 * i + k] = sin(1.3 * i + 0.7 * k + 0.1);
-      T[3 * i + k] = cos(0.9 * i - 0.4 * k);
-    }
-  }
-  const susp_backend_ops *ops = channel ? fcm_backend_channel() : fcm_backend_periodic();
-  void *data = NULL;
-  assert_int_equal(ops->setup(ctx, &sc, opts, &data), 0);
+  lubric_mpi_scene sc;
+  lubric_mpi_scene_setup(ctx, channel, NULL, n, &sc);
   double dt = 0.0;
   for (int s = 0; s <= STEPS; s++) {
     if (record && s > 0) { /* Euler step with the previous solve's velocities */
@@ -78,10 +38,10 @@ static void run(susp_ctx *ctx, int channel, int n, trajectory *tr, int record, r
         tr->pos[s][k] = tr->pos[s - 1][k] + dt * r->V[s - 1][k];
       tr->t[s] = tr->t[s - 1] + dt;
     }
-    const susp_state st = {n, tr->t[s], tr->pos[s], NULL, rad};
-    const susp_loads ld = {F, T};
+    const susp_state st = {n, tr->t[s], tr->pos[s], NULL, sc.rad};
+    const susp_loads ld = {sc.F, sc.T};
     susp_motion out = {r->V[s], r->W[s], r->S[s], {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
-    assert_int_equal(ops->mobility(data, &st, &ld, &out), 0);
+    assert_int_equal(sc.ops->mobility(sc.data, &st, &ld, &out), 0);
     assert_int_equal(out.stats.reason, SUSP_SOLVER_CONVERGED);
     r->it[s] = out.stats.iterations;
     if (record && s == 0) { /* the fastest sphere moves 1e-3 a per step */
@@ -91,9 +51,7 @@ static void run(susp_ctx *ctx, int channel, int n, trajectory *tr, int record, r
       dt = 1e-3 / vmax;
     }
   }
-  ops->destroy(&data);
-  susp_particles_destroy(&sc.particles);
-  susp_options_destroy(&opts);
+  lubric_mpi_scene_free(&sc);
 }
 
 static void compare(int channel, int n, const double *pos) {
@@ -108,9 +66,9 @@ static void compare(int channel, int n, const double *pos) {
   double dv = 0.0, dw = 0.0, ds = 0.0;
   int its[2] = {0, 0};
   for (int s = 0; s <= STEPS; s++) {
-    dv = fmax(dv, max_rel(r[0].V[s], r[1].V[s], 3 * n));
-    dw = fmax(dw, max_rel(r[0].W[s], r[1].W[s], 3 * n));
-    ds = fmax(ds, max_rel(r[0].S[s], r[1].S[s], 5 * n));
+    dv = fmax(dv, lubric_mpi_max_rel(r[0].V[s], r[1].V[s], 3 * n));
+    dw = fmax(dw, lubric_mpi_max_rel(r[0].W[s], r[1].W[s], 3 * n));
+    ds = fmax(ds, lubric_mpi_max_rel(r[0].S[s], r[1].S[s], 5 * n));
     assert_int_equal(r[0].it[s], r[1].it[s]);
     its[0] += r[0].it[s];
     its[1] += r[1].it[s];
