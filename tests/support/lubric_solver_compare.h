@@ -9,9 +9,11 @@
 #define SUSP_TEST_LUBRIC_SOLVER_COMPARE_H
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "fcm.h"
+#include "flow.h"
 #include "susp_test.h"
 
 enum { LUBRIC_NMAX = 20 };
@@ -60,6 +62,23 @@ static inline void lubric_solve(susp_ctx *ctx, susp_scene *sc, const char *const
 }
 
 /* max_k |a_k - b_k| / max_k |b_k| */
+/* The sheared periodic box of the solver-comparison tests: side L [3], mu = 1, simple shear
+ * u_z = 0.7 y, rotation + stresslet + lubrication, n spheres of radii rad [n] (positions left
+ * to the caller). */
+static inline void lubric_sheared_box(susp_ctx *ctx, const double L[3], int n, const double *rad,
+                                      susp_scene *sc) {
+  memset(sc, 0, sizeof *sc);
+  snprintf(sc->backend, sizeof sc->backend, "fcm");
+  assert_int_equal(susp_domain_init(ctx, SUSP_DOMAIN_PERIODIC, L, &sc->domain), 0);
+  sc->viscosity = 1.0;
+  sc->flow.kind = SUSP_FLOW_LINEAR;
+  sc->flow.schedule = SUSP_SCHEDULE_STEADY;
+  sc->flow.gradient[7] = 0.7;
+  sc->effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_LUBRICATION;
+  assert_int_equal(susp_particles_create(ctx, n, &sc->particles), 0);
+  memcpy(sc->particles->radius, rad, sizeof(double) * (size_t)n);
+}
+
 static inline double lubric_max_rel(const double *a, const double *b, int m) {
   double d = 0.0, s = 0.0;
   for (int k = 0; k < m; k++) {

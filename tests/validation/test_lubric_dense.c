@@ -72,17 +72,8 @@ static void test_dense_periodic(void **state) {
   double pos[3 * N], F[3 * N], T[3 * N];
   chain(N, rad, gaps, c0, NULL, 7, pos, F, T);
   susp_scene sc;
-  memset(&sc, 0, sizeof sc);
-  snprintf(sc.backend, sizeof sc.backend, "fcm");
   const double L[3] = {6.0, 6.0, 14.0};
-  assert_int_equal(susp_domain_init(ctx, SUSP_DOMAIN_PERIODIC, L, &sc.domain), 0);
-  sc.viscosity = 1.0;
-  sc.flow.kind = SUSP_FLOW_LINEAR; /* simple shear u_z = 0.7 y */
-  sc.flow.schedule = SUSP_SCHEDULE_STEADY;
-  sc.flow.gradient[7] = 0.7;
-  sc.effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_LUBRICATION;
-  assert_int_equal(susp_particles_create(ctx, N, &sc.particles), 0);
-  memcpy(sc.particles->radius, rad, sizeof rad);
+  lubric_sheared_box(ctx, L, N, rad, &sc);
   lubric_result g, d;
   solve(ctx, &sc, "gmres", N, pos, rad, F, T, &g);
   solve(ctx, &sc, "dense", N, pos, rad, F, T, &d);

@@ -97,18 +97,11 @@ static void test_factor_reuse(void **state) {
   (void)state;
   susp_ctx *ctx = susp_test_ctx();
   susp_scene sc;
-  memset(&sc, 0, sizeof sc);
-  snprintf(sc.backend, sizeof sc.backend, "fcm");
   const double L[3] = {8.0, 8.0, 10.0};
-  assert_int_equal(susp_domain_init(ctx, SUSP_DOMAIN_PERIODIC, L, &sc.domain), 0);
-  sc.viscosity = 1.0;
-  sc.flow.kind = SUSP_FLOW_LINEAR; /* simple shear u_z = 0.7 y */
-  sc.flow.schedule = SUSP_SCHEDULE_STEADY;
-  sc.flow.gradient[7] = 0.7;
-  sc.effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_LUBRICATION;
-  assert_int_equal(susp_particles_create(ctx, NS, &sc.particles), 0);
+  double rad[NS];
   for (int i = 0; i < NS; i++)
-    sc.particles->radius[i] = 1.0;
+    rad[i] = 1.0;
+  lubric_sheared_box(ctx, L, NS, rad, &sc);
   static run_result on, off; /* static: two results of NSOLVE solves */
   run(ctx, &sc, "true", &on);
   run(ctx, &sc, "false", &off);

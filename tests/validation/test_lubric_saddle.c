@@ -103,17 +103,8 @@ static void test_saddle_periodic(void **state) {
   for (int i = 0; i < n; i++)
     rad[i] = 1.0;
   susp_scene sc;
-  memset(&sc, 0, sizeof sc);
-  snprintf(sc.backend, sizeof sc.backend, "fcm");
   const double L[3] = {8.0, 8.0, 10.0};
-  assert_int_equal(susp_domain_init(ctx, SUSP_DOMAIN_PERIODIC, L, &sc.domain), 0);
-  sc.viscosity = 1.0;
-  sc.flow.kind = SUSP_FLOW_LINEAR; /* simple shear u_z = 0.7 y */
-  sc.flow.schedule = SUSP_SCHEDULE_STEADY;
-  sc.flow.gradient[7] = 0.7;
-  sc.effects = SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_LUBRICATION;
-  assert_int_equal(susp_particles_create(ctx, n, &sc.particles), 0);
-  memcpy(sc.particles->radius, rad, sizeof(double) * (size_t)n);
+  lubric_sheared_box(ctx, L, n, rad, &sc);
   check(ctx, &sc, "periodic, shear, gaps 1e-3 / 2e-2 / 0.3", n, pos, rad, F, T);
   susp_particles_destroy(&sc.particles);
   susp_ctx_destroy(&ctx);
