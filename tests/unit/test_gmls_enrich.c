@@ -487,7 +487,8 @@ static void test_line_point_limit(void **state) {
  * nodes) and 3.1e-4 (a / b = 4, 33 nodes); the bound 1e-3 because at a / b = 2 the 2.0e-4 of 16
  * nodes moved the spheroid's resistances by at most 5.4e-6 relative against 32 nodes
  * (validation.test_gmls_geom_spheroid_drag's scene, docs/accuracy_cost_gmls_geometry.md,
- * "Enriched prolate spheroid"), far below the 1e-3 the cheaper rule was to be held to. */
+ * "Enriched prolate spheroid"), far below the 1e-3 the cheaper rule was to be held to. Also
+ * asserted: 16 a / b nodes (32, 64) are still converged to 1e-9, so the rule converges. */
 static void test_line_quadrature(void **state) {
   (void)state;
   susp_ctx *ctx = susp_test_ctx();
@@ -498,7 +499,7 @@ static void test_line_quadrature(void **state) {
     const double a = ar * b, cf = sqrt(a * a - b * b);
     line_make(ctx, &ref, a, b, 256);
     const int nsel = gmls_enrich_line_nodes(a, cf);
-    double wsel = 1.0;
+    double wsel = 1.0, wold = 1.0; /* the default count, and 16 a / b (the rule before) */
     printf("  a/b = %d (gmls_enrich_line_nodes: %d):", ar, nsel);
     for (int ic = -1; ic < (int)(sizeof counts / sizeof counts[0]); ic++) {
       const int n = ic < 0 ? nsel : counts[ic];
@@ -530,10 +531,12 @@ static void test_line_quadrature(void **state) {
       }
       printf(" n = %d: %.1e;", n, worst);
       if (ic < 0) wsel = worst;
+      if (ic >= 0 && n == 16 * ar) wold = worst;
       free(l.tw);
     }
     printf("\n");
     assert_true(wsel < 1e-3);
+    assert_true(wold < 1e-9); /* the quadrature converges: 16 a / b nodes as before */
     free(ref.tw);
   }
   susp_ctx_destroy(&ctx);
