@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 int susp_ctx_create(MPI_Comm comm, susp_ctx **ctx) {
@@ -84,6 +85,12 @@ double susp_wtime(void) {
   return MPI_Wtime();
 }
 
+double susp_cpu_time(void) {
+  struct timespec ts;
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) != 0) return 0.0;
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 double susp_mem_available(void) {
   FILE *f = fopen("/proc/meminfo", "r");
   char line[256];
@@ -111,7 +118,10 @@ static susp_timer *timer_find(susp_ctx *ctx, const char *phase) {
  * integrator's step) nests: only the outermost start/stop pair is timed and counted. */
 void susp_timer_start(susp_ctx *ctx, const char *phase) {
   susp_timer *t = timer_find(ctx, phase);
-  if (t && t->depth++ == 0) t->started = MPI_Wtime();
+  if (t && t->depth++ == 0) {
+    t->started = MPI_Wtime();
+    t->cpu_started = susp_cpu_time();
+  }
 }
 
 void susp_timer_stop(susp_ctx *ctx, const char *phase) {
@@ -119,6 +129,7 @@ void susp_timer_stop(susp_ctx *ctx, const char *phase) {
   if (!t || t->depth == 0) return;
   if (--t->depth > 0 || t->started < 0) return;
   t->seconds += MPI_Wtime() - t->started;
+  t->cpu_seconds += susp_cpu_time() - t->cpu_started;
   t->started = -1.0;
   t->count++;
 }
@@ -128,13 +139,17 @@ int susp_timer_count(const susp_ctx *ctx) {
 }
 
 susp_timer_entry susp_timer_get(const susp_ctx *ctx, int i) {
-  susp_timer_entry e = {ctx->timers[i].phase, ctx->timers[i].seconds, ctx->timers[i].count};
+  susp_timer_entry e = {.phase = ctx->timers[i].phase,
+                        .seconds = ctx->timers[i].seconds,
+                        .count = ctx->timers[i].count,
+                        .cpu_seconds = ctx->timers[i].cpu_seconds};
   return e;
 }
 
 void susp_timer_reset(susp_ctx *ctx) {
   for (int i = 0; i < ctx->ntimers; i++) {
     ctx->timers[i].seconds = 0.0;
+    ctx->timers[i].cpu_seconds = 0.0;
     ctx->timers[i].count = 0;
     ctx->timers[i].started = -1.0;
     ctx->timers[i].depth = 0;

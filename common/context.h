@@ -46,8 +46,9 @@ void susp_timer_stop(susp_ctx *ctx, const char *phase);
 
 typedef struct susp_timer_entry {
   const char *phase;
-  double seconds; /* accumulated wall time on this rank */
-  long count;     /* number of start/stop pairs */
+  double seconds;     /* accumulated wall time on this rank */
+  long count;         /* number of start/stop pairs */
+  double cpu_seconds; /* accumulated CPU time of this rank's process (all its threads) */
 } susp_timer_entry;
 
 /* Number of timers and the i-th one (in order of first use). */
@@ -60,6 +61,9 @@ void susp_timer_print(const susp_ctx *ctx, FILE *f);
 
 /* Wall clock in seconds (MPI_Wtime). */
 double susp_wtime(void);
+/* CPU time of this process in seconds, all its threads (CLOCK_PROCESS_CPUTIME_ID): unlike the
+ * wall clock it does not grow while the process waits for a core on a shared machine. */
+double susp_cpu_time(void);
 /* Memory available on this node in bytes: MemAvailable from /proc/meminfo, else the free
  * physical pages (sysconf); 0 if neither is known. */
 double susp_mem_available(void);

@@ -17,7 +17,9 @@ typedef struct susp_error_state {
 typedef struct susp_timer {
   char phase[48];
   double seconds;
-  double started; /* < 0 when not running */
+  double cpu_seconds; /* process CPU time (all threads) over the same start/stop pairs */
+  double started;     /* < 0 when not running */
+  double cpu_started;
   long count;
   int depth; /* starts not yet stopped: a phase nested in itself is timed once, outermost */
 } susp_timer;

@@ -141,6 +141,7 @@ typedef struct rig {
   susp_scene sc;
   const susp_backend_ops *ops;
   void *data;
+  double cpu_s; /* CPU seconds of this rank's process in the last solve_at */
 } rig;
 
 static int rig_open(susp_ctx *ctx, const study_args *a, double box, int n, const double *rad,
@@ -178,8 +179,9 @@ static int solve_at(rig *g, double time, int n, const double *pos, const double 
   const susp_loads ld = {F, T};
   susp_motion out = {V, W, S, {SUSP_SOLVER_NOT_RUN, 0, 0.0, 0, 0}, NULL};
   MPI_Barrier(susp_ctx_comm(g->ctx));
-  const double t0 = susp_wtime();
+  const double t0 = susp_wtime(), c0 = susp_cpu_time();
   SUSP_CALL(g->ctx, g->ops->mobility(g->data, &state, &ld, &out));
+  g->cpu_s = susp_cpu_time() - c0; /* before the barrier: a rank's wait there may spin */
   MPI_Barrier(susp_ctx_comm(g->ctx));
   *sec = susp_wtime() - t0;
   *st = out.stats;
@@ -466,6 +468,19 @@ static int study_packing(susp_ctx *ctx, const study_args *a, double L[3], susp_p
   return susp_packing_generate(ctx, &dom, &pp, p, ps);
 }
 
+/* The timers of this rank since the last reset as a JSON object {phase: [count, wall s, CPU s]},
+ * each divided by `per` (the number of solves they span), into buf [len]. */
+static void timers_json(const susp_ctx *ctx, int per, char *buf, size_t len) {
+  size_t k = (size_t)snprintf(buf, len, "{");
+  for (int i = 0; i < susp_timer_count(ctx) && k < len; i++) {
+    const susp_timer_entry e = susp_timer_get(ctx, i);
+    if (e.count == 0) continue;
+    k += (size_t)snprintf(buf + k, len - k, "%s\"%s\": [%.2f, %.4f, %.4f]", k > 1 ? ", " : "",
+                          e.phase, (double)e.count / per, e.seconds / per, e.cpu_seconds / per);
+  }
+  if (k < len) snprintf(buf + k, len - k, "}");
+}
+
 static int run_packing(susp_ctx *ctx, const study_args *a) {
   double L[3];
   susp_particles *p = NULL;
@@ -479,8 +494,9 @@ static int run_packing(susp_ctx *ctx, const study_args *a) {
   double *S = buf + 12 * (size_t)n;
   loads(n, 9, F, T);
   const int root = susp_ctx_rank(ctx) == 0;
-  double t_plain = 0.0;
+  double t_plain = 0.0, c_plain = 0.0;
   long cg_plain = 0;
+  char plain_timers[4096] = "{}", lub_timers[4096] = "{}";
   susp_solver_stats st;
   double sec = 0.0;
   if (a->compare) { /* the same configuration with the effect off */
@@ -488,11 +504,14 @@ static int run_packing(susp_ctx *ctx, const study_args *a) {
     SUSP_CALL(ctx, rig_open(ctx, a, box, n, p->radius, SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET,
                             &g0));
     SUSP_CALL(ctx, solve(&g0, n, p->pos, p->radius, F, T, V, W, S, &st, &sec)); /* warm-up */
+    susp_timer_reset(ctx);
     for (int r = 0; r < a->repeats; r++) {
       SUSP_CALL(ctx, solve(&g0, n, p->pos, p->radius, F, T, V, W, S, &st, &sec));
       t_plain += sec / a->repeats;
+      c_plain += g0.cpu_s / a->repeats;
       cg_plain = st.iterations;
     }
+    timers_json(ctx, a->repeats, plain_timers, sizeof plain_timers);
     rig_close(&g0);
   }
   rig g;
@@ -502,11 +521,14 @@ static int run_packing(susp_ctx *ctx, const study_args *a) {
                      SUSP_EFFECT_ROTATION | SUSP_EFFECT_STRESSLET | SUSP_EFFECT_LUBRICATION, &g));
   SUSP_CALL(ctx, solve(&g, n, p->pos, p->radius, F, T, V, W, S, &st, &sec)); /* warm-up */
   const double t_setup = susp_wtime() - t_setup0;
-  double t = 0.0;
+  double t = 0.0, c = 0.0;
+  susp_timer_reset(ctx);
   for (int r = 0; r < a->repeats; r++) {
     SUSP_CALL(ctx, solve(&g, n, p->pos, p->radius, F, T, V, W, S, &st, &sec));
     t += sec / a->repeats;
+    c += g.cpu_s / a->repeats;
   }
+  timers_json(ctx, a->repeats, lub_timers, sizeof lub_timers);
   /* pairs below the cut-off, from the positions (minimum image) */
   const double xi_c = susp_options_get_real(g.opts, "fcm.lubrication_cutoff");
   long pairs = 0;
@@ -525,9 +547,11 @@ static int run_packing(susp_ctx *ctx, const study_args *a) {
     printf("{\"case\": \"packing\", \"n\": %d, \"phi\": %.4f, \"box\": %.4f, \"min_gap\": %.3e, "
            "\"pairs\": %ld, \"gmres\": %d, \"reason\": \"%s\", \"residual\": %.2e, "
            "\"solve_s\": %.4f, \"setup_s\": %.3f, \"packing_s\": %.3f, \"plain_solve_s\": "
-           "%.4f, \"plain_cg\": %ld, \"ranks\": %d}\n",
+           "%.4f, \"plain_cg\": %ld, \"ranks\": %d, \"solve_cpu_s\": %.4f, \"plain_solve_cpu_s\": "
+           "%.4f, \"repeats\": %d, \"timers\": %s, \"plain_timers\": %s}\n",
            n, ps.phi, box, ps.min_gap, pairs, st.iterations, reason_name(st.reason), st.residual, t,
-           t_setup, ps.seconds, t_plain, cg_plain, susp_ctx_size(ctx));
+           t_setup, ps.seconds, t_plain, cg_plain, susp_ctx_size(ctx), c, c_plain, a->repeats,
+           lub_timers, plain_timers);
   rig_close(&g);
   susp_free(&buf);
   susp_particles_destroy(&p);
