@@ -163,6 +163,15 @@ static int lub_factor(fcm_lub *l, int *ok) {
     susp_timer_start(ctx, "fcm.lubrication.analyze");
     l->L = cholmod_analyze(A, &l->cc);
     susp_timer_stop(ctx, "fcm.lubrication.analyze");
+    if (l->L) /* the fill and flops of the factor: what its cost grows with (section 13 of
+                 docs/accuracy_cost_fcm_lubrication.md) */
+      susp_log_debug(ctx,
+                     "lubrication factor analysis: m %zu, nnz(K upper) %.0f, ordering %d (of "
+                     "CHOLMOD_NATURAL 0, GIVEN 1, AMD 2, METIS 3, NESDIS 4), nnz(L) %.4g, flops "
+                     "%.4g, %s",
+                     m, (double)cholmod_nnz(A, &l->cc), l->cc.method[l->cc.selected].ordering,
+                     l->cc.method[l->cc.selected].lnz, l->cc.method[l->cc.selected].fl,
+                     l->L->is_super ? "supernodal" : "simplicial");
   }
   if (!rc && l->L) cholmod_factorize(A, l->L, &l->cc);
   if (A) cholmod_free_sparse(&A, &l->cc);
