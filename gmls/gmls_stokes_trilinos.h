@@ -54,6 +54,10 @@ typedef struct gmls_trilinos_solver {
 /* The Schur split of SUSP_TRI_PREC_SCHUR for local row i of sys: 1 (global block g) for the body
  * and multiplier rows and, with pin, the pressure row of point 0 (global row 3); 0 otherwise. */
 int gmls_schur_global_unknown(const gmls_linsys *sys, int i, int pin);
+/* The block value the bridge takes for SUSP_TRI_PREC_SCHUR (trilinos_bridge.h): 1 where
+ * gmls_schur_global_unknown is 1, else 2 for a pressure row and 0 for a velocity row (the field
+ * split of schur_inner = block; the other inner choices treat 0 and 2 alike). */
+int gmls_schur_block(const gmls_linsys *sys, int i, int pin);
 
 /* The rank of each point under recursive coordinate bisection onto size ranks: the points
  * xyz [n][3] are cut by a plane normal to the longest side of their bounding box into two sets

@@ -74,6 +74,13 @@ static const susp_opt_def gmls_defs[] = {
      "Gauss-Seidel sweeps on several)"},
     {"gmls.solver.muelu_coarse_max", SUSP_OPT_INT, "500", 1, 1000000, NULL, 0,
      "MueLu stops coarsening below this many unknowns"},
+    /* the choice order is susp_tri_muelu_algorithm (trilinos_bridge.h) */
+    {"gmls.solver.muelu_algorithm", SUSP_OPT_CHOICE, "sa", 0, 0, "sa|unsmoothed|pg", 0,
+     "MueLu multigrid algorithm (every MueLu use): sa (smoothed aggregation), unsmoothed (the "
+     "plain aggregation prolongator) or pg (Petrov-Galerkin SA, for nonsymmetric matrices)"},
+    {"gmls.solver.muelu_drop_tol", SUSP_OPT_REAL, "0", 0.0, 0.99, NULL, 0,
+     "MueLu aggregation: drop tol (entries with |a_ij| < tol sqrt(|a_ii a_jj|) left out of the "
+     "aggregation graph; 0: the whole graph)"},
     {"gmls.solver.teko", SUSP_OPT_CHOICE, "gauss_seidel", 0, 0, "gauss_seidel|jacobi|simple", 0,
      "Teko block preconditioner: block Gauss-Seidel (lower triangular), block Jacobi, or "
      "SIMPLE (explicit Schur complement C - B diag(A)^-1 B^T)"},
@@ -94,10 +101,29 @@ static const susp_opt_def gmls_defs[] = {
     {"gmls.solver.schwarz_combine", SUSP_OPT_CHOICE, "zero", 0, 0, "zero|add", 0,
      "schwarz: zero (restricted: each rank keeps its own rows of its subdomain solution) or add "
      "(overlapping parts summed)"},
-    {"gmls.solver.schur_inner", SUSP_OPT_CHOICE, "ilut", 0, 0, "ilut|riluk|schwarz", 0,
+    {"gmls.solver.schur_inner", SUSP_OPT_CHOICE, "ilut", 0, 0, "ilut|riluk|schwarz|block", 0,
      "schur: M_A ~ A^-1 on the velocity-pressure block (the pressure of point 0 moved into g, "
      "so A has no constant null vector): ilut (the ilut_* keys), riluk (riluk_level) or schwarz "
-     "(the schwarz_* keys), with the ilu_* diagonal perturbation"},
+     "(the schwarz_* keys), with the ilu_* diagonal perturbation; block: a 2 x 2 velocity / "
+     "pressure block preconditioner on A (schur_block, schur_velocity, schur_pressure; MueLu "
+     "per block: multilevel; docs/gmls_solvers.md, \"Multilevel\")"},
+    /* the choice order is susp_tri_schur_block (trilinos_bridge.h); default lower: with exact
+     * blocks (KLU2) and with MueLu it took fewer iterations than upper on the shear scenes
+     * (30 / 36 exact at N = 8; docs/gmls_solvers.md, "Multilevel") */
+    {"gmls.solver.schur_block", SUSP_OPT_CHOICE, "lower", 0, 0, "upper|lower|diagonal", 0,
+     "schur_inner = block: upper ([A_uu A_up; 0 A_pp]: pressure first, then the velocity with "
+     "the pressure gradient; drops only the Neumann rows' velocity terms A_pu), lower "
+     "([A_uu 0; A_pu A_pp]) or diagonal"},
+    {"gmls.solver.schur_velocity", SUSP_OPT_CHOICE, "muelu", 0, 0, "ilut|riluk|muelu|klu2", 0,
+     "schur_inner = block: inverse of the velocity block A_uu (muelu: the muelu_* keys with "
+     "schur_velocity_equations unknowns per node)"},
+    {"gmls.solver.schur_pressure", SUSP_OPT_CHOICE, "muelu", 0, 0, "ilut|riluk|muelu|klu2", 0,
+     "schur_inner = block: inverse of the pressure block A_pp (a Poisson operator with Neumann "
+     "rows); klu2 (either block): Amesos2 KLU2, exact per rank, a reference, not a scalable "
+     "choice"},
+    {"gmls.solver.schur_velocity_equations", SUSP_OPT_INT, "3", 1, 3, NULL, 0,
+     "schur_inner = block, MueLu on A_uu: unknowns per aggregation node, 3 (a point's velocity "
+     "components together) or 1"},
     /* the choice order is gmls_solver_scaling (gmls_stokes_trilinos.h) */
     {"gmls.solver.scaling", SUSP_OPT_CHOICE, "none", 0, 0, "none|rowcol", 0,
      "equilibration before the Krylov solve: none, or rowcol (inf-norm row then column scaling "
@@ -270,6 +296,8 @@ static const susp_opt_target gmls_solver_targets[] = {
     GMLS_SOLVER_TARGET("gmls.solver.relax_damping", relax_damping),
     GMLS_SOLVER_TARGET("gmls.solver.muelu_smoother", muelu_smoother),
     GMLS_SOLVER_TARGET("gmls.solver.muelu_coarse_max", muelu_coarse_max),
+    GMLS_SOLVER_TARGET("gmls.solver.muelu_algorithm", muelu_algorithm),
+    GMLS_SOLVER_TARGET("gmls.solver.muelu_drop_tol", muelu_drop_tol),
     GMLS_SOLVER_TARGET("gmls.solver.teko", teko_type),
     GMLS_SOLVER_TARGET("gmls.solver.teko_velocity", teko_velocity_inverse),
     GMLS_SOLVER_TARGET("gmls.solver.teko_pressure", teko_pressure_inverse),
@@ -278,6 +306,10 @@ static const susp_opt_target gmls_solver_targets[] = {
     GMLS_SOLVER_TARGET("gmls.solver.schwarz_inner", schwarz_inner),
     GMLS_SOLVER_TARGET("gmls.solver.schwarz_combine", schwarz_combine),
     GMLS_SOLVER_TARGET("gmls.solver.schur_inner", schur_inner),
+    GMLS_SOLVER_TARGET("gmls.solver.schur_block", schur_block),
+    GMLS_SOLVER_TARGET("gmls.solver.schur_velocity", schur_velocity),
+    GMLS_SOLVER_TARGET("gmls.solver.schur_pressure", schur_pressure),
+    GMLS_SOLVER_TARGET("gmls.solver.schur_velocity_equations", schur_velocity_equations),
 };
 #undef GMLS_SOLVER_TARGET
 enum { GMLS_SOLVER_NTARGETS = sizeof gmls_solver_targets / sizeof gmls_solver_targets[0] };
@@ -291,8 +323,14 @@ _Static_assert(SUSP_TRI_PREC_NONE == 0 && SUSP_TRI_PREC_JACOBI == 1 && SUSP_TRI_
                    SUSP_TRI_PREC_SCHUR == 9,
                "gmls.solver.preconditioner choices: "
                "none|jacobi|sgs|chebyshev|ilut|riluk|muelu|teko|schwarz|schur");
-_Static_assert(SUSP_TRI_SCHUR_ILUT == 0 && SUSP_TRI_SCHUR_RILUK == 1 && SUSP_TRI_SCHUR_SCHWARZ == 2,
-               "gmls.solver.schur_inner choices: ilut|riluk|schwarz");
+_Static_assert(SUSP_TRI_SCHUR_ILUT == 0 && SUSP_TRI_SCHUR_RILUK == 1 &&
+                   SUSP_TRI_SCHUR_SCHWARZ == 2 && SUSP_TRI_SCHUR_BLOCK == 3,
+               "gmls.solver.schur_inner choices: ilut|riluk|schwarz|block");
+_Static_assert(SUSP_TRI_SCHUR_UPPER == 0 && SUSP_TRI_SCHUR_LOWER == 1 &&
+                   SUSP_TRI_SCHUR_DIAGONAL == 2,
+               "gmls.solver.schur_block choices: upper|lower|diagonal");
+_Static_assert(SUSP_TRI_MUELU_SA == 0 && SUSP_TRI_MUELU_UNSMOOTHED == 1 && SUSP_TRI_MUELU_PG == 2,
+               "gmls.solver.muelu_algorithm choices: sa|unsmoothed|pg");
 _Static_assert(SUSP_TRI_SCHWARZ_ILUT == 0 && SUSP_TRI_SCHWARZ_RILUK == 1 &&
                    SUSP_TRI_SCHWARZ_KLU2 == 2 && SUSP_TRI_SCHWARZ_ZERO == 0 &&
                    SUSP_TRI_SCHWARZ_ADD == 1,
@@ -303,8 +341,10 @@ _Static_assert(SUSP_TRI_SMOOTH_SGS == 0 && SUSP_TRI_SMOOTH_CHEBYSHEV == 1 &&
 _Static_assert(SUSP_TRI_TEKO_GAUSS_SEIDEL == 0 && SUSP_TRI_TEKO_JACOBI == 1 &&
                    SUSP_TRI_TEKO_SIMPLE == 2,
                "gmls.solver.teko choices: gauss_seidel|jacobi|simple");
-_Static_assert(SUSP_TRI_BLOCK_ILUT == 0 && SUSP_TRI_BLOCK_RILUK == 1 && SUSP_TRI_BLOCK_MUELU == 2,
-               "gmls.solver.teko_velocity / teko_pressure choices: ilut|riluk|muelu");
+_Static_assert(SUSP_TRI_BLOCK_ILUT == 0 && SUSP_TRI_BLOCK_RILUK == 1 && SUSP_TRI_BLOCK_MUELU == 2 &&
+                   SUSP_TRI_BLOCK_KLU2 == 3,
+               "gmls.solver.teko_velocity / teko_pressure choices: ilut|riluk|muelu; "
+               "schur_velocity / schur_pressure: ilut|riluk|muelu|klu2");
 
 int gmls_solver_option_targets(const susp_opt_target **targets) {
   *targets = gmls_solver_targets;

@@ -95,6 +95,11 @@ int gmls_schur_global_unknown(const gmls_linsys *sys, int i, int pin) {
   return pin && sys->field[i] == GMLS_FIELD_PRESSURE && sys->row0 + i == 3;
 }
 
+int gmls_schur_block(const gmls_linsys *sys, int i, int pin) {
+  if (gmls_schur_global_unknown(sys, i, pin)) return 1;
+  return sys->field[i] == GMLS_FIELD_PRESSURE ? 2 : 0;
+}
+
 /* ---- the coordinate partition (gmls.solver.partition = coordinates) ----------------------
  * Why: the assembly splits the rows by point index, and the cloud lists the fluid points first,
  * then the walls, then the body surfaces, so the interface between the ranks cuts through the
@@ -499,7 +504,7 @@ int gmls_linsolve_trilinos(susp_ctx *ctx, const gmls_linsys *sys, double *x, voi
   const gmls_trilinos_solver *t = user;
   SUSP_CHECK(ctx, t && t->env, SUSP_ERR_INTERNAL, "gmls_linsolve_trilinos: no Trilinos env");
   /* [nlocal] Teko's 2x2 split: velocity (0) | pressure, bodies, multiplier; or the Schur split:
-   * velocity and pressure (0) | the global unknowns (1); set on the assembled rows (the Schur
+   * velocity (0) and pressure (2) | the global unknowns (1); set on the assembled rows (the Schur
    * pin names global row 3) and moved with them */
   int *block = NULL;
   int rc = SUSP_OK;
@@ -510,7 +515,7 @@ int gmls_linsolve_trilinos(susp_ctx *ctx, const gmls_linsys *sys, double *x, voi
       block[i] = sys->field[i] == GMLS_FIELD_VELOCITY ? 0 : 1;
   if (!rc && t->params.precond == SUSP_TRI_PREC_SCHUR)
     for (int i = 0; i < sys->nlocal; i++)
-      block[i] = gmls_schur_global_unknown(sys, i, !t->schur_keep_constant);
+      block[i] = gmls_schur_block(sys, i, !t->schur_keep_constant);
   int size = 1;
   MPI_Comm_size(susp_ctx_comm(ctx), &size);
   if (!rc && t->partition == GMLS_PARTITION_COORDINATES && size > 1)

@@ -32,6 +32,7 @@
 #include <Teko_TpetraBlockPreconditioner.hpp>
 #include <Teko_TpetraHelpers.hpp>
 #include <Teko_Utilities.hpp>
+#include <Teuchos_CommHelpers.hpp>
 #include <Teuchos_DefaultMpiComm.hpp>
 #include <Teuchos_LAPACK.hpp>
 #include <Teuchos_ParameterList.hpp>
@@ -39,6 +40,7 @@
 #include <Thyra_TpetraVectorSpace.hpp>
 #include <Tpetra_Core.hpp>
 #include <Tpetra_CrsMatrix.hpp>
+#include <Tpetra_Import.hpp>
 #include <Tpetra_MultiVector.hpp>
 
 extern "C" {
@@ -87,6 +89,7 @@ struct susp_tri_solver {
   susp_tri_matrix *A;
   susp_tri_solver_params p;
   std::vector<GO> block_gids[2]; // Teko: this rank's global rows of each block
+  std::vector<int> f_is_p;       // Schur: [block_gids[0].size()] 1 for a pressure row of f
   RCP<op_type> prec;             // NULL: none
   double setup_seconds;
   std::vector<int> hist_iter; // history of the last solve
@@ -270,12 +273,21 @@ RCP<op_type> build_ifpack2(const RCP<const crs_type> &A, const susp_tri_solver_p
 // than one rank on Debian's 13.2 (DEPENDENCIES.md): there the coarse level gets symmetric
 // Gauss-Seidel sweeps instead. Repartitioning is off (no Zoltan2 rebalancing needed at our
 // sizes, and it would make 1 and 2 ranks take different paths).
-RCP<op_type> build_muelu(const RCP<crs_type> &A, const susp_tri_solver_params &p, int nranks) {
+// numeq: MueLu's "number of equations" (unknowns per node, consecutive rows; the node of a row
+// is its global index / numeq, so the row map must start each rank at a multiple of numeq).
+RCP<op_type> build_muelu(const RCP<crs_type> &A, const susp_tri_solver_params &p, int nranks,
+                         int numeq = 1) {
   Teuchos::ParameterList pl;
   pl.set("verbosity", "none");
-  pl.set("multigrid algorithm", "sa");
+  pl.set("multigrid algorithm", p.muelu_algorithm == SUSP_TRI_MUELU_PG           ? "pg"
+                                : p.muelu_algorithm == SUSP_TRI_MUELU_UNSMOOTHED ? "unsmoothed"
+                                                                                 : "sa");
   pl.set("coarse: max size", p.muelu_coarse_max);
   pl.set("repartition: enable", false);
+  // MueLu refuses pg unless told the matrix is nonsymmetric (MueLu_ParameterListInterpreter)
+  if (p.muelu_algorithm == SUSP_TRI_MUELU_PG) pl.set("problem: symmetric", false);
+  if (p.muelu_drop_tol > 0) pl.set("aggregation: drop tol", p.muelu_drop_tol);
+  if (numeq > 1) pl.set("number of equations", numeq);
   Teuchos::ParameterList sm;
   if (p.muelu_smoother == SUSP_TRI_SMOOTH_CHEBYSHEV) {
     pl.set("smoother: type", "CHEBYSHEV");
@@ -375,6 +387,188 @@ RCP<op_type> build_teko(susp_tri_solver *s) {
   return M;
 }
 
+// ---- 2 x 2 field blocks of A (M_A of SUSP_TRI_PREC_SCHUR with SUSP_TRI_SCHUR_BLOCK) --------
+//
+// A (the f rows and columns of the Schur split: every velocity and pressure unknown but the
+// pinned pressure of point 0) split by field, A = [A_uu A_up; A_pu A_pp]. In the staggered GMLS
+// system (METHOD.md section 2) the momentum rows are a vector Laplacian minus the pressure
+// gradient (A_uu, A_up), the pressure rows a Poisson operator (A_pp) whose only velocity terms
+// are those of the Neumann rows on the walls and bodies (A_pu); so the block upper-triangular
+// P = [A_uu A_up; 0 A_pp] drops only the boundary coupling A_pu:
+//   upper:    y_p = M_pp r_p,  y_u = M_uu (r_u - A_up y_p)
+//   lower:    y_u = M_uu r_u,  y_p = M_pp (r_p - A_pu y_u)
+//   diagonal: y_u = M_uu r_u,  y_p = M_pp r_p
+// with M_uu ~ A_uu^-1, M_pp ~ A_pp^-1 MueLu (multilevel), Ifpack2 ILUT / RILU(k) or KLU2 (exact
+// per rank, a reference). The lower order drops A_up instead; in either order the preconditioned
+// operator is I plus a term of rank <= the Neumann rows (the other triangle's Schur complement
+// differs from its diagonal block by A_pu- or A_up-terms through those rows): measured with
+// exact blocks, 30 / 31 / 34 GMRES iterations (lower) and 36 / 38 / 40 (upper) at N = 8 / 12 /
+// 16 (docs/gmls_solvers.md, "Multilevel"), so the default is lower. Each block
+// gets its own contiguous numbering (rank r owns a range, rows in A's local order), so MueLu's
+// "number of equations" = 3 groups a point's three velocity rows into one node.
+class FieldBlockOperator : public op_type {
+public:
+  FieldBlockOperator(const RCP<const crs_type> &A, const std::vector<int> &is_p,
+                     const susp_tri_solver_params &p, int nranks)
+      : map_(A->getRowMap()), order_(p.schur_block) {
+    const RCP<const Teuchos::Comm<int>> comm = map_->getComm();
+    const Tpetra::global_size_t inv = Teuchos::OrdinalTraits<Tpetra::global_size_t>::invalid();
+    const size_t n = is_p.size(); // A's local rows, in its row map's order
+    std::vector<LO> pos(n);       // [n] the row's local index within its field
+    for (size_t j = 0; j < n; j++) {
+      std::vector<LO> &lids = is_p[j] ? p_lid_ : u_lid_;
+      pos[j] = (LO)lids.size();
+      lids.push_back((LO)j);
+    }
+    mapu_ = rcp(new map_type(inv, u_lid_.size(), (GO)0, comm));
+    mapp_ = rcp(new map_type(inv, p_lid_.size(), (GO)0, comm));
+    // [n] x 2: field (0 u, 1 p) and the row's number in its field's map, imported onto A's
+    // column map so that off-rank columns are classified and renumbered too
+    const RCP<const map_type> colmap = A->getColMap();
+    mv_type tag(map_, 2), ctag(colmap, 2);
+    {
+      auto h = tag.getLocalViewHost(Tpetra::Access::OverwriteAll);
+      for (size_t j = 0; j < n; j++) {
+        h(j, 0) = is_p[j] ? 1.0 : 0.0;
+        h(j, 1) = (double)(is_p[j] ? mapp_ : mapu_)->getGlobalElement(pos[j]);
+      }
+    }
+    Tpetra::Import<LO, GO, NO> imp(map_, colmap);
+    ctag.doImport(tag, imp, Tpetra::INSERT);
+    // rows of block [row field][column field]: new global columns and values
+    std::vector<std::vector<GO>> cols[2][2];
+    std::vector<std::vector<SC>> vals[2][2];
+    for (int a = 0; a < 2; a++)
+      for (int b = 0; b < 2; b++) {
+        cols[a][b].resize(a ? p_lid_.size() : u_lid_.size());
+        vals[a][b].resize(a ? p_lid_.size() : u_lid_.size());
+      }
+    {
+      auto hc = ctag.getLocalViewHost(Tpetra::Access::ReadOnly);
+      for (size_t j = 0; j < n; j++) {
+        typename crs_type::local_inds_host_view_type ind;
+        typename crs_type::values_host_view_type val;
+        A->getLocalRowView((LO)j, ind, val);
+        const int a = is_p[j] ? 1 : 0;
+        for (size_t k = 0; k < ind.extent(0); k++) {
+          const int b = hc(ind(k), 0) > 0.5 ? 1 : 0;
+          cols[a][b][pos[j]].push_back((GO)std::llround(hc(ind(k), 1)));
+          vals[a][b][pos[j]].push_back(val(k));
+        }
+      }
+    }
+    const RCP<const map_type> maps[2] = {mapu_, mapp_};
+    RCP<crs_type> blk[2][2];
+    for (int a = 0; a < 2; a++)
+      for (int b = 0; b < 2; b++) {
+        std::vector<size_t> cnt(cols[a][b].size());
+        for (size_t j = 0; j < cnt.size(); j++)
+          cnt[j] = std::max<size_t>(cols[a][b][j].size(), 1);
+        blk[a][b] = rcp(new crs_type(maps[a], Teuchos::ArrayView<const size_t>(cnt)));
+        for (size_t j = 0; j < cnt.size(); j++)
+          if (!cols[a][b][j].empty())
+            blk[a][b]->insertGlobalValues(maps[a]->getGlobalElement((LO)j),
+                                          Teuchos::ArrayView<const GO>(cols[a][b][j]),
+                                          Teuchos::ArrayView<const SC>(vals[a][b][j]));
+        blk[a][b]->fillComplete(maps[b], maps[a]);
+      }
+    Aup_ = blk[0][1];
+    Apu_ = blk[1][0];
+    // MueLu with three velocity rows per point: every rank's count a multiple of 3, else its
+    // nodes would straddle points (the other inverses do not group rows)
+    const int veq = p.schur_velocity == SUSP_TRI_BLOCK_MUELU ? p.schur_velocity_equations : 1;
+    int bad = (int)(u_lid_.size() % (size_t)veq != 0), any = 0;
+    Teuchos::reduceAll<int, int>(*comm, Teuchos::REDUCE_MAX, bad, Teuchos::outArg(any));
+    TEUCHOS_TEST_FOR_EXCEPTION(any, std::runtime_error,
+                               "susp Schur block preconditioner: a rank's velocity rows are not "
+                               "a multiple of schur_velocity_equations = "
+                                   << veq);
+    Muu_ = block_inverse(blk[0][0], p.schur_velocity, p, nranks, veq);
+    Mpp_ = block_inverse(blk[1][1], p.schur_pressure, p, nranks, 1);
+  }
+
+  RCP<const map_type> getDomainMap() const override {
+    return map_;
+  }
+  RCP<const map_type> getRangeMap() const override {
+    return map_;
+  }
+  bool hasTransposeApply() const override {
+    return false;
+  }
+
+  // Y = alpha P^-1 X + beta Y
+  void apply(const mv_type &X, mv_type &Y, Teuchos::ETransp mode = Teuchos::NO_TRANS,
+             SC alpha = Teuchos::ScalarTraits<SC>::one(),
+             SC beta = Teuchos::ScalarTraits<SC>::zero()) const override {
+    TEUCHOS_TEST_FOR_EXCEPTION(mode != Teuchos::NO_TRANS, std::logic_error,
+                               "susp Schur block preconditioner: no transpose apply");
+    const size_t nv = X.getNumVectors();
+    mv_type ru(mapu_, nv), rp(mapp_, nv), yu(mapu_, nv), yp(mapp_, nv), out(map_, nv);
+    {
+      auto hx = X.getLocalViewHost(Tpetra::Access::ReadOnly);
+      auto hu = ru.getLocalViewHost(Tpetra::Access::OverwriteAll);
+      auto hp = rp.getLocalViewHost(Tpetra::Access::OverwriteAll);
+      for (size_t k = 0; k < nv; k++) {
+        for (size_t j = 0; j < u_lid_.size(); j++)
+          hu(j, k) = hx(u_lid_[j], k);
+        for (size_t j = 0; j < p_lid_.size(); j++)
+          hp(j, k) = hx(p_lid_[j], k);
+      }
+    }
+    if (order_ == SUSP_TRI_SCHUR_UPPER) {
+      Mpp_->apply(rp, yp);
+      Aup_->apply(yp, ru, Teuchos::NO_TRANS, -1.0, 1.0); // r_u - A_up y_p
+      Muu_->apply(ru, yu);
+    } else if (order_ == SUSP_TRI_SCHUR_LOWER) {
+      Muu_->apply(ru, yu);
+      Apu_->apply(yu, rp, Teuchos::NO_TRANS, -1.0, 1.0); // r_p - A_pu y_u
+      Mpp_->apply(rp, yp);
+    } else {
+      Muu_->apply(ru, yu);
+      Mpp_->apply(rp, yp);
+    }
+    {
+      auto hu = yu.getLocalViewHost(Tpetra::Access::ReadOnly);
+      auto hp = yp.getLocalViewHost(Tpetra::Access::ReadOnly);
+      auto ho = out.getLocalViewHost(Tpetra::Access::OverwriteAll);
+      for (size_t k = 0; k < nv; k++) {
+        for (size_t j = 0; j < u_lid_.size(); j++)
+          ho(u_lid_[j], k) = hu(j, k);
+        for (size_t j = 0; j < p_lid_.size(); j++)
+          ho(p_lid_[j], k) = hp(j, k);
+      }
+    }
+    Y.update(alpha, out, beta);
+  }
+
+private:
+  static RCP<op_type> block_inverse(const RCP<crs_type> &M, susp_tri_block_inverse kind,
+                                    const susp_tri_solver_params &p, int nranks, int numeq) {
+    if (kind == SUSP_TRI_BLOCK_MUELU) return build_muelu(M, p, nranks, numeq);
+    if (kind == SUSP_TRI_BLOCK_KLU2) {
+      // Ifpack2's Amesos2 wrapper: the parameter sublist must be called "Amesos2" (as Schwarz)
+      RCP<Ifpack2::Preconditioner<SC, LO, GO, NO>> K =
+          Ifpack2::Factory::create<row_type>("AMESOS2", RCP<const row_type>(M));
+      Teuchos::ParameterList pl;
+      pl.set("Amesos2 solver name", "KLU2");
+      pl.sublist("Amesos2");
+      K->setParameters(pl);
+      K->initialize();
+      K->compute();
+      return K;
+    }
+    return build_ifpack2(M, p,
+                         kind == SUSP_TRI_BLOCK_RILUK ? SUSP_TRI_PREC_RILUK : SUSP_TRI_PREC_ILUT);
+  }
+
+  RCP<const map_type> map_, mapu_, mapp_;
+  susp_tri_schur_block order_;
+  std::vector<LO> u_lid_, p_lid_; // A's local rows of each field, in order
+  RCP<crs_type> Aup_, Apu_;       // u rows x p columns, p rows x u columns
+  RCP<op_type> Muu_, Mpp_;        // ~ A_uu^-1, ~ A_pp^-1
+};
+
 // ---- Schur complement on the global unknowns (SUSP_TRI_PREC_SCHUR) ------------------------
 //
 // K = [A B; C G] with f = the unknowns marked 0 in the block partition (many, local: the
@@ -391,7 +585,8 @@ RCP<op_type> build_teko(susp_tri_solver *s) {
 class SchurOperator : public op_type {
 public:
   SchurOperator(const RCP<const crs_type> &K, const std::vector<GO> &f_gids,
-                const std::vector<GO> &g_gids, const susp_tri_solver_params &p, MPI_Comm comm)
+                const std::vector<GO> &g_gids, const std::vector<int> &f_is_p,
+                const susp_tri_solver_params &p, MPI_Comm comm)
       : map_(K->getRowMap()), comm_(comm) {
     const RCP<const Teuchos::Comm<int>> tcomm = map_->getComm();
     const Tpetra::global_size_t inv = Teuchos::OrdinalTraits<Tpetra::global_size_t>::invalid();
@@ -469,7 +664,10 @@ public:
     const susp_tri_precond inner = p.schur_inner == SUSP_TRI_SCHUR_RILUK     ? SUSP_TRI_PREC_RILUK
                                    : p.schur_inner == SUSP_TRI_SCHUR_SCHWARZ ? SUSP_TRI_PREC_SCHWARZ
                                                                              : SUSP_TRI_PREC_ILUT;
-    MA_ = build_ifpack2(A, p, inner);
+    if (p.schur_inner == SUSP_TRI_SCHUR_BLOCK)
+      MA_ = rcp(new FieldBlockOperator(A, f_is_p, p, tcomm->getSize()));
+    else
+      MA_ = build_ifpack2(A, p, inner);
     // W = M_A B, S = G - C W
     W_ = rcp(new mv_type(mapf_, (size_t)ng_));
     MA_->apply(*B, *W_);
@@ -596,7 +794,7 @@ private:
 };
 
 RCP<op_type> build_schur(susp_tri_solver *s) {
-  return rcp(new SchurOperator(s->A->A, s->block_gids[0], s->block_gids[1], s->p,
+  return rcp(new SchurOperator(s->A->A, s->block_gids[0], s->block_gids[1], s->f_is_p, s->p,
                                susp_ctx_comm(s->A->env->ctx)));
 }
 
@@ -865,25 +1063,52 @@ int susp_tri_solver_create(susp_tri_matrix *A, const susp_tri_solver_params *p, 
   SUSP_CHECK(ctx,
              p->precond != SUSP_TRI_PREC_SCHUR ||
                  (p->schur_inner == SUSP_TRI_SCHUR_ILUT || p->schur_inner == SUSP_TRI_SCHUR_RILUK ||
-                  p->schur_inner == SUSP_TRI_SCHUR_SCHWARZ),
-             SUSP_ERR_INPUT, "Schur: inner %d (0, 1 or 2)", (int)p->schur_inner);
+                  p->schur_inner == SUSP_TRI_SCHUR_SCHWARZ ||
+                  p->schur_inner == SUSP_TRI_SCHUR_BLOCK),
+             SUSP_ERR_INPUT, "Schur: inner %d (0 .. 3)", (int)p->schur_inner);
+  const int field_blocks =
+      p->precond == SUSP_TRI_PREC_SCHUR && p->schur_inner == SUSP_TRI_SCHUR_BLOCK;
+  SUSP_CHECK(
+      ctx,
+      !field_blocks ||
+          ((p->schur_block == SUSP_TRI_SCHUR_UPPER || p->schur_block == SUSP_TRI_SCHUR_LOWER ||
+            p->schur_block == SUSP_TRI_SCHUR_DIAGONAL) &&
+           (int)p->schur_velocity >= 0 && (int)p->schur_velocity <= 3 &&
+           (int)p->schur_pressure >= 0 && (int)p->schur_pressure <= 3 &&
+           (p->schur_velocity_equations == 1 || p->schur_velocity_equations == 3)),
+      SUSP_ERR_INPUT,
+      "Schur block: order %d (0 .. 2), velocity / pressure inverse %d / %d (0 .. 3), "
+      "velocity equations %d (1 or 3)",
+      (int)p->schur_block, (int)p->schur_velocity, (int)p->schur_pressure,
+      p->schur_velocity_equations);
+  SUSP_CHECK(ctx,
+             (int)p->muelu_algorithm >= 0 && (int)p->muelu_algorithm <= 2 &&
+                 p->muelu_drop_tol >= 0 && p->muelu_drop_tol < 1,
+             SUSP_ERR_INPUT, "MueLu: algorithm %d (0 .. 2), drop tol %g ([0, 1))",
+             (int)p->muelu_algorithm, p->muelu_drop_tol);
   const int blocked = p->precond == SUSP_TRI_PREC_TEKO || p->precond == SUSP_TRI_PREC_SCHUR;
   SUSP_CHECK(ctx, !blocked || block, SUSP_ERR_INPUT,
              "the %s preconditioner needs the block partition of the unknowns",
              susp_tri_precond_name(p->precond));
   if (blocked) {
-    long long bad = -1, counts[2] = {0, 0}, total[2] = {0, 0};
+    // block values: 0, 1; and 2 (f, pressure field) for Schur
+    const int maxb = p->precond == SUSP_TRI_PREC_SCHUR ? 2 : 1;
+    long long bad = -1, counts[3] = {0, 0, 0}, total[3] = {0, 0, 0};
     for (int i = 0; i < A->nrows && bad < 0; i++)
-      if (block[i] != 0 && block[i] != 1)
+      if (block[i] < 0 || block[i] > maxb)
         bad = i;
       else
         counts[block[i]]++;
-    SUSP_CHECK(ctx, bad < 0, SUSP_ERR_INPUT, "block partition: row %lld has block %d (0 or 1)",
-               A->row_begin + bad, block[bad]);
-    SUSP_CALL_MPI(ctx, MPI_Allreduce(counts, total, 2, MPI_LONG_LONG, MPI_SUM, susp_ctx_comm(ctx)));
-    SUSP_CHECK(ctx, total[0] > 0 && total[1] > 0, SUSP_ERR_INPUT,
+    SUSP_CHECK(ctx, bad < 0, SUSP_ERR_INPUT, "block partition: row %lld has block %d (0 .. %d)",
+               A->row_begin + bad, block[bad], maxb);
+    SUSP_CALL_MPI(ctx, MPI_Allreduce(counts, total, 3, MPI_LONG_LONG, MPI_SUM, susp_ctx_comm(ctx)));
+    SUSP_CHECK(ctx, total[0] + total[2] > 0 && total[1] > 0, SUSP_ERR_INPUT,
                "block partition: %lld rows in block 0 and %lld in block 1 (both must be > 0)",
-               total[0], total[1]);
+               total[0] + total[2], total[1]);
+    SUSP_CHECK(ctx, !field_blocks || (total[0] > 0 && total[2] > 0), SUSP_ERR_INPUT,
+               "Schur block: %lld velocity rows (block 0) and %lld pressure rows (block 2) in "
+               "f (both must be > 0)",
+               total[0], total[2]);
     SUSP_CHECK(ctx, p->precond != SUSP_TRI_PREC_SCHUR || total[1] <= SUSP_TRI_SCHUR_MAX_GLOBAL,
                SUSP_ERR_INPUT, "Schur: %lld global unknowns (block 1), at most %d", total[1],
                (int)SUSP_TRI_SCHUR_MAX_GLOBAL);
@@ -893,8 +1118,10 @@ int susp_tri_solver_create(susp_tri_matrix *A, const susp_tri_solver_params *p, 
     s->A = A;
     s->p = *p;
     if (blocked)
-      for (int i = 0; i < A->nrows; i++)
-        s->block_gids[block[i]].push_back(A->row_begin + i);
+      for (int i = 0; i < A->nrows; i++) {
+        s->block_gids[block[i] == 1].push_back(A->row_begin + i);
+        if (block[i] != 1) s->f_is_p.push_back(block[i] == 2);
+      }
     SUSP_CALL(ctx, build_precond(s.get()));
     A->env->live++;
     *solver = s.release();

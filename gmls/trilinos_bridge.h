@@ -73,10 +73,29 @@ typedef enum susp_tri_precond {
 
 /* M_A of SUSP_TRI_PREC_SCHUR: what approximates A^-1 on the f block. */
 typedef enum susp_tri_schur_inner {
-  SUSP_TRI_SCHUR_ILUT = 0,   /* Ifpack2 ILUT per rank (block Jacobi between ranks) */
-  SUSP_TRI_SCHUR_RILUK = 1,  /* Ifpack2 RILU(k) per rank */
-  SUSP_TRI_SCHUR_SCHWARZ = 2 /* Ifpack2 AdditiveSchwarz on A (schwarz_* keys) */
+  SUSP_TRI_SCHUR_ILUT = 0,    /* Ifpack2 ILUT per rank (block Jacobi between ranks) */
+  SUSP_TRI_SCHUR_RILUK = 1,   /* Ifpack2 RILU(k) per rank */
+  SUSP_TRI_SCHUR_SCHWARZ = 2, /* Ifpack2 AdditiveSchwarz on A (schwarz_* keys) */
+  SUSP_TRI_SCHUR_BLOCK = 3    /* 2 x 2 block preconditioner on A split by field, velocity u
+                               * (block value 0) and pressure p (block value 2):
+                               * A = [A_uu A_up; A_pu A_pp], schur_block order, schur_velocity on
+                               * A_uu and schur_pressure on A_pp (MueLu: multilevel) */
 } susp_tri_schur_inner;
+
+/* The triangular order of SUSP_TRI_SCHUR_BLOCK (M_A of the Schur preconditioner). */
+typedef enum susp_tri_schur_block {
+  SUSP_TRI_SCHUR_UPPER = 0,   /* [A_uu A_up; 0 A_pp]^-1: p = M_pp r_p, u = M_uu (r_u - A_up p) */
+  SUSP_TRI_SCHUR_LOWER = 1,   /* [A_uu 0; A_pu A_pp]^-1: u = M_uu r_u, p = M_pp (r_p - A_pu u) */
+  SUSP_TRI_SCHUR_DIAGONAL = 2 /* diag(A_uu, A_pp)^-1 */
+} susp_tri_schur_block;
+
+/* MueLu's "multigrid algorithm" (every MueLu use: the preconditioner muelu, Teko and Schur
+ * blocks). */
+typedef enum susp_tri_muelu_algorithm {
+  SUSP_TRI_MUELU_SA = 0,         /* smoothed aggregation (prolongator damped by D^-1 A) */
+  SUSP_TRI_MUELU_UNSMOOTHED = 1, /* plain (tentative) aggregation prolongator */
+  SUSP_TRI_MUELU_PG = 2          /* Petrov-Galerkin smoothed aggregation (nonsymmetric A) */
+} susp_tri_muelu_algorithm;
 
 /* The subdomain solver of SUSP_TRI_PREC_SCHWARZ (Ifpack2's "schwarz: inner preconditioner
  * name"). */
@@ -110,7 +129,10 @@ typedef enum susp_tri_muelu_smoother {
 typedef enum susp_tri_block_inverse {
   SUSP_TRI_BLOCK_ILUT = 0,  /* Ifpack2 ILUT with ilut_fill / ilut_drop */
   SUSP_TRI_BLOCK_RILUK = 1, /* Ifpack2 RILU(riluk_level) */
-  SUSP_TRI_BLOCK_MUELU = 2  /* MueLu SA with muelu_smoother */
+  SUSP_TRI_BLOCK_MUELU = 2, /* MueLu SA with muelu_smoother */
+  SUSP_TRI_BLOCK_KLU2 = 3   /* Schur field blocks only: Amesos2 KLU2 through Ifpack2, the exact
+                             * LU of each rank's rows (block Jacobi between ranks); a reference
+                             * for how much of the iteration count is the block approximation */
 } susp_tri_block_inverse;
 
 typedef struct susp_tri_solver_params {
@@ -131,6 +153,8 @@ typedef struct susp_tri_solver_params {
   double relax_damping; /* Jacobi / SGS damping factor omega */
   susp_tri_muelu_smoother muelu_smoother;
   int muelu_coarse_max; /* MueLu coarse-level size at which coarsening stops */
+  susp_tri_muelu_algorithm muelu_algorithm;
+  double muelu_drop_tol; /* MueLu "aggregation: drop tol" (0: aggregate on A's whole graph) */
   susp_tri_teko_type teko_type;
   susp_tri_block_inverse teko_velocity_inverse; /* block 0 */
   susp_tri_block_inverse teko_pressure_inverse; /* block 1 (or its Schur complement) */
@@ -140,7 +164,12 @@ typedef struct susp_tri_solver_params {
   susp_tri_schwarz_combine schwarz_combine;     /* Schwarz: combine mode */
   susp_tri_schur_inner schur_inner;             /* Schur: M_A ~ A^-1 (with the ilut_* / riluk_level
                                                  * / ilu_* / schwarz_* parameters) */
-  int keep_history;                             /* 1: record the residual history of each solve */
+  susp_tri_schur_block schur_block;             /* Schur, block M_A: triangular order */
+  susp_tri_block_inverse schur_velocity;        /* Schur, block M_A: inverse of A_uu */
+  susp_tri_block_inverse schur_pressure;        /* Schur, block M_A: inverse of A_pp */
+  int schur_velocity_equations; /* Schur, block M_A, MueLu on A_uu: "number of equations" (1 or
+                                 * 3: the velocity rows come in triples, one per point) */
+  int keep_history;             /* 1: record the residual history of each solve */
 } susp_tri_solver_params;
 
 /* Defaults: those of the gmls.solver.* keys in the option table (gmls/options.c, the one place
@@ -203,9 +232,11 @@ void susp_tri_matrix_destroy(susp_tri_matrix **A);
 enum { SUSP_TRI_SCHUR_MAX_GLOBAL = 4096 };
 
 /* Build a Belos solver and its preconditioner for A (collective; the preconditioner is built
- * here, once). block: [nrows] 0 or 1 for this rank's rows, needed only for SUSP_TRI_PREC_TEKO
- * (0 velocity, 1 pressure) and SUSP_TRI_PREC_SCHUR (0 the f block, 1 the global unknowns g,
- * 1 .. SUSP_TRI_SCHUR_MAX_GLOBAL of them over all ranks, on any rank); else may be NULL; copied.
+ * here, once). block: [nrows] one value per row of this rank, needed only for
+ * SUSP_TRI_PREC_TEKO (0 velocity, 1 pressure) and SUSP_TRI_PREC_SCHUR (0 or 2 the f block,
+ * 1 the global unknowns g, 1 .. SUSP_TRI_SCHUR_MAX_GLOBAL of them over all ranks, on any rank;
+ * within f, 2 marks the pressure rows, 0 the velocity rows: only schur_inner =
+ * SUSP_TRI_SCHUR_BLOCK uses the difference, and it needs both); else may be NULL; copied.
  * CG with a nonsymmetric preconditioner (ILUT, RILUK, Teko, Schwarz, Schur) is an input error.
  * The solver holds A (A must outlive it). */
 int susp_tri_solver_create(susp_tri_matrix *A, const susp_tri_solver_params *p, const int *block,

@@ -17,13 +17,18 @@
  *   (susp_tri_solver_params_default): prec=none|jacobi|sgs|ilut|riluk|muelu|teko|schwarz, fill=,
  *   drop=, level= (RILU(k)), athresh=, rthresh= (the ILU diagonal perturbation), overlap=,
  *   inner=ilut|riluk|klu2, combine=zero|add (Schwarz), prec=schur with sinner=ilut|riluk|schwarz
- * (M_A) and pin=1|0 (the pressure of point 0 moved into g, default, or left in A), restart=, tol=,
+ * (M_A) and pin=1|0 (the pressure of point 0 moved into g, default, or left in A); sinner=block
+ * with sblock=upper|lower|diagonal, svel= / spres=ilut|riluk|muelu|klu2, veq=1|3 (schur_velocity_
+ * equations), and for MueLu malgo=sa|unsmoothed|pg, mdrop= (aggregation drop tol), mcoarse=,
+ * msmooth=sgs|chebyshev|jacobi, sweeps= (relax_sweeps); restart=, tol=,
  * maxit=, scale=0|1 (equilibration), part=index|coord (gmls.solver.partition), hist=1 (print
  * the residual history; index partition only). Printed per
  * configuration: outcome, iterations, set-up and solve seconds, the true relative residual ||b - A
  * x|| / ||b||, and the largest relative difference to the direct solution of the body unknowns (V,
  * Omega of free bodies: max |x_it - x_d| / max |x_d| over the 6 body rows), reduced over the ranks;
- * printed by rank 0 (the row statistics are rank 0's rows). Run on 2 ranks with mpirun -np 2. */
+ * printed by rank 0 (the row statistics are rank 0's rows). Run on 2 ranks with mpirun -np 2.
+ * STUDY_REF=first: no UMFPACK solve (its memory at N >= 24); the first configuration's solution
+ * is the reference the others' body unknowns are compared with. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -88,7 +93,37 @@ static int parse_conf(susp_ctx *ctx, const char *s, susp_tri_solver_params *p, i
     else if (!strcmp(k, "sinner"))
       p->schur_inner = !strcmp(v, "riluk")     ? SUSP_TRI_SCHUR_RILUK
                        : !strcmp(v, "schwarz") ? SUSP_TRI_SCHUR_SCHWARZ
+                       : !strcmp(v, "block")   ? SUSP_TRI_SCHUR_BLOCK
                                                : SUSP_TRI_SCHUR_ILUT;
+    else if (!strcmp(k, "sblock"))
+      p->schur_block = !strcmp(v, "lower")      ? SUSP_TRI_SCHUR_LOWER
+                       : !strcmp(v, "diagonal") ? SUSP_TRI_SCHUR_DIAGONAL
+                                                : SUSP_TRI_SCHUR_UPPER;
+    else if (!strcmp(k, "svel") || !strcmp(k, "spres")) {
+      const susp_tri_block_inverse b = !strcmp(v, "ilut")    ? SUSP_TRI_BLOCK_ILUT
+                                       : !strcmp(v, "riluk") ? SUSP_TRI_BLOCK_RILUK
+                                       : !strcmp(v, "klu2")  ? SUSP_TRI_BLOCK_KLU2
+                                                             : SUSP_TRI_BLOCK_MUELU;
+      if (!strcmp(k, "svel"))
+        p->schur_velocity = b;
+      else
+        p->schur_pressure = b;
+    } else if (!strcmp(k, "veq"))
+      p->schur_velocity_equations = atoi(v);
+    else if (!strcmp(k, "malgo"))
+      p->muelu_algorithm = !strcmp(v, "pg")           ? SUSP_TRI_MUELU_PG
+                           : !strcmp(v, "unsmoothed") ? SUSP_TRI_MUELU_UNSMOOTHED
+                                                      : SUSP_TRI_MUELU_SA;
+    else if (!strcmp(k, "mdrop"))
+      p->muelu_drop_tol = atof(v);
+    else if (!strcmp(k, "mcoarse"))
+      p->muelu_coarse_max = atoi(v);
+    else if (!strcmp(k, "msmooth"))
+      p->muelu_smoother = !strcmp(v, "chebyshev") ? SUSP_TRI_SMOOTH_CHEBYSHEV
+                          : !strcmp(v, "jacobi")  ? SUSP_TRI_SMOOTH_JACOBI
+                                                  : SUSP_TRI_SMOOTH_SGS;
+    else if (!strcmp(k, "sweeps"))
+      p->relax_sweeps = atoi(v);
     else if (!strcmp(k, "pin"))
       *pin = atoi(v);
     else if (!strcmp(k, "restart"))
@@ -164,7 +199,9 @@ static int print_partitions(susp_ctx *ctx, const gmls_linsys *sys) {
 static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *user,
                        gmls_solve_stats *stats) {
   study *S = user;
-  SUSP_CALL(ctx, gmls_linsolve_umfpack(ctx, sys, x, NULL, stats));
+  const char *ref = getenv("STUDY_REF");
+  const int ref_first = ref && !strcmp(ref, "first");
+  if (!ref_first) SUSP_CALL(ctx, gmls_linsolve_umfpack(ctx, sys, x, NULL, stats));
   MPI_Comm comm = susp_ctx_comm(ctx);
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
@@ -180,9 +217,9 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
   if (rank == 0)
     printf("{\"scene\": \"%s\", \"N\": %d, \"m\": %d, \"enrich\": %d, \"unknowns\": %lld, "
            "\"nonzeros\": %lld, \"direct_setup_s\": %.3f, \"direct_solve_s\": %.3f, "
-           "\"direct_residual\": %.2e}\n",
+           "\"direct_residual\": %.2e, \"reference\": \"%s\"}\n",
            S->scene, S->N, S->m, S->enrich, sys->nglobal, nnz_all, stats->t_setup, stats->t_solve,
-           stats->residual);
+           stats->residual, ref_first ? "first config" : "umfpack");
   /* STUDY_DUMP=file: each rank writes file.RANK, rows "i j a_ij" (global i, j), then
    * "b i field rhs x" */
   const char *dump = getenv("STUDY_DUMP");
@@ -242,7 +279,7 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
     t.schur_keep_constant = !pin;
     if (t.params.precond == SUSP_TRI_PREC_SCHUR) /* the Schur split for the history solve */
       for (int i = 0; i < n; i++)
-        block[i] = gmls_schur_global_unknown(sys, i, pin);
+        block[i] = gmls_schur_block(sys, i, pin);
     else
       for (int i = 0; i < n; i++)
         block[i] = sys->field[i] == GMLS_FIELD_VELOCITY ? 0 : 1;
@@ -256,6 +293,12 @@ static int study_solve(susp_ctx *ctx, const gmls_linsys *sys, double *x, void *u
       susp_error_clear(ctx);
       fflush(stdout);
       continue;
+    }
+    if (ref_first && c == 0) { /* the reference: this solution */
+      memcpy(x, xi, (size_t)n * sizeof(double));
+      for (int i = 0; i < n; i++)
+        if (sys->field[i] == GMLS_FIELD_BODY) bmax = fmax(bmax, fabs(x[i]));
+      MPI_Allreduce(MPI_IN_PLACE, &bmax, 1, MPI_DOUBLE, MPI_MAX, comm);
     }
     double dmax = 0.0;
     for (int i = 0; i < n; i++)

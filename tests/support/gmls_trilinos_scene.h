@@ -21,10 +21,10 @@ typedef struct tri_run_out {
   long long unknowns;
 } tri_run_out;
 
-/* The CLI scene (wall == 0) or the wall scene (wall == 1) solved by UMFPACK (tri == NULL) or by
- * the given Trilinos solver. */
-static inline void tri_solve_scene(susp_ctx *ctx, int wall, gmls_trilinos_solver *tri,
-                                   tri_run_out *out) {
+/* The sphere of the CLI scene (wall == 0: in shear) or of the wall scene (wall == 1) with degree
+ * m and h = 1 / nside, solved by UMFPACK (tri == NULL) or by the given Trilinos solver. */
+static inline void tri_solve_scene_mh(susp_ctx *ctx, int wall, int m, int nside,
+                                      gmls_trilinos_solver *tri, tri_run_out *out) {
   gmls_box box;
   tst_box(&box, -0.5, 0.5, 1); /* the unit cube, walls on all faces */
   const double a = 0.25;
@@ -36,12 +36,12 @@ static inline void tri_solve_scene(susp_ctx *ctx, int wall, gmls_trilinos_solver
   if (wall) b.centre[1] = -0.5 + a + 0.05 * a; /* surface 0.05 a from the wall y = -1/2 */
   gmls_cloud_opts co;
   gmls_cloud_opts_default(&co);
-  co.h = 1.0 / 8;
+  co.h = 1.0 / nside;
   gmls_stokes_cloud cl;
   assert_int_equal(gmls_stokes_cloud_build(ctx, &box, &b, 1, &co, &cl), 0);
   gmls_stokes_opts o;
   gmls_stokes_opts_default(&o);
-  o.degree = wall ? 2 : 3;
+  o.degree = m;
   o.enrich = GMLS_ENRICH_STOKES;
   if (!wall) o.grad_u[7] = 1.0; /* u_z = y on the walls */
   gmls_stokes *st = NULL;
@@ -62,6 +62,13 @@ static inline void tri_solve_scene(susp_ctx *ctx, int wall, gmls_trilinos_solver
   out->unknowns = info.unknowns;
   gmls_stokes_destroy(&st);
   gmls_stokes_cloud_free(&cl);
+}
+
+/* The CLI scene (wall == 0: m = 3) or the wall scene (wall == 1: m = 2), h = 1/8, solved by
+ * UMFPACK (tri == NULL) or by the given Trilinos solver. */
+static inline void tri_solve_scene(susp_ctx *ctx, int wall, gmls_trilinos_solver *tri,
+                                   tri_run_out *out) {
+  tri_solve_scene_mh(ctx, wall, wall ? 2 : 3, 8, tri, out);
 }
 
 /* max |V, Omega difference| / max |V, Omega| of the direct solve */
