@@ -45,7 +45,10 @@ static const susp_opt_def gmls_defs[] = {
      "(schur_inner) and the dense Schur complement S = G - C M_A B on g, LU-factored on every "
      "rank; on 2 ranks the enriched m = 3 systems converge with it only with schur_inner = "
      "schwarz and schwarz_inner = klu2, a near-direct solve dearer than UMFPACK "
-     "(docs/gmls_solvers.md, \"Schur complement on the global unknowns\")"},
+     "(docs/gmls_solvers.md, \"Schur complement on the global unknowns\"); with schur_inner = "
+     "block, M_A is multilevel (MueLu per velocity / pressure block): iterations grow about "
+     "N^0.6 instead of ILUT's N^0.9 on m = 2 scenes, but the enriched m = 3 scene does not "
+     "converge with it (docs/gmls_solvers.md, \"Multilevel\")"},
     {"gmls.solver.tol", SUSP_OPT_REAL, "1e-8", 1e-15, 0.5, NULL, 0,
      "relative residual ||b - A x|| / ||b - A x0|| at which the Krylov solve stops"},
     {"gmls.solver.max_iterations", SUSP_OPT_INT, "1000", 1, 1000000, NULL, 0,

@@ -1,10 +1,12 @@
 /* The enriched GMLS Stokes scenes of the Trilinos solver tests (tests/trilinos/
- * test_trilinos_gmls_stokes_{schwarz,schur}.c, docs/gmls_solvers.md): one sphere (a = 0.25) in
- * the walled unit cube at h = 1/8 with gmls.enrich = stokes, either the CLI scene (wall == 0: at
- * the centre in the shear u_z = y of the walls, m = 3, force- and torque-free) or the wall scene
- * (wall == 1: its surface 0.05 a from the wall y = -1/2, m = 2, pushed towards it by 6 pi a),
- * solved by UMFPACK or a given Trilinos solver; the body unknowns' relative difference; and the
- * solver parameters both tests start from. Include after susp_test.h and the GMLS headers. */
+ * test_trilinos_gmls_stokes_{schwarz,schur,partition,multilevel}.c, docs/gmls_solvers.md): one
+ * sphere (a = 0.25) in the walled unit cube at h = 1/8 with gmls.enrich = stokes, either the CLI
+ * scene (wall == 0: at the centre in the shear u_z = y of the walls, m = 3, force- and
+ * torque-free) or the wall scene (wall == 1: its surface 0.05 a from the wall y = -1/2, m = 2,
+ * pushed towards it by 6 pi a), or either geometry with another degree and h
+ * (tri_solve_scene_mh), solved by UMFPACK or a given Trilinos solver; the body unknowns' relative
+ * difference; and the solver parameters the tests start from. Include after susp_test.h and the
+ * GMLS headers. */
 #ifndef SUSP_TEST_GMLS_TRILINOS_SCENE_H
 #define SUSP_TEST_GMLS_TRILINOS_SCENE_H
 
