@@ -28,7 +28,8 @@
  * Omega of free bodies: max |x_it - x_d| / max |x_d| over the 6 body rows), reduced over the ranks;
  * printed by rank 0 (the row statistics are rank 0's rows). Run on 2 ranks with mpirun -np 2.
  * STUDY_REF=first: no UMFPACK solve (its memory at N >= 24); the first configuration's solution
- * is the reference the others' body unknowns are compared with. */
+ * is the reference the others' body unknowns are compared with. STUDY_SEED=k: the cloud's jitter
+ * seed (default 1). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -418,6 +419,7 @@ int main(int argc, char **argv) {
   gmls_cloud_opts co;
   gmls_cloud_opts_default(&co);
   co.h = 1.0 / S.N;
+  if (getenv("STUDY_SEED")) co.seed = strtoul(getenv("STUDY_SEED"), NULL, 10); /* jitter seed */
   gmls_stokes_cloud cl;
   if (gmls_stokes_cloud_build(ctx, &box, body, nb, &co, &cl)) return die(ctx);
   gmls_stokes *st = NULL;
