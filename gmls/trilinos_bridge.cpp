@@ -399,9 +399,9 @@ RCP<op_type> build_teko(susp_tri_solver *s) {
 //   lower:    y_u = M_uu r_u,  y_p = M_pp (r_p - A_pu y_u)
 //   diagonal: y_u = M_uu r_u,  y_p = M_pp r_p
 // with M_uu ~ A_uu^-1, M_pp ~ A_pp^-1 MueLu (multilevel), Ifpack2 ILUT / RILU(k) or KLU2 (exact
-// per rank, a reference). The lower order drops A_up instead; in either order the preconditioned
-// operator is I plus a term of rank <= the Neumann rows (the other triangle's Schur complement
-// differs from its diagonal block by A_pu- or A_up-terms through those rows): measured with
+// per rank, a reference). The lower order drops A_up instead; in either order, with exact
+// blocks, all but rank(A_pu) <= (Neumann rows) eigenvalues of the preconditioned operator are 1
+// (lower: K P^-1 = [I + X, A_up A_pp^-1; 0, I], X = -A_up A_pp^-1 A_pu A_uu^-1): measured with
 // exact blocks, 30 / 31 / 34 GMRES iterations (lower) and 36 / 38 / 40 (upper) at N = 8 / 12 /
 // 16 (docs/gmls_solvers.md, "Multilevel"), so the default is lower. Each block
 // gets its own contiguous numbering (rank r owns a range, rows in A's local order), so MueLu's
