@@ -86,6 +86,9 @@ susp_cli_test(NAME crossval_tolerance_range EXIT 2
               ARGS plan ${_cc}/crossval_bad_tolerance.ini)
 susp_cli_test(NAME crossval_tolerance_set EXIT 2 PATTERN "scene.tolerance"
               ARGS check ${_cc}/single_sphere.ini --set scene.tolerance=0)
+# study 4's perturbed BCC box (scripts/crossval_clusters --lattice bcc): geometry and the CSV case
+susp_crossval_script(crossval_bcc unit test_crossval_bcc.py ${CMAKE_SOURCE_DIR}/scripts/crossval_clusters
+                     ${_co}/bcc)
 susp_cli_test(NAME crossval_plan_help EXIT 0 PATTERN "usage: susp plan CASE" ARGS plan --help)
 # susp verify on 1 and 2 ranks: the same verify_frame1.json (round-off)
 add_test(NAME cli.crossval_verify_ranks
