@@ -23,10 +23,14 @@
  *        at phi = 0.2 / 0.3 / 0.4 (angular velocities 1.35 / 3.8 / 2.6 % and 1.9 / 4.75 /
  *        3.3 %, stresslets 2.0 / 2.2 / 5.0 % and 7.6 / 17 / 24 %). (The 27-sphere boxes' figures
  *        used before 2026-12-18 carried compare's frame-shift error, 1.6 % at phi 0.3.)
+ *        phi = 0.5: 16 spheres, a body-centred-cubic box moved by 0.07 a (gaps 0.109-0.153 a;
+ *        GMLS N = 48, 56 iterative, converged to <= 0.25 %): 1.06 % with lubrication, 4.14 %
+ *        without (angular velocities 1.8 / 4.0 %, stresslets 6.4 / 45.6 %). A near-lattice box
+ *        (moved by 0.03 a) gave 0.60 / 1.70 %: the order lowers FCM's error, so it is not used.
  *        Measured in situ, it replaces the pair table [X3] when the smallest gap is within the
  *        study's range (>= 0.2 a); below it the larger of the two is taken. Held at the
  *        phi = 0.2 value below 0.2 (an assumption: the error is taken not to grow as the
- *        suspension thins) and extrapolated along its last segment above 0.4.
+ *        suspension thins) and extrapolated along its last segment above 0.5.
  *   [G]  GMLS drag error of a sphere against the surface resolution a / h_s,
  *        docs/accuracy_cost_gmls_stokes.md, "Boundary treatments" and the container_refined
  *        table (sphere in a spherical container, l = 0.5, a = 3 h at N = 12):
@@ -78,8 +82,12 @@ static const plan_point FCM_ARRAY[] = {{0.0005, 3.0e-5}, {0.0042, 2.3e-4}, {0.01
                                        {0.027, 6.4e-4},  {0.064, 3.35e-3}, {0.125, 2.60e-2},
                                        {0.216, 9.51e-2}, {0.343, 0.237}};
 /* [X4] FCM's RMS velocity error in a sheared force-free suspension against phi */
-static const plan_point FCM_SHEAR_LUB[] = {{0.2, 0.0073}, {0.3, 0.0052}, {0.4, 0.0112}};
-static const plan_point FCM_SHEAR_PLAIN[] = {{0.2, 0.0114}, {0.3, 0.0135}, {0.4, 0.0155}};
+/* phi 0.5: the disordered 16-sphere box (docs/cross_validation.md study 4, "phi = 0.5 with 16
+ * spheres", 2026-12-18) */
+static const plan_point FCM_SHEAR_LUB[] = {
+    {0.2, 0.0073}, {0.3, 0.0052}, {0.4, 0.0112}, {0.5, 0.0106}};
+static const plan_point FCM_SHEAR_PLAIN[] = {
+    {0.2, 0.0114}, {0.3, 0.0135}, {0.4, 0.0155}, {0.5, 0.0414}};
 /* [X4] the smallest gap of study 4's packings, and the fewest bodies taken as a suspension */
 #define FCM_SHEAR_MIN_GAP 0.2
 enum { FCM_SUSPENSION_MIN_BODIES = 8 };

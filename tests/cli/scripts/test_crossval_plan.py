@@ -8,7 +8,9 @@ backend with a reason, and the figures it prints are in plan.json. Asserted:
   by more than 10x; the dense settling box is held to the cubic array's error (study 1, >= 23.7 %)
   and meets only a loose tolerance; the same box sheared with force-free spheres gets study 4's
   sheared-suspension error (1.1 % with lubrication, 1.55 % without), which lubrication does not
-  halve;
+  halve; study 4's disordered 16-sphere box at phi 0.5 (crossval_bcc16_disordered.ini, found
+  beside DENSE_CASE) gets the phi 0.5 entry with lubrication (1.06 %) and the pair table at its
+  0.109 a gap without;
 - spheroid (gmls.body_shape = ellipsoid) and pipe (gmls.container = pipe): GMLS, FCM refused
   with the reason; for the spheroid (not enriched) GMLS's predicted error stays at or above the
   measured floor 2.6 % (m = 3, a / h_s = 12: docs/accuracy_cost_gmls_stokes.md), so it does NOT
@@ -106,6 +108,18 @@ d, b = plan(dense, "sheared_plain", *shear, "--set", "scene.effects=rotation,str
 fp = b["fcm"]
 assert 0.0150 <= fp["case_error"] <= 0.0160 and fp["case_error"] > f["case_error"], fp
 assert "add lubrication" not in fp["settings"], fp
+
+# phi 0.5 (app/plan.c [X4], the disordered 16-sphere box of docs/cross_validation.md study 4,
+# crossval_bcc16_disordered.ini beside the dense case: phi 0.5 to 1e-12, smallest gap 0.109 a):
+# with lubrication the table's 1.06 % (the pair table at 0.109 a, 8e-4, is smaller); without it
+# the pair table at 0.109 a (about 90 %) is larger than the table's 4.14 % and is taken.
+bcc = os.path.join(os.path.dirname(dense), "crossval_bcc16_disordered.ini")
+d, b = plan(bcc, "bcc16")
+f = b["fcm"]
+assert abs(d["volume_fraction"] - 0.5) < 1e-9 and abs(d["min_gap_over_radius"] - 0.109) < 1e-3, d
+assert 0.0101 <= f["case_error"] <= 0.0111 and "sheared suspension" in f["detail"], f
+d, b = plan(bcc, "bcc16_plain", "--set", "scene.effects=rotation,stresslet")
+assert b["fcm"]["case_error"] >= 0.0414 and "pair table" in b["fcm"]["detail"], b["fcm"]
 
 if gmls:
     for case, name, word in ((spheroid, "spheroid", "ellipsoid"), (pipe, "pipe", "pipe")):
