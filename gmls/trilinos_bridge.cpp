@@ -73,8 +73,7 @@ static_assert(std::is_same<NO, Teko::NT>::value, "Teko's node must be Tpetra's d
 struct susp_tri_env {
   susp_ctx *ctx;
   RCP<const Teuchos::Comm<int>> comm;
-  int owns_tpetra; // 1: this environment called Tpetra::initialize
-  int live;        // matrices and solvers created from it and not yet destroyed
+  int live; // matrices and solvers created from it and not yet destroyed
 };
 
 struct susp_tri_matrix {
@@ -916,6 +915,39 @@ int susp_tri_precond_is_symmetric(susp_tri_precond p) {
          p == SUSP_TRI_PREC_CHEBYSHEV || p == SUSP_TRI_PREC_MUELU;
 }
 
+namespace {
+
+// Kokkos (under Tpetra) cannot be initialised again once finalised, so an environment never
+// finalises Tpetra itself: the first one to initialise it registers this callback as the delete
+// function of an attribute on MPI_COMM_SELF, which MPI_Finalize calls first, while MPI is still
+// usable (MPI standard, section "Allowing User Functions at Process Termination"). A second
+// backend in one process (susp compare with two GMLS runs, a test that creates several) then
+// finds Tpetra initialised and reuses it.
+int finalize_tpetra_at_mpi_finalize(MPI_Comm, int, void *, void *) {
+  try {
+    if (Tpetra::isInitialized()) Tpetra::finalize();
+  } catch (...) {
+    // nothing to report to: no context is alive at MPI_Finalize
+  }
+  return MPI_SUCCESS;
+}
+
+void initialize_tpetra_once() {
+  if (Tpetra::isInitialized()) return;
+  int argc = 0;
+  char **argv = nullptr;
+  // The default communicator Tpetra keeps is MPI_COMM_WORLD, which outlives every context; the
+  // bridge itself always uses the environment's own communicator.
+  Tpetra::initialize(&argc, &argv);
+  int key = MPI_KEYVAL_INVALID;
+  if (MPI_Comm_create_keyval(MPI_COMM_NULL_COPY_FN, finalize_tpetra_at_mpi_finalize, &key,
+                             nullptr) != MPI_SUCCESS ||
+      MPI_Comm_set_attr(MPI_COMM_SELF, key, nullptr) != MPI_SUCCESS)
+    throw std::runtime_error("cannot register Tpetra::finalize with MPI_Finalize");
+}
+
+} // namespace
+
 int susp_tri_env_create(susp_ctx *ctx, susp_tri_env **env) {
   *env = nullptr;
   int mpi_on = 0;
@@ -926,12 +958,7 @@ int susp_tri_env_create(susp_ctx *ctx, susp_tri_env **env) {
     e->ctx = ctx;
     // The context's own (duplicated) communicator; Teuchos does not free it.
     e->comm = rcp(new Teuchos::MpiComm<int>(Teuchos::opaqueWrapper(susp_ctx_comm(ctx))));
-    if (!Tpetra::isInitialized()) {
-      int argc = 0;
-      char **argv = nullptr;
-      Tpetra::initialize(&argc, &argv, e->comm);
-      e->owns_tpetra = 1;
-    }
+    initialize_tpetra_once();
     *env = e.release();
     return SUSP_OK;
   });
@@ -940,19 +967,8 @@ int susp_tri_env_create(susp_ctx *ctx, susp_tri_env **env) {
 void susp_tri_env_destroy(susp_tri_env **env) {
   if (!env || !*env) return;
   susp_tri_env *e = *env;
-  if (e->live > 0) {
-    // A programming error: finalising Kokkos under live views would crash later.
-    susp_log_warn(e->ctx,
-                  "trilinos: environment destroyed with %d live objects; Tpetra is "
-                  "left initialised",
-                  e->live);
-  } else if (e->owns_tpetra) {
-    try {
-      Tpetra::finalize();
-    } catch (const std::exception &ex) {
-      susp_log_warn(e->ctx, "trilinos: Tpetra::finalize threw: %s", ex.what());
-    }
-  }
+  if (e->live > 0) // a programming error: the live objects' views outlive their environment
+    susp_log_warn(e->ctx, "trilinos: environment destroyed with %d live objects", e->live);
   e->comm = Teuchos::null;
   delete e;
   *env = nullptr;

@@ -12,10 +12,12 @@
  *   communicator) -> susp_tri_matrix_create (create, fill, fillComplete) ->
  *   susp_tri_solver_create (preconditioner built once) -> susp_tri_solver_solve (many right-hand
  *   sides, the preconditioner reused) -> susp_tri_solver_destroy -> susp_tri_matrix_destroy ->
- *   susp_tri_env_destroy (Tpetra::finalize) -> susp_ctx_destroy -> MPI_Finalize.
- * A handle keeps the environment alive by count: destroying the environment while a matrix or
- * solver is alive is a programming error (reported, and Tpetra is then left initialised rather
- * than finalised under live objects).
+ *   susp_tri_env_destroy -> susp_ctx_destroy -> MPI_Finalize (which finalises Tpetra: Kokkos
+ *   cannot be initialised again once finalised, so Tpetra is initialised by the first
+ *   environment of the process and finalised only at MPI_Finalize, and any number of
+ *   environments may be created and destroyed in between).
+ * A handle counts the live objects of its environment: destroying the environment while a
+ * matrix or solver is alive is a programming error (reported).
  *
  * Errors: every C++ exception is caught at this boundary and becomes a susp error code with the
  * exception's message (SUSP_ERR_INPUT: bad CSR rows or block partition, found before any work;

@@ -284,6 +284,34 @@ static void test_convdiff_all_combinations(void **state) {
   gcsr_free(&a);
 }
 
+/* An environment destroyed and created again in one process (a second GMLS backend: susp
+ * compare with two GMLS runs): Kokkos cannot be initialised twice, so Tpetra stays initialised
+ * until MPI_Finalize (gmls/trilinos_bridge.cpp, finalize_tpetra_at_mpi_finalize). Until
+ * 2026-12-18 the first environment finalised it and the next solve failed ("Kokkos is not
+ * initialized"). Asserted: the new environment solves Poisson (CG + MueLu) to its tolerance, on
+ * both communicators, twice over. */
+static void test_env_recreated(void **state) {
+  fixture *fx = *state;
+  gcsr a;
+  const double beta[3] = {0, 0, 0};
+  assemble_convdiff(8, beta, &a);
+  susp_tri_solver_params p;
+  susp_tri_solver_params_default(&p);
+  p.krylov = SUSP_TRI_CG;
+  p.precond = SUSP_TRI_PREC_MUELU;
+  p.tol = 1e-10;
+  for (int round = 0; round < 2; round++) {
+    susp_tri_env_destroy(&fx->env);
+    susp_tri_env_destroy(&fx->envs);
+    assert_int_equal(susp_tri_env_create(fx->ctx, &fx->env), 0);
+    assert_int_equal(susp_tri_env_create(fx->self, &fx->envs), 0);
+    outcome o = solve_case(fx->ctx, fx->env, &a, &p, NULL);
+    check_outcome("poisson after a new environment", &o, p.tol);
+    free(o.x);
+  }
+  gcsr_free(&a);
+}
+
 /* Max iterations and a singular system: outcomes, not crashes or error codes. */
 static void test_outcomes(void **state) {
   fixture *fx = *state;
@@ -692,8 +720,8 @@ static int group_setup(void **state) {
 
 static int group_teardown(void **state) {
   fixture *fx = *state;
-  susp_tri_env_destroy(&fx->envs); /* not the owner: leaves Tpetra alone */
-  susp_tri_env_destroy(&fx->env);  /* Tpetra::finalize, before MPI_Finalize */
+  susp_tri_env_destroy(&fx->envs);
+  susp_tri_env_destroy(&fx->env); /* Tpetra itself is finalised by MPI_Finalize */
   susp_ctx_destroy(&fx->self);
   susp_ctx_destroy(&fx->ctx);
   free(fx);
@@ -702,6 +730,7 @@ static int group_teardown(void **state) {
 
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_solver_options),
+                                     cmocka_unit_test(test_env_recreated),
                                      cmocka_unit_test(test_bad_input),
                                      cmocka_unit_test(test_outcomes),
                                      cmocka_unit_test(test_many_rhs),
