@@ -11,6 +11,8 @@
 #define SUSP_TEST_GMLS_TRILINOS_SCENE_H
 
 #include <math.h>
+#include <mpi.h>
+#include <stdlib.h>
 #include <string.h>
 
 #ifndef M_PI
@@ -92,6 +94,41 @@ static inline void tri_solver_params(gmls_trilinos_solver *t, susp_tri_env *env,
   t->params.ilu_rthresh = GMLS_ENRICHED_ILU_RTHRESH; /* as the gmls backend for enriched systems */
   t->params.max_iterations = 400;
   t->params.keep_history = 0;
+}
+
+/* The group fixture of the Trilinos solver tests: a context on MPI_COMM_WORLD and its Trilinos
+ * environment (Tpetra itself is finalised by MPI_Finalize, gmls/trilinos_bridge.h), and a main
+ * that runs the group on every rank and fails if any rank failed. */
+typedef struct tri_fixture {
+  susp_ctx *ctx;
+  susp_tri_env *env;
+} tri_fixture;
+
+static inline int tri_group_setup(void **state) {
+  tri_fixture *fx = calloc(1, sizeof *fx);
+  if (!fx) return -1;
+  fx->ctx = susp_test_ctx();
+  if (susp_tri_env_create(fx->ctx, &fx->env)) return -1;
+  *state = fx;
+  return 0;
+}
+
+static inline int tri_group_teardown(void **state) {
+  tri_fixture *fx = *state;
+  susp_tri_env_destroy(&fx->env);
+  susp_ctx_destroy(&fx->ctx);
+  free(fx);
+  return 0;
+}
+
+static inline int tri_run_group(int *argc, char ***argv, const char *name,
+                                const struct CMUnitTest *tests, size_t n) {
+  MPI_Init(argc, argv);
+  int failures = _cmocka_run_group_tests(name, tests, n, tri_group_setup, tri_group_teardown);
+  int total = 0;
+  MPI_Allreduce(&failures, &total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return total ? 1 : 0;
 }
 
 #endif

@@ -49,10 +49,7 @@
 #define SHEAR_MAX_IT 100
 #define SHEAR_MAX_GROWTH 1.5
 
-typedef struct fixture {
-  susp_ctx *ctx;
-  susp_tri_env *env;
-} fixture;
+typedef tri_fixture fixture;
 
 /* K on NL rows per rank plus one multiplier row on the last rank: local row i of rank r is global
  * 2k (a "velocity" unknown u_k, block 0) for even i and 2k + 1 (a "pressure" unknown p_k, block
@@ -228,34 +225,11 @@ static void test_shear_scenes(void **state) {
   assert_true(it12 <= SHEAR_MAX_GROWTH * it8);
 }
 
-static int group_setup(void **state) {
-  fixture *fx = calloc(1, sizeof *fx);
-  if (!fx) return -1;
-  fx->ctx = susp_test_ctx();
-  if (susp_tri_env_create(fx->ctx, &fx->env)) return -1;
-  *state = fx;
-  return 0;
-}
-
-static int group_teardown(void **state) {
-  fixture *fx = *state;
-  susp_tri_env_destroy(&fx->env); /* Tpetra::finalize, before MPI_Finalize */
-  susp_ctx_destroy(&fx->ctx);
-  free(fx);
-  return 0;
-}
-
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_block_algebra),
       cmocka_unit_test(test_shear_scenes),
   };
-  MPI_Init(&argc, &argv);
-  int failures =
-      _cmocka_run_group_tests("test_trilinos_gmls_stokes_multilevel", tests,
-                              sizeof tests / sizeof tests[0], group_setup, group_teardown);
-  int total = 0;
-  MPI_Allreduce(&failures, &total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return total ? 1 : 0;
+  return tri_run_group(&argc, &argv, "test_trilinos_gmls_stokes_multilevel", tests,
+                       sizeof tests / sizeof tests[0]);
 }

@@ -55,10 +55,7 @@
 
 /* One context and one Trilinos environment for all the tests (Kokkos initialises once per
  * process). */
-typedef struct fixture {
-  susp_ctx *ctx;
-  susp_tri_env *env;
-} fixture;
+typedef tri_fixture fixture;
 
 /* One scene, direct then schur with inner (SUSP_TRI_SCHUR_*; with SCHWARZ: overlap 1 and KLU2
  * per subdomain), asserted as in the header with at most max_it iterations. */
@@ -192,35 +189,12 @@ static void test_schur_algebra(void **state) {
   susp_tri_matrix_destroy(&A);
 }
 
-static int group_setup(void **state) {
-  fixture *fx = calloc(1, sizeof *fx);
-  if (!fx) return -1;
-  fx->ctx = susp_test_ctx();
-  if (susp_tri_env_create(fx->ctx, &fx->env)) return -1;
-  *state = fx;
-  return 0;
-}
-
-static int group_teardown(void **state) {
-  fixture *fx = *state;
-  susp_tri_env_destroy(&fx->env); /* Tpetra::finalize, before MPI_Finalize */
-  susp_ctx_destroy(&fx->ctx);
-  free(fx);
-  return 0;
-}
-
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_schur_algebra),
       cmocka_unit_test(test_cli_scene_schur_schwarz_klu2),
       cmocka_unit_test(test_wall_scene_schur_ilut),
   };
-  MPI_Init(&argc, &argv);
-  int failures =
-      _cmocka_run_group_tests("test_trilinos_gmls_stokes_schur", tests,
-                              sizeof tests / sizeof tests[0], group_setup, group_teardown);
-  int total = 0;
-  MPI_Allreduce(&failures, &total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return total ? 1 : 0;
+  return tri_run_group(&argc, &argv, "test_trilinos_gmls_stokes_schur", tests,
+                       sizeof tests / sizeof tests[0]);
 }
