@@ -386,6 +386,24 @@ RCP<op_type> build_teko(susp_tri_solver *s) {
   return M;
 }
 
+// The common part of our block preconditioners: square on one map (A's row map), no transpose.
+class SquareOperator : public op_type {
+public:
+  explicit SquareOperator(const RCP<const map_type> &map) : map_(map) {}
+  RCP<const map_type> getDomainMap() const override {
+    return map_;
+  }
+  RCP<const map_type> getRangeMap() const override {
+    return map_;
+  }
+  bool hasTransposeApply() const override {
+    return false;
+  }
+
+protected:
+  RCP<const map_type> map_;
+};
+
 // ---- 2 x 2 field blocks of A (M_A of SUSP_TRI_PREC_SCHUR with SUSP_TRI_SCHUR_BLOCK) --------
 //
 // A (the f rows and columns of the Schur split: every velocity and pressure unknown but the
@@ -405,11 +423,11 @@ RCP<op_type> build_teko(susp_tri_solver *s) {
 // 16 (docs/gmls_solvers.md, "Multilevel"), so the default is lower. Each block
 // gets its own contiguous numbering (rank r owns a range, rows in A's local order), so MueLu's
 // "number of equations" = 3 groups a point's three velocity rows into one node.
-class FieldBlockOperator : public op_type {
+class FieldBlockOperator : public SquareOperator {
 public:
   FieldBlockOperator(const RCP<const crs_type> &A, const std::vector<int> &is_p,
                      const susp_tri_solver_params &p, int nranks)
-      : map_(A->getRowMap()), order_(p.schur_block) {
+      : SquareOperator(A->getRowMap()), order_(p.schur_block) {
     const RCP<const Teuchos::Comm<int>> comm = map_->getComm();
     const Tpetra::global_size_t inv = Teuchos::OrdinalTraits<Tpetra::global_size_t>::invalid();
     const size_t n = is_p.size(); // A's local rows, in its row map's order
@@ -486,16 +504,6 @@ public:
     Mpp_ = block_inverse(blk[1][1], p.schur_pressure, p, nranks, 1);
   }
 
-  RCP<const map_type> getDomainMap() const override {
-    return map_;
-  }
-  RCP<const map_type> getRangeMap() const override {
-    return map_;
-  }
-  bool hasTransposeApply() const override {
-    return false;
-  }
-
   // Y = alpha P^-1 X + beta Y
   void apply(const mv_type &X, mv_type &Y, Teuchos::ETransp mode = Teuchos::NO_TRANS,
              SC alpha = Teuchos::ScalarTraits<SC>::one(),
@@ -561,7 +569,7 @@ private:
                          kind == SUSP_TRI_BLOCK_RILUK ? SUSP_TRI_PREC_RILUK : SUSP_TRI_PREC_ILUT);
   }
 
-  RCP<const map_type> map_, mapu_, mapp_;
+  RCP<const map_type> mapu_, mapp_;
   susp_tri_schur_block order_;
   std::vector<LO> u_lid_, p_lid_; // A's local rows of each field, in order
   RCP<crs_type> Aup_, Apu_;       // u rows x p columns, p rows x u columns
@@ -581,12 +589,12 @@ private:
 // across ranks and overlapping Schwarz put the zero-diagonal body and multiplier rows in the
 // middle of each rank's factorisation (docs/gmls_solvers.md, "Overlapping Schwarz"); here they
 // are never factored incompletely, and on one and on two ranks S couples them exactly.
-class SchurOperator : public op_type {
+class SchurOperator : public SquareOperator {
 public:
   SchurOperator(const RCP<const crs_type> &K, const std::vector<GO> &f_gids,
                 const std::vector<GO> &g_gids, const std::vector<int> &f_is_p,
                 const susp_tri_solver_params &p, MPI_Comm comm)
-      : map_(K->getRowMap()), comm_(comm) {
+      : SquareOperator(K->getRowMap()), comm_(comm) {
     const RCP<const Teuchos::Comm<int>> tcomm = map_->getComm();
     const Tpetra::global_size_t inv = Teuchos::OrdinalTraits<Tpetra::global_size_t>::invalid();
     // every rank's g unknowns, in rank order: the rows and columns of the dense S
@@ -693,16 +701,6 @@ public:
                                                                  << info << ")");
   }
 
-  RCP<const map_type> getDomainMap() const override {
-    return map_;
-  }
-  RCP<const map_type> getRangeMap() const override {
-    return map_;
-  }
-  bool hasTransposeApply() const override {
-    return false;
-  }
-
   // Y = alpha P^-1 X + beta Y
   void apply(const mv_type &X, mv_type &Y, Teuchos::ETransp mode = Teuchos::NO_TRANS,
              SC alpha = Teuchos::ScalarTraits<SC>::one(),
@@ -777,7 +775,7 @@ private:
     return d;
   }
 
-  RCP<const map_type> map_, mapf_, mapg_;
+  RCP<const map_type> mapf_, mapg_;
   MPI_Comm comm_;
   int ng_ = 0;
   std::vector<GO> g_all_;            // [ng] the g unknowns of all ranks, rank order
