@@ -21,7 +21,17 @@
  *    against the true residual, as the other GMLS iterative tests);
  *  - V and Omega within 1e-6 relative of the direct solve (the bound of
  *    cli.gmls_stokes_iterative);
- *  - the growth from N = 8 to 12: it(12) / it(8) <= SHEAR_MAX_GROWTH. */
+ *  - the growth from N = 8 to 12: it(12) / it(8) <= SHEAR_MAX_GROWTH.
+ *
+ * test_cli_scene_m3: the enriched m = 3 CLI scene (h = 1/8), on which the field split stalls
+ * with the default GMRES(100) (true residual 4e-5 after 600 iterations): its velocity-pressure
+ * block A has one pressure mode with singular value 7.4e-6 (2.4e-4 .. 2.7e-4 for m = 2 enriched
+ * and m = 3 plain), which the lower field split maps to an eigenvalue 5e-3 of K P^-1 (0.28 for
+ * m = 2), so GMRES needs about 150 Krylov vectors and a restart at 100 throws them away
+ * (docs/gmls_solvers.md, "Why the field split stalls on the enriched m = 3 scene"). With
+ * restart CLI_RESTART the same preconditioner converges on 1 and 2 ranks (where one-level ILUT
+ * with the coordinate partition does not converge in 1000): converged within CLI_MAX_IT, true
+ * residual below 1e-7, V and Omega within 1e-6 of UMFPACK. */
 #include <math.h>
 #include <mpi.h>
 #include <stdio.h>
@@ -48,6 +58,13 @@
  * the one-level ILUT grows 33 / 24 = 1.38 over the same step, an h^-1 growth would be 1.5. */
 #define SHEAR_MAX_IT 100
 #define SHEAR_MAX_GROWTH 1.5
+/* Measured 2026-12-18 (bench_gmls_solver_study shear 8 3 stokes prec=schur,sinner=block,
+ * restart=300,sweeps=2; part=coord on 2 ranks): 153 iterations on one rank, 154 on two; exact
+ * blocks (KLU2) 145, the count of the numpy GMRES with the exact lower split on the dumped matrix.
+ * CLI_RESTART = 300 keeps all of them in one cycle; CLI_MAX_IT = 300 is about 2x the measured
+ * count. */
+#define CLI_RESTART 300
+#define CLI_MAX_IT 300
 
 typedef tri_fixture fixture;
 
@@ -225,10 +242,39 @@ static void test_shear_scenes(void **state) {
   assert_true(it12 <= SHEAR_MAX_GROWTH * it8);
 }
 
+/* See the file header. */
+static void test_cli_scene_m3(void **state) {
+  const fixture *fx = *state;
+  int size = 1, rank = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  tri_run_out d, s;
+  tri_solve_scene(fx->ctx, 0, NULL, &d); /* the CLI scene: m = 3, enriched, h = 1/8 */
+  gmls_trilinos_solver t;
+  tri_solver_params(&t, fx->env, SUSP_TRI_PREC_SCHUR);
+  t.params.schur_inner = SUSP_TRI_SCHUR_BLOCK;
+  t.params.relax_sweeps = 2;
+  t.params.restart = CLI_RESTART;
+  t.params.max_iterations = 400;
+  t.partition = GMLS_PARTITION_COORDINATES;
+  tri_solve_scene(fx->ctx, 0, &t, &s);
+  const double diff = tri_body_rel_diff(&s.r, &d.r);
+  if (rank == 0)
+    printf("np %d, CLI scene (m = 3, enriched), %lld unknowns: schur + block (MueLu), GMRES(%d): "
+           "%s, %d iterations, true residual %.2e; V, Omega vs direct %.2e relative\n",
+           size, s.unknowns, CLI_RESTART, susp_solver_reason_name(s.stats.reason),
+           s.stats.iterations, s.stats.residual, diff);
+  assert_int_equal(s.stats.reason, SUSP_SOLVER_CONVERGED);
+  assert_true(s.stats.iterations > 0 && s.stats.iterations <= CLI_MAX_IT);
+  assert_true(s.stats.residual < 1e-7);
+  assert_true(diff < 1e-6);
+}
+
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_block_algebra),
       cmocka_unit_test(test_shear_scenes),
+      cmocka_unit_test(test_cli_scene_m3),
   };
   return tri_run_group(&argc, &argv, "test_trilinos_gmls_stokes_multilevel", tests,
                        sizeof tests / sizeof tests[0]);
