@@ -27,6 +27,11 @@ static const susp_opt_def fcm_defs[] = {
     {"fcm.lubrication_cutoff", SUSP_OPT_REAL, "0.8", 1e-3, 3.9, NULL, 0,
      "lubrication: pairs with gap (r - a_i - a_j) / abar below this are corrected (seed xi_c; "
      "at most 4 lambda / (1 + lambda) for size ratio lambda)"},
+    {"fcm.lubrication_precond_cutoff", SUSP_OPT_REAL, "0.1", 1e-6, 3.9, NULL, 0,
+     "lubrication: only the pairs with gap below this (same measure as fcm.lubrication_cutoff, at "
+     "most that cut-off; taken as it when it is smaller and this key is not set) enter the "
+     "preconditioner's factored M_self^-1 + R^L; the operator keeps every pair (set it to "
+     "fcm.lubrication_cutoff to factor them all)"},
     {"fcm.lubrication_wall_cutoff", SUSP_OPT_REAL, "0.8", 1e-2, 3.0, NULL, 0,
      "lubrication: spheres with wall gap (h - a) / a below this are corrected (channel)"},
     {"fcm.lubrication_tol", SUSP_OPT_REAL, "1e-6", 1e-14, 1.0, NULL, 0,
@@ -89,6 +94,7 @@ static const susp_opt_target fcm_targets[] = {
     /* FFTW_MEASURE (1) or FFTW_ESTIMATE (0: deterministic plans, docs/validation.md) */
     SUSP_OPT_TARGET_IS(fcm_params, "fcm.fft_planner", fft_measure, "measure"),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_cutoff", lub_cutoff),
+    SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_precond_cutoff", lub_precond_cutoff),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_wall_cutoff", lub_wall_cutoff),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_tol", lub_tol),
     SUSP_OPT_TARGET(fcm_params, "fcm.lubrication_max_iterations", lub_max_iterations),
@@ -122,4 +128,20 @@ int fcm_params_from_options(susp_ctx *ctx, const susp_options *opts, fcm_params 
   fcm_params_default(p);
   SUSP_CALL(ctx, susp_options_fill(opts, fcm_targets, FCM_NTARGETS, p));
   return SUSP_OK;
+}
+
+int fcm_params_check_lubrication(const susp_options *opts, const fcm_params *p) {
+  /* range (0, lubrication_cutoff]: a set value above the cut-off would name pairs the operator
+     does not have; the default (0.1) yields to a smaller cut-off */
+  if (susp_options_is_set(opts, "fcm.lubrication_precond_cutoff") &&
+      p->lub_precond_cutoff > p->lub_cutoff)
+    return susp_options_error(opts, "fcm.lubrication_precond_cutoff",
+                              "%g exceeds fcm.lubrication_cutoff = %g (the pairs factored in the "
+                              "preconditioner are a subset of the corrected ones)",
+                              p->lub_precond_cutoff, p->lub_cutoff);
+  return SUSP_OK;
+}
+
+double fcm_params_lub_precond_cutoff(const fcm_params *p) {
+  return p->lub_precond_cutoff < p->lub_cutoff ? p->lub_precond_cutoff : p->lub_cutoff;
 }

@@ -61,6 +61,7 @@ int fcm_chan_backend_check(susp_ctx *ctx, const susp_scene *scene, const susp_op
   SUSP_CALL(ctx, fcm_params_from_options(ctx, opts, &p));
   SUSP_CHECK(ctx, p.grid_spacing > 0.0 || p.points_per_radius > 0.0, SUSP_ERR_INPUT,
              "fcm.grid_spacing or fcm.points_per_radius must be positive");
+  SUSP_CALL(ctx, fcm_params_check_lubrication(opts, &p));
   if ((scene->effects & SUSP_EFFECT_LUBRICATION) && !(scene->effects & SUSP_EFFECT_STRESSLET))
     return susp_options_error(opts, "scene.effects",
                               "FCM lubrication needs the stresslet effect (the correction "
@@ -99,6 +100,7 @@ int fcm_chan_backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_op
     fcm_lub_params lp;
     fcm_lub_params_default(&lp);
     lp.xi_c = b->par.lub_cutoff;
+    lp.xi_p = fcm_params_lub_precond_cutoff(&b->par);
     lp.wall_delta_c = b->par.lub_wall_cutoff;
     lp.tol = b->par.lub_tol;
     lp.max_iterations = b->par.lub_max_iterations;

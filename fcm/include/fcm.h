@@ -40,23 +40,25 @@ typedef struct fcm_params {
   int warm_start;  /* start CG from the previous solve's stresslets */
   int fft_measure; /* FFTW_MEASURE (1) or FFTW_ESTIMATE (0) planning */
   /* lubrication effect (fcm/include/lubrication.h, docs/lubrication.md) */
-  double lub_cutoff;      /* pair cut-off xi_c in gap / mean radius */
-  double lub_wall_cutoff; /* sphere-wall cut-off in (h - a) / a */
-  double lub_tol;         /* GMRES relative residual */
-  int lub_max_iterations; /* GMRES iterations per mobility solve */
-  int lub_dense;          /* 1: dense direct reference solve (small n) */
-  int lub_saddle;         /* 1: one GMRES over (U, Omega, S) (saddle); 0: GMRES over stresslet
-                             CGs (nested) */
-  int lub_warm;           /* saddle route's start and passes: FCM_LUB_WARM_* (lubrication.h) */
-  int lub_hist_correct;   /* its start: the history corrected by P^-1 r (hist_correct) */
-  int lub_hist_force;     /* its start: extrapolated in K u (hist_force) */
-  int lub_hist_nodes;     /* its start: solves fitted (fcm_lub_params.hist_nodes) */
-  int lub_hist_degree;    /* its start: polynomial degree of the fit */
-  int lub_check_every;    /* lean: a check solve at least every this many */
-  int lub_factor_reuse;   /* keep K's CHOLMOD analysis while the pair list is unchanged */
-  int lub_check_b;        /* lean: 1: |b| on every check solve (fcm_lub_params.check_b) */
-  int lub_table_nodes;    /* nodes of each size ratio's resistance table */
-  int lub_series_terms;   /* twin-multipole order of the exact functions */
+  double lub_cutoff;         /* pair cut-off xi_c in gap / mean radius */
+  double lub_precond_cutoff; /* pairs below this gap enter the preconditioner's factor
+                                (fcm_lub_params.xi_p; fcm_params_lub_precond_cutoff) */
+  double lub_wall_cutoff;    /* sphere-wall cut-off in (h - a) / a */
+  double lub_tol;            /* GMRES relative residual */
+  int lub_max_iterations;    /* GMRES iterations per mobility solve */
+  int lub_dense;             /* 1: dense direct reference solve (small n) */
+  int lub_saddle;            /* 1: one GMRES over (U, Omega, S) (saddle); 0: GMRES over stresslet
+                                CGs (nested) */
+  int lub_warm;              /* saddle route's start and passes: FCM_LUB_WARM_* (lubrication.h) */
+  int lub_hist_correct;      /* its start: the history corrected by P^-1 r (hist_correct) */
+  int lub_hist_force;        /* its start: extrapolated in K u (hist_force) */
+  int lub_hist_nodes;        /* its start: solves fitted (fcm_lub_params.hist_nodes) */
+  int lub_hist_degree;       /* its start: polynomial degree of the fit */
+  int lub_check_every;       /* lean: a check solve at least every this many */
+  int lub_factor_reuse;      /* keep K's CHOLMOD analysis while the pair list is unchanged */
+  int lub_check_b;           /* lean: 1: |b| on every check solve (fcm_lub_params.check_b) */
+  int lub_table_nodes;       /* nodes of each size ratio's resistance table */
+  int lub_series_terms;      /* twin-multipole order of the exact functions */
 } fcm_params;
 
 /* Defaults of every parameter: the fcm.* option table's (fcm/fcm_options.c, the one place). */
@@ -65,6 +67,11 @@ void fcm_params_default(fcm_params *p);
 int fcm_option_targets(const susp_opt_target **targets);
 /* Read the fcm.* options. */
 int fcm_params_from_options(susp_ctx *ctx, const susp_options *opts, fcm_params *p);
+/* The checks across lubrication keys (SUSP_ERR_INPUT with the key's file and line):
+ * fcm.lubrication_precond_cutoff, when set, at most fcm.lubrication_cutoff. */
+int fcm_params_check_lubrication(const susp_options *opts, const fcm_params *p);
+/* The preconditioner's pair cut-off in use: min(lub_precond_cutoff, lub_cutoff). */
+double fcm_params_lub_precond_cutoff(const fcm_params *p);
 
 /* Envelope widths (seed eqs. 2.1.5, 2.1.6). */
 double fcm_sigma_monopole(double a);

@@ -37,6 +37,10 @@ typedef struct fcm_lub fcm_lub;
 
 typedef struct fcm_lub_params {
   double xi_c;         /* pair cut-off (seed 0.8) */
+  double xi_p;         /* preconditioner's pair cut-off (> 0): only the pairs with xi < xi_p
+                          enter K = M_self^-1 + R^L_UU, the operator keeps every pair below xi_c
+                          (docs/lubrication.md); xi_p >= xi_c: every pair (the default, INFINITY;
+                          the option fcm.lubrication_precond_cutoff sets it) */
   int table_nodes;     /* nodes of each size ratio's table (400) */
   int twin_kmax;       /* twin-multipole order of the exact functions (200) */
   double wall_delta_c; /* sphere-wall cut-off in (h - a)/a (0.8) */
@@ -172,5 +176,11 @@ int fcm_lub_solve(fcm_lub *l, const fcm_lub_fcm *fcm, const double *F, double *u
  * D (M_self^-1 + R^L_UU) D for one pair (12 x 12, D = diag(M_self)^1/2; xi_c of l): the matrix
  * the preconditioner factors. Used by the positive-definiteness test. */
 int fcm_lub_pair_precond_min_eig(fcm_lub *l, double lambda, double *min_eig, double *at_xi);
+
+/* Smallest eigenvalue of D K D for the configuration of the last update (dense, m = n nd; small
+ * n only), K = M_self^-1 + the pair blocks with xi < xi_p + the wall blocks: the matrix the
+ * preconditioner factors; *nfactored: the pairs in it (of fcm_lub_npairs). Used by the
+ * positive-definiteness test of the preconditioner's pair subset. */
+int fcm_lub_precond_min_eig(fcm_lub *l, double *min_eig, long *nfactored);
 
 #endif

@@ -35,6 +35,7 @@ struct fcm_lub {
   double min_gap;
   int *pi, *pj;         /* [pcap] pair members: pi the larger sphere (table sphere 1) */
   double *blk;          /* [pcap][22][22] correction blocks */
+  double *pxi;          /* [pcap] the pairs' gaps xi (in K when xi < par.xi_p) */
   double *pe;           /* [pcap][5] pair background strain (basis coordinates) */
   double *wblk;         /* [cap][2][6][6] wall blocks (bottom, top) */
   double *dwall;        /* [cap][2][6] what the wall blocks act on besides u */
@@ -74,6 +75,14 @@ struct fcm_lub {
 };
 
 double fcm_lub_self_resistance(const fcm_lub *l, int i, int c);
+/* 1 when pair q is in the preconditioner's K (xi < par.xi_p). */
+static inline int fcm_lub_in_k(const fcm_lub *l, long q) {
+  return l->pxi[q] < l->par.xi_p;
+}
+/* fcm_lub_apply and fcm_lub_background over the pairs of K alone (and the walls): K u - M_self^-1
+ * u and the background loads of the same blocks (the saddle start's near-field loads). */
+void fcm_lub_apply_k(const fcm_lub *l, const double *u, double *f);
+void fcm_lub_background_k(const fcm_lub *l, double *f0);
 void fcm_lub_solver_free(fcm_lub *l);
 
 #endif

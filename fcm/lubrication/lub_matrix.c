@@ -50,6 +50,7 @@ static void lub_res_to_comp(const double c[5], double comp[5]) {
 
 void fcm_lub_params_default(fcm_lub_params *p) {
   p->xi_c = 0.8;
+  p->xi_p = INFINITY;
   p->table_nodes = 400;
   p->twin_kmax = 200;
   p->wall_delta_c = 0.8;
@@ -75,6 +76,8 @@ int fcm_lub_create(susp_ctx *ctx, const fcm_lub_params *p, const susp_domain *do
   SUSP_CHECK(ctx, p && dom && out, SUSP_ERR_INTERNAL, "NULL argument");
   SUSP_CHECK(ctx, p->xi_c > 0.0 && p->xi_c < 4.0, SUSP_ERR_INPUT,
              "lubrication cut-off %g outside (0, 4)", p->xi_c);
+  SUSP_CHECK(ctx, p->xi_p > 0.0, SUSP_ERR_INPUT,
+             "lubrication preconditioner cut-off %g not positive", p->xi_p);
   SUSP_CHECK(ctx, p->tol > 0.0 && p->max_iterations >= 1 && p->restart >= 1, SUSP_ERR_INPUT,
              "lubrication solver tolerance %g, iterations %d, restart %d", p->tol,
              p->max_iterations, p->restart);
@@ -112,6 +115,7 @@ void fcm_lub_destroy(fcm_lub **lp) {
   susp_free(&l->pi);
   susp_free(&l->pj);
   susp_free(&l->blk);
+  susp_free(&l->pxi);
   susp_free(&l->pe);
   susp_free(&l->wblk);
   susp_free(&l->dwall);
@@ -199,11 +203,13 @@ static int lub_reserve_pairs(fcm_lub *l, long np) {
   susp_free(&l->pi);
   susp_free(&l->pj);
   susp_free(&l->blk);
+  susp_free(&l->pxi);
   susp_free(&l->pe);
   l->pcap = 0;
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)cap, sizeof(int), &l->pi));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)cap, sizeof(int), &l->pj));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)cap * LB * LB, sizeof(double), &l->blk));
+  SUSP_CALL(ctx, susp_calloc(ctx, (size_t)cap, sizeof(double), &l->pxi));
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)cap * 5, sizeof(double), &l->pe));
   l->pcap = cap;
   return SUSP_OK;
@@ -371,6 +377,7 @@ int fcm_lub_update(fcm_lub *l, int n, int nd, const double *pos, const double *r
     susp_res_matrix(&corr, a1, a2, d, l->blk + (size_t)np * LB * LB);
     l->pi[np] = i;
     l->pj[np] = j;
+    l->pxi[np] = xi;
     double e[5]; /* the pair's background strain: mean of its centres', basis coordinates */
     for (int k = 0; k < 5; k++)
       e[k] = 0.5 * (l->einf[5 * i + k] + l->einf[5 * j + k]);
@@ -419,11 +426,13 @@ static int lub_slot(int s, int c) {
   return s * LH + c;
 }
 
-void fcm_lub_apply(const fcm_lub *l, const double *u, double *f) {
+/* f = R^L u over the pairs (all, or with k those of K: fcm_lub_in_k) and the walls. */
+static void lub_apply_set(const fcm_lub *l, int k_only, const double *u, double *f) {
   susp_timer_start(l->ctx, "fcm.lubrication.blocks");
   const int nd = l->nd;
   memset(f, 0, (size_t)l->n * nd * sizeof(double));
   for (long q = 0; q < l->np; q++) {
+    if (k_only && !fcm_lub_in_k(l, q)) continue;
     const double *B = l->blk + (size_t)q * LB * LB;
     const int p[2] = {l->pi[q], l->pj[q]};
     for (int s = 0; s < 2; s++)
@@ -446,11 +455,21 @@ void fcm_lub_apply(const fcm_lub *l, const double *u, double *f) {
   susp_timer_stop(l->ctx, "fcm.lubrication.blocks");
 }
 
-void fcm_lub_background(const fcm_lub *l, double *f0) {
+void fcm_lub_apply(const fcm_lub *l, const double *u, double *f) {
+  lub_apply_set(l, 0, u, f);
+}
+
+void fcm_lub_apply_k(const fcm_lub *l, const double *u, double *f) {
+  lub_apply_set(l, 1, u, f);
+}
+
+/* f0 = the background loads (R^L_UE E_inf of the pairs, all or those of K; the walls'). */
+static void lub_background_set(const fcm_lub *l, int k_only, double *f0) {
   susp_timer_start(l->ctx, "fcm.lubrication.blocks");
   const int nd = l->nd;
   memset(f0, 0, (size_t)l->n * nd * sizeof(double));
   for (long q = 0; q < l->np; q++) {
+    if (k_only && !fcm_lub_in_k(l, q)) continue;
     const double *B = l->blk + (size_t)q * LB * LB, *e = l->pe + 5 * q;
     const int p[2] = {l->pi[q], l->pj[q]};
     for (int s = 0; s < 2; s++)
@@ -476,6 +495,14 @@ void fcm_lub_background(const fcm_lub *l, double *f0) {
       }
     }
   susp_timer_stop(l->ctx, "fcm.lubrication.blocks");
+}
+
+void fcm_lub_background(const fcm_lub *l, double *f0) {
+  lub_background_set(l, 0, f0);
+}
+
+void fcm_lub_background_k(const fcm_lub *l, double *f0) {
+  lub_background_set(l, 1, f0);
 }
 
 void fcm_lub_stresslets(const fcm_lub *l, const double *u, double *S) {
@@ -563,5 +590,38 @@ int fcm_lub_pair_precond_min_eig(fcm_lub *l, double lambda, double *min_eig, dou
       *at_xi = xi;
     }
   }
+  return SUSP_OK;
+}
+
+int fcm_lub_precond_min_eig(fcm_lub *l, double *min_eig, long *nfactored) {
+  susp_ctx *ctx = l->ctx;
+  const int nd = l->nd;
+  const size_t m = (size_t)l->n * nd;
+  double *K = NULL, *w = NULL, *e = NULL, *f = NULL; /* K [m][m], w, e, f [m] */
+  SUSP_CALL(ctx, susp_calloc(ctx, m * m + 3 * m, sizeof(double), &K));
+  w = K + m * m;
+  e = w + m;
+  f = e + m;
+  /* column c of D K D = D (M_self^-1 + R^L_k) D e_c, D = diag(M_self)^1/2 */
+  for (size_t c = 0; c < m; c++) {
+    memset(e, 0, m * sizeof(double));
+    e[c] = 1.0 / sqrt(fcm_lub_self_resistance(l, (int)(c / nd), (int)(c % nd)));
+    fcm_lub_apply_k(l, e, f);
+    for (size_t r = 0; r < m; r++)
+      K[r * m + c] = f[r] / sqrt(fcm_lub_self_resistance(l, (int)(r / nd), (int)(r % nd))) +
+                     (r == c ? 1.0 : 0.0);
+  }
+  for (size_t r = 0; r < m; r++) /* symmetrise as lub_assemble_k does */
+    for (size_t c = r + 1; c < m; c++)
+      K[r * m + c] = K[c * m + r] = 0.5 * (K[r * m + c] + K[c * m + r]);
+  const lapack_int info =
+      LAPACKE_dsyev(LAPACK_ROW_MAJOR, 'N', 'U', (lapack_int)m, K, (lapack_int)m, w);
+  *min_eig = m > 0 ? w[0] : INFINITY;
+  long nk = 0;
+  for (long q = 0; q < l->np; q++)
+    nk += fcm_lub_in_k(l, q);
+  *nfactored = nk;
+  susp_free(&K);
+  SUSP_CHECK(ctx, info == 0, SUSP_ERR_NOT_CONVERGED, "dsyev failed (%d)", (int)info);
   return SUSP_OK;
 }

@@ -60,26 +60,29 @@ static int lub_key_cmp(const void *a, const void *b) {
 }
 
 /* 1 in *same when K's sparsity pattern is the one l->L was analysed for: the pattern is fixed by
- * n, nd, the walls (a full diagonal block per particle) and the set of pairs (lub_factor's
- * entries), so the sorted keys min(i, j) n + max(i, j) are compared; the new pattern is stored
- * (O(np log np), against CHOLMOD's ordering and symbolic factorisation of the m x m matrix). */
+ * n, nd, the walls (a full diagonal block per particle) and the set of K's pairs (lub_factor's
+ * entries: fcm_lub_in_k, xi < xi_p), so the sorted keys min(i, j) n + max(i, j) are compared; the
+ * new pattern is stored (O(np log np), against CHOLMOD's ordering and symbolic factorisation of the
+ * m x m matrix). */
 static int lub_pattern_same(fcm_lub *l, int *same) {
   susp_ctx *ctx = l->ctx;
   const long np = l->np;
   long *key = NULL; /* [np] */
   SUSP_CALL(ctx, susp_calloc(ctx, (size_t)(np > 0 ? np : 1), sizeof(long), &key));
+  long nk = 0; /* the pairs of K (fcm_lub_in_k) */
   for (long q = 0; q < np; q++) {
+    if (!fcm_lub_in_k(l, q)) continue;
     const long i = l->pi[q], j = l->pj[q];
-    key[q] = (i < j ? i : j) * l->n + (i < j ? j : i);
+    key[nk++] = (i < j ? i : j) * l->n + (i < j ? j : i);
   }
-  qsort(key, (size_t)np, sizeof(long), lub_key_cmp);
-  *same = l->L && l->fn == l->n && l->fnd == l->nd && l->fwalls == l->walls && l->fnp == np &&
-          (np == 0 || memcmp(key, l->fkey, (size_t)np * sizeof(long)) == 0);
+  qsort(key, (size_t)nk, sizeof(long), lub_key_cmp);
+  *same = l->L && l->fn == l->n && l->fnd == l->nd && l->fwalls == l->walls && l->fnp == nk &&
+          (nk == 0 || memcmp(key, l->fkey, (size_t)nk * sizeof(long)) == 0);
   if (!*same) {
     susp_free(&l->fkey);
     l->fkey = key;
     l->fkey_cap = np;
-    l->fnp = np;
+    l->fnp = nk;
     l->fn = l->n;
     l->fnd = l->nd;
     l->fwalls = l->walls;
@@ -89,12 +92,19 @@ static int lub_pattern_same(fcm_lub *l, int *same) {
   return SUSP_OK;
 }
 
-/* K (upper triangle, symmetrised blocks) in CHOLMOD's compressed-column form, *A. */
+/* K = M_self^-1 + the pair blocks of xi < xi_p + the wall blocks (upper triangle, symmetrised
+ * blocks) in CHOLMOD's compressed-column form, *A. Leaving the pairs at xi_p <= xi < xi_c out
+ * changes the preconditioner only, never the operator A (fcm_lub_apply: every pair): the weak
+ * couplings there join the pair graph of a dense packing into one network whose fill grows as
+ * N^1.5 (docs/accuracy_cost_fcm_lubrication.md sections 13-14). */
 static int lub_assemble_k(fcm_lub *l, cholmod_sparse **A) {
   susp_ctx *ctx = l->ctx;
   const int nd = l->nd, n = l->n, LB = SUSP_RES_MAT_N, LH = LB / 2;
   const size_t m = (size_t)n * nd;
-  const size_t nnz = m + (size_t)l->np * (2 * nd) * (2 * nd) + (size_t)n * nd * nd * 2;
+  long nk = 0; /* the pairs of K: xi < xi_p (fcm_lub_in_k); the operator has all np */
+  for (long q = 0; q < l->np; q++)
+    nk += fcm_lub_in_k(l, q);
+  const size_t nnz = m + (size_t)nk * (2 * nd) * (2 * nd) + (size_t)n * nd * nd * 2;
   cholmod_triplet *T = cholmod_allocate_triplet(m, m, nnz, 1, CHOLMOD_REAL, &l->cc);
   SUSP_CHECK(ctx, T, SUSP_ERR_MEMORY, "CHOLMOD triplet of %zu entries", nnz);
   int *ti = T->i, *tj = T->j;
@@ -113,6 +123,7 @@ static int lub_assemble_k(fcm_lub *l, cholmod_sparse **A) {
     for (int c = 0; c < nd; c++)
       LUB_ADD((size_t)i * nd + c, (size_t)i * nd + c, fcm_lub_self_resistance(l, i, c));
   for (long q = 0; q < l->np; q++) {
+    if (!fcm_lub_in_k(l, q)) continue;
     const double *B = l->blk + (size_t)q * LB * LB;
     const int p[2] = {l->pi[q], l->pj[q]};
     for (int s = 0; s < 2; s++)
@@ -453,16 +464,17 @@ static int lub_saddle_residual(fcm_lub *l, lub_call *c, const double *load, cons
 /* ---- the saddle route's start (fcm.lubrication_warm_start) -------------------------------
  * The history holds the last FCM_LUB_HIST solutions x = (u, s) with their solve times, each with
  * its near-field load y = K u + f0 (K = M_self^-1 + R^L_UU and f0 of the configuration it was
- * solved in) and, with par.hist_correct, x replaced by x + P^-1 r (r the residual the solve
- * stopped at: one preconditioned Richardson step, no Stokes solve; the solver error of the
- * entries, which the extrapolation amplifies, is what limits the start at small steps). The
- * start x0 of a solve at time t is the least-squares polynomial of degree par.hist_degree in
- * time through the most recent entries of distinct times (up to par.hist_nodes; of two entries
- * at one time the later: an RK3 stage and the candidate at the same time), evaluated at t; with
- * degree nodes - 1 (the defaults 3 and 2) the Lagrange interpolant, x0 = 3 x_n - 3 x_(n-1) +
- * x_(n-2) for AB3. With par.hist_force the velocity block is instead u0 = K^-1 (y0 - f0) in the
- * new configuration, y0 the same fit of the loads. The number of nodes falls (to the last entry
- * at worst) when t lies further outside the nodes than twice their span, or the weights' sum
+ * solved in, both over K's pairs, xi < xi_p: the start inverts the factored K, so that a
+ * configuration that does not move gives back its u) and, with par.hist_correct, x replaced by x +
+ * P^-1 r (r the residual the solve stopped at: one preconditioned Richardson step, no Stokes solve;
+ * the solver error of the entries, which the extrapolation amplifies, is what limits the start at
+ * small steps). The start x0 of a solve at time t is the least-squares polynomial of degree
+ * par.hist_degree in time through the most recent entries of distinct times (up to par.hist_nodes;
+ * of two entries at one time the later: an RK3 stage and the candidate at the same time), evaluated
+ * at t; with degree nodes - 1 (the defaults 3 and 2) the Lagrange interpolant, x0 = 3 x_n - 3
+ * x_(n-1) + x_(n-2) for AB3. With par.hist_force the velocity block is instead u0 = K^-1 (y0 - f0)
+ * in the new configuration, y0 the same fit of the loads. The number of nodes falls (to the last
+ * entry at worst) when t lies further outside the nodes than twice their span, or the weights' sum
  * |w_j| exceeds 20 (an extrapolation that amplifies the nodes' solver error more than 20x; the
  * first AB3 step after the RK3 start, nodes t + dt, t + dt/2, t, has 17). The history is used
  * only while it belongs to this system: same n and nd, the solver's warm-start stresslets equal
@@ -691,7 +703,7 @@ static int lub_saddle_solve(fcm_lub *l, lub_call *c, const fcm_lub_fcm *fcm, con
     usable = mode != FCM_LUB_WARM_PREVIOUS && lub_hist_usable(l, x + m, fcm->pos);
   }
   if (usable) {
-    fcm_lub_background(l, c->ld); /* f0 of this configuration */
+    fcm_lub_background_k(l, c->ld); /* f0 of this configuration (K's pairs) */
     rc = lub_start_fit(l, fcm->time, l->par.hist_nodes, l->par.hist_degree, l->par.hist_force,
                        c->ld, xs, &order);
     if (rc) goto out;
@@ -759,8 +771,8 @@ static int lub_saddle_solve(fcm_lub *l, lub_call *c, const fcm_lub_fcm *fcm, con
     for (size_t k = 0; k < mt; k++)
       xh[k] += d[k];
   }
-  fcm_lub_apply(l, xh, xh + mt);
-  fcm_lub_background(l, c->ld);
+  fcm_lub_apply_k(l, xh, xh + mt); /* K's pairs: the start inverts this K (lub_start_fit) */
+  fcm_lub_background_k(l, c->ld);
   for (size_t k = 0; k < m; k++)
     xh[mt + k] += c->ld[k] + fcm_lub_self_resistance(l, (int)(k / l->nd), (int)(k % l->nd)) * xh[k];
   lub_hist_push(l, xh, my, fcm->time, fcm->pos, usable || l->hn == 0);

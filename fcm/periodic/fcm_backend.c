@@ -32,6 +32,7 @@ static int backend_check_impl(susp_ctx *ctx, const susp_scene *scene, const susp
              scene->viscosity);
   fcm_params p;
   SUSP_CALL(ctx, fcm_params_from_options(ctx, opts, &p));
+  SUSP_CALL(ctx, fcm_params_check_lubrication(opts, &p));
   if ((scene->effects & SUSP_EFFECT_LUBRICATION) && !(scene->effects & SUSP_EFFECT_STRESSLET))
     return susp_options_error(opts, "scene.effects",
                               "FCM lubrication needs the stresslet effect (the correction "
@@ -78,6 +79,7 @@ static int backend_setup(susp_ctx *ctx, const susp_scene *scene, const susp_opti
     fcm_lub_params lp;
     fcm_lub_params_default(&lp);
     lp.xi_c = p.lub_cutoff;
+    lp.xi_p = fcm_params_lub_precond_cutoff(&p);
     lp.tol = p.lub_tol;
     lp.max_iterations = p.lub_max_iterations;
     lp.dense = p.lub_dense;

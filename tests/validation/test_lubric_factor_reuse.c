@@ -12,7 +12,10 @@
  * by at most 3e-4 a (the pair list, cut-off xi_c = 0.8, unchanged), solve 5 with the top layer
  * lifted by 0.6 a along z (its gaps 0.3 -> 0.9 > xi_c: those pairs leave the list, the pattern
  * changes). Asserted from the timers' counts: with reuse 2 analyses (the first solve and the
- * changed pattern) for 5 factorisations; without, 5 and 5. */
+ * changed pattern) for 5 factorisations; without, 5 and 5. That with every pair in the factor
+ * (fcm.lubrication_precond_cutoff = 0.8 = xi_c); with the default 0.1 the pairs at 0.3 are not
+ * in K, so lifting them leaves K's pattern as it was: 1 analysis for 5 factorisations (the
+ * pattern keys are K's pairs, not the operator's), and again the same bits as reuse off. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -51,7 +54,7 @@ static void positions(int k, double *pos) {
       }
 }
 
-static void run(susp_ctx *ctx, susp_scene *sc, const char *reuse, run_result *r) {
+static void run(susp_ctx *ctx, susp_scene *sc, const char *reuse, const char *xi_p, run_result *r) {
   const susp_opt_table *tables[1] = {fcm_option_table()};
   susp_options *opts = NULL;
   assert_int_equal(susp_options_create(ctx, tables, 1, &opts), 0);
@@ -65,6 +68,8 @@ static void run(susp_ctx *ctx, susp_scene *sc, const char *reuse, run_result *r)
                              "60",
                              "fcm.lubrication_factor_reuse",
                              reuse,
+                             "fcm.lubrication_precond_cutoff",
+                             xi_p,
                              NULL};
   for (int k = 0; set[k]; k += 2)
     assert_int_equal(susp_options_set(opts, set[k], set[k + 1], NULL, 0), 0);
@@ -103,24 +108,28 @@ static void test_factor_reuse(void **state) {
     rad[i] = 1.0;
   lubric_sheared_box(ctx, L, NS, rad, &sc);
   static run_result on, off; /* static: two results of NSOLVE solves */
-  run(ctx, &sc, "true", &on);
-  run(ctx, &sc, "false", &off);
-  double dmax = 0.0;
-  for (int k = 0; k < NSOLVE; k++) {
-    dmax = fmax(dmax, lubric_max_rel(on.vel[k], off.vel[k], 3 * NS));
-    dmax = fmax(dmax, lubric_max_rel(on.om[k], off.om[k], 3 * NS));
-    dmax = fmax(dmax, lubric_max_rel(on.S[k], off.S[k], 5 * NS));
+  const char *xi_p[2] = {"0.8", "0.1"};
+  const long analyses[2] = {2, 1}; /* the pattern changes at solve 5 only with the 0.3 pairs */
+  for (int c = 0; c < 2; c++) {
+    run(ctx, &sc, "true", xi_p[c], &on);
+    run(ctx, &sc, "false", xi_p[c], &off);
+    double dmax = 0.0;
+    for (int k = 0; k < NSOLVE; k++) {
+      dmax = fmax(dmax, lubric_max_rel(on.vel[k], off.vel[k], 3 * NS));
+      dmax = fmax(dmax, lubric_max_rel(on.om[k], off.om[k], 3 * NS));
+      dmax = fmax(dmax, lubric_max_rel(on.S[k], off.S[k], 5 * NS));
+    }
+    print_message("precond cut-off %s: factor reuse: %ld analyses / %ld factorisations (reuse "
+                  "off: %ld / %ld); max relative difference of U, Omega, S over %d solves %.3g\n",
+                  xi_p[c], on.analyses, on.factors, off.analyses, off.factors, NSOLVE, dmax);
+    assert_int_equal(on.factors, NSOLVE);
+    assert_int_equal(on.analyses, analyses[c]);
+    assert_int_equal(off.factors, NSOLVE);
+    assert_int_equal(off.analyses, NSOLVE);
+    assert_memory_equal(on.vel, off.vel, sizeof on.vel);
+    assert_memory_equal(on.om, off.om, sizeof on.om);
+    assert_memory_equal(on.S, off.S, sizeof on.S);
   }
-  print_message("factor reuse: %ld analyses / %ld factorisations (reuse off: %ld / %ld); "
-                "max relative difference of U, Omega, S over %d solves %.3g\n",
-                on.analyses, on.factors, off.analyses, off.factors, NSOLVE, dmax);
-  assert_int_equal(on.factors, NSOLVE);
-  assert_int_equal(on.analyses, 2);
-  assert_int_equal(off.factors, NSOLVE);
-  assert_int_equal(off.analyses, NSOLVE);
-  assert_memory_equal(on.vel, off.vel, sizeof on.vel);
-  assert_memory_equal(on.om, off.om, sizeof on.om);
-  assert_memory_equal(on.S, off.S, sizeof on.S);
   susp_particles_destroy(&sc.particles);
   susp_ctx_destroy(&ctx);
 }
