@@ -98,3 +98,8 @@ susp_cli_test(NAME err_sphere_wider_than_side EXIT 2 PATTERN "wider than the per
 susp_cli_test(NAME err_sphere_wider_than_channel EXIT 2 PATTERN "sphere_wider_than_channel.csv:2: particle with radius 1 is wider than the periodic domain side L_z = 1.5" ARGS check ${C}/sphere_wider_than_channel.ini)
 susp_cli_test(NAME sphere_fills_side EXIT 0 PATTERN "particles +1, volume fraction 0.5236" ARGS check ${C}/sphere_fills_side.ini)
 susp_cli_test(NAME err_volume_fraction_over_one EXIT 2 PATTERN "volume fraction is 2.68[0-9]* > 1: they cannot fit in the domain" ARGS check ${C}/stacked.ini)
+
+# ---- issue 12: fcm.lubrication_precond_cutoff (the pairs factored in the preconditioner) ---
+susp_cli_test(NAME err_lubric_precond_cutoff_above EXIT 2 PATTERN "lubric_precond_cutoff_above.ini:20: key 'fcm.lubrication_precond_cutoff': 0.6 exceeds fcm.lubrication_cutoff = 0.5" ARGS check ${C}/lubric_precond_cutoff_above.ini)
+susp_cli_test(NAME err_lubric_precond_cutoff_zero EXIT 2 PATTERN "lubric_precond_cutoff_zero.ini:19: key 'fcm.lubrication_precond_cutoff' \\(real\\): 0 is out of range" ARGS check ${C}/lubric_precond_cutoff_zero.ini)
+susp_cli_test(NAME err_lubric_precond_cutoff_word EXIT 2 PATTERN "command line: key 'fcm.lubrication_precond_cutoff' \\(real\\): expected a finite real number, got 'abc'" ARGS check ${C}/lubric_stress_pair.ini --set fcm.lubrication_precond_cutoff=abc)

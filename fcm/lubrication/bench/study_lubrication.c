@@ -531,6 +531,9 @@ static int run_packing(susp_ctx *ctx, const study_args *a) {
   timers_json(ctx, a->repeats, lub_timers, sizeof lub_timers);
   /* pairs below the cut-off, from the positions (minimum image) */
   const double xi_c = susp_options_get_real(g.opts, "fcm.lubrication_cutoff");
+  fcm_params fp; /* the preconditioner's pair cut-off in use */
+  SUSP_CALL(ctx, fcm_params_from_options(ctx, g.opts, &fp));
+  const double xi_p = fcm_params_lub_precond_cutoff(&fp);
   long pairs = 0;
   for (int i = 0; i < n; i++)
     for (int j = i + 1; j < n; j++) {
@@ -548,9 +551,10 @@ static int run_packing(susp_ctx *ctx, const study_args *a) {
            "\"pairs\": %ld, \"gmres\": %d, \"reason\": \"%s\", \"residual\": %.2e, "
            "\"solve_s\": %.4f, \"setup_s\": %.3f, \"packing_s\": %.3f, \"plain_solve_s\": "
            "%.4f, \"plain_cg\": %ld, \"ranks\": %d, \"solve_cpu_s\": %.4f, \"plain_solve_cpu_s\": "
-           "%.4f, \"repeats\": %d, \"timers\": %s, \"plain_timers\": %s}\n",
+           "%.4f, \"repeats\": %d, \"precond_cutoff\": %g, \"timers\": %s, \"plain_timers\": "
+           "%s}\n",
            n, ps.phi, box, ps.min_gap, pairs, st.iterations, reason_name(st.reason), st.residual, t,
-           t_setup, ps.seconds, t_plain, cg_plain, susp_ctx_size(ctx), c, c_plain, a->repeats,
+           t_setup, ps.seconds, t_plain, cg_plain, susp_ctx_size(ctx), c, c_plain, a->repeats, xi_p,
            lub_timers, plain_timers);
   rig_close(&g);
   susp_free(&buf);
