@@ -25,9 +25,11 @@ typedef struct lubric_mpi_scene {
   void *data;
 } lubric_mpi_scene;
 
-/* Set up the scene; route (NULL: the default) is fcm.lubrication_route. */
-static inline void lubric_mpi_scene_setup(susp_ctx *ctx, int channel, const char *route, int n,
-                                          lubric_mpi_scene *s) {
+/* Set up the scene; route (NULL: the default) is fcm.lubrication_route; keys (NULL: none) a
+ * NULL-terminated list of further key, value pairs. */
+static inline void lubric_mpi_scene_setup_keys(susp_ctx *ctx, int channel, const char *route,
+                                               const char *const *keys, int n,
+                                               lubric_mpi_scene *s) {
   assert_true(n <= LUBRIC_MPI_NP);
   const susp_opt_table *tables[1] = {fcm_option_table()};
   s->opts = NULL;
@@ -35,6 +37,8 @@ static inline void lubric_mpi_scene_setup(susp_ctx *ctx, int channel, const char
   assert_int_equal(susp_options_set(s->opts, "fcm.lubrication_series_terms", "60", NULL, 0), 0);
   if (route)
     assert_int_equal(susp_options_set(s->opts, "fcm.lubrication_route", route, NULL, 0), 0);
+  for (int k = 0; keys && keys[k]; k += 2)
+    assert_int_equal(susp_options_set(s->opts, keys[k], keys[k + 1], NULL, 0), 0);
   memset(&s->sc, 0, sizeof s->sc);
   snprintf(s->sc.backend, sizeof s->sc.backend, "fcm");
   const double Lp[3] = {6.0, 6.0, 14.0}, Lc[3] = {6.0, 4.0, 7.0};
@@ -58,6 +62,12 @@ static inline void lubric_mpi_scene_setup(susp_ctx *ctx, int channel, const char
   s->ops = channel ? fcm_backend_channel() : fcm_backend_periodic();
   s->data = NULL;
   assert_int_equal(s->ops->setup(ctx, &s->sc, s->opts, &s->data), 0);
+}
+
+/* Set up the scene; route (NULL: the default) is fcm.lubrication_route. */
+static inline void lubric_mpi_scene_setup(susp_ctx *ctx, int channel, const char *route, int n,
+                                          lubric_mpi_scene *s) {
+  lubric_mpi_scene_setup_keys(ctx, channel, route, NULL, n, s);
 }
 
 static inline void lubric_mpi_scene_free(lubric_mpi_scene *s) {

@@ -8,9 +8,9 @@
  * summed over up to 5 neighbours of one sphere before K could lose definiteness.
  *
  * The preconditioner's pair subset (fcm.lubrication_precond_cutoff xi_p: only the pairs with
- * xi < xi_p enter K). Per block: with w_1 the pair bound above (lambda = 1), every pair block
- * satisfies D B_q D >= -(1 - w_1) I on its 12 coordinates, so for any subset P of the pairs
- *     D K_P D = I + sum_{q in P} D B_q D >= (1 - (1 - w_1) deg_P) I,
+ * xi < xi_p enter K). Per block: with w <= 1 a lower bound of the pair scan above, every pair block
+ * satisfies D B_q D >= -(1 - w) I on its 12 coordinates, so for any subset P of the pairs
+ *     D K_P D = I + sum_{q in P} D B_q D >= (1 - (1 - w) deg_P) I,
  * deg_P the most pairs of P at one sphere (Gershgorin-free: a sum of bounded-below blocks, each
  * acting on 2 of the spheres). Leaving pairs out can lower deg_P only, so K_P is positive
  * definite whenever the full K's bound is; it is checked on a cluster of 9 unit spheres with
