@@ -27,7 +27,7 @@ static const susp_opt_def fcm_defs[] = {
     {"fcm.lubrication_cutoff", SUSP_OPT_REAL, "0.8", 1e-3, 3.9, NULL, 0,
      "lubrication: pairs with gap (r - a_i - a_j) / abar below this are corrected (seed xi_c; "
      "at most 4 lambda / (1 + lambda) for size ratio lambda)"},
-    {"fcm.lubrication_precond_cutoff", SUSP_OPT_REAL, "0.1", 1e-6, 3.9, NULL, 0,
+    {"fcm.lubrication_precond_cutoff", SUSP_OPT_REAL, "0.2", 1e-6, 3.9, NULL, 0,
      "lubrication: only the pairs with gap below this (same measure as fcm.lubrication_cutoff, at "
      "most that cut-off; taken as it when it is smaller and this key is not set) enter the "
      "preconditioner's factored M_self^-1 + R^L; the operator keeps every pair (set it to "
@@ -132,7 +132,7 @@ int fcm_params_from_options(susp_ctx *ctx, const susp_options *opts, fcm_params 
 
 int fcm_params_check_lubrication(const susp_options *opts, const fcm_params *p) {
   /* range (0, lubrication_cutoff]: a set value above the cut-off would name pairs the operator
-     does not have; the default (0.1) yields to a smaller cut-off */
+     does not have; the default (0.2) yields to a smaller cut-off */
   if (susp_options_is_set(opts, "fcm.lubrication_precond_cutoff") &&
       p->lub_precond_cutoff > p->lub_cutoff)
     return susp_options_error(opts, "fcm.lubrication_precond_cutoff",

@@ -8,10 +8,14 @@
  * tol |b|, so |x - x*| <= kappa tol |x*| (kappa the condition number of A) and the two differ by
  * at most 2 kappa tol: a difference that falls with tol is solver error, not a changed problem.
  * Asserted, max relative difference d of U, Omega, S (max |a - b| / max |b|):
- *  - at the default tol 1e-6: d < 2e-4 = 2 kappa tol with kappa = 100. kappa is not computed
- *    here; its effective value |x - x*| / (tol |x*|), x* the tol 1e-10 solve, measured
- *    2026-12-18 at 45-59 (periodic: the gap 1e-4 squeeze) and 0.8-1.2 (channel), so 100 leaves
- *    2x; d measured 1.5e-5 (periodic) and 4.1e-7 (channel);
+ *  - at the default tol 1e-6, xi_p = 0.1 against 0.8 and against the default 0.2 (in the chain
+ *    the pair at 0.17 is in K with 0.2 only): d < 2 kappa tol with kappa = 1 / (4 xi_min), the
+ *    scaled squeeze resistance of the closest pair (its lubrication resistance ~ 6 pi mu a /
+ *    (4 xi), Jeffrey & Onishi 1984, against M's O(1 / (6 pi mu a)): the largest eigenvalue of
+ *    A = I + M R^L, the smallest ~1): 2500 for the periodic chain (xi_min 1e-4), 62.5 for the
+ *    channel (the pair at 4e-3); measured 2026-12-18: periodic 1.5e-5 (0.1 vs 0.8) and 3.5e-4
+ *    (0.1 vs 0.2: the 0.2 solve stopped one iteration earlier, at 13) against 5e-3, channel
+ *    4.1e-7 and 0 against 1.25e-4;
  *  - at tol 1e-10: d falls by at least 100x from the tol 1e-6 value (a changed operator would
  *    leave it where it is; 2 kappa tol would have it fall 1e4x, but GMRES stops anywhere below
  *    tol, so the ratio of two solves' errors is not that of their tolerances): measured 3.1e-8
@@ -31,10 +35,11 @@ typedef struct result {
   int it;
 } result;
 
+/* xi_p NULL: the option's default (0.2) */
 static void run(susp_ctx *ctx, int channel, const char *xi_p, const char *tol, int n,
                 const double *pos, result *r) {
-  const char *const keys[] = {"fcm.lubrication_precond_cutoff", xi_p, "fcm.lubrication_tol", tol,
-                              NULL};
+  const char *const keys[] = {"fcm.lubrication_tol", tol,
+                              xi_p ? "fcm.lubrication_precond_cutoff" : NULL, xi_p, NULL};
   lubric_mpi_scene s;
   lubric_mpi_scene_setup_keys(ctx, channel, "saddle", keys, n, &s);
   const susp_state st = {n, 0.0, pos, NULL, s.rad};
@@ -51,24 +56,29 @@ static double diff(const result *a, const result *b, int n) {
               lubric_mpi_max_rel(a->S, b->S, 5 * n));
 }
 
-static void compare(int channel, int n, const double *pos) {
+static void compare(int channel, int n, const double *pos, double xi_min) {
   susp_ctx *world = susp_test_ctx(), *self = NULL;
   assert_int_equal(susp_ctx_create(MPI_COMM_SELF, &self), 0);
-  static result all6, sub6, all10, sub10, self6;
+  static result all6, sub6, all10, sub10, self6, def6;
   run(world, channel, "0.8", "1e-6", n, pos, &all6);
+  run(world, channel, NULL, "1e-6", n, pos, &def6);
   run(world, channel, "0.1", "1e-6", n, pos, &sub6);
   run(world, channel, "0.8", "1e-10", n, pos, &all10);
   run(world, channel, "0.1", "1e-10", n, pos, &sub10);
   run(self, channel, "0.1", "1e-6", n, pos, &self6);
   const double d6 = diff(&sub6, &all6, n), d10 = diff(&sub10, &all10, n);
   const double e_sub = diff(&sub6, &all10, n), e_all = diff(&all6, &all10, n);
-  const double dr = diff(&sub6, &self6, n);
-  print_message("%s, %d ranks: GMRES xi_p 0.8 / 0.1: %d / %d (tol 1e-6), %d / %d (tol 1e-10); "
-                "max rel diff 0.1 vs 0.8: %.2e (tol 1e-6), %.2e (tol 1e-10); against the 1e-10 "
-                "solve: 0.1 %.2e, 0.8 %.2e; %d ranks vs 1 (0.1): GMRES %d vs %d, %.2e\n",
-                channel ? "channel" : "periodic", susp_ctx_size(world), all6.it, sub6.it, all10.it,
-                sub10.it, d6, d10, e_sub, e_all, susp_ctx_size(world), sub6.it, self6.it, dr);
-  assert_true(d6 < 2.0 * 100.0 * 1e-6);
+  const double dr = diff(&sub6, &self6, n), dd = diff(&sub6, &def6, n);
+  print_message(
+      "%s, %d ranks: GMRES xi_p 0.8 / 0.1: %d / %d (tol 1e-6), %d / %d (tol 1e-10); "
+      "max rel diff 0.1 vs 0.8: %.2e (tol 1e-6), %.2e (tol 1e-10); against the 1e-10 "
+      "solve: 0.1 %.2e, 0.8 %.2e; 0.1 vs the default 0.2: %.2e (GMRES %d); %d ranks vs 1 (0.1): "
+      "GMRES %d vs %d, %.2e\n",
+      channel ? "channel" : "periodic", susp_ctx_size(world), all6.it, sub6.it, all10.it, sub10.it,
+      d6, d10, e_sub, e_all, dd, def6.it, susp_ctx_size(world), sub6.it, self6.it, dr);
+  const double kappa = 1.0 / (4.0 * xi_min); /* the comment above */
+  assert_true(d6 < 2.0 * kappa * 1e-6);
+  assert_true(dd < 2.0 * kappa * 1e-6);
   assert_true(d10 < d6 / 100.0);
   assert_int_equal(sub6.it, self6.it);
   assert_true(dr < 1e-10);
@@ -80,13 +90,13 @@ static void test_periodic_precond_cutoff(void **state) {
   (void)state;
   const double pos[3 * NP] = {3.0,  3.0, 1.0, 3.0,  3.0, 3.0001, 3.3, 3.2,
                               4.99, 3.4, 3.5, 7.25, 3.0, 2.9,    9.3};
-  compare(0, NP, pos);
+  compare(0, NP, pos, 1e-4);
 }
 
 static void test_channel_precond_cutoff(void **state) {
   (void)state;
   const double pos[3 * 3] = {2.0, 1.01, 2.0, 3.0, 2.4, 4.0, 3.1, 2.45, 6.001};
-  compare(1, 3, pos);
+  compare(1, 3, pos, 4e-3);
 }
 
 int main(int argc, char **argv) {

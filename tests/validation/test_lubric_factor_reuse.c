@@ -13,8 +13,8 @@
  * lifted by 0.6 a along z (its gaps 0.3 -> 0.9 > xi_c: those pairs leave the list, the pattern
  * changes). Asserted from the timers' counts: with reuse 2 analyses (the first solve and the
  * changed pattern) for 5 factorisations; without, 5 and 5. That with every pair in the factor
- * (fcm.lubrication_precond_cutoff = 0.8 = xi_c); with the default 0.1 the pairs at 0.3 are not
- * in K, so lifting them leaves K's pattern as it was: 1 analysis for 5 factorisations (the
+ * (fcm.lubrication_precond_cutoff = 0.8 = xi_c); with 0.1 (the default is 0.2) the pairs at 0.3 are
+ * not in K, so lifting them leaves K's pattern as it was: 1 analysis for 5 factorisations (the
  * pattern keys are K's pairs, not the operator's), and again the same bits as reuse off. */
 #include <math.h>
 #include <stdio.h>
