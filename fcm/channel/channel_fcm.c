@@ -164,6 +164,32 @@ static int support_build(fcm_channel *ch, const double pos[3], double a, int mon
   return 1;
 }
 
+/* The grid row (ix_local, iz): [Ny][3] values (fcm_channel_index, inlined here). */
+static double *grid_row(const fcm_channel *ch, int ix_local, int iz) {
+  return ch->fft.grid + ((size_t)ix_local * ch->nzp + (size_t)iz) * 3 * (size_t)ch->n[1];
+}
+
+/* A support's row run is short (3 ny doubles, ~8 cache lines) and the next row's starts
+ * 3 Ny doubles on: the hardware prefetchers do not see far enough, so each run began with
+ * demand misses. The kernels ask for the run PREFETCH_ROWS rows ahead in their (x, z) order
+ * (a hint only: no effect on the results). */
+enum { PREFETCH_ROWS = 4, LINE_DOUBLES = 8 };
+#if defined(__GNUC__)
+#define SUSP_PREFETCH(p, write) __builtin_prefetch((p), (write), 3)
+#else
+#define SUSP_PREFETCH(p, write) ((void)(p))
+#endif
+
+/* The run of row r + PREFETCH_ROWS (r = a m_z + k over the support's m_x x m_z rows), if any:
+ * its first value and length, else NULL. */
+static const double *ahead_run(const fcm_channel *ch, int r, int *len) {
+  const int mz = ch->ax_m[2], next = r + PREFETCH_ROWS;
+  if (next >= ch->ax_m[0] * mz) return NULL;
+  const int *ix = ch->ax_idx, *iy = ch->ax_idx + ch->ax_cap, *iz = ch->ax_idx + 2 * ch->ax_cap;
+  *len = 3 * ch->ax_m[1];
+  return grid_row(ch, ix[next / mz], iz[next % mz]) + 3 * (size_t)iy[0];
+}
+
 /* f_c += F_c gM + G_cj dD_j over the support (loops x, z, y with y innermost). Per (x, z)
  * row the x and z factors are folded into the load first, dD_j = (s_x d_z d_y, d_x d_z s_y,
  * d_x s_z d_y): f_c += A_c m_y + B_c d_y + C_c s_y, three multiply-adds per component. */
@@ -175,7 +201,11 @@ static void spread_particle(fcm_channel *ch, const double F[3], const double G[9
   const double *mz = ax_val(ch, 2, 0), *dz = ax_val(ch, 2, 1), *sz = ax_val(ch, 2, 2);
   for (int a = 0; a < ch->ax_m[0]; a++)
     for (int k = 0; k < ch->ax_m[2]; k++) {
-      double *row = ch->fft.grid + fcm_channel_index(ch, ix[a], 0, iz[k]);
+      double *row = grid_row(ch, ix[a], iz[k]);
+      int len = 0;
+      const double *ahead = ahead_run(ch, a * ch->ax_m[2] + k, &len);
+      for (int q = 0; ahead && q < len + LINE_DOUBLES - 1; q += LINE_DOUBLES)
+        SUSP_PREFETCH(ahead + (q < len ? q : len - 1), 1);
       const double am = mx[a] * mz[k], w0 = sx[a] * dz[k], w1 = dx[a] * dz[k], w2 = dx[a] * sz[k];
       double A[3], B[3], C[3];
       for (int c = 0; c < 3; c++) {
@@ -213,7 +243,11 @@ static void interp_particle(const fcm_channel *ch, double out[12], double *wy) {
   double acc[12] = {0};
   for (int a = 0; a < ch->ax_m[0]; a++)
     for (int k = 0; k < ch->ax_m[2]; k++) {
-      const double *row = ch->fft.grid + fcm_channel_index(ch, ix[a], 0, iz[k]);
+      const double *row = grid_row(ch, ix[a], iz[k]);
+      int len = 0;
+      const double *ahead = ahead_run(ch, a * ch->ax_m[2] + k, &len);
+      for (int q = 0; ahead && q < len + LINE_DOUBLES - 1; q += LINE_DOUBLES)
+        SUSP_PREFETCH(ahead + (q < len ? q : len - 1), 0);
       double rm[3] = {0, 0, 0}, rd[3] = {0, 0, 0}, rs[3] = {0, 0, 0};
       const double *p = row + 3 * (size_t)iy[0]; /* the y nodes are consecutive */
       for (int b = 0; b < ny; b++)
