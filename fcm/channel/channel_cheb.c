@@ -70,19 +70,39 @@ static void thomas_solve(const helm_parity_plan *h, double *x) {
     x[k] -= h->cp[k] * x[k + 1];
 }
 
+/* thomas_solve of two right-hand sides x0, x1 at once: the same operations on each, so the
+ * same results; the two recurrences interleave, so one's latency hides the other's. */
+static void thomas_solve2(const helm_parity_plan *h, double *x0, double *x1) {
+  const int K = h->K;
+  x0[0] *= h->minv[0];
+  x1[0] *= h->minv[0];
+  for (int k = 1; k < K; k++) {
+    x0[k] = (x0[k] - h->sub[k] * x0[k - 1]) * h->minv[k];
+    x1[k] = (x1[k] - h->sub[k] * x1[k - 1]) * h->minv[k];
+  }
+  for (int k = K - 2; k >= 0; k--) {
+    x0[k] -= h->cp[k] * x0[k + 1];
+    x1[k] -= h->cp[k] * x1[k + 1];
+  }
+}
+
 /* One parity p. Unknowns: a_n (n = p, p+2, ... <= M = N-2), the coefficients of u'', and the
  * integration constant c_p; u = B^2 a + c_0 T_0 + c_1 T_1. Rows n <= M: a_n - lam (B^2 a)_n -
  * lam c_p delta_{np} = f_n (the tau equations); one boundary row: sum_{n = p mod 2} (B^2 a)_n
  * + c_p = g (the even or odd part of u(+-1)). With a = x + c_p y, T x = f, T y = lam e_0, the
  * boundary row gives c_p. The factor depends on lam only: one per Fourier mode. */
-static void factor_parity(int N, int p, double lam, double *plan) {
+static void factor_parity(int N, int p, double lam, double *plan, int bands) {
   const helm_parity_plan h = parity_plan(N, p, plan);
   const int K = h.K;
-  for (int k = 0; k <= K; k++) {
-    const int n = 2 * k + p;
-    h.lo[k] = coef_b2(n, n - 2);
-    h.di[k] = coef_b2(n, n);
-    h.hi[k] = coef_b2(n, n + 2);
+  if (bands) { /* lam-independent: kept by fcm_cheb_helm_refactor */
+    for (int k = 0; k <= K; k++) {
+      const int n = 2 * k + p;
+      h.lo[k] = coef_b2(n, n - 2);
+      h.di[k] = coef_b2(n, n);
+      h.hi[k] = coef_b2(n, n + 2);
+    }
+    for (int k = 0; k < K; k++) /* s_k: the B^2 coefficients of x_k over the rows k-1, k, k+1 */
+      h.s[k] = h.lo[k + 1] + h.di[k] + (k > 0 ? h.hi[k - 1] : 0.0);
   }
   double prev_cp = 0.0;
   for (int k = 0; k < K; k++) {
@@ -91,8 +111,6 @@ static void factor_parity(int N, int p, double lam, double *plan) {
     h.minv[k] = 1.0 / m;
     h.cp[k] = prev_cp = k < K - 1 ? -lam * h.hi[k] / m : 0.0;
     h.yv[k] = k == 0 ? lam : 0.0;
-    /* s_k: the B^2 coefficients of x_k summed over the output rows k - 1, k, k + 1 */
-    h.s[k] = h.lo[k + 1] + h.di[k] + (k > 0 ? h.hi[k - 1] : 0.0);
   }
   thomas_solve(&h, h.yv);
   double sy = 0.0;
@@ -101,31 +119,62 @@ static void factor_parity(int N, int p, double lam, double *plan) {
   *h.sy = sy;
 }
 
+/* The boundary row's c_p, x += c_p yv, and u = B^2 x + c_p T_p, once x = T^-1 f. */
+static void finish_parity(const helm_parity_plan *h, int p, double g, double *x, double *u) {
+  double sx = 0.0;
+  for (int k = 0; k < h->K; k++)
+    sx += h->s[k] * x[k];
+  const double c = (g - sx) / (1.0 + *h->sy);
+  for (int k = 0; k < h->K; k++)
+    x[k] += c * h->yv[k];
+  apply_b2(h, p, x, u);
+  u[p] += c;
+}
+
 static void solve_parity(int N, int p, const double *plan, const double *f, double g, double *u,
                          double *x) {
   const helm_parity_plan h = parity_plan(N, p, plan);
   for (int k = 0; k < h.K; k++)
     x[k] = f[2 * k + p];
   thomas_solve(&h, x);
-  double sx = 0.0;
-  for (int k = 0; k < h.K; k++)
-    sx += h.s[k] * x[k];
-  const double c = (g - sx) / (1.0 + *h.sy);
-  for (int k = 0; k < h.K; k++)
-    x[k] += c * h.yv[k];
-  apply_b2(&h, p, x, u);
-  u[p] += c;
+  finish_parity(&h, p, g, x, u);
+}
+
+/* solve_parity of two right-hand sides f0, f1 (boundary values g0, g1); x: [2 K] scratch. */
+static void solve_parity2(int N, int p, const double *plan, const double *f0, const double *f1,
+                          double g0, double g1, double *u0, double *u1, double *x) {
+  const helm_parity_plan h = parity_plan(N, p, plan);
+  double *x0 = x, *x1 = x + h.K;
+  for (int k = 0; k < h.K; k++) {
+    x0[k] = f0[2 * k + p];
+    x1[k] = f1[2 * k + p];
+  }
+  thomas_solve2(&h, x0, x1);
+  finish_parity(&h, p, g0, x0, u0);
+  finish_parity(&h, p, g1, x1, u1);
 }
 
 void fcm_cheb_helm_factor(int N, double lam, double *plan) {
-  factor_parity(N, 0, lam, plan);
-  factor_parity(N, 1, lam, plan);
+  factor_parity(N, 0, lam, plan, 1);
+  factor_parity(N, 1, lam, plan, 1);
+}
+
+void fcm_cheb_helm_refactor(int N, double lam, double *plan) {
+  factor_parity(N, 0, lam, plan, 0);
+  factor_parity(N, 1, lam, plan, 0);
 }
 
 void fcm_cheb_helm_solve(int N, const double *plan, const double *f, double g_top, double g_bottom,
                          double *u, double *work) {
   solve_parity(N, 0, plan, f, 0.5 * (g_top + g_bottom), u, work);
   solve_parity(N, 1, plan, f, 0.5 * (g_top - g_bottom), u, work);
+}
+
+void fcm_cheb_helm_solve2(int N, const double *plan, const double *f0, const double *f1,
+                          const double g0[2], const double g1[2], double *u0, double *u1,
+                          double *work) {
+  solve_parity2(N, 0, plan, f0, f1, 0.5 * (g0[0] + g0[1]), 0.5 * (g1[0] + g1[1]), u0, u1, work);
+  solve_parity2(N, 1, plan, f0, f1, 0.5 * (g0[0] - g0[1]), 0.5 * (g1[0] - g1[1]), u0, u1, work);
 }
 
 void fcm_cheb_helmholtz(int N, double lam, const double *f, double g_top, double g_bottom,

@@ -49,6 +49,7 @@ static int setup_nodes(fcm_channel *ch) {
   SUSP_CALL(ch->ctx, susp_calloc(ch->ctx, 24 * (size_t)Ny + FCM_CHEB_HELM_WORK(N), sizeof(double),
                                  &ch->work));
   SUSP_CALL(ch->ctx, susp_calloc(ch->ctx, FCM_CHEB_HELM_PLAN(N), sizeof(double), &ch->helm));
+  fcm_cheb_helm_factor(N, 0.0, ch->helm); /* the lam-independent bands; modes refactor */
   fcm_cheb_cc_weights(N, ch->w);
   for (int j = 0; j < Ny; j++) {
     /* y_j = (H/2)(1 - cos(pi j / N)), written with a sine so that the centre is exact */
@@ -200,20 +201,24 @@ static void homogeneous(fcm_channel *ch, double *ve, double *vo, double *de, dou
   end_slopes(N, vo, dd, &t);
 }
 
-/* v for one part (re or im) of the fourth-order problem (D^2 - lam)^2 v = rhs with
+/* v for the two parts (re, im) of the fourth-order problem (D^2 - lam)^2 v = rhs with
  * v = Dv = 0 at eta = +-1: particular solution with v = 0, phi = (D^2 - lam) v = 0 at the
- * walls, plus the homogeneous pair that cancels the slopes (influence matrix). */
+ * walls, plus the homogeneous pair that cancels the slopes (influence matrix). rhs, v: [2][Ny]
+ * (re, im). */
 static void solve_v(fcm_channel *ch, const double *rhs, const double *ve, const double *vo,
                     double de, double dd, double *v) {
   const int N = ch->N, Ny = ch->n[1];
   double *phi = ch->work + 21 * Ny, *hw = ch->work + 24 * Ny;
-  double top, bottom;
-  fcm_cheb_helm_solve(N, ch->helm, rhs, 0.0, 0.0, phi, hw);
-  fcm_cheb_helm_solve(N, ch->helm, phi, 0.0, 0.0, v, hw);
-  end_slopes(N, v, &top, &bottom);
-  const double alpha = -(top - bottom) / (2.0 * de), beta = -(top + bottom) / (2.0 * dd);
-  for (int k = 0; k <= N; k++)
-    v[k] += alpha * ve[k] + beta * vo[k];
+  const double g0[2] = {0.0, 0.0};
+  fcm_cheb_helm_solve2(N, ch->helm, rhs, rhs + Ny, g0, g0, phi, phi + Ny, hw);
+  fcm_cheb_helm_solve2(N, ch->helm, phi, phi + Ny, g0, g0, v, v + Ny, hw);
+  for (int r = 0; r < 2; r++) {
+    double top, bottom, *vr = v + r * Ny;
+    end_slopes(N, vr, &top, &bottom);
+    const double alpha = -(top - bottom) / (2.0 * de), beta = -(top + bottom) / (2.0 * dd);
+    for (int k = 0; k <= N; k++)
+      vr[k] += alpha * ve[k] + beta * vo[k];
+  }
 }
 
 /* Mode k = (kx, kz) != 0. Coefficients in col on entry (force), velocity on exit.
@@ -234,21 +239,26 @@ static void mode_solve(fcm_channel *ch, double kx, double kz, double *hm, int fi
     fcm_cheb_derivative(N, F[0][r], dfx + r * Ny);
     fcm_cheb_derivative(N, F[2][r], dfz + r * Ny);
   }
-  fcm_cheb_helm_factor(N, lam, ch->helm); /* one factor for the mode's six solves */
+  fcm_cheb_helm_refactor(N, lam, ch->helm); /* one factor for the mode's six solves */
   if (fill) homogeneous(ch, ve, vo, hm + 2 * Ny, hm + 2 * Ny + 1);
   const double de = hm[2 * Ny], dd = hm[2 * Ny + 1];
   /* rhs of (D^2-lam)^2 v: (H/2)^4 / mu [(2/H)(i kx D f_x + i kz D f_z) + k^2 f_y];
-   * i (a + i b) = -b + i a. Then omega: (H/2)^2 / mu [-(i kz f_x - i kx f_z)]. */
+   * i (a + i b) = -b + i a. Then omega: (H/2)^2 / mu [-(i kz f_x - i kx f_z)]. The re and im
+   * parts are solved together (fcm_cheb_helm_solve2). */
+  double *ro = wk + 14 * Ny; /* [2][Ny] the omega right-hand sides */
   for (int r = 0; r < 2; r++) {
     const double sg = r == 0 ? -1.0 : 1.0; /* re(i z) = -im z, im(i z) = re z */
     const int o = 1 - r;
-    double *rv = rhs + r * Ny;
-    for (int k = 0; k <= N; k++)
+    double *rv = rhs + r * Ny, *rw = ro + r * Ny;
+    for (int k = 0; k <= N; k++) {
       rv[k] = s4 * (sg * sy * (kx * dfx[o * Ny + k] + kz * dfz[o * Ny + k]) + k2 * F[1][r][k]);
-    solve_v(ch, rv, ve, vo, de, dd, v + r * Ny);
-    for (int k = 0; k <= N; k++)
-      rv[k] = -s2 * sg * (kz * F[0][o][k] - kx * F[2][o][k]);
-    fcm_cheb_helm_solve(N, ch->helm, rv, 0.0, 0.0, om + r * Ny, hw);
+      rw[k] = -s2 * sg * (kz * F[0][o][k] - kx * F[2][o][k]);
+    }
+  }
+  solve_v(ch, rhs, ve, vo, de, dd, v);
+  const double g0[2] = {0.0, 0.0};
+  fcm_cheb_helm_solve2(N, ch->helm, ro, ro + Ny, g0, g0, om, om + Ny, hw);
+  for (int r = 0; r < 2; r++) {
     fcm_cheb_derivative(N, v + r * Ny, dv + r * Ny);
     for (int k = 0; k <= N; k++)
       dv[r * Ny + k] *= sy;

@@ -128,6 +128,15 @@ void fcm_cheb_helmholtz(int N, double lam, const double *f, double g_top, double
 void fcm_cheb_helm_factor(int N, double lam, double *plan);
 void fcm_cheb_helm_solve(int N, const double *plan, const double *f, double g_top, double g_bottom,
                          double *u, double *work);
+/* Refactor a plan that fcm_cheb_helm_factor filled for this N to another lam: the bands that do
+ * not depend on lam are kept (the same plan as fcm_cheb_helm_factor(N, lam), bit for bit). */
+void fcm_cheb_helm_refactor(int N, double lam, double *plan);
+/* Two solves with one plan, f0 -> u0 and f1 -> u1, boundary values g0, g1 = {top, bottom}:
+ * the same results as two fcm_cheb_helm_solve calls, the two sweeps interleaved (each is a
+ * serial recurrence). work: [N + 1] doubles. u0, u1 must not overlap f0, f1. */
+void fcm_cheb_helm_solve2(int N, const double *plan, const double *f0, const double *f1,
+                          const double g0[2], const double g1[2], double *u0, double *u1,
+                          double *work);
 /* Coefficients of the derivative d/deta of the degree-N series a [N+1] into b [N+1]. */
 void fcm_cheb_derivative(int N, const double *a, double *b);
 /* Clenshaw-Curtis weights w [N+1] on [-1, 1] at the Gauss-Lobatto points. */
