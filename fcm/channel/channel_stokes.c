@@ -88,44 +88,36 @@ int fcm_channel_setup(fcm_channel *ch, const susp_domain *dom, double viscosity,
 
 /* ---- one mode: columns of Chebyshev data ------------------------------------------- */
 
-/* col[2c + r][j] = scale * mode[j][c][r] (mode: [Ny][3][2], complex as re/im pairs). */
-static void cols_gather(fcm_channel *ch, const double *mode, double scale) {
-  const int Ny = ch->n[1];
-  for (int j = 0; j < Ny; j++)
-    for (int c = 0; c < 3; c++)
-      for (int r = 0; r < 2; r++)
-        ch->col[(2 * c + r) * Ny + j] = scale * mode[2 * (3 * j + c) + r];
-}
-
-static void cols_scatter(const fcm_channel *ch, fftw_complex *mode) {
-  const int Ny = ch->n[1];
-  for (int j = 0; j < Ny; j++)
-    for (int c = 0; c < 3; c++)
-      for (int r = 0; r < 2; r++)
-        mode[3 * j + c][r] = ch->col[(2 * c + r) * Ny + j];
-}
-
-/* Values at the ascending nodes -> Chebyshev coefficients in eta, after the DCT-I of the
+/* Per k: the factor from the DCT-I output to Chebyshev coefficients, to[k], and back, from[k]
+ * (both [Ny]). Values at the ascending nodes -> coefficients in eta, after the DCT-I of the
  * whole slab: Y_k = 2 sum'' v_j cos(pi j k / N) over descending nodes; a_k = Y_k / (N cbar_k)
- * (cbar = 2 at k = 0, N), and ascending order flips the sign of odd k. */
-static void cols_to_coeffs(fcm_channel *ch) {
-  const int Ny = ch->n[1], N = ch->N;
-  for (int q = 0; q < 6; q++)
-    for (int k = 0; k <= N; k++) {
-      const double cb = (k == 0 || k == N) ? 2.0 : 1.0;
-      ch->col[q * Ny + k] *= ((k & 1) ? -1.0 : 1.0) / (N * cb);
-    }
+ * (cbar = 2 at k = 0, N), and ascending order flips the sign of odd k. Back: v_j = sum'' over
+ * k with the half weights at the ends. */
+static void cheb_factors(const fcm_channel *ch, double *to, double *from) {
+  const int N = ch->N;
+  for (int k = 0; k <= N; k++) {
+    const double cb = (k == 0 || k == N) ? 2.0 : 1.0, h = (k == 0 || k == N) ? 1.0 : 0.5;
+    to[k] = ((k & 1) ? -1.0 : 1.0) / (N * cb);
+    from[k] = (k & 1) ? -h : h;
+  }
 }
 
-/* Coefficients -> the input of the DCT-I back to values (applied to the whole slab after the
- * mode loop): v_j = sum'' over k with the half weights at the ends. */
-static void cols_to_values(fcm_channel *ch) {
-  const int Ny = ch->n[1], N = ch->N;
-  for (int q = 0; q < 6; q++)
-    for (int k = 0; k <= N; k++) {
-      const double h = (k == 0 || k == N) ? 1.0 : 0.5;
-      ch->col[q * Ny + k] *= ((k & 1) ? -h : h);
-    }
+/* col[2c + r][k] = (scale * mode[k][c][r]) to[k] (mode: [Ny][3][2], complex as re/im pairs):
+ * one mode's columns of Chebyshev coefficients. */
+static void cols_gather(fcm_channel *ch, const double *mode, double scale, const double *to) {
+  const int Ny = ch->n[1];
+  for (int k = 0; k < Ny; k++)
+    for (int q = 0; q < 6; q++) /* q = 2 c + r */
+      ch->col[q * Ny + k] = scale * mode[6 * k + q] * to[k];
+}
+
+/* mode[k][c][r] = col[2c + r][k] from[k]: the input of the DCT-I back to values (applied to
+ * the whole slab after the mode loop). */
+static void cols_scatter(const fcm_channel *ch, double *mode, const double *from) {
+  const int Ny = ch->n[1];
+  for (int k = 0; k < Ny; k++)
+    for (int q = 0; q < 6; q++)
+      mode[6 * k + q] = ch->col[q * Ny + k] * from[k];
 }
 
 /* int_-1^1 of a Chebyshev series: sum over even n of 2 a_n / (1 - n^2). */
@@ -287,6 +279,8 @@ static int solve_modes(fcm_channel *ch, double ub, double ut, double G) {
   const int nx = ch->n[0], nz = ch->n[2], Ny = ch->n[1];
   const double scale = 1.0 / ((double)nx * (double)nz);
   fftw_complex *c = (fftw_complex *)ch->fft.grid;
+  double *to = ch->work + 12 * Ny, *from = ch->work + 13 * Ny;
+  cheb_factors(ch, to, from);
   if (!ch->hom) /* the homogeneous pairs depend on the mode only: kept from the first solve */
     SUSP_CALL(ch->ctx,
               susp_calloc(ch->ctx, (size_t)(ch->fft.n1_local > 0 ? ch->fft.n1_local : 1) * nx,
@@ -301,15 +295,13 @@ static int solve_modes(fcm_channel *ch, double ub, double ut, double G) {
         memset(mode, 0, 3 * (size_t)Ny * sizeof(fftw_complex));
         continue;
       }
-      cols_gather(ch, (const double *)mode, scale);
-      cols_to_coeffs(ch);
+      cols_gather(ch, (const double *)mode, scale, to);
       if (ix == 0 && iz == 0)
         mode_mean(ch, ub, ut, G);
       else
         mode_solve(ch, wavenumber(ix, nx, ch->dom.length[0]), kz,
                    ch->hom + ((size_t)jk * nx + (size_t)ix) * (2 * (size_t)Ny + 2), !ch->hom_ready);
-      cols_to_values(ch);
-      cols_scatter(ch, mode);
+      cols_scatter(ch, (double *)mode, from);
     }
   }
   ch->hom_ready = 1;
