@@ -37,7 +37,7 @@ static int reserve(fcm_channel *ch, int n) {
       cap = cap > ch->n[d] ? cap : ch->n[d];
     ch->ax_cap = cap;
     SUSP_CALL(ctx, susp_calloc(ctx, 3 * (size_t)cap, sizeof(int), &ch->ax_idx));
-    SUSP_CALL(ctx, susp_calloc(ctx, 12 * (size_t)cap, sizeof(double), &ch->ax_val));
+    SUSP_CALL(ctx, susp_calloc(ctx, 21 * (size_t)cap, sizeof(double), &ch->ax_val));
   }
   if (n > ch->mom_cap) {
     susp_free(&ch->mom);
@@ -190,9 +190,22 @@ static const double *ahead_run(const fcm_channel *ch, int r, int *len) {
   return grid_row(ch, ix[next / mz], iz[next % mz]) + 3 * (size_t)iy[0];
 }
 
+/* GCC on x86-64: an AVX2 (x86-64-v3) clone of the two particle kernels beside the baseline
+ * one, chosen when the program loads (the build targets baseline x86-64). Contraction to
+ * fused multiply-adds is off in ISO C mode, so both clones give the same results. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+#define SUSP_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+#endif
+#ifndef SUSP_KERNEL_CLONES
+#define SUSP_KERNEL_CLONES
+#endif
+
 /* f_c += F_c gM + G_cj dD_j over the support (loops x, z, y with y innermost). Per (x, z)
  * row the x and z factors are folded into the load first, dD_j = (s_x d_z d_y, d_x d_z s_y,
  * d_x s_z d_y): f_c += A_c m_y + B_c d_y + C_c s_y, three multiply-adds per component. */
+SUSP_KERNEL_CLONES
 static void spread_particle(fcm_channel *ch, const double F[3], const double G[9]) {
   if (ch->ax_m[1] == 0) return;
   const int *ix = ax_idx(ch, 0), *iy = ax_idx(ch, 1), *iz = ax_idx(ch, 2);
@@ -221,51 +234,55 @@ static void spread_particle(fcm_channel *ch, const double F[3], const double G[9
 }
 
 /* out[0..2] += sum w u_c gM, out[3 + 3c + j] += -sum w u_c dD_j (= <d_j u_c>), with the
- * quadrature weights h_x h_z w_y. Per (x, z) row the y sums of u_c times w_y m_y, w_y d_y and
- * w_y s_y come first (three multiply-adds per component), then the row's x and z factors.
- * wy: [3][ax_m[1]] scratch for the weighted y factors. */
-static void interp_particle(const fcm_channel *ch, double out[12], double *wy) {
+ * quadrature weights h_x h_z w_y. The (x, z) sums come first, per value j = 3 b + c of the
+ * support's y run: Q_m[j] = sum am u, Q_0 = sum w0 u, Q_1 = sum w1 u, Q_2 = sum w2 u over the
+ * rows, with the row factors am = m_x m_z, w0 = s_x d_z, w1 = d_x d_z, w2 = d_x s_z (four
+ * multiply-adds per value, independent across j, so they vectorise; per-row y sums would be
+ * nine serial reductions); then the y sums with w_y m_y, w_y d_y, w_y s_y.
+ * q: [4][3 ny] scratch for the Q. */
+SUSP_KERNEL_CLONES
+static void interp_particle(const fcm_channel *ch, double out[12], double *q) {
   const int *ix = ch->ax_idx, *iy = ch->ax_idx + ch->ax_cap, *iz = ch->ax_idx + 2 * ch->ax_cap;
   const size_t c3 = (size_t)ch->ax_cap;
   const double *mx = ch->ax_val, *dx = mx + c3, *sx = mx + 2 * c3;
   const double *my = mx + 3 * c3, *dy = mx + 4 * c3, *sy = mx + 5 * c3;
   const double *mz = mx + 6 * c3, *dz = mx + 7 * c3, *sz = mx + 8 * c3;
   const double hxz = ch->h[0] * ch->h[2];
-  const int ny = ch->ax_m[1];
+  const int ny = ch->ax_m[1], n3 = 3 * ny;
   if (ny == 0) return;
-  double *wm = wy, *wd = wy + ny, *ws = wy + 2 * ny;
-  for (int b = 0; b < ny; b++) {
-    const double w = ch->w[iy[b]];
-    wm[b] = w * my[b];
-    wd[b] = w * dy[b];
-    ws[b] = w * sy[b];
-  }
-  double acc[12] = {0};
+  double *restrict qm = q, *restrict q0 = q + n3, *restrict q1 = q + 2 * n3,
+                   *restrict q2 = q + 3 * n3;
+  memset(q, 0, 4 * (size_t)n3 * sizeof(double));
   for (int a = 0; a < ch->ax_m[0]; a++)
     for (int k = 0; k < ch->ax_m[2]; k++) {
-      const double *row = grid_row(ch, ix[a], iz[k]);
+      /* the y nodes are consecutive: the row's support is one contiguous run */
+      const double *restrict p = grid_row(ch, ix[a], iz[k]) + 3 * (size_t)iy[0];
       int len = 0;
       const double *ahead = ahead_run(ch, a * ch->ax_m[2] + k, &len);
-      for (int q = 0; ahead && q < len + LINE_DOUBLES - 1; q += LINE_DOUBLES)
-        SUSP_PREFETCH(ahead + (q < len ? q : len - 1), 0);
-      double rm[3] = {0, 0, 0}, rd[3] = {0, 0, 0}, rs[3] = {0, 0, 0};
-      const double *p = row + 3 * (size_t)iy[0]; /* the y nodes are consecutive */
-      for (int b = 0; b < ny; b++)
-        for (int c = 0; c < 3; c++) {
-          rm[c] += p[3 * b + c] * wm[b];
-          rd[c] += p[3 * b + c] * wd[b];
-          rs[c] += p[3 * b + c] * ws[b];
-        }
+      for (int l = 0; ahead && l < len + LINE_DOUBLES - 1; l += LINE_DOUBLES)
+        SUSP_PREFETCH(ahead + (l < len ? l : len - 1), 0);
       const double am = mx[a] * mz[k], w0 = sx[a] * dz[k], w1 = dx[a] * dz[k], w2 = dx[a] * sz[k];
-      for (int c = 0; c < 3; c++) {
-        acc[c] += am * rm[c];
-        acc[3 + 3 * c] -= w0 * rd[c];
-        acc[4 + 3 * c] -= w1 * rs[c];
-        acc[5 + 3 * c] -= w2 * rd[c];
+      for (int j = 0; j < n3; j++) {
+        const double u = p[j];
+        qm[j] += am * u;
+        q0[j] += w0 * u;
+        q1[j] += w1 * u;
+        q2[j] += w2 * u;
       }
     }
-  for (int q = 0; q < 12; q++)
-    out[q] += hxz * acc[q];
+  double acc[12] = {0};
+  for (int b = 0; b < ny; b++) {
+    const double w = ch->w[iy[b]], wm = w * my[b], wd = w * dy[b], ws = w * sy[b];
+    for (int c = 0; c < 3; c++) {
+      const int j = 3 * b + c;
+      acc[c] += wm * qm[j];
+      acc[3 + 3 * c] -= wd * q0[j];
+      acc[4 + 3 * c] -= ws * q1[j];
+      acc[5 + 3 * c] -= wd * q2[j];
+    }
+  }
+  for (int l = 0; l < 12; l++)
+    out[l] += hxz * acc[l];
 }
 
 /* Spreading and interpolation are bound by the latency of the grid rows a support touches

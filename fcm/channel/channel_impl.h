@@ -43,8 +43,8 @@ struct fcm_channel {
   double env_tol; /* Gaussians cut where exp(-r^2 / (2 sigma^2)) < env_tol */
   int ax_cap;     /* entries per axis in the scratch below */
   int *ax_idx;    /* [3][ax_cap] grid indices (x local to the slab) */
-  double *ax_val; /* [3][3][ax_cap] per axis: monopole, dipole, dipole slope; then [3][ax_cap]
-                     interpolation scratch (the y factors times the weights) */
+  double *ax_val; /* [3][3][ax_cap] per axis: monopole, dipole, dipole slope; then [4][3 ax_cap]
+                     interpolation scratch (the row sums of one support, channel_fcm.c) */
   int ax_m[3];    /* entries in use per axis */
   int mom_cap;
   double *mom;                   /* [mom_cap][12] per particle: V (3), <grad u> (9) */
