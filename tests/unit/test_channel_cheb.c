@@ -82,6 +82,45 @@ static void test_helmholtz_boundary_layer(void **state) {
   free(w);
 }
 
+/* The mode solves' fast paths (fcm_cheb_helm_refactor, fcm_cheb_helm_solve2) do the same
+ * operations as fcm_cheb_helm_factor and two fcm_cheb_helm_solve calls, so their results are
+ * equal bit for bit (reference: those two functions, themselves checked above), for even and
+ * odd N and a plan first factored at another lam (as the channel's one plan is reused over
+ * the modes). */
+static void test_helmholtz_fast_paths(void **state) {
+  (void)state;
+  for (int N = 40; N <= 41; N++) {
+    const double lam = 37.5;
+    double *plan = calloc(FCM_CHEB_HELM_PLAN(N), sizeof(double));
+    double *ref = calloc(FCM_CHEB_HELM_PLAN(N), sizeof(double));
+    double *f = calloc(2 * (N + 1), sizeof(double)), *u = calloc(4 * (N + 1), sizeof(double));
+    double *w = calloc(N + 1, sizeof(double));
+    fcm_cheb_helm_factor(N, 0.0, plan);
+    fcm_cheb_helm_refactor(N, lam, plan);
+    fcm_cheb_helm_factor(N, lam, ref);
+    for (size_t i = 0; i < FCM_CHEB_HELM_PLAN(N); i++)
+      assert_true(plan[i] == ref[i]);
+    for (int k = 0; k <= N; k++) { /* two unrelated right-hand sides */
+      f[k] = sin(1.0 + k) / (1.0 + k);
+      f[N + 1 + k] = cos(0.3 * k) / (1.0 + k * k);
+    }
+    const double g0[2] = {0.25, -1.5}, g1[2] = {2.0, 0.75};
+    double *u0 = u, *u1 = u + (N + 1), *v0 = u + 2 * (N + 1), *v1 = u + 3 * (N + 1);
+    fcm_cheb_helm_solve2(N, plan, f, f + N + 1, g0, g1, u0, u1, w);
+    fcm_cheb_helm_solve(N, ref, f, g0[0], g0[1], v0, w);
+    fcm_cheb_helm_solve(N, ref, f + N + 1, g1[0], g1[1], v1, w);
+    for (int k = 0; k <= N; k++) {
+      assert_true(u0[k] == v0[k]);
+      assert_true(u1[k] == v1[k]);
+    }
+    free(plan);
+    free(ref);
+    free(f);
+    free(u);
+    free(w);
+  }
+}
+
 /* d/deta of T_5 = 5 U_4 = 5 (T_0 + 2 T_2 + 2 T_4) (Chebyshev identity) */
 static void test_derivative(void **state) {
   (void)state;
@@ -115,9 +154,8 @@ static void test_cc_weights(void **state) {
 
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_helmholtz_smooth),
-      cmocka_unit_test(test_helmholtz_boundary_layer),
-      cmocka_unit_test(test_derivative),
+      cmocka_unit_test(test_helmholtz_smooth),     cmocka_unit_test(test_helmholtz_boundary_layer),
+      cmocka_unit_test(test_helmholtz_fast_paths), cmocka_unit_test(test_derivative),
       cmocka_unit_test(test_cc_weights),
   };
   return susp_test_run(argc, argv, __FILE__, tests, sizeof(tests) / sizeof(tests[0]));
