@@ -70,20 +70,28 @@ static void thomas_solve(const helm_parity_plan *h, double *x) {
     x[k] -= h->cp[k] * x[k + 1];
 }
 
-/* thomas_solve of two right-hand sides x0, x1 at once: the same operations on each, so the
- * same results; the two recurrences interleave, so one's latency hides the other's. */
-static void thomas_solve2(const helm_parity_plan *h, double *x0, double *x1) {
-  const int K = h->K;
-  x0[0] *= h->minv[0];
-  x1[0] *= h->minv[0];
-  for (int k = 1; k < K; k++) {
-    x0[k] = (x0[k] - h->sub[k] * x0[k - 1]) * h->minv[k];
-    x1[k] = (x1[k] - h->sub[k] * x1[k - 1]) * h->minv[k];
-  }
-  for (int k = K - 2; k >= 0; k--) {
-    x0[k] -= h->cp[k] * x0[k + 1];
-    x1[k] -= h->cp[k] * x1[k + 1];
-  }
+/* thomas_solve of two right-hand sides per parity at once, x[p][0], x[p][1] with the plan
+ * h[p] (K_0 = K_1 or K_1 + 1): the same operations on each, so the same results; the four
+ * recurrences interleave, so their latencies overlap (each one is serial). */
+static void thomas_solve4(const helm_parity_plan h[2], double *const x[2][2]) {
+  const int K0 = h[0].K, K1 = h[1].K;
+  for (int p = 0; p < 2; p++)
+    for (int r = 0; r < 2; r++)
+      x[p][r][0] *= h[p].minv[0];
+  for (int k = 1; k < K0; k++)
+    for (int p = 0; p < 2; p++) {
+      if (k >= h[p].K) continue;
+      const double sub = h[p].sub[k], mi = h[p].minv[k];
+      for (int r = 0; r < 2; r++)
+        x[p][r][k] = (x[p][r][k] - sub * x[p][r][k - 1]) * mi;
+    }
+  for (int k = (K0 > K1 ? K0 : K1) - 2; k >= 0; k--)
+    for (int p = 0; p < 2; p++) {
+      if (k > h[p].K - 2) continue;
+      const double cp = h[p].cp[k];
+      for (int r = 0; r < 2; r++)
+        x[p][r][k] -= cp * x[p][r][k + 1];
+    }
 }
 
 /* One parity p. Unknowns: a_n (n = p, p+2, ... <= M = N-2), the coefficients of u'', and the
@@ -140,18 +148,25 @@ static void solve_parity(int N, int p, const double *plan, const double *f, doub
   finish_parity(&h, p, g, x, u);
 }
 
-/* solve_parity of two right-hand sides f0, f1 (boundary values g0, g1); x: [2 K] scratch. */
-static void solve_parity2(int N, int p, const double *plan, const double *f0, const double *f1,
-                          double g0, double g1, double *u0, double *u1, double *x) {
-  const helm_parity_plan h = parity_plan(N, p, plan);
-  double *x0 = x, *x1 = x + h.K;
-  for (int k = 0; k < h.K; k++) {
-    x0[k] = f0[2 * k + p];
-    x1[k] = f1[2 * k + p];
+/* Both parities of two right-hand sides f0, f1 (boundary values g0, g1 = {top, bottom});
+ * x: [2 K_0 + 2 K_1] <= [2 N] scratch. */
+static void solve_pairs(int N, const double *plan, const double *f0, const double *f1,
+                        const double g0[2], const double g1[2], double *u0, double *u1, double *x) {
+  const helm_parity_plan h[2] = {parity_plan(N, 0, plan), parity_plan(N, 1, plan)};
+  double *const xs[2][2] = {{x, x + h[0].K}, {x + 2 * h[0].K, x + 2 * h[0].K + h[1].K}};
+  for (int p = 0; p < 2; p++)
+    for (int k = 0; k < h[p].K; k++) {
+      xs[p][0][k] = f0[2 * k + p];
+      xs[p][1][k] = f1[2 * k + p];
+    }
+  thomas_solve4(h, xs);
+  for (int p = 0; p < 2; p++) {
+    /* the boundary rows: even part (top + bottom) / 2, odd part (top - bottom) / 2 */
+    const double b0 = p == 0 ? g0[0] + g0[1] : g0[0] - g0[1];
+    const double b1 = p == 0 ? g1[0] + g1[1] : g1[0] - g1[1];
+    finish_parity(&h[p], p, 0.5 * b0, xs[p][0], u0);
+    finish_parity(&h[p], p, 0.5 * b1, xs[p][1], u1);
   }
-  thomas_solve2(&h, x0, x1);
-  finish_parity(&h, p, g0, x0, u0);
-  finish_parity(&h, p, g1, x1, u1);
 }
 
 void fcm_cheb_helm_factor(int N, double lam, double *plan) {
@@ -173,8 +188,7 @@ void fcm_cheb_helm_solve(int N, const double *plan, const double *f, double g_to
 void fcm_cheb_helm_solve2(int N, const double *plan, const double *f0, const double *f1,
                           const double g0[2], const double g1[2], double *u0, double *u1,
                           double *work) {
-  solve_parity2(N, 0, plan, f0, f1, 0.5 * (g0[0] + g0[1]), 0.5 * (g1[0] + g1[1]), u0, u1, work);
-  solve_parity2(N, 1, plan, f0, f1, 0.5 * (g0[0] - g0[1]), 0.5 * (g1[0] - g1[1]), u0, u1, work);
+  solve_pairs(N, plan, f0, f1, g0, g1, u0, u1, work);
 }
 
 void fcm_cheb_helmholtz(int N, double lam, const double *f, double g_top, double g_bottom,

@@ -133,7 +133,7 @@ void fcm_cheb_helm_solve(int N, const double *plan, const double *f, double g_to
 void fcm_cheb_helm_refactor(int N, double lam, double *plan);
 /* Two solves with one plan, f0 -> u0 and f1 -> u1, boundary values g0, g1 = {top, bottom}:
  * the same results as two fcm_cheb_helm_solve calls, the two sweeps interleaved (each is a
- * serial recurrence). work: [N + 1] doubles. u0, u1 must not overlap f0, f1. */
+ * serial recurrence). work: [2 (N + 1)] doubles. u0, u1 must not overlap f0, f1. */
 void fcm_cheb_helm_solve2(int N, const double *plan, const double *f0, const double *f1,
                           const double g0[2], const double g1[2], double *u0, double *u1,
                           double *work);

@@ -94,7 +94,7 @@ static void test_helmholtz_fast_paths(void **state) {
     double *plan = calloc(FCM_CHEB_HELM_PLAN(N), sizeof(double));
     double *ref = calloc(FCM_CHEB_HELM_PLAN(N), sizeof(double));
     double *f = calloc(2 * (N + 1), sizeof(double)), *u = calloc(4 * (N + 1), sizeof(double));
-    double *w = calloc(N + 1, sizeof(double));
+    double *w = calloc(2 * (N + 1), sizeof(double));
     fcm_cheb_helm_factor(N, 0.0, plan);
     fcm_cheb_helm_refactor(N, lam, plan);
     fcm_cheb_helm_factor(N, lam, ref);
