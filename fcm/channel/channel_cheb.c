@@ -70,19 +70,47 @@ static void thomas_solve(const helm_parity_plan *h, double *x) {
     x[k] -= h->cp[k] * x[k + 1];
 }
 
+/* thomas_solve of two right-hand sides per parity at once, x[p][0], x[p][1] with the plan
+ * h[p] (K_0 = K_1 or K_1 + 1): the same operations on each, so the same results; the four
+ * recurrences interleave, so their latencies overlap (each one is serial). */
+static void thomas_solve4(const helm_parity_plan h[2], double *const x[2][2]) {
+  const int K0 = h[0].K, K1 = h[1].K;
+  for (int p = 0; p < 2; p++)
+    for (int r = 0; r < 2; r++)
+      x[p][r][0] *= h[p].minv[0];
+  for (int k = 1; k < K0; k++)
+    for (int p = 0; p < 2; p++) {
+      if (k >= h[p].K) continue;
+      const double sub = h[p].sub[k], mi = h[p].minv[k];
+      for (int r = 0; r < 2; r++)
+        x[p][r][k] = (x[p][r][k] - sub * x[p][r][k - 1]) * mi;
+    }
+  for (int k = (K0 > K1 ? K0 : K1) - 2; k >= 0; k--)
+    for (int p = 0; p < 2; p++) {
+      if (k > h[p].K - 2) continue;
+      const double cp = h[p].cp[k];
+      for (int r = 0; r < 2; r++)
+        x[p][r][k] -= cp * x[p][r][k + 1];
+    }
+}
+
 /* One parity p. Unknowns: a_n (n = p, p+2, ... <= M = N-2), the coefficients of u'', and the
  * integration constant c_p; u = B^2 a + c_0 T_0 + c_1 T_1. Rows n <= M: a_n - lam (B^2 a)_n -
  * lam c_p delta_{np} = f_n (the tau equations); one boundary row: sum_{n = p mod 2} (B^2 a)_n
  * + c_p = g (the even or odd part of u(+-1)). With a = x + c_p y, T x = f, T y = lam e_0, the
  * boundary row gives c_p. The factor depends on lam only: one per Fourier mode. */
-static void factor_parity(int N, int p, double lam, double *plan) {
+static void factor_parity(int N, int p, double lam, double *plan, int bands) {
   const helm_parity_plan h = parity_plan(N, p, plan);
   const int K = h.K;
-  for (int k = 0; k <= K; k++) {
-    const int n = 2 * k + p;
-    h.lo[k] = coef_b2(n, n - 2);
-    h.di[k] = coef_b2(n, n);
-    h.hi[k] = coef_b2(n, n + 2);
+  if (bands) { /* lam-independent: kept by fcm_cheb_helm_refactor */
+    for (int k = 0; k <= K; k++) {
+      const int n = 2 * k + p;
+      h.lo[k] = coef_b2(n, n - 2);
+      h.di[k] = coef_b2(n, n);
+      h.hi[k] = coef_b2(n, n + 2);
+    }
+    for (int k = 0; k < K; k++) /* s_k: the B^2 coefficients of x_k over the rows k-1, k, k+1 */
+      h.s[k] = h.lo[k + 1] + h.di[k] + (k > 0 ? h.hi[k - 1] : 0.0);
   }
   double prev_cp = 0.0;
   for (int k = 0; k < K; k++) {
@@ -91,8 +119,6 @@ static void factor_parity(int N, int p, double lam, double *plan) {
     h.minv[k] = 1.0 / m;
     h.cp[k] = prev_cp = k < K - 1 ? -lam * h.hi[k] / m : 0.0;
     h.yv[k] = k == 0 ? lam : 0.0;
-    /* s_k: the B^2 coefficients of x_k summed over the output rows k - 1, k, k + 1 */
-    h.s[k] = h.lo[k + 1] + h.di[k] + (k > 0 ? h.hi[k - 1] : 0.0);
   }
   thomas_solve(&h, h.yv);
   double sy = 0.0;
@@ -101,31 +127,68 @@ static void factor_parity(int N, int p, double lam, double *plan) {
   *h.sy = sy;
 }
 
+/* The boundary row's c_p, x += c_p yv, and u = B^2 x + c_p T_p, once x = T^-1 f. */
+static void finish_parity(const helm_parity_plan *h, int p, double g, double *x, double *u) {
+  double sx = 0.0;
+  for (int k = 0; k < h->K; k++)
+    sx += h->s[k] * x[k];
+  const double c = (g - sx) / (1.0 + *h->sy);
+  for (int k = 0; k < h->K; k++)
+    x[k] += c * h->yv[k];
+  apply_b2(h, p, x, u);
+  u[p] += c;
+}
+
 static void solve_parity(int N, int p, const double *plan, const double *f, double g, double *u,
                          double *x) {
   const helm_parity_plan h = parity_plan(N, p, plan);
   for (int k = 0; k < h.K; k++)
     x[k] = f[2 * k + p];
   thomas_solve(&h, x);
-  double sx = 0.0;
-  for (int k = 0; k < h.K; k++)
-    sx += h.s[k] * x[k];
-  const double c = (g - sx) / (1.0 + *h.sy);
-  for (int k = 0; k < h.K; k++)
-    x[k] += c * h.yv[k];
-  apply_b2(&h, p, x, u);
-  u[p] += c;
+  finish_parity(&h, p, g, x, u);
+}
+
+/* Both parities of two right-hand sides f0, f1 (boundary values g0, g1 = {top, bottom});
+ * x: [2 K_0 + 2 K_1] <= [2 N] scratch. */
+static void solve_pairs(int N, const double *plan, const double *f0, const double *f1,
+                        const double g0[2], const double g1[2], double *u0, double *u1, double *x) {
+  const helm_parity_plan h[2] = {parity_plan(N, 0, plan), parity_plan(N, 1, plan)};
+  double *const xs[2][2] = {{x, x + h[0].K}, {x + 2 * h[0].K, x + 2 * h[0].K + h[1].K}};
+  for (int p = 0; p < 2; p++)
+    for (int k = 0; k < h[p].K; k++) {
+      xs[p][0][k] = f0[2 * k + p];
+      xs[p][1][k] = f1[2 * k + p];
+    }
+  thomas_solve4(h, xs);
+  for (int p = 0; p < 2; p++) {
+    /* the boundary rows: even part (top + bottom) / 2, odd part (top - bottom) / 2 */
+    const double b0 = p == 0 ? g0[0] + g0[1] : g0[0] - g0[1];
+    const double b1 = p == 0 ? g1[0] + g1[1] : g1[0] - g1[1];
+    finish_parity(&h[p], p, 0.5 * b0, xs[p][0], u0);
+    finish_parity(&h[p], p, 0.5 * b1, xs[p][1], u1);
+  }
 }
 
 void fcm_cheb_helm_factor(int N, double lam, double *plan) {
-  factor_parity(N, 0, lam, plan);
-  factor_parity(N, 1, lam, plan);
+  factor_parity(N, 0, lam, plan, 1);
+  factor_parity(N, 1, lam, plan, 1);
+}
+
+void fcm_cheb_helm_refactor(int N, double lam, double *plan) {
+  factor_parity(N, 0, lam, plan, 0);
+  factor_parity(N, 1, lam, plan, 0);
 }
 
 void fcm_cheb_helm_solve(int N, const double *plan, const double *f, double g_top, double g_bottom,
                          double *u, double *work) {
   solve_parity(N, 0, plan, f, 0.5 * (g_top + g_bottom), u, work);
   solve_parity(N, 1, plan, f, 0.5 * (g_top - g_bottom), u, work);
+}
+
+void fcm_cheb_helm_solve2(int N, const double *plan, const double *f0, const double *f1,
+                          const double g0[2], const double g1[2], double *u0, double *u1,
+                          double *work) {
+  solve_pairs(N, plan, f0, f1, g0, g1, u0, u1, work);
 }
 
 void fcm_cheb_helmholtz(int N, double lam, const double *f, double g_top, double g_bottom,
