@@ -17,6 +17,13 @@ susp_crossval_script(crossval_skip unit test_crossval_skip.py ${_cc}/crossval_lu
 # study 3 at xi = 0.1: FCM without / with lubrication against the exact two-sphere functions
 susp_crossval_script(crossval_two_spheres_fcm_exact validation test_crossval_two_spheres.py
                      ${CMAKE_SOURCE_DIR}/cases/crossval_two_spheres.ini ${_co}/two_spheres)
+# study 3 at xi = 0.5 with the enriched, refined m = 3 GMLS (GMRES + ILUT) in a periodic box of 8:
+# against the exact squeeze mobility with the box's images read off FCM + lubrication there
+if(TARGET susp_trilinos_bridge)
+  susp_crossval_script(gmls_stokes_two_spheres_squeeze validation
+                       test_gmls_stokes_two_spheres_squeeze.py ${_cc}/gmls_two_spheres_squeeze.ini
+                       ${_co}/gmls_two_spheres_squeeze)
+endif()
 # --steps K: a short run per backend, displacements compared; a linear flow in a periodic box
 # cannot be stepped (exit 2, naming time.steps)
 susp_crossval_script(crossval_steps unit test_crossval_steps.py
