@@ -16,8 +16,8 @@ Bounds (measured with scripts/crossval_two_spheres, that section):
   seeds 1, 2, 3 give +2.60, +1.09, +1.43 % (the jittered cloud's scatter, 1.5 points), and the
   GMLS limit (N = 24 .. 32, gap / h_s = 3 .. 4: -0.34, -0.03, -0.36, -0.48, -0.62 %) lies
   -0.6 +- 0.4 % from the same reference, so a correct N = 20 solve is within the largest seed value
-  plus that offset and its uncertainty (3.6 %), rounded up to 4 %. A return of the unenriched defect (+167 % at gap 1 a) or of the unrefined m = 2 value
-  (+5.2 % at N = 24) fails it.
+  plus that offset and its uncertainty (3.6 %), rounded up to 4 %. A return of the unenriched
+  defect (+167 % at gap 1 a) or of the unrefined m = 2 value (+5.2 % at N = 24) fails it.
 - FCM + lubrication in the box within IMG_MAX of exact (the image term): measured -6.69 %; bound
   10 %: (16/8)^3 x the L = 16 value -0.83 % is -6.6 %, plus half again for the higher image terms
   the L^-3 law leaves out at L = 8;
