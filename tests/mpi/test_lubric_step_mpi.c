@@ -86,14 +86,13 @@ static void compare(int channel, int n, const double *pos) {
 
 static void test_periodic_ranks(void **state) {
   (void)state;
-  const double pos[3 * NP] = {3.0,  3.0, 1.0, 3.0,  3.0, 3.0001, 3.3, 3.2,
-                              4.99, 3.4, 3.5, 7.25, 3.0, 2.9,    9.3};
+  const double *pos = LUBRIC_MPI_PERIODIC_POS;
   compare(0, NP, pos);
 }
 
 static void test_channel_ranks(void **state) {
   (void)state;
-  const double pos[3 * 3] = {2.0, 1.01, 2.0, 3.0, 2.4, 4.0, 3.1, 2.45, 6.001};
+  const double *pos = LUBRIC_MPI_CHANNEL_POS;
   compare(1, 3, pos);
 }
 

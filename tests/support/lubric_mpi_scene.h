@@ -1,8 +1,10 @@
-/* The scene of the lubrication MPI tests (tests/mpi/test_lubric_mpi.c, test_lubric_step_mpi.c):
+/* The scene of the lubrication MPI tests (tests/mpi/test_lubric_mpi.c, test_lubric_step_mpi.c,
+ * test_lubric_precond_cutoff_mpi.c):
  * n <= LUBRIC_MPI_NP unit spheres with rotation + stresslet + lubrication, either in a periodic
  * box 6 x 6 x 14 without flow or in a channel 6 x 4 x 7 in Couette flow (shear rate 0.5), mu = 1,
  * fixed forces and torques, 60 twin-multipole terms (a solver test, not an accuracy one: set-up
- * 1/100 of the default's), and the FCM backend set up on it. Positions are left to the caller.
+ * 1/100 of the default's), and the FCM backend set up on it. Positions are the caller's; the
+ * tests share the two sets below.
  * Also the comparison measure of both tests, max |a - b| / max |b|. */
 #ifndef SUSP_TEST_LUBRIC_MPI_SCENE_H
 #define SUSP_TEST_LUBRIC_MPI_SCENE_H
@@ -16,6 +18,15 @@
 #include "susp_test.h"
 
 enum { LUBRIC_MPI_NP = 5 };
+
+/* The periodic set: a chain of five spheres along z with gaps 1e-4, 0.022, 0.28, 0.17 (the
+ * mean-radius measure), so that pairs fall below and above the precond cut-off. */
+static const double LUBRIC_MPI_PERIODIC_POS[3 * LUBRIC_MPI_NP] = {
+    3.0, 3.0, 1.0, 3.0, 3.0, 3.0001, 3.3, 3.2, 4.99, 3.4, 3.5, 7.25, 3.0, 2.9, 9.3};
+/* The channel set: three spheres, the first 0.01 from the wall y = 0, the other two at gap 0.0041.
+ */
+static const double LUBRIC_MPI_CHANNEL_POS[3 * 3] = {2.0, 1.01, 2.0,  3.0,  2.4,
+                                                     4.0, 3.1,  2.45, 6.001};
 
 typedef struct lubric_mpi_scene {
   susp_options *opts;

@@ -14,36 +14,14 @@ Tolerances, from the FCM accuracy docs:
 - FCM without lubrication misses the 1/xi squeeze resistance: the lubrication run must be at
   least 10 x closer to the exact value (measured: +100 % against -0.3 %).
 Usage: test_crossval_two_spheres.py SUSP CASE OUTDIR"""
-import json
-import math
-import subprocess
 import sys
 
+from two_sphere_compare import compare_pair, squeeze_from_functions, squeeze_mobility
+
 susp, case, out = sys.argv[1:4]
-lub = "scene.effects=rotation,stresslet,external_force,lubrication"
-subprocess.run([susp, "compare", case, "--backends", "fcm,fcm", "--run-set", "2:" + lub, "--out", out,
-                "--log", "warn"], check=True)
-with open(out + "/compare.json") as f:
-    d = json.load(f)
-runs = {r["label"]: r for r in d["runs"]}
-p = json.loads(subprocess.run([susp, "resistance", "--lambda", "1", "--gaps", "0.1", "--terms", "100"],
-                              check=True, capture_output=True, text=True).stdout)["points"][0]
-assert abs(p["gap"] - 0.1) < 1e-15
-for b in d["bodies"]:
-    assert abs(b["gap"] - 0.1) < 1e-9 and b["nearest"].startswith("particle"), b
-
-
-def squeeze(f):
-    return 2.0 / (6 * math.pi * (f["X11A"] - f["X12A"]))
-
-
-def G(run):
-    v = run["velocity"]
-    return v[0][0] - v[1][0]
-
-
-exact, closed = squeeze(p["exact"]), squeeze(p["fcm"])
-g0, g1 = G(runs["fcm#1"]), G(runs["fcm#2"])
+runs, p = compare_pair(susp, case, out, "fcm,fcm", 0.1)
+exact, closed = squeeze_from_functions(p["exact"]), squeeze_from_functions(p["fcm"])
+g0, g1 = squeeze_mobility(runs["fcm#1"]), squeeze_mobility(runs["fcm#2"])
 e_lub, e_plain, e_cf = g1 / exact - 1, g0 / exact - 1, g0 / closed - 1
 print(f"exact G = {exact:.6e}, FCM closed form {closed:.6e}; FCM {g0:.6e} ({100 * e_plain:+.2f} % of exact, "
       f"{100 * e_cf:+.3f} % of the closed form); FCM + lubrication {g1:.6e} ({100 * e_lub:+.3f} %)")

@@ -24,35 +24,18 @@ Bounds (measured with scripts/crossval_two_spheres, that section):
 - GMLS moves towards FCM + lubrication and away from plain FCM (which misses the squeeze
   resistance, +8.6 % from FCM + lubrication in this box): |e| at most half of plain FCM's.
 Usage: test_gmls_stokes_two_spheres_squeeze.py SUSP CASE OUTDIR"""
-import json
 import math
-import subprocess
 import sys
+
+from two_sphere_compare import compare_pair, squeeze_from_functions, squeeze_mobility
 
 E_MAX = 0.04
 IMG_MAX = 0.10
 
 susp, case, out = sys.argv[1:4]
-lub = "scene.effects=rotation,stresslet,external_force,lubrication"
-subprocess.run([susp, "compare", case, "--backends", "fcm,fcm,gmls", "--run-set", "2:" + lub, "--out", out,
-                "--log", "warn"], check=True)
-with open(out + "/compare.json") as f:
-    d = json.load(f)
-runs = {r["label"]: r for r in d["runs"]}
-p = json.loads(subprocess.run([susp, "resistance", "--lambda", "1", "--gaps", "0.5", "--terms", "100"],
-                              check=True, capture_output=True, text=True).stdout)["points"][0]
-assert abs(p["gap"] - 0.5) < 1e-15
-for b in d["bodies"]:
-    assert abs(b["gap"] - 0.5) < 1e-9 and b["nearest"].startswith("particle"), b
-
-
-def G(run):
-    v = run["velocity"]
-    return v[0][0] - v[1][0]
-
-
-exact = 2.0 / (6 * math.pi * (p["exact"]["X11A"] - p["exact"]["X12A"]))
-g_fcm, g_lub, g_gmls = G(runs["fcm#1"]), G(runs["fcm#2"]), G(runs["gmls"])
+runs, p = compare_pair(susp, case, out, "fcm,fcm,gmls", 0.5)
+exact = squeeze_from_functions(p["exact"])
+g_fcm, g_lub, g_gmls = (squeeze_mobility(runs[k]) for k in ("fcm#1", "fcm#2", "gmls"))
 img = g_lub / exact - 1
 e = g_gmls / g_lub - 1
 e_fcm = g_fcm / g_lub - 1
