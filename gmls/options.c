@@ -47,8 +47,9 @@ static const susp_opt_def gmls_defs[] = {
      "schwarz and schwarz_inner = klu2, a near-direct solve dearer than UMFPACK "
      "(docs/gmls_solvers.md, \"Schur complement on the global unknowns\"); with schur_inner = "
      "block, M_A is multilevel (MueLu per velocity / pressure block): iterations grow about "
-     "N^0.6 instead of ILUT's N^0.9 on m = 2 scenes, but the enriched m = 3 scene does not "
-     "converge with it (docs/gmls_solvers.md, \"Multilevel\")"},
+     "N^0.6 instead of ILUT's N^0.9 on m = 2 scenes; on the enriched m = 3 systems it needs a "
+     "longer GMRES restart (restart = 300: 153 iterations on 1 and 2 ranks, where GMRES(100) "
+     "stalls; docs/gmls_solvers.md, \"Why the field split stalls\")"},
     {"gmls.solver.tol", SUSP_OPT_REAL, "1e-8", 1e-15, 0.5, NULL, 0,
      "relative residual ||b - A x|| / ||b - A x0|| at which the Krylov solve stops"},
     {"gmls.solver.max_iterations", SUSP_OPT_INT, "1000", 1, 1000000, NULL, 0,

@@ -1,13 +1,17 @@
 /* GMLS Stokes benchmark (scripts/bench_gmls_stokes; docs/gmls_stokes_validation.md, "Cost").
  *
- *   bench_gmls_stokes N [m] [solver]
+ *   bench_gmls_stokes N [m] [solver] [enrich] [precond]
  *
  * The seed's sphere in shear (§7.1.3.1): box [-1/2, 1/2]^3, walls on all faces carrying
  * u = (0, 0, y), a free sphere of radius 1/4 at the centre, N = 1/h lattice points per side,
  * jitter 0.3 (seed 1), degree m (default 2), solver "iterative" (default: Belos GMRES(100) +
  * Ifpack2 ILUT fill 2, relative residual 1e-8, the CLI defaults of gmls/options.c) or "direct"
- * (UMFPACK). Runs on the communicator of mpirun. Prints one JSON object (rank 0) with each
- * phase's wall time:
+ * (UMFPACK), enrich "none" (default) or "stokes" (gmls.enrich = stokes; ILUT then with the
+ * backend's perturbed diagonal, GMLS_ENRICHED_ILU_RTHRESH), precond "ilut" (default) or "block"
+ * (gmls.solver.preconditioner = schur with schur_inner = block: the MueLu field split, 2 relaxation
+ * sweeps and GMRES(300), the setting docs/gmls_solvers.md measured for the enriched m = 3
+ * systems). The coordinate partition on several ranks (the CLI default). Runs on the
+ * communicator of mpirun. Prints one JSON object (rank 0) with each phase's wall time:
  *   cloud             gmls_stokes_cloud_build
  *   neighbour_search  the k-nearest searches of the three stencil families (div-free, scalar
  *                     gradient, staggered Laplacian), timed by gmls_stencils_timing().search in
@@ -65,6 +69,8 @@ int main(int argc, char **argv) {
   }
   const int N = atoi(argv[1]), m = argc > 2 ? atoi(argv[2]) : 2;
   const int iterative = argc > 3 ? strcmp(argv[3], "direct") != 0 : 1;
+  const int enrich = argc > 4 && strcmp(argv[4], "stokes") == 0;
+  const int block = argc > 5 && strcmp(argv[5], "block") == 0;
   susp_ctx *ctx = NULL;
   if (susp_ctx_create(MPI_COMM_WORLD, &ctx)) {
     MPI_Finalize();
@@ -107,6 +113,7 @@ int main(int argc, char **argv) {
   gmls_stokes_opts_default(&o);
   o.degree = m;
   o.grad_u[7] = 1.0; /* u_z = y */
+  if (enrich) o.enrich = GMLS_ENRICH_STOKES;
   double t_search = 0.0;
   if (search_time(ctx, &cl, m, o.support_scale, o.nthreads, &t_search)) return die(ctx);
   gmls_stokes *st = NULL;
@@ -121,6 +128,14 @@ int main(int argc, char **argv) {
   tri.params.tol = 1e-8;
   tri.params.max_iterations = 1000;
   tri.params.keep_history = 0;
+  tri.partition = GMLS_PARTITION_COORDINATES; /* the CLI default (gmls/options.c) */
+  if (enrich) tri.params.ilu_rthresh = GMLS_ENRICHED_ILU_RTHRESH; /* as gmls/stokes_backend.c */
+  if (block) {
+    tri.params.precond = SUSP_TRI_PREC_SCHUR;
+    tri.params.schur_inner = SUSP_TRI_SCHUR_BLOCK;
+    tri.params.relax_sweeps = 2;
+    tri.params.restart = 300;
+  }
   if (iterative) {
     gmls_stokes_set_solver(st, gmls_linsolve_trilinos, &tri);
     o.solver = GMLS_SOLVER_ITERATIVE;
@@ -174,9 +189,12 @@ int main(int argc, char **argv) {
     static const char *names[6] = {"cloud",    "neighbour_search", "weights",
                                    "assembly", "preconditioner",   "krylov"};
     printf("{\"case\": \"sphere_shear\", \"N\": %d, \"m\": %d, \"ranks\": %d, \"solver\": \"%s\", "
-           "\"points\": %d, \"unknowns\": %lld, \"nonzeros\": %lld,\n",
-           N, m, size, iterative ? "gmres_ilut" : "umfpack", info.npoints, info.unknowns,
-           info.nonzeros);
+           "\"enrich\": \"%s\", \"points\": %d, \"unknowns\": %lld, \"nonzeros\": %lld,\n",
+           N, m, size,
+           !iterative ? "umfpack"
+           : block    ? "gmres300_schur_block"
+                      : "gmres_ilut",
+           enrich ? "stokes" : "none", info.npoints, info.unknowns, info.nonzeros);
     printf(
         " \"iterations\": %d, \"residual\": %.3e, \"reason\": \"%s\", \"omega_x_error\": %.3e,\n",
         info.stats.iterations, info.stats.residual, susp_solver_reason_name(info.stats.reason),
