@@ -29,9 +29,9 @@
  * and m = 3 plain), which the lower field split maps to an eigenvalue 5e-3 of K P^-1 (0.28 for
  * m = 2), so GMRES needs about 150 Krylov vectors and a restart at 100 throws them away
  * (docs/gmls_solvers.md, "Why the field split stalls on the enriched m = 3 scene"). With
- * restart CLI_RESTART the same preconditioner converges on 1 and 2 ranks (where one-level ILUT
- * with the coordinate partition does not converge in 1000): converged within CLI_MAX_IT, true
- * residual below 1e-7, V and Omega within 1e-6 of UMFPACK. */
+ * restart CLI_RESTART the same preconditioner converges on 1 and 2 ranks with the same count
+ * (the backend's ILUT: 71 and 99): converged within CLI_MAX_IT, true residual below 1e-7, V and
+ * Omega within 1e-6 of UMFPACK. */
 #include <math.h>
 #include <mpi.h>
 #include <stdio.h>
